@@ -1,0 +1,45 @@
+//! Facts about the C64 and about Crazy's memory layout, each with its source.
+//!
+//! Addresses are the ones the CRAZY write-up (Judd, 2024) gives: §5.1's memory
+//! map, §5.1.2 `AddTexture`, §5.2 the map and key, §4.5 the screen buffers.
+
+pub mod bitmap;
+pub mod koala;
+pub mod palette;
+pub mod prg;
+
+/// A texture is loaded here before `AddTexture` unpacks it (§5.1.2), and
+/// `dither_test.m` writes this "fake load address" (appendix A.2).
+pub const TEXTURE_LOAD: u16 = 0x8000;
+/// The 64x64 map lives at `$c000-$cfff` (§5.2, §4.3).
+pub const MAP_LOAD: u16 = 0xc000;
+/// The key: `xmaptex` at `$5000`, `ymaptex` at `$5080` (§5.2).
+pub const KEY_LOAD: u16 = 0x5000;
+/// `ymaptex`, the y-side half of the key (§5.2).
+pub const YMAPTEX: u16 = 0x5080;
+/// Screen buffer 1, the multicolor bitmap at `$6000-$7fff` (§4.5, §5.1).
+pub const BUFFER_1: u16 = 0x6000;
+/// Screen buffer 2 at `$a000-$bfff` (§4.5, §5.1).
+pub const BUFFER_2: u16 = 0xa000;
+/// Colour map (screen RAM) of buffer 1 (§5.1).
+pub const SCREEN_RAM_1: u16 = 0x4c00;
+/// Colour map (screen RAM) of buffer 2 (§5.1).
+pub const SCREEN_RAM_2: u16 = 0x8c00;
+/// Colour RAM, shared by both buffers.
+pub const COLOUR_RAM: u16 = 0xd800;
+
+/// Multicolor pixels across the screen (§1: 160x160 view, 160x200 screen).
+pub const SCREEN_W: usize = 160;
+/// Rows of the bitmap.
+pub const SCREEN_H: usize = 200;
+/// Rows Crazy draws into; rows 160-199 are left for a game's displays (§1, §4).
+pub const VIEW_H: usize = 160;
+/// Bytes of a full multicolor bitmap (40 cells x 25 rows x 8).
+pub const BITMAP_BYTES: usize = 8000;
+/// Texture width in multicolor pixels (§1: "Textures are full screen height at 80x160").
+pub const TEXTURE_W: usize = 80;
+/// Texture height in pixels.
+pub const TEXTURE_H: usize = 160;
+/// Bytes of bitmap in a `.bitmap` texture file: 20 character rows of 320 bytes
+/// (`dither_test.m` writes `zeros(8*40*20)`).
+pub const TEXTURE_BITMAP_BYTES: usize = 6400;

@@ -1,0 +1,284 @@
+//! `crazy-tools dither`.
+
+use super::Ctx;
+use clap::{Args, ValueEnum};
+use crazy_tools::c64::bitmap::{read_texture_file, texture_file_bytes};
+use crazy_tools::c64::palette::{C64Palette, Colour, Rgb, CRAZY_COLOURS, SEED_GENERAL_COLORMAP, parse_hex_rgb};
+use crazy_tools::dither::source::{self, Alpha, Fit};
+use crazy_tools::dither::{self as dith, Distance, Method, Settings};
+use crazy_tools::{Error, Result, fsx};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+
+const DITHER_HELP: &str = "\
+Examples:
+  crazy-tools dither assets/brick.png -o out/brick.bitmap
+  crazy-tools dither -a stucki --png out/face.png assets/face.png -o out/face.bitmap
+  crazy-tools dither assets/*.png -o out/          (batch, in parallel)
+  crazy-tools dither --decode out/brick.bitmap -o brick.png
+Makefile:
+  out/%.bitmap: assets/%.png ; crazy-tools dither $< -o $@";
+
+/// Compatibility modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Compat {
+    /// dither_test.m bit for bit, its quirks included
+    Seed,
+}
+
+/// The four colours, by C64 colour names or numbers.
+#[derive(Debug, Args)]
+pub struct ColourArgs {
+    /// Four C64 colours for bit pairs 00,01,10,11 [default: black,red,blue,light-grey]
+    #[arg(long, value_name = "list")]
+    pub colors: Option<String>,
+    /// RGB values of the C64 colours
+    #[arg(long, value_enum, value_name = "name", default_value_t = C64Palette::Colodore)]
+    pub c64_palette: C64Palette,
+}
+
+impl ColourArgs {
+    /// The four colours given (or Crazy's default).
+    pub fn colours(&self) -> Result<[Colour; 4]> {
+        let Some(list) = &self.colors else {
+            return Ok(CRAZY_COLOURS);
+        };
+        let parts: Vec<&str> = list.split(',').collect();
+        if parts.len() != 4 {
+            return Err(Error::usage(format!(
+                "--colors needs exactly four colours, got {}: '{list}'",
+                parts.len()
+            )));
+        }
+        let mut out = [Colour::BLACK; 4];
+        for (o, p) in out.iter_mut().zip(parts) {
+            *o = Colour::parse(p).ok_or_else(|| {
+                Error::usage(format!(
+                    "unknown colour '{}' in --colors (names: {}; or a number 0..15)",
+                    p.trim(),
+                    Colour::all_names()
+                ))
+            })?;
+        }
+        Ok(out)
+    }
+}
+
+/// Arguments of `crazy-tools dither`.
+#[derive(Debug, Args)]
+#[command(after_help = DITHER_HELP)]
+pub struct DitherArgs {
+    /// PNG files (with --decode: .bitmap files)
+    #[arg(required = true, value_name = "input")]
+    pub inputs: Vec<PathBuf>,
+    /// Output file, or folder (several inputs: <folder>/<stem>.bitmap)
+    #[arg(short, long, value_name = "path")]
+    pub output: PathBuf,
+    /// Dithering algorithm
+    #[arg(short, long, value_enum, value_name = "name", default_value_t)]
+    pub algorithm: Method,
+    #[command(flatten)]
+    pub colours: ColourArgs,
+    /// Four explicit sRGB colours instead: rrggbb,rrggbb,rrggbb,rrggbb
+    #[arg(long, value_name = "list", conflicts_with = "colors")]
+    pub rgb: Option<String>,
+    /// Colour distance that picks the nearest pen
+    #[arg(long, value_enum, value_name = "space", default_value_t, long_help = DISTANCE_HELP)]
+    pub distance: Distance,
+    /// Scan odd rows right to left (mirrored kernel)
+    #[arg(long)]
+    pub serpentine: bool,
+    /// Fraction of the error diffused, 0..1
+    #[arg(long, value_name = "f", default_value_t = 1.0)]
+    pub strength: f64,
+    /// How a picture that is not 80x160 is resized
+    #[arg(long, value_enum, value_name = "how", default_value_t)]
+    pub fit: Fit,
+    /// Reproduce a reference implementation exactly
+    #[arg(long, value_enum, value_name = "mode", long_help = COMPAT_HELP)]
+    pub compat: Option<Compat>,
+    /// Also write a PNG of the texture (a folder for several inputs)
+    #[arg(long, value_name = "path")]
+    pub png: Option<PathBuf>,
+    /// Turn .bitmap files back into PNG pictures
+    #[arg(long)]
+    pub decode: bool,
+}
+
+const DISTANCE_HELP: &str = "\
+Colour distance that picks the nearest pen. The default, srgb, is the seed's
+squared 8-bit sRGB distance: bit-exact with dither_test.m, the fastest, and
+with four widely spaced pens it seldom differs from the perceptual spaces
+(crazy-tools report measures how often). linear compares in linear light,
+oklab in OKLab. The diffused error is the sRGB difference in every case.";
+
+const COMPAT_HELP: &str = "\
+seed: reproduce dither_test.m (appendix A.2) bit for bit: 8-bit working image
+rounded and saturated at every step, its kernel tables as printed (its
+Floyd-Steinberg and Sierra-lite send part of the error to the pixel on the
+left, which is lost), ties to the lowest colour, alpha ignored, and its
+general colormap 000000,c0311d,000096,bbbbbb unless colours are given. Only
+floyd-steinberg, sierra-lite, stucki and nearest exist in this mode.";
+
+impl DitherArgs {
+    fn pens(&self, seed: bool) -> Result<[Rgb; 4]> {
+        if let Some(list) = &self.rgb {
+            let parts: Vec<&str> = list.split(',').collect();
+            if parts.len() != 4 {
+                return Err(Error::usage(format!("--rgb needs exactly four colours, got {}: '{list}'", parts.len())));
+            }
+            let mut out = [[0u8; 3]; 4];
+            for (o, p) in out.iter_mut().zip(parts) {
+                *o = parse_hex_rgb(p).ok_or_else(|| {
+                    Error::usage(format!("'{}' in --rgb is not a colour (write rrggbb in hex)", p.trim()))
+                })?;
+            }
+            return Ok(out);
+        }
+        if seed && self.colours.colors.is_none() {
+            return Ok(SEED_GENERAL_COLORMAP);
+        }
+        let pal = self.colours.c64_palette;
+        Ok(self.colours.colours()?.map(|c| pal.rgb(c)))
+    }
+
+    fn settings(&self) -> Result<Settings> {
+        let seed = self.compat == Some(Compat::Seed);
+        let s = Settings {
+            method: self.algorithm,
+            pens: self.pens(seed)?,
+            distance: self.distance,
+            serpentine: self.serpentine,
+            strength: self.strength,
+            seed,
+        };
+        s.validate()?;
+        Ok(s)
+    }
+}
+
+/// Where each input's outputs go.
+struct Job {
+    input: PathBuf,
+    output: PathBuf,
+    png: Option<PathBuf>,
+}
+
+fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
+    let batch = a.inputs.len() > 1 || a.output.is_dir() || ends_with_separator(&a.output);
+    let stem = |p: &Path| -> Result<String> {
+        p.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .ok_or_else(|| Error::usage(format!("{}: input has no file name", p.display())))
+    };
+    let mut jobs = Vec::new();
+    let mut seen = std::collections::HashMap::new();
+    for input in &a.inputs {
+        let (output, png) = if batch {
+            let s = stem(input)?;
+            if let Some(prev) = seen.insert(s.clone(), input.clone()) {
+                return Err(Error::usage(format!(
+                    "{} and {} would both write {s}.{out_ext}",
+                    prev.display(),
+                    input.display()
+                )));
+            }
+            (a.output.join(format!("{s}.{out_ext}")), a.png.as_ref().map(|d| d.join(format!("{s}.png"))))
+        } else {
+            (a.output.clone(), a.png.clone())
+        };
+        jobs.push(Job {
+            input: input.clone(),
+            output,
+            png,
+        });
+    }
+    Ok(jobs)
+}
+
+fn ends_with_separator(p: &Path) -> bool {
+    p.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR)
+        || p.as_os_str().to_string_lossy().ends_with('/')
+}
+
+fn encode_png(img: &image::RgbImage) -> Vec<u8> {
+    let mut out = Vec::new();
+    // Encoding into memory cannot fail for an RGB8 image.
+    img.write_to(&mut std::io::Cursor::new(&mut out), image::ImageFormat::Png)
+        .expect("PNG encoding into memory");
+    out
+}
+
+/// Runs `crazy-tools dither`.
+pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
+    let s = a.settings()?;
+    if a.decode {
+        if a.png.is_some() {
+            return Err(Error::usage("--decode writes the PNG to -o; --png is not used with it"));
+        }
+        let jobs = plan(&a, "png")?;
+        return for_each(&jobs, ctx, |j| {
+            let tex = read_texture_file(&j.input)?;
+            fsx::write(&j.output, &encode_png(&tex.to_rgb(&s.pens)))?;
+            ctx.note(format_args!("{} -> {}", j.input.display(), j.output.display()));
+            Ok(())
+        });
+    }
+    let jobs = plan(&a, "bitmap")?;
+    let alpha = if s.seed { Alpha::Ignore } else { Alpha::Over(s.pens[0]) };
+    for_each(&jobs, ctx, |j| {
+        let src = source::load(&j.input, a.fit, alpha)?;
+        let tex = dith::dither(&src, &s);
+        let mut files = vec![(j.output.clone(), texture_file_bytes(&tex))];
+        if let Some(p) = &j.png {
+            files.push((p.clone(), encode_png(&tex.to_rgb(&s.pens))));
+        }
+        fsx::write_all(&files)?;
+        ctx.note(format_args!(
+            "{} -> {} ({}{})",
+            j.input.display(),
+            j.output.display(),
+            s.method.name(),
+            if s.seed { ", compat seed" } else { "" }
+        ));
+        Ok(())
+    })
+}
+
+/// Runs `f` on every job in parallel. Every job is attempted; outputs of the
+/// ones that succeed are complete; the failure reported is that of the first
+/// failing input in command-line order, so the message does not depend on
+/// thread timing.
+fn for_each(jobs: &[Job], ctx: &Ctx, f: impl Fn(&Job) -> Result<()> + Sync) -> Result<()> {
+    let bar = (ctx.progress && jobs.len() > 1).then(|| {
+        let b = indicatif::ProgressBar::new(jobs.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {wide_msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let results: Vec<Result<()>> = jobs
+        .par_iter()
+        .map(|j| {
+            let r = f(j);
+            if let Some(b) = &bar {
+                b.set_message(j.input.display().to_string());
+                b.inc(1);
+            }
+            r
+        })
+        .collect();
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let failed = results.iter().filter(|r| r.is_err()).count();
+    match results.into_iter().find_map(|r| r.err()) {
+        Some(e) if failed > 1 => {
+            ctx.note(format_args!("{failed} of {} inputs failed; the first:", jobs.len()));
+            Err(e)
+        }
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,101 @@
+//! Colour distances for choosing the nearest of the four pens.
+//!
+//! * `srgb` — squared distance of the 8-bit sRGB values, the seed's rule
+//!   (`d0 = (r-R)^2 + (g-G)^2 + (b-B)^2` in `dither_test.m`). The default:
+//!   bit-exact with the seed's choices, the fastest, and with four widely
+//!   spaced pens it rarely picks differently from the perceptual spaces
+//!   (`crazy-tools report` measures how often and at what cost).
+//! * `linear` — squared distance in linear light (IEC 61966-2-1 transfer
+//!   curve), closer to how much light the eye gets from a dithered area.
+//! * `oklab` — squared distance in Björn Ottosson's OKLab (2020), a perceptual
+//!   space with a cheap transform.
+//!
+//! The error that is diffused is always the sRGB difference, whatever space
+//! chooses the pen, so the space changes only which pen wins.
+
+/// How the nearest pen is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Default)]
+pub enum Distance {
+    /// Squared 8-bit sRGB difference (the seed's).
+    #[default]
+    Srgb,
+    /// Squared difference in linear light.
+    Linear,
+    /// Squared difference in OKLab.
+    Oklab,
+}
+
+/// sRGB 0..255 to linear 0..1 (IEC 61966-2-1).
+pub fn srgb_to_linear(v: f64) -> f64 {
+    let c = (v / 255.0).clamp(0.0, 1.0);
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// Linear-light RGB (0..1) to OKLab (Ottosson 2020).
+pub fn linear_to_oklab([r, g, b]: [f64; 3]) -> [f64; 3] {
+    let l = (0.412_221_470_8 * r + 0.536_332_536_3 * g + 0.051_445_992_9 * b).cbrt();
+    let m = (0.211_903_498_2 * r + 0.680_699_545_1 * g + 0.107_396_956_6 * b).cbrt();
+    let s = (0.088_302_461_9 * r + 0.281_718_837_6 * g + 0.629_978_700_5 * b).cbrt();
+    [
+        0.210_454_255_3 * l + 0.793_617_785_0 * m - 0.004_072_046_8 * s,
+        1.977_998_495_1 * l - 2.428_592_205_0 * m + 0.450_593_709_9 * s,
+        0.025_904_037_1 * l + 0.782_771_766_2 * m - 0.808_675_766_0 * s,
+    ]
+}
+
+/// sRGB 0..255 to OKLab.
+pub fn srgb_to_oklab(c: [f64; 3]) -> [f64; 3] {
+    linear_to_oklab(c.map(srgb_to_linear))
+}
+
+impl Distance {
+    /// `c` (sRGB 0..255) in this distance's space.
+    #[inline]
+    pub fn to_space(self, c: [f64; 3]) -> [f64; 3] {
+        match self {
+            Distance::Srgb => c,
+            Distance::Linear => c.map(srgb_to_linear),
+            Distance::Oklab => srgb_to_oklab(c),
+        }
+    }
+}
+
+/// Index of the nearest of `pens` (already in the space) to `c` (in the same
+/// space); a tie goes to the lowest index, as the seed's `d0 < mindist`.
+#[inline]
+pub fn nearest(c: [f64; 3], pens: &[[f64; 3]; 4]) -> usize {
+    let mut best = 0;
+    let mut best_d = f64::INFINITY;
+    for (k, p) in pens.iter().enumerate() {
+        let d = (c[0] - p[0]).powi(2) + (c[1] - p[1]).powi(2) + (c[2] - p[2]).powi(2);
+        if d < best_d {
+            best = k;
+            best_d = d;
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn oklab_of_white_and_black() {
+        let w = srgb_to_oklab([255.0; 3]);
+        assert!((w[0] - 1.0).abs() < 1e-4 && w[1].abs() < 1e-4 && w[2].abs() < 1e-4, "{w:?}");
+        assert_eq!(srgb_to_oklab([0.0; 3]), [0.0; 3]);
+    }
+
+    #[test]
+    fn ties_go_to_the_lowest_index() {
+        let pens = [[0.0; 3], [10.0, 0.0, 0.0], [10.0, 0.0, 0.0], [20.0, 0.0, 0.0]];
+        assert_eq!(nearest([5.0, 0.0, 0.0], &pens), 0);
+        assert_eq!(nearest([10.0, 0.0, 0.0], &pens), 1);
+        assert_eq!(nearest([15.0, 0.0, 0.0], &pens), 1);
+    }
+}

@@ -1,0 +1,418 @@
+//! `crazy-tools dither`: 80x160 pictures to four-pen multicolor textures.
+//!
+//! Replaces the seed's `dither_test.m` (CRAZY write-up, appendix A.2). Two
+//! modes share one loop:
+//!
+//! * **default** — the textbook algorithms. The working image is `f64` sRGB;
+//!   before a pixel is quantized its value is clamped to 0..255, and the error
+//!   diffused is that clamped value minus the chosen pen's colour, so error
+//!   cannot build up without bound in flat areas. Shares that would land
+//!   outside the image are dropped (the seed does the same).
+//! * **`--compat seed`** — `dither_test.m` bit for bit: the working image is
+//!   8-bit, every diffused share is `round(old + c*err)` saturated to 0..255
+//!   (Octave's `uint8 + double`), the kernels exactly as printed (see
+//!   [`kernel`]), plain left-to-right raster order, ties to the lowest pen.
+//!
+//! Ordered dithering (`bayer2/4/8`) adds a threshold from a Bayer matrix to
+//! each pixel before choosing the nearest pen, with an amplitude of one step
+//! of a four-level ramp (255/3) times `--strength`; it diffuses nothing.
+
+pub mod colour;
+pub mod kernel;
+pub mod source;
+
+use crate::c64::bitmap::Texture;
+use crate::c64::palette::Rgb;
+use crate::c64::{TEXTURE_H, TEXTURE_W};
+use crate::error::{Error, Result};
+pub use colour::Distance;
+use kernel::Kernel;
+
+/// A dithering algorithm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Method {
+    /// Floyd–Steinberg error diffusion (the default).
+    #[default]
+    FloydSteinberg,
+    /// Sierra lite: three taps, cheap and soft.
+    SierraLite,
+    /// Stucki: twelve taps over three rows.
+    Stucki,
+    /// Atkinson: diffuses 3/4 of the error, crisp.
+    Atkinson,
+    /// Jarvis, Judice and Ninke: twelve taps, smooth.
+    JarvisJudiceNinke,
+    /// Burkes: two rows of Stucki.
+    Burkes,
+    /// Sierra (three rows).
+    Sierra,
+    /// Two-row Sierra.
+    TwoRowSierra,
+    /// Ordered dither, 2x2 Bayer matrix.
+    Bayer2,
+    /// Ordered dither, 4x4 Bayer matrix.
+    Bayer4,
+    /// Ordered dither, 8x8 Bayer matrix.
+    Bayer8,
+    /// The nearest pen, no dithering (shimmers least when scaled).
+    Nearest,
+}
+
+impl Method {
+    /// Every method, for reports and tests.
+    pub const ALL: [Method; 12] = [
+        Method::FloydSteinberg,
+        Method::SierraLite,
+        Method::Stucki,
+        Method::Atkinson,
+        Method::JarvisJudiceNinke,
+        Method::Burkes,
+        Method::Sierra,
+        Method::TwoRowSierra,
+        Method::Bayer2,
+        Method::Bayer4,
+        Method::Bayer8,
+        Method::Nearest,
+    ];
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::FloydSteinberg => "floyd-steinberg",
+            Method::SierraLite => "sierra-lite",
+            Method::Stucki => "stucki",
+            Method::Atkinson => "atkinson",
+            Method::JarvisJudiceNinke => "jarvis-judice-ninke",
+            Method::Burkes => "burkes",
+            Method::Sierra => "sierra",
+            Method::TwoRowSierra => "two-row-sierra",
+            Method::Bayer2 => "bayer2",
+            Method::Bayer4 => "bayer4",
+            Method::Bayer8 => "bayer8",
+            Method::Nearest => "nearest",
+        }
+    }
+
+    /// The error-diffusion kernel, or `None` for ordered dithering.
+    pub fn kernel(self, seed: bool) -> Option<&'static Kernel> {
+        use kernel::*;
+        Some(match (self, seed) {
+            (Method::FloydSteinberg, false) => &FLOYD_STEINBERG,
+            (Method::FloydSteinberg, true) => &SEED_FLOYD_STEINBERG,
+            (Method::SierraLite, false) => &SIERRA_LITE,
+            (Method::SierraLite, true) => &SEED_SIERRA_LITE,
+            (Method::Stucki, _) => &STUCKI,
+            (Method::Atkinson, _) => &ATKINSON,
+            (Method::JarvisJudiceNinke, _) => &JARVIS_JUDICE_NINKE,
+            (Method::Burkes, _) => &BURKES,
+            (Method::Sierra, _) => &SIERRA,
+            (Method::TwoRowSierra, _) => &TWO_ROW_SIERRA,
+            (Method::Nearest, _) => &NONE,
+            (Method::Bayer2 | Method::Bayer4 | Method::Bayer8, _) => return None,
+        })
+    }
+
+    fn bayer_order(self) -> Option<usize> {
+        match self {
+            Method::Bayer2 => Some(1),
+            Method::Bayer4 => Some(2),
+            Method::Bayer8 => Some(3),
+            _ => None,
+        }
+    }
+
+    /// Whether `dither_test.m` has this algorithm (its `dtype` 1..4).
+    pub fn in_seed(self) -> bool {
+        matches!(self, Method::FloydSteinberg | Method::SierraLite | Method::Stucki | Method::Nearest)
+    }
+}
+
+/// Everything that decides the pens of a texture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settings {
+    /// The algorithm.
+    pub method: Method,
+    /// RGB of pens 0..3 (bit pairs 00, 01, 10, 11).
+    pub pens: [Rgb; 4],
+    /// How the nearest pen is chosen.
+    pub distance: Distance,
+    /// Scan odd rows right to left (kernels mirrored).
+    pub serpentine: bool,
+    /// Fraction of the error diffused (threshold amplitude for Bayer), 0..=1.
+    pub strength: f64,
+    /// Reproduce `dither_test.m` bit for bit.
+    pub seed: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            method: Method::default(),
+            pens: crate::c64::palette::CRAZY_COLOURS
+                .map(|c| crate::c64::palette::C64Palette::Colodore.rgb(c)),
+            distance: Distance::Srgb,
+            serpentine: false,
+            strength: 1.0,
+            seed: false,
+        }
+    }
+}
+
+impl Settings {
+    /// Checks the settings; every failure is a usage error.
+    pub fn validate(&self) -> Result<()> {
+        if !(0.0..=1.0).contains(&self.strength) {
+            return Err(Error::usage(format!("--strength {} is out of range 0..1", self.strength)));
+        }
+        for i in 0..4 {
+            for j in i + 1..4 {
+                if self.pens[i] == self.pens[j] {
+                    let [r, g, b] = self.pens[i];
+                    return Err(Error::usage(format!(
+                        "colours {} and {} are the same (#{r:02x}{g:02x}{b:02x}): the four pens must differ",
+                        i + 1,
+                        j + 1
+                    )));
+                }
+            }
+        }
+        if self.seed {
+            if !self.method.in_seed() {
+                return Err(Error::usage(format!(
+                    "--compat seed has only floyd-steinberg, sierra-lite, stucki and nearest, not {}",
+                    self.method.name()
+                )));
+            }
+            if self.serpentine || self.strength != 1.0 || self.distance != Distance::Srgb {
+                return Err(Error::usage(
+                    "--compat seed reproduces dither_test.m, which has no --serpentine, --strength or --distance",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The working image of the diffusion loop: how values are read and how a
+/// share of error is added. One implementation per mode, one loop for both.
+trait Store {
+    fn get(&self, i: usize) -> [f64; 3];
+    fn add(&mut self, i: usize, c: f64, err: &[f64; 3]);
+}
+
+/// `dither_test.m`'s `uint8` image: each share is rounded (half away from
+/// zero, as Octave converts) and saturated at once.
+struct SeedStore(Vec<[u8; 3]>);
+
+impl Store for SeedStore {
+    #[inline]
+    fn get(&self, i: usize) -> [f64; 3] {
+        self.0[i].map(f64::from)
+    }
+    #[inline]
+    fn add(&mut self, i: usize, c: f64, err: &[f64; 3]) {
+        let p = &mut self.0[i];
+        for k in 0..3 {
+            p[k] = (p[k] as f64 + c * err[k]).round().clamp(0.0, 255.0) as u8;
+        }
+    }
+}
+
+/// The textbook working image: unrounded, clamped only where it is read.
+struct FloatStore(Vec<[f64; 3]>);
+
+impl Store for FloatStore {
+    #[inline]
+    fn get(&self, i: usize) -> [f64; 3] {
+        self.0[i].map(|v| v.clamp(0.0, 255.0))
+    }
+    #[inline]
+    fn add(&mut self, i: usize, c: f64, err: &[f64; 3]) {
+        let p = &mut self.0[i];
+        for k in 0..3 {
+            p[k] += c * err[k];
+        }
+    }
+}
+
+/// Padding around the working image so that every tap lands in the buffer:
+/// two columns each side, two rows below. Shares landing there are dropped.
+const PAD: usize = 2;
+const STRIDE: usize = TEXTURE_W + 2 * PAD;
+
+/// Dithers an 80x160 sRGB image into a texture.
+///
+/// # Panics
+/// If `src` is not 80x160 (the caller resizes first, see [`source`]).
+pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
+    assert_eq!(src.dimensions(), (TEXTURE_W as u32, TEXTURE_H as u32));
+    let len = STRIDE * (TEXTURE_H + PAD);
+    let at = |x: usize, y: usize| y * STRIDE + x + PAD;
+    let pixels = || src.enumerate_pixels().map(|(x, y, p)| (at(x as usize, y as usize), p.0));
+    if s.seed {
+        let mut buf = vec![[0u8; 3]; len];
+        for (i, p) in pixels() {
+            buf[i] = p;
+        }
+        diffuse(SeedStore(buf), s)
+    } else {
+        let mut buf = vec![[0f64; 3]; len];
+        for (i, p) in pixels() {
+            buf[i] = p.map(f64::from);
+        }
+        diffuse(FloatStore(buf), s)
+    }
+}
+
+/// The one loop: quantize each pixel in scan order, then hand its error to
+/// the kernel's taps (or, for ordered methods, perturb it first).
+fn diffuse(mut store: impl Store, s: &Settings) -> Texture {
+    let pal: [[f64; 3]; 4] = s.pens.map(|p| p.map(f64::from));
+    let pens_in_space = pal.map(|p| s.distance.to_space(p));
+    let kernel = s.method.kernel(s.seed);
+    // (row offset in the buffer, column offset, factor); mirrored copy for
+    // right-to-left rows. The factor is the seed's f64 `k/16`, times strength.
+    let taps: Vec<(usize, isize, f64)> = kernel
+        .map(|k| {
+            k.taps()
+                .iter()
+                .map(|t| (t.dy, t.dx, t.weight as f64 / k.divisor as f64 * s.strength))
+                .collect()
+        })
+        .unwrap_or_default();
+    let bayer = s.method.bayer_order().map(bayer_matrix);
+    let amplitude = 255.0 / 3.0 * s.strength;
+
+    let mut pens = vec![0u8; TEXTURE_W * TEXTURE_H];
+    for y in 0..TEXTURE_H {
+        let reverse = s.serpentine && y % 2 == 1;
+        for i in 0..TEXTURE_W {
+            let x = if reverse { TEXTURE_W - 1 - i } else { i };
+            let idx = y * STRIDE + x + PAD;
+            let mut v = store.get(idx);
+            if let Some((n, m)) = &bayer {
+                let t = (m[(y % n) * n + x % n] as f64 + 0.5) / (n * n) as f64 - 0.5;
+                v = v.map(|c| c + amplitude * t);
+            }
+            let pen = colour::nearest(s.distance.to_space(v), &pens_in_space);
+            pens[y * TEXTURE_W + x] = pen as u8;
+            if taps.is_empty() {
+                continue;
+            }
+            let err = [v[0] - pal[pen][0], v[1] - pal[pen][1], v[2] - pal[pen][2]];
+            if err == [0.0; 3] {
+                continue;
+            }
+            for &(dy, dx, c) in &taps {
+                let dx = if reverse { -dx } else { dx };
+                let j = (idx + dy * STRIDE).wrapping_add_signed(dx);
+                store.add(j, c, &err);
+            }
+        }
+    }
+    Texture::from_pens(pens)
+}
+
+/// The Bayer index matrix of side `2^order`, row-major, values 0..side².
+pub fn bayer_matrix(order: usize) -> (usize, Vec<u32>) {
+    let mut m = vec![0u32];
+    let mut n = 1;
+    for _ in 0..order {
+        let mut next = vec![0u32; 4 * n * n];
+        for y in 0..n {
+            for x in 0..n {
+                let v = 4 * m[y * n + x];
+                next[y * 2 * n + x] = v;
+                next[y * 2 * n + x + n] = v + 2;
+                next[(y + n) * 2 * n + x] = v + 3;
+                next[(y + n) * 2 * n + x + n] = v + 1;
+            }
+        }
+        m = next;
+        n *= 2;
+    }
+    (n, m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::RgbImage;
+
+    fn settings(method: Method) -> Settings {
+        Settings {
+            method,
+            ..Settings::default()
+        }
+    }
+
+    #[test]
+    fn names_match_the_command_line() {
+        use clap::ValueEnum;
+        for m in Method::ALL {
+            assert_eq!(m.to_possible_value().unwrap().get_name(), m.name());
+        }
+    }
+
+    #[test]
+    fn bayer_matrices_are_permutations() {
+        assert_eq!(bayer_matrix(1), (2, vec![0, 2, 3, 1]));
+        for order in 1..=3 {
+            let (n, mut m) = bayer_matrix(order);
+            m.sort();
+            assert_eq!(m, (0..(n * n) as u32).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn an_image_made_of_the_pens_is_reproduced_by_every_method_without_error() {
+        let s = Settings::default();
+        let img = RgbImage::from_fn(80, 160, |x, y| image::Rgb(s.pens[((x / 3 + y / 5) % 4) as usize]));
+        for m in [Method::Nearest, Method::FloydSteinberg, Method::Stucki, Method::Atkinson] {
+            let t = dither(&img, &settings(m));
+            for y in 0..160 {
+                for x in 0..80 {
+                    assert_eq!(t.pen(x, y) as u32, (x as u32 / 3 + y as u32 / 5) % 4, "{m:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn flat_halfway_colour_dithers_half_and_half() {
+        let mut s = settings(Method::FloydSteinberg);
+        s.pens = [[0, 0, 0], [255, 255, 255], [255, 0, 0], [0, 0, 255]];
+        let img = RgbImage::from_pixel(80, 160, image::Rgb([128, 128, 128]));
+        let t = dither(&img, &s);
+        let white = t.pens().iter().filter(|&&p| p == 1).count();
+        let black = t.pens().iter().filter(|&&p| p == 0).count();
+        assert_eq!(white + black, 12800);
+        assert!((white as i64 - 6400).abs() < 200, "{white} white of 12800");
+    }
+
+    #[test]
+    fn strength_zero_is_nearest() {
+        let img = RgbImage::from_fn(80, 160, |x, y| image::Rgb([(x * 3) as u8, (y) as u8, 90]));
+        let mut s = settings(Method::Stucki);
+        s.strength = 0.0;
+        assert_eq!(dither(&img, &s), dither(&img, &settings(Method::Nearest)));
+    }
+
+    #[test]
+    fn validate_refuses_bad_settings() {
+        let mut s = Settings::default();
+        s.pens[2] = s.pens[0];
+        assert!(s.validate().unwrap_err().to_string().contains("colours 1 and 3 are the same"));
+        let s = Settings {
+            strength: 1.5,
+            ..Settings::default()
+        };
+        assert!(s.validate().is_err());
+        let s = Settings {
+            seed: true,
+            method: Method::Atkinson,
+            ..Settings::default()
+        };
+        assert_eq!(s.validate().unwrap_err().exit_code(), 2);
+    }
+}

@@ -1,0 +1,204 @@
+//! Reading a PNG and bringing it to 80x160 sRGB, ready to dither.
+//!
+//! This is the only place the `image` crate decodes anything for `dither`.
+//! Decoding is bounded: the PNG header is read first and anything larger than
+//! [`MAX_DIMENSION`] a side, or needing more than [`MAX_DECODE_BYTES`] to
+//! decode, is refused before pixel data is touched, so no decompression bomb
+//! gets through.
+
+use crate::c64::{TEXTURE_H, TEXTURE_W};
+use crate::error::{Error, Result};
+use image::{DynamicImage, GenericImageView, ImageFormat, RgbImage};
+use std::io::Cursor;
+use std::path::Path;
+
+/// Largest accepted width or height of an input PNG.
+pub const MAX_DIMENSION: u32 = 16_384;
+/// Largest amount of memory the decoder may allocate.
+pub const MAX_DECODE_BYTES: u64 = 256 << 20;
+
+const PNG_SIGNATURE: &[u8; 8] = b"\x89PNG\r\n\x1a\n";
+
+/// How an image that is not 80x160 becomes one. The target is square on
+/// screen: multicolor pixels are twice as wide as they are tall, so a square
+/// picture fills an 80x160 texture.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Fit {
+    /// Scale each axis on its own to 80x160, as the seed's
+    /// `convert -resize 80x160!` did (the default).
+    #[default]
+    Stretch,
+    /// Keep the aspect ratio, fill the texture and cut off what sticks out
+    /// (centred).
+    Crop,
+    /// Keep the aspect ratio, fit inside and fill the rest with colour 0 (the
+    /// background pen).
+    Pad,
+}
+
+/// What happens to transparency.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Alpha {
+    /// Composite over this colour (crazy-tools' default: the background pen's
+    /// RGB, so transparent areas become background).
+    Over([u8; 3]),
+    /// Drop the alpha channel, as Octave's `imread` does (`--compat seed`).
+    Ignore,
+}
+
+/// Decodes `bytes` (read from `path`) as a PNG, within the limits above.
+pub fn decode_png(path: &Path, bytes: &[u8]) -> Result<DynamicImage> {
+    if bytes.is_empty() {
+        return Err(Error::input(path, "empty file, not a PNG image"));
+    }
+    if bytes.len() < 8 || &bytes[..8] != PNG_SIGNATURE {
+        let what = if bytes.starts_with(b"\xff\xd8\xff") {
+            " (it looks like a JPEG)"
+        } else if bytes.starts_with(b"GIF8") {
+            " (it looks like a GIF)"
+        } else {
+            ""
+        };
+        return Err(Error::input_at(path, "byte 0", format!("not a PNG image{what}")));
+    }
+    let reader = || {
+        let mut r = image::ImageReader::with_format(Cursor::new(bytes), ImageFormat::Png);
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(MAX_DIMENSION);
+        limits.max_image_height = Some(MAX_DIMENSION);
+        limits.max_alloc = Some(MAX_DECODE_BYTES);
+        r.limits(limits);
+        r
+    };
+    let (w, h) = reader()
+        .into_dimensions()
+        .map_err(|e| Error::input(path, format!("corrupt PNG header: {}", lower(&e))))?;
+    if w > MAX_DIMENSION || h > MAX_DIMENSION {
+        return Err(Error::input(
+            path,
+            format!("image is {w}x{h}, larger than the {MAX_DIMENSION}x{MAX_DIMENSION} allowed"),
+        ));
+    }
+    if w == 0 || h == 0 {
+        return Err(Error::input(path, format!("image is {w}x{h}, it has no pixels")));
+    }
+    reader().decode().map_err(|e| match e {
+        image::ImageError::Limits(_) => Error::input(
+            path,
+            format!("image is {w}x{h}: decoding it needs more than the {} MiB allowed", MAX_DECODE_BYTES >> 20),
+        ),
+        e => Error::input(path, format!("corrupt or truncated PNG: {}", lower(&e))),
+    })
+}
+
+fn lower(e: &dyn std::fmt::Display) -> String {
+    let s = e.to_string();
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_lowercase().chain(c).collect(),
+        None => s,
+    }
+}
+
+/// 8-bit sRGB of any decoded PNG: grey is copied to all three channels, a
+/// palette is expanded (the decoder does it), 16-bit values become
+/// `round(v/257)`, and alpha is handled as `alpha` says.
+pub fn to_rgb8(img: &DynamicImage, alpha: Alpha) -> RgbImage {
+    let (w, h) = img.dimensions();
+    let rgba: Vec<[u8; 4]> = match img {
+        DynamicImage::ImageLuma16(_)
+        | DynamicImage::ImageLumaA16(_)
+        | DynamicImage::ImageRgb16(_)
+        | DynamicImage::ImageRgba16(_) => img
+            .to_rgba16()
+            .pixels()
+            // round(v / 257) without floats: v/257 is never exactly x.5.
+            .map(|p| p.0.map(|v| ((v as u32 + 128) / 257) as u8))
+            .collect(),
+        _ => img.to_rgba8().pixels().map(|p| p.0).collect(),
+    };
+    let mut out = RgbImage::new(w, h);
+    for (o, p) in out.pixels_mut().zip(rgba) {
+        o.0 = match alpha {
+            Alpha::Ignore => [p[0], p[1], p[2]],
+            Alpha::Over(bg) => {
+                let a = p[3] as u32;
+                std::array::from_fn(|i| ((p[i] as u32 * a + bg[i] as u32 * (255 - a) + 127) / 255) as u8)
+            }
+        };
+    }
+    out
+}
+
+/// Brings `img` to 80x160 as `fit` says; `bg` fills the padding. An image
+/// that is already 80x160 is returned as it is. Resampling uses a
+/// Catmull–Rom cubic (sharp, no ringing to speak of at these ratios).
+pub fn fit_to_texture(img: RgbImage, fit: Fit, bg: [u8; 3]) -> RgbImage {
+    let (tw, th) = (TEXTURE_W as u32, TEXTURE_H as u32);
+    let (w, h) = img.dimensions();
+    if (w, h) == (tw, th) {
+        return img;
+    }
+    let filter = image::imageops::FilterType::CatmullRom;
+    let squared = match fit {
+        Fit::Stretch => img,
+        Fit::Crop => {
+            let side = w.min(h);
+            image::imageops::crop_imm(&img, (w - side) / 2, (h - side) / 2, side, side).to_image()
+        }
+        Fit::Pad => {
+            let side = w.max(h);
+            let mut canvas = RgbImage::from_pixel(side, side, image::Rgb(bg));
+            image::imageops::replace(&mut canvas, &img, ((side - w) / 2) as i64, ((side - h) / 2) as i64);
+            canvas
+        }
+    };
+    image::imageops::resize(&squared, tw, th, filter)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sixteen_bit_rounds_like_octave_means() {
+        let img = DynamicImage::ImageRgb16(image::ImageBuffer::from_raw(1, 1, vec![128u16, 129, 65535]).unwrap());
+        assert_eq!(to_rgb8(&img, Alpha::Ignore).get_pixel(0, 0).0, [0, 1, 255]);
+    }
+
+    #[test]
+    fn alpha_composites_over_the_background() {
+        let img = DynamicImage::ImageRgba8(image::ImageBuffer::from_raw(2, 1, vec![255, 255, 255, 0, 200, 0, 0, 255]).unwrap());
+        let out = to_rgb8(&img, Alpha::Over([10, 20, 30]));
+        assert_eq!(out.get_pixel(0, 0).0, [10, 20, 30]);
+        assert_eq!(out.get_pixel(1, 0).0, [200, 0, 0]);
+        assert_eq!(to_rgb8(&img, Alpha::Ignore).get_pixel(0, 0).0, [255, 255, 255]);
+    }
+
+    #[test]
+    fn fits_give_80x160() {
+        for fit in [Fit::Stretch, Fit::Crop, Fit::Pad] {
+            let out = fit_to_texture(RgbImage::new(300, 100), fit, [0; 3]);
+            assert_eq!(out.dimensions(), (80, 160));
+        }
+    }
+
+    #[test]
+    fn not_a_png_is_named() {
+        let p = Path::new("x.png");
+        assert_eq!(decode_png(p, b"").unwrap_err().to_string(), "x.png: empty file, not a PNG image");
+        assert!(decode_png(p, b"\xff\xd8\xff\xe0 jpeg").unwrap_err().to_string().contains("JPEG"));
+    }
+}
+
+/// Reads, decodes and fits one picture: the whole path from a PNG file to
+/// the 80x160 sRGB image [`super::dither`] takes.
+pub fn load(path: &Path, fit: Fit, alpha: Alpha) -> Result<RgbImage> {
+    let bytes = crate::fsx::read(path)?;
+    let img = decode_png(path, &bytes)?;
+    let bg = match alpha {
+        Alpha::Over(c) => c,
+        Alpha::Ignore => [0; 3],
+    };
+    Ok(fit_to_texture(to_rgb8(&img, alpha), fit, bg))
+}

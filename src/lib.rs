@@ -1,0 +1,20 @@
+//! crazy-tools: the asset pipeline of *Crazy*, Steve Judd's texture-mapped
+//! raycaster for the Commodore 64 + SuperCPU.
+//!
+//! The pipeline, in the order a build runs it:
+//!
+//! 1. [`dither`] — PNG pictures to 80x160 four-pen textures (`.bitmap`, load
+//!    address `$8000`), replacing the seed's `dither_test.m` (appendix A.2).
+//! 2. `map` — a text map and a symbol table to the map (`$c000`) and key
+//!    (`$5000`) files, replacing `mapmaker.m` (appendix A.3, §5.2).
+//! 3. `preview` — a frame as Crazy draws it (§2–4).
+//!
+//! The library never prints and never exits; the `crazy-tools` binary turns
+//! its [`Result`](error::Result) into messages and exit codes.
+
+pub mod c64;
+pub mod dither;
+pub mod error;
+pub mod fsx;
+
+pub use error::{Error, Result};

@@ -1,0 +1,20 @@
+//! The `crazy-tools` binary: parse, run, turn the one `Result` into an exit
+//! code (0 done, 1 input or I/O failure, 2 usage).
+
+mod cli;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args = match cli::parse() {
+        Ok(a) => a,
+        Err(code) => return code,
+    };
+    match cli::run(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("crazy-tools: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
