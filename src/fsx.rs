@@ -23,7 +23,11 @@ pub fn read(path: &Path) -> Result<Vec<u8>> {
     if meta.len() > MAX_INPUT_BYTES {
         return Err(Error::input(
             path,
-            format!("file is {} bytes, more than the {} allowed", meta.len(), MAX_INPUT_BYTES),
+            format!(
+                "file is {} bytes, more than the {} allowed",
+                meta.len(),
+                MAX_INPUT_BYTES
+            ),
         ));
     }
     std::fs::read(path).map_err(|e| Error::io(path, e))

@@ -168,6 +168,18 @@ impl ScreenBitmap {
     }
 }
 
+/// Reads a `.bitmap` texture file: load address `$8000`, 6400 bytes.
+pub fn read_texture_file(path: &std::path::Path) -> crate::Result<Texture> {
+    let bytes = crate::fsx::read(path)?;
+    let prg = super::prg::Prg::parse_exact(path, &bytes, super::TEXTURE_LOAD, TEXTURE_BITMAP_BYTES)?;
+    Ok(Texture::from_bitmap_bytes(&prg.data))
+}
+
+/// The bytes of a `.bitmap` texture file.
+pub fn texture_file_bytes(t: &Texture) -> Vec<u8> {
+    super::prg::Prg::new(super::TEXTURE_LOAD, t.to_bitmap_bytes()).to_bytes()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -201,7 +213,9 @@ mod tests {
 
     #[test]
     fn texture_bytes_round_trip_and_right_half_is_zero() {
-        let pens: Vec<u8> = (0..TEXTURE_W * TEXTURE_H).map(|i| ((i * 7 + i / 80) % 4) as u8).collect();
+        let pens: Vec<u8> = (0..TEXTURE_W * TEXTURE_H)
+            .map(|i| ((i * 7 + i / 80) % 4) as u8)
+            .collect();
         let t = Texture::from_pens(pens);
         let bytes = t.to_bitmap_bytes();
         for row in 0..20 {
@@ -209,16 +223,4 @@ mod tests {
         }
         assert_eq!(Texture::from_bitmap_bytes(&bytes), t);
     }
-}
-
-/// Reads a `.bitmap` texture file: load address `$8000`, 6400 bytes.
-pub fn read_texture_file(path: &std::path::Path) -> crate::Result<Texture> {
-    let bytes = crate::fsx::read(path)?;
-    let prg = super::prg::Prg::parse_exact(path, &bytes, super::TEXTURE_LOAD, TEXTURE_BITMAP_BYTES)?;
-    Ok(Texture::from_bitmap_bytes(&prg.data))
-}
-
-/// The bytes of a `.bitmap` texture file.
-pub fn texture_file_bytes(t: &Texture) -> Vec<u8> {
-    super::prg::Prg::new(super::TEXTURE_LOAD, t.to_bitmap_bytes()).to_bytes()
 }

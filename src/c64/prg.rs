@@ -71,7 +71,10 @@ mod tests {
     fn parse_names_the_wrong_byte() {
         let p = Path::new("t.bitmap");
         let e = Prg::parse_exact(p, &[0x00, 0x81, 1], 0x8000, 1).unwrap_err();
-        assert_eq!(e.to_string(), "t.bitmap:byte 1: load address is $8100, expected $8000");
+        assert_eq!(
+            e.to_string(),
+            "t.bitmap:byte 1: load address is $8100, expected $8000"
+        );
         let e = Prg::parse_exact(p, &[0x00, 0x80], 0x8000, 1).unwrap_err();
         assert!(e.to_string().contains("file is 2 bytes, expected 3"), "{e}");
         assert_eq!(

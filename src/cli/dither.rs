@@ -3,7 +3,9 @@
 use super::Ctx;
 use clap::{Args, ValueEnum};
 use crazy_tools::c64::bitmap::{read_texture_file, texture_file_bytes};
-use crazy_tools::c64::palette::{C64Palette, Colour, Rgb, CRAZY_COLOURS, SEED_GENERAL_COLORMAP, parse_hex_rgb};
+use crazy_tools::c64::palette::{
+    C64Palette, CRAZY_COLOURS, Colour, Rgb, SEED_GENERAL_COLORMAP, parse_hex_rgb,
+};
 use crazy_tools::dither::source::{self, Alpha, Fit};
 use crazy_tools::dither::{self as dith, Distance, Method, Settings};
 use crazy_tools::{Error, Result, fsx};
@@ -89,7 +91,7 @@ pub struct DitherArgs {
     #[arg(long)]
     pub serpentine: bool,
     /// Fraction of the error diffused, 0..1
-    #[arg(long, value_name = "f", default_value_t = 1.0)]
+    #[arg(long, value_name = "f", default_value_t = 1.0, allow_negative_numbers = true)]
     pub strength: f64,
     /// How a picture that is not 80x160 is resized
     #[arg(long, value_enum, value_name = "how", default_value_t)]
@@ -125,12 +127,18 @@ impl DitherArgs {
         if let Some(list) = &self.rgb {
             let parts: Vec<&str> = list.split(',').collect();
             if parts.len() != 4 {
-                return Err(Error::usage(format!("--rgb needs exactly four colours, got {}: '{list}'", parts.len())));
+                return Err(Error::usage(format!(
+                    "--rgb needs exactly four colours, got {}: '{list}'",
+                    parts.len()
+                )));
             }
             let mut out = [[0u8; 3]; 4];
             for (o, p) in out.iter_mut().zip(parts) {
                 *o = parse_hex_rgb(p).ok_or_else(|| {
-                    Error::usage(format!("'{}' in --rgb is not a colour (write rrggbb in hex)", p.trim()))
+                    Error::usage(format!(
+                        "'{}' in --rgb is not a colour (write rrggbb in hex)",
+                        p.trim()
+                    ))
                 })?;
             }
             return Ok(out);
@@ -183,7 +191,10 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
                     input.display()
                 )));
             }
-            (a.output.join(format!("{s}.{out_ext}")), a.png.as_ref().map(|d| d.join(format!("{s}.png"))))
+            (
+                a.output.join(format!("{s}.{out_ext}")),
+                a.png.as_ref().map(|d| d.join(format!("{s}.png"))),
+            )
         } else {
             (a.output.clone(), a.png.clone())
         };
@@ -197,7 +208,9 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
 }
 
 fn ends_with_separator(p: &Path) -> bool {
-    p.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR)
+    p.as_os_str()
+        .to_string_lossy()
+        .ends_with(std::path::MAIN_SEPARATOR)
         || p.as_os_str().to_string_lossy().ends_with('/')
 }
 
@@ -214,7 +227,9 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
     let s = a.settings()?;
     if a.decode {
         if a.png.is_some() {
-            return Err(Error::usage("--decode writes the PNG to -o; --png is not used with it"));
+            return Err(Error::usage(
+                "--decode writes the PNG to -o; --png is not used with it",
+            ));
         }
         let jobs = plan(&a, "png")?;
         return for_each(&jobs, ctx, |j| {
@@ -225,7 +240,11 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
         });
     }
     let jobs = plan(&a, "bitmap")?;
-    let alpha = if s.seed { Alpha::Ignore } else { Alpha::Over(s.pens[0]) };
+    let alpha = if s.seed {
+        Alpha::Ignore
+    } else {
+        Alpha::Over(s.pens[0])
+    };
     for_each(&jobs, ctx, |j| {
         let src = source::load(&j.input, a.fit, alpha)?;
         let tex = dith::dither(&src, &s);
@@ -258,24 +277,30 @@ fn for_each(jobs: &[Job], ctx: &Ctx, f: impl Fn(&Job) -> Result<()> + Sync) -> R
         );
         b
     });
-    let results: Vec<Result<()>> = jobs
-        .par_iter()
-        .map(|j| {
-            let r = f(j);
-            if let Some(b) = &bar {
-                b.set_message(j.input.display().to_string());
-                b.inc(1);
-            }
-            r
-        })
-        .collect();
+    let step = |j: &Job| {
+        let r = f(j);
+        if let Some(b) = &bar {
+            b.set_message(j.input.display().to_string());
+            b.inc(1);
+        }
+        r
+    };
+    // One input: no thread pool to start (it costs a millisecond).
+    let results: Vec<Result<()>> = if jobs.len() == 1 {
+        jobs.iter().map(step).collect()
+    } else {
+        jobs.par_iter().map(step).collect()
+    };
     if let Some(b) = bar {
         b.finish_and_clear();
     }
     let failed = results.iter().filter(|r| r.is_err()).count();
     match results.into_iter().find_map(|r| r.err()) {
         Some(e) if failed > 1 => {
-            ctx.note(format_args!("{failed} of {} inputs failed; the first:", jobs.len()));
+            ctx.note(format_args!(
+                "{failed} of {} inputs failed; the first:",
+                jobs.len()
+            ));
             Err(e)
         }
         Some(e) => Err(e),

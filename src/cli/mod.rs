@@ -61,7 +61,11 @@ pub fn parse() -> std::result::Result<Cli, ExitCode> {
 /// clap's message up to its first blank line, on one line, without the
 /// `error: ` prefix and the usage block.
 fn one_line(msg: &str) -> String {
-    let head: Vec<&str> = msg.lines().take_while(|l| !l.trim().is_empty()).map(str::trim).collect();
+    let head: Vec<&str> = msg
+        .lines()
+        .take_while(|l| !l.trim().is_empty())
+        .map(str::trim)
+        .collect();
     head.join(" ").trim_start_matches("error: ").to_string()
 }
 
@@ -69,7 +73,9 @@ fn one_line(msg: &str) -> String {
 pub fn run(cli: Cli) -> Result<()> {
     if let Some(n) = cli.jobs {
         // Only fails when the pool was already built, which cannot happen here.
-        let _ = rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build_global();
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build_global();
     }
     let ctx = Ctx {
         verbose: cli.verbose,

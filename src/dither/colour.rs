@@ -68,16 +68,15 @@ impl Distance {
 /// space); a tie goes to the lowest index, as the seed's `d0 < mindist`.
 #[inline]
 pub fn nearest(c: [f64; 3], pens: &[[f64; 3]; 4]) -> usize {
-    let mut best = 0;
-    let mut best_d = f64::INFINITY;
-    for (k, p) in pens.iter().enumerate() {
-        let d = (c[0] - p[0]).powi(2) + (c[1] - p[1]).powi(2) + (c[2] - p[2]).powi(2);
-        if d < best_d {
-            best = k;
-            best_d = d;
-        }
-    }
-    best
+    let d = pens.map(|p| {
+        (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]) + (c[2] - p[2]) * (c[2] - p[2])
+    });
+    // A tournament of strict comparisons, written so it compiles to selects
+    // rather than branches (the winner is data-dependent noise when
+    // dithering, so branches mispredict); ties keep the lower index.
+    let (a, da) = if d[1] < d[0] { (1, d[1]) } else { (0, d[0]) };
+    let (b, db) = if d[3] < d[2] { (3, d[3]) } else { (2, d[2]) };
+    if db < da { b } else { a }
 }
 
 #[cfg(test)]
@@ -87,7 +86,10 @@ mod tests {
     #[test]
     fn oklab_of_white_and_black() {
         let w = srgb_to_oklab([255.0; 3]);
-        assert!((w[0] - 1.0).abs() < 1e-4 && w[1].abs() < 1e-4 && w[2].abs() < 1e-4, "{w:?}");
+        assert!(
+            (w[0] - 1.0).abs() < 1e-4 && w[1].abs() < 1e-4 && w[2].abs() < 1e-4,
+            "{w:?}"
+        );
         assert_eq!(srgb_to_oklab([0.0; 3]), [0.0; 3]);
     }
 

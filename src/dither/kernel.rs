@@ -92,11 +92,7 @@ pub const NONE: Kernel = Kernel {
 /// ```
 pub const FLOYD_STEINBERG: Kernel = Kernel {
     name: "floyd-steinberg",
-    grid: [
-        [0, 0, X, 7, 0],
-        [0, 3, 5, 1, 0],
-        [0, 0, 0, 0, 0],
-    ],
+    grid: [[0, 0, X, 7, 0], [0, 3, 5, 1, 0], [0, 0, 0, 0, 0]],
     divisor: 16,
 };
 
@@ -107,11 +103,7 @@ pub const FLOYD_STEINBERG: Kernel = Kernel {
 /// ```
 pub const SEED_FLOYD_STEINBERG: Kernel = Kernel {
     name: "floyd-steinberg (seed)",
-    grid: [
-        [0, 5, X, 7, 0],
-        [0, 3, 0, 1, 0],
-        [0, 0, 0, 0, 0],
-    ],
+    grid: [[0, 5, X, 7, 0], [0, 3, 0, 1, 0], [0, 0, 0, 0, 0]],
     divisor: 16,
 };
 
@@ -122,11 +114,7 @@ pub const SEED_FLOYD_STEINBERG: Kernel = Kernel {
 /// ```
 pub const SIERRA_LITE: Kernel = Kernel {
     name: "sierra-lite",
-    grid: [
-        [0, 0, X, 2, 0],
-        [0, 1, 1, 0, 0],
-        [0, 0, 0, 0, 0],
-    ],
+    grid: [[0, 0, X, 2, 0], [0, 1, 1, 0, 0], [0, 0, 0, 0, 0]],
     divisor: 4,
 };
 
@@ -137,11 +125,7 @@ pub const SIERRA_LITE: Kernel = Kernel {
 /// ```
 pub const SEED_SIERRA_LITE: Kernel = Kernel {
     name: "sierra-lite (seed)",
-    grid: [
-        [0, 1, X, 2, 0],
-        [0, 1, 0, 0, 0],
-        [0, 0, 0, 0, 0],
-    ],
+    grid: [[0, 1, X, 2, 0], [0, 1, 0, 0, 0], [0, 0, 0, 0, 0]],
     divisor: 4,
 };
 
@@ -153,11 +137,7 @@ pub const SEED_SIERRA_LITE: Kernel = Kernel {
 /// ```
 pub const STUCKI: Kernel = Kernel {
     name: "stucki",
-    grid: [
-        [0, 0, X, 8, 4],
-        [2, 4, 8, 4, 2],
-        [1, 2, 4, 2, 1],
-    ],
+    grid: [[0, 0, X, 8, 4], [2, 4, 8, 4, 2], [1, 2, 4, 2, 1]],
     divisor: 42,
 };
 
@@ -169,11 +149,7 @@ pub const STUCKI: Kernel = Kernel {
 /// ```
 pub const JARVIS_JUDICE_NINKE: Kernel = Kernel {
     name: "jarvis-judice-ninke",
-    grid: [
-        [0, 0, X, 7, 5],
-        [3, 5, 7, 5, 3],
-        [1, 3, 5, 3, 1],
-    ],
+    grid: [[0, 0, X, 7, 5], [3, 5, 7, 5, 3], [1, 3, 5, 3, 1]],
     divisor: 48,
 };
 
@@ -184,11 +160,7 @@ pub const JARVIS_JUDICE_NINKE: Kernel = Kernel {
 /// ```
 pub const BURKES: Kernel = Kernel {
     name: "burkes",
-    grid: [
-        [0, 0, X, 8, 4],
-        [2, 4, 8, 4, 2],
-        [0, 0, 0, 0, 0],
-    ],
+    grid: [[0, 0, X, 8, 4], [2, 4, 8, 4, 2], [0, 0, 0, 0, 0]],
     divisor: 32,
 };
 
@@ -200,11 +172,7 @@ pub const BURKES: Kernel = Kernel {
 /// ```
 pub const SIERRA: Kernel = Kernel {
     name: "sierra",
-    grid: [
-        [0, 0, X, 5, 3],
-        [2, 4, 5, 4, 2],
-        [0, 2, 3, 2, 0],
-    ],
+    grid: [[0, 0, X, 5, 3], [2, 4, 5, 4, 2], [0, 2, 3, 2, 0]],
     divisor: 32,
 };
 
@@ -215,11 +183,7 @@ pub const SIERRA: Kernel = Kernel {
 /// ```
 pub const TWO_ROW_SIERRA: Kernel = Kernel {
     name: "two-row-sierra",
-    grid: [
-        [0, 0, X, 4, 3],
-        [1, 2, 3, 2, 1],
-        [0, 0, 0, 0, 0],
-    ],
+    grid: [[0, 0, X, 4, 3], [1, 2, 3, 2, 1], [0, 0, 0, 0, 0]],
     divisor: 16,
 };
 
@@ -232,11 +196,7 @@ pub const TWO_ROW_SIERRA: Kernel = Kernel {
 /// ```
 pub const ATKINSON: Kernel = Kernel {
     name: "atkinson",
-    grid: [
-        [0, 0, X, 1, 1],
-        [0, 1, 1, 1, 0],
-        [0, 0, 1, 0, 0],
-    ],
+    grid: [[0, 0, X, 1, 1], [0, 1, 1, 1, 0], [0, 0, 1, 0, 0]],
     divisor: 8,
 };
 
@@ -284,7 +244,11 @@ mod tests {
 
     #[test]
     fn seed_tables_read_as_the_script_prints_them() {
-        let fs: Vec<_> = SEED_FLOYD_STEINBERG.taps().iter().map(|t| (t.dy, t.dx, t.weight)).collect();
+        let fs: Vec<_> = SEED_FLOYD_STEINBERG
+            .taps()
+            .iter()
+            .map(|t| (t.dy, t.dx, t.weight))
+            .collect();
         assert_eq!(fs, [(0, -1, 5), (0, 1, 7), (1, -1, 3), (1, 1, 1)]);
         let st: Vec<_> = STUCKI.taps().iter().map(|t| (t.dy, t.dx, t.weight)).collect();
         assert_eq!(st.len(), 12);

@@ -123,7 +123,10 @@ impl Method {
 
     /// Whether `dither_test.m` has this algorithm (its `dtype` 1..4).
     pub fn in_seed(self) -> bool {
-        matches!(self, Method::FloydSteinberg | Method::SierraLite | Method::Stucki | Method::Nearest)
+        matches!(
+            self,
+            Method::FloydSteinberg | Method::SierraLite | Method::Stucki | Method::Nearest
+        )
     }
 }
 
@@ -162,7 +165,10 @@ impl Settings {
     /// Checks the settings; every failure is a usage error.
     pub fn validate(&self) -> Result<()> {
         if !(0.0..=1.0).contains(&self.strength) {
-            return Err(Error::usage(format!("--strength {} is out of range 0..1", self.strength)));
+            return Err(Error::usage(format!(
+                "--strength {} is out of range 0..1",
+                self.strength
+            )));
         }
         for i in 0..4 {
             for j in i + 1..4 {
@@ -213,9 +219,20 @@ impl Store for SeedStore {
     fn add(&mut self, i: usize, c: f64, err: &[f64; 3]) {
         let p = &mut self.0[i];
         for k in 0..3 {
-            p[k] = (p[k] as f64 + c * err[k]).round().clamp(0.0, 255.0) as u8;
+            p[k] = round_half_away(p[k] as f64 + c * err[k]).clamp(0, 255) as u8;
         }
     }
+}
+
+/// Octave's `round`, half away from zero, without a libm call (on baseline
+/// x86-64 `f64::round` is one, and it tripled the time of `--compat seed`).
+/// `x - trunc(x)` is exact for every |x| < 2^52, so the halfway test is too.
+#[inline]
+fn round_half_away(x: f64) -> i32 {
+    let t = x as i32; // truncates toward zero; |x| < 2^31 here
+    let frac = x - t as f64;
+    // Branch-free: which way a share rounds is noise, so branches mispredict.
+    t + i32::from(frac >= 0.5) - i32::from(frac <= -0.5)
 }
 
 /// The textbook working image: unrounded, clamped only where it is read.
@@ -248,7 +265,10 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
     assert_eq!(src.dimensions(), (TEXTURE_W as u32, TEXTURE_H as u32));
     let len = STRIDE * (TEXTURE_H + PAD);
     let at = |x: usize, y: usize| y * STRIDE + x + PAD;
-    let pixels = || src.enumerate_pixels().map(|(x, y, p)| (at(x as usize, y as usize), p.0));
+    let pixels = || {
+        src.enumerate_pixels()
+            .map(|(x, y, p)| (at(x as usize, y as usize), p.0))
+    };
     if s.seed {
         let mut buf = vec![[0u8; 3]; len];
         for (i, p) in pixels() {
@@ -291,7 +311,8 @@ fn diffuse(mut store: impl Store, s: &Settings) -> Texture {
             let idx = y * STRIDE + x + PAD;
             let mut v = store.get(idx);
             if let Some((n, m)) = &bayer {
-                let t = (m[(y % n) * n + x % n] as f64 + 0.5) / (n * n) as f64 - 0.5;
+                // n is a power of two: masks, not divisions, in the hot loop.
+                let t = (m[(y & (n - 1)) * n + (x & (n - 1))] as f64 + 0.5) / (n * n) as f64 - 0.5;
                 v = v.map(|c| c + amplitude * t);
             }
             let pen = colour::nearest(s.distance.to_space(v), &pens_in_space);
@@ -355,6 +376,17 @@ mod tests {
     }
 
     #[test]
+    fn round_half_away_matches_f64_round() {
+        for i in -4000..4000 {
+            let x = i as f64 / 8.0 + (i % 7) as f64 * 1e-3;
+            assert_eq!(round_half_away(x), x.round() as i32, "{x}");
+        }
+        for x in [0.5, -0.5, 1.5, -2.5, 0.49999999999999994, 254.5, 21.0 / 42.0] {
+            assert_eq!(round_half_away(x), x.round() as i32, "{x}");
+        }
+    }
+
+    #[test]
     fn bayer_matrices_are_permutations() {
         assert_eq!(bayer_matrix(1), (2, vec![0, 2, 3, 1]));
         for order in 1..=3 {
@@ -368,7 +400,12 @@ mod tests {
     fn an_image_made_of_the_pens_is_reproduced_by_every_method_without_error() {
         let s = Settings::default();
         let img = RgbImage::from_fn(80, 160, |x, y| image::Rgb(s.pens[((x / 3 + y / 5) % 4) as usize]));
-        for m in [Method::Nearest, Method::FloydSteinberg, Method::Stucki, Method::Atkinson] {
+        for m in [
+            Method::Nearest,
+            Method::FloydSteinberg,
+            Method::Stucki,
+            Method::Atkinson,
+        ] {
             let t = dither(&img, &settings(m));
             for y in 0..160 {
                 for x in 0..80 {
@@ -402,7 +439,12 @@ mod tests {
     fn validate_refuses_bad_settings() {
         let mut s = Settings::default();
         s.pens[2] = s.pens[0];
-        assert!(s.validate().unwrap_err().to_string().contains("colours 1 and 3 are the same"));
+        assert!(
+            s.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("colours 1 and 3 are the same")
+        );
         let s = Settings {
             strength: 1.5,
             ..Settings::default()

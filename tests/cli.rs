@@ -1,0 +1,7 @@
+//! The one integration-test binary: every test runs the real `crazy-tools`
+//! from a scratch folder under `target/test-scratch/`.
+
+mod util;
+
+mod dither;
+mod help;

@@ -1,0 +1,245 @@
+//! The test harness: a scratch folder per test under `target/`, the real
+//! binary run from it, golden files with an update switch and readable diffs.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The project root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A fixture in `tests/fixtures/`.
+pub fn fixture(name: &str) -> PathBuf {
+    root().join("tests/fixtures").join(name)
+}
+
+/// A fresh, empty folder for one test, under `target/test-scratch/`.
+pub struct Scratch {
+    pub dir: PathBuf,
+}
+
+impl Scratch {
+    pub fn new(name: &str) -> Scratch {
+        let dir = root().join("target/test-scratch").join(name);
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch { dir }
+    }
+
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.dir.join(name)
+    }
+
+    pub fn write(&self, name: &str, bytes: &[u8]) -> PathBuf {
+        let p = self.path(name);
+        if let Some(parent) = p.parent() {
+            std::fs::create_dir_all(parent).unwrap();
+        }
+        std::fs::write(&p, bytes).unwrap();
+        p
+    }
+
+    pub fn read(&self, name: &str) -> Vec<u8> {
+        std::fs::read(self.path(name)).unwrap_or_else(|e| panic!("{name}: {e}\n{}", self.listing()))
+    }
+
+    /// The folder's files, for failure messages.
+    pub fn listing(&self) -> String {
+        let mut names: Vec<String> = walk(&self.dir)
+            .into_iter()
+            .map(|p| p.strip_prefix(&self.dir).unwrap().display().to_string())
+            .collect();
+        names.sort();
+        format!("files in {}: {names:?}", self.dir.display())
+    }
+
+    /// Runs crazy-tools with `args`, in this folder.
+    pub fn run(&self, args: &[&str]) -> Run {
+        let out = Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+            .args(args)
+            .current_dir(&self.dir)
+            .output()
+            .expect("run crazy-tools");
+        Run {
+            cmd: format!("crazy-tools {}", args.join(" ")),
+            cwd: self.dir.clone(),
+            out,
+        }
+    }
+}
+
+pub fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                out.extend(walk(&p));
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+/// One finished run of the binary.
+pub struct Run {
+    pub cmd: String,
+    pub cwd: PathBuf,
+    pub out: Output,
+}
+
+impl Run {
+    pub fn stdout(&self) -> String {
+        String::from_utf8_lossy(&self.out.stdout).into_owned()
+    }
+    pub fn stderr(&self) -> String {
+        String::from_utf8_lossy(&self.out.stderr).into_owned()
+    }
+    fn report(&self) -> String {
+        format!(
+            "command: {}\ncwd: {}\nexit: {:?}\n--- stdout ---\n{}\n--- stderr ---\n{}",
+            self.cmd,
+            self.cwd.display(),
+            self.out.status.code(),
+            self.stdout(),
+            self.stderr()
+        )
+    }
+    /// Exit 0 and nothing on stderr (silent on success).
+    pub fn ok(&self) -> &Self {
+        assert!(self.out.status.success(), "expected success\n{}", self.report());
+        assert!(
+            self.out.stderr.is_empty(),
+            "expected silence on stderr\n{}",
+            self.report()
+        );
+        self
+    }
+    /// Exit `code`, one line on stderr starting `crazy-tools: ` and containing
+    /// every one of `needles`.
+    pub fn fails(&self, code: i32, needles: &[&str]) -> &Self {
+        assert_eq!(
+            self.out.status.code(),
+            Some(code),
+            "wrong exit code\n{}",
+            self.report()
+        );
+        let err = self.stderr();
+        assert_eq!(
+            err.lines().count(),
+            1,
+            "expected one line on stderr\n{}",
+            self.report()
+        );
+        assert!(err.starts_with("crazy-tools: "), "{}", self.report());
+        for n in needles {
+            assert!(err.contains(n), "stderr lacks {n:?}\n{}", self.report());
+        }
+        self
+    }
+}
+
+/// Compares `actual` with the golden file `tests/golden/<name>` byte for
+/// byte. With `UPDATE_GOLDEN=1` the golden file is rewritten instead. On a
+/// mismatch the actual bytes go to `target/golden-actual/<name>` and the
+/// first differing offsets are printed.
+pub fn golden_bytes(name: &str, actual: &[u8]) {
+    let path = root().join("tests/golden").join(name);
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, actual).unwrap();
+        return;
+    }
+    let expected = std::fs::read(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (run with UPDATE_GOLDEN=1 to create it)", path.display()));
+    if expected == actual {
+        return;
+    }
+    let keep = root().join("target/golden-actual").join(name);
+    std::fs::create_dir_all(keep.parent().unwrap()).unwrap();
+    std::fs::write(&keep, actual).unwrap();
+    let mut diffs = Vec::new();
+    for i in 0..expected.len().max(actual.len()) {
+        let (e, a) = (expected.get(i), actual.get(i));
+        if e != a {
+            diffs.push(format!(
+                "${i:04x}: expected {} got {}",
+                e.map_or("--".into(), |v| format!("${v:02x}")),
+                a.map_or("--".into(), |v| format!("${v:02x}"))
+            ));
+        }
+    }
+    let n = diffs.len();
+    diffs.truncate(8);
+    panic!(
+        "{name}: {n} bytes differ (expected {} bytes, got {}); actual written to {}\n  {}",
+        expected.len(),
+        actual.len(),
+        keep.display(),
+        diffs.join("\n  ")
+    );
+}
+
+/// Compares the decoded pixels of a PNG with a golden PNG (never PNG bytes).
+pub fn golden_png(name: &str, actual_png: &Path) {
+    let actual = image::open(actual_png).unwrap().to_rgb8();
+    let path = root().join("tests/golden").join(name);
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        actual.save(&path).unwrap();
+        return;
+    }
+    let expected = image::open(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (run with UPDATE_GOLDEN=1 to create it)", path.display()))
+        .to_rgb8();
+    assert_eq!(expected.dimensions(), actual.dimensions(), "{name}: size differs");
+    let diff: Vec<_> = expected
+        .enumerate_pixels()
+        .zip(actual.pixels())
+        .filter(|((_, _, e), a)| e != a)
+        .map(|((x, y, e), a)| format!("({x},{y}) expected {:?} got {:?}", e.0, a.0))
+        .collect();
+    if !diff.is_empty() {
+        let keep = root().join("target/golden-actual").join(name);
+        std::fs::create_dir_all(keep.parent().unwrap()).unwrap();
+        actual.save(&keep).unwrap();
+        panic!(
+            "{name}: {} pixels differ; actual at {}\n  {}",
+            diff.len(),
+            keep.display(),
+            diff[..diff.len().min(8)].join("\n  ")
+        );
+    }
+}
+
+/// CRC-32 (IEEE) for hand-made PNG chunks.
+pub fn crc32(data: &[u8]) -> u32 {
+    let mut c = 0xffff_ffffu32;
+    for &b in data {
+        c ^= b as u32;
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                0xedb8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+        }
+    }
+    !c
+}
+
+/// A PNG chunk with its length and CRC.
+pub fn png_chunk(kind: &[u8; 4], data: &[u8]) -> Vec<u8> {
+    let mut out = (data.len() as u32).to_be_bytes().to_vec();
+    out.extend_from_slice(kind);
+    out.extend_from_slice(data);
+    let mut crc_in = kind.to_vec();
+    crc_in.extend_from_slice(data);
+    out.extend_from_slice(&crc32(&crc_in).to_be_bytes());
+    out
+}
