@@ -16,5 +16,7 @@ pub mod c64;
 pub mod dither;
 pub mod error;
 pub mod fsx;
+pub mod map;
+pub mod textures;
 
 pub use error::{Error, Result};

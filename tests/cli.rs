@@ -5,3 +5,4 @@ mod util;
 
 mod dither;
 mod help;
+mod mapmake;

@@ -3,6 +3,7 @@
 //! `main`) prints.
 
 mod dither;
+mod mapmake;
 
 use clap::{Parser, Subcommand};
 use crazy_tools::Result;
@@ -33,6 +34,8 @@ pub struct Cli {
 pub enum Command {
     /// PNG pictures to 80x160 multicolor textures (.bitmap, load $8000)
     Dither(dither::DitherArgs),
+    /// Text map + symbol table to the map ($c000) and key ($5000) files
+    Mapmake(mapmake::MapmakeArgs),
 }
 
 /// Parses the command line. Help and version go to stdout with exit 0; a
@@ -83,6 +86,7 @@ pub fn run(cli: Cli) -> Result<()> {
     };
     match cli.command {
         Command::Dither(a) => dither::run(a, &ctx),
+        Command::Mapmake(a) => mapmake::run(a, &ctx),
     }
 }
 

@@ -14,3 +14,9 @@ for f in smiley gradient redbrick noise; do
   done
 done
 ls -l "$out"/seed-*.bitmap
+
+# mapmaker.m on the demo map: its map and key must equal crazy-tools' goldens
+# (the demo table defines only symbols the map uses, so the seed's "key entry
+# only for used values" and crazy-tools' "key from the whole table" agree).
+octave-cli --quiet --eval "mapmaker_fn('../../maps/arena1.txt', '../../maps/arena1.sym', '/tmp/crazy-oct.map', '/tmp/crazy-oct.key')" 2>/dev/null
+cmp /tmp/crazy-oct.map ../golden/mapmake/arena1.map && cmp /tmp/crazy-oct.key ../golden/mapmake/arena1.key && echo "mapmaker.m agrees with tests/golden/mapmake/arena1.*"
