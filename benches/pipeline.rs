@@ -58,9 +58,25 @@ fn bench_dither(c: &mut Criterion) {
     );
 }
 
+fn bench_mapmake(c: &mut Criterion) {
+    let text = std::fs::read_to_string(root().join("maps/arena1.txt")).unwrap();
+    let sym_text = std::fs::read_to_string(root().join("maps/arena1.sym")).unwrap();
+    let p = Path::new("arena1");
+    c.bench_function(
+        "mapmake-arena1 (parse table, compile 64x64, both files' bytes)",
+        |b| {
+            b.iter(|| {
+                let table = crazy_tools::map::SymbolTable::parse(p, black_box(&sym_text)).unwrap();
+                let m = crazy_tools::map::compile(p, black_box(&text), &table, Default::default()).unwrap();
+                black_box((m.map.to_prg().to_bytes(), m.key.to_prg().to_bytes()))
+            })
+        },
+    );
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
-    targets = bench_dither
+    targets = bench_dither, bench_mapmake
 }
 criterion_main!(benches);

@@ -38,10 +38,18 @@ impl TextureList {
             let num = parts.next().unwrap_or("");
             let file = parts.next().map(str::trim).unwrap_or("");
             if file.is_empty() {
-                return Err(Error::input_at(path, format!("{line_no}:1"), "expected 'NUMBER PATH'"));
+                return Err(Error::input_at(
+                    path,
+                    format!("{line_no}:1"),
+                    "expected 'NUMBER PATH'",
+                ));
             }
             let n: u32 = num.parse().map_err(|_| {
-                Error::input_at(path, format!("{line_no}:1"), format!("'{num}' is not a texture number"))
+                Error::input_at(
+                    path,
+                    format!("{line_no}:1"),
+                    format!("'{num}' is not a texture number"),
+                )
             })?;
             if !(MIN_TEXTURE as u32..=MAX_TEXTURE as u32).contains(&n) {
                 return Err(Error::input_at(

@@ -14,7 +14,17 @@ fn demo(name: &str) -> String {
 fn small_map_golden() {
     let s = Scratch::new("mapmake-small");
     let (m, sym) = (fixture("small-8x6.txt"), fixture("small.sym"));
-    s.run(&["mapmake", m.to_str().unwrap(), "--symbols", sym.to_str().unwrap(), "--size", "8x6", "-o", "small.map"]).ok();
+    s.run(&[
+        "mapmake",
+        m.to_str().unwrap(),
+        "--symbols",
+        sym.to_str().unwrap(),
+        "--size",
+        "8x6",
+        "-o",
+        "small.map",
+    ])
+    .ok();
     let map = s.read("small.map");
     let key = s.read("small.key");
     golden_bytes("mapmake/small.map", &map);
@@ -55,9 +65,29 @@ fn demo_map_golden_and_no_warnings() {
 #[test]
 fn decompile_gives_text_that_compiles_to_the_same_bytes() {
     let s = Scratch::new("mapmake-decompile");
-    s.run(&["mapmake", &demo("arena1.txt"), "--symbols", &demo("arena1.sym"), "-o", "a.map", "--key", "a.key"]).ok();
-    s.run(&["mapmake", "--decompile", "a.map", "--key", "a.key", "-o", "back.txt"]).ok();
-    s.run(&["mapmake", "back.txt", "--symbols", "back.sym", "-o", "b.map"]).ok();
+    s.run(&[
+        "mapmake",
+        &demo("arena1.txt"),
+        "--symbols",
+        &demo("arena1.sym"),
+        "-o",
+        "a.map",
+        "--key",
+        "a.key",
+    ])
+    .ok();
+    s.run(&[
+        "mapmake",
+        "--decompile",
+        "a.map",
+        "--key",
+        "a.key",
+        "-o",
+        "back.txt",
+    ])
+    .ok();
+    s.run(&["mapmake", "back.txt", "--symbols", "back.sym", "-o", "b.map"])
+        .ok();
     assert_eq!(s.read("a.map"), s.read("b.map"));
     assert_eq!(s.read("a.key"), s.read("b.key"));
 }
@@ -77,36 +107,122 @@ fn every_error_names_the_place_and_writes_nothing() {
     let good_map = rows(&["1111", "1  1", "1111"]);
     let good_sym = "1 1 1 1\n";
     let cases: Vec<(String, &str, &[&str])> = vec![
-        (rows(&["1111", "1Q 1", "1111"]), good_sym, &["m.txt:2:2", "symbol 'Q' is not in the symbol table"]),
-        (rows(&["1111", "1  1"]), good_sym, &["m.txt:3:1", "2 lines, expected 3"]),
-        (rows(&["1111", "1   1", "1111"]), good_sym, &["m.txt:2:5", "line 2 is 5 characters long, expected 4"]),
-        (rows(&["1111", "1\t 1", "1111"]), good_sym, &["m.txt:2:2", "a tab"]),
-        (rows(&["1111", "1\u{7} 1", "1111"]), good_sym, &["m.txt:2:2", "control character"]),
-        (rows(&["1111", "1\u{e9}1", "1111"]), good_sym, &["m.txt:2:2", "non-ASCII"]),
-        (rows(&["11 1", "   1", "1111"]), good_sym, &["m.txt:1:3", "open border", "1:3, 2:1", "--allow-open-border"]),
-        (good_map.clone(), "1 1 1 1\n1 2 2 2\n", &["t.sym:2:1", "symbol '1' is already defined on line 1"]),
-        (good_map.clone(), "1 128 1 1\n", &["t.sym:1:3", "value 128 is outside 1..127"]),
+        (
+            rows(&["1111", "1Q 1", "1111"]),
+            good_sym,
+            &["m.txt:2:2", "symbol 'Q' is not in the symbol table"],
+        ),
+        (
+            rows(&["1111", "1  1"]),
+            good_sym,
+            &["m.txt:3:1", "2 lines, expected 3"],
+        ),
+        (
+            rows(&["1111", "1   1", "1111"]),
+            good_sym,
+            &["m.txt:2:5", "line 2 is 5 characters long, expected 4"],
+        ),
+        (
+            rows(&["1111", "1\t 1", "1111"]),
+            good_sym,
+            &["m.txt:2:2", "a tab"],
+        ),
+        (
+            rows(&["1111", "1\u{7} 1", "1111"]),
+            good_sym,
+            &["m.txt:2:2", "control character"],
+        ),
+        (
+            rows(&["1111", "1\u{e9}1", "1111"]),
+            good_sym,
+            &["m.txt:2:2", "non-ASCII"],
+        ),
+        (
+            rows(&["11 1", "   1", "1111"]),
+            good_sym,
+            &["m.txt:1:3", "open border", "1:3, 2:1", "--allow-open-border"],
+        ),
+        (
+            good_map.clone(),
+            "1 1 1 1\n1 2 2 2\n",
+            &["t.sym:2:1", "symbol '1' is already defined on line 1"],
+        ),
+        (
+            good_map.clone(),
+            "1 128 1 1\n",
+            &["t.sym:1:3", "value 128 is outside 1..127"],
+        ),
         (good_map.clone(), "1 0 1 1\n", &["value 0 is outside 1..127"]),
-        (good_map.clone(), "1 1 237 1\n", &["t.sym:1:5", "x-texture 237 is outside 1..236"]),
-        (good_map.clone(), "1 1 1 1\n2 1 2 2\n", &["t.sym:2:3", "symbol '2' has value 1 like symbol '1' on line 1"]),
+        (
+            good_map.clone(),
+            "1 1 237 1\n",
+            &["t.sym:1:5", "x-texture 237 is outside 1..236"],
+        ),
+        (
+            good_map.clone(),
+            "1 1 1 1\n2 1 2 2\n",
+            &["t.sym:2:3", "symbol '2' has value 1 like symbol '1' on line 1"],
+        ),
         (good_map.clone(), "1 1 1\n", &["t.sym:1:1", "found 3 fields"]),
-        (good_map.clone(), "1 1 1 one\n", &["t.sym:1:7", "'one' is not a number"]),
+        (
+            good_map.clone(),
+            "1 1 1 one\n",
+            &["t.sym:1:7", "'one' is not a number"],
+        ),
     ];
     for (map, sym, needles) in &cases {
         write_case(&s, map, sym);
-        s.run(&["mapmake", "m.txt", "--symbols", "t.sym", "--size", "4x3", "-o", "out.map"]).fails(1, needles);
-        assert!(!s.path("out.map").exists() && !s.path("out.key").exists(), "{needles:?}: {}", s.listing());
+        s.run(&[
+            "mapmake",
+            "m.txt",
+            "--symbols",
+            "t.sym",
+            "--size",
+            "4x3",
+            "-o",
+            "out.map",
+        ])
+        .fails(1, needles);
+        assert!(
+            !s.path("out.map").exists() && !s.path("out.key").exists(),
+            "{needles:?}: {}",
+            s.listing()
+        );
     }
     // An open border is accepted when asked for.
     write_case(&s, &rows(&["11 1", "   1", "1111"]), good_sym);
-    s.run(&["mapmake", "m.txt", "--symbols", "t.sym", "--size", "4x3", "--allow-open-border", "-o", "open.map"]).ok();
+    s.run(&[
+        "mapmake",
+        "m.txt",
+        "--symbols",
+        "t.sym",
+        "--size",
+        "4x3",
+        "--allow-open-border",
+        "-o",
+        "open.map",
+    ])
+    .ok();
     // Missing files and a missing table.
-    s.run(&["mapmake", "nope.txt", "--symbols", "t.sym", "-o", "x.map"]).fails(1, &["no such file"]);
-    s.run(&["mapmake", "m.txt", "-o", "x.map"]).fails(2, &["--symbols"]);
-    s.run(&["mapmake", "m.txt", "--symbols", "t.sym", "--size", "200x3", "-o", "x.map"]).fails(2, &["3..128"]);
+    s.run(&["mapmake", "nope.txt", "--symbols", "t.sym", "-o", "x.map"])
+        .fails(1, &["no such file"]);
+    s.run(&["mapmake", "m.txt", "-o", "x.map"])
+        .fails(2, &["--symbols"]);
+    s.run(&[
+        "mapmake",
+        "m.txt",
+        "--symbols",
+        "t.sym",
+        "--size",
+        "200x3",
+        "-o",
+        "x.map",
+    ])
+    .fails(2, &["3..128"]);
     // The default size is 64x64.
     write_case(&s, &good_map, good_sym);
-    s.run(&["mapmake", "m.txt", "--symbols", "t.sym", "-o", "x.map"]).fails(1, &["3 lines, expected 64"]);
+    s.run(&["mapmake", "m.txt", "--symbols", "t.sym", "-o", "x.map"])
+        .fails(1, &["3 lines, expected 64"]);
 }
 
 #[test]
@@ -114,15 +230,42 @@ fn warnings_go_to_stderr_and_deny_warnings_makes_them_errors() {
     let s = Scratch::new("mapmake-warnings");
     write_case(&s, &rows(&["1111", "1  1", "1111"]), "1 1 1 1\nz 9 9 7\n");
     s.write("t.textures", b"1 a.png\n9 b.png\n");
-    let r = s.run(&["mapmake", "m.txt", "--symbols", "t.sym", "--size", "4x3", "--textures", "t.textures", "-o", "w.map"]);
+    let r = s.run(&[
+        "mapmake",
+        "m.txt",
+        "--symbols",
+        "t.sym",
+        "--size",
+        "4x3",
+        "--textures",
+        "t.textures",
+        "-o",
+        "w.map",
+    ]);
     assert!(r.out.status.success());
     let err = r.stderr();
-    assert!(err.contains("warning: t.sym: symbol 'z' (table line 2) is not used in the map"), "{err}");
-    assert!(err.contains("warning: t.sym:2: texture 7 (y side of 'z') has no file in t.textures"), "{err}");
+    assert!(
+        err.contains("warning: t.sym: symbol 'z' (table line 2) is not used in the map"),
+        "{err}"
+    );
+    assert!(
+        err.contains("warning: t.sym:2: texture 7 (y side of 'z') has no file in t.textures"),
+        "{err}"
+    );
     assert_eq!(err.lines().count(), 2, "{err}");
     assert!(s.path("w.map").exists());
-    s.run(&["mapmake", "m.txt", "--symbols", "t.sym", "--size", "4x3", "--deny-warnings", "-o", "d.map"])
-        .fails(1, &["1 warning with --deny-warnings", "'z'"]);
+    s.run(&[
+        "mapmake",
+        "m.txt",
+        "--symbols",
+        "t.sym",
+        "--size",
+        "4x3",
+        "--deny-warnings",
+        "-o",
+        "d.map",
+    ])
+    .fails(1, &["1 warning with --deny-warnings", "'z'"]);
     assert!(!s.path("d.map").exists());
 }
 
@@ -135,7 +278,17 @@ fn larger_maps_up_to_128x128() {
     }
     lines.push("1".repeat(128));
     write_case(&s, &(lines.join("\r\n")), "1 1 1 1\n");
-    s.run(&["mapmake", "m.txt", "--symbols", "t.sym", "--size", "128x128", "-o", "big.map"]).ok();
+    s.run(&[
+        "mapmake",
+        "m.txt",
+        "--symbols",
+        "t.sym",
+        "--size",
+        "128x128",
+        "-o",
+        "big.map",
+    ])
+    .ok();
     assert_eq!(s.read("big.map").len(), 2 + 128 * 128);
 }
 
@@ -149,7 +302,9 @@ fn random_case() -> impl Strategy<Value = (MapSize, String, SymbolTable)> {
             z ^= z << 17;
             z % n
         };
-        let chars: Vec<u8> = (b'!'..=b'~').filter(|c| !matches!(c, b'#' | b'\'' | b',')).collect();
+        let chars: Vec<u8> = (b'!'..=b'~')
+            .filter(|c| !matches!(c, b'#' | b'\'' | b','))
+            .collect();
         let mut text = String::new();
         let mut syms = String::new();
         let mut used = Vec::new();
@@ -160,7 +315,13 @@ fn random_case() -> impl Strategy<Value = (MapSize, String, SymbolTable)> {
             }
             used.push(ch);
             let value = 1 + (rnd(127) as usize + i * 7) % 127;
-            syms.push_str(&format!("{} {} {} {}\n", ch as char, value, 1 + rnd(236), 1 + rnd(236)));
+            syms.push_str(&format!(
+                "{} {} {} {}\n",
+                ch as char,
+                value,
+                1 + rnd(236),
+                1 + rnd(236)
+            ));
         }
         let table = SymbolTable::parse(Path::new("t"), &syms);
         // Values must be distinct per textures; if the draw collided, use one symbol.
@@ -176,7 +337,11 @@ fn random_case() -> impl Strategy<Value = (MapSize, String, SymbolTable)> {
         for y in 0..h {
             for x in 0..w {
                 let edge = x == 0 || y == 0 || x == w - 1 || y == h - 1;
-                let c = if edge || rnd(3) == 0 { pick[rnd(pick.len() as u64) as usize] } else { b' ' };
+                let c = if edge || rnd(3) == 0 {
+                    pick[rnd(pick.len() as u64) as usize]
+                } else {
+                    b' '
+                };
                 text.push(c as char);
             }
             text.push('\n');

@@ -125,14 +125,25 @@ fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     let map = Map::from_file_bytes(&a.input, &fsx::read(&a.input)?, a.size)?;
     let key = Key::from_file_bytes(&key_path, &fsx::read(&key_path)?)?;
     let (text, table) = map::decompile(&a.input, &key_path, &map, &key)?;
-    let sym_path = a.symbols.clone().unwrap_or_else(|| a.output.with_extension("sym"));
+    let sym_path = a
+        .symbols
+        .clone()
+        .unwrap_or_else(|| a.output.with_extension("sym"));
     if sym_path == a.output {
         return Err(Error::usage("--symbols and -o name the same file"));
     }
-    fsx::write_all(&[(a.output.clone(), text.into_bytes()), (sym_path.clone(), table.to_text().into_bytes())])?;
+    fsx::write_all(&[
+        (a.output.clone(), text.into_bytes()),
+        (sym_path.clone(), table.to_text().into_bytes()),
+    ])?;
     if !map.border_gaps().is_empty() {
         ctx.note("the map's border is open: compile it back with --allow-open-border");
     }
-    ctx.note(format_args!("{} -> {} and {}", a.input.display(), a.output.display(), sym_path.display()));
+    ctx.note(format_args!(
+        "{} -> {} and {}",
+        a.input.display(),
+        a.output.display(),
+        sym_path.display()
+    ));
     Ok(())
 }

@@ -63,13 +63,19 @@ impl std::str::FromStr for MapSize {
             .split_once(['x', 'X'])
             .ok_or_else(|| format!("'{s}' is not WxH (for example 64x64)"))?;
         let side = |t: &str| -> std::result::Result<usize, String> {
-            let n: usize = t.trim().parse().map_err(|_| format!("'{s}' is not WxH (for example 64x64)"))?;
+            let n: usize = t
+                .trim()
+                .parse()
+                .map_err(|_| format!("'{s}' is not WxH (for example 64x64)"))?;
             if !(3..=MAX_SIDE).contains(&n) {
                 return Err(format!("map sides are 3..{MAX_SIDE} squares, not {n}"));
             }
             Ok(n)
         };
-        Ok(MapSize { w: side(w)?, h: side(h)? })
+        Ok(MapSize {
+            w: side(w)?,
+            h: side(h)?,
+        })
     }
 }
 
@@ -97,7 +103,10 @@ impl Map {
     /// Reads a `.map` file of the given size.
     pub fn from_file_bytes(path: &Path, bytes: &[u8], size: MapSize) -> Result<Map> {
         let prg = Prg::parse_exact(path, bytes, MAP_LOAD, size.w * size.h)?;
-        Ok(Map { size, cells: prg.data })
+        Ok(Map {
+            size,
+            cells: prg.data,
+        })
     }
 
     /// The squares of the outer ring that are empty, as (x, y).
@@ -188,7 +197,12 @@ pub struct CompileOptions {
 }
 
 /// Compiles a text map (`map_text`, read from `map_path`) with `table`.
-pub fn compile(map_path: &Path, map_text: &str, table: &SymbolTable, opt: CompileOptions) -> Result<Compiled> {
+pub fn compile(
+    map_path: &Path,
+    map_text: &str,
+    table: &SymbolTable,
+    opt: CompileOptions,
+) -> Result<Compiled> {
     let MapSize { w, h } = opt.size;
     let mut lines: Vec<&str> = map_text.split('\n').collect();
     if lines.last() == Some(&"") {
@@ -199,7 +213,10 @@ pub fn compile(map_path: &Path, map_text: &str, table: &SymbolTable, opt: Compil
         return Err(Error::input_at(
             map_path,
             at,
-            format!("the map has {} lines, expected {h} (a {w}x{h} map; --size WxH for others)", lines.len()),
+            format!(
+                "the map has {} lines, expected {h} (a {w}x{h} map; --size WxH for others)",
+                lines.len()
+            ),
         ));
     }
     let mut cells = vec![0u8; w * h];
@@ -217,7 +234,10 @@ pub fn compile(map_path: &Path, map_text: &str, table: &SymbolTable, opt: Compil
                 return Err(Error::input_at(
                     map_path,
                     format!("{line_no}:{}", col + 1),
-                    format!("{what} ('{}') in the map: use spaces and the table's symbols", ch.escape_default()),
+                    format!(
+                        "{what} ('{}') in the map: use spaces and the table's symbols",
+                        ch.escape_default()
+                    ),
                 ));
             }
         }
@@ -244,7 +264,10 @@ pub fn compile(map_path: &Path, map_text: &str, table: &SymbolTable, opt: Compil
             cells[y * w + x] = s.value;
         }
     }
-    let map = Map { size: opt.size, cells };
+    let map = Map {
+        size: opt.size,
+        cells,
+    };
     if !opt.allow_open_border {
         let gaps = map.border_gaps();
         if let Some(&(x0, y0)) = gaps.first() {
@@ -270,7 +293,11 @@ pub fn compile(map_path: &Path, map_text: &str, table: &SymbolTable, opt: Compil
         key.y[s.value as usize] = s.y_texture;
         if !map.cells.contains(&s.value) || !map_text.as_bytes().contains(&s.ch) {
             warnings.push(Warning {
-                msg: format!("symbol {} (table line {}) is not used in the map", symbols::show(s.ch), s.line),
+                msg: format!(
+                    "symbol {} (table line {}) is not used in the map",
+                    symbols::show(s.ch),
+                    s.line
+                ),
             });
         }
     }
@@ -300,7 +327,10 @@ pub fn decompile(map_path: &Path, key_path: &Path, map: &Map, key: &Key) -> Resu
             return Err(Error::input_at(
                 map_path,
                 format!("byte {}", i + 2),
-                format!("map value {v} is above {}: the key has no entry for it", symbols::MAX_VALUE),
+                format!(
+                    "map value {v} is above {}: the key has no entry for it",
+                    symbols::MAX_VALUE
+                ),
             ));
         }
         if v != 0 && !values.contains(&v) {
@@ -316,7 +346,11 @@ pub fn decompile(map_path: &Path, key_path: &Path, map: &Map, key: &Key) -> Resu
     if values.len() > DECOMPILE_SYMBOLS.len() {
         return Err(Error::input(
             map_path,
-            format!("{} different values, more than the {} printable symbols", values.len(), DECOMPILE_SYMBOLS.len()),
+            format!(
+                "{} different values, more than the {} printable symbols",
+                values.len(),
+                DECOMPILE_SYMBOLS.len()
+            ),
         ));
     }
     let mut table = SymbolTable::default();
@@ -326,7 +360,10 @@ pub fn decompile(map_path: &Path, key_path: &Path, map: &Map, key: &Key) -> Resu
         if !range.contains(&xt) || !range.contains(&yt) {
             return Err(Error::input_at(
                 key_path,
-                format!("byte {}", 2 + v as usize + if range.contains(&xt) { KEY_ENTRIES } else { 0 }),
+                format!(
+                    "byte {}",
+                    2 + v as usize + if range.contains(&xt) { KEY_ENTRIES } else { 0 }
+                ),
                 format!("value {v} has textures ({xt},{yt}); a symbol needs both in 1..236"),
             ));
         }
@@ -347,7 +384,11 @@ pub fn decompile(map_path: &Path, key_path: &Path, map: &Map, key: &Key) -> Resu
             text.push(if v == 0 {
                 ' '
             } else {
-                table.symbols.iter().find(|s| s.value == v).map_or(' ', |s| s.ch as char)
+                table
+                    .symbols
+                    .iter()
+                    .find(|s| s.value == v)
+                    .map_or(' ', |s| s.ch as char)
             });
         }
         text.push('\n');
@@ -403,21 +444,41 @@ mod tests {
         let t = table("1 1 1 1\n");
         let p = Path::new("m.txt");
         let cases: &[(&[&str], &str)] = &[
-            (&["1111", "1Q 1", "1111"], "m.txt:2:2: symbol 'Q' is not in the symbol table"),
+            (
+                &["1111", "1Q 1", "1111"],
+                "m.txt:2:2: symbol 'Q' is not in the symbol table",
+            ),
             (&["1111", "1  1"], "m.txt:3:1: the map has 2 lines, expected 3"),
-            (&["1111", "1  1", "1111", "1111"], "the map has 4 lines, expected 3"),
-            (&["1111", "1  11", "1111"], "m.txt:2:5: line 2 is 5 characters long, expected 4"),
+            (
+                &["1111", "1  1", "1111", "1111"],
+                "the map has 4 lines, expected 3",
+            ),
+            (
+                &["1111", "1  11", "1111"],
+                "m.txt:2:5: line 2 is 5 characters long, expected 4",
+            ),
             (&["1111", "1 1", "1111"], "m.txt:2:4: line 2 is 3 characters long"),
             (&["1111", "1\t 1", "1111"], "m.txt:2:2: a tab"),
             (&["1111", "1\u{1} 1", "1111"], "a control character ('\\u{1}')"),
             (&["1111", "1é1", "1111"], "m.txt:2:2: a non-ASCII character"),
-            (&["1 11", "1  1", "11 1"], "m.txt:1:2: open border: the outer ring has empty squares at 1:2, 3:3"),
+            (
+                &["1 11", "1  1", "11 1"],
+                "m.txt:1:2: open border: the outer ring has empty squares at 1:2, 3:3",
+            ),
         ];
         for (rows, needle) in cases {
             let e = compile(p, &small(rows), &t, OPT).unwrap_err().to_string();
             assert!(e.contains(needle), "{rows:?}: {e}");
         }
-        let open = compile(p, &small(&["1 11", "1  1", "1111"]), &t, CompileOptions { allow_open_border: true, ..OPT });
+        let open = compile(
+            p,
+            &small(&["1 11", "1  1", "1111"]),
+            &t,
+            CompileOptions {
+                allow_open_border: true,
+                ..OPT
+            },
+        );
         assert!(open.is_ok());
     }
 
@@ -443,7 +504,13 @@ mod tests {
         let t = table("5 5 5 5\n'r', 48, 4, 5\nq 9 2 3\n");
         let c = compile(Path::new("m"), &small(&["5555", "5r 5", "5555"]), &t, OPT).unwrap();
         let (text, t2) = decompile(Path::new("m"), Path::new("k"), &c.map, &c.key).unwrap();
-        let c2 = compile(Path::new("m2"), &text, &SymbolTable::parse(Path::new("t2"), &t2.to_text()).unwrap(), OPT).unwrap();
+        let c2 = compile(
+            Path::new("m2"),
+            &text,
+            &SymbolTable::parse(Path::new("t2"), &t2.to_text()).unwrap(),
+            OPT,
+        )
+        .unwrap();
         assert_eq!(c2.map, c.map);
         assert_eq!(c2.key, c.key);
     }

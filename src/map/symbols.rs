@@ -70,16 +70,27 @@ impl SymbolTable {
                 Error::input_at(
                     path,
                     at(*scol),
-                    format!("'{}' is not a symbol: one printable character, quoted as 'x' if it is #, ' or ,", sym.escape_default()),
+                    format!(
+                        "'{}' is not a symbol: one printable character, quoted as 'x' if it is #, ' or ,",
+                        sym.escape_default()
+                    ),
                 )
             })?;
             let num = |k: usize, what: &str, lo: u8, hi: u8| -> Result<u8> {
                 let (col, f) = &fields[k];
                 let n: i64 = f.parse().map_err(|_| {
-                    Error::input_at(path, at(*col), format!("{what} '{}' is not a number", f.escape_default()))
+                    Error::input_at(
+                        path,
+                        at(*col),
+                        format!("{what} '{}' is not a number", f.escape_default()),
+                    )
                 })?;
                 if n < lo as i64 || n > hi as i64 {
-                    return Err(Error::input_at(path, at(*col), format!("{what} {n} is outside {lo}..{hi}")));
+                    return Err(Error::input_at(
+                        path,
+                        at(*col),
+                        format!("{what} {n} is outside {lo}..{hi}"),
+                    ));
                 }
                 Ok(n as u8)
             };
@@ -201,27 +212,44 @@ mod tests {
     fn reads_the_seed_form_and_the_bare_form() {
         let t = parse("'r', 48, 4, 5  # crazy1\nr2 1 1 1\n").unwrap_err();
         assert!(t.to_string().contains("s.sym:2:1: 'r2' is not a symbol"), "{t}");
-        let t = parse("# comment\n\n'r', 48, 4, 5  # crazy1\n1 1 1 1\r\n'#' 2 2 2\n''' 3 3 3\n',' 4,4,4\n").unwrap();
+        let t = parse("# comment\n\n'r', 48, 4, 5  # crazy1\n1 1 1 1\r\n'#' 2 2 2\n''' 3 3 3\n',' 4,4,4\n")
+            .unwrap();
         assert_eq!(t.symbols.len(), 5);
         assert_eq!(t.get(b'r').unwrap().value, 48);
         assert_eq!(t.get(b'#').unwrap().value, 2);
         assert_eq!(t.get(b'\'').unwrap().value, 3);
         assert_eq!(t.get(b',').unwrap().y_texture, 4);
-        assert_eq!(parse(&t.to_text()).unwrap().symbols.iter().map(|s| (s.ch, s.value)).collect::<Vec<_>>(),
-            t.symbols.iter().map(|s| (s.ch, s.value)).collect::<Vec<_>>());
+        assert_eq!(
+            parse(&t.to_text())
+                .unwrap()
+                .symbols
+                .iter()
+                .map(|s| (s.ch, s.value))
+                .collect::<Vec<_>>(),
+            t.symbols.iter().map(|s| (s.ch, s.value)).collect::<Vec<_>>()
+        );
     }
 
     #[test]
     fn every_error_names_line_and_column() {
         for (text, needle) in [
-            ("a 1 1\n", "1:1: expected 'SYMBOL VALUE X-TEXTURE Y-TEXTURE', found 3 fields"),
+            (
+                "a 1 1\n",
+                "1:1: expected 'SYMBOL VALUE X-TEXTURE Y-TEXTURE', found 3 fields",
+            ),
             ("a 0 1 1\n", "1:3: value 0 is outside 1..127"),
             ("a 128 1 1\n", "value 128 is outside 1..127"),
             ("a 1 237 1\n", "1:5: x-texture 237 is outside 1..236"),
             ("a 1 1 0\n", "y-texture 0 is outside 1..236"),
             ("a 1 1 x\n", "y-texture 'x' is not a number"),
-            ("a 1 1 1\na 2 2 2\n", "2:1: symbol 'a' is already defined on line 1"),
-            ("a 1 1 1\nb 1 2 2\n", "2:3: symbol 'b' has value 1 like symbol 'a' on line 1"),
+            (
+                "a 1 1 1\na 2 2 2\n",
+                "2:1: symbol 'a' is already defined on line 1",
+            ),
+            (
+                "a 1 1 1\nb 1 2 2\n",
+                "2:3: symbol 'b' has value 1 like symbol 'a' on line 1",
+            ),
             ("'a 1 1 1\n", "1:1: unclosed quote"),
             ("# 1 1 1\n'x 2 2 2", "unclosed quote"),
         ] {
