@@ -12,11 +12,15 @@
 //! The library never prints and never exits; the `crazy-tools` binary turns
 //! its [`Result`](error::Result) into messages and exit codes.
 
+pub mod blaster;
 pub mod c64;
 pub mod dither;
 pub mod error;
+pub mod fixed;
 pub mod fsx;
 pub mod map;
+pub mod preview;
+pub mod raycast;
 pub mod textures;
 
 pub use error::{Error, Result};

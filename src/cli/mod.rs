@@ -4,6 +4,7 @@
 
 mod dither;
 mod mapmake;
+mod preview;
 
 use clap::{Parser, Subcommand};
 use crazy_tools::Result;
@@ -36,6 +37,8 @@ pub enum Command {
     Dither(dither::DitherArgs),
     /// Text map + symbol table to the map ($c000) and key ($5000) files
     Mapmake(mapmake::MapmakeArgs),
+    /// A frame as Crazy draws it: raycaster + emulated blaster
+    Preview(preview::PreviewArgs),
 }
 
 /// Parses the command line. Help and version go to stdout with exit 0; a
@@ -87,6 +90,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Dither(a) => dither::run(a, &ctx),
         Command::Mapmake(a) => mapmake::run(a, &ctx),
+        Command::Preview(a) => preview::run(a, &ctx),
     }
 }
 

@@ -1,0 +1,247 @@
+//! The emulated line blaster: what `AddTexture`, `InitGfx` and `DrawVLine`
+//! write (CRAZY write-up §4.5–4.6), as data — not 65816 code.
+//!
+//! * [`TextureBank`]: `AddTexture` stores four copies of each texture, one
+//!   per bit-pair position (masks `11000000`, `00110000`, `00001100`,
+//!   `00000011`), 160 bytes per texture column (§4.5.1), so a texture pixel
+//!   can be ORed into any of the four pixels of a screen byte as it is.
+//! * [`HeightTables`]: `InitGfx`'s column mappings, one per height (§3.4,
+//!   §4.5.2): screen row -> texture row. For h <= 160 the line is centred —
+//!   rows `80 - h/2 .. 80 - h/2 + h - 1`, so it grows by one row alternately
+//!   at the top and the bottom (§4.5.4) — and texture row `round(i*159/(h-1))`
+//!   for its i-th row (h = 1: row 80, the centre). Beyond 160 the line fills
+//!   the screen and screen row r shows `round(80 - 80*step + r*step)`,
+//!   `step = 159/(h-1)` (§3.4's `start = 80 - 80*step`).
+//! * [`table_height`]: the seed's table quirks (§4.5.3, §4.6): a low byte
+//!   above 238 is set to 238 (no tables in the upper banks), and a low byte
+//!   of 0 uses the next height's table (`height=512 ... we use texptr for
+//!   513`). The number of rows drawn is `min(h, 160)` of the true height.
+//! * [`draw_column`]: ORs a column into the 8000-byte multicolor bitmap in
+//!   the `$6000` buffer's layout, rows 0..159 only (160..199 stay free for a
+//!   game's displays); the texture column is clamped to 79.
+//!
+//! A note on §4.5.4: its listing ends `plot row 79, plot row 81, plot row
+//! 80`, which would put a 2-row line on rows 80-81, while its text says
+//! "a line of height 2 will be a pixel in rows 79 and 80" and its table for
+//! h = 3 uses rows 79-81. The text's rule is the one that makes a 160-row
+//! line fill rows 0..159 exactly, so crazy-tools follows the text.
+
+use crate::c64::bitmap::{ScreenBitmap, Texture, byte_index, pen_shift};
+use crate::c64::{TEXTURE_H, TEXTURE_W, VIEW_H};
+use crate::raycast::MAX_HEIGHT;
+use std::sync::OnceLock;
+
+/// Bytes of one texture copy: 80 columns of 160 bytes (`$3200`, §4.5.1).
+pub const COPY_BYTES: usize = TEXTURE_W * TEXTURE_H;
+
+/// A texture as `AddTexture` leaves it in SuperRAM: four pre-shifted copies.
+#[derive(Clone)]
+pub struct TextureBank {
+    /// `copies[k][col * 160 + row]` = pen << (6 - 2k).
+    copies: Box<[[u8; COPY_BYTES]; 4]>,
+}
+
+impl std::fmt::Debug for TextureBank {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("TextureBank")
+    }
+}
+
+impl TextureBank {
+    /// `AddTexture`: unpack a texture into its four column-major copies.
+    pub fn new(t: &Texture) -> TextureBank {
+        let mut copies = Box::new([[0u8; COPY_BYTES]; 4]);
+        for col in 0..TEXTURE_W {
+            for row in 0..TEXTURE_H {
+                let pen = t.pen(col, row);
+                for (k, copy) in copies.iter_mut().enumerate() {
+                    copy[col * TEXTURE_H + row] = pen << (6 - 2 * k);
+                }
+            }
+        }
+        TextureBank { copies }
+    }
+
+    /// The byte of copy `k` (the screen pixel's position in its byte, x & 3)
+    /// for texture column `col`, row `row`.
+    #[inline]
+    pub fn byte(&self, k: usize, col: usize, row: usize) -> u8 {
+        self.copies[k][col * TEXTURE_H + row]
+    }
+}
+
+/// Highest table height: 1023 (four pages of tables, $fc..$ff, §4.5.3).
+pub const TABLES: usize = MAX_HEIGHT as usize + 1;
+
+/// `InitGfx`'s per-height column mappings.
+pub struct HeightTables {
+    rows: Vec<[u8; VIEW_H]>,
+}
+
+impl HeightTables {
+    /// The tables, built once.
+    pub fn get() -> &'static HeightTables {
+        static T: OnceLock<HeightTables> = OnceLock::new();
+        T.get_or_init(|| HeightTables {
+            rows: (0..TABLES).map(|h| build_table(h as u32)).collect(),
+        })
+    }
+
+    /// Texture row shown at screen row `r` by the table of height `h`.
+    #[inline]
+    pub fn row(&self, h: u32, r: usize) -> u8 {
+        self.rows[h as usize][r]
+    }
+}
+
+/// The screen rows a line of height `h` covers: (top, count), clipped.
+#[inline]
+pub fn line_rows(h: u32) -> (usize, usize) {
+    let n = (h as usize).min(VIEW_H);
+    (VIEW_H / 2 - n / 2, n)
+}
+
+/// The seed's table for height `h`, built as §3.4's pseudo-code does, in
+/// floating point (this is table generation, not the engine).
+fn build_table(h: u32) -> [u8; VIEW_H] {
+    let mut t = [0u8; VIEW_H];
+    if h == 0 {
+        return t;
+    }
+    let (top, n) = line_rows(h);
+    if h == 1 {
+        t[top] = 80; // "height=1 is treated as a special case"
+        return t;
+    }
+    let step = 159.0 / (h as f64 - 1.0);
+    if h as usize <= VIEW_H {
+        for i in 0..n {
+            t[top + i] = (i as f64 * step).round().min(159.0) as u8;
+        }
+    } else {
+        let start = 80.0 - 80.0 * step;
+        for (r, v) in t.iter_mut().enumerate() {
+            *v = (start + r as f64 * step).round().clamp(0.0, 159.0) as u8;
+        }
+    }
+    t
+}
+
+/// The table `DrawVLine` ends up using for a line of height `h` (1..=1023):
+/// a low byte above 238 becomes 238, a low byte of 0 becomes 1 (§4.5.3,
+/// §4.6's `inc`).
+#[inline]
+pub const fn table_height(h: u32) -> u32 {
+    let (hi, lo) = (h & !0xff, h & 0xff);
+    if h < 256 && lo == 0 {
+        return 0;
+    }
+    hi | if lo == 0 {
+        1
+    } else if lo > 238 {
+        238
+    } else {
+        lo
+    }
+}
+
+/// `DrawVLine`: ORs screen column `x` of a wall of height `h` showing column
+/// `tex_x` of `tex` into `bitmap`. Height 0 draws nothing.
+#[inline]
+pub fn draw_column(bitmap: &mut ScreenBitmap, x: usize, tex: &TextureBank, tex_x: u8, h: u32) {
+    let h = h.min(MAX_HEIGHT);
+    if h == 0 {
+        return;
+    }
+    let table = &HeightTables::get().rows[table_height(h) as usize];
+    let col = (tex_x as usize).min(TEXTURE_W - 1);
+    let copy = &tex.copies[x & 3][col * TEXTURE_H..(col + 1) * TEXTURE_H];
+    let (top, n) = line_rows(h);
+    let base = byte_index(x, 0);
+    for r in top..top + n {
+        // byte_index(x, r) = base + (r & 248)*40 + (r & 7)
+        bitmap.bytes[base + (r & 248) * 40 + (r & 7)] |= copy[table[r] as usize];
+    }
+}
+
+/// The independent renderer the blaster is tested against: each pixel from
+/// the hit and the texture directly — no pre-shifted copies, no tables, no
+/// quirks; texture rows by exact integer rounding of §3.4's formula.
+pub fn draw_column_direct(bitmap: &mut ScreenBitmap, x: usize, tex: &Texture, tex_x: u8, h: u32) {
+    let h = h.min(MAX_HEIGHT) as i64;
+    if h == 0 {
+        return;
+    }
+    let col = (tex_x as usize).min(TEXTURE_W - 1);
+    let (top, n) = line_rows(h as u32);
+    for r in top..top + n {
+        let row = if h == 1 {
+            80
+        } else if h <= VIEW_H as i64 {
+            // round(i * 159 / (h-1)), half up: floor((2*i*159 + (h-1)) / (2(h-1)))
+            let i = (r - top) as i64;
+            (2 * i * 159 + (h - 1)).div_euclid(2 * (h - 1))
+        } else {
+            // round(80 + (r - 80) * 159 / (h-1)), half up
+            let k = r as i64 - 80;
+            80 + (2 * k * 159 + (h - 1)).div_euclid(2 * (h - 1))
+        };
+        let pen = tex.pen(col, row.clamp(0, 159) as usize);
+        bitmap.bytes[byte_index(x, r)] |= pen << pen_shift(x);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_are_centred_and_grow_alternately() {
+        assert_eq!(line_rows(1), (80, 1));
+        assert_eq!(line_rows(2), (79, 2));
+        assert_eq!(line_rows(3), (79, 3));
+        assert_eq!(line_rows(4), (78, 4));
+        assert_eq!(line_rows(160), (0, 160));
+        assert_eq!(line_rows(700), (0, 160));
+        // Each height adds exactly one row to the one below it.
+        for h in 1..160u32 {
+            let (t0, n0) = line_rows(h);
+            let (t1, n1) = line_rows(h + 1);
+            assert_eq!(n1, n0 + 1);
+            assert!(t1 == t0 || t1 + 1 == t0);
+        }
+    }
+
+    #[test]
+    fn the_seed_example_height_3_uses_rows_0_80_159() {
+        let t = HeightTables::get();
+        assert_eq!([t.row(3, 79), t.row(3, 80), t.row(3, 81)], [0, 80, 159]);
+        // Height 160: one to one.
+        assert!((0..160).all(|r| t.row(160, r) as usize == r));
+        // Height 320: centred, half steps.
+        assert_eq!(t.row(320, 80), 80);
+        assert_eq!(t.row(320, 0), 40);
+    }
+
+    #[test]
+    fn table_quirks() {
+        assert_eq!(table_height(200), 200);
+        assert_eq!(table_height(238), 238);
+        assert_eq!(table_height(239), 238);
+        assert_eq!(table_height(255), 238);
+        assert_eq!(table_height(256), 257);
+        assert_eq!(table_height(512), 513);
+        assert_eq!(table_height(767), 750);
+        assert_eq!(table_height(1023), 750 + 256);
+    }
+
+    #[test]
+    fn pre_shifted_copies_hold_each_pen_in_each_position() {
+        let t = Texture::from_pens((0..12800).map(|i| (i % 4) as u8).collect());
+        let b = TextureBank::new(&t);
+        for k in 0..4 {
+            assert_eq!(b.byte(k, 3, 0), 3 << (6 - 2 * k));
+            assert_eq!(b.byte(k, 1, 0), 1 << (6 - 2 * k));
+        }
+    }
+}

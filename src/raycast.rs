@@ -1,0 +1,471 @@
+//! The raycaster: Crazy's fixed-point engine and an exact reference
+//! (CRAZY write-up §2, §3, §4.1–4.4).
+//!
+//! Coordinates: x grows to the east, **y grows to the north** (up the text
+//! map: the text's last line is y = 0). Theta 0 looks east, 16 north.
+//!
+//! # The camera (§3, §4.2)
+//! The look direction is `(64cos θ, 64sin θ)` from [`COS`]/[`SIN`]. Column c
+//! of 160 casts `dir + (c - 80)·cam` where `cam = (dy/128, -dx/128)` (the
+//! seed's `DX128`/`DY128`: an arithmetic shift right by 7, rounding toward
+//! minus infinity), so column 80 looks along `dir` and the edge rays are
+//! `atan(80/128) = 32°` off it: a field of view of 64°. `--fov` replaces
+//! the shift by `round(d·tan(fov/2)/80)`.
+//!
+//! # The fixed engine, step by step
+//! 1. `SetDxDy` (§4.1.1): the quadrant from the signs; `|dx|`, `|dy|`;
+//!    `lx` = the position's x fraction when dx < 0, `1 - fraction` when
+//!    dx >= 0 — so exactly on an edge lx is 0 looking back and 1.0 looking
+//!    forward, the rule of §4.1.1. (§4.4's "lx = 0: do not subtract one" is
+//!    the same rule for the dx >= 0 case, where the seed stores 1.0 as a low
+//!    byte of 0; holding lx as 0..=256 makes it fall out of `N + lx`.)
+//! 2. Reciprocals 1/|dx|, 1/|dy| with 16 fractional bits by [`recip`] (shift
+//!    to 8 bits, table, shift back; saturating at `$ffff` for |d| <= 1.0), or
+//!    [`recip16`] for the seed's proposed 16-bit table ([`Recip::Table16`]).
+//! 3. `deltaXY = lx·(1/dx) - ly·(1/dy)` (products shifted to 16 fractional
+//!    bits), then at most `max_steps` (16) iterations of §4.3's loop: if
+//!    deltaXY < 0 step x and add 1/dx, else step y and subtract 1/dy — an
+//!    exact tie steps y — and look the square up. The side is the axis of
+//!    the last step. deltaXY stays within 17 bits signed, as in the seed.
+//! 4. The distance `N + lx` (or `M + ly`) in 8.8, N = squares stepped - 1.
+//! 5. Height `h = g·d/(N + lx)` by [`project`] (shift to 8 bits, `g/z`
+//!    table, fast multiply), an integer number of rows. The seed caps heights
+//!    at 1023 ([`MAX_HEIGHT`]).
+//! 6. Texture column (§4.4): `offset = g·d_other/h` by the same projection
+//!    with the *capped* h as the denominator, added to or subtracted from
+//!    the position's other coordinate by quadrant; the fraction times 80
+//!    ([`tex_column`]); flipped as `80·(1 - frac)` on the left x-edge
+//!    (dx > 0) and the top y-edge (dy < 0); clamped to 79 as `DrawVLine`
+//!    does.
+//!
+//! # The exact engine
+//! The same rays (the fixed engine's 8.8 vectors, read exactly) stepped by an
+//! exact integer DDA: an x-crossing comes first when `nx·|dy| < ny·|dx|`,
+//! with nx, ny the raw distances to the next edges — no division, no
+//! rounding, ties to y as the seed. Heights are `g/t` in f64 for the hit
+//! point `p + t·d`; texture columns are computed from the exact rational hit
+//! coordinate with the same flip rule. It is the reference every error is
+//! measured against.
+
+use crate::fixed::{COS, Fx, SIN, project, recip, recip16, tex_column};
+use crate::map::Map;
+
+/// Columns on screen (§1: 160 multicolor pixels).
+pub const COLUMNS: usize = 160;
+/// The centre column, which looks along `dir` (§3: `xr = 80`).
+pub const CENTRE: i32 = 80;
+/// The seed's height cap: "heights up to 1023 are permitted" (§4.6).
+pub const MAX_HEIGHT: u32 = 1023;
+/// The seed's step cap (§4.3: "The maximum number of iterations is set at 16").
+pub const DEFAULT_MAX_STEPS: u32 = 16;
+/// The seed's `g`: 4 puts a wall one square away (perpendicular) at 256
+/// rows, the height a 64° field of view gives with square pixels
+/// (`160 px / tan 32° / |dir| = 256 / 64`).
+pub const DEFAULT_G: u32 = 4;
+/// Texture width (§4.4: "the texture width (80 in Crazy)").
+pub const TEX_W: u32 = 80;
+
+/// Where the player stands and looks: 8.8 position in map squares, theta
+/// 0..63 (64 steps a turn).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Pose {
+    /// x in 8.8 (east).
+    pub x: Fx,
+    /// y in 8.8 (north).
+    pub y: Fx,
+    /// Look direction, 0..63.
+    pub theta: u8,
+}
+
+impl Pose {
+    /// The seed's start: `xpos=512, ypos=1011, theta=16` (§5.3.2).
+    pub const SEED_START: Pose = Pose {
+        x: Fx(512),
+        y: Fx(1011),
+        theta: 16,
+    };
+}
+
+/// Which reciprocal table the fixed engine uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Recip {
+    /// The seed's: shift to 8 bits, 256-entry table, shift back.
+    #[default]
+    Table8,
+    /// The seed's proposal: a full 16-bit table ("at the cost of a bank of
+    /// SuperRAM", §4.3).
+    Table16,
+}
+
+/// Which engine computes the frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Engine {
+    /// The seed's 8.8 fixed-point arithmetic, tables and caps.
+    #[default]
+    Fixed,
+    /// The fixed engine with the seed's proposed 16-bit reciprocal table.
+    Fixed16,
+    /// Exact DDA and f64 heights: the reference.
+    Exact,
+}
+
+/// Camera constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// The composite magnification g = d/c of §3.2 (1..=15).
+    pub g: u32,
+    /// Field of view in degrees, or `None` for the seed's `dir/128` step (64°).
+    pub fov: Option<f64>,
+    /// Iteration cap of the stepping loop (§4.3), 1..=255.
+    pub max_steps: u32,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Camera {
+            g: DEFAULT_G,
+            fov: None,
+            max_steps: DEFAULT_MAX_STEPS,
+        }
+    }
+}
+
+impl Camera {
+    /// The per-column camera-plane step for look direction (dx, dy).
+    pub fn step(&self, dx: i32, dy: i32) -> (i32, i32) {
+        match self.fov {
+            None => (dy >> 7, -(dx >> 7)),
+            Some(f) => {
+                let k = (f.to_radians() / 2.0).tan() / CENTRE as f64;
+                ((dy as f64 * k).round() as i32, -((dx as f64 * k).round() as i32))
+            }
+        }
+    }
+
+    /// The 8.8 ray of `column` (0..160) for look direction `theta`.
+    pub fn ray(&self, theta: u8, column: usize) -> (Fx, Fx) {
+        let (dx, dy) = (COS(theta as usize).raw(), SIN(theta as usize).raw());
+        let (cx, cy) = self.step(dx, dy);
+        let k = column as i32 - CENTRE;
+        (Fx(dx + k * cx), Fx(dy + k * cy))
+    }
+
+    /// The field of view the step gives, in degrees.
+    pub fn fov_degrees(&self) -> f64 {
+        match self.fov {
+            Some(f) => f,
+            None => 2.0 * (CENTRE as f64 / 128.0).atan().to_degrees(),
+        }
+    }
+}
+
+/// Which axis the ray's last step crossed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// A line x = const: the square's x side, textured from `xmaptex`.
+    X,
+    /// A line y = const: the y side, `ymaptex`.
+    Y,
+}
+
+/// What a ray hit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hit {
+    /// Square hit.
+    pub map_x: i32,
+    /// Square hit.
+    pub map_y: i32,
+    /// Its map value (1..255).
+    pub value: u8,
+    /// Side hit.
+    pub side: Side,
+    /// Height as the engine computed it, before any cap (fixed: an integer;
+    /// exact: `g/t`, infinite at t = 0).
+    pub height: f64,
+    /// The height the blaster draws: capped at [`MAX_HEIGHT`] (exact engine:
+    /// rounded to the nearest row first).
+    pub drawn_height: u32,
+    /// Texture column 0..79, flipped and clamped.
+    pub tex_x: u8,
+}
+
+/// One screen column's ray and result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Column {
+    /// Screen column 0..159.
+    pub column: usize,
+    /// The ray's 8.8 direction.
+    pub dx: Fx,
+    /// The ray's 8.8 direction.
+    pub dy: Fx,
+    /// Steps taken (at most the camera's `max_steps`).
+    pub steps: u32,
+    /// The hit, or `None` when nothing was hit within `max_steps`.
+    pub hit: Option<Hit>,
+}
+
+/// Casts one ray with `engine`.
+pub fn cast(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine) -> (u32, Option<Hit>) {
+    match engine {
+        Engine::Fixed => cast_fixed(map, pose, ray, cam, Recip::Table8),
+        Engine::Fixed16 => cast_fixed(map, pose, ray, cam, Recip::Table16),
+        Engine::Exact => cast_exact(map, pose, ray, cam),
+    }
+}
+
+/// Casts the fan of 160 rays (§4.2's DrawCamera).
+pub fn cast_frame(map: &Map, pose: Pose, cam: &Camera, engine: Engine) -> Vec<Column> {
+    (0..COLUMNS)
+        .map(|c| {
+            let (dx, dy) = cam.ray(pose.theta, c);
+            let (steps, hit) = cast(map, pose, (dx, dy), cam, engine);
+            Column {
+                column: c,
+                dx,
+                dy,
+                steps,
+                hit,
+            }
+        })
+        .collect()
+}
+
+#[inline]
+fn lookup(map: &Map, x: i32, y: i32) -> Option<u8> {
+    let (w, h) = (map.size.w as i32, map.size.h as i32);
+    // A bordered map never lets a ray leave it; should one, it hits nothing
+    // (the seed would read whatever memory follows $c000).
+    (x >= 0 && y >= 0 && x < w && y < h).then(|| map.cells[(y * w + x) as usize])
+}
+
+/// §4.1.1's lx: distance to the next x edge in 1/256, 0..=256.
+#[inline]
+fn edge_distance(frac: i32, negative: bool) -> u32 {
+    if negative {
+        frac as u32
+    } else {
+        (256 - frac) as u32
+    }
+}
+
+/// The seed's fixed-point ray (see the module docs for each step).
+pub fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, table: Recip) -> (u32, Option<Hit>) {
+    let (dx, dy) = (ray.0.raw(), ray.1.raw());
+    let (negx, negy) = (dx < 0, dy < 0);
+    let (adx, ady) = (dx.unsigned_abs(), dy.unsigned_abs());
+    let lx = edge_distance(pose.x.frac(), negx);
+    let ly = edge_distance(pose.y.frac(), negy);
+    let r = match table {
+        Recip::Table8 => recip,
+        Recip::Table16 => recip16,
+    };
+    let (invdx, invdy) = (r(adx) as i32, r(ady) as i32);
+    // lx (9 bits) times 1/dx (16 fractional bits), back to 16 fractional bits.
+    let mut delta = ((lx * invdx as u32) >> 8) as i32 - ((ly * invdy as u32) >> 8) as i32;
+    let (x0, y0) = (pose.x.int(), pose.y.int());
+    let (mut mx, mut my) = (x0, y0);
+    let (sx, sy) = (if negx { -1 } else { 1 }, if negy { -1 } else { 1 });
+    for step in 1..=cam.max_steps {
+        let side = if delta < 0 {
+            mx += sx;
+            delta += invdx;
+            Side::X
+        } else {
+            my += sy;
+            delta -= invdy;
+            Side::Y
+        };
+        let v = match lookup(map, mx, my) {
+            Some(v) => v,
+            None => return (step, None),
+        };
+        if v == 0 {
+            continue;
+        }
+        // N + lx in 8.8, N = squares stepped along the axis minus one.
+        let (n, l, d, d_other) = match side {
+            Side::X => ((mx - x0).unsigned_abs() - 1, lx, adx, ady),
+            Side::Y => ((my - y0).unsigned_abs() - 1, ly, ady, adx),
+        };
+        let dist = n * 256 + l;
+        let h = project(d, cam.g, dist);
+        let hc = h.min(MAX_HEIGHT);
+        // Hit coordinate along the wall: p_other ± g·d_other/h.
+        let offset = project(d_other, cam.g, hc) as i32;
+        let (p_other, neg_other) = match side {
+            Side::X => (pose.y.raw(), negy),
+            Side::Y => (pose.x.raw(), negx),
+        };
+        let coord = if neg_other {
+            p_other - offset
+        } else {
+            p_other + offset
+        };
+        let frac = (coord & 0xff) as u32;
+        let flip = match side {
+            Side::X => !negx,
+            Side::Y => negy,
+        };
+        let tex = if flip {
+            tex_column(256 - frac, TEX_W)
+        } else {
+            tex_column(frac, TEX_W)
+        };
+        return (
+            step,
+            Some(Hit {
+                map_x: mx,
+                map_y: my,
+                value: v,
+                side,
+                height: h as f64,
+                drawn_height: hc,
+                tex_x: tex.min(TEX_W - 1) as u8,
+            }),
+        );
+    }
+    (cam.max_steps, None)
+}
+
+/// The exact reference ray (see the module docs).
+pub fn cast_exact(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Option<Hit>) {
+    let (dx, dy) = (ray.0.raw() as i64, ray.1.raw() as i64);
+    let (negx, negy) = (dx < 0, dy < 0);
+    let (adx, ady) = (dx.abs(), dy.abs());
+    // Raw distances (1/256 square) from the position to the next x and y edges.
+    let mut nx = edge_distance(pose.x.frac(), negx) as i64;
+    let mut ny = edge_distance(pose.y.frac(), negy) as i64;
+    let (mut mx, mut my) = (pose.x.int(), pose.y.int());
+    let (sx, sy) = (if negx { -1 } else { 1 }, if negy { -1 } else { 1 });
+    for step in 1..=cam.max_steps {
+        // t_x = nx/adx < t_y = ny/ady, without dividing (a zero component
+        // never wins: its t is infinite).
+        let x_first = adx != 0 && (ady == 0 || nx * ady < ny * adx);
+        let (side, n) = if x_first {
+            mx += sx;
+            let n = nx;
+            nx += 256;
+            (Side::X, n)
+        } else {
+            my += sy;
+            let n = ny;
+            ny += 256;
+            (Side::Y, n)
+        };
+        let v = match lookup(map, mx, my) {
+            Some(v) => v,
+            None => return (step, None),
+        };
+        if v == 0 {
+            continue;
+        }
+        // t = n / d (d the component along the side's axis).
+        let (d, d_other, p_other) = match side {
+            Side::X => (adx, dy, pose.y.raw() as i64),
+            Side::Y => (ady, dx, pose.x.raw() as i64),
+        };
+        let height = if n == 0 {
+            f64::INFINITY
+        } else {
+            cam.g as f64 * d as f64 / n as f64
+        };
+        // Hit coordinate (raw) = p_other + n·d_other/d; its fraction exactly.
+        let num = p_other * d + n * d_other;
+        let den = d * 256;
+        let rem = num.rem_euclid(den);
+        let flip = match side {
+            Side::X => !negx,
+            Side::Y => negy,
+        };
+        let tex = if flip {
+            (den - rem) * TEX_W as i64 / den
+        } else {
+            rem * TEX_W as i64 / den
+        };
+        let drawn = if height.is_finite() {
+            (height.round() as u32).min(MAX_HEIGHT)
+        } else {
+            MAX_HEIGHT
+        };
+        return (
+            step,
+            Some(Hit {
+                map_x: mx,
+                map_y: my,
+                value: v,
+                side,
+                height,
+                drawn_height: drawn,
+                tex_x: tex.min(TEX_W as i64 - 1) as u8,
+            }),
+        );
+    }
+    (cam.max_steps, None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::MapSize;
+
+    /// A 16x16 room with a solid border and a pillar at (8, 8).
+    fn room() -> Map {
+        let size = MapSize { w: 16, h: 16 };
+        let mut cells = vec![0u8; 256];
+        for i in 0..16 {
+            cells[i] = 1;
+            cells[15 * 16 + i] = 1;
+            cells[i * 16] = 1;
+            cells[i * 16 + 15] = 1;
+        }
+        cells[8 * 16 + 8] = 2;
+        Map { size, cells }
+    }
+
+    #[test]
+    fn camera_fan_is_centred_and_64_degrees() {
+        let cam = Camera::default();
+        assert_eq!(cam.ray(16, 80), (Fx(0), Fx(16384)));
+        assert_eq!(cam.ray(16, 81), (Fx(128), Fx(16384)));
+        assert_eq!(cam.ray(16, 0), (Fx(-80 * 128), Fx(16384)));
+        assert!((cam.fov_degrees() - 64.01).abs() < 0.01);
+    }
+
+    #[test]
+    fn facing_a_wall_one_square_away_gives_g_times_64_rows() {
+        // Standing at (4.5, 8.0) looking east at the pillar (8, 8): the
+        // wall's west face is x = 8, 3.5 squares away: h = 4*64/3.5 = 73.1.
+        let m = room();
+        let pose = Pose {
+            x: Fx(4 * 256 + 128),
+            y: Fx(8 * 256 + 128),
+            theta: 0,
+        };
+        let cam = Camera::default();
+        for engine in [Engine::Fixed, Engine::Fixed16, Engine::Exact] {
+            let (_, hit) = cast(&m, pose, cam.ray(0, 80), &cam, engine);
+            let hit = hit.unwrap();
+            assert_eq!((hit.map_x, hit.map_y, hit.value, hit.side), (8, 8, 2, Side::X));
+            assert!((hit.height - 73.14).abs() < 1.0, "{engine:?}: {}", hit.height);
+            assert_eq!(hit.tex_x, 40, "{engine:?}: the centre of the face");
+        }
+    }
+
+    #[test]
+    fn exact_ties_step_y_and_zero_components_never_step() {
+        let m = room();
+        let cam = Camera::default();
+        // Looking exactly north from the middle of a square: never an x step.
+        let pose = Pose {
+            x: Fx(3 * 256 + 128),
+            y: Fx(3 * 256 + 128),
+            theta: 16,
+        };
+        for engine in [Engine::Fixed, Engine::Exact] {
+            let (steps, hit) = cast(&m, pose, (Fx(0), Fx(16384)), &cam, engine);
+            let hit = hit.unwrap();
+            assert_eq!((hit.map_x, hit.map_y, hit.side), (3, 15, Side::Y), "{engine:?}");
+            assert_eq!(steps, 12);
+        }
+    }
+}
