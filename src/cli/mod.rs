@@ -38,7 +38,7 @@ pub enum Command {
     /// Text map + symbol table to the map ($c000) and key ($5000) files
     Mapmake(mapmake::MapmakeArgs),
     /// A frame as Crazy draws it: raycaster + emulated blaster
-    Preview(preview::PreviewArgs),
+    Preview(Box<preview::PreviewArgs>),
 }
 
 /// Parses the command line. Help and version go to stdout with exit 0; a
@@ -90,7 +90,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Dither(a) => dither::run(a, &ctx),
         Command::Mapmake(a) => mapmake::run(a, &ctx),
-        Command::Preview(a) => preview::run(a, &ctx),
+        Command::Preview(a) => preview::run(*a, &ctx),
     }
 }
 
