@@ -7,8 +7,15 @@ SRC    := $(shell find src -name '*.rs') Cargo.toml Cargo.lock
 ASSETS  := $(wildcard assets/*.png)
 BITMAPS := $(patsubst assets/%.png,out/textures/%.bitmap,$(ASSETS))
 
-.PHONY: all textures map clean
-all: textures map
+# Demo frames: the seed's start, the long hall (its far end is beyond the
+# 16-step cap) and a corner of a textured block.
+PREVIEWS := out/preview/start.png out/preview/hall.png out/preview/corner.png
+out/preview/start.png:  POSE :=
+out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
+out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
+
+.PHONY: all textures map previews clean
+all: textures map previews
 
 $(BIN): $(SRC)
 	$(CARGO) build --release --locked --quiet
@@ -25,6 +32,12 @@ map: out/arena1.map
 # The map and its key are written together (the key is out/arena1.key).
 out/arena1.map: maps/arena1.txt maps/arena1.sym maps/arena1.textures $(BIN)
 	$(BIN) mapmake maps/arena1.txt --symbols maps/arena1.sym --textures maps/arena1.textures -o $@
+
+previews: $(PREVIEWS)
+
+out/preview/%.png: out/arena1.map maps/arena1.textures $(ASSETS) $(BIN)
+	$(BIN) preview --map out/arena1.map --textures maps/arena1.textures $(POSE) \
+	    -o $@ --scale 2 --koala out/preview/$*.koa
 
 clean:
 	rm -rf out/textures out/arena1.* out/preview

@@ -74,9 +74,79 @@ fn bench_mapmake(c: &mut Criterion) {
     );
 }
 
+fn bench_preview(c: &mut Criterion) {
+    use crazy_tools::preview::{self, Scene, Textures};
+    use crazy_tools::raycast::{Camera, Engine, Pose};
+    let text = std::fs::read_to_string(root().join("maps/arena1.txt")).unwrap();
+    let sym_text = std::fs::read_to_string(root().join("maps/arena1.sym")).unwrap();
+    let table = crazy_tools::map::SymbolTable::parse(Path::new("s"), &sym_text).unwrap();
+    let m = crazy_tools::map::compile(Path::new("m"), &text, &table, Default::default()).unwrap();
+    let scene = Scene {
+        map: m.map,
+        key: m.key,
+        map_path: "m".into(),
+        key_path: "k".into(),
+    };
+    let mut textures = Textures::default();
+    let tex = dither::dither(
+        &source::load(
+            &root().join("assets/redbrick.png"),
+            source::Fit::Stretch,
+            source::Alpha::Ignore,
+        )
+        .unwrap(),
+        &Settings::default(),
+    );
+    for n in 1..=236 {
+        textures.add(n, tex.clone());
+    }
+    let cam = Camera::default();
+    let poses = [
+        ("start", Pose::SEED_START),
+        (
+            "hall",
+            Pose {
+                x: crazy_tools::fixed::Fx(3 * 256 + 128),
+                y: crazy_tools::fixed::Fx(16 * 256 + 128),
+                theta: 0,
+            },
+        ),
+        (
+            "near-wall",
+            Pose {
+                x: crazy_tools::fixed::Fx(256 + 20),
+                y: crazy_tools::fixed::Fx(5 * 256 + 128),
+                theta: 32,
+            },
+        ),
+    ];
+    let mut g = c.benchmark_group("frame (160 rays + blaster into the bitmap)");
+    for (name, pose) in poses {
+        for engine in [Engine::Fixed, Engine::Fixed16, Engine::Exact] {
+            let mut bitmap = crazy_tools::c64::bitmap::ScreenBitmap::default();
+            g.bench_function(format!("{name}/{engine:?}").to_lowercase(), |b| {
+                b.iter(|| {
+                    let rays = preview::cast(&scene, black_box(pose), &cam, engine);
+                    preview::render_into(&mut bitmap, &rays, &textures);
+                    black_box(bitmap.bytes[4000])
+                })
+            });
+        }
+        let rays = preview::cast(&scene, pose, &cam, Engine::Fixed);
+        g.bench_function(format!("{name}/rays-only"), |b| {
+            b.iter(|| preview::cast(&scene, black_box(pose), &cam, Engine::Fixed))
+        });
+        let mut bitmap = crazy_tools::c64::bitmap::ScreenBitmap::default();
+        g.bench_function(format!("{name}/blaster-only"), |b| {
+            b.iter(|| preview::render_into(&mut bitmap, black_box(&rays), &textures))
+        });
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
-    targets = bench_dither, bench_mapmake
+    targets = bench_dither, bench_mapmake, bench_preview
 }
 criterion_main!(benches);

@@ -31,14 +31,16 @@ use crate::c64::{TEXTURE_H, TEXTURE_W, VIEW_H};
 use crate::raycast::MAX_HEIGHT;
 use std::sync::OnceLock;
 
-/// Bytes of one texture copy: 80 columns of 160 bytes (`$3200`, §4.5.1).
-pub const COPY_BYTES: usize = TEXTURE_W * TEXTURE_H;
+/// Bytes per column in [`TextureBank`]: the seed's 160, padded to 256 here so
+/// that a `u8` texture row can index a column without a bounds check (the
+/// padding is never read: table rows are at most 159).
+const COLUMN_STRIDE: usize = 256;
 
 /// A texture as `AddTexture` leaves it in SuperRAM: four pre-shifted copies.
 #[derive(Clone)]
 pub struct TextureBank {
-    /// `copies[k][col * 160 + row]` = pen << (6 - 2k).
-    copies: Box<[[u8; COPY_BYTES]; 4]>,
+    /// `copies[k][col][row]` = pen << (6 - 2k).
+    copies: Box<[[[u8; COLUMN_STRIDE]; TEXTURE_W]; 4]>,
 }
 
 impl std::fmt::Debug for TextureBank {
@@ -50,12 +52,12 @@ impl std::fmt::Debug for TextureBank {
 impl TextureBank {
     /// `AddTexture`: unpack a texture into its four column-major copies.
     pub fn new(t: &Texture) -> TextureBank {
-        let mut copies = Box::new([[0u8; COPY_BYTES]; 4]);
+        let mut copies = Box::new([[[0u8; COLUMN_STRIDE]; TEXTURE_W]; 4]);
         for col in 0..TEXTURE_W {
             for row in 0..TEXTURE_H {
                 let pen = t.pen(col, row);
                 for (k, copy) in copies.iter_mut().enumerate() {
-                    copy[col * TEXTURE_H + row] = pen << (6 - 2 * k);
+                    copy[col][row] = pen << (6 - 2 * k);
                 }
             }
         }
@@ -66,9 +68,20 @@ impl TextureBank {
     /// for texture column `col`, row `row`.
     #[inline]
     pub fn byte(&self, k: usize, col: usize, row: usize) -> u8 {
-        self.copies[k][col * TEXTURE_H + row]
+        self.copies[k][col][row]
     }
 }
+
+/// `byte_index(0, r)` for each view row: `(r & 248)*40 + (r & 7)`.
+const ROW_OFFSET: [u16; VIEW_H] = {
+    let mut t = [0u16; VIEW_H];
+    let mut r = 0;
+    while r < VIEW_H {
+        t[r] = byte_index(0, r) as u16;
+        r += 1;
+    }
+    t
+};
 
 /// Highest table height: 1023 (four pages of tables, $fc..$ff, §4.5.3).
 pub const TABLES: usize = MAX_HEIGHT as usize + 1;
@@ -101,8 +114,10 @@ pub fn line_rows(h: u32) -> (usize, usize) {
     (VIEW_H / 2 - n / 2, n)
 }
 
-/// The seed's table for height `h`, built as §3.4's pseudo-code does, in
-/// floating point (this is table generation, not the engine).
+/// The seed's table for height `h`: §3.4's `round(start + r*step)` with
+/// `step = 159/(h-1)`, rounded half up in exact integer arithmetic. (Floating
+/// point gets some exact halves wrong: for h = 175, row 51 is 26.5 steps from
+/// the centre, which f64 computes as 26.49999.)
 fn build_table(h: u32) -> [u8; VIEW_H] {
     let mut t = [0u8; VIEW_H];
     if h == 0 {
@@ -113,15 +128,17 @@ fn build_table(h: u32) -> [u8; VIEW_H] {
         t[top] = 80; // "height=1 is treated as a special case"
         return t;
     }
-    let step = 159.0 / (h as f64 - 1.0);
+    let d = 2 * (h as i64 - 1);
     if h as usize <= VIEW_H {
+        // i*step for the line's i-th row, from texture row 0.
         for i in 0..n {
-            t[top + i] = (i as f64 * step).round().min(159.0) as u8;
+            t[top + i] = ((2 * i as i64 * 159 + d / 2).div_euclid(d)).min(159) as u8;
         }
     } else {
-        let start = 80.0 - 80.0 * step;
+        // start + r*step = 80 + (r - 80)*step: centred on texture row 80.
         for (r, v) in t.iter_mut().enumerate() {
-            *v = (start + r as f64 * step).round().clamp(0.0, 159.0) as u8;
+            let k = r as i64 - 80;
+            *v = (80 + (2 * k * 159 + d / 2).div_euclid(d)).clamp(0, 159) as u8;
         }
     }
     t
@@ -155,12 +172,12 @@ pub fn draw_column(bitmap: &mut ScreenBitmap, x: usize, tex: &TextureBank, tex_x
     }
     let table = &HeightTables::get().rows[table_height(h) as usize];
     let col = (tex_x as usize).min(TEXTURE_W - 1);
-    let copy = &tex.copies[x & 3][col * TEXTURE_H..(col + 1) * TEXTURE_H];
+    let copy = &tex.copies[x & 3][col];
     let (top, n) = line_rows(h);
-    let base = byte_index(x, 0);
-    for r in top..top + n {
-        // byte_index(x, r) = base + (r & 248)*40 + (r & 7)
-        bitmap.bytes[base + (r & 248) * 40 + (r & 7)] |= copy[table[r] as usize];
+    // The column's bytes, one per row: byte_index(x, r) = 8*(x/4) + ROW[r].
+    let column = &mut bitmap.bytes[byte_index(x, 0)..];
+    for (&t, &off) in table[top..top + n].iter().zip(&ROW_OFFSET[top..top + n]) {
+        column[off as usize] |= copy[t as usize];
     }
 }
 
@@ -175,16 +192,24 @@ pub fn draw_column_direct(bitmap: &mut ScreenBitmap, x: usize, tex: &Texture, te
     let col = (tex_x as usize).min(TEXTURE_W - 1);
     let (top, n) = line_rows(h as u32);
     for r in top..top + n {
-        let row = if h == 1 {
+        // The texture position of this pixel as a fraction num/den of a
+        // texture row, then rounded half up by comparing remainders.
+        let den = h - 1;
+        let num = if h == 1 {
             80
         } else if h <= VIEW_H as i64 {
-            // round(i * 159 / (h-1)), half up: floor((2*i*159 + (h-1)) / (2(h-1)))
-            let i = (r - top) as i64;
-            (2 * i * 159 + (h - 1)).div_euclid(2 * (h - 1))
+            (r - top) as i64 * 159
         } else {
-            // round(80 + (r - 80) * 159 / (h-1)), half up
-            let k = r as i64 - 80;
-            80 + (2 * k * 159 + (h - 1)).div_euclid(2 * (h - 1))
+            80 * den + (r as i64 - 80) * 159
+        };
+        let den = den.max(1);
+        let (q, rem) = (num.div_euclid(den), num.rem_euclid(den));
+        let row = if h == 1 {
+            80
+        } else if 2 * rem >= den {
+            q + 1
+        } else {
+            q
         };
         let pen = tex.pen(col, row.clamp(0, 159) as usize);
         bitmap.bytes[byte_index(x, r)] |= pen << pen_shift(x);

@@ -19,6 +19,7 @@ pub mod error;
 pub mod fixed;
 pub mod fsx;
 pub mod map;
+pub mod measure;
 pub mod preview;
 pub mod raycast;
 pub mod textures;

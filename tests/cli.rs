@@ -6,3 +6,4 @@ mod util;
 mod dither;
 mod help;
 mod mapmake;
+mod preview;

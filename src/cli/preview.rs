@@ -47,10 +47,15 @@ pub struct PreviewArgs {
     #[arg(long = "texture", value_name = "N=PATH")]
     pub texture: Vec<String>,
     /// Position in map squares, X,Y [default: the seed's 2,3.94921875]
-    #[arg(long, value_name = "X,Y", conflicts_with = "raw_pos")]
+    #[arg(
+        long,
+        value_name = "X,Y",
+        conflicts_with = "raw_pos",
+        allow_hyphen_values = true
+    )]
     pub pos: Option<String>,
     /// Position in the seed's 8.8 form, X,Y (512,1011 = 2,3.949)
-    #[arg(long, value_name = "X,Y")]
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub raw_pos: Option<String>,
     /// Look direction, 0..63 (64 steps a turn; 0 east, 16 north)
     #[arg(long, value_name = "t", default_value_t = 16, allow_negative_numbers = true)]

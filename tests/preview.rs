@@ -1,0 +1,551 @@
+//! `crazy-tools preview`: numerical stability against the exact engine on
+//! the hard cases, the blaster against a direct renderer, goldens, and every
+//! error of issue 4. Each bound is stated where it is asserted.
+
+use crate::util::{Scratch, golden_bytes, golden_png, root};
+use crazy_tools::blaster::table_height;
+use crazy_tools::c64::bitmap::Texture;
+use crazy_tools::fixed::Fx;
+use crazy_tools::map::{self, Key, Map, SymbolTable};
+use crazy_tools::measure::{compare, random_poses};
+use crazy_tools::preview::{self, Scene, Textures};
+use crazy_tools::raycast::{
+    Camera, Engine, MAX_HEIGHT, Pose, Recip, Side, cast_exact, cast_fixed, cast_frame,
+};
+use std::path::Path;
+
+fn demo() -> Scene {
+    let r = root();
+    let text = std::fs::read_to_string(r.join("maps/arena1.txt")).unwrap();
+    let sym = std::fs::read_to_string(r.join("maps/arena1.sym")).unwrap();
+    let table = SymbolTable::parse(Path::new("arena1.sym"), &sym).unwrap();
+    let c = map::compile(Path::new("arena1.txt"), &text, &table, Default::default()).unwrap();
+    Scene {
+        map: c.map,
+        key: c.key,
+        map_path: "arena1.txt".into(),
+        key_path: "arena1.sym".into(),
+    }
+}
+
+fn pose(x: f64, y: f64, theta: u8) -> Pose {
+    Pose {
+        x: Fx::from_f64(x),
+        y: Fx::from_f64(y),
+        theta,
+    }
+}
+
+/// Height bound used throughout: the fixed engine truncates to whole rows and
+/// its projection is good to 1/128, so |h - h_exact| <= 1 + h_exact/100.
+fn height_ok(h: f64, exact: f64) -> bool {
+    (h - exact).abs() <= 1.0 + exact / 100.0
+}
+
+/// Casts column `c` with both engines and checks they hit the same square
+/// and side, with heights within the bound. Returns the two hits.
+fn agree(m: &Map, p: Pose, c: usize, cam: &Camera) -> bool {
+    let ray = cam.ray(p.theta, c);
+    let (_, a) = cast_fixed(m, p, ray, cam, Recip::Table8);
+    let (_, b) = cast_exact(m, p, ray, cam);
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => {
+            (a.map_x, a.map_y, a.side) == (b.map_x, b.map_y, b.side)
+                && (!b.height.is_finite() || a.drawn_height == MAX_HEIGHT || height_ok(a.height, b.height))
+        }
+        _ => false,
+    }
+}
+
+#[test]
+fn axis_parallel_rays_do_not_divide_by_zero_and_hit_the_right_square() {
+    let s = demo();
+    let cam = Camera::default();
+    // Column 80 at theta 0, 16, 32, 48 has dy = 0 or dx = 0 exactly.
+    for theta in [0u8, 16, 32, 48] {
+        let (dx, dy) = cam.ray(theta, 80);
+        assert!(dx.raw() == 0 || dy.raw() == 0);
+        let mut agreeing = 0;
+        let poses = random_poses(&s.map, 2000, 7);
+        for p in &poses {
+            let p = Pose { theta, ..*p };
+            agreeing += usize::from(agree(&s.map, p, 80, &cam));
+        }
+        // Bound: 1/0 saturates at $ffff, so the zero axis looks crossable
+        // about every 1.0 ray units instead of never; deltaXY then turns
+        // positive after about ly/4 steps along the other axis and the ray
+        // takes a false step when the position is within 1/4 square of that
+        // edge and the wall is farther than that. Measured: 8.7% of random
+        // poses at theta 0; the bound is 12%. (The exact engine never steps
+        // along a zero component.)
+        assert!(
+            agreeing * 100 >= poses.len() * 88,
+            "theta {theta}: {agreeing} of {}",
+            poses.len()
+        );
+    }
+}
+
+#[test]
+fn positions_on_grid_lines_and_corners_follow_the_lx_rule() {
+    let s = demo();
+    let cam = Camera::default();
+    let mut cols = 0;
+    let mut ok = 0;
+    // Exactly on lines and corners of free squares in the start room and hall.
+    for (x, y) in [
+        (3.0, 3.0),
+        (2.0, 5.5),
+        (5.5, 4.0),
+        (9.0, 9.0),
+        (20.0, 16.0),
+        (30.0, 16.5),
+        (1.0, 2.0),
+    ] {
+        for theta in 0..64u8 {
+            let p = pose(x, y, theta);
+            s.check_pose(p).unwrap();
+            for c in 0..160 {
+                cols += 1;
+                ok += usize::from(agree(&s.map, p, c, &cam));
+            }
+        }
+    }
+    // Bound: 99% of columns agree with the exact engine (the rest are
+    // near-axis rays whose 1/d saturates, as above).
+    assert!(ok * 100 >= cols * 99, "{ok} of {cols}");
+}
+
+#[test]
+fn a_position_on_a_wall_face_looking_away_and_towards_it() {
+    // (1.0, 2.5): on the border's east face. Looking west (theta 32) the wall
+    // is at distance 0: exact height is infinite, fixed caps at 1023.
+    let s = demo();
+    let cam = Camera::default();
+    let p = pose(1.0, 2.5, 32);
+    s.check_pose(p).unwrap();
+    let (_, e) = cast_exact(&s.map, p, cam.ray(32, 80), &cam);
+    let (_, f) = cast_fixed(&s.map, p, cam.ray(32, 80), &cam, Recip::Table8);
+    let (e, f) = (e.unwrap(), f.unwrap());
+    assert_eq!((e.map_x, f.map_x, e.side, f.side), (0, 0, Side::X, Side::X));
+    assert!(e.height.is_infinite());
+    assert_eq!((e.drawn_height, f.drawn_height), (MAX_HEIGHT, MAX_HEIGHT));
+    // Looking east from there the first x edge is a whole square away (lx = 1.0).
+    let (_, f) = cast_fixed(&s.map, pose(1.0, 2.5, 0), cam.ray(0, 80), &cam, Recip::Table8);
+    let (_, e) = cast_exact(&s.map, pose(1.0, 2.5, 0), cam.ray(0, 80), &cam);
+    assert_eq!(f.unwrap().map_x, e.unwrap().map_x);
+}
+
+#[test]
+fn rays_through_exact_grid_corners_tie_to_y_in_both_engines() {
+    // From a square's centre, theta 8 column 80 has dx = dy: the ray passes
+    // through every grid corner exactly. Both engines step y on the tie.
+    let s = demo();
+    let cam = Camera {
+        max_steps: 64,
+        ..Camera::default()
+    };
+    let (dx, dy) = cam.ray(8, 80);
+    assert_eq!(dx, dy);
+    for p in [pose(2.5, 2.5, 8), pose(14.5, 20.5, 8), pose(6.5, 30.5, 8)] {
+        let f = cast_frame(&s.map, p, &cam, Engine::Fixed)[80];
+        let e = cast_frame(&s.map, p, &cam, Engine::Exact)[80];
+        let (f, e) = (f.hit.unwrap(), e.hit.unwrap());
+        assert_eq!((f.map_x, f.map_y, f.side), (e.map_x, e.map_y, e.side), "{p:?}");
+        assert!(
+            height_ok(f.height, e.height),
+            "{p:?}: {} vs {}",
+            f.height,
+            e.height
+        );
+    }
+}
+
+#[test]
+fn walls_nearer_than_a_quarter_square_cap_at_1023_without_overflow() {
+    let s = demo();
+    let cam = Camera::default();
+    // (1.1, 5.5) looking west: the border face is 0.1 squares away.
+    for (x, theta) in [(1.1, 32u8), (1.2, 32), (1.01, 32), (1.24, 28)] {
+        let p = pose(x, 5.5, theta);
+        for c in 0..160 {
+            let f = cast_frame(&s.map, p, &cam, Engine::Fixed)[c];
+            let e = cast_frame(&s.map, p, &cam, Engine::Exact)[c];
+            let (f, e) = (f.hit.unwrap(), e.hit.unwrap());
+            assert_eq!((f.map_x, f.map_y), (e.map_x, e.map_y));
+            assert!(f.drawn_height <= MAX_HEIGHT && e.drawn_height <= MAX_HEIGHT);
+            if e.height > 1023.0 {
+                assert_eq!(f.drawn_height, MAX_HEIGHT, "{p:?} column {c}: {f:?}");
+            }
+            // Bound: the uncapped fixed height keeps the 1 row + 1% bound even
+            // past 1023 (it is computed in 16+ bits before the cap).
+            assert!(
+                height_ok(f.height, e.height),
+                "{p:?} column {c}: {} vs {}",
+                f.height,
+                e.height
+            );
+        }
+    }
+}
+
+#[test]
+fn walls_more_than_16_steps_away_leave_a_blank_column() {
+    // The long hall: from (2.5, 16.5) looking east the far wall is 59 squares
+    // away; the centre columns see nothing within 16 steps, in both engines.
+    let s = demo();
+    let cam = Camera::default();
+    let p = pose(2.5, 16.5, 0);
+    let f = cast_frame(&s.map, p, &cam, Engine::Fixed);
+    let e = cast_frame(&s.map, p, &cam, Engine::Exact);
+    for c in 76..=84 {
+        assert!(f[c].hit.is_none() && e[c].hit.is_none(), "column {c}");
+        assert_eq!(f[c].steps, 16);
+    }
+    // With a larger cap the wall appears: the cap is what hides it.
+    let far = Camera { max_steps: 80, ..cam };
+    assert!(cast_frame(&s.map, p, &far, Engine::Fixed)[80].hit.is_some());
+}
+
+#[test]
+fn poses_next_to_the_border_and_every_theta() {
+    let s = demo();
+    let cam = Camera::default();
+    let mut cols = 0;
+    let mut ok = 0;
+    for (x, y) in [
+        (1.01, 1.01),
+        (62.99, 1.01),
+        (1.01, 62.5),
+        (62.9, 62.9),
+        (2.0, 3.94921875),
+    ] {
+        for theta in 0..64u8 {
+            let p = pose(x, y, theta);
+            if s.check_pose(p).is_err() {
+                continue;
+            }
+            for c in 0..160 {
+                cols += 1;
+                ok += usize::from(agree(&s.map, p, c, &cam));
+            }
+        }
+    }
+    assert!(cols > 10_000);
+    // Bound: 99% of columns agree.
+    assert!(ok * 100 >= cols * 99, "{ok} of {cols}");
+}
+
+/// 100,000 random poses in the demo map: no panic, steps within the cap, and
+/// the fixed engine's error against the exact one within the bounds measured
+/// for it (`cargo run --release --example engine_stats` prints them).
+#[test]
+fn hundred_thousand_random_poses_stay_within_the_stated_bounds() {
+    let s = demo();
+    let cam = Camera::default();
+    let poses = random_poses(&s.map, 100_000, 1);
+    for (engine, max_mismatch) in [(Engine::Fixed, 0.006), (Engine::Fixed16, 0.0025)] {
+        let e = compare(&s.map, &poses, &cam, engine, Engine::Exact);
+        assert_eq!(e.columns, 16_000_000);
+        assert!(e.max_steps <= 16);
+        // Share of columns hitting a different square: measured 0.42% (fixed),
+        // 0.15% (16-bit reciprocals).
+        assert!(
+            e.mismatch_share() <= max_mismatch,
+            "{engine:?}: {}",
+            e.mismatch_share()
+        );
+        // Height: mean 0.6%, 99th percentile 3.4% (one row of truncation at
+        // far walls), worst 6%.
+        assert!(e.height_mean() <= 0.008, "{engine:?}: {}", e.height_mean());
+        assert!(
+            e.height_quantile(0.99) <= 0.04,
+            "{engine:?}: {}",
+            e.height_quantile(0.99)
+        );
+        assert!(
+            e.height_quantile(1.0) <= 0.07,
+            "{engine:?}: {}",
+            e.height_quantile(1.0)
+        );
+        // Texture column, the seed's way (offset from the integer height):
+        // mean about 3 columns, more than one column off in about 26% of
+        // columns, worst 79 (a seam: 0 against 79).
+        assert!(e.tex_mean() <= 4.0, "{engine:?}: {}", e.tex_mean());
+        assert!(e.tex_over_one() <= 0.30, "{engine:?}: {}", e.tex_over_one());
+    }
+}
+
+/// The blaster (pre-shifted copies, height tables, the seed's quirks) against
+/// a renderer that computes every pixel from the hit and the texture: the
+/// same bytes except in columns whose height the seed's table quirks change.
+#[test]
+fn blaster_matches_the_direct_renderer_except_where_the_quirks_apply() {
+    let s = demo();
+    let cam = Camera::default();
+    let mut textures = Textures::default();
+    let mut z = 12345u64;
+    for n in 1..=236u8 {
+        let pens = (0..12800)
+            .map(|_| {
+                z = z.wrapping_mul(6364136223846793005).wrapping_add(1);
+                (z >> 62) as u8
+            })
+            .collect();
+        textures.add(n, Texture::from_pens(pens));
+    }
+    let mut quirk_columns = 0;
+    let mut differing_quirk_columns = 0;
+    let mut poses = random_poses(&s.map, 3000, 99);
+    // Add near-wall poses so that heights over 238 are common.
+    poses.extend((0..64).map(|t| pose(1.05, 5.5, t)));
+    poses.extend((0..64).map(|t| pose(3.5, 12.3, t)));
+    for p in poses {
+        let rays = preview::cast(&s, p, &cam, Engine::Fixed);
+        let a = preview::render(&rays, &textures);
+        let b = preview::render_direct(&rays, &textures);
+        for c in &rays.columns {
+            let x = c.column;
+            let differs = (0..200).any(|r| a.pen(x, r) != b.pen(x, r));
+            let quirk = c
+                .hit
+                .is_some_and(|h| table_height(h.drawn_height) != h.drawn_height && h.drawn_height > 0);
+            if quirk {
+                quirk_columns += 1;
+                differing_quirk_columns += usize::from(differs);
+            } else {
+                assert!(
+                    !differs,
+                    "{p:?} column {x}: blaster and direct renderer differ, hit {:?}",
+                    c.hit
+                );
+            }
+        }
+        // Rows 160..199 stay free.
+        assert!((160..200).all(|r| (0..160).all(|x| a.pen(x, r) == 0)));
+    }
+    assert!(
+        quirk_columns > 100,
+        "the test reaches the quirks: {quirk_columns}"
+    );
+    assert!(differing_quirk_columns > 0, "the quirks change some pixels");
+    eprintln!("quirk columns: {quirk_columns}, of which differ: {differing_quirk_columns}");
+}
+
+// ---- the command line ----
+
+fn demo_args() -> Vec<String> {
+    let r = root();
+    vec![
+        "preview".into(),
+        "--map".into(),
+        r.join("maps/arena1.txt").display().to_string(),
+        "--symbols".into(),
+        r.join("maps/arena1.sym").display().to_string(),
+        "--textures".into(),
+        r.join("maps/arena1.textures").display().to_string(),
+    ]
+}
+
+fn run(s: &Scratch, extra: &[&str]) -> crate::util::Run {
+    let mut args = demo_args();
+    args.extend(extra.iter().map(|a| a.to_string()));
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    s.run(&refs)
+}
+
+#[test]
+fn goldens_for_three_poses() {
+    let s = Scratch::new("preview-goldens");
+    for (name, pos) in [
+        ("start", &[][..]),
+        ("hall", &["--pos", "3.5,16.5", "--theta", "0"][..]),
+        ("corner", &["--pos", "9.5,11.5", "--theta", "40"][..]),
+    ] {
+        let png = format!("{name}.png");
+        let prg = format!("{name}.prg");
+        let koa = format!("{name}.koa");
+        let csv = format!("{name}.csv");
+        let mut a = vec!["-o", &png, "--prg", &prg, "--koala", &koa, "--dump-rays", &csv];
+        a.extend_from_slice(pos);
+        run(&s, &a).ok();
+        golden_bytes(&format!("preview/{name}.prg"), &s.read(&prg));
+        golden_png(&format!("preview/{name}.png"), &s.path(&png));
+        golden_bytes(&format!("preview/{name}.csv"), &s.read(&csv));
+        let koala = s.read(&koa);
+        assert_eq!(koala.len(), 10003);
+        assert_eq!(&koala[..2], &[0x00, 0x60]);
+        assert_eq!(
+            &koala[2..8002],
+            &s.read(&prg)[2..],
+            "Koala's bitmap is the buffer"
+        );
+    }
+}
+
+#[test]
+fn dump_rays_follows_its_contract() {
+    let s = Scratch::new("preview-csv");
+    run(&s, &["--engine", "exact", "--dump-rays", "r.csv"]).ok();
+    let csv = String::from_utf8(s.read("r.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("column,px,py,dx,dy,g,hit,map_x,map_y,value,side,height,tex_x,texture")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 160);
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r.len(), 14);
+        assert_eq!(r[0], i.to_string());
+        assert_eq!((r[1], r[2]), ("2", "3.94921875"));
+        if r[6] == "1" {
+            // height = g/t for the hit point p + t*d, checked from the row itself.
+            let (px, py, dx, dy, g): (f64, f64, f64, f64, f64) = (
+                r[1].parse().unwrap(),
+                r[2].parse().unwrap(),
+                r[3].parse().unwrap(),
+                r[4].parse().unwrap(),
+                r[5].parse().unwrap(),
+            );
+            let (mx, my): (f64, f64) = (r[7].parse().unwrap(), r[8].parse().unwrap());
+            let t = if r[10] == "x" {
+                let edge = if dx > 0.0 { mx } else { mx + 1.0 };
+                (edge - px) / dx
+            } else {
+                let edge = if dy > 0.0 { my } else { my + 1.0 };
+                (edge - py) / dy
+            };
+            let h: f64 = r[11].parse().unwrap();
+            assert!((h - g / t).abs() < 1e-9 * h.max(1.0), "row {i}: {h} vs {}", g / t);
+            let tex: u32 = r[12].parse().unwrap();
+            assert!(tex < 80);
+        }
+    }
+}
+
+#[test]
+fn errors_are_one_line_exit_1_and_write_nothing() {
+    let s = Scratch::new("preview-errors");
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &["--pos", "5.5,13.5", "-o", "f.png"],
+            &["inside a wall", "square (5, 13) holds value"],
+        ),
+        (&["--pos", "70,3", "-o", "f.png"], &["outside the 64x64 map"]),
+        (&["--pos", "-1,3", "-o", "f.png"], &["outside"]),
+        (
+            &["--theta", "64", "-o", "f.png"],
+            &["--theta 64 is out of range 0..63"],
+        ),
+        (&["--theta", "-1", "-o", "f.png"], &["out of range"]),
+    ];
+    for (extra, needles) in cases {
+        run(&s, extra).fails(1, needles);
+    }
+    // An open border.
+    let mut text = std::fs::read_to_string(root().join("maps/arena1.txt")).unwrap();
+    text.replace_range(10..11, " ");
+    s.write("open.txt", text.as_bytes());
+    let sym = root().join("maps/arena1.sym").display().to_string();
+    let tex = root().join("maps/arena1.textures").display().to_string();
+    s.run(&[
+        "preview",
+        "--map",
+        "open.txt",
+        "--symbols",
+        &sym,
+        "--textures",
+        &tex,
+        "-o",
+        "f.png",
+    ])
+    .fails(1, &["open.txt", "open border", "square (10, 63)"]);
+    // Missing textures: list every number the view needs.
+    s.write(
+        "few.textures",
+        format!("1 {}\n", root().join("assets/greybrick.png").display()).as_bytes(),
+    );
+    let map = root().join("maps/arena1.txt").display().to_string();
+    s.run(&[
+        "preview",
+        "--map",
+        &map,
+        "--symbols",
+        &sym,
+        "--textures",
+        "few.textures",
+        "-o",
+        "f.png",
+    ])
+    .fails(1, &["need textures 3, 4, 64, 66, 81, 89", "--texture N=PATH"]);
+    // A .bitmap of the wrong size and one with the wrong load address.
+    s.write("short.bitmap", &[0x00, 0x80, 1, 2, 3]);
+    let mut bad = vec![0u8; 6402];
+    bad[1] = 0x60;
+    s.write("badload.bitmap", &bad);
+    for (f, needle) in [
+        ("short.bitmap", "byte 5: file is 5 bytes, expected 6402"),
+        ("badload.bitmap", "byte 1: load address is $6000, expected $8000"),
+    ] {
+        let t = format!("3={f}");
+        run(&s, &["--texture", &t, "-o", "f.png"]).fails(1, &[f, needle]);
+    }
+    // Unreadable files.
+    s.run(&["preview", "--map", "nope.map", "-o", "f.png"])
+        .fails(1, &["nope.map", "no such file"]);
+    std::fs::write(s.path("m.map"), vec![0u8; 4098]).unwrap();
+    s.run(&["preview", "--map", "m.map", "-o", "f.png"])
+        .fails(1, &["m.map", "byte 1: load address is $0000"]);
+    // No output asked for is a usage error.
+    run(&s, &[]).fails(2, &["needs an output"]);
+    assert!(!s.path("f.png").exists(), "{}", s.listing());
+}
+
+#[test]
+fn the_binary_map_and_key_render_like_the_text_map() {
+    let s = Scratch::new("preview-binary");
+    let r = root();
+    let m = r.join("maps/arena1.txt").display().to_string();
+    let sym = r.join("maps/arena1.sym").display().to_string();
+    let tex = r.join("maps/arena1.textures").display().to_string();
+    s.run(&["mapmake", &m, "--symbols", &sym, "-o", "a.map"]).ok();
+    s.run(&[
+        "preview",
+        "--map",
+        "a.map",
+        "--textures",
+        &tex,
+        "--prg",
+        "bin.prg",
+    ])
+    .ok();
+    run(&s, &["--prg", "text.prg"]).ok();
+    assert_eq!(s.read("bin.prg"), s.read("text.prg"));
+    // .bitmap textures made by dither give the same frame as the PNGs.
+    let mut args = vec![
+        "preview".to_string(),
+        "--map".into(),
+        "a.map".into(),
+        "--prg".into(),
+        "bm.prg".into(),
+    ];
+    for line in std::fs::read_to_string(r.join("maps/arena1.textures"))
+        .unwrap()
+        .lines()
+    {
+        let l = line.split('#').next().unwrap().trim();
+        if let Some((n, p)) = l.split_once(char::is_whitespace) {
+            let png = r.join("maps").join(p.trim());
+            let out = format!("t{n}.bitmap");
+            s.run(&["dither", png.to_str().unwrap(), "-o", &out]).ok();
+            args.push("--texture".into());
+            args.push(format!("{n}={out}"));
+        }
+    }
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    s.run(&refs).ok();
+    assert_eq!(s.read("bm.prg"), s.read("text.prg"));
+    let _ = Key::default();
+}
