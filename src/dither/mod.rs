@@ -3,11 +3,13 @@
 //! Replaces the seed's `dither_test.m` (CRAZY write-up, appendix A.2). Two
 //! modes share one loop:
 //!
-//! * **default** — the textbook algorithms. The working image is `f64` sRGB;
-//!   before a pixel is quantized its value is clamped to 0..255, and the error
-//!   diffused is that clamped value minus the chosen pen's colour, so error
-//!   cannot build up without bound in flat areas. Shares that would land
-//!   outside the image are dropped (the seed does the same).
+//! * **default** — the textbook algorithms. The working image is fixed point
+//!   (1/64 of an 8-bit level, in `i32`: integer adds keep the serial chain of
+//!   error diffusion short); before a pixel is quantized its value is clamped
+//!   to 0..255, and the error diffused is that clamped value minus the chosen
+//!   pen's colour, so error cannot build up without bound in flat areas.
+//!   Weights are 14-bit fractions, shares rounded half up. Shares that would
+//!   land outside the image are dropped (the seed does the same).
 //! * **`--compat seed`** — `dither_test.m` bit for bit: the working image is
 //!   8-bit, every diffused share is `round(old + c*err)` saturated to 0..255
 //!   (Octave's `uint8 + double`), the kernels exactly as printed (see
@@ -204,6 +206,10 @@ impl Settings {
 trait Store {
     fn get(&self, i: usize) -> [f64; 3];
     fn add(&mut self, i: usize, c: f64, err: &[f64; 3]);
+    /// What `get(i)` would return after `add(i, c, err)`, without storing:
+    /// the share for the next pixel in scan order is kept in registers,
+    /// which takes a store and a load off the loop's serial chain.
+    fn get_with(&self, i: usize, c: f64, err: &[f64; 3]) -> [f64; 3];
 }
 
 /// `dither_test.m`'s `uint8` image: each share is rounded (half away from
@@ -222,6 +228,11 @@ impl Store for SeedStore {
             p[k] = round_half_away(p[k] as f64 + c * err[k]).clamp(0, 255) as u8;
         }
     }
+    #[inline]
+    fn get_with(&self, i: usize, c: f64, err: &[f64; 3]) -> [f64; 3] {
+        let p = self.0[i];
+        std::array::from_fn(|k| round_half_away(p[k] as f64 + c * err[k]).clamp(0, 255) as f64)
+    }
 }
 
 /// Octave's `round`, half away from zero, without a libm call (on baseline
@@ -233,23 +244,6 @@ fn round_half_away(x: f64) -> i32 {
     let frac = x - t as f64;
     // Branch-free: which way a share rounds is noise, so branches mispredict.
     t + i32::from(frac >= 0.5) - i32::from(frac <= -0.5)
-}
-
-/// The textbook working image: unrounded, clamped only where it is read.
-struct FloatStore(Vec<[f64; 3]>);
-
-impl Store for FloatStore {
-    #[inline]
-    fn get(&self, i: usize) -> [f64; 3] {
-        self.0[i].map(|v| v.clamp(0.0, 255.0))
-    }
-    #[inline]
-    fn add(&mut self, i: usize, c: f64, err: &[f64; 3]) {
-        let p = &mut self.0[i];
-        for k in 0..3 {
-            p[k] += c * err[k];
-        }
-    }
 }
 
 /// Padding around the working image so that every tap lands in the buffer:
@@ -274,60 +268,174 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
         for (i, p) in pixels() {
             buf[i] = p;
         }
-        diffuse(SeedStore(buf), s)
-    } else {
-        let mut buf = vec![[0f64; 3]; len];
-        for (i, p) in pixels() {
-            buf[i] = p.map(f64::from);
+        return diffuse_seed(SeedStore(buf), s);
+    }
+    // Four lanes (the fourth stays 0) so the channel arithmetic vectorises.
+    let mut buf = vec![[0i32; 4]; len];
+    for (i, p) in pixels() {
+        buf[i] = [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0];
+    }
+    match s.distance {
+        Distance::Srgb => {
+            // The palette transposed: one array per channel, one lane per pen,
+            // so the four distances are computed side by side.
+            let t: [[i32; 4]; 3] =
+                std::array::from_fn(|c| std::array::from_fn(|k| s.pens[k][c] as i32 * ONE));
+            diffuse(buf, s, move |v, _| nearest_srgb(v, &t))
         }
-        diffuse(FloatStore(buf), s)
+        d => {
+            let in_space = s.pens.map(|p| d.to_space(p.map(f64::from)));
+            diffuse(buf, s, move |v, _| {
+                colour::nearest(
+                    d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
+                    &in_space,
+                )
+            })
+        }
     }
 }
 
-/// The one loop: quantize each pixel in scan order, then hand its error to
-/// the kernel's taps (or, for ordered methods, perturb it first).
-fn diffuse(mut store: impl Store, s: &Settings) -> Texture {
-    let pal: [[f64; 3]; 4] = s.pens.map(|p| p.map(f64::from));
-    let pens_in_space = pal.map(|p| s.distance.to_space(p));
-    let kernel = s.method.kernel(s.seed);
-    // (row offset in the buffer, column offset, factor); mirrored copy for
-    // right-to-left rows. The factor is the seed's f64 `k/16`, times strength.
-    let taps: Vec<(usize, isize, f64)> = kernel
-        .map(|k| {
-            k.taps()
-                .iter()
-                .map(|t| (t.dy, t.dx, t.weight as f64 / k.divisor as f64 * s.strength))
-                .collect()
-        })
-        .unwrap_or_default();
-    let bayer = s.method.bayer_order().map(bayer_matrix);
-    let amplitude = 255.0 / 3.0 * s.strength;
+/// The textbook working image is fixed point: 1/64 of an 8-bit level.
+/// Integer arithmetic keeps the loop's serial chain (each pixel waits for its
+/// left neighbour's error) short: 1-cycle adds instead of 4-cycle float ones.
+const FRAC_BITS: u32 = 6;
+const ONE: i32 = 1 << FRAC_BITS;
+/// Kernel weights are fractions with 14 bits: `w/div * strength * 2^14`.
+const WEIGHT_BITS: u32 = 14;
+const HALF_WEIGHT: i32 = 1 << (WEIGHT_BITS - 1);
+
+/// Nearest pen by squared sRGB distance in the fixed-point units (exact in
+/// i32: at most 3 * (255*64)^2 < 2^30); ties to the lower pen.
+#[inline]
+fn nearest_srgb(v: [i32; 4], pal_t: &[[i32; 4]; 3]) -> usize {
+    let mut d = [0i32; 4];
+    for c in 0..3 {
+        for k in 0..4 {
+            let e = v[c] - pal_t[c][k];
+            d[k] += e * e;
+        }
+    }
+    // Selects, not branches: the winner is noise when dithering.
+    let (a, da) = if d[1] < d[0] { (1, d[1]) } else { (0, d[0]) };
+    let (b, db) = if d[3] < d[2] { (3, d[3]) } else { (2, d[2]) };
+    if db < da { b } else { a }
+}
+
+/// One share of an error: `err * w / 2^14`, rounded half up.
+#[inline]
+fn share(err: i32, w: i32) -> i32 {
+    (err * w + HALF_WEIGHT) >> WEIGHT_BITS
+}
+
+/// The textbook loop: every kernel, serpentine, strength, Bayer, any pen
+/// chooser. The share for the next pixel in scan order travels in a
+/// register (`carry`), the others go to the buffer; shares landing in the
+/// padding are dropped.
+fn diffuse(
+    mut buf: Vec<[i32; 4]>,
+    s: &Settings,
+    choose: impl Fn([i32; 4], &[[i32; 4]; 4]) -> usize,
+) -> Texture {
+    let pal: [[i32; 4]; 4] = s
+        .pens
+        .map(|p| [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0]);
+    let max = 255 * ONE;
+    let weight =
+        |w: u8, div: u16| ((w as f64 / div as f64 * s.strength) * (1 << WEIGHT_BITS) as f64).round() as i32;
+    let mut next_w = 0;
+    // (buffer offset left to right, right to left, weight)
+    let mut taps: Vec<(isize, isize, i32)> = Vec::new();
+    if let Some(k) = s.method.kernel(false) {
+        for t in k.taps() {
+            if t.dy == 0 && t.dx == 1 {
+                next_w = weight(t.weight, k.divisor);
+            } else {
+                let row = (t.dy * STRIDE) as isize;
+                taps.push((row + t.dx, row - t.dx, weight(t.weight, k.divisor)));
+            }
+        }
+    }
+    // Ordered dithering: the threshold of each matrix cell, in working units.
+    let bayer = s.method.bayer_order().map(|o| {
+        let (n, m) = bayer_matrix(o);
+        let amplitude = 255.0 / 3.0 * s.strength * ONE as f64;
+        let t: Vec<i32> = m
+            .iter()
+            .map(|&v| (amplitude * ((v as f64 + 0.5) / (n * n) as f64 - 0.5)).round() as i32)
+            .collect();
+        (n, t)
+    });
 
     let mut pens = vec![0u8; TEXTURE_W * TEXTURE_H];
     for y in 0..TEXTURE_H {
         let reverse = s.serpentine && y % 2 == 1;
+        let mut carry = [0i32; 4];
         for i in 0..TEXTURE_W {
             let x = if reverse { TEXTURE_W - 1 - i } else { i };
             let idx = y * STRIDE + x + PAD;
-            let mut v = store.get(idx);
-            if let Some((n, m)) = &bayer {
+            let b = buf[idx];
+            let mut v = [0; 4];
+            for k in 0..4 {
+                v[k] = (b[k] + carry[k]).clamp(0, max);
+            }
+            if let Some((n, t)) = &bayer {
                 // n is a power of two: masks, not divisions, in the hot loop.
-                let t = (m[(y & (n - 1)) * n + (x & (n - 1))] as f64 + 0.5) / (n * n) as f64 - 0.5;
-                v = v.map(|c| c + amplitude * t);
+                let dv = t[(y & (n - 1)) * n + (x & (n - 1))];
+                v = [v[0] + dv, v[1] + dv, v[2] + dv, 0];
             }
-            let pen = colour::nearest(s.distance.to_space(v), &pens_in_space);
+            let pen = choose(v, &pal);
             pens[y * TEXTURE_W + x] = pen as u8;
-            if taps.is_empty() {
-                continue;
+            let p = pal[pen];
+            let err = [v[0] - p[0], v[1] - p[1], v[2] - p[2], 0];
+            carry = err.map(|e| share(e, next_w));
+            for &(fwd, rev, w) in &taps {
+                let j = idx.wrapping_add_signed(if reverse { rev } else { fwd });
+                let q = &mut buf[j];
+                for k in 0..4 {
+                    q[k] += share(err[k], w);
+                }
             }
+        }
+    }
+    Texture::from_pens(pens)
+}
+
+/// The `--compat seed` loop: `dither_test.m`'s, over its `uint8` image —
+/// raster order, squared sRGB distance, the script's kernels and f64 factors.
+fn diffuse_seed(mut store: impl Store, s: &Settings) -> Texture {
+    let pal: [[f64; 3]; 4] = s.pens.map(|p| p.map(f64::from));
+    let kernel = s
+        .method
+        .kernel(true)
+        .expect("--compat seed has no ordered dithering");
+    // (row offset, column offset, factor): the script's `k/16` in f64.
+    let mut taps: Vec<(usize, isize, f64)> = kernel
+        .taps()
+        .iter()
+        .map(|t| (t.dy, t.dx, t.weight as f64 / kernel.divisor as f64))
+        .collect();
+    // The share for the next pixel travels in `carry` (see `Store::get_with`).
+    let next_c = match taps.iter().position(|&(dy, dx, _)| dy == 0 && dx == 1) {
+        Some(i) => taps.remove(i).2,
+        None => 0.0,
+    };
+    let mut pens = vec![0u8; TEXTURE_W * TEXTURE_H];
+    for y in 0..TEXTURE_H {
+        let mut carry: Option<[f64; 3]> = None;
+        for x in 0..TEXTURE_W {
+            let idx = y * STRIDE + x + PAD;
+            let v = match carry.take() {
+                Some(err) => store.get_with(idx, next_c, &err),
+                None => store.get(idx),
+            };
+            let pen = colour::nearest(v, &pal);
+            pens[y * TEXTURE_W + x] = pen as u8;
             let err = [v[0] - pal[pen][0], v[1] - pal[pen][1], v[2] - pal[pen][2]];
-            if err == [0.0; 3] {
-                continue;
+            if next_c != 0.0 {
+                carry = Some(err);
             }
             for &(dy, dx, c) in &taps {
-                let dx = if reverse { -dx } else { dx };
-                let j = (idx + dy * STRIDE).wrapping_add_signed(dx);
-                store.add(j, c, &err);
+                store.add((idx + dy * STRIDE).wrapping_add_signed(dx), c, &err);
             }
         }
     }
