@@ -14,7 +14,7 @@ out/preview/start.png:  POSE :=
 out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
 out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 
-.PHONY: all textures map previews clean
+.PHONY: all textures map previews report clean
 all: textures map previews
 
 $(BIN): $(SRC)
@@ -39,5 +39,9 @@ out/preview/%.png: out/arena1.map maps/arena1.textures $(ASSETS) $(BIN)
 	$(BIN) preview --map out/arena1.map --textures maps/arena1.textures $(POSE) \
 	    -o $@ --scale 2 --koala out/preview/$*.koa
 
+# Speed against error (about 30 s; `crazy-tools report --quick` is the CI one).
+report: $(BIN)
+	$(BIN) report -o out/report
+
 clean:
-	rm -rf out/textures out/arena1.* out/preview
+	rm -rf out/textures out/arena1.* out/preview out/report

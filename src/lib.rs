@@ -22,6 +22,7 @@ pub mod map;
 pub mod measure;
 pub mod preview;
 pub mod raycast;
+pub mod report;
 pub mod textures;
 
 pub use error::{Error, Result};

@@ -7,3 +7,4 @@ mod dither;
 mod help;
 mod mapmake;
 mod preview;
+mod report;

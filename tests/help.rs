@@ -6,7 +6,13 @@ use crate::util::Scratch;
 fn readme_contains_the_current_help_of_every_command() {
     let readme = std::fs::read_to_string(crate::util::root().join("README.md")).unwrap();
     let s = Scratch::new("help");
-    for args in [&["-h"][..], &["dither", "-h"], &["mapmake", "-h"]] {
+    for args in [
+        &["-h"][..],
+        &["dither", "-h"],
+        &["mapmake", "-h"],
+        &["preview", "-h"],
+        &["report", "-h"],
+    ] {
         let r = s.run(args);
         r.ok();
         let help = r.stdout();

@@ -5,6 +5,7 @@
 mod dither;
 mod mapmake;
 mod preview;
+mod report;
 
 use clap::{Parser, Subcommand};
 use crazy_tools::Result;
@@ -39,6 +40,8 @@ pub enum Command {
     Mapmake(mapmake::MapmakeArgs),
     /// A frame as Crazy draws it: raycaster + emulated blaster
     Preview(Box<preview::PreviewArgs>),
+    /// Speed against error: dithering and the engine, measured
+    Report(Box<report::ReportArgs>),
 }
 
 /// Parses the command line. Help and version go to stdout with exit 0; a
@@ -91,6 +94,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Dither(a) => dither::run(a, &ctx),
         Command::Mapmake(a) => mapmake::run(a, &ctx),
         Command::Preview(a) => preview::run(*a, &ctx),
+        Command::Report(a) => report::run(*a, &ctx),
     }
 }
 

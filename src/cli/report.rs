@@ -1,0 +1,204 @@
+//! `crazy-tools report`.
+
+use super::Ctx;
+use super::dither::ColourArgs;
+use clap::Args;
+use crazy_tools::dither::source::{self, Alpha, Fit};
+use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
+use crazy_tools::preview::Scene;
+use crazy_tools::report::{self, Input, OutsideResult, plot};
+use crazy_tools::textures::TextureList;
+use crazy_tools::{Error, Result, fsx};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+/// Arguments of `crazy-tools report`.
+#[derive(Debug, Args)]
+#[command(after_help = "Example:\n  crazy-tools report -o out/report/          (make report)")]
+pub struct ReportArgs {
+    /// Output folder: report.md and the plots
+    #[arg(short, long, value_name = "dir", default_value = "out/report")]
+    pub output: PathBuf,
+    /// A smaller run (4 textures, fewer configurations and poses), as CI uses
+    #[arg(long)]
+    pub quick: bool,
+    /// Texture list whose PNGs are the pictures to dither
+    #[arg(long, value_name = "list", default_value = "maps/arena1.textures")]
+    pub textures: PathBuf,
+    /// The map for the engine part: .map, or a text map with --symbols
+    #[arg(long, value_name = "file", default_value = "maps/arena1.txt")]
+    pub map: PathBuf,
+    /// Symbol table of a text --map
+    #[arg(long, value_name = "file", default_value = "maps/arena1.sym")]
+    pub symbols: PathBuf,
+    /// Key file when --map is a .map file [default: the map's name with .key]
+    #[arg(long, value_name = "file")]
+    pub key: Option<PathBuf>,
+    #[command(flatten)]
+    pub colours: ColourArgs,
+    /// Do not run outside tools (ImageMagick) even when installed
+    #[arg(long)]
+    pub no_outside: bool,
+}
+
+fn scene(a: &ReportArgs) -> Result<Scene> {
+    let is_text = a.map.extension().is_some_and(|e| e == "txt");
+    if is_text {
+        let table = SymbolTable::parse(&a.symbols, &fsx::read_text(&a.symbols)?)?;
+        let c = map::compile(
+            &a.map,
+            &fsx::read_text(&a.map)?,
+            &table,
+            CompileOptions::default(),
+        )?;
+        return Ok(Scene {
+            map: c.map,
+            key: c.key,
+            map_path: a.map.clone(),
+            key_path: a.symbols.clone(),
+        });
+    }
+    let key_path = a.key.clone().unwrap_or_else(|| a.map.with_extension("key"));
+    let m = Map::from_file_bytes(&a.map, &fsx::read(&a.map)?, MapSize::default())?;
+    let k = Key::from_file_bytes(&key_path, &fsx::read(&key_path)?)?;
+    Ok(Scene {
+        map: m,
+        key: k,
+        map_path: a.map.clone(),
+        key_path,
+    })
+}
+
+fn machine() -> String {
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    format!(
+        "{cpu}, {cores} cores, {}-{}",
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
+}
+
+/// ImageMagick's `convert`, if the real one is installed.
+fn imagemagick() -> Option<&'static str> {
+    ["magick", "convert"].into_iter().find(|cmd| {
+        Command::new(cmd)
+            .arg("-version")
+            .output()
+            .is_ok_and(|out| String::from_utf8_lossy(&out.stdout).contains("ImageMagick"))
+    })
+}
+
+fn run_imagemagick(
+    cmd: &str,
+    sources: &[(String, image::RgbImage)],
+    pens: &[[u8; 3]; 4],
+) -> Result<OutsideResult> {
+    let dir = tempfile::tempdir().map_err(|e| Error::io(std::env::temp_dir(), e))?;
+    let pal_path = dir.path().join("palette.png");
+    let pal = image::RgbImage::from_fn(4, 1, |x, _| image::Rgb(pens[x as usize]));
+    pal.save(&pal_path).map_err(|e| Error::input(&pal_path, e))?;
+    let mut textures = Vec::new();
+    let start = Instant::now();
+    for (i, (_, img)) in sources.iter().enumerate() {
+        let src = dir.path().join(format!("s{i}.png"));
+        let out = dir.path().join(format!("o{i}.png"));
+        img.save(&src).map_err(|e| Error::input(&src, e))?;
+        let status = Command::new(cmd)
+            .arg(&src)
+            .args(["-dither", "FloydSteinberg", "-remap"])
+            .arg(&pal_path)
+            .arg(&out)
+            .status()
+            .map_err(|e| Error::io(Path::new(cmd), e))?;
+        if !status.success() {
+            return Err(Error::input(&src, format!("{cmd} failed: {status}")));
+        }
+        let got = image::open(&out).map_err(|e| Error::input(&out, e))?.to_rgb8();
+        textures.push(report::snap(&got, pens));
+    }
+    let ms = start.elapsed().as_secs_f64() * 1000.0 / sources.len().max(1) as f64;
+    Ok(OutsideResult {
+        label: format!("imagemagick {cmd} -dither FloydSteinberg -remap (whole process)"),
+        ms_per_picture: ms,
+        textures,
+    })
+}
+
+/// Runs `crazy-tools report`.
+pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
+    let colours = a.colours.colours()?;
+    let pens = colours.map(|c| a.colours.c64_palette.rgb(c));
+    let list = TextureList::read(&a.textures)?;
+    let mut sources = Vec::new();
+    for (n, path) in &list.files {
+        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
+            let img = source::load(path, Fit::Stretch, Alpha::Over(pens[0]))?;
+            let name = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| n.to_string());
+            sources.push((name, img));
+        }
+    }
+    if sources.is_empty() {
+        return Err(Error::input(
+            &a.textures,
+            "the list names no PNG pictures to dither",
+        ));
+    }
+    if a.quick {
+        sources.truncate(4);
+    }
+    let scene = scene(&a)?;
+    scene.check_border()?;
+    let mut outside = Vec::new();
+    let mut notes = Vec::new();
+    match (a.no_outside, imagemagick()) {
+        (true, _) => notes.push("outside tools skipped (`--no-outside`).".to_string()),
+        (false, Some(cmd)) => outside.push(run_imagemagick(cmd, &sources, &pens)?),
+        (false, None) => notes.push(
+            "ImageMagick is not installed: its row is skipped (`apt-get install imagemagick` adds it)."
+                .to_string(),
+        ),
+    }
+    let t = Instant::now();
+    let input = Input {
+        sources,
+        pens,
+        scene,
+        quick: a.quick,
+        outside,
+        notes,
+    };
+    let r = report::run(&input);
+    ctx.note(format_args!("measured in {:.1} s", t.elapsed().as_secs_f64()));
+    let command = format!("crazy-tools report{}", if a.quick { " --quick" } else { "" });
+    let head = r.headline();
+    let files = vec![
+        (
+            a.output.join("report.md"),
+            r.markdown(&machine(), &command).into_bytes(),
+        ),
+        (
+            a.output.join("dither-error-vs-time.png"),
+            plot::error_vs_time(&head, &r.dither)?,
+        ),
+        (
+            a.output.join("dither-shimmer-vs-error.png"),
+            plot::shimmer_vs_error(&head, &r.dither)?,
+        ),
+        (a.output.join("engine-cost.png"), plot::engine_cost(&r.cost)?),
+    ];
+    fsx::write_all(&files)?;
+    ctx.note(format_args!("wrote {}", a.output.join("report.md").display()));
+    Ok(())
+}

@@ -1,0 +1,192 @@
+//! The report's plots, drawn with `plotters` into PNG bytes.
+//!
+//! Labels need a TrueType font; `plotters` is built without system font
+//! lookup (no C libraries), so one is read from the usual places
+//! ([`FONT_PATHS`]) or from `$CRAZY_TOOLS_FONT` and registered once.
+
+use super::{CostPoint, DitherRow, pareto};
+use crate::error::{Error, Result};
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// Where a sans-serif TrueType font is looked for (Debian's
+/// `fonts-dejavu-core` first).
+pub const FONT_PATHS: &[&str] = &[
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+    "/System/Library/Fonts/Supplemental/Arial.ttf",
+];
+
+const W: u32 = 900;
+const H: u32 = 560;
+
+fn font() -> Result<()> {
+    static DONE: OnceLock<std::result::Result<(), String>> = OnceLock::new();
+    DONE.get_or_init(|| {
+        let env = std::env::var("CRAZY_TOOLS_FONT").ok();
+        let candidates = env.iter().map(String::as_str).chain(FONT_PATHS.iter().copied());
+        for p in candidates {
+            if let Ok(bytes) = std::fs::read(p) {
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
+                    return Ok(());
+                }
+            }
+        }
+        Err("no TrueType font for the plot labels: install fonts-dejavu-core or set CRAZY_TOOLS_FONT".into())
+    })
+    .clone()
+    .map_err(|m| Error::input(Path::new(FONT_PATHS[0]), m))
+}
+
+fn png(buf: Vec<u8>) -> Vec<u8> {
+    let img = image::RgbImage::from_raw(W, H, buf).expect("plot buffer size");
+    let mut out = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut out), image::ImageFormat::Png)
+        .expect("PNG encoding into memory");
+    out
+}
+
+fn plot_err(e: impl std::fmt::Display) -> Error {
+    Error::input(Path::new("plot"), format!("drawing the plot failed: {e}"))
+}
+
+/// A scatter of `rows` at (x(r), y(r)), labelled, Pareto front in red.
+fn scatter(
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    rows: &[&DitherRow],
+    all: &[(f64, f64)],
+    x: impl Fn(&DitherRow) -> f64,
+    y: impl Fn(&DitherRow) -> f64,
+) -> Result<Vec<u8>> {
+    font()?;
+    let mut buf = vec![0u8; (W * H * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (W, H)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (x(r), y(r))).collect();
+        let xs = all.iter().chain(&pts).map(|p| p.0);
+        let ys = all.iter().chain(&pts).map(|p| p.1);
+        let (x0, x1) = xs.fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+        let (y0, y1) = ys.fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+        let pad_y = ((y1 - y0) * 0.08).max(1e-3);
+        let front = pareto(&pts);
+        let mut chart = ChartBuilder::on(&root);
+        chart
+            .caption(title, ("sans-serif", 22))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60);
+        let pad_x = ((x1 - x0) * 0.08).max(1e-3);
+        let mut c = chart
+            .build_cartesian_2d(x0 - pad_x..x1 + pad_x * 3.0, y0 - pad_y..y1 + pad_y)
+            .map_err(plot_err)?;
+        c.configure_mesh()
+            .x_desc(xlabel)
+            .y_desc(ylabel)
+            .draw()
+            .map_err(plot_err)?;
+        c.draw_series(
+            all.iter()
+                .map(|&p| Circle::new(p, 2, RGBColor(190, 190, 190).filled())),
+        )
+        .map_err(plot_err)?;
+        for (i, (&p, r)) in pts.iter().zip(rows).enumerate() {
+            let col = if front.contains(&i) { RED } else { BLUE };
+            c.draw_series([Circle::new(p, 5, col.filled())])
+                .map_err(plot_err)?;
+            c.draw_series([Text::new(r.name.clone(), p, ("sans-serif", 14))])
+                .map_err(plot_err)?;
+        }
+        root.present().map_err(plot_err)?;
+    }
+    Ok(png(buf))
+}
+
+/// Blurred error against time per texture, one point per algorithm (grey:
+/// every other configuration); red points are Pareto-best.
+pub fn error_vs_time(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> {
+    // Outside tools are timed as whole processes: off this plot's scale.
+    let rows: Vec<&DitherRow> = rows.iter().copied().filter(|r| !r.outside).collect();
+    let rows = &rows[..];
+    let all: Vec<(f64, f64)> = all
+        .iter()
+        .filter(|r| !r.outside)
+        .map(|r| (r.time_us, r.de_blur))
+        .collect();
+    scatter(
+        "Dithering: blurred error against time (red: Pareto-best)",
+        "µs per 80x160 texture",
+        "mean ΔE_OK x100 after σ=1 blur",
+        rows,
+        &all,
+        |r| r.time_us,
+        |r| r.de_blur,
+    )
+}
+
+/// Shimmer against blurred error, one point per algorithm.
+pub fn shimmer_vs_error(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> {
+    let all: Vec<(f64, f64)> = all.iter().map(|r| (r.shimmer, r.de_blur)).collect();
+    scatter(
+        "Dithering: shimmer against blurred error (red: Pareto-best)",
+        "shimmer: ΔE_OK x100 per height step, beyond the source's",
+        "mean ΔE_OK x100 after σ=1 blur",
+        rows,
+        &all,
+        |r| r.shimmer,
+        |r| r.de_blur,
+    )
+}
+
+/// Frame time against ray steps per frame, one line per map size.
+pub fn engine_cost(points: &[CostPoint]) -> Result<Vec<u8>> {
+    font()?;
+    let mut buf = vec![0u8; (W * H * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (W, H)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        let xmax = points.iter().map(|p| p.steps_per_frame).fold(1.0, f64::max);
+        let ymax = points.iter().map(|p| p.frame_us).fold(1.0, f64::max);
+        let mut c = ChartBuilder::on(&root)
+            .caption(
+                "Engine: time per frame against ray steps (rays only)",
+                ("sans-serif", 22),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..xmax * 1.05, 0.0..ymax * 1.1)
+            .map_err(plot_err)?;
+        c.configure_mesh()
+            .x_desc("ray steps per frame (sum over 160 columns)")
+            .y_desc("µs per frame")
+            .draw()
+            .map_err(plot_err)?;
+        for (side, col) in [(64usize, BLUE), (128, RED)] {
+            let pts: Vec<(f64, f64)> = points
+                .iter()
+                .filter(|p| p.map_side == side)
+                .map(|p| (p.steps_per_frame, p.frame_us))
+                .collect();
+            c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
+                .map_err(plot_err)?
+                .label(format!("{side}x{side} map"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
+            c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled())))
+                .map_err(plot_err)?;
+        }
+        c.configure_series_labels()
+            .background_style(WHITE)
+            .border_style(BLACK)
+            .draw()
+            .map_err(plot_err)?;
+        root.present().map_err(plot_err)?;
+    }
+    Ok(png(buf))
+}

@@ -1,0 +1,135 @@
+//! `crazy-tools report`: the metrics on known cases, and the command.
+
+use crate::util::{Scratch, root};
+use crazy_tools::dither::{Method, Settings, dither};
+use crazy_tools::map::{self, SymbolTable};
+use crazy_tools::measure::compare;
+use crazy_tools::raycast::{Camera, Engine};
+use crazy_tools::report::metrics::{ShimmerSpec, shimmer};
+use crazy_tools::report::random_walk;
+use std::path::Path;
+
+#[test]
+fn a_texture_with_no_dithering_shimmers_no_more_than_its_source() {
+    // A source made of the four pens: nearest reproduces it, and its shimmer
+    // equals the source's exactly (excess 0).
+    let s = Settings {
+        method: Method::Nearest,
+        ..Settings::default()
+    };
+    let src = image::RgbImage::from_fn(80, 160, |x, y| {
+        image::Rgb(s.pens[((x / 5 + y / 7 + x * y / 50) % 4) as usize])
+    });
+    let t = dither(&src, &s);
+    let spec = ShimmerSpec::default();
+    let a = shimmer(|x, y| s.pens[t.pen(x, y) as usize].map(f64::from), spec);
+    let b = shimmer(|x, y| src.get_pixel(x as u32, y as u32).0.map(f64::from), spec);
+    assert!(a > 0.0, "the picture itself does shimmer when scaled");
+    assert_eq!(a - b, 0.0);
+    // A dithered texture of a smooth picture shimmers more than the picture.
+    let smooth = image::RgbImage::from_fn(80, 160, |x, y| image::Rgb([(x * 3) as u8, y as u8, 120]));
+    let fs = dither(&smooth, &Settings::default());
+    let d = shimmer(
+        |x, y| Settings::default().pens[fs.pen(x, y) as usize].map(f64::from),
+        spec,
+    );
+    let s0 = shimmer(|x, y| smooth.get_pixel(x as u32, y as u32).0.map(f64::from), spec);
+    assert!(d > s0 + 1.0, "{d} vs {s0}");
+}
+
+#[test]
+fn the_exact_engine_against_itself_has_no_error() {
+    let text = std::fs::read_to_string(root().join("maps/arena1.txt")).unwrap();
+    let sym = std::fs::read_to_string(root().join("maps/arena1.sym")).unwrap();
+    let table = SymbolTable::parse(Path::new("s"), &sym).unwrap();
+    let m = map::compile(Path::new("m"), &text, &table, Default::default())
+        .unwrap()
+        .map;
+    let poses = random_walk(&m, 300, 3);
+    let e = compare(&m, &poses, &Camera::default(), Engine::Exact, Engine::Exact);
+    assert_eq!(e.columns, 300 * 160);
+    assert_eq!(e.mismatch_share(), 0.0);
+    assert!(e.height_rel.iter().all(|&v| v == 0.0));
+    assert!(e.tex.iter().all(|&v| v == 0));
+}
+
+/// Blanks the timing columns, so two runs can be compared.
+fn without_timings(md: &str) -> String {
+    let mut out = String::new();
+    let mut table = "";
+    for line in md.lines() {
+        if line.starts_with("**Pareto-best**") {
+            // Which points are Pareto-best on time depends on the timings.
+            out.push_str("PARETO\n");
+            continue;
+        }
+        if line.starts_with("| algorithm") {
+            table = "dither";
+        } else if line.starts_with("| engine") {
+            table = "engine";
+        } else if line.starts_with("| map") {
+            table = "cost";
+        } else if !line.starts_with('|') {
+            table = "";
+        }
+        let masked: Vec<&str> = line
+            .split('|')
+            .enumerate()
+            .map(|(i, c)| match (table, i) {
+                ("dither", 4) | ("engine", 2) | ("cost", 4) | ("cost", 5) if !c.contains("---") => "T",
+                _ => c,
+            })
+            .collect();
+        out.push_str(&masked.join("|"));
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
+    let s = Scratch::new("report-quick");
+    let r = root();
+    let args = |out: &str| {
+        vec![
+            "report".to_string(),
+            "--quick".into(),
+            "--no-outside".into(),
+            "-o".into(),
+            out.into(),
+            "--textures".into(),
+            r.join("maps/arena1.textures").display().to_string(),
+            "--map".into(),
+            r.join("maps/arena1.txt").display().to_string(),
+            "--symbols".into(),
+            r.join("maps/arena1.sym").display().to_string(),
+        ]
+    };
+    for out in ["a", "b"] {
+        let a = args(out);
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        s.run(&refs).ok();
+    }
+    let md = String::from_utf8(s.read("a/report.md")).unwrap();
+    for needle in [
+        "## Dithering",
+        "Pareto-best",
+        "| floyd-steinberg | srgb | no |",
+        "## The engine",
+        "| Fixed16 |",
+        "### Cost against work",
+        "| 128x128 | 64 |",
+    ] {
+        assert!(md.contains(needle), "report.md lacks {needle:?}");
+    }
+    for png in [
+        "dither-error-vs-time.png",
+        "dither-shimmer-vs-error.png",
+        "engine-cost.png",
+    ] {
+        let img = image::open(s.path(&format!("a/{png}"))).unwrap();
+        assert_eq!((img.width(), img.height()), (900, 560), "{png}");
+    }
+    let md_b = String::from_utf8(s.read("b/report.md")).unwrap();
+    assert_eq!(without_timings(&md), without_timings(&md_b));
+}
