@@ -67,17 +67,12 @@ impl std::fmt::Display for Fx {
         let neg = self.0 < 0;
         let a = self.0.unsigned_abs() as u64;
         let int = a >> 8;
-        let mut frac = (a & 0xff) * 390_625; // 1/256 = 0.00390625
-        let mut digits = String::new();
-        if frac != 0 {
-            let mut s = format!("{frac:08}");
-            while s.ends_with('0') {
-                s.pop();
-            }
-            digits = format!(".{s}");
-            frac = 0;
-        }
-        let _ = frac;
+        let frac = (a & 0xff) * 390_625; // 1/256 = 0.00390625
+        let digits = if frac == 0 {
+            String::new()
+        } else {
+            format!(".{}", format!("{frac:08}").trim_end_matches('0'))
+        };
         write!(f, "{}{int}{digits}", if neg && a != 0 { "-" } else { "" })
     }
 }

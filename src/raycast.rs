@@ -238,6 +238,16 @@ fn lookup(map: &Map, x: i32, y: i32) -> Option<u8> {
     (x >= 0 && y >= 0 && x < w && y < h).then(|| map.cells[(y * w + x) as usize])
 }
 
+/// §4.4: "textures must be flipped when hitting the left x-edge (dx > 0) or
+/// the upper y-edge (dy < 0)" — both engines use this one rule.
+#[inline]
+fn flipped(side: Side, negx: bool, negy: bool) -> bool {
+    match side {
+        Side::X => !negx,
+        Side::Y => negy,
+    }
+}
+
 /// §4.1.1's lx: distance to the next x edge in 1/256, 0..=256.
 #[inline]
 fn edge_distance(frac: i32, negative: bool) -> u32 {
@@ -302,11 +312,7 @@ pub fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, table: Rec
             p_other + offset
         };
         let frac = (coord & 0xff) as u32;
-        let flip = match side {
-            Side::X => !negx,
-            Side::Y => negy,
-        };
-        let tex = if flip {
+        let tex = if flipped(side, negx, negy) {
             tex_column(256 - frac, TEX_W)
         } else {
             tex_column(frac, TEX_W)
@@ -373,11 +379,7 @@ pub fn cast_exact(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, O
         let num = p_other * d + n * d_other;
         let den = d * 256;
         let rem = num.rem_euclid(den);
-        let flip = match side {
-            Side::X => !negx,
-            Side::Y => negy,
-        };
-        let tex = if flip {
+        let tex = if flipped(side, negx, negy) {
             (den - rem) * TEX_W as i64 / den
         } else {
             rem * TEX_W as i64 / den

@@ -84,7 +84,6 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
                 }
             }
         }
-        warnings.dedup();
     }
     if a.deny_warnings && !warnings.is_empty() {
         return Err(Error::Input {

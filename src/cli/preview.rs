@@ -3,9 +3,9 @@
 use super::Ctx;
 use super::dither::ColourArgs;
 use clap::Args;
+use crazy_tools::c64::BUFFER_1;
 use crazy_tools::c64::koala::koala;
 use crazy_tools::c64::prg::Prg;
-use crazy_tools::c64::{BUFFER_1, TEXTURE_H, TEXTURE_W};
 use crazy_tools::dither::Settings;
 use crazy_tools::fixed::Fx;
 use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
@@ -264,14 +264,12 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     fsx::write_all(&out)?;
     let hits = rays.columns.iter().filter(|c| c.hit.is_some()).count();
     ctx.note(format_args!(
-        "pose ({}, {}) theta {} {:?}: {hits} of 160 columns hit, {} textures ({}x{} each)",
+        "pose ({}, {}) theta {} {:?}: {hits} of 160 columns hit, {} textures loaded",
         pose.x,
         pose.y,
         pose.theta,
         a.engine,
-        needed.len(),
-        TEXTURE_W,
-        TEXTURE_H
+        needed.len()
     ));
     Ok(())
 }

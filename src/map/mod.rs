@@ -291,7 +291,7 @@ pub fn compile(
     for s in &table.symbols {
         key.x[s.value as usize] = s.x_texture;
         key.y[s.value as usize] = s.y_texture;
-        if !map.cells.contains(&s.value) || !map_text.as_bytes().contains(&s.ch) {
+        if !map_text.as_bytes().contains(&s.ch) {
             warnings.push(Warning {
                 msg: format!(
                     "symbol {} (table line {}) is not used in the map",

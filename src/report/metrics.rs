@@ -40,40 +40,31 @@ fn kernel(sigma: f64) -> Vec<f64> {
 }
 
 /// Gaussian blur of σ = `sigma_px` texels across and `2*sigma_px` rows
-/// down, edges mirrored (-1 reads 1), which keeps a pattern's statistics up
-/// to the edge.
+/// down (separable), edges mirrored.
 pub fn blur(g: &Grid, sigma_px: f64) -> Grid {
+    let across = blur_pass(g, &kernel(sigma_px), (1, 0));
+    blur_pass(&across, &kernel(2.0 * sigma_px), (0, 1))
+}
+
+/// One separable pass of `k` along direction `(dx, dy)`, edges mirrored
+/// (-1 reads 1), which keeps a pattern's statistics up to the edge.
+fn blur_pass(g: &Grid, k: &[f64], (dx, dy): (i64, i64)) -> Grid {
     let (w, h) = (TEXTURE_W as i64, TEXTURE_H as i64);
-    let kx = kernel(sigma_px);
-    let ky = kernel(2.0 * sigma_px);
-    let (rx, ry) = ((kx.len() / 2) as i64, (ky.len() / 2) as i64);
+    let r = (k.len() / 2) as i64;
     let mirror = |i: i64, n: i64| -> i64 {
-        let i = if i < 0 { -i } else { i };
+        let i = i.abs();
         if i >= n { (2 * (n - 1) - i).max(0) } else { i }
     };
-    let mut tmp = vec![[0.0; 3]; g.len()];
-    for y in 0..h {
-        for x in 0..w {
-            let mut acc = [0.0; 3];
-            for (i, wt) in kx.iter().enumerate() {
-                let sx = mirror(x + i as i64 - rx, w);
-                let p = g[(y * w + sx) as usize];
-                for k in 0..3 {
-                    acc[k] += wt * p[k];
-                }
-            }
-            tmp[(y * w + x) as usize] = acc;
-        }
-    }
     let mut out = vec![[0.0; 3]; g.len()];
     for y in 0..h {
         for x in 0..w {
             let mut acc = [0.0; 3];
-            for (i, wt) in ky.iter().enumerate() {
-                let sy = mirror(y + i as i64 - ry, h);
-                let p = tmp[(sy * w + x) as usize];
-                for k in 0..3 {
-                    acc[k] += wt * p[k];
+            for (i, wt) in k.iter().enumerate() {
+                let o = i as i64 - r;
+                let (sx, sy) = (mirror(x + o * dx, w), mirror(y + o * dy, h));
+                let p = g[(sy * w + sx) as usize];
+                for c in 0..3 {
+                    acc[c] += wt * p[c];
                 }
             }
             out[(y * w + x) as usize] = acc;
