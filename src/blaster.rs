@@ -174,10 +174,25 @@ pub fn draw_column(bitmap: &mut ScreenBitmap, x: usize, tex: &TextureBank, tex_x
     let col = (tex_x as usize).min(TEXTURE_W - 1);
     let copy = &tex.copies[x & 3][col];
     let (top, n) = line_rows(h);
-    // The column's bytes, one per row: byte_index(x, r) = 8*(x/4) + ROW[r].
     let column = &mut bitmap.bytes[byte_index(x, 0)..];
-    for (&t, &off) in table[top..top + n].iter().zip(&ROW_OFFSET[top..top + n]) {
-        column[off as usize] |= copy[t as usize];
+    // Rows come in character cells of 8, whose bytes are consecutive
+    // (byte_index(x, r) = 8*(x/4) + 320*(r/8) + r%8): whole cells are done 8
+    // bytes at a time with no per-row index arithmetic or bounds checks; the
+    // partial cells at the line's ends row by row.
+    let (first, last) = (top, top + n);
+    let mut r = first;
+    while r < last {
+        if r % 8 == 0 && r + 8 <= last {
+            let cell: &mut [u8; 8] = (&mut column[40 * r..40 * r + 8]).try_into().expect("8 bytes");
+            let rows: &[u8; 8] = table[r..r + 8].try_into().expect("8 rows");
+            for (b, &t) in cell.iter_mut().zip(rows) {
+                *b |= copy[t as usize];
+            }
+            r += 8;
+        } else {
+            column[ROW_OFFSET[r] as usize] |= copy[table[r] as usize];
+            r += 1;
+        }
     }
 }
 
