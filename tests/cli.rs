@@ -8,3 +8,4 @@ mod help;
 mod mapmake;
 mod preview;
 mod report;
+mod robustness;

@@ -6,7 +6,7 @@ use crate::util::{Scratch, golden_bytes, golden_png, root};
 use crazy_tools::blaster::table_height;
 use crazy_tools::c64::bitmap::Texture;
 use crazy_tools::fixed::Fx;
-use crazy_tools::map::{self, Key, Map, SymbolTable};
+use crazy_tools::map::{self, Map, SymbolTable};
 use crazy_tools::measure::{compare, random_poses};
 use crazy_tools::preview::{self, Scene, Textures};
 use crazy_tools::raycast::{
@@ -547,5 +547,4 @@ fn the_binary_map_and_key_render_like_the_text_map() {
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
     s.run(&refs).ok();
     assert_eq!(s.read("bm.prg"), s.read("text.prg"));
-    let _ = Key::default();
 }
