@@ -275,6 +275,50 @@ mod tests {
         assert_eq!(table_height(1023), 750 + 256);
     }
 
+    /// Every height 1..=1023 drawn by the blaster and by the direct renderer:
+    /// identical except where the seed's table quirks change the table, and
+    /// those heights are listed here.
+    #[test]
+    fn blaster_and_direct_renderer_differ_exactly_at_the_quirk_heights() {
+        let mut z = 7u64;
+        let t = Texture::from_pens(
+            (0..12800)
+                .map(|_| {
+                    z = z
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    (z >> 62) as u8
+                })
+                .collect(),
+        );
+        let bank = TextureBank::new(&t);
+        let mut differing = Vec::new();
+        for h in 1..=MAX_HEIGHT {
+            for x in [0usize, 37, 158] {
+                let (mut a, mut b) = (ScreenBitmap::default(), ScreenBitmap::default());
+                draw_column(&mut a, x, &bank, 41, h);
+                draw_column_direct(&mut b, x, &t, 41, h);
+                if a != b {
+                    assert_ne!(table_height(h), h, "h = {h} differs without a quirk");
+                    differing.push(h);
+                    break;
+                }
+            }
+        }
+        // The quirk heights: low byte 239..255 (238's table) and low byte 0
+        // (the next height's table), above 238.
+        let quirks: Vec<u32> = (1..=MAX_HEIGHT).filter(|&h| table_height(h) != h).collect();
+        assert_eq!(quirks.len(), 17 + 3 * 18);
+        assert_eq!(&quirks[..3], &[239, 240, 241]);
+        assert!(quirks.contains(&256) && quirks.contains(&512) && quirks.contains(&768));
+        // Every quirk height differs except six whose substitute table shows
+        // the same 160 rows (750 for 751, 1006 for 1007..1011: scales so
+        // close that no visible row changes).
+        let same = [751, 1007, 1008, 1009, 1010, 1011];
+        let expected: Vec<u32> = quirks.iter().copied().filter(|h| !same.contains(h)).collect();
+        assert_eq!(differing, expected);
+    }
+
     #[test]
     fn pre_shifted_copies_hold_each_pen_in_each_position() {
         let t = Texture::from_pens((0..12800).map(|i| (i % 4) as u8).collect());
