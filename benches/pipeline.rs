@@ -122,7 +122,7 @@ fn bench_preview(c: &mut Criterion) {
     ];
     let mut g = c.benchmark_group("frame (160 rays + blaster into the bitmap)");
     for (name, pose) in poses {
-        for engine in [Engine::Fixed, Engine::Fixed16, Engine::Exact] {
+        for engine in [Engine::Fixed, Engine::Fixed16, Engine::Fixed16Dda, Engine::Exact] {
             let mut bitmap = crazy_tools::c64::bitmap::ScreenBitmap::default();
             g.bench_function(format!("{name}/{engine:?}").to_lowercase(), |b| {
                 b.iter(|| {

@@ -275,6 +275,12 @@ fn hundred_thousand_random_poses_stay_within_the_stated_bounds() {
         assert!(e.tex_mean() <= 4.0, "{engine:?}: {}", e.tex_mean());
         assert!(e.tex_over_one() <= 0.30, "{engine:?}: {}", e.tex_over_one());
     }
+    // The proposal: texture columns from the stepper's state. Measured: mean
+    // 0.33 columns, more than one off in 0.20% of columns.
+    let e = compare(&s.map, &poses, &cam, Engine::Fixed16Dda, Engine::Exact);
+    assert!(e.mismatch_share() <= 0.0025, "{}", e.mismatch_share());
+    assert!(e.tex_mean() <= 0.5, "{}", e.tex_mean());
+    assert!(e.tex_over_one() <= 0.005, "{}", e.tex_over_one());
 }
 
 /// The blaster (pre-shifted copies, height tables, the seed's quirks) against

@@ -116,7 +116,8 @@ fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
         "Pareto-best",
         "| floyd-steinberg | srgb | no |",
         "## The engine",
-        "| Fixed16 |",
+        "| fixed16 |",
+        "| fixed16-dda |",
         "### Cost against work",
         "| 128x128 | 64 |",
     ] {

@@ -62,7 +62,7 @@ pub struct PreviewArgs {
     pub theta: i64,
     #[command(flatten)]
     pub colours: ColourArgs,
-    /// Arithmetic: the seed's fixed point, with 16-bit reciprocals, or exact
+    /// The seed's fixed point, fixed16 (16-bit reciprocals), fixed16-dda, exact
     #[arg(long, value_enum, value_name = "name", default_value_t)]
     pub engine: Engine,
     /// Iteration cap of the ray stepper (the seed's 16)

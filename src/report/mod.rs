@@ -7,7 +7,7 @@
 //!   source, PSNR and mean OKLab ΔE after a σ = 1 multicolor-pixel blur (how
 //!   the eye sees a dither), and [shimmer](metrics::shimmer) in excess of the
 //!   source's. Optionally the same pictures through ImageMagick.
-//! * **The engine** — fixed, fixed16 and exact: time per frame, the error
+//! * **The engine** — fixed, fixed16, fixed16-dda and exact: time per frame, the error
 //!   against exact over the preview's hard cases plus a seeded random walk,
 //!   where the worst cases are, and how the cost grows with rays x steps and
 //!   with map size.
@@ -374,7 +374,7 @@ fn engine_experiment(input: &Input) -> (Vec<EngineRow>, Vec<CostPoint>, usize) {
     }
     let timing_poses: Vec<Pose> = poses.iter().step_by(if q { 8 } else { 2 }).copied().collect();
     let mut rows = Vec::new();
-    for engine in [Engine::Fixed, Engine::Fixed16, Engine::Exact] {
+    for engine in [Engine::Fixed, Engine::Fixed16, Engine::Fixed16Dda, Engine::Exact] {
         let mut bitmap = crate::c64::bitmap::ScreenBitmap::default();
         let mut times = Vec::new();
         for &p in &timing_poses {
@@ -435,6 +435,13 @@ pub fn pareto(points: &[(f64, f64)]) -> Vec<usize> {
             })
         })
         .collect()
+}
+
+fn engine_name(e: Engine) -> String {
+    use clap::ValueEnum;
+    e.to_possible_value()
+        .map(|v| v.get_name().to_string())
+        .unwrap_or_default()
 }
 
 fn distance_name(d: Distance) -> &'static str {
@@ -563,8 +570,8 @@ impl Report {
             let e = &r.error;
             let _ = writeln!(
                 s,
-                "| {:?} | {:.1} | {:.3}% | {:.3}% | {:.2}% | {:.2}% | {:.2} | {} | {} | {:.1}% |",
-                r.engine,
+                "| {} | {:.1} | {:.3}% | {:.3}% | {:.2}% | {:.2}% | {:.2} | {} | {} | {:.1}% |",
+                engine_name(r.engine),
                 r.frame_us,
                 100.0 * e.mismatch_share(),
                 100.0 * e.height_mean(),
@@ -584,8 +591,8 @@ impl Report {
             let e = &r.error;
             let _ = writeln!(
                 s,
-                "* {:?}: worst height at {}; worst texture column at {}; first different square at {}.",
-                r.engine,
+                "* {}: worst height at {}; worst texture column at {}; first different square at {}.",
+                engine_name(r.engine),
                 fmt_worst(&e.worst_height),
                 fmt_worst(&e.worst_tex),
                 fmt_worst(&e.first_mismatch)
