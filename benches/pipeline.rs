@@ -46,6 +46,19 @@ fn bench_dither(c: &mut Criterion) {
     g.finish();
 
     let big = root().join("assets/marble512.png");
+    let big_rgb = image::open(&big).unwrap().to_rgb8();
+    let mut g = c.benchmark_group("resize-512x512-to-80x160");
+    g.bench_function("area-average (ours)", |b| {
+        b.iter(|| source::area_average(black_box(&big_rgb), 80, 160))
+    });
+    g.bench_function("imageops-thumbnail", |b| {
+        b.iter(|| image::imageops::thumbnail(black_box(&big_rgb), 80, 160))
+    });
+    g.finish();
+    let big_bytes = std::fs::read(&big).unwrap();
+    c.bench_function("decode-png-512x512", |b| {
+        b.iter(|| source::decode_png(&big, black_box(&big_bytes)).unwrap())
+    });
     c.bench_function(
         "dither-file-512x512 (read, decode, resize, dither, encode)",
         |b| {

@@ -47,13 +47,19 @@ fn io_reason(e: &io::Error) -> String {
         io::ErrorKind::PermissionDenied => "permission denied".to_string(),
         _ => {
             // io::Error's Display appends "(os error N)"; keep it, it helps.
-            let s = e.to_string();
-            let mut c = s.chars();
-            match c.next() {
-                Some(f) => f.to_lowercase().chain(c).collect(),
-                None => s,
-            }
+            lowercase_first(e)
         }
+    }
+}
+
+/// `e`'s message with its first letter in lower case, as every message of
+/// this crate is ("corrupt PNG: invalid signature").
+pub fn lowercase_first(e: &dyn fmt::Display) -> String {
+    let s = e.to_string();
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_lowercase().chain(c).collect(),
+        None => s,
     }
 }
 

@@ -20,7 +20,10 @@
 //!   right until z fits 8 bits, look `g/z'` up with 16 fractional bits,
 //!   multiply by x'.
 //! * [`mul8`] — the quarter-square multiply, `a*b = f(a+b) - f(a-b)` with
-//!   `f(x) = floor(x²/4)` (C=Hacking #16), exact for 8x8 bits.
+//!   `f(x) = floor(x²/4)` (C=Hacking #16). It is exact (a test checks every
+//!   8x8 pair, and [`mul16`] built from it), so the engine multiplies with
+//!   the host's `*` and gets the same bits the 65816's table multiply would:
+//!   modelling the tables in the ray loop would only cost time.
 
 use std::sync::OnceLock;
 

@@ -9,7 +9,7 @@
 use crate::blaster::{TextureBank, draw_column, draw_column_direct};
 use crate::c64::bitmap::{ScreenBitmap, Texture};
 use crate::error::{Error, Result};
-use crate::map::{Key, Map};
+use crate::map::{CompileOptions, Key, Map, MapSize, SymbolTable};
 use crate::raycast::{Camera, Column, Engine, Pose, Side, cast_frame};
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
@@ -29,6 +29,34 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// Reads a scene: a text map compiled in memory with `symbols` when one
+    /// is given, else a `.map` file and its key (`key`, or the map's name with
+    /// `.key`). The border is not checked here: see [`Scene::check_border`].
+    pub fn load(map: &Path, key: Option<&Path>, symbols: Option<&Path>, size: MapSize) -> Result<Scene> {
+        if let Some(sym) = symbols {
+            let table = SymbolTable::parse(sym, &crate::fsx::read_text(sym)?)?;
+            let text = crate::fsx::read_text(map)?;
+            let opt = CompileOptions {
+                size,
+                allow_open_border: true,
+            };
+            let c = crate::map::compile(map, &text, &table, opt)?;
+            return Ok(Scene {
+                map: c.map,
+                key: c.key,
+                map_path: map.to_path_buf(),
+                key_path: sym.to_path_buf(),
+            });
+        }
+        let key_path = key.map_or_else(|| map.with_extension("key"), Path::to_path_buf);
+        Ok(Scene {
+            map: Map::from_file_bytes(map, &crate::fsx::read(map)?, size)?,
+            key: Key::from_file_bytes(&key_path, &crate::fsx::read(&key_path)?)?,
+            map_path: map.to_path_buf(),
+            key_path,
+        })
+    }
+
     /// The texture number for a hit on `value`'s `side`.
     #[inline]
     pub fn texture_of(&self, value: u8, side: Side) -> u8 {

@@ -29,7 +29,8 @@
 //!    the last step. deltaXY stays within 17 bits signed, as in the seed.
 //! 4. The distance `N + lx` (or `M + ly`) in 8.8, N = squares stepped - 1.
 //! 5. Height `h = g·d/(N + lx)` by [`project`] (shift to 8 bits, `g/z`
-//!    table, fast multiply), an integer number of rows. The seed caps heights
+//!    table, a multiply: the seed's quarter-square one is exact, see
+//!    [`crate::fixed::mul8`]), an integer number of rows. The seed caps heights
 //!    at 1023 ([`MAX_HEIGHT`]).
 //! 6. Texture column (§4.4): `offset = g·d_other/h` by the same projection
 //!    with the *capped* h as the denominator, added to or subtracted from
@@ -44,8 +45,9 @@
 //! off. `fixed16-dda` keeps everything of `fixed16` but reads the hit's
 //! position along the wall from deltaXY, which already holds `t_x - t_y`
 //! (see [`cast_fixed_with`]): measured, the texture column is then more than
-//! one texel off in 0.2% of columns. It costs one 16x16 multiply per ray,
-//! fewer than the projection it replaces.
+//! one texel off in 0.2% of columns. It replaces the second projection by one
+//! multiply; `cargo bench -- frame` measures it no slower (11.2 against
+//! 11.7 µs a frame at the seed's start).
 //!
 //! # The exact engine
 //! The same rays (the fixed engine's 8.8 vectors, read exactly) stepped by an

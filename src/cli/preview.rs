@@ -8,7 +8,7 @@ use crazy_tools::c64::koala::koala;
 use crazy_tools::c64::prg::Prg;
 use crazy_tools::dither::Settings;
 use crazy_tools::fixed::Fx;
-use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
+use crazy_tools::map::MapSize;
 use crazy_tools::preview::{self, Scene, Textures};
 use crazy_tools::raycast::{Camera, Engine, Pose};
 use crazy_tools::textures::TextureList;
@@ -136,33 +136,6 @@ impl PreviewArgs {
         Ok(Pose { x, y, theta })
     }
 
-    fn scene(&self) -> Result<Scene> {
-        if let Some(sym) = &self.symbols {
-            let table = SymbolTable::parse(sym, &fsx::read_text(sym)?)?;
-            let text = fsx::read_text(&self.map)?;
-            let opt = CompileOptions {
-                size: self.size,
-                allow_open_border: true, // checked below, with the preview's message
-            };
-            let c = map::compile(&self.map, &text, &table, opt)?;
-            return Ok(Scene {
-                map: c.map,
-                key: c.key,
-                map_path: self.map.clone(),
-                key_path: sym.clone(),
-            });
-        }
-        let key_path = self.key.clone().unwrap_or_else(|| self.map.with_extension("key"));
-        let map = Map::from_file_bytes(&self.map, &fsx::read(&self.map)?, self.size)?;
-        let key = Key::from_file_bytes(&key_path, &fsx::read(&key_path)?)?;
-        Ok(Scene {
-            map,
-            key,
-            map_path: self.map.clone(),
-            key_path,
-        })
-    }
-
     /// Texture number -> file: the list, then each --texture over it.
     fn texture_files(&self) -> Result<BTreeMap<u8, PathBuf>> {
         let mut files = match &self.textures {
@@ -201,7 +174,7 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     let pal = a.colours.c64_palette;
     let rgb = colours.map(|c| pal.rgb(c));
     let pose = a.pose()?;
-    let scene = a.scene()?;
+    let scene = Scene::load(&a.map, a.key.as_deref(), a.symbols.as_deref(), a.size)?;
     scene.check_border()?;
     scene.check_pose(pose)?;
     let cam = Camera {

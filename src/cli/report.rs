@@ -4,7 +4,7 @@ use super::Ctx;
 use super::dither::ColourArgs;
 use clap::Args;
 use crazy_tools::dither::source::{self, Alpha, Fit};
-use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
+use crazy_tools::map::MapSize;
 use crazy_tools::preview::Scene;
 use crazy_tools::report::{self, Input, OutsideResult, plot};
 use crazy_tools::textures::TextureList;
@@ -40,34 +40,6 @@ pub struct ReportArgs {
     /// Do not run outside tools (ImageMagick) even when installed
     #[arg(long)]
     pub no_outside: bool,
-}
-
-fn scene(a: &ReportArgs) -> Result<Scene> {
-    let is_text = a.map.extension().is_some_and(|e| e == "txt");
-    if is_text {
-        let table = SymbolTable::parse(&a.symbols, &fsx::read_text(&a.symbols)?)?;
-        let c = map::compile(
-            &a.map,
-            &fsx::read_text(&a.map)?,
-            &table,
-            CompileOptions::default(),
-        )?;
-        return Ok(Scene {
-            map: c.map,
-            key: c.key,
-            map_path: a.map.clone(),
-            key_path: a.symbols.clone(),
-        });
-    }
-    let key_path = a.key.clone().unwrap_or_else(|| a.map.with_extension("key"));
-    let m = Map::from_file_bytes(&a.map, &fsx::read(&a.map)?, MapSize::default())?;
-    let k = Key::from_file_bytes(&key_path, &fsx::read(&key_path)?)?;
-    Ok(Scene {
-        map: m,
-        key: k,
-        map_path: a.map.clone(),
-        key_path,
-    })
 }
 
 fn machine() -> String {
@@ -158,7 +130,9 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     if a.quick {
         sources.truncate(4);
     }
-    let scene = scene(&a)?;
+    let is_text = a.map.extension().is_some_and(|e| e == "txt");
+    let symbols = is_text.then_some(a.symbols.as_path());
+    let scene = Scene::load(&a.map, a.key.as_deref(), symbols, MapSize::default())?;
     scene.check_border()?;
     let mut outside = Vec::new();
     let mut notes = Vec::new();

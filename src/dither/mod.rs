@@ -201,22 +201,11 @@ impl Settings {
     }
 }
 
-/// The working image of the diffusion loop: how values are read and how a
-/// share of error is added. One implementation per mode, one loop for both.
-trait Store {
-    fn get(&self, i: usize) -> [f64; 3];
-    fn add(&mut self, i: usize, c: f64, err: &[f64; 3]);
-    /// What `get(i)` would return after `add(i, c, err)`, without storing:
-    /// the share for the next pixel in scan order is kept in registers,
-    /// which takes a store and a load off the loop's serial chain.
-    fn get_with(&self, i: usize, c: f64, err: &[f64; 3]) -> [f64; 3];
-}
-
 /// `dither_test.m`'s `uint8` image: each share is rounded (half away from
 /// zero, as Octave converts) and saturated at once.
 struct SeedStore(Vec<[u8; 3]>);
 
-impl Store for SeedStore {
+impl SeedStore {
     #[inline]
     fn get(&self, i: usize) -> [f64; 3] {
         self.0[i].map(f64::from)
@@ -228,6 +217,9 @@ impl Store for SeedStore {
             p[k] = round_half_away(p[k] as f64 + c * err[k]).clamp(0, 255) as u8;
         }
     }
+    /// What `get(i)` would return after `add(i, c, err)`, without storing:
+    /// the share for the next pixel in scan order is kept in registers,
+    /// which takes a store and a load off the loop's serial chain.
     #[inline]
     fn get_with(&self, i: usize, c: f64, err: &[f64; 3]) -> [f64; 3] {
         let p = self.0[i];
@@ -402,7 +394,7 @@ fn diffuse(
 
 /// The `--compat seed` loop: `dither_test.m`'s, over its `uint8` image —
 /// raster order, squared sRGB distance, the script's kernels and f64 factors.
-fn diffuse_seed(mut store: impl Store, s: &Settings) -> Texture {
+fn diffuse_seed(mut store: SeedStore, s: &Settings) -> Texture {
     let pal: [[f64; 3]; 4] = s.pens.map(|p| p.map(f64::from));
     let kernel = s
         .method
@@ -414,7 +406,7 @@ fn diffuse_seed(mut store: impl Store, s: &Settings) -> Texture {
         .iter()
         .map(|t| (t.dy, t.dx, t.weight as f64 / kernel.divisor as f64))
         .collect();
-    // The share for the next pixel travels in `carry` (see `Store::get_with`).
+    // The share for the next pixel travels in `carry` (see `SeedStore::get_with`).
     let next_c = match taps.iter().position(|&(dy, dx, _)| dy == 0 && dx == 1) {
         Some(i) => taps.remove(i).2,
         None => 0.0,

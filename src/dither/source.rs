@@ -7,7 +7,7 @@
 //! gets through.
 
 use crate::c64::{TEXTURE_H, TEXTURE_W};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, lowercase_first};
 use image::{DynamicImage, GenericImageView, ImageFormat, RgbImage};
 use std::io::Cursor;
 use std::path::Path;
@@ -77,7 +77,7 @@ pub fn decode_png(path: &Path, bytes: &[u8]) -> Result<DynamicImage> {
     };
     let (w, h) = reader(false)
         .into_dimensions()
-        .map_err(|e| Error::input(path, format!("corrupt PNG header: {}", lower(&e))))?;
+        .map_err(|e| Error::input(path, format!("corrupt PNG header: {}", lowercase_first(&e))))?;
     if w > MAX_DIMENSION || h > MAX_DIMENSION {
         return Err(Error::input(
             path,
@@ -95,17 +95,8 @@ pub fn decode_png(path: &Path, bytes: &[u8]) -> Result<DynamicImage> {
                 MAX_DECODE_BYTES >> 20
             ),
         ),
-        e => Error::input(path, format!("corrupt or truncated PNG: {}", lower(&e))),
+        e => Error::input(path, format!("corrupt or truncated PNG: {}", lowercase_first(&e))),
     })
-}
-
-fn lower(e: &dyn std::fmt::Display) -> String {
-    let s = e.to_string();
-    let mut c = s.chars();
-    match c.next() {
-        Some(f) => f.to_lowercase().chain(c).collect(),
-        None => s,
-    }
 }
 
 /// 8-bit sRGB of any decoded PNG: grey is copied to all three channels, a

@@ -16,17 +16,26 @@ pub type Grid = Vec<[f64; 3]>;
 /// PSNR in dB of `a` against `b` (peak 255, all three channels); infinite
 /// for identical pictures.
 pub fn psnr(a: &Grid, b: &Grid) -> f64 {
+    psnr_of(squared_error(a, b), a.len() * 3)
+}
+
+/// Sum of squared channel differences of two pictures of the same size.
+pub fn squared_error(a: &Grid, b: &Grid) -> f64 {
     assert_eq!(a.len(), b.len());
-    let se: f64 = a
-        .iter()
+    a.iter()
         .zip(b)
         .map(|(p, q)| (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>())
-        .sum();
-    let mse = se / (a.len() * 3) as f64;
-    if mse == 0.0 {
+        .sum()
+}
+
+/// PSNR in dB (peak 255) of a squared error summed over `samples` channel
+/// values; infinite for no error. Pooling the error of several pictures
+/// before this step keeps one perfect picture from making the mean infinite.
+pub fn psnr_of(squared_error: f64, samples: usize) -> f64 {
+    if squared_error == 0.0 {
         f64::INFINITY
     } else {
-        10.0 * (255.0f64 * 255.0 / mse).log10()
+        10.0 * (255.0f64 * 255.0 * samples as f64 / squared_error).log10()
     }
 }
 

@@ -28,7 +28,7 @@ use crate::map::{Map, MapSize};
 use crate::measure::{EngineError, Worst, compare};
 use crate::preview::{self, Scene, Textures};
 use crate::raycast::{Camera, Engine, Pose, cast_frame};
-use metrics::{Grid, ShimmerSpec, blur, mean_delta_e, shimmer};
+use metrics::{Grid, ShimmerSpec, blur, mean_delta_e, psnr_of, shimmer, squared_error};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -146,32 +146,18 @@ fn quality(
     spec: ShimmerSpec,
     source_shimmer: &[f64],
 ) -> (f64, f64, f64, f64) {
-    let (mut se, mut se_b, mut n, mut de, mut sh) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut se, mut se_b, mut n, mut de, mut sh) = (0.0, 0.0, 0, 0.0, 0.0);
     for ((src, tex), s0) in sources.iter().zip(textures).zip(source_shimmer) {
         let g = grid_of_texture(tex, pens);
-        let mse = |a: &Grid, b: &Grid| {
-            a.iter()
-                .zip(b)
-                .map(|(p, q)| (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>())
-                .sum::<f64>()
-        };
-        se += mse(src, &g);
+        se += squared_error(src, &g);
         let (bs, bg) = (blur(src, 1.0), blur(&g, 1.0));
-        se_b += mse(&bs, &bg);
+        se_b += squared_error(&bs, &bg);
         de += mean_delta_e(&bs, &bg);
-        n += (src.len() * 3) as f64;
-        let t = tex.clone();
-        sh += shimmer(|x, y| pens[t.pen(x, y) as usize].map(f64::from), spec) - s0;
+        n += src.len() * 3;
+        sh += shimmer(|x, y| pens[tex.pen(x, y) as usize].map(f64::from), spec) - s0;
     }
-    let db = |se: f64| {
-        if se == 0.0 {
-            f64::INFINITY
-        } else {
-            10.0 * (65025.0 * n / se).log10()
-        }
-    };
     let k = sources.len().max(1) as f64;
-    (db(se), db(se_b), de / k, sh / k)
+    (psnr_of(se, n), psnr_of(se_b, n), de / k, sh / k)
 }
 
 /// Runs both experiments.
