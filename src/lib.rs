@@ -10,7 +10,7 @@
 //! 3. `preview` — a frame as Crazy draws it (§2–4).
 //!
 //! The library never prints and never exits; the `crazy-tools` binary turns
-//! its [`Result`](error::Result) into messages and exit codes.
+//! its [`Result`] into messages and exit codes.
 
 pub mod blaster;
 pub mod c64;
