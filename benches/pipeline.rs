@@ -3,7 +3,8 @@
 //! * dither: one 80x160 texture per algorithm (target: under 200 µs each),
 //!   and the whole decode + resize + dither of a 512x512 PNG.
 
-use crazy_tools::dither::{self, Method, Settings, source};
+use crazy_tools::dither::{self, Method, Mode, SeedMethod, Settings, Textbook, source};
+use crazy_tools::io;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;
@@ -13,7 +14,7 @@ fn root() -> &'static Path {
 }
 
 fn bench_dither(c: &mut Criterion) {
-    let src = source::load(
+    let src = io::read_picture(
         &root().join("assets/smiley.png"),
         source::Fit::Stretch,
         source::Alpha::Ignore,
@@ -21,14 +22,11 @@ fn bench_dither(c: &mut Criterion) {
     .unwrap();
     let mut g = c.benchmark_group("dither-80x160");
     for m in Method::ALL {
-        let s = Settings {
-            method: m,
-            ..Settings::default()
-        };
+        let s = Settings::method(m);
         g.bench_function(m.name(), |b| b.iter(|| dither::dither(black_box(&src), &s)));
     }
     let seed = Settings {
-        seed: true,
+        mode: Mode::Seed(SeedMethod::FloydSteinberg),
         ..Settings::default()
     };
     g.bench_function("floyd-steinberg-compat-seed", |b| {
@@ -36,10 +34,13 @@ fn bench_dither(c: &mut Criterion) {
     });
     for d in [dither::Distance::Linear, dither::Distance::Oklab] {
         let s = Settings {
-            distance: d,
+            mode: Mode::Textbook(Textbook {
+                distance: d,
+                ..Textbook::default()
+            }),
             ..Settings::default()
         };
-        g.bench_function(format!("floyd-steinberg-{d:?}").to_lowercase(), |b| {
+        g.bench_function(format!("floyd-steinberg-{d}"), |b| {
             b.iter(|| dither::dither(black_box(&src), &s))
         });
     }
@@ -57,13 +58,13 @@ fn bench_dither(c: &mut Criterion) {
     g.finish();
     let big_bytes = std::fs::read(&big).unwrap();
     c.bench_function("decode-png-512x512", |b| {
-        b.iter(|| source::decode_png(&big, black_box(&big_bytes)).unwrap())
+        b.iter(|| io::decode_png(&big, black_box(&big_bytes)).unwrap())
     });
     c.bench_function(
         "dither-file-512x512 (read, decode, resize, dither, encode)",
         |b| {
             b.iter(|| {
-                let img = source::load(&big, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap();
+                let img = io::read_picture(&big, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap();
                 let t = dither::dither(&img, &Settings::default());
                 black_box(crazy_tools::c64::bitmap::texture_file_bytes(&t))
             })
@@ -88,21 +89,20 @@ fn bench_mapmake(c: &mut Criterion) {
 }
 
 fn bench_preview(c: &mut Criterion) {
-    use crazy_tools::preview::{self, Scene, Textures};
+    use crazy_tools::preview::{self, Textures};
     use crazy_tools::raycast::{Camera, Engine, Pose};
-    let text = std::fs::read_to_string(root().join("maps/arena1.txt")).unwrap();
-    let sym_text = std::fs::read_to_string(root().join("maps/arena1.sym")).unwrap();
-    let table = crazy_tools::map::SymbolTable::parse(Path::new("s"), &sym_text).unwrap();
-    let m = crazy_tools::map::compile(Path::new("m"), &text, &table, Default::default()).unwrap();
-    let scene = Scene {
-        map: m.map,
-        key: m.key,
-        map_path: "m".into(),
-        key_path: "k".into(),
-    };
+    use crazy_tools::scene::Scene;
+    let r = root();
+    let scene = Scene::load(
+        &r.join("maps/arena1.txt"),
+        None,
+        Some(&r.join("maps/arena1.sym")),
+        Default::default(),
+    )
+    .unwrap();
     let mut textures = Textures::default();
     let tex = dither::dither(
-        &source::load(
+        &io::read_picture(
             &root().join("assets/redbrick.png"),
             source::Fit::Stretch,
             source::Alpha::Ignore,
@@ -135,9 +135,9 @@ fn bench_preview(c: &mut Criterion) {
     ];
     let mut g = c.benchmark_group("frame (160 rays + blaster into the bitmap)");
     for (name, pose) in poses {
-        for engine in [Engine::Fixed, Engine::Fixed16, Engine::Fixed16Dda, Engine::Exact] {
+        for engine in Engine::ALL {
             let mut bitmap = crazy_tools::c64::bitmap::ScreenBitmap::default();
-            g.bench_function(format!("{name}/{engine:?}").to_lowercase(), |b| {
+            g.bench_function(format!("{name}/{engine}"), |b| {
                 b.iter(|| {
                     let rays = preview::cast(&scene, black_box(pose), &cam, engine);
                     preview::render_into(&mut bitmap, &rays, &textures);

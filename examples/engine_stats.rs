@@ -2,7 +2,8 @@
 //! `cargo run --release --example engine_stats [poses]`.
 
 use crazy_tools::map::{self, SymbolTable};
-use crazy_tools::measure::{compare, random_poses};
+use crazy_tools::measure::compare;
+use crazy_tools::poses::random_poses;
 use crazy_tools::raycast::{Camera, Engine};
 use std::path::Path;
 

@@ -1,9 +1,11 @@
 //! The one error type of the library.
 //!
 //! Every message names the file it is about and, where the input has one, the
-//! place in it (`line:col` for text, a byte offset for binary files). `main`
-//! prints the message on one line and turns the variant into the exit code:
-//! [`Error::Usage`] is 2, everything else 1.
+//! place in it (`line:col` for text, a byte offset for binary files). The
+//! library has no usage errors: it takes typed values, and the command line
+//! refuses bad options before the library sees them. `crazy-tools` prints
+//! the message on one line and exits 1 (2 for [`Error::SamePens`], which
+//! only options can cause).
 
 use std::fmt;
 use std::io;
@@ -27,18 +29,81 @@ pub enum Error {
     },
     /// A file was read but its contents are wrong; `at` says where, when the
     /// format has positions (`12:7`, `byte 2`).
-    #[error("{}{}: {msg}", .path.display(), at.as_ref().map(|a| format!(":{a}")).unwrap_or_default())]
+    #[error("{}{}: {problem}", .path.display(), at.as_ref().map(|a| format!(":{a}")).unwrap_or_default())]
     Input {
         /// The file.
         path: PathBuf,
         /// A position in the file, already formatted (`line:col`, `byte N`).
         at: Option<String>,
-        /// What is wrong, lowercase, no trailing period.
-        msg: String,
+        /// What is wrong (boxed: the decoder's errors are large, and an
+        /// error is the rare path).
+        #[source]
+        problem: Box<Problem>,
     },
-    /// The command line asks for something that cannot be done (exit code 2).
+    /// Two of the four pens are the same colour.
+    #[error("colours {first} and {second} are the same (#{:02x}{:02x}{:02x}): the four pens must differ", .rgb[0], .rgb[1], .rgb[2])]
+    SamePens {
+        /// The first of the two (1..4).
+        first: usize,
+        /// The second (1..4).
+        second: usize,
+        /// Their colour.
+        rgb: [u8; 3],
+    },
+}
+
+/// What is wrong with an input file: the cases a caller may want to act on
+/// have a variant of their own, the rest are [`Problem::Other`].
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Problem {
+    /// A C64 file of the wrong length.
+    #[error("file is {got} bytes, expected {expected} (2-byte load address ${load:04x} and {} data bytes)", .expected - 2)]
+    WrongLength {
+        /// Its length.
+        got: usize,
+        /// The length it must have, load address included.
+        expected: usize,
+        /// The load address it must have.
+        load: u16,
+    },
+    /// A C64 file with the wrong load address.
+    #[error("load address is ${got:04x}, expected ${expected:04x}")]
+    WrongLoadAddress {
+        /// The one it has.
+        got: u16,
+        /// The one it must have.
+        expected: u16,
+    },
+    /// A text map with the wrong number of lines for its size.
+    #[error("the map has {got} lines, expected {} (a {}x{} map)", .size.h, .size.w, .size.h)]
+    LineCount {
+        /// Lines in the file.
+        got: usize,
+        /// The map size asked for.
+        size: crate::map::MapSize,
+    },
+    /// A map character no symbol stands for.
+    #[error("symbol {} is not in the symbol table", crate::map::symbols::show(*.0))]
+    UnknownSymbol(u8),
+    /// Empty squares on the map's outer ring.
     #[error("{0}")]
-    Usage(String),
+    OpenBorder(crate::map::BorderGaps),
+    /// Texture numbers the walls in view need and no file provides.
+    #[error("the walls in view need texture{} {}, which no file provides", if .0.len() == 1 { "" } else { "s" }, .0.iter().map(u8::to_string).collect::<Vec<_>>().join(", "))]
+    MissingTextures(Vec<u8>),
+    /// A PNG the decoder refused.
+    #[error("{what}: {}", lowercase_first(.source))]
+    Png {
+        /// What part failed ("corrupt PNG header", "corrupt or truncated PNG").
+        what: &'static str,
+        /// The decoder's error.
+        #[source]
+        source: image::ImageError,
+    },
+    /// Anything else, lowercase, no trailing period.
+    #[error("{0}")]
+    Other(String),
 }
 
 fn io_reason(e: &io::Error) -> String {
@@ -74,32 +139,28 @@ impl Error {
 
     /// Wrong contents of `path`, with no position.
     pub fn input(path: impl AsRef<Path>, msg: impl fmt::Display) -> Self {
-        Error::Input {
-            path: path.as_ref().to_path_buf(),
-            at: None,
-            msg: msg.to_string(),
-        }
+        Error::problem(path, None, Problem::Other(msg.to_string()))
     }
 
     /// Wrong contents of `path` at `at` (`line:col`, `byte N`, ...).
     pub fn input_at(path: impl AsRef<Path>, at: impl fmt::Display, msg: impl fmt::Display) -> Self {
+        Error::problem(path, Some(at.to_string()), Problem::Other(msg.to_string()))
+    }
+
+    /// A typed problem with `path`, at `at` when the format has positions.
+    pub fn problem(path: impl AsRef<Path>, at: Option<String>, problem: Problem) -> Self {
         Error::Input {
             path: path.as_ref().to_path_buf(),
-            at: Some(at.to_string()),
-            msg: msg.to_string(),
+            at,
+            problem: Box::new(problem),
         }
     }
 
-    /// A usage error (exit code 2).
-    pub fn usage(msg: impl fmt::Display) -> Self {
-        Error::Usage(msg.to_string())
-    }
-
-    /// The process exit code this error maps to: 2 for usage, 1 otherwise.
-    pub fn exit_code(&self) -> u8 {
+    /// The problem, when this is about an input file's contents.
+    pub fn input_problem(&self) -> Option<&Problem> {
         match self {
-            Error::Usage(_) => 2,
-            _ => 1,
+            Error::Input { problem, .. } => Some(problem.as_ref()),
+            _ => None,
         }
     }
 }
@@ -114,7 +175,18 @@ mod tests {
         assert_eq!(e.to_string(), "maps/a.txt:3:7: unknown symbol 'Q'");
         let e = Error::io("x.png", io::Error::from(io::ErrorKind::NotFound));
         assert_eq!(e.to_string(), "x.png: no such file");
-        assert_eq!(e.exit_code(), 1);
-        assert_eq!(Error::usage("bad").exit_code(), 2);
+        let e = Error::problem(
+            "t.map",
+            Some("byte 1".into()),
+            Problem::WrongLoadAddress {
+                got: 0x8100,
+                expected: 0x8000,
+            },
+        );
+        assert_eq!(
+            e.to_string(),
+            "t.map:byte 1: load address is $8100, expected $8000"
+        );
+        assert!(std::error::Error::source(&e).is_some());
     }
 }

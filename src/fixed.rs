@@ -9,7 +9,7 @@
 //! The tables are what the engine looks things up in, built once with floats
 //! (table *generation* may use floats; the engine itself never does):
 //!
-//! * [`COS`]/[`SIN`] — `64*cos(theta)` for theta 0..63 (§5.3.3:
+//! * [`cos`]/[`sin`] — `64*cos(theta)` for theta 0..63 (§5.3.3:
 //!   `costablo,x ;64*cos(theta)`), so |dir| = 64.0.
 //! * [`recip`] — 1/d by the seed's method (§4.3): shift d right until it fits
 //!   8 bits, look 2^24/d' up in a 256-entry table, shift the result back. The
@@ -37,10 +37,6 @@ pub const ONE: i32 = 256;
 pub struct Fx(pub i32);
 
 impl Fx {
-    /// From raw 1/256 units.
-    pub const fn from_raw(raw: i32) -> Fx {
-        Fx(raw)
-    }
     /// The nearest 8.8 value to `v` (ties away from zero).
     pub fn from_f64(v: f64) -> Fx {
         Fx((v * 256.0).round() as i32)
@@ -98,16 +94,15 @@ fn trig() -> &'static ([i32; ANGLES], [i32; ANGLES]) {
     })
 }
 
-/// `64*cos(theta)` in 8.8 raw units, theta 0..63 (§5.3.3).
-#[allow(non_snake_case)]
-pub fn COS(theta: usize) -> Fx {
-    Fx(trig().0[theta % ANGLES])
+/// `64*cos(theta)` in 8.8 (the seed's `COS` table, §5.3.3), theta taken
+/// modulo 64.
+pub fn cos(theta: u8) -> Fx {
+    Fx(trig().0[theta as usize % ANGLES])
 }
 
-/// `64*sin(theta)` in 8.8 raw units.
-#[allow(non_snake_case)]
-pub fn SIN(theta: usize) -> Fx {
-    Fx(trig().1[theta % ANGLES])
+/// `64*sin(theta)` in 8.8 (the seed's `SIN` table), theta modulo 64.
+pub fn sin(theta: u8) -> Fx {
+    Fx(trig().1[theta as usize % ANGLES])
 }
 
 /// Quarter squares `floor(x²/4)` for x in 0..=510 (C=Hacking #16's two
@@ -220,11 +215,11 @@ mod tests {
 
     #[test]
     fn trig_tables_pin_entries() {
-        assert_eq!((COS(0).raw(), SIN(0).raw()), (16384, 0));
-        assert_eq!((COS(16).raw(), SIN(16).raw()), (0, 16384));
-        assert_eq!((COS(32).raw(), SIN(32).raw()), (-16384, 0));
-        assert_eq!(COS(8).raw(), 11585); // 16384 / sqrt 2
-        assert_eq!(SIN(48).raw(), -16384);
+        assert_eq!((cos(0).raw(), sin(0).raw()), (16384, 0));
+        assert_eq!((cos(16).raw(), sin(16).raw()), (0, 16384));
+        assert_eq!((cos(32).raw(), sin(32).raw()), (-16384, 0));
+        assert_eq!(cos(8).raw(), 11585); // 16384 / sqrt 2
+        assert_eq!(sin(48).raw(), -16384);
     }
 
     #[test]

@@ -17,12 +17,15 @@ pub mod c64;
 pub mod dither;
 pub mod error;
 pub mod fixed;
-pub mod fsx;
+pub mod io;
 pub mod map;
 pub mod measure;
+pub mod named;
+pub mod poses;
 pub mod preview;
 pub mod raycast;
 pub mod report;
+pub mod scene;
 pub mod textures;
 
 pub use error::{Error, Result};

@@ -3,7 +3,7 @@
 //! tests bound and the report prints.
 
 use crate::map::Map;
-use crate::raycast::{Camera, Engine, Pose, Side, cast_frame};
+use crate::raycast::{Camera, Engine, Pose, cast_frame};
 
 /// Where a worst case happened, so it can be looked at.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,7 +108,7 @@ pub fn compare(map: &Map, poses: &[Pose], cam: &Camera, engine: Engine, referenc
                     e.first_mismatch.get_or_insert(here(1.0));
                 }
                 (Some(ha), Some(hb)) => {
-                    if (ha.map_x, ha.map_y, side_no(ha.side)) != (hb.map_x, hb.map_y, side_no(hb.side)) {
+                    if (ha.map_x, ha.map_y, ha.side) != (hb.map_x, hb.map_y, hb.side) {
                         e.different_square += 1;
                         e.first_mismatch.get_or_insert(here(1.0));
                         continue;
@@ -132,39 +132,4 @@ pub fn compare(map: &Map, poses: &[Pose], cam: &Camera, engine: Engine, referenc
     e.height_rel.sort_by(f64::total_cmp);
     e.tex.sort_unstable();
     e
-}
-
-fn side_no(s: Side) -> u8 {
-    match s {
-        Side::X => 0,
-        Side::Y => 1,
-    }
-}
-
-/// `n` poses in free squares of `map`, from a fixed seed: uniformly random
-/// positions (8.8) and thetas, rejecting those inside walls.
-pub fn random_poses(map: &Map, n: usize, seed: u64) -> Vec<Pose> {
-    let mut z = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
-    let mut next = move || {
-        // xorshift64*: tiny, deterministic, good enough to spread poses.
-        z ^= z >> 12;
-        z ^= z << 25;
-        z ^= z >> 27;
-        z.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 16
-    };
-    let (w, h) = (map.size.w as u64, map.size.h as u64);
-    let mut out = Vec::with_capacity(n);
-    while out.len() < n {
-        let x = (next() % (w * 256)) as i32;
-        let y = (next() % (h * 256)) as i32;
-        let theta = (next() % 64) as u8;
-        if map.at((x >> 8) as usize, (y >> 8) as usize) == 0 {
-            out.push(Pose {
-                x: crate::fixed::Fx(x),
-                y: crate::fixed::Fx(y),
-                theta,
-            });
-        }
-    }
-    out
 }

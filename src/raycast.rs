@@ -5,7 +5,7 @@
 //! map: the text's last line is y = 0). Theta 0 looks east, 16 north.
 //!
 //! # The camera (§3, §4.2)
-//! The look direction is `(64cos θ, 64sin θ)` from [`COS`]/[`SIN`]. Column c
+//! The look direction is `(64cos θ, 64sin θ)` from [`cos`]/[`sin`]. Column c
 //! of 160 casts `dir + (c - 80)·cam` where `cam = (dy/128, -dx/128)` (the
 //! seed's `DX128`/`DY128`: an arithmetic shift right by 7, rounding toward
 //! minus infinity), so column 80 looks along `dir` and the edge rays are
@@ -21,7 +21,7 @@
 //!    byte of 0; holding lx as 0..=256 makes it fall out of `N + lx`.)
 //! 2. Reciprocals 1/|dx|, 1/|dy| with 16 fractional bits by [`recip`] (shift
 //!    to 8 bits, table, shift back; saturating at `$ffff` for |d| <= 1.0), or
-//!    [`recip16`] for the seed's proposed 16-bit table ([`Recip::Table16`]).
+//!    [`recip16`] for the seed's proposed 16-bit table (`fixed16`).
 //! 3. `deltaXY = lx·(1/dx) - ly·(1/dy)` (products shifted to 16 fractional
 //!    bits), then at most `max_steps` (16) iterations of §4.3's loop: if
 //!    deltaXY < 0 step x and add 1/dx, else step y and subtract 1/dy — an
@@ -44,7 +44,7 @@
 //! which loses the fraction: a third of columns are more than one texel
 //! off. `fixed16-dda` keeps everything of `fixed16` but reads the hit's
 //! position along the wall from deltaXY, which already holds `t_x - t_y`
-//! (see [`cast_fixed_with`]): measured, the texture column is then more than
+//! (see `cast_fixed`): measured, the texture column is then more than
 //! one texel off in 0.2% of columns. It replaces the second projection by one
 //! multiply; `cargo bench -- frame` measures it no slower (11.2 against
 //! 11.7 µs a frame at the seed's start).
@@ -58,11 +58,11 @@
 //! coordinate with the same flip rule. It is the reference every error is
 //! measured against.
 
-use crate::fixed::{COS, Fx, SIN, project, recip, recip16, tex_column};
+use crate::c64::{SCREEN_W as COLUMNS, TEXTURE_W};
+
+use crate::fixed::{Fx, cos, project, recip, recip16, sin, tex_column};
 use crate::map::Map;
 
-/// Columns on screen (§1: 160 multicolor pixels).
-pub const COLUMNS: usize = 160;
 /// The centre column, which looks along `dir` (§3: `xr = 80`).
 pub const CENTRE: i32 = 80;
 /// The seed's height cap: "heights up to 1023 are permitted" (§4.6).
@@ -74,7 +74,7 @@ pub const DEFAULT_MAX_STEPS: u32 = 16;
 /// (`160 px / tan 32° / |dir| = 256 / 64`).
 pub const DEFAULT_G: u32 = 4;
 /// Texture width (§4.4: "the texture width (80 in Crazy)").
-pub const TEX_W: u32 = 80;
+const TEX_W: u32 = TEXTURE_W as u32;
 
 /// Where the player stands and looks: 8.8 position in map squares, theta
 /// 0..63 (64 steps a turn).
@@ -97,30 +97,28 @@ impl Pose {
     };
 }
 
-/// Which reciprocal table the fixed engine uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Recip {
-    /// The seed's: shift to 8 bits, 256-entry table, shift back.
-    #[default]
-    Table8,
-    /// The seed's proposal: a full 16-bit table ("at the cost of a bank of
-    /// SuperRAM", §4.3).
-    Table16,
+crate::named::named_enum! {
+    /// Which engine computes the frame.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub enum Engine {
+        #[default]
+        Fixed => "fixed", "The seed's 8.8 fixed-point arithmetic, tables and caps";
+        Fixed16 => "fixed16", "The fixed engine with the seed's proposed 16-bit reciprocal table";
+        Fixed16Dda => "fixed16-dda", "Fixed16, with texture columns from the stepper's state (a proposal)";
+        Exact => "exact", "Exact DDA and f64 heights: the reference";
+    }
 }
 
-/// Which engine computes the frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum Engine {
-    /// The seed's 8.8 fixed-point arithmetic, tables and caps.
-    #[default]
-    Fixed,
-    /// The fixed engine with the seed's proposed 16-bit reciprocal table.
-    Fixed16,
-    /// Fixed16, with texture columns from the stepper's state (a proposal).
-    #[value(name = "fixed16-dda")]
-    Fixed16Dda,
-    /// Exact DDA and f64 heights: the reference.
-    Exact,
+impl Engine {
+    /// The fixed engines' reciprocal: the seed's 8-bit table (shift, look
+    /// up, shift back) or its proposed 16-bit one ("at the cost of a bank of
+    /// SuperRAM", §4.3).
+    fn recip(self) -> fn(u32) -> u32 {
+        match self {
+            Engine::Fixed => recip,
+            _ => recip16,
+        }
+    }
 }
 
 /// Camera constants.
@@ -158,7 +156,7 @@ impl Camera {
 
     /// The 8.8 ray of `column` (0..160) for look direction `theta`.
     pub fn ray(&self, theta: u8, column: usize) -> (Fx, Fx) {
-        let (dx, dy) = (COS(theta as usize).raw(), SIN(theta as usize).raw());
+        let (dx, dy) = (cos(theta).raw(), sin(theta).raw());
         let (cx, cy) = self.step(dx, dy);
         let k = column as i32 - CENTRE;
         (Fx(dx + k * cx), Fx(dy + k * cy))
@@ -221,9 +219,7 @@ pub struct Column {
 /// Casts one ray with `engine`.
 pub fn cast(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine) -> (u32, Option<Hit>) {
     match engine {
-        Engine::Fixed => cast_fixed(map, pose, ray, cam, Recip::Table8),
-        Engine::Fixed16 => cast_fixed(map, pose, ray, cam, Recip::Table16),
-        Engine::Fixed16Dda => cast_fixed_with(map, pose, ray, cam, Recip::Table16, true),
+        Engine::Fixed | Engine::Fixed16 | Engine::Fixed16Dda => cast_fixed(map, pose, ray, cam, engine),
         Engine::Exact => cast_exact(map, pose, ray, cam),
     }
 }
@@ -273,35 +269,22 @@ fn edge_distance(frac: i32, negative: bool) -> u32 {
     }
 }
 
-/// The seed's fixed-point ray (see the module docs for each step).
-pub fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, table: Recip) -> (u32, Option<Hit>) {
-    cast_fixed_with(map, pose, ray, cam, table, false)
-}
-
-/// [`cast_fixed`], optionally taking the texture column from the stepper's
-/// state instead of from the height (`dda_texture`, the `fixed16-dda`
-/// engine): at an x-side hit, deltaXY before the last step is `t_x - t_y`, so
-/// the hit lies `-deltaXY·|dy|` short of the next y edge — no division by
-/// the integer height, whose truncation is what costs the seed's method its
-/// texture accuracy. (When |d_other| <= 1.0 its reciprocal saturates and the
-/// seed's method is used; the offset is tiny there anyway.)
-pub fn cast_fixed_with(
-    map: &Map,
-    pose: Pose,
-    ray: (Fx, Fx),
-    cam: &Camera,
-    table: Recip,
-    dda_texture: bool,
-) -> (u32, Option<Hit>) {
+/// The seed's fixed-point ray (see the module docs for each step), with
+/// `engine`'s reciprocal table. `fixed16-dda` takes the texture column from
+/// the stepper's state instead of from the height: at an x-side hit,
+/// deltaXY before the last step is `t_x - t_y`, so the hit lies
+/// `-deltaXY·|dy|` short of the next y edge — no division by the integer
+/// height, whose truncation is what costs the seed's method its texture
+/// accuracy. (When |d_other| <= 1.0 its reciprocal saturates and the seed's
+/// method is used; the offset is tiny there anyway.)
+fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine) -> (u32, Option<Hit>) {
+    let dda_texture = engine == Engine::Fixed16Dda;
     let (dx, dy) = (ray.0.raw(), ray.1.raw());
     let (negx, negy) = (dx < 0, dy < 0);
     let (adx, ady) = (dx.unsigned_abs(), dy.unsigned_abs());
     let lx = edge_distance(pose.x.frac(), negx);
     let ly = edge_distance(pose.y.frac(), negy);
-    let r = match table {
-        Recip::Table8 => recip,
-        Recip::Table16 => recip16,
-    };
+    let r = engine.recip();
     let (invdx, invdy) = (r(adx) as i32, r(ady) as i32);
     // lx (9 bits) times 1/dx (16 fractional bits), back to 16 fractional bits.
     let mut delta = ((lx * invdx as u32) >> 8) as i32 - ((ly * invdy as u32) >> 8) as i32;
@@ -376,7 +359,7 @@ pub fn cast_fixed_with(
 }
 
 /// The exact reference ray (see the module docs).
-pub fn cast_exact(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Option<Hit>) {
+fn cast_exact(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Option<Hit>) {
     let (dx, dy) = (ray.0.raw() as i64, ray.1.raw() as i64);
     let (negx, negy) = (dx < 0, dy < 0);
     let (adx, ady) = (dx.abs(), dy.abs());
@@ -476,7 +459,7 @@ mod tests {
     }
 
     #[test]
-    fn facing_a_wall_one_square_away_gives_g_times_64_rows() {
+    fn facing_a_wall_3_5_squares_away_gives_g_times_64_over_3_5_rows() {
         // Standing at (4.5, 8.0) looking east at the pillar (8, 8): the
         // wall's west face is x = 8, 3.5 squares away: h = 4*64/3.5 = 73.1.
         let m = room();

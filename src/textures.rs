@@ -22,9 +22,9 @@ pub struct TextureList {
 }
 
 impl TextureList {
-    /// Reads and parses the list at `path`.
-    pub fn read(path: &Path) -> Result<TextureList> {
-        let text = crate::fsx::read_text(path)?;
+    /// Parses the list `text`, read from `path`: paths in it are relative
+    /// to `path`'s folder.
+    pub fn parse(path: &Path, text: &str) -> Result<TextureList> {
         let base = path.parent().unwrap_or(Path::new(""));
         let mut files = BTreeMap::new();
         let mut lines_of: BTreeMap<u8, usize> = BTreeMap::new();
@@ -78,20 +78,19 @@ mod tests {
 
     #[test]
     fn parses_and_refuses() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("t.textures");
-        std::fs::write(&p, "# demo\n1 ../assets/a.png\n\n 4  b c.bitmap  # spaces kept\n").unwrap();
-        let l = TextureList::read(&p).unwrap();
-        assert_eq!(l.files[&1], dir.path().join("../assets/a.png"));
-        assert_eq!(l.files[&4], dir.path().join("b c.bitmap"));
+        let dir = Path::new("maps");
+        let p = dir.join("t.textures");
+        let l =
+            TextureList::parse(&p, "# demo\n1 ../assets/a.png\n\n 4  b c.bitmap  # spaces kept\n").unwrap();
+        assert_eq!(l.files[&1], dir.join("../assets/a.png"));
+        assert_eq!(l.files[&4], dir.join("b c.bitmap"));
         for (text, needle) in [
             ("1 a\n1 b\n", "2:1: texture 1 is already given on line 1"),
             ("0 a\n", "outside 1..236"),
             ("x a\n", "'x' is not a texture number"),
             ("7\n", "expected 'NUMBER PATH'"),
         ] {
-            std::fs::write(&p, text).unwrap();
-            let e = TextureList::read(&p).unwrap_err().to_string();
+            let e = TextureList::parse(&p, text).unwrap_err().to_string();
             assert!(e.contains(needle), "{e}");
         }
     }

@@ -430,7 +430,7 @@ fn a_failing_input_in_a_batch_is_named_and_the_others_are_complete() {
 
 mod properties {
     use crazy_tools::c64::bitmap::{Texture, texture_file_bytes};
-    use crazy_tools::dither::{Method, Settings, dither};
+    use crazy_tools::dither::{Method, Mode, SeedMethod, Settings, Textbook, dither};
     use image::RgbImage;
     use proptest::prelude::*;
 
@@ -458,7 +458,11 @@ mod properties {
         #[test]
         fn every_output_is_6402_bytes_with_the_right_half_zero(img in image_strategy(), m in 0usize..12, seed in any::<bool>(), serp in any::<bool>()) {
             let method = Method::ALL[m];
-            let s = Settings { method, seed: seed && method.in_seed(), serpentine: serp && !(seed && method.in_seed()), ..Settings::default() };
+            let mode = match SeedMethod::of(method) {
+                Some(sm) if seed => Mode::Seed(sm),
+                _ => Mode::Textbook(Textbook { method, serpentine: serp, ..Textbook::default() }),
+            };
+            let s = Settings { mode, ..Settings::default() };
             let bytes = texture_file_bytes(&dither(&img, &s));
             prop_assert_eq!(bytes.len(), 6402);
             prop_assert_eq!(&bytes[..2], &[0x00, 0x80]);
@@ -472,7 +476,7 @@ mod properties {
 
         #[test]
         fn nearest_reproduces_an_image_made_of_the_four_colours(img in image_strategy()) {
-            let s = Settings { method: Method::Nearest, ..Settings::default() };
+            let s = Settings::method(Method::Nearest);
             let pens: Vec<u8> = img.pixels().map(|p| p.0[0] % 4).collect();
             let made = RgbImage::from_fn(80, 160, |x, y| image::Rgb(s.pens[pens[(y * 80 + x) as usize] as usize]));
             let t = dither(&made, &s);

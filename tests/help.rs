@@ -32,3 +32,88 @@ fn help_and_version_exit_0_and_usage_errors_exit_2() {
     s.run(&["dither"]).fails(2, &["required"]);
     s.run(&["frobnicate"]).fails(2, &["frobnicate"]);
 }
+
+/// Every structured option checks its value while the command line is
+/// parsed: a bad value is a usage error (exit 2) naming the option and the
+/// value, never an input file, and nothing is read or written.
+#[test]
+fn bad_option_values_are_usage_errors_that_name_the_option() {
+    let s = Scratch::new("option-values");
+    let map = crate::util::root().join("maps/arena1.txt").display().to_string();
+    let sym = crate::util::root().join("maps/arena1.sym").display().to_string();
+    let preview = |extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = ["preview", "--map", &map, "--symbols", &sym, "-o", "f.png"]
+            .iter()
+            .map(|a| a.to_string())
+            .collect();
+        v.extend(extra.iter().map(|a| a.to_string()));
+        v
+    };
+    let dither = |extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = ["dither", "in.png", "-o", "out.bitmap"]
+            .iter()
+            .map(|a| a.to_string())
+            .collect();
+        v.extend(extra.iter().map(|a| a.to_string()));
+        v
+    };
+    let cases: Vec<(Vec<String>, &[&str])> = vec![
+        (preview(&["--theta", "70"]), &["--theta 70: out of range 0..63"]),
+        (preview(&["--theta", "-1"]), &["--theta -1: out of range 0..63"]),
+        (
+            preview(&["--theta", "east"]),
+            &["--theta east: not a whole number"],
+        ),
+        (preview(&["--pos", "2"]), &["--pos 2: not X,Y"]),
+        (preview(&["--pos", "2,x"]), &["--pos 2,x: 'x' is not a number"]),
+        (
+            preview(&["--raw-pos", "512,70000"]),
+            &["--raw-pos 512,70000: '70000' is not an integer 0..65535"],
+        ),
+        (preview(&["--raw-pos", "-1,3"]), &["--raw-pos -1,3"]),
+        (
+            preview(&["--texture", "300=a.png"]),
+            &["--texture 300=a.png: the number must be 1..236"],
+        ),
+        (preview(&["--texture", "a.png"]), &["--texture a.png: not N=PATH"]),
+        (
+            preview(&["--fov", "200"]),
+            &["--fov 200: out of range 10..150 degrees"],
+        ),
+        (
+            preview(&["--size", "2x64"]),
+            &["--size", "map sides are 3..128 squares, not 2"],
+        ),
+        (
+            preview(&["--colors", "black,red"]),
+            &["--colors black,red: needs exactly four colours, got 2"],
+        ),
+        (
+            dither(&["--colors", "black,mauve,blue,red"]),
+            &["--colors", "unknown colour 'mauve'"],
+        ),
+        (
+            dither(&["--rgb", "000000,c0311d,000096,zzzzzz"]),
+            &["--rgb", "'zzzzzz' is not a colour"],
+        ),
+        (
+            dither(&["--strength", "1.5"]),
+            &["--strength 1.5: out of range 0..1"],
+        ),
+        (
+            dither(&["--strength", "lots"]),
+            &["--strength lots: not a number"],
+        ),
+    ];
+    for (args, needles) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let r = s.run(&args);
+        r.fails(2, needles);
+        assert!(
+            !r.stderr().contains("arena1"),
+            "names an input file: {}",
+            r.stderr()
+        );
+    }
+    assert!(crate::util::walk(&s.dir).is_empty(), "{}", s.listing());
+}

@@ -3,29 +3,39 @@
 //! error of issue 4. Each bound is stated where it is asserted.
 
 use crate::util::{Scratch, golden_bytes, golden_png, root};
-use crazy_tools::blaster::table_height;
-use crazy_tools::c64::bitmap::Texture;
+use crazy_tools::blaster::{draw_column_direct, table_height};
+use crazy_tools::c64::bitmap::{ScreenBitmap, Texture};
 use crazy_tools::fixed::Fx;
-use crazy_tools::map::{self, Map, SymbolTable};
-use crazy_tools::measure::{compare, random_poses};
-use crazy_tools::preview::{self, Scene, Textures};
-use crazy_tools::raycast::{
-    Camera, Engine, MAX_HEIGHT, Pose, Recip, Side, cast_exact, cast_fixed, cast_frame,
-};
-use std::path::Path;
+use crazy_tools::map::Map;
+use crazy_tools::measure::compare;
+use crazy_tools::poses::random_poses;
+use crazy_tools::preview::{self, Ray, Textures};
+use crazy_tools::raycast::{Camera, Engine, MAX_HEIGHT, Pose, Side, cast, cast_frame};
+use crazy_tools::scene::Scene;
 
 fn demo() -> Scene {
     let r = root();
-    let text = std::fs::read_to_string(r.join("maps/arena1.txt")).unwrap();
-    let sym = std::fs::read_to_string(r.join("maps/arena1.sym")).unwrap();
-    let table = SymbolTable::parse(Path::new("arena1.sym"), &sym).unwrap();
-    let c = map::compile(Path::new("arena1.txt"), &text, &table, Default::default()).unwrap();
-    Scene {
-        map: c.map,
-        key: c.key,
-        map_path: "arena1.txt".into(),
-        key_path: "arena1.sym".into(),
+    Scene::load(
+        &r.join("maps/arena1.txt"),
+        None,
+        Some(&r.join("maps/arena1.sym")),
+        Default::default(),
+    )
+    .unwrap()
+}
+
+/// The test oracle for the blaster: every pixel computed from the hit and
+/// the texture, no tables.
+fn render_direct(rays: &[Ray], textures: &Textures) -> ScreenBitmap {
+    let mut bitmap = ScreenBitmap::default();
+    for r in rays {
+        if let Some(w) = r.wall
+            && let Some(tex) = textures.get(w.texture)
+        {
+            draw_column_direct(&mut bitmap, r.column, tex, w.hit.tex_x, w.hit.drawn_height);
+        }
     }
+    bitmap
 }
 
 fn pose(x: f64, y: f64, theta: u8) -> Pose {
@@ -42,12 +52,12 @@ fn height_ok(h: f64, exact: f64) -> bool {
     (h - exact).abs() <= 1.0 + exact / 100.0
 }
 
-/// Casts column `c` with both engines and checks they hit the same square
-/// and side, with heights within the bound. Returns the two hits.
+/// Casts column `c` with both engines and says whether they hit the same
+/// square and side, with heights within the bound.
 fn agree(m: &Map, p: Pose, c: usize, cam: &Camera) -> bool {
     let ray = cam.ray(p.theta, c);
-    let (_, a) = cast_fixed(m, p, ray, cam, Recip::Table8);
-    let (_, b) = cast_exact(m, p, ray, cam);
+    let (_, a) = cast(m, p, ray, cam, Engine::Fixed);
+    let (_, b) = cast(m, p, ray, cam, Engine::Exact);
     match (a, b) {
         (None, None) => true,
         (Some(a), Some(b)) => {
@@ -125,15 +135,15 @@ fn a_position_on_a_wall_face_looking_away_and_towards_it() {
     let cam = Camera::default();
     let p = pose(1.0, 2.5, 32);
     s.check_pose(p).unwrap();
-    let (_, e) = cast_exact(&s.map, p, cam.ray(32, 80), &cam);
-    let (_, f) = cast_fixed(&s.map, p, cam.ray(32, 80), &cam, Recip::Table8);
+    let (_, e) = cast(&s.map, p, cam.ray(32, 80), &cam, Engine::Exact);
+    let (_, f) = cast(&s.map, p, cam.ray(32, 80), &cam, Engine::Fixed);
     let (e, f) = (e.unwrap(), f.unwrap());
     assert_eq!((e.map_x, f.map_x, e.side, f.side), (0, 0, Side::X, Side::X));
     assert!(e.height.is_infinite());
     assert_eq!((e.drawn_height, f.drawn_height), (MAX_HEIGHT, MAX_HEIGHT));
     // Looking east from there the first x edge is a whole square away (lx = 1.0).
-    let (_, f) = cast_fixed(&s.map, pose(1.0, 2.5, 0), cam.ray(0, 80), &cam, Recip::Table8);
-    let (_, e) = cast_exact(&s.map, pose(1.0, 2.5, 0), cam.ray(0, 80), &cam);
+    let (_, f) = cast(&s.map, pose(1.0, 2.5, 0), cam.ray(0, 80), &cam, Engine::Fixed);
+    let (_, e) = cast(&s.map, pose(1.0, 2.5, 0), cam.ray(0, 80), &cam, Engine::Exact);
     assert_eq!(f.unwrap().map_x, e.unwrap().map_x);
 }
 
@@ -310,13 +320,14 @@ fn blaster_matches_the_direct_renderer_except_where_the_quirks_apply() {
     for p in poses {
         let rays = preview::cast(&s, p, &cam, Engine::Fixed);
         let a = preview::render(&rays, &textures);
-        let b = preview::render_direct(&rays, &textures);
-        for c in &rays.columns {
+        let b = render_direct(&rays, &textures);
+        for c in &rays {
             let x = c.column;
             let differs = (0..200).any(|r| a.pen(x, r) != b.pen(x, r));
-            let quirk = c
-                .hit
-                .is_some_and(|h| table_height(h.drawn_height) != h.drawn_height && h.drawn_height > 0);
+            let quirk = c.wall.is_some_and(|w| {
+                let h = w.hit.drawn_height;
+                table_height(h) != h && h > 0
+            });
             if quirk {
                 quirk_columns += 1;
                 differing_quirk_columns += usize::from(differs);
@@ -324,7 +335,7 @@ fn blaster_matches_the_direct_renderer_except_where_the_quirks_apply() {
                 assert!(
                     !differs,
                     "{p:?} column {x}: blaster and direct renderer differ, hit {:?}",
-                    c.hit
+                    c.wall
                 );
             }
         }
@@ -441,11 +452,6 @@ fn errors_are_one_line_exit_1_and_write_nothing() {
         ),
         (&["--pos", "70,3", "-o", "f.png"], &["outside the 64x64 map"]),
         (&["--pos", "-1,3", "-o", "f.png"], &["outside"]),
-        (
-            &["--theta", "64", "-o", "f.png"],
-            &["--theta 64 is out of range 0..63"],
-        ),
-        (&["--theta", "-1", "-o", "f.png"], &["out of range"]),
     ];
     for (extra, needles) in cases {
         run(&s, extra).fails(1, needles);

@@ -4,19 +4,16 @@ use crate::util::{Scratch, root};
 use crazy_tools::dither::{Method, Settings, dither};
 use crazy_tools::map::{self, SymbolTable};
 use crazy_tools::measure::compare;
+use crazy_tools::poses::random_walk;
 use crazy_tools::raycast::{Camera, Engine};
 use crazy_tools::report::metrics::{ShimmerSpec, shimmer};
-use crazy_tools::report::random_walk;
 use std::path::Path;
 
 #[test]
 fn a_texture_with_no_dithering_shimmers_no_more_than_its_source() {
     // A source made of the four pens: nearest reproduces it, and its shimmer
     // equals the source's exactly (excess 0).
-    let s = Settings {
-        method: Method::Nearest,
-        ..Settings::default()
-    };
+    let s = Settings::method(Method::Nearest);
     let src = image::RgbImage::from_fn(80, 160, |x, y| {
         image::Rgb(s.pens[((x / 5 + y / 7 + x * y / 50) % 4) as usize])
     });

@@ -37,15 +37,14 @@ proptest! {
     fn pngs_of_any_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
         let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
         png.extend(&bytes);
-        let _ = crazy_tools::dither::source::decode_png(Path::new("x.png"), &png);
-        let _ = crazy_tools::dither::source::decode_png(Path::new("x.png"), &bytes);
+        let _ = crazy_tools::io::decode_png(Path::new("x.png"), &png);
+        let _ = crazy_tools::io::decode_png(Path::new("x.png"), &bytes);
     }
 }
 
 #[test]
 fn texture_lists_of_odd_text_never_panic() {
-    let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("t");
+    let p = Path::new("t");
     for text in [
         "",
         "\n\n",
@@ -58,7 +57,6 @@ fn texture_lists_of_odd_text_never_panic() {
         "1\ta",
         "1 a # b\n2 c",
     ] {
-        std::fs::write(&p, text).unwrap();
-        let _ = TextureList::read(&p);
+        let _ = TextureList::parse(p, text);
     }
 }

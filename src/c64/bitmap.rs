@@ -113,6 +113,13 @@ impl Texture {
         Texture { pens }
     }
 
+    /// Parses a `.bitmap` texture file's bytes (read from `path`, named in
+    /// errors): load address `$8000`, then 6400 bytes.
+    pub fn from_file_bytes(path: &std::path::Path, bytes: &[u8]) -> crate::Result<Texture> {
+        let prg = super::prg::Prg::parse_exact(path, bytes, super::TEXTURE_LOAD, TEXTURE_BITMAP_BYTES)?;
+        Ok(Texture::from_bitmap_bytes(&prg.data))
+    }
+
     /// What the texture looks like: 160x160 RGB, each multicolor pixel two
     /// pixels wide, in the given colours for pens 0..3.
     pub fn to_rgb(&self, colours: &[[u8; 3]; 4]) -> image::RgbImage {
@@ -166,13 +173,6 @@ impl ScreenBitmap {
             image::Rgb(colours[self.pen(px, py) as usize])
         })
     }
-}
-
-/// Reads a `.bitmap` texture file: load address `$8000`, 6400 bytes.
-pub fn read_texture_file(path: &std::path::Path) -> crate::Result<Texture> {
-    let bytes = crate::fsx::read(path)?;
-    let prg = super::prg::Prg::parse_exact(path, &bytes, super::TEXTURE_LOAD, TEXTURE_BITMAP_BYTES)?;
-    Ok(Texture::from_bitmap_bytes(&prg.data))
 }
 
 /// The bytes of a `.bitmap` texture file.

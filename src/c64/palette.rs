@@ -104,13 +104,14 @@ impl fmt::Display for Colour {
     }
 }
 
-/// A published set of RGB values for the 16 colours.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum C64Palette {
-    /// Pepto 2017, measured on real PAL machines (the default).
-    Colodore,
-    /// Pepto 2001, "Calculating the color palette of the VIC II".
-    Pepto,
+crate::named::named_enum! {
+    /// A published set of RGB values for the 16 colours.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub enum C64Palette {
+        #[default]
+        Colodore => "colodore", "Pepto 2017, measured on real PAL machines (the default)";
+        Pepto => "pepto", "Pepto 2001, \"Calculating the color palette of the VIC II\"";
+    }
 }
 
 impl C64Palette {

@@ -2,7 +2,7 @@
 //! that go there. Every file crazy-tools writes (`.bitmap`, `.map`, `.key`,
 //! `.koa`, `.prg`) is one of these.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Problem, Result};
 use std::path::Path;
 
 /// A memory image and the address its first byte loads to.
@@ -33,23 +33,23 @@ impl Prg {
     pub fn parse_exact(path: &Path, bytes: &[u8], load: u16, len: usize) -> Result<Prg> {
         if bytes.len() != len + 2 {
             let at = bytes.len().min(len + 2);
-            return Err(Error::input_at(
+            return Err(Error::problem(
                 path,
-                format!("byte {at}"),
-                format!(
-                    "file is {} bytes, expected {} (2-byte load address ${load:04x} and {len} data bytes)",
-                    bytes.len(),
-                    len + 2
-                ),
+                Some(format!("byte {at}")),
+                Problem::WrongLength {
+                    got: bytes.len(),
+                    expected: len + 2,
+                    load,
+                },
             ));
         }
         let got = u16::from_le_bytes([bytes[0], bytes[1]]);
         if got != load {
             let at = if bytes[0] != load.to_le_bytes()[0] { 0 } else { 1 };
-            return Err(Error::input_at(
+            return Err(Error::problem(
                 path,
-                format!("byte {at}"),
-                format!("load address is ${got:04x}, expected ${load:04x}"),
+                Some(format!("byte {at}")),
+                Problem::WrongLoadAddress { got, expected: load },
             ));
         }
         Ok(Prg::new(load, bytes[2..].to_vec()))

@@ -1,14 +1,13 @@
 //! `crazy-tools dither`.
 
-use super::Ctx;
+use super::args::{ColourArgs, choice, rgb_list, strength};
+use super::{Ctx, Result, usage};
 use clap::{Args, ValueEnum};
-use crazy_tools::c64::bitmap::{read_texture_file, texture_file_bytes};
-use crazy_tools::c64::palette::{
-    C64Palette, CRAZY_COLOURS, Colour, Rgb, SEED_GENERAL_COLORMAP, parse_hex_rgb,
-};
-use crazy_tools::dither::source::{self, Alpha, Fit};
-use crazy_tools::dither::{self as dith, Distance, Method, Settings};
-use crazy_tools::{Error, Result, fsx};
+use crazy_tools::c64::bitmap::texture_file_bytes;
+use crazy_tools::c64::palette::{Rgb, SEED_GENERAL_COLORMAP};
+use crazy_tools::dither::source::{Alpha, Fit};
+use crazy_tools::dither::{self as dith, Distance, Method, Mode, SeedMethod, Settings, Strength, Textbook};
+use crazy_tools::io::{self, encode_png};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -28,44 +27,6 @@ pub enum Compat {
     Seed,
 }
 
-/// The four colours, by C64 colour names or numbers.
-#[derive(Debug, Args)]
-pub struct ColourArgs {
-    /// Four C64 colours for bit pairs 00,01,10,11 [default: black,red,blue,light-grey]
-    #[arg(long, value_name = "list")]
-    pub colors: Option<String>,
-    /// RGB values of the C64 colours
-    #[arg(long, value_enum, value_name = "name", default_value_t = C64Palette::Colodore)]
-    pub c64_palette: C64Palette,
-}
-
-impl ColourArgs {
-    /// The four colours given (or Crazy's default).
-    pub fn colours(&self) -> Result<[Colour; 4]> {
-        let Some(list) = &self.colors else {
-            return Ok(CRAZY_COLOURS);
-        };
-        let parts: Vec<&str> = list.split(',').collect();
-        if parts.len() != 4 {
-            return Err(Error::usage(format!(
-                "--colors needs exactly four colours, got {}: '{list}'",
-                parts.len()
-            )));
-        }
-        let mut out = [Colour::BLACK; 4];
-        for (o, p) in out.iter_mut().zip(parts) {
-            *o = Colour::parse(p).ok_or_else(|| {
-                Error::usage(format!(
-                    "unknown colour '{}' in --colors (names: {}; or a number 0..15)",
-                    p.trim(),
-                    Colour::all_names()
-                ))
-            })?;
-        }
-        Ok(out)
-    }
-}
-
 /// Arguments of `crazy-tools dither`.
 #[derive(Debug, Args)]
 #[command(after_help = DITHER_HELP)]
@@ -77,24 +38,24 @@ pub struct DitherArgs {
     #[arg(short, long, value_name = "path")]
     pub output: PathBuf,
     /// Dithering algorithm
-    #[arg(short, long, value_enum, value_name = "name", default_value_t)]
+    #[arg(short, long, value_parser = choice::<Method>(), value_name = "name", default_value_t)]
     pub algorithm: Method,
     #[command(flatten)]
     pub colours: ColourArgs,
     /// Four explicit sRGB colours instead: rrggbb,rrggbb,rrggbb,rrggbb
-    #[arg(long, value_name = "list", conflicts_with = "colors")]
-    pub rgb: Option<String>,
+    #[arg(long, value_name = "list", conflicts_with = "colors", value_parser = rgb_list)]
+    pub rgb: Option<[Rgb; 4]>,
     /// Colour distance that picks the nearest pen
-    #[arg(long, value_enum, value_name = "space", default_value_t, long_help = DISTANCE_HELP)]
+    #[arg(long, value_parser = choice::<Distance>(), value_name = "space", default_value_t, long_help = DISTANCE_HELP)]
     pub distance: Distance,
     /// Scan odd rows right to left (mirrored kernel)
     #[arg(long)]
     pub serpentine: bool,
     /// Fraction of the error diffused, 0..1
-    #[arg(long, value_name = "f", default_value_t = 1.0, allow_negative_numbers = true)]
-    pub strength: f64,
+    #[arg(long, value_name = "f", default_value = "1", allow_negative_numbers = true, value_parser = strength)]
+    pub strength: Strength,
     /// How a picture that is not 80x160 is resized
-    #[arg(long, value_enum, value_name = "how", default_value_t)]
+    #[arg(long, value_parser = choice::<Fit>(), value_name = "how", default_value_t)]
     pub fit: Fit,
     /// Reproduce a reference implementation exactly
     #[arg(long, value_enum, value_name = "mode", long_help = COMPAT_HELP)]
@@ -123,45 +84,42 @@ general colormap 000000,c0311d,000096,bbbbbb unless colours are given. Only
 floyd-steinberg, sierra-lite, stucki and nearest exist in this mode.";
 
 impl DitherArgs {
-    fn pens(&self, seed: bool) -> Result<[Rgb; 4]> {
-        if let Some(list) = &self.rgb {
-            let parts: Vec<&str> = list.split(',').collect();
-            if parts.len() != 4 {
-                return Err(Error::usage(format!(
-                    "--rgb needs exactly four colours, got {}: '{list}'",
-                    parts.len()
-                )));
-            }
-            let mut out = [[0u8; 3]; 4];
-            for (o, p) in out.iter_mut().zip(parts) {
-                *o = parse_hex_rgb(p).ok_or_else(|| {
-                    Error::usage(format!(
-                        "'{}' in --rgb is not a colour (write rrggbb in hex)",
-                        p.trim()
-                    ))
-                })?;
-            }
-            return Ok(out);
+    fn pens(&self, seed: bool) -> [Rgb; 4] {
+        if let Some(rgb) = self.rgb {
+            rgb
+        } else if seed && self.colours.colors.is_none() {
+            SEED_GENERAL_COLORMAP
+        } else {
+            self.colours.rgb()
         }
-        if seed && self.colours.colors.is_none() {
-            return Ok(SEED_GENERAL_COLORMAP);
-        }
-        let pal = self.colours.c64_palette;
-        Ok(self.colours.colours()?.map(|c| pal.rgb(c)))
     }
 
     fn settings(&self) -> Result<Settings> {
-        let seed = self.compat == Some(Compat::Seed);
-        let s = Settings {
-            method: self.algorithm,
-            pens: self.pens(seed)?,
-            distance: self.distance,
-            serpentine: self.serpentine,
-            strength: self.strength,
-            seed,
+        let mode = match self.compat {
+            Some(Compat::Seed) => {
+                let m = SeedMethod::of(self.algorithm).ok_or_else(|| {
+                    usage(format!(
+                        "--compat seed has only floyd-steinberg, sierra-lite, stucki and nearest, not {}",
+                        self.algorithm
+                    ))
+                })?;
+                if self.serpentine || self.strength != Strength::FULL || self.distance != Distance::Srgb {
+                    return Err(usage(
+                        "--compat seed reproduces dither_test.m, which has no --serpentine, --strength or --distance",
+                    ));
+                }
+                Mode::Seed(m)
+            }
+            None => Mode::Textbook(Textbook {
+                method: self.algorithm,
+                distance: self.distance,
+                serpentine: self.serpentine,
+                strength: self.strength,
+            }),
         };
-        s.validate()?;
-        Ok(s)
+        let pens = self.pens(matches!(mode, Mode::Seed(_)));
+        dith::check_pens(&pens)?;
+        Ok(Settings { mode, pens })
     }
 }
 
@@ -177,7 +135,7 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
     let stem = |p: &Path| -> Result<String> {
         p.file_stem()
             .map(|s| s.to_string_lossy().into_owned())
-            .ok_or_else(|| Error::usage(format!("{}: input has no file name", p.display())))
+            .ok_or_else(|| usage(format!("{}: input has no file name", p.display())))
     };
     let mut jobs = Vec::new();
     let mut seen = std::collections::HashMap::new();
@@ -185,7 +143,7 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
         let (output, png) = if batch {
             let s = stem(input)?;
             if let Some(prev) = seen.insert(s.clone(), input.clone()) {
-                return Err(Error::usage(format!(
+                return Err(usage(format!(
                     "{} and {} would both write {s}.{out_ext}",
                     prev.display(),
                     input.display()
@@ -214,51 +172,42 @@ fn ends_with_separator(p: &Path) -> bool {
         || p.as_os_str().to_string_lossy().ends_with('/')
 }
 
-fn encode_png(img: &image::RgbImage) -> Vec<u8> {
-    let mut out = Vec::new();
-    // Encoding into memory cannot fail for an RGB8 image.
-    img.write_to(&mut std::io::Cursor::new(&mut out), image::ImageFormat::Png)
-        .expect("PNG encoding into memory");
-    out
-}
-
 /// Runs `crazy-tools dither`.
 pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
     let s = a.settings()?;
     if a.decode {
         if a.png.is_some() {
-            return Err(Error::usage(
-                "--decode writes the PNG to -o; --png is not used with it",
-            ));
+            return Err(usage("--decode writes the PNG to -o; --png is not used with it"));
         }
         let jobs = plan(&a, "png")?;
         return for_each(&jobs, ctx, |j| {
-            let tex = read_texture_file(&j.input)?;
-            fsx::write(&j.output, &encode_png(&tex.to_rgb(&s.pens)))?;
+            let tex = io::read_texture(&j.input)?;
+            io::write(&j.output, &encode_png(&tex.to_rgb(&s.pens)))?;
             ctx.note(format_args!("{} -> {}", j.input.display(), j.output.display()));
             Ok(())
         });
     }
     let jobs = plan(&a, "bitmap")?;
-    let alpha = if s.seed {
+    let seed = matches!(s.mode, Mode::Seed(_));
+    let alpha = if seed {
         Alpha::Ignore
     } else {
         Alpha::Over(s.pens[0])
     };
     for_each(&jobs, ctx, |j| {
-        let src = source::load(&j.input, a.fit, alpha)?;
+        let src = io::read_picture(&j.input, a.fit, alpha)?;
         let tex = dith::dither(&src, &s);
         let mut files = vec![(j.output.clone(), texture_file_bytes(&tex))];
         if let Some(p) = &j.png {
             files.push((p.clone(), encode_png(&tex.to_rgb(&s.pens))));
         }
-        fsx::write_all(&files)?;
+        io::write_all(&files)?;
         ctx.note(format_args!(
             "{} -> {} ({}{})",
             j.input.display(),
             j.output.display(),
-            s.method.name(),
-            if s.seed { ", compat seed" } else { "" }
+            s.mode.name(),
+            if seed { ", compat seed" } else { "" }
         ));
         Ok(())
     })

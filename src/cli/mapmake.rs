@@ -1,10 +1,10 @@
 //! `crazy-tools mapmake`.
 
-use super::Ctx;
+use super::{Ctx, Result, hint, usage};
 use clap::Args;
+use crazy_tools::error::Problem;
 use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
-use crazy_tools::textures::TextureList;
-use crazy_tools::{Error, Result, fsx};
+use crazy_tools::{Error, io};
 use std::path::PathBuf;
 
 const MAPMAKE_HELP: &str = "\
@@ -56,21 +56,25 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     let symbols_path = a
         .symbols
         .clone()
-        .ok_or_else(|| Error::usage("mapmake needs --symbols FILE (the symbol table)"))?;
-    let table = SymbolTable::parse(&symbols_path, &fsx::read_text(&symbols_path)?)?;
-    let text = fsx::read_text(&a.input)?;
+        .ok_or_else(|| usage("mapmake needs --symbols FILE (the symbol table)"))?;
+    let table = SymbolTable::parse(&symbols_path, &io::read_text(&symbols_path)?)?;
+    let text = io::read_text(&a.input)?;
     let opt = CompileOptions {
         size: a.size,
         allow_open_border: a.allow_open_border,
     };
-    let c = map::compile(&a.input, &text, &table, opt)?;
+    let c = hint(map::compile(&a.input, &text, &table, opt), |p| match p {
+        Problem::LineCount { .. } => Some("--size WxH for other sizes"),
+        Problem::OpenBorder(_) => Some("--allow-open-border to accept"),
+        _ => None,
+    })?;
     let mut warnings: Vec<String> = c
         .warnings
         .iter()
         .map(|w| format!("{}: {}", symbols_path.display(), w.msg))
         .collect();
     if let Some(list_path) = &a.textures {
-        let list = TextureList::read(list_path)?;
+        let list = io::read_texture_list(list_path)?;
         for s in &table.symbols {
             for (side, t) in [("x", s.x_texture), ("y", s.y_texture)] {
                 if !list.files.contains_key(&t) {
@@ -86,25 +90,25 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         }
     }
     if a.deny_warnings && !warnings.is_empty() {
-        return Err(Error::Input {
-            path: symbols_path,
-            at: None,
-            msg: format!(
+        return Err(Error::input(
+            &symbols_path,
+            format!(
                 "{} warning{} with --deny-warnings; the first: {}",
                 warnings.len(),
                 if warnings.len() == 1 { "" } else { "s" },
                 warnings[0]
             ),
-        });
+        )
+        .into());
     }
     for w in &warnings {
         eprintln!("crazy-tools: warning: {w}");
     }
     let key_path = a.key.clone().unwrap_or_else(|| a.output.with_extension("key"));
     if key_path == a.output {
-        return Err(Error::usage("--key and -o name the same file"));
+        return Err(usage("--key and -o name the same file"));
     }
-    fsx::write_all(&[
+    io::write_all(&[
         (a.output.clone(), c.map.to_prg().to_bytes()),
         (key_path.clone(), c.key.to_prg().to_bytes()),
     ])?;
@@ -121,17 +125,17 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
 
 fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     let key_path = a.key.clone().unwrap_or_else(|| a.input.with_extension("key"));
-    let map = Map::from_file_bytes(&a.input, &fsx::read(&a.input)?, a.size)?;
-    let key = Key::from_file_bytes(&key_path, &fsx::read(&key_path)?)?;
+    let map = Map::from_file_bytes(&a.input, &io::read(&a.input)?, a.size)?;
+    let key = Key::from_file_bytes(&key_path, &io::read(&key_path)?)?;
     let (text, table) = map::decompile(&a.input, &key_path, &map, &key)?;
     let sym_path = a
         .symbols
         .clone()
         .unwrap_or_else(|| a.output.with_extension("sym"));
     if sym_path == a.output {
-        return Err(Error::usage("--symbols and -o name the same file"));
+        return Err(usage("--symbols and -o name the same file"));
     }
-    fsx::write_all(&[
+    io::write_all(&[
         (a.output.clone(), text.into_bytes()),
         (sym_path.clone(), table.to_text().into_bytes()),
     ])?;

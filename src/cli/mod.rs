@@ -2,15 +2,72 @@
 //! arguments into library calls, files and messages. Only this module (and
 //! `main`) prints.
 
+mod args;
 mod dither;
 mod mapmake;
 mod preview;
 mod report;
 
 use clap::{Parser, Subcommand};
-use crazy_tools::Result;
 use std::io::IsTerminal;
 use std::process::ExitCode;
+
+/// Why a command did not finish: a usage error (exit 2), or a library error
+/// (exit 1, or 2 where only options can cause it), with an optional hint
+/// naming the option that changes it.
+#[derive(Debug)]
+pub enum Failure {
+    /// The command line asks for something that cannot be done.
+    Usage(String),
+    /// The work failed.
+    Failed(crazy_tools::Error, Option<&'static str>),
+}
+
+/// `Result` with [`Failure`].
+pub type Result<T = (), E = Failure> = std::result::Result<T, E>;
+
+impl From<crazy_tools::Error> for Failure {
+    fn from(e: crazy_tools::Error) -> Self {
+        Failure::Failed(e, None)
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Usage(m) => f.write_str(m),
+            Failure::Failed(e, None) => write!(f, "{e}"),
+            Failure::Failed(e, Some(hint)) => write!(f, "{e}; {hint}"),
+        }
+    }
+}
+
+impl Failure {
+    /// The process exit code: 2 for usage, 1 otherwise.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Failure::Usage(_) | Failure::Failed(crazy_tools::Error::SamePens { .. }, _) => 2,
+            Failure::Failed(..) => 1,
+        }
+    }
+}
+
+/// A usage error.
+pub fn usage(msg: impl std::fmt::Display) -> Failure {
+    Failure::Usage(msg.to_string())
+}
+
+/// Adds the hint `hint_of` gives for a library error's problem: the option
+/// that changes the outcome, which the library does not know about.
+pub fn hint<T>(
+    r: std::result::Result<T, crazy_tools::Error>,
+    hint_of: impl Fn(&crazy_tools::error::Problem) -> Option<&'static str>,
+) -> Result<T> {
+    r.map_err(|e| {
+        let h = e.input_problem().and_then(&hint_of);
+        Failure::Failed(e, h)
+    })
+}
 
 const AFTER_HELP: &str = "\
 Exit status: 0 done, 1 an input or I/O step failed, 2 usage error.
@@ -58,6 +115,10 @@ pub fn parse() -> std::result::Result<Cli, ExitCode> {
                     let _ = e.print();
                     Err(ExitCode::from(if e.use_stderr() { 2 } else { 0 }))
                 }
+                ErrorKind::ValueValidation => {
+                    eprintln!("crazy-tools: {}", invalid_value(&e));
+                    Err(ExitCode::from(2))
+                }
                 _ => {
                     eprintln!("crazy-tools: {}", one_line(&e.to_string()));
                     Err(ExitCode::from(2))
@@ -76,6 +137,24 @@ fn one_line(msg: &str) -> String {
         .map(str::trim)
         .collect();
     head.join(" ").trim_start_matches("error: ").to_string()
+}
+
+/// A value our parsers refused, as `--option value: why`.
+fn invalid_value(e: &clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue};
+    let get = |k| match e.get(k) {
+        Some(ContextValue::String(s)) => Some(s.clone()),
+        _ => None,
+    };
+    let why = std::error::Error::source(e).map(|s| s.to_string());
+    match (get(ContextKind::InvalidArg), get(ContextKind::InvalidValue), why) {
+        (Some(arg), Some(value), Some(why)) => {
+            // "--theta <t>" -> "--theta"
+            let flag = arg.split(' ').next().unwrap_or(&arg);
+            format!("{flag} {value}: {why}")
+        }
+        _ => one_line(&e.to_string()),
+    }
 }
 
 /// Runs the parsed command.

@@ -1,19 +1,19 @@
 //! `crazy-tools preview`.
 
-use super::Ctx;
-use super::dither::ColourArgs;
+use super::args::{ColourArgs, choice, fov, position, raw_position, texture, theta};
+use super::{Ctx, Result, hint, usage};
 use clap::Args;
 use crazy_tools::c64::BUFFER_1;
 use crazy_tools::c64::koala::koala;
 use crazy_tools::c64::prg::Prg;
 use crazy_tools::dither::Settings;
+use crazy_tools::error::Problem;
 use crazy_tools::fixed::Fx;
+use crazy_tools::io;
 use crazy_tools::map::MapSize;
-use crazy_tools::preview::{self, Scene, Textures};
+use crazy_tools::preview::{self, csv};
 use crazy_tools::raycast::{Camera, Engine, Pose};
-use crazy_tools::textures::TextureList;
-use crazy_tools::{Error, Result, fsx};
-use rayon::prelude::*;
+use crazy_tools::scene::{self, Scene};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -44,26 +44,27 @@ pub struct PreviewArgs {
     #[arg(long, value_name = "list")]
     pub textures: Option<PathBuf>,
     /// One texture: N=PATH (repeatable; overrides the list)
-    #[arg(long = "texture", value_name = "N=PATH")]
-    pub texture: Vec<String>,
+    #[arg(long = "texture", value_name = "N=PATH", value_parser = texture)]
+    pub texture: Vec<(u8, PathBuf)>,
     /// Position in map squares, X,Y [default: the seed's 2,3.94921875]
     #[arg(
         long,
         value_name = "X,Y",
         conflicts_with = "raw_pos",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = position
     )]
-    pub pos: Option<String>,
+    pub pos: Option<(f64, f64)>,
     /// Position in the seed's 8.8 form, X,Y (512,1011 = 2,3.949)
-    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
-    pub raw_pos: Option<String>,
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = raw_position)]
+    pub raw_pos: Option<(u16, u16)>,
     /// Look direction, 0..63 (64 steps a turn; 0 east, 16 north)
-    #[arg(long, value_name = "t", default_value_t = 16, allow_negative_numbers = true)]
-    pub theta: i64,
+    #[arg(long, value_name = "t", default_value_t = 16, allow_negative_numbers = true, value_parser = theta)]
+    pub theta: u8,
     #[command(flatten)]
     pub colours: ColourArgs,
     /// The seed's fixed point, fixed16 (16-bit reciprocals), fixed16-dda, exact
-    #[arg(long, value_enum, value_name = "name", default_value_t)]
+    #[arg(long, value_parser = choice::<Engine>(), value_name = "name", default_value_t)]
     pub engine: Engine,
     /// Iteration cap of the ray stepper (the seed's 16)
     #[arg(long, value_name = "n", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=255))]
@@ -72,7 +73,7 @@ pub struct PreviewArgs {
     #[arg(long, value_name = "g", default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=15))]
     pub g: u32,
     /// Field of view in degrees [default: the seed's dir/128 step, 64.01]
-    #[arg(long, value_name = "deg")]
+    #[arg(long, value_name = "deg", value_parser = fov, allow_negative_numbers = true)]
     pub fov: Option<f64>,
     /// Write the 320x200 screen as a PNG
     #[arg(short, long, value_name = "file")]
@@ -91,69 +92,29 @@ pub struct PreviewArgs {
     pub dump_rays: Option<PathBuf>,
 }
 
-fn parse_pair(s: &str, what: &str) -> Result<(f64, f64)> {
-    let (a, b) = s
-        .split_once(',')
-        .ok_or_else(|| Error::usage(format!("{what} '{s}' is not X,Y")))?;
-    let num = |t: &str| -> Result<f64> {
-        t.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| Error::usage(format!("{what} '{s}': '{}' is not a number", t.trim())))
-    };
-    Ok((num(a)?, num(b)?))
-}
-
 impl PreviewArgs {
-    fn pose(&self) -> Result<Pose> {
-        if !(0..64).contains(&self.theta) {
-            return Err(Error::Input {
-                path: self.map.clone(),
-                at: None,
-                msg: format!("--theta {} is out of range 0..63", self.theta),
-            });
-        }
-        let theta = self.theta as u8;
-        let (x, y) = if let Some(p) = &self.pos {
-            let (x, y) = parse_pair(p, "--pos")?;
+    fn pose(&self) -> Pose {
+        let (x, y) = if let Some((x, y)) = self.pos {
             (Fx::from_f64(x), Fx::from_f64(y))
-        } else if let Some(p) = &self.raw_pos {
-            let (x, y) = parse_pair(p, "--raw-pos")?;
-            if x.fract() != 0.0
-                || y.fract() != 0.0
-                || !(0.0..=65535.0).contains(&x)
-                || !(0.0..=65535.0).contains(&y)
-            {
-                return Err(Error::usage(format!(
-                    "--raw-pos '{p}' needs two integers 0..65535"
-                )));
-            }
-            (Fx(x as i32), Fx(y as i32))
+        } else if let Some((x, y)) = self.raw_pos {
+            (Fx(x.into()), Fx(y.into()))
         } else {
             (Pose::SEED_START.x, Pose::SEED_START.y)
         };
-        Ok(Pose { x, y, theta })
+        Pose {
+            x,
+            y,
+            theta: self.theta,
+        }
     }
 
     /// Texture number -> file: the list, then each --texture over it.
     fn texture_files(&self) -> Result<BTreeMap<u8, PathBuf>> {
         let mut files = match &self.textures {
-            Some(l) => TextureList::read(l)?.files,
+            Some(l) => io::read_texture_list(l)?.files,
             None => BTreeMap::new(),
         };
-        for t in &self.texture {
-            let (n, p) = t
-                .split_once('=')
-                .ok_or_else(|| Error::usage(format!("--texture '{t}' is not N=PATH")))?;
-            let n: u8 = n
-                .trim()
-                .parse()
-                .ok()
-                .filter(|n| (1..=236).contains(n))
-                .ok_or_else(|| Error::usage(format!("--texture '{t}': the number must be 1..236")))?;
-            files.insert(n, PathBuf::from(p));
-        }
+        files.extend(self.texture.iter().cloned());
         Ok(files)
     }
 }
@@ -161,19 +122,13 @@ impl PreviewArgs {
 /// Runs `crazy-tools preview`.
 pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     if a.output.is_none() && a.koala.is_none() && a.prg.is_none() && a.dump_rays.is_none() {
-        return Err(Error::usage(
+        return Err(usage(
             "preview needs an output: -o PNG, --koala, --prg or --dump-rays",
         ));
     }
-    if let Some(f) = a.fov
-        && !(10.0..=150.0).contains(&f)
-    {
-        return Err(Error::usage(format!("--fov {f} is out of range 10..150 degrees")));
-    }
-    let colours = a.colours.colours()?;
-    let pal = a.colours.c64_palette;
-    let rgb = colours.map(|c| pal.rgb(c));
-    let pose = a.pose()?;
+    let colours = a.colours.colours();
+    let rgb = a.colours.rgb();
+    let pose = a.pose();
     let scene = Scene::load(&a.map, a.key.as_deref(), a.symbols.as_deref(), a.size)?;
     scene.check_border()?;
     scene.check_pose(pose)?;
@@ -184,46 +139,25 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     };
     let rays = preview::cast(&scene, pose, &cam, a.engine);
 
-    // Load only what the visible walls need; list every missing number.
+    // Load only what the visible walls need.
     let files = a.texture_files()?;
-    let needed = rays.needed();
-    let missing: Vec<String> = needed
-        .iter()
-        .filter(|n| !files.contains_key(n))
-        .map(|n| n.to_string())
-        .collect();
-    if !missing.is_empty() {
-        return Err(Error::input(
-            &scene.key_path,
-            format!(
-                "the walls in view need texture{} {}, which no file provides (--textures LIST or --texture N=PATH)",
-                if missing.len() == 1 { "" } else { "s" },
-                missing.join(", ")
-            ),
-        ));
-    }
+    let needed = preview::needed(&rays);
     let settings = Settings {
         pens: rgb,
         ..Settings::default()
     };
-    let loaded: Vec<Result<(u8, crazy_tools::c64::bitmap::Texture)>> = needed
-        .par_iter()
-        .map(|&n| Ok((n, preview::load_texture(&files[&n], &settings)?)))
-        .collect();
-    let mut textures = Textures::default();
-    for r in loaded {
-        let (n, t) = r?;
-        textures.add(n, t);
-    }
+    let textures = hint(
+        scene::load_textures(&needed, &files, &scene.key_path, &settings),
+        |p| {
+            matches!(p, Problem::MissingTextures(_))
+                .then_some("--textures LIST or --texture N=PATH provides them")
+        },
+    )?;
     let bitmap = preview::render(&rays, &textures);
 
     let mut out = Vec::new();
     if let Some(p) = &a.output {
-        let img = bitmap.to_rgb(&rgb, a.scale);
-        let mut png = Vec::new();
-        img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-            .map_err(|e| Error::input(p, format!("encoding the PNG failed: {e}")))?;
-        out.push((p.clone(), png));
+        out.push((p.clone(), io::encode_png(&bitmap.to_rgb(&rgb, a.scale))));
     }
     if let Some(p) = &a.koala {
         out.push((p.clone(), koala(&bitmap, colours).to_bytes()));
@@ -232,12 +166,12 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         out.push((p.clone(), Prg::new(BUFFER_1, bitmap.bytes.clone()).to_bytes()));
     }
     if let Some(p) = &a.dump_rays {
-        out.push((p.clone(), rays.to_csv(pose, &cam).into_bytes()));
+        out.push((p.clone(), csv::to_csv(&rays, pose, &cam).into_bytes()));
     }
-    fsx::write_all(&out)?;
-    let hits = rays.columns.iter().filter(|c| c.hit.is_some()).count();
+    io::write_all(&out)?;
+    let hits = rays.iter().filter(|r| r.wall.is_some()).count();
     ctx.note(format_args!(
-        "pose ({}, {}) theta {} {:?}: {hits} of 160 columns hit, {} textures loaded",
+        "pose ({}, {}) theta {} {}: {hits} of 160 columns hit, {} textures loaded",
         pose.x,
         pose.y,
         pose.theta,

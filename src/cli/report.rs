@@ -1,14 +1,13 @@
 //! `crazy-tools report`.
 
-use super::Ctx;
-use super::dither::ColourArgs;
+use super::args::ColourArgs;
+use super::{Ctx, Result};
 use clap::Args;
-use crazy_tools::dither::source::{self, Alpha, Fit};
+use crazy_tools::dither::source::{Alpha, Fit};
 use crazy_tools::map::MapSize;
-use crazy_tools::preview::Scene;
 use crazy_tools::report::{self, Input, OutsideResult, plot};
-use crazy_tools::textures::TextureList;
-use crazy_tools::{Error, Result, fsx};
+use crazy_tools::scene::Scene;
+use crazy_tools::{Error, io};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -77,13 +76,13 @@ fn run_imagemagick(
     let dir = tempfile::tempdir().map_err(|e| Error::io(std::env::temp_dir(), e))?;
     let pal_path = dir.path().join("palette.png");
     let pal = image::RgbImage::from_fn(4, 1, |x, _| image::Rgb(pens[x as usize]));
-    pal.save(&pal_path).map_err(|e| Error::input(&pal_path, e))?;
+    io::write(&pal_path, &io::encode_png(&pal))?;
     let mut textures = Vec::new();
     let start = Instant::now();
     for (i, (_, img)) in sources.iter().enumerate() {
         let src = dir.path().join(format!("s{i}.png"));
         let out = dir.path().join(format!("o{i}.png"));
-        img.save(&src).map_err(|e| Error::input(&src, e))?;
+        io::write(&src, &io::encode_png(img))?;
         let status = Command::new(cmd)
             .arg(&src)
             .args(["-dither", "FloydSteinberg", "-remap"])
@@ -92,9 +91,9 @@ fn run_imagemagick(
             .status()
             .map_err(|e| Error::io(Path::new(cmd), e))?;
         if !status.success() {
-            return Err(Error::input(&src, format!("{cmd} failed: {status}")));
+            return Err(Error::input(&src, format!("{cmd} failed: {status}")).into());
         }
-        let got = image::open(&out).map_err(|e| Error::input(&out, e))?.to_rgb8();
+        let got = io::read_picture(&out, Fit::Stretch, Alpha::Ignore)?;
         textures.push(report::snap(&got, pens));
     }
     let ms = start.elapsed().as_secs_f64() * 1000.0 / sources.len().max(1) as f64;
@@ -107,13 +106,12 @@ fn run_imagemagick(
 
 /// Runs `crazy-tools report`.
 pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
-    let colours = a.colours.colours()?;
-    let pens = colours.map(|c| a.colours.c64_palette.rgb(c));
-    let list = TextureList::read(&a.textures)?;
+    let pens = a.colours.rgb();
+    let list = io::read_texture_list(&a.textures)?;
     let mut sources = Vec::new();
     for (n, path) in &list.files {
         if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
-            let img = source::load(path, Fit::Stretch, Alpha::Over(pens[0]))?;
+            let img = io::read_picture(path, Fit::Stretch, Alpha::Over(pens[0]))?;
             let name = path
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
@@ -122,10 +120,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         }
     }
     if sources.is_empty() {
-        return Err(Error::input(
-            &a.textures,
-            "the list names no PNG pictures to dither",
-        ));
+        return Err(Error::input(&a.textures, "the list names no PNG pictures to dither").into());
     }
     if a.quick {
         sources.truncate(4);
@@ -170,9 +165,12 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
             a.output.join("dither-shimmer-vs-error.png"),
             plot::shimmer_vs_error(&head, &r.dither)?,
         ),
-        (a.output.join("engine-cost.png"), plot::engine_cost(&r.cost)?),
+        (
+            a.output.join("engine-cost.png"),
+            plot::engine_cost(&r.engines.cost)?,
+        ),
     ];
-    fsx::write_all(&files)?;
+    io::write_all(&files)?;
     ctx.note(format_args!("wrote {}", a.output.join("report.md").display()));
     Ok(())
 }

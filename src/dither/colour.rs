@@ -13,16 +13,15 @@
 //! The error that is diffused is always the sRGB difference, whatever space
 //! chooses the pen, so the space changes only which pen wins.
 
-/// How the nearest pen is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Default)]
-pub enum Distance {
-    /// Squared 8-bit sRGB difference (the seed's).
-    #[default]
-    Srgb,
-    /// Squared difference in linear light.
-    Linear,
-    /// Squared difference in OKLab.
-    Oklab,
+crate::named::named_enum! {
+    /// How the nearest pen is chosen.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub enum Distance {
+        #[default]
+        Srgb => "srgb", "Squared 8-bit sRGB difference (the seed's)";
+        Linear => "linear", "Squared difference in linear light";
+        Oklab => "oklab", "Squared difference in OKLab";
+    }
 }
 
 /// sRGB 0..255 to linear 0..1 (IEC 61966-2-1).

@@ -2,8 +2,9 @@
 //!
 //! Each kernel is a 3x5 grid of integer weights over `divisor`. Row 0 is the
 //! current row, the current pixel is the middle column (marked `X` in the
-//! pictures, weight 0 in the grid), rows 1 and 2 are the rows below. The one
-//! diffusion loop in `dither::diffuse` applies any of them.
+//! pictures, weight 0 in the grid), rows 1 and 2 are the rows below. The
+//! textbook loop (`dither::diffuse`) applies any of them; the seed's kernels
+//! go through the seed's own loop (`dither::diffuse_seed`).
 //!
 //! The seed's `dither_test.m` (appendix A.2) stores its kernels as
 //! `(row offset, column offset, factor)` rows. Its Stucki table is the textbook

@@ -1,16 +1,16 @@
 //! `crazy-tools dither`: 80x160 pictures to four-pen multicolor textures.
 //!
 //! Replaces the seed's `dither_test.m` (CRAZY write-up, appendix A.2). Two
-//! modes share one loop:
+//! [`Mode`]s, each with its own loop:
 //!
-//! * **default** — the textbook algorithms. The working image is fixed point
+//! * **[`Mode::Textbook`]** (`diffuse`) — every textbook algorithm. The working image is fixed point
 //!   (1/64 of an 8-bit level, in `i32`: integer adds keep the serial chain of
 //!   error diffusion short); before a pixel is quantized its value is clamped
 //!   to 0..255, and the error diffused is that clamped value minus the chosen
 //!   pen's colour, so error cannot build up without bound in flat areas.
 //!   Weights are 14-bit fractions, shares rounded half up. Shares that would
 //!   land outside the image are dropped (the seed does the same).
-//! * **`--compat seed`** — `dither_test.m` bit for bit: the working image is
+//! * **[`Mode::Seed`]** (`diffuse_seed`, `--compat seed`) — `dither_test.m` bit for bit: the working image is
 //!   8-bit, every diffused share is `round(old + c*err)` saturated to 0..255
 //!   (Octave's `uint8 + double`), the kernels exactly as printed (see
 //!   [`kernel`]), plain left-to-right raster order, ties to the lowest pen.
@@ -30,87 +30,41 @@ use crate::error::{Error, Result};
 pub use colour::Distance;
 use kernel::Kernel;
 
-/// A dithering algorithm.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum Method {
-    /// Floyd–Steinberg error diffusion (the default).
-    #[default]
-    FloydSteinberg,
-    /// Sierra lite: three taps, cheap and soft.
-    SierraLite,
-    /// Stucki: twelve taps over three rows.
-    Stucki,
-    /// Atkinson: diffuses 3/4 of the error, crisp.
-    Atkinson,
-    /// Jarvis, Judice and Ninke: twelve taps, smooth.
-    JarvisJudiceNinke,
-    /// Burkes: two rows of Stucki.
-    Burkes,
-    /// Sierra (three rows).
-    Sierra,
-    /// Two-row Sierra.
-    TwoRowSierra,
-    /// Ordered dither, 2x2 Bayer matrix.
-    Bayer2,
-    /// Ordered dither, 4x4 Bayer matrix.
-    Bayer4,
-    /// Ordered dither, 8x8 Bayer matrix.
-    Bayer8,
-    /// The nearest pen, no dithering (shimmers least when scaled).
-    Nearest,
+crate::named::named_enum! {
+    /// A dithering algorithm.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub enum Method {
+        #[default]
+        FloydSteinberg => "floyd-steinberg", "Floyd–Steinberg error diffusion (the default)";
+        SierraLite => "sierra-lite", "Sierra lite: three taps, cheap and soft";
+        Stucki => "stucki", "Stucki: twelve taps over three rows";
+        Atkinson => "atkinson", "Atkinson: diffuses 3/4 of the error, crisp";
+        JarvisJudiceNinke => "jarvis-judice-ninke", "Jarvis, Judice and Ninke: twelve taps, smooth";
+        Burkes => "burkes", "Burkes: two rows of Stucki";
+        Sierra => "sierra", "Sierra (three rows)";
+        TwoRowSierra => "two-row-sierra", "Two-row Sierra";
+        Bayer2 => "bayer2", "Ordered dither, 2x2 Bayer matrix";
+        Bayer4 => "bayer4", "Ordered dither, 4x4 Bayer matrix";
+        Bayer8 => "bayer8", "Ordered dither, 8x8 Bayer matrix";
+        Nearest => "nearest", "The nearest pen, no dithering (shimmers least when scaled)";
+    }
 }
 
 impl Method {
-    /// Every method, for reports and tests.
-    pub const ALL: [Method; 12] = [
-        Method::FloydSteinberg,
-        Method::SierraLite,
-        Method::Stucki,
-        Method::Atkinson,
-        Method::JarvisJudiceNinke,
-        Method::Burkes,
-        Method::Sierra,
-        Method::TwoRowSierra,
-        Method::Bayer2,
-        Method::Bayer4,
-        Method::Bayer8,
-        Method::Nearest,
-    ];
-
-    /// The command-line name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::FloydSteinberg => "floyd-steinberg",
-            Method::SierraLite => "sierra-lite",
-            Method::Stucki => "stucki",
-            Method::Atkinson => "atkinson",
-            Method::JarvisJudiceNinke => "jarvis-judice-ninke",
-            Method::Burkes => "burkes",
-            Method::Sierra => "sierra",
-            Method::TwoRowSierra => "two-row-sierra",
-            Method::Bayer2 => "bayer2",
-            Method::Bayer4 => "bayer4",
-            Method::Bayer8 => "bayer8",
-            Method::Nearest => "nearest",
-        }
-    }
-
     /// The error-diffusion kernel, or `None` for ordered dithering.
-    pub fn kernel(self, seed: bool) -> Option<&'static Kernel> {
+    pub fn kernel(self) -> Option<&'static Kernel> {
         use kernel::*;
-        Some(match (self, seed) {
-            (Method::FloydSteinberg, false) => &FLOYD_STEINBERG,
-            (Method::FloydSteinberg, true) => &SEED_FLOYD_STEINBERG,
-            (Method::SierraLite, false) => &SIERRA_LITE,
-            (Method::SierraLite, true) => &SEED_SIERRA_LITE,
-            (Method::Stucki, _) => &STUCKI,
-            (Method::Atkinson, _) => &ATKINSON,
-            (Method::JarvisJudiceNinke, _) => &JARVIS_JUDICE_NINKE,
-            (Method::Burkes, _) => &BURKES,
-            (Method::Sierra, _) => &SIERRA,
-            (Method::TwoRowSierra, _) => &TWO_ROW_SIERRA,
-            (Method::Nearest, _) => &NONE,
-            (Method::Bayer2 | Method::Bayer4 | Method::Bayer8, _) => return None,
+        Some(match self {
+            Method::FloydSteinberg => &FLOYD_STEINBERG,
+            Method::SierraLite => &SIERRA_LITE,
+            Method::Stucki => &STUCKI,
+            Method::Atkinson => &ATKINSON,
+            Method::JarvisJudiceNinke => &JARVIS_JUDICE_NINKE,
+            Method::Burkes => &BURKES,
+            Method::Sierra => &SIERRA,
+            Method::TwoRowSierra => &TWO_ROW_SIERRA,
+            Method::Nearest => &NONE,
+            Method::Bayer2 | Method::Bayer4 | Method::Bayer8 => return None,
         })
     }
 
@@ -122,83 +76,172 @@ impl Method {
             _ => None,
         }
     }
+}
 
-    /// Whether `dither_test.m` has this algorithm (its `dtype` 1..4).
-    pub fn in_seed(self) -> bool {
-        matches!(
-            self,
-            Method::FloydSteinberg | Method::SierraLite | Method::Stucki | Method::Nearest
-        )
+crate::named::named_enum! {
+    /// The four algorithms of `dither_test.m` (its `dtype` 1..4), replayed
+    /// bit for bit.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub enum SeedMethod {
+        #[default]
+        FloydSteinberg => "floyd-steinberg", "dtype 1: its Floyd–Steinberg table, as printed";
+        SierraLite => "sierra-lite", "dtype 2: its Sierra lite table, as printed";
+        Stucki => "stucki", "dtype 3: Stucki";
+        Nearest => "nearest", "dtype 4: the nearest colour";
+    }
+}
+
+impl SeedMethod {
+    /// The seed's version of `m`, if the seed has one.
+    pub fn of(m: Method) -> Option<SeedMethod> {
+        Some(match m {
+            Method::FloydSteinberg => SeedMethod::FloydSteinberg,
+            Method::SierraLite => SeedMethod::SierraLite,
+            Method::Stucki => SeedMethod::Stucki,
+            Method::Nearest => SeedMethod::Nearest,
+            _ => return None,
+        })
+    }
+
+    /// The textbook algorithm this one is the seed's version of.
+    pub fn method(self) -> Method {
+        match self {
+            SeedMethod::FloydSteinberg => Method::FloydSteinberg,
+            SeedMethod::SierraLite => Method::SierraLite,
+            SeedMethod::Stucki => Method::Stucki,
+            SeedMethod::Nearest => Method::Nearest,
+        }
+    }
+
+    /// The kernel exactly as `dither_test.m` prints it.
+    pub fn kernel(self) -> &'static Kernel {
+        use kernel::*;
+        match self {
+            SeedMethod::FloydSteinberg => &SEED_FLOYD_STEINBERG,
+            SeedMethod::SierraLite => &SEED_SIERRA_LITE,
+            SeedMethod::Stucki => &STUCKI,
+            SeedMethod::Nearest => &NONE,
+        }
+    }
+}
+
+/// The fraction of the error diffused (the threshold amplitude for Bayer),
+/// in 0..=1.
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+pub struct Strength(f64);
+
+impl Strength {
+    /// All of the error: the textbook algorithms as published.
+    pub const FULL: Strength = Strength(1.0);
+
+    /// `f` if it is in 0..=1.
+    pub fn new(f: f64) -> Option<Strength> {
+        (0.0..=1.0).contains(&f).then_some(Strength(f))
+    }
+
+    /// The fraction.
+    pub fn get(self) -> f64 {
+        self.0
+    }
+}
+
+impl Default for Strength {
+    fn default() -> Self {
+        Strength::FULL
+    }
+}
+
+/// The options of the textbook algorithms.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Textbook {
+    /// The algorithm.
+    pub method: Method,
+    /// How the nearest pen is chosen.
+    pub distance: Distance,
+    /// Scan odd rows right to left (kernels mirrored).
+    pub serpentine: bool,
+    /// Fraction of the error diffused.
+    pub strength: Strength,
+}
+
+/// How a texture is dithered: the textbook algorithms with their options,
+/// or `dither_test.m` replayed bit for bit (which has no options).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mode {
+    /// The textbook algorithms.
+    Textbook(Textbook),
+    /// `dither_test.m` bit for bit (`--compat seed`).
+    Seed(SeedMethod),
+}
+
+impl Default for Mode {
+    fn default() -> Self {
+        Mode::Textbook(Textbook::default())
+    }
+}
+
+impl Mode {
+    /// The textbook algorithm `m` with its default options.
+    pub fn method(m: Method) -> Mode {
+        Mode::Textbook(Textbook {
+            method: m,
+            ..Textbook::default()
+        })
+    }
+
+    /// The algorithm's name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Mode::Textbook(t) => t.method.name(),
+            Mode::Seed(m) => m.name(),
+        }
     }
 }
 
 /// Everything that decides the pens of a texture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Settings {
-    /// The algorithm.
-    pub method: Method,
+    /// The algorithm and its options.
+    pub mode: Mode,
     /// RGB of pens 0..3 (bit pairs 00, 01, 10, 11).
     pub pens: [Rgb; 4],
-    /// How the nearest pen is chosen.
-    pub distance: Distance,
-    /// Scan odd rows right to left (kernels mirrored).
-    pub serpentine: bool,
-    /// Fraction of the error diffused (threshold amplitude for Bayer), 0..=1.
-    pub strength: f64,
-    /// Reproduce `dither_test.m` bit for bit.
-    pub seed: bool,
 }
 
 impl Default for Settings {
     fn default() -> Self {
         Settings {
-            method: Method::default(),
+            mode: Mode::default(),
             pens: crate::c64::palette::CRAZY_COLOURS
                 .map(|c| crate::c64::palette::C64Palette::Colodore.rgb(c)),
-            distance: Distance::Srgb,
-            serpentine: false,
-            strength: 1.0,
-            seed: false,
         }
     }
 }
 
 impl Settings {
-    /// Checks the settings; every failure is a usage error.
-    pub fn validate(&self) -> Result<()> {
-        if !(0.0..=1.0).contains(&self.strength) {
-            return Err(Error::usage(format!(
-                "--strength {} is out of range 0..1",
-                self.strength
-            )));
+    /// The textbook algorithm `m`, default options, Crazy's colours.
+    pub fn method(m: Method) -> Settings {
+        Settings {
+            mode: Mode::method(m),
+            ..Settings::default()
         }
-        for i in 0..4 {
-            for j in i + 1..4 {
-                if self.pens[i] == self.pens[j] {
-                    let [r, g, b] = self.pens[i];
-                    return Err(Error::usage(format!(
-                        "colours {} and {} are the same (#{r:02x}{g:02x}{b:02x}): the four pens must differ",
-                        i + 1,
-                        j + 1
-                    )));
-                }
-            }
-        }
-        if self.seed {
-            if !self.method.in_seed() {
-                return Err(Error::usage(format!(
-                    "--compat seed has only floyd-steinberg, sierra-lite, stucki and nearest, not {}",
-                    self.method.name()
-                )));
-            }
-            if self.serpentine || self.strength != 1.0 || self.distance != Distance::Srgb {
-                return Err(Error::usage(
-                    "--compat seed reproduces dither_test.m, which has no --serpentine, --strength or --distance",
-                ));
-            }
-        }
-        Ok(())
     }
+}
+
+/// Refuses four pens of which two are the same colour: the texture could
+/// not tell them apart.
+pub fn check_pens(pens: &[Rgb; 4]) -> Result<()> {
+    for i in 0..4 {
+        for j in i + 1..4 {
+            if pens[i] == pens[j] {
+                return Err(Error::SamePens {
+                    first: i + 1,
+                    second: j + 1,
+                    rgb: pens[i],
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// `dither_test.m`'s `uint8` image: each share is rounded (half away from
@@ -255,29 +298,32 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
         src.enumerate_pixels()
             .map(|(x, y, p)| (at(x as usize, y as usize), p.0))
     };
-    if s.seed {
-        let mut buf = vec![[0u8; 3]; len];
-        for (i, p) in pixels() {
-            buf[i] = p;
+    let t = match s.mode {
+        Mode::Seed(m) => {
+            let mut buf = vec![[0u8; 3]; len];
+            for (i, p) in pixels() {
+                buf[i] = p;
+            }
+            return diffuse_seed(SeedStore(buf), m, &s.pens);
         }
-        return diffuse_seed(SeedStore(buf), s);
-    }
+        Mode::Textbook(t) => t,
+    };
     // Four lanes (the fourth stays 0) so the channel arithmetic vectorises.
     let mut buf = vec![[0i32; 4]; len];
     for (i, p) in pixels() {
         buf[i] = [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0];
     }
-    match s.distance {
+    match t.distance {
         Distance::Srgb => {
             // The palette transposed: one array per channel, one lane per pen,
             // so the four distances are computed side by side.
-            let t: [[i32; 4]; 3] =
+            let pal_t: [[i32; 4]; 3] =
                 std::array::from_fn(|c| std::array::from_fn(|k| s.pens[k][c] as i32 * ONE));
-            diffuse(buf, s, move |v, _| nearest_srgb(v, &t))
+            diffuse(buf, &t, &s.pens, move |v, _| nearest_srgb(v, &pal_t))
         }
         d => {
             let in_space = s.pens.map(|p| d.to_space(p.map(f64::from)));
-            diffuse(buf, s, move |v, _| {
+            diffuse(buf, &t, &s.pens, move |v, _| {
                 colour::nearest(
                     d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
                     &in_space,
@@ -325,19 +371,19 @@ fn share(err: i32, w: i32) -> i32 {
 /// padding are dropped.
 fn diffuse(
     mut buf: Vec<[i32; 4]>,
-    s: &Settings,
+    s: &Textbook,
+    pens: &[Rgb; 4],
     choose: impl Fn([i32; 4], &[[i32; 4]; 4]) -> usize,
 ) -> Texture {
-    let pal: [[i32; 4]; 4] = s
-        .pens
-        .map(|p| [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0]);
+    let strength = s.strength.get();
+    let pal: [[i32; 4]; 4] = pens.map(|p| [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0]);
     let max = 255 * ONE;
     let weight =
-        |w: u8, div: u16| ((w as f64 / div as f64 * s.strength) * (1 << WEIGHT_BITS) as f64).round() as i32;
+        |w: u8, div: u16| ((w as f64 / div as f64 * strength) * (1 << WEIGHT_BITS) as f64).round() as i32;
     let mut next_w = 0;
     // (buffer offset left to right, right to left, weight)
     let mut taps: Vec<(isize, isize, i32)> = Vec::new();
-    if let Some(k) = s.method.kernel(false) {
+    if let Some(k) = s.method.kernel() {
         for t in k.taps() {
             if t.dy == 0 && t.dx == 1 {
                 next_w = weight(t.weight, k.divisor);
@@ -350,7 +396,7 @@ fn diffuse(
     // Ordered dithering: the threshold of each matrix cell, in working units.
     let bayer = s.method.bayer_order().map(|o| {
         let (n, m) = bayer_matrix(o);
-        let amplitude = 255.0 / 3.0 * s.strength * ONE as f64;
+        let amplitude = 255.0 / 3.0 * strength * ONE as f64;
         let t: Vec<i32> = m
             .iter()
             .map(|&v| (amplitude * ((v as f64 + 0.5) / (n * n) as f64 - 0.5)).round() as i32)
@@ -394,12 +440,9 @@ fn diffuse(
 
 /// The `--compat seed` loop: `dither_test.m`'s, over its `uint8` image —
 /// raster order, squared sRGB distance, the script's kernels and f64 factors.
-fn diffuse_seed(mut store: SeedStore, s: &Settings) -> Texture {
-    let pal: [[f64; 3]; 4] = s.pens.map(|p| p.map(f64::from));
-    let kernel = s
-        .method
-        .kernel(true)
-        .expect("--compat seed has no ordered dithering");
+fn diffuse_seed(mut store: SeedStore, method: SeedMethod, pens: &[Rgb; 4]) -> Texture {
+    let pal: [[f64; 3]; 4] = pens.map(|p| p.map(f64::from));
+    let kernel = method.kernel();
     // (row offset, column offset, factor): the script's `k/16` in f64.
     let mut taps: Vec<(usize, isize, f64)> = kernel
         .taps()
@@ -461,18 +504,7 @@ mod tests {
     use image::RgbImage;
 
     fn settings(method: Method) -> Settings {
-        Settings {
-            method,
-            ..Settings::default()
-        }
-    }
-
-    #[test]
-    fn names_match_the_command_line() {
-        use clap::ValueEnum;
-        for m in Method::ALL {
-            assert_eq!(m.to_possible_value().unwrap().get_name(), m.name());
-        }
+        Settings::method(method)
     }
 
     #[test]
@@ -530,31 +562,36 @@ mod tests {
     #[test]
     fn strength_zero_is_nearest() {
         let img = RgbImage::from_fn(80, 160, |x, y| image::Rgb([(x * 3) as u8, (y) as u8, 90]));
-        let mut s = settings(Method::Stucki);
-        s.strength = 0.0;
+        let s = Settings {
+            mode: Mode::Textbook(Textbook {
+                method: Method::Stucki,
+                strength: Strength::new(0.0).unwrap(),
+                ..Textbook::default()
+            }),
+            ..Settings::default()
+        };
         assert_eq!(dither(&img, &s), dither(&img, &settings(Method::Nearest)));
     }
 
     #[test]
-    fn validate_refuses_bad_settings() {
-        let mut s = Settings::default();
-        s.pens[2] = s.pens[0];
-        assert!(
-            s.validate()
-                .unwrap_err()
-                .to_string()
-                .contains("colours 1 and 3 are the same")
-        );
-        let s = Settings {
-            strength: 1.5,
-            ..Settings::default()
-        };
-        assert!(s.validate().is_err());
-        let s = Settings {
-            seed: true,
-            method: Method::Atkinson,
-            ..Settings::default()
-        };
-        assert_eq!(s.validate().unwrap_err().exit_code(), 2);
+    fn pens_must_differ_and_strength_is_0_to_1() {
+        let mut pens = Settings::default().pens;
+        assert!(check_pens(&pens).is_ok());
+        pens[2] = pens[0];
+        let e = check_pens(&pens).unwrap_err().to_string();
+        assert!(e.contains("colours 1 and 3 are the same"), "{e}");
+        assert!(Strength::new(1.5).is_none() && Strength::new(-0.1).is_none());
+        assert_eq!(Strength::new(0.25).map(Strength::get), Some(0.25));
+    }
+
+    #[test]
+    fn the_seed_has_four_of_the_methods() {
+        for m in Method::ALL {
+            let seed = SeedMethod::of(m);
+            assert_eq!(seed.is_some(), SeedMethod::ALL.iter().any(|s| s.method() == m));
+            if let Some(sm) = seed {
+                assert_eq!(sm.name(), m.name());
+            }
+        }
     }
 }

@@ -1,39 +1,21 @@
-//! Reading a PNG and bringing it to 80x160 sRGB, ready to dither.
-//!
-//! This is the only place the `image` crate decodes anything for `dither`.
-//! Decoding is bounded: the PNG header is read first and anything larger than
-//! [`MAX_DIMENSION`] a side, or needing more than [`MAX_DECODE_BYTES`] to
-//! decode, is refused before pixel data is touched, so no decompression bomb
-//! gets through.
+//! Bringing a decoded picture to 80x160 sRGB, ready to dither: colour
+//! types, transparency and resizing. (Decoding, with its limits, is at the
+//! I/O edge: [`crate::io::decode_png`].)
 
 use crate::c64::{TEXTURE_H, TEXTURE_W};
-use crate::error::{Error, Result, lowercase_first};
-use image::{DynamicImage, GenericImageView, ImageFormat, RgbImage};
-use std::io::Cursor;
-use std::path::Path;
+use image::{DynamicImage, GenericImageView, RgbImage};
 
-/// Largest accepted width or height of an input PNG.
-pub const MAX_DIMENSION: u32 = 16_384;
-/// Largest amount of memory the decoder may allocate.
-pub const MAX_DECODE_BYTES: u64 = 256 << 20;
-
-const PNG_SIGNATURE: &[u8; 8] = b"\x89PNG\r\n\x1a\n";
-
-/// How an image that is not 80x160 becomes one. The target is square on
-/// screen: multicolor pixels are twice as wide as they are tall, so a square
-/// picture fills an 80x160 texture.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum Fit {
-    /// Scale each axis on its own to 80x160, as the seed's
-    /// `convert -resize 80x160!` did (the default).
-    #[default]
-    Stretch,
-    /// Keep the aspect ratio, fill the texture and cut off what sticks out
-    /// (centred).
-    Crop,
-    /// Keep the aspect ratio, fit inside and fill the rest with colour 0 (the
-    /// background pen).
-    Pad,
+crate::named::named_enum! {
+    /// How an image that is not 80x160 becomes one. The target is square on
+    /// screen: multicolor pixels are twice as wide as they are tall, so a
+    /// square picture fills an 80x160 texture.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub enum Fit {
+        #[default]
+        Stretch => "stretch", "Scale each axis on its own to 80x160, as the seed's `convert -resize 80x160!` did (the default)";
+        Crop => "crop", "Keep the aspect ratio, fill the texture and cut off what sticks out (centred)";
+        Pad => "pad", "Keep the aspect ratio, fit inside and fill the rest with colour 0 (the background pen)";
+    }
 }
 
 /// What happens to transparency.
@@ -44,59 +26,6 @@ pub enum Alpha {
     Over([u8; 3]),
     /// Drop the alpha channel, as Octave's `imread` does (`--compat seed`).
     Ignore,
-}
-
-/// Decodes `bytes` (read from `path`) as a PNG, within the limits above.
-pub fn decode_png(path: &Path, bytes: &[u8]) -> Result<DynamicImage> {
-    if bytes.is_empty() {
-        return Err(Error::input(path, "empty file, not a PNG image"));
-    }
-    if bytes.len() < 8 || &bytes[..8] != PNG_SIGNATURE {
-        let what = if bytes.starts_with(b"\xff\xd8\xff") {
-            " (it looks like a JPEG)"
-        } else if bytes.starts_with(b"GIF8") {
-            " (it looks like a GIF)"
-        } else {
-            ""
-        };
-        return Err(Error::input_at(path, "byte 0", format!("not a PNG image{what}")));
-    }
-    let reader = |bounded: bool| {
-        let mut r = image::ImageReader::with_format(Cursor::new(bytes), ImageFormat::Png);
-        if !bounded {
-            // Only the header is read with this one, to report the size.
-            r.no_limits();
-            return r;
-        }
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(MAX_DIMENSION);
-        limits.max_image_height = Some(MAX_DIMENSION);
-        limits.max_alloc = Some(MAX_DECODE_BYTES);
-        r.limits(limits);
-        r
-    };
-    let (w, h) = reader(false)
-        .into_dimensions()
-        .map_err(|e| Error::input(path, format!("corrupt PNG header: {}", lowercase_first(&e))))?;
-    if w > MAX_DIMENSION || h > MAX_DIMENSION {
-        return Err(Error::input(
-            path,
-            format!("image is {w}x{h}, larger than the {MAX_DIMENSION}x{MAX_DIMENSION} allowed"),
-        ));
-    }
-    if w == 0 || h == 0 {
-        return Err(Error::input(path, format!("image is {w}x{h}, it has no pixels")));
-    }
-    reader(true).decode().map_err(|e| match e {
-        image::ImageError::Limits(_) => Error::input(
-            path,
-            format!(
-                "image is {w}x{h}: decoding it needs more than the {} MiB allowed",
-                MAX_DECODE_BYTES >> 20
-            ),
-        ),
-        e => Error::input(path, format!("corrupt or truncated PNG: {}", lowercase_first(&e))),
-    })
 }
 
 /// 8-bit sRGB of any decoded PNG: grey is copied to all three channels, a
@@ -172,23 +101,6 @@ pub fn fit_to_texture(img: RgbImage, fit: Fit, bg: [u8; 3]) -> RgbImage {
     } else {
         image::imageops::resize(&squared, tw, th, filter)
     }
-}
-
-/// Reads, decodes and fits one picture: the whole path from a PNG file to
-/// the 80x160 sRGB image [`super::dither`] takes.
-pub fn load(path: &Path, fit: Fit, alpha: Alpha) -> Result<RgbImage> {
-    let bytes = crate::fsx::read(path)?;
-    let img = decode_png(path, &bytes)?;
-    let bg = match alpha {
-        Alpha::Over(c) => c,
-        Alpha::Ignore => [0; 3],
-    };
-    let rgb = match img {
-        // Moved, not copied.
-        DynamicImage::ImageRgb8(i) => i,
-        img => to_rgb8(&img, alpha),
-    };
-    Ok(fit_to_texture(rgb, fit, bg))
 }
 
 /// For each output pixel along one axis of `from` -> `to` (to <= from):
@@ -302,20 +214,5 @@ mod tests {
             let out = fit_to_texture(RgbImage::new(300, 100), fit, [0; 3]);
             assert_eq!(out.dimensions(), (80, 160));
         }
-    }
-
-    #[test]
-    fn not_a_png_is_named() {
-        let p = Path::new("x.png");
-        assert_eq!(
-            decode_png(p, b"").unwrap_err().to_string(),
-            "x.png: empty file, not a PNG image"
-        );
-        assert!(
-            decode_png(p, b"\xff\xd8\xff\xe0 jpeg")
-                .unwrap_err()
-                .to_string()
-                .contains("JPEG")
-        );
     }
 }

@@ -30,7 +30,7 @@ pub mod symbols;
 
 use crate::c64::prg::Prg;
 use crate::c64::{KEY_LOAD, MAP_LOAD};
-use crate::error::{Error, Result};
+use crate::error::{Error, Problem, Result};
 use std::path::Path;
 pub use symbols::{Symbol, SymbolTable};
 
@@ -125,6 +125,71 @@ impl Map {
         }
         gaps
     }
+
+    /// Refuses a map whose outer ring has an empty square: the engine does
+    /// not check map edges (§5.2) and would run off the map. `path` is the
+    /// map's file; `text` says whether it is a text map (positions as
+    /// `line:col`) or a `.map` file (positions as byte offsets).
+    pub fn check_border(&self, path: &Path, text: bool) -> Result<()> {
+        let squares = self.border_gaps();
+        let Some(&first) = squares.first() else {
+            return Ok(());
+        };
+        let gaps = BorderGaps {
+            squares,
+            size: self.size,
+            text,
+        };
+        Err(Error::problem(
+            path,
+            Some(gaps.position(first)),
+            Problem::OpenBorder(gaps),
+        ))
+    }
+}
+
+/// The empty squares of a map's outer ring: the one open-border message.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BorderGaps {
+    /// The squares, as (x, y), in text order.
+    pub squares: Vec<(usize, usize)>,
+    /// The map's size.
+    pub size: MapSize,
+    /// Positions are given as `line:col` of a text map, else as byte
+    /// offsets of a `.map` file.
+    pub text: bool,
+}
+
+impl BorderGaps {
+    /// Where square (x, y) is in the file.
+    pub fn position(&self, (x, y): (usize, usize)) -> String {
+        if self.text {
+            format!("{}:{}", self.size.h - y, x + 1)
+        } else {
+            format!("byte {}", 2 + y * self.size.w + x)
+        }
+    }
+}
+
+impl std::fmt::Display for BorderGaps {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut list: Vec<String> = self
+            .squares
+            .iter()
+            .take(SHOW_GAPS)
+            .map(|&sq| self.position(sq))
+            .collect();
+        if self.squares.len() > SHOW_GAPS {
+            list.push(format!("and {} more", self.squares.len() - SHOW_GAPS));
+        }
+        let (x, y) = self.squares.first().copied().unwrap_or_default();
+        write!(
+            f,
+            "open border: the outer ring has empty squares at {} (square ({x}, {y}) first, {} in all): the engine does not check map edges and would run off the map",
+            list.join(", "),
+            self.squares.len()
+        )
+    }
 }
 
 /// The key: x-side and y-side texture of each map value.
@@ -210,13 +275,13 @@ pub fn compile(
     }
     if lines.len() != h {
         let at = format!("{}:1", lines.len().min(h) + 1);
-        return Err(Error::input_at(
+        return Err(Error::problem(
             map_path,
-            at,
-            format!(
-                "the map has {} lines, expected {h} (a {w}x{h} map; --size WxH for others)",
-                lines.len()
-            ),
+            Some(at),
+            Problem::LineCount {
+                got: lines.len(),
+                size: opt.size,
+            },
         ));
     }
     let mut cells = vec![0u8; w * h];
@@ -255,10 +320,10 @@ pub fn compile(
                 continue;
             }
             let s = table.get(ch).ok_or_else(|| {
-                Error::input_at(
+                Error::problem(
                     map_path,
-                    format!("{line_no}:{}", x + 1),
-                    format!("symbol {} is not in the symbol table", symbols::show(ch)),
+                    Some(format!("{line_no}:{}", x + 1)),
+                    Problem::UnknownSymbol(ch),
                 )
             })?;
             cells[y * w + x] = s.value;
@@ -269,22 +334,7 @@ pub fn compile(
         cells,
     };
     if !opt.allow_open_border {
-        let gaps = map.border_gaps();
-        if let Some(&(x0, y0)) = gaps.first() {
-            let pos = |&(x, y): &(usize, usize)| format!("{}:{}", h - y, x + 1);
-            let mut list: Vec<String> = gaps.iter().take(SHOW_GAPS).map(pos).collect();
-            if gaps.len() > SHOW_GAPS {
-                list.push(format!("and {} more", gaps.len() - SHOW_GAPS));
-            }
-            return Err(Error::input_at(
-                map_path,
-                pos(&(x0, y0)),
-                format!(
-                    "open border: the outer ring has empty squares at {} (the engine does not check map edges and would run off the map; --allow-open-border to accept)",
-                    list.join(", ")
-                ),
-            ));
-        }
+        map.check_border(map_path, true)?;
     }
     let mut key = Key::default();
     let mut warnings = Vec::new();

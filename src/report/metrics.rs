@@ -13,12 +13,6 @@ use crate::dither::colour::srgb_to_oklab;
 /// An 80x160 picture of sRGB triples (0..255), row-major.
 pub type Grid = Vec<[f64; 3]>;
 
-/// PSNR in dB of `a` against `b` (peak 255, all three channels); infinite
-/// for identical pictures.
-pub fn psnr(a: &Grid, b: &Grid) -> f64 {
-    psnr_of(squared_error(a, b), a.len() * 3)
-}
-
 /// Sum of squared channel differences of two pictures of the same size.
 pub fn squared_error(a: &Grid, b: &Grid) -> f64 {
     assert_eq!(a.len(), b.len());
@@ -107,6 +101,16 @@ pub struct ShimmerSpec {
     pub column_step: usize,
 }
 
+impl ShimmerSpec {
+    /// The smaller run of `report --quick`: every 8th height, every 4th column.
+    pub const QUICK: ShimmerSpec = ShimmerSpec {
+        from: 40,
+        to: 400,
+        step: 8,
+        column_step: 4,
+    };
+}
+
 impl Default for ShimmerSpec {
     fn default() -> Self {
         ShimmerSpec {
@@ -185,7 +189,7 @@ mod tests {
     #[test]
     fn psnr_of_a_picture_against_itself_is_infinite() {
         let g = grid(|x, y| [x as f64, y as f64, 7.0]);
-        assert_eq!(psnr(&g, &g), f64::INFINITY);
+        assert_eq!(psnr_of(squared_error(&g, &g), g.len() * 3), f64::INFINITY);
     }
 
     #[test]
@@ -193,7 +197,8 @@ mod tests {
         let a = grid(|x, _| [x as f64, 100.0, 50.0]);
         let b = grid(|x, _| [x as f64 + 5.0, 105.0, 55.0]);
         // MSE = 25: PSNR = 10 log10(65025/25) = 34.151 dB.
-        assert!((psnr(&a, &b) - 34.1514).abs() < 1e-3, "{}", psnr(&a, &b));
+        let p = psnr_of(squared_error(&a, &b), a.len() * 3);
+        assert!((p - 34.1514).abs() < 1e-3, "{p}");
     }
 
     #[test]

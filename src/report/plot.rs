@@ -1,8 +1,9 @@
 //! The report's plots, drawn with `plotters` into PNG bytes.
 //!
 //! Labels need a TrueType font; `plotters` is built without system font
-//! lookup (no C libraries), so one is read from the usual places
-//! ([`FONT_PATHS`]) or from `$CRAZY_TOOLS_FONT` and registered once.
+//! lookup (no C libraries), so DejaVu Sans (Bitstream Vera licence, in
+//! `font/LICENSE-DejaVu.txt` beside it) is embedded in the binary and
+//! registered once: the report draws the same on every machine.
 
 use super::{CostPoint, DitherRow, pareto};
 use crate::error::{Error, Result};
@@ -10,44 +11,25 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
 
-/// Where a sans-serif TrueType font is looked for (Debian's
-/// `fonts-dejavu-core` first).
-pub const FONT_PATHS: &[&str] = &[
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/TTF/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-    "/System/Library/Fonts/Supplemental/Arial.ttf",
-];
+/// DejaVu Sans 2.37, as Debian's `fonts-dejavu-core` ships it.
+pub const FONT: &[u8] = include_bytes!("font/DejaVuSans.ttf");
 
 const W: u32 = 900;
 const H: u32 = 560;
 
 fn font() -> Result<()> {
-    static DONE: OnceLock<std::result::Result<(), String>> = OnceLock::new();
-    DONE.get_or_init(|| {
-        let env = std::env::var("CRAZY_TOOLS_FONT").ok();
-        let candidates = env.iter().map(String::as_str).chain(FONT_PATHS.iter().copied());
-        for p in candidates {
-            if let Ok(bytes) = std::fs::read(p) {
-                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
-                    return Ok(());
-                }
-            }
-        }
-        Err("no TrueType font for the plot labels: install fonts-dejavu-core or set CRAZY_TOOLS_FONT".into())
-    })
-    .clone()
-    .map_err(|m| Error::input(Path::new(FONT_PATHS[0]), m))
+    static DONE: OnceLock<bool> = OnceLock::new();
+    let ok =
+        *DONE.get_or_init(|| plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
+    if ok {
+        Ok(())
+    } else {
+        Err(plot_err("the embedded font could not be read"))
+    }
 }
 
 fn png(buf: Vec<u8>) -> Vec<u8> {
-    let img = image::RgbImage::from_raw(W, H, buf).expect("plot buffer size");
-    let mut out = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut out), image::ImageFormat::Png)
-        .expect("PNG encoding into memory");
-    out
+    crate::io::encode_png(&image::RgbImage::from_raw(W, H, buf).expect("plot buffer size"))
 }
 
 fn plot_err(e: impl std::fmt::Display) -> Error {
@@ -117,7 +99,7 @@ pub fn error_vs_time(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> 
     let all: Vec<(f64, f64)> = all
         .iter()
         .filter(|r| !r.outside)
-        .map(|r| (r.time_us, r.de_blur))
+        .map(|r| (r.time_us, r.quality.de_blur))
         .collect();
     scatter(
         "Dithering: blurred error against time (red: Pareto-best)",
@@ -126,21 +108,24 @@ pub fn error_vs_time(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> 
         rows,
         &all,
         |r| r.time_us,
-        |r| r.de_blur,
+        |r| r.quality.de_blur,
     )
 }
 
 /// Shimmer against blurred error, one point per algorithm.
 pub fn shimmer_vs_error(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> {
-    let all: Vec<(f64, f64)> = all.iter().map(|r| (r.shimmer, r.de_blur)).collect();
+    let all: Vec<(f64, f64)> = all
+        .iter()
+        .map(|r| (r.quality.shimmer, r.quality.de_blur))
+        .collect();
     scatter(
         "Dithering: shimmer against blurred error (red: Pareto-best)",
         "shimmer: ΔE_OK x100 per height step, beyond the source's",
         "mean ΔE_OK x100 after σ=1 blur",
         rows,
         &all,
-        |r| r.shimmer,
-        |r| r.de_blur,
+        |r| r.quality.shimmer,
+        |r| r.quality.de_blur,
     )
 }
 

@@ -1,0 +1,106 @@
+//! A frame as the seed's engine computes it (CRAZY write-up §2–4): cast and
+//! render.
+//!
+//! [`raycast`](crate::raycast) casts the 160 rays, each hit gets the texture
+//! §4.2 picks for it (the map value indexes `xmaptex` for an x-side hit and
+//! `ymaptex` for a y-side hit, [`Scene::texture_of`]), and
+//! [`blaster`](crate::blaster) ORs each hit's texture column into an
+//! emulated `$6000` bitmap: a real C64 multicolor bitmap (8000 bytes).
+//! [`csv`] writes the rays as `--dump-rays` does.
+
+pub mod csv;
+
+use crate::blaster::{TextureBank, draw_column};
+use crate::c64::bitmap::{ScreenBitmap, Texture};
+use crate::fixed::Fx;
+use crate::raycast::{Camera, Engine, Hit, Pose, cast_frame};
+use crate::scene::Scene;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// A hit and the texture it shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wall {
+    /// What the ray hit.
+    pub hit: Hit,
+    /// The texture number the key gives that side of that square (0: none).
+    pub texture: u8,
+}
+
+/// One screen column's ray and the wall it shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ray {
+    /// Screen column 0..159.
+    pub column: usize,
+    /// The ray's 8.8 direction.
+    pub dx: Fx,
+    /// The ray's 8.8 direction.
+    pub dy: Fx,
+    /// Steps taken.
+    pub steps: u32,
+    /// The wall, or `None` when nothing was hit within the step cap.
+    pub wall: Option<Wall>,
+}
+
+/// Casts the frame's 160 rays and picks each hit's texture.
+pub fn cast(scene: &Scene, pose: Pose, cam: &Camera, engine: Engine) -> Vec<Ray> {
+    cast_frame(&scene.map, pose, cam, engine)
+        .into_iter()
+        .map(|c| Ray {
+            column: c.column,
+            dx: c.dx,
+            dy: c.dy,
+            steps: c.steps,
+            wall: c.hit.map(|hit| Wall {
+                hit,
+                texture: scene.texture_of(hit.value, hit.side).unwrap_or(0),
+            }),
+        })
+        .collect()
+}
+
+/// The texture numbers the visible walls need.
+pub fn needed(rays: &[Ray]) -> BTreeSet<u8> {
+    rays.iter()
+        .filter_map(|r| r.wall)
+        .filter(|w| w.hit.drawn_height > 0)
+        .map(|w| w.texture)
+        .collect()
+}
+
+/// Textures by number, each as its pens and as `AddTexture`'s copies.
+#[derive(Debug, Default)]
+pub struct Textures {
+    banks: BTreeMap<u8, (Texture, TextureBank)>,
+}
+
+impl Textures {
+    /// Adds texture `n`.
+    pub fn add(&mut self, n: u8, t: Texture) {
+        let bank = TextureBank::new(&t);
+        self.banks.insert(n, (t, bank));
+    }
+
+    /// Texture `n`, if it is here.
+    pub fn get(&self, n: u8) -> Option<&Texture> {
+        self.banks.get(&n).map(|(t, _)| t)
+    }
+}
+
+/// Renders the frame with the blaster: a cleared buffer, one column per hit.
+pub fn render(rays: &[Ray], textures: &Textures) -> ScreenBitmap {
+    let mut bitmap = ScreenBitmap::default();
+    render_into(&mut bitmap, rays, textures);
+    bitmap
+}
+
+/// [`render`] into an existing buffer (cleared first, as `ClearBitmap`).
+pub fn render_into(bitmap: &mut ScreenBitmap, rays: &[Ray], textures: &Textures) {
+    bitmap.bytes.fill(0);
+    for r in rays {
+        if let Some(w) = r.wall
+            && let Some((_, bank)) = textures.banks.get(&w.texture)
+        {
+            draw_column(bitmap, r.column, bank, w.hit.tex_x, w.hit.drawn_height);
+        }
+    }
+}

@@ -1,0 +1,243 @@
+//! The report as Markdown: prose blocks as templates, tables as [`Table`]s.
+
+use super::{Report, pareto};
+use crate::measure::Worst;
+use std::fmt::{self, Write as _};
+
+/// A Markdown table: a header, an alignment per column, rows of cells.
+pub struct Table {
+    head: Vec<&'static str>,
+    right: Vec<bool>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    /// A table with these columns; a name ending in `>` is right-aligned
+    /// (the `>` is not shown).
+    pub fn new(columns: &[&'static str]) -> Table {
+        Table {
+            head: columns.iter().map(|c| c.trim_end_matches('>')).collect(),
+            right: columns.iter().map(|c| c.ends_with('>')).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Adds a row (as many cells as columns).
+    pub fn row(&mut self, cells: Vec<String>) {
+        debug_assert_eq!(cells.len(), self.head.len());
+        self.rows.push(cells);
+    }
+}
+
+impl fmt::Display for Table {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "| {} |", self.head.join(" | "))?;
+        let rule: Vec<&str> = self
+            .right
+            .iter()
+            .map(|&r| if r { "---:" } else { "---" })
+            .collect();
+        writeln!(f, "| {} |", rule.join(" | "))?;
+        for r in &self.rows {
+            writeln!(f, "| {} |", r.join(" | "))?;
+        }
+        Ok(())
+    }
+}
+
+const INTRO: &str = "# crazy-tools report
+
+Made by `{command}` on {machine}. Times are medians and vary from run to run; everything else is deterministic.
+";
+
+const DITHER_INTRO: &str = "## Dithering
+
+{textures} textures (80x160), each dithered by every configuration. Columns:
+
+* **time** — median µs per texture, in process (median over textures of the median of repeated runs);
+* **PSNR** — of the pooled squared sRGB error against the 80x160 source, dB;
+* **PSNR blur / ΔE blur** — the same, and the mean OKLab ΔE (x100), after a Gaussian blur of σ = 1 multicolor pixel (1 texel across, 2 rows down) applied to both: roughly how the eye sees a dither;
+* **shimmer** — the texture scaled through the blaster's height tables to every height from 40 to 400 rows: the mean OKLab ΔE (x100) of what a fixed point of the wall shows at one height and the next, minus the same for the undithered source (see `src/report/metrics.rs`). 0 means no more flicker than the picture itself.
+
+**Pareto-best** (srgb distance, raster order): for time against blurred error (in process only): {best_time}; for shimmer against blurred error: {best_shimmer}.
+
+![error against time](dither-error-vs-time.png)
+
+![shimmer against error](dither-shimmer-vs-error.png)
+";
+
+const ENGINE_INTRO: &str = "## The engine
+
+Error against `--engine exact` over {poses} poses: the preview's hard cases (axis-parallel looks, positions on grid lines and corners, walls nearer than a quarter square, the long hall, the border, every theta) and a seeded random walk through the demo map. Height error is relative, `|h - h_exact| / h_exact`; texture error in columns. Time: one frame (160 rays + blaster), median.
+";
+
+const WORST_INTRO: &str = "Where the worst cases are (look at one with `crazy-tools preview --pos X,Y --theta T --dump-rays rays.csv`):
+";
+
+const COST_INTRO: &str = "### Cost against work
+
+Rays only, fixed engine, a seeded walk; the step cap varied, on the demo map and on it tiled to 128x128. Time per ray step should stay flat: the cost grows as the work does.
+
+![cost](engine-cost.png)
+";
+
+/// `template` with each `{name}` replaced by its value.
+fn fill(template: &str, values: &[(&str, &str)]) -> String {
+    let mut s = template.to_string();
+    for (k, v) in values {
+        s = s.replace(&format!("{{{k}}}"), v);
+    }
+    s
+}
+
+fn db(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "inf".into()
+    }
+}
+
+fn worst(w: &Option<Worst>) -> String {
+    match w {
+        Some(w) if w.value > 0.0 => format!(
+            "`--pos {},{} --theta {}` column {}",
+            w.pose.x, w.pose.y, w.pose.theta, w.column
+        ),
+        _ => "- (no error)".into(),
+    }
+}
+
+/// The report as Markdown. `machine` describes the computer; `command`
+/// is what was run.
+pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
+    let mut s = fill(INTRO, &[("command", command), ("machine", machine)]);
+    let head = r.headline();
+    let inproc: Vec<_> = head.iter().filter(|r| !r.outside).collect();
+    let pts_time: Vec<(f64, f64)> = inproc.iter().map(|r| (r.time_us, r.quality.de_blur)).collect();
+    let pts_sh: Vec<(f64, f64)> = head
+        .iter()
+        .map(|r| (r.quality.shimmer, r.quality.de_blur))
+        .collect();
+    let best_time: Vec<&str> = pareto(&pts_time)
+        .iter()
+        .map(|&i| inproc[i].name.as_str())
+        .collect();
+    let best_shimmer: Vec<&str> = pareto(&pts_sh).iter().map(|&i| head[i].name.as_str()).collect();
+    let _ = writeln!(
+        s,
+        "\n{}",
+        fill(
+            DITHER_INTRO,
+            &[
+                ("textures", &r.textures.to_string()),
+                ("best_time", &best_time.join(", ")),
+                ("best_shimmer", &best_shimmer.join(", ")),
+            ],
+        )
+    );
+    let mut t = Table::new(&[
+        "algorithm",
+        "distance",
+        "serpentine",
+        "time µs>",
+        "PSNR dB>",
+        "PSNR blur dB>",
+        "ΔE blur>",
+        "shimmer>",
+    ]);
+    for d in &r.dither {
+        let q = &d.quality;
+        t.row(vec![
+            d.name.clone(),
+            d.distance.name().into(),
+            if d.serpentine { "yes" } else { "no" }.into(),
+            format!("{:.1}", d.time_us),
+            db(q.psnr),
+            db(q.psnr_blur),
+            format!("{:.2}", q.de_blur),
+            format!("{:.3}", q.shimmer),
+        ]);
+    }
+    s += &t.to_string();
+    for n in &r.notes {
+        let _ = writeln!(s, "\nNote: {n}");
+    }
+    let _ = writeln!(
+        s,
+        "\n{}",
+        fill(ENGINE_INTRO, &[("poses", &r.engines.poses.to_string())])
+    );
+    let mut t = Table::new(&[
+        "engine",
+        "frame µs>",
+        "different square>",
+        "height mean>",
+        "height p99>",
+        "height worst>",
+        "tex mean>",
+        "tex p99>",
+        "tex worst>",
+        "tex off > 1>",
+    ]);
+    for row in &r.engines.rows {
+        let e = &row.error;
+        t.row(vec![
+            row.engine.name().into(),
+            format!("{:.1}", row.frame_us),
+            format!("{:.3}%", 100.0 * e.mismatch_share()),
+            format!("{:.3}%", 100.0 * e.height_mean()),
+            format!("{:.2}%", 100.0 * e.height_quantile(0.99)),
+            format!("{:.2}%", 100.0 * e.height_quantile(1.0)),
+            format!("{:.2}", e.tex_mean()),
+            e.tex_quantile(0.99).to_string(),
+            e.tex_quantile(1.0).to_string(),
+            format!("{:.1}%", 100.0 * e.tex_over_one()),
+        ]);
+    }
+    s += &t.to_string();
+    let _ = writeln!(s, "\n{WORST_INTRO}");
+    for row in &r.engines.rows {
+        let e = &row.error;
+        let _ = writeln!(
+            s,
+            "* {}: worst height at {}; worst texture column at {}; first different square at {}.",
+            row.engine.name(),
+            worst(&e.worst_height),
+            worst(&e.worst_tex),
+            worst(&e.first_mismatch)
+        );
+    }
+    let _ = writeln!(s, "\n{COST_INTRO}");
+    let mut t = Table::new(&[
+        "map",
+        "max steps>",
+        "steps per frame>",
+        "µs per frame>",
+        "ns per step>",
+    ]);
+    for c in &r.engines.cost {
+        t.row(vec![
+            format!("{0}x{0}", c.map_side),
+            c.max_steps.to_string(),
+            format!("{:.0}", c.steps_per_frame),
+            format!("{:.2}", c.frame_us),
+            format!("{:.2}", 1000.0 * c.frame_us / c.steps_per_frame.max(1.0)),
+        ]);
+    }
+    s += &t.to_string();
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tables_align_and_templates_fill() {
+        let mut t = Table::new(&["name", "n>"]);
+        t.row(vec!["a".into(), "1".into()]);
+        assert_eq!(t.to_string(), "| name | n |\n| --- | ---: |\n| a | 1 |\n");
+        assert_eq!(fill("x {a} y {b}", &[("a", "1"), ("b", "2")]), "x 1 y 2");
+    }
+}
