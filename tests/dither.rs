@@ -1,6 +1,6 @@
 //! `crazy-tools dither`: goldens, properties, every error case of issue 2.
 
-use crate::util::{Scratch, fixture, golden_bytes, golden_png, png_chunk};
+use crate::util::{Scratch, fixture, golden_bytes, golden_png, png_header_only, png_indexed};
 use crazy_tools::c64::bitmap::Texture;
 use image::{DynamicImage, ImageBuffer, Rgb, RgbImage};
 
@@ -171,19 +171,11 @@ fn other_png_kinds_work() {
     s.write("grey16.png", &png_bytes(&grey16));
     s.write("rgb16.png", &png_bytes(&rgb16));
     s.write("rgba.png", &png_bytes(&rgba));
-    // A real palette PNG, hand-made: 80x160, 2-entry palette, 8 bits per index.
-    let mut pal = b"\x89PNG\r\n\x1a\n".to_vec();
-    let mut ihdr = Vec::new();
-    ihdr.extend_from_slice(&80u32.to_be_bytes());
-    ihdr.extend_from_slice(&160u32.to_be_bytes());
-    ihdr.extend_from_slice(&[8, 3, 0, 0, 0]);
-    pal.extend(png_chunk(b"IHDR", &ihdr));
-    pal.extend(png_chunk(b"PLTE", &[0, 0, 0, 187, 187, 187]));
-    let raw: Vec<u8> = (0..160)
-        .flat_map(|y| std::iter::once(0u8).chain((0..80).map(move |x| ((x / 8 + y / 8) % 2) as u8)))
+    // A real palette PNG: 80x160, 2-entry palette, 8 bits per index.
+    let indices: Vec<u8> = (0..160)
+        .flat_map(|y| (0..80).map(move |x| ((x / 8 + y / 8) % 2) as u8))
         .collect();
-    pal.extend(png_chunk(b"IDAT", &zlib_stored(&raw)));
-    pal.extend(png_chunk(b"IEND", &[]));
+    let pal = png_indexed(80, 160, &[0, 0, 0, 187, 187, 187], &indices);
     s.write("pal.png", &pal);
     for f in ["grey", "grey16", "rgb16", "rgba", "pal"] {
         s.run(&["dither", &format!("{f}.png"), "-o", &format!("{f}.bitmap")])
@@ -217,25 +209,6 @@ fn other_png_kinds_work() {
     assert_eq!(t.pen(0, 80), 0);
 }
 
-/// zlib stream of `data` in stored (uncompressed) blocks, for hand-made PNGs.
-fn zlib_stored(data: &[u8]) -> Vec<u8> {
-    let mut out = vec![0x78, 0x01];
-    let chunks: Vec<&[u8]> = data.chunks(65535).collect();
-    for (i, c) in chunks.iter().enumerate() {
-        out.push(u8::from(i + 1 == chunks.len()));
-        out.extend_from_slice(&(c.len() as u16).to_le_bytes());
-        out.extend_from_slice(&(!(c.len() as u16)).to_le_bytes());
-        out.extend_from_slice(c);
-    }
-    let (mut a, mut b) = (1u32, 0u32);
-    for &x in data {
-        a = (a + x as u32) % 65521;
-        b = (b + a) % 65521;
-    }
-    out.extend_from_slice(&((b << 16) | a).to_be_bytes());
-    out
-}
-
 fn texture(file: &[u8]) -> Texture {
     assert_eq!(&file[..2], &[0x00, 0x80]);
     Texture::from_bitmap_bytes(&file[2..])
@@ -255,17 +228,7 @@ fn bad_inputs_fail_cleanly_and_write_nothing() {
     s.write("empty.png", b"");
     s.write("truncated.png", &good[..good.len() / 2]);
     // A header that claims 100000x100000 pixels: refused before decoding.
-    let mut bomb = b"\x89PNG\r\n\x1a\n".to_vec();
-    let mut ihdr = Vec::new();
-    ihdr.extend_from_slice(&100_000u32.to_be_bytes());
-    ihdr.extend_from_slice(&100_000u32.to_be_bytes());
-    ihdr.extend_from_slice(&[8, 2, 0, 0, 0]);
-    bomb.extend(png_chunk(b"IHDR", &ihdr));
-    bomb.extend(png_chunk(
-        b"IDAT",
-        &[0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01],
-    ));
-    bomb.extend(png_chunk(b"IEND", &[]));
+    let bomb = png_header_only(100_000, 100_000);
     s.write("bomb.png", &bomb);
     s.write("good.png", &good);
     s.write("old.bitmap", b"old contents");

@@ -510,6 +510,18 @@ fn errors_are_one_line_exit_1_and_write_nothing() {
     std::fs::write(s.path("m.map"), vec![0u8; 4098]).unwrap();
     s.run(&["preview", "--map", "m.map", "-o", "f.png"])
         .fails(1, &["m.map", "byte 1: load address is $0000"]);
+    // A map value the key has no entry for (128..255).
+    let mut big = vec![0u8; 4098];
+    big[1] = 0xc0;
+    big[2 + 64 * 5 + 7] = 200;
+    s.write("big.map", &big);
+    let mut key = vec![0u8; 258];
+    key[1] = 0x50;
+    s.write("big.key", &key);
+    s.run(&["preview", "--map", "big.map", "-o", "f.png"]).fails(
+        1,
+        &["big.map:byte 329", "square (7, 5) holds value 200, above 127"],
+    );
     // No output asked for is a usage error.
     run(&s, &[]).fails(2, &["needs an output"]);
     assert!(!s.path("f.png").exists(), "{}", s.listing());

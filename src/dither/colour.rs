@@ -67,9 +67,16 @@ impl Distance {
 /// space); a tie goes to the lowest index, as the seed's `d0 < mindist`.
 #[inline]
 pub fn nearest(c: [f64; 3], pens: &[[f64; 3]; 4]) -> usize {
-    let d = pens.map(|p| {
+    closest(pens.map(|p| {
         (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]) + (c[2] - p[2]) * (c[2] - p[2])
-    });
+    }))
+}
+
+/// The pen with the smallest of four distances; a tie goes to the lowest
+/// index. The one pen choice of every algorithm (the fixed-point loop
+/// computes its distances in integers and comes here too).
+#[inline]
+pub fn closest<T: PartialOrd + Copy>(d: [T; 4]) -> usize {
     // A tournament of strict comparisons, written so it compiles to selects
     // rather than branches (the winner is data-dependent noise when
     // dithering, so branches mispredict); ties keep the lower index.

@@ -353,10 +353,7 @@ fn nearest_srgb(v: [i32; 4], pal_t: &[[i32; 4]; 3]) -> usize {
             d[k] += e * e;
         }
     }
-    // Selects, not branches: the winner is noise when dithering.
-    let (a, da) = if d[1] < d[0] { (1, d[1]) } else { (0, d[0]) };
-    let (b, db) = if d[3] < d[2] { (3, d[3]) } else { (2, d[2]) };
-    if db < da { b } else { a }
+    colour::closest(d)
 }
 
 /// One share of an error: `err * w / 2^14`, rounded half up.

@@ -217,29 +217,31 @@ pub fn golden_png(name: &str, actual_png: &Path) {
     }
 }
 
-/// CRC-32 (IEEE) for hand-made PNG chunks.
-pub fn crc32(data: &[u8]) -> u32 {
-    let mut c = 0xffff_ffffu32;
-    for &b in data {
-        c ^= b as u32;
-        for _ in 0..8 {
-            c = if c & 1 != 0 {
-                0xedb8_8320 ^ (c >> 1)
-            } else {
-                c >> 1
-            };
-        }
-    }
-    !c
+/// A palette PNG: `w`x`h`, 8-bit indices into `palette` (RGB triples).
+pub fn png_indexed(w: u32, h: u32, palette: &[u8], indices: &[u8]) -> Vec<u8> {
+    let mut out = Vec::new();
+    let mut e = png::Encoder::new(&mut out, w, h);
+    e.set_color(png::ColorType::Indexed);
+    e.set_depth(png::BitDepth::Eight);
+    e.set_palette(palette.to_vec());
+    let mut wr = e.write_header().unwrap();
+    wr.write_image_data(indices).unwrap();
+    wr.finish().unwrap();
+    out
 }
 
-/// A PNG chunk with its length and CRC.
-pub fn png_chunk(kind: &[u8; 4], data: &[u8]) -> Vec<u8> {
-    let mut out = (data.len() as u32).to_be_bytes().to_vec();
-    out.extend_from_slice(kind);
-    out.extend_from_slice(data);
-    let mut crc_in = kind.to_vec();
-    crc_in.extend_from_slice(data);
-    out.extend_from_slice(&crc32(&crc_in).to_be_bytes());
+/// A PNG whose header claims `w`x`h` RGB pixels and whose one IDAT chunk
+/// is an empty zlib stream: what a decompression bomb's header looks like.
+pub fn png_header_only(w: u32, h: u32) -> Vec<u8> {
+    let mut out = Vec::new();
+    let mut e = png::Encoder::new(&mut out, w, h);
+    e.set_color(png::ColorType::Rgb);
+    let mut wr = e.write_header().unwrap();
+    wr.write_chunk(
+        png::chunk::IDAT,
+        &[0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01],
+    )
+    .unwrap();
+    drop(wr);
     out
 }
