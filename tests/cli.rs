@@ -4,6 +4,7 @@
 mod util;
 
 mod dither;
+mod guard;
 mod help;
 mod mapmake;
 mod preview;

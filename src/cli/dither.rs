@@ -165,6 +165,16 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
     Ok(jobs)
 }
 
+/// No output over an input, no two jobs writing one file.
+fn check_jobs(jobs: &[Job]) -> Result<()> {
+    let inputs: Vec<&Path> = jobs.iter().map(|j| j.input.as_path()).collect();
+    let outputs: Vec<&Path> = jobs
+        .iter()
+        .flat_map(|j| std::iter::once(j.output.as_path()).chain(j.png.as_deref()))
+        .collect();
+    super::guard::check(&inputs, &outputs)
+}
+
 fn ends_with_separator(p: &Path) -> bool {
     p.as_os_str()
         .to_string_lossy()
@@ -180,6 +190,7 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
             return Err(usage("--decode writes the PNG to -o; --png is not used with it"));
         }
         let jobs = plan(&a, "png")?;
+        check_jobs(&jobs)?;
         return for_each(&jobs, ctx, |j| {
             let tex = io::read_texture(&j.input)?;
             io::write(&j.output, &encode_png(&tex.to_rgb(&s.pens)))?;
@@ -188,6 +199,7 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
         });
     }
     let jobs = plan(&a, "bitmap")?;
+    check_jobs(&jobs)?;
     let seed = matches!(s.mode, Mode::Seed(_));
     let alpha = if seed {
         Alpha::Ignore

@@ -57,6 +57,10 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         .symbols
         .clone()
         .ok_or_else(|| usage("mapmake needs --symbols FILE (the symbol table)"))?;
+    let key_path = a.key.clone().unwrap_or_else(|| a.output.with_extension("key"));
+    let mut inputs = vec![a.input.as_path(), symbols_path.as_path()];
+    inputs.extend(a.textures.as_deref());
+    super::guard::check(&inputs, &[&a.output, &key_path])?;
     let table = SymbolTable::parse(&symbols_path, &io::read_text(&symbols_path)?)?;
     let text = io::read_text(&a.input)?;
     let opt = CompileOptions {
@@ -104,10 +108,6 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     for w in &warnings {
         eprintln!("crazy-tools: warning: {w}");
     }
-    let key_path = a.key.clone().unwrap_or_else(|| a.output.with_extension("key"));
-    if key_path == a.output {
-        return Err(usage("--key and -o name the same file"));
-    }
     io::write_all(&[
         (a.output.clone(), c.map.to_prg().to_bytes()),
         (key_path.clone(), c.key.to_prg().to_bytes()),
@@ -125,16 +125,14 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
 
 fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     let key_path = a.key.clone().unwrap_or_else(|| a.input.with_extension("key"));
-    let map = Map::from_file_bytes(&a.input, &io::read(&a.input)?, a.size)?;
-    let key = Key::from_file_bytes(&key_path, &io::read(&key_path)?)?;
-    let (text, table) = map::decompile(&a.input, &key_path, &map, &key)?;
     let sym_path = a
         .symbols
         .clone()
         .unwrap_or_else(|| a.output.with_extension("sym"));
-    if sym_path == a.output {
-        return Err(usage("--symbols and -o name the same file"));
-    }
+    super::guard::check(&[&a.input, &key_path], &[&a.output, &sym_path])?;
+    let map = Map::from_file_bytes(&a.input, &io::read(&a.input)?, a.size)?;
+    let key = Key::from_file_bytes(&key_path, &io::read(&key_path)?)?;
+    let (text, table) = map::decompile(&a.input, &key_path, &map, &key)?;
     io::write_all(&[
         (a.output.clone(), text.into_bytes()),
         (sym_path.clone(), table.to_text().into_bytes()),

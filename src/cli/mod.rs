@@ -4,6 +4,7 @@
 
 mod args;
 mod dither;
+mod guard;
 mod mapmake;
 mod preview;
 mod report;

@@ -126,6 +126,17 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
             "preview needs an output: -o PNG, --koala, --prg or --dump-rays",
         ));
     }
+    let files = a.texture_files()?;
+    let key_path = a.key.clone().unwrap_or_else(|| a.map.with_extension("key"));
+    let mut inputs = vec![a.map.as_path(), a.symbols.as_deref().unwrap_or(&key_path)];
+    inputs.extend(a.textures.as_deref());
+    inputs.extend(files.values().map(PathBuf::as_path));
+    let outputs: Vec<&std::path::Path> = [&a.output, &a.koala, &a.prg, &a.dump_rays]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    super::guard::check(&inputs, &outputs)?;
     let colours = a.colours.colours();
     let rgb = a.colours.rgb();
     let pose = a.pose();
@@ -140,7 +151,6 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     let rays = preview::cast(&scene, pose, &cam, a.engine);
 
     // Load only what the visible walls need.
-    let files = a.texture_files()?;
     let needed = preview::needed(&rays);
     let settings = Settings {
         pens: rgb,

@@ -108,6 +108,18 @@ fn run_imagemagick(
 pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     let pens = a.colours.rgb();
     let list = io::read_texture_list(&a.textures)?;
+    let names = [
+        "report.md",
+        "dither-error-vs-time.png",
+        "dither-shimmer-vs-error.png",
+        "engine-cost.png",
+    ];
+    let outputs: Vec<PathBuf> = names.iter().map(|n| a.output.join(n)).collect();
+    let mut inputs = vec![a.textures.as_path(), a.map.as_path(), a.symbols.as_path()];
+    inputs.extend(a.key.as_deref());
+    inputs.extend(list.files.values().map(PathBuf::as_path));
+    let outs: Vec<&Path> = outputs.iter().map(PathBuf::as_path).collect();
+    super::guard::check(&inputs, &outs)?;
     let mut sources = Vec::new();
     for (n, path) in &list.files {
         if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
@@ -152,24 +164,13 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     ctx.note(format_args!("measured in {:.1} s", t.elapsed().as_secs_f64()));
     let command = format!("crazy-tools report{}", if a.quick { " --quick" } else { "" });
     let head = r.headline();
-    let files = vec![
-        (
-            a.output.join("report.md"),
-            r.markdown(&machine(), &command).into_bytes(),
-        ),
-        (
-            a.output.join("dither-error-vs-time.png"),
-            plot::error_vs_time(&head, &r.dither)?,
-        ),
-        (
-            a.output.join("dither-shimmer-vs-error.png"),
-            plot::shimmer_vs_error(&head, &r.dither)?,
-        ),
-        (
-            a.output.join("engine-cost.png"),
-            plot::engine_cost(&r.engines.cost)?,
-        ),
+    let contents = [
+        r.markdown(&machine(), &command).into_bytes(),
+        plot::error_vs_time(&head, &r.dither)?,
+        plot::shimmer_vs_error(&head, &r.dither)?,
+        plot::engine_cost(&r.engines.cost)?,
     ];
+    let files: Vec<(PathBuf, Vec<u8>)> = outputs.into_iter().zip(contents).collect();
     io::write_all(&files)?;
     ctx.note(format_args!("wrote {}", a.output.join("report.md").display()));
     Ok(())
