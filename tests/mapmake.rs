@@ -364,3 +364,72 @@ proptest! {
         prop_assert_eq!(a.key.to_prg().to_bytes(), b.key.to_prg().to_bytes());
     }
 }
+
+/// The seed's own table (appendix A.3) in its printed form — indentation,
+/// quotes, commas, `%` comments — with the two OCR repairs: the key is what
+/// `mapmaker.m` writes (`xmaptex(sval+1) = mazeval{k,3}`) for a map that
+/// uses every symbol. As printed, the second `'1'` is refused.
+#[test]
+fn the_seeds_table_as_printed_compiles_to_mapmakers_key() {
+    let s = Scratch::new("mapmake-seed-table");
+    let table = std::fs::read_to_string(crate::util::fixture("seed-mazeval.sym")).unwrap();
+    s.write("seed.sym", table.as_bytes());
+    // mapmaker.m's reading of each row: strip the % comment, split at commas.
+    let rows: Vec<(u8, usize, u8, u8)> = table
+        .lines()
+        .map(|l| l.split('%').next().unwrap().trim())
+        .filter(|l| !l.is_empty())
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').map(str::trim).collect();
+            let ch = f[0].trim_matches('\'').as_bytes()[0];
+            (
+                ch,
+                f[1].parse().unwrap(),
+                f[2].parse().unwrap(),
+                f[3].parse().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(rows.len(), 62);
+    // A 64x64 map: a border of '1', every symbol once on line 2.
+    let mut lines = vec!["1".repeat(64); 64];
+    let mut l2: Vec<u8> = b"1"
+        .iter()
+        .copied()
+        .chain(std::iter::repeat_n(b' ', 62))
+        .chain(*b"1")
+        .collect();
+    for (i, r) in rows.iter().enumerate() {
+        l2[1 + i] = r.0;
+    }
+    lines[1] = String::from_utf8(l2).unwrap();
+    for l in &mut lines[2..63] {
+        *l = format!("1{}1", " ".repeat(62));
+    }
+    s.write("seed.txt", (lines.join("\n") + "\n").as_bytes());
+    s.run(&["mapmake", "seed.txt", "--symbols", "seed.sym", "-o", "seed.map"])
+        .ok();
+    let mut key = vec![0u8; 258];
+    key[1] = 0x50;
+    for &(_, v, x, y) in &rows {
+        key[2 + v] = x;
+        key[2 + 128 + v] = y;
+    }
+    assert_eq!(s.read("seed.key"), key);
+    // As printed: 'l' read as '1'.
+    let printed = table.replace(" 'l',27,27,27", " '1',27,27,27");
+    s.write("printed.sym", printed.as_bytes());
+    let line = printed
+        .lines()
+        .position(|l| l.trim_start().starts_with("'1',27"))
+        .unwrap()
+        + 1;
+    s.run(&["mapmake", "seed.txt", "--symbols", "printed.sym", "-o", "p.map"])
+        .fails(
+            1,
+            &[
+                &format!("printed.sym:{line}:2"),
+                "symbol '1' is already defined on line 6",
+            ],
+        );
+}

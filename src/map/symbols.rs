@@ -1,11 +1,18 @@
 //! The symbol table: the seed's `mazeval` table as a text file.
 //!
 //! One entry per line, `SYMBOL VALUE X-TEXTURE Y-TEXTURE`, fields separated
-//! by spaces or commas; `#` to the end of a line is a comment (outside
-//! quotes); blank lines are ignored. A symbol is one printable ASCII
-//! character other than space, bare (`r 48 4 5`) or in single quotes
-//! (`'r', 48, 4, 5` as in the seed); `#`, `'` and `,` must be quoted
-//! (`'#'`, `'''`, `','`).
+//! by spaces or commas; `#` or `%` (Octave's comment, as the seed's table
+//! uses: `'?',127,48,48 % animated texture`) to the end of a line is a
+//! comment, outside quotes; blank lines are ignored. A symbol is one
+//! printable ASCII character other than space, bare (`r 48 4 5`) or in
+//! single quotes (`'r', 48, 4, 5` as in the seed); `#`, `%`, `'` and `,`
+//! must be quoted (`'#'`, `'%'`, `'''`, `','`).
+//!
+//! **The seed's table as printed** (appendix A.3) reads with two repairs of
+//! the PDF's OCR: it defines `'1'` twice (values 1 and 27: the second is
+//! `'l'`, between `'k'` and `'m'`) and has `'0',78` between `'N'` and `'P'`
+//! (an `'O'`). Left as printed, the duplicate `'1'` is refused, naming the
+//! other line; `tests/fixtures/seed-mazeval.sym` is the repaired table.
 
 use crate::error::{Error, Result};
 use crate::textures::{MAX_TEXTURE, MIN_TEXTURE};
@@ -138,7 +145,7 @@ impl SymbolTable {
         let mut out = String::from("# symbol value x-texture y-texture\n");
         for s in &self.symbols {
             let sym = match s.ch {
-                b'#' | b'\'' | b',' => format!("'{}'", s.ch as char),
+                b'#' | b'%' | b'\'' | b',' => format!("'{}'", s.ch as char),
                 c => (c as char).to_string(),
             };
             out.push_str(&format!("{sym} {} {} {}\n", s.value, s.x_texture, s.y_texture));
@@ -159,13 +166,13 @@ fn parse_symbol(s: &str) -> Option<u8> {
         [b'\'', c, b'\''] => *c,
         _ => return None,
     };
-    let bare_forbidden = b.len() == 1 && matches!(ch, b'#' | b'\'' | b',');
+    let bare_forbidden = b.len() == 1 && matches!(ch, b'#' | b'%' | b'\'' | b',');
     (ch.is_ascii_graphic() && !bare_forbidden).then_some(ch)
 }
 
 /// Splits a line into (1-based column, field) pairs: separators are spaces,
 /// tabs and commas; `'x'` is one field even when x is a separator or `#`;
-/// `#` outside quotes ends the line.
+/// `#` or `%` outside quotes ends the line.
 fn split_fields(path: &Path, line_no: usize, line: &str) -> Result<Vec<(usize, String)>> {
     let b = line.as_bytes();
     let mut out = Vec::new();
@@ -176,7 +183,7 @@ fn split_fields(path: &Path, line_no: usize, line: &str) -> Result<Vec<(usize, S
             i += 1;
             continue;
         }
-        if c == b'#' {
+        if c == b'#' || c == b'%' {
             break;
         }
         let start = i;
@@ -191,7 +198,7 @@ fn split_fields(path: &Path, line_no: usize, line: &str) -> Result<Vec<(usize, S
                 ));
             }
         } else {
-            while i < b.len() && !matches!(b[i], b' ' | b'\t' | b',' | b'#') {
+            while i < b.len() && !matches!(b[i], b' ' | b'\t' | b',' | b'#' | b'%') {
                 i += 1;
             }
         }
@@ -212,9 +219,16 @@ mod tests {
     fn reads_the_seed_form_and_the_bare_form() {
         let t = parse("'r', 48, 4, 5  # crazy1\nr2 1 1 1\n").unwrap_err();
         assert!(t.to_string().contains("s.sym:2:1: 'r2' is not a symbol"), "{t}");
-        let t = parse("# comment\n\n'r', 48, 4, 5  # crazy1\n1 1 1 1\r\n'#' 2 2 2\n''' 3 3 3\n',' 4,4,4\n")
-            .unwrap();
-        assert_eq!(t.symbols.len(), 5);
+        let t = parse(
+            "# comment\n% octave\n'r', 48, 4, 5  # crazy1\n1 1 1 1\r\n'#' 2 2 2\n''' 3 3 3\n',' 4,4,4\n'%',5,5,5 % seed\n",
+        )
+        .unwrap();
+        assert_eq!(t.symbols.len(), 6);
+        assert_eq!(t.get(b'%').unwrap().value, 5);
+        assert!(
+            parse("% 1 1 1\n").unwrap().symbols.is_empty(),
+            "a bare % starts a comment"
+        );
         assert_eq!(t.get(b'r').unwrap().value, 48);
         assert_eq!(t.get(b'#').unwrap().value, 2);
         assert_eq!(t.get(b'\'').unwrap().value, 3);
