@@ -4,8 +4,8 @@
 //! place in it (`line:col` for text, a byte offset for binary files). The
 //! library has no usage errors: it takes typed values, and the command line
 //! refuses bad options before the library sees them. `crazy-tools` prints
-//! the message on one line and exits 1 (2 for [`Error::SamePens`], which
-//! only options can cause).
+//! the message on one line and exits 1, or 2 where the command line gave
+//! the bad value ([`Error::SamePens`] from `--colors`/`--rgb`).
 
 use std::fmt;
 use std::io;

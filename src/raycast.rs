@@ -226,19 +226,28 @@ pub fn cast(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine) 
 
 /// Casts the fan of 160 rays (§4.2's DrawCamera).
 pub fn cast_frame(map: &Map, pose: Pose, cam: &Camera, engine: Engine) -> Vec<Column> {
-    (0..COLUMNS)
-        .map(|c| {
-            let (dx, dy) = cam.ray(pose.theta, c);
-            let (steps, hit) = cast(map, pose, (dx, dy), cam, engine);
-            Column {
-                column: c,
-                dx,
-                dy,
-                steps,
-                hit,
-            }
-        })
-        .collect()
+    cast_columns(map, pose, cam, engine).collect()
+}
+
+/// The fan of [`cast_frame`] as an iterator, column 0 first, for callers
+/// that keep something else per column (no second vector).
+pub fn cast_columns<'a>(
+    map: &'a Map,
+    pose: Pose,
+    cam: &'a Camera,
+    engine: Engine,
+) -> impl Iterator<Item = Column> + 'a {
+    (0..COLUMNS).map(move |c| {
+        let (dx, dy) = cam.ray(pose.theta, c);
+        let (steps, hit) = cast(map, pose, (dx, dy), cam, engine);
+        Column {
+            column: c,
+            dx,
+            dy,
+            steps,
+            hit,
+        }
+    })
 }
 
 #[inline]

@@ -60,36 +60,36 @@ impl Scene {
         })
     }
 
-    /// A `.map` file's and a `.key` file's bytes. Map values above 127 are
-    /// refused: the key has no entry for them.
-    pub fn from_file_bytes(
-        map_path: &Path,
-        map_bytes: &[u8],
-        key_path: &Path,
-        key_bytes: &[u8],
-        size: MapSize,
-    ) -> Result<Scene> {
-        Ok(Scene {
-            map: parse_map(map_path, map_bytes, size)?,
-            key: Key::from_file_bytes(key_path, key_bytes)?,
-            map_path: map_path.to_path_buf(),
-            key_path: key_path.to_path_buf(),
-            map_is_text: false,
-        })
+    /// The two files [`Scene::load`] reads: the map, and the symbol table
+    /// when one is given, else the key (`key`, or the map's name with
+    /// `.key`).
+    pub fn files(map: &Path, key: Option<&Path>, symbols: Option<&Path>) -> [PathBuf; 2] {
+        let second = match (symbols, key) {
+            (Some(sym), _) => sym.to_path_buf(),
+            (None, Some(k)) => k.to_path_buf(),
+            (None, None) => map.with_extension("key"),
+        };
+        [map.to_path_buf(), second]
     }
 
     /// Reads a scene: a text map compiled with `symbols` when one is given,
-    /// else a `.map` file and its key (`key`, or the map's name with `.key`).
+    /// else a `.map` file and its key (see [`Scene::files`]). Values of a
+    /// `.map` above 127 are refused: the key has no entry for them.
     pub fn load(map: &Path, key: Option<&Path>, symbols: Option<&Path>, size: MapSize) -> Result<Scene> {
-        if let Some(sym) = symbols {
-            return Scene::from_text(map, &io::read_text(map)?, sym, &io::read_text(sym)?, size);
+        let [_, second] = Scene::files(map, key, symbols);
+        if symbols.is_some() {
+            return Scene::from_text(map, &io::read_text(map)?, &second, &io::read_text(&second)?, size);
         }
-        let key_path = key.map_or_else(|| map.with_extension("key"), Path::to_path_buf);
         // The map is checked before the key is read, so a bad map is named
         // even when its key is missing too.
-        let map_bytes = io::read(map)?;
-        parse_map(map, &map_bytes, size)?;
-        Scene::from_file_bytes(map, &map_bytes, &key_path, &io::read(&key_path)?, size)
+        let map_cells = parse_map(map, &io::read(map)?, size)?;
+        Ok(Scene {
+            map: map_cells,
+            key: Key::from_file_bytes(&second, &io::read(&second)?)?,
+            map_path: map.to_path_buf(),
+            key_path: second,
+            map_is_text: false,
+        })
     }
 
     /// The texture number for a hit on `value`'s `side` (§4.2: `xmaptex`

@@ -44,159 +44,64 @@ fn no_output_may_be_an_input_or_another_output() {
     #[cfg(unix)]
     std::os::unix::fs::symlink("r.png", s.path("link.png")).unwrap();
 
-    // dither: -o, -o DIR/<stem>.bitmap, --png, --decode's -o.
-    refused(
-        &s,
-        &["dither", "r.png", "-o", "r.png"],
-        &["output r.png is the input r.png"],
-    );
-    refused(
-        &s,
-        &["dither", "r.png", "-o", "sub/../r.png"],
-        &["is the input r.png"],
-    );
-    #[cfg(unix)]
-    refused(
-        &s,
-        &["dither", "link.png", "-o", "r.png"],
-        &["is the input link.png"],
-    );
-    refused(
-        &s,
-        &["dither", "r.png", "-o", "x.bitmap", "--png", "r.png"],
-        &["is the input r.png"],
-    );
-    refused(
-        &s,
-        &["dither", "r.png", "-o", "x.bitmap", "--png", "x.bitmap"],
-        &["outputs x.bitmap and x.bitmap are the same file"],
-    );
-    refused(
-        &s,
-        &["dither", "r.png", "g.png", "-o", ".", "--png", "."],
-        &["is the input"],
-    );
-    refused(
-        &s,
-        &["dither", "--decode", "r.bitmap", "-o", "r.bitmap"],
-        &["is the input r.bitmap"],
-    );
-    // mapmake: -o, --key, the symbol table, --textures; decompile's -o and --symbols.
-    refused(
-        &s,
-        &[
-            "mapmake",
-            "arena1.txt",
-            "--symbols",
-            "arena1.sym",
-            "-o",
-            "arena1.txt",
-        ],
-        &["is the input arena1.txt"],
-    );
-    refused(
-        &s,
-        &[
-            "mapmake",
-            "arena1.txt",
-            "--symbols",
-            "arena1.sym",
-            "-o",
-            "b.map",
-            "--key",
-            "arena1.sym",
-        ],
-        &["output arena1.sym is the input arena1.sym"],
-    );
-    refused(
-        &s,
-        &[
-            "mapmake",
-            "arena1.txt",
-            "--symbols",
-            "arena1.sym",
-            "-o",
-            "b.map",
-            "--key",
-            "b.map",
-        ],
-        &["are the same file"],
-    );
-    refused(
-        &s,
-        &[
-            "mapmake",
-            "arena1.txt",
-            "--symbols",
-            "arena1.sym",
-            "--textures",
-            "t.textures",
-            "-o",
-            "t.textures",
-        ],
-        &["is the input t.textures"],
-    );
-    refused(
-        &s,
-        &["mapmake", "--decompile", "a.map", "-o", "a.key"],
-        &["is the input a.key"],
-    );
-    refused(
-        &s,
-        &[
-            "mapmake",
-            "--decompile",
-            "a.map",
-            "-o",
-            "x.txt",
-            "--symbols",
-            "a.map",
-        ],
-        &["is the input a.map"],
-    );
-    // preview: -o, --koala, --prg, --dump-rays against the map, key, list and the files it names.
-    let p = [
-        "preview",
-        "--map",
-        "arena1.txt",
-        "--symbols",
-        "arena1.sym",
-        "--textures",
-        "t.textures",
+    // Each case: the command line (split at spaces) and what stderr names.
+    let mm = "mapmake arena1.txt --symbols arena1.sym";
+    let pv = "preview --map arena1.txt --symbols arena1.sym --textures t.textures";
+    let mut cases: Vec<(String, &str)> = vec![
+        // dither: -o, -o DIR/<stem>.bitmap, --png, --decode's -o.
+        ("dither r.png -o r.png".into(), "output r.png is the input r.png"),
+        ("dither r.png -o sub/../r.png".into(), "is the input r.png"),
+        (
+            "dither r.png -o x.bitmap --png r.png".into(),
+            "is the input r.png",
+        ),
+        (
+            "dither r.png -o x.bitmap --png x.bitmap".into(),
+            "outputs x.bitmap and x.bitmap are the same file",
+        ),
+        ("dither r.png g.png -o . --png .".into(), "is the input"),
+        (
+            "dither --decode r.bitmap -o r.bitmap".into(),
+            "is the input r.bitmap",
+        ),
+        // mapmake: -o, --key, the symbol table, --textures; decompile's -o and --symbols.
+        (format!("{mm} -o arena1.txt"), "is the input arena1.txt"),
+        (
+            format!("{mm} -o b.map --key arena1.sym"),
+            "output arena1.sym is the input arena1.sym",
+        ),
+        (format!("{mm} -o b.map --key b.map"), "are the same file"),
+        (
+            format!("{mm} --textures t.textures -o t.textures"),
+            "is the input t.textures",
+        ),
+        ("mapmake --decompile a.map -o a.key".into(), "is the input a.key"),
+        (
+            "mapmake --decompile a.map -o x.txt --symbols a.map".into(),
+            "is the input a.map",
+        ),
+        // preview: every output against the map, symbols, list and the files it names.
+        (format!("{pv} -o arena1.txt"), "is the input arena1.txt"),
+        (format!("{pv} --koala arena1.sym"), "is the input arena1.sym"),
+        (format!("{pv} --prg t.textures"), "is the input t.textures"),
+        (format!("{pv} --dump-rays g.png"), "is the input g.png"),
+        (
+            format!("{pv} --texture 5=r.bitmap -o r.bitmap"),
+            "is the input r.bitmap",
+        ),
+        (format!("{pv} -o f.png --dump-rays f.png"), "are the same file"),
+        // report: its folder's files against the list and its pictures.
+        (
+            "report --quick --textures r.textures --map arena1.txt --symbols arena1.sym -o .".into(),
+            "output ./engine-cost.png is the input engine-cost.png",
+        ),
     ];
-    for (opt, target) in [
-        ("-o", "arena1.txt"),
-        ("--koala", "arena1.sym"),
-        ("--prg", "t.textures"),
-        ("--dump-rays", "g.png"),
-    ] {
-        let mut args = p.to_vec();
-        args.extend([opt, target]);
-        refused(&s, &args, &[&format!("is the input {target}")]);
-    }
-    let mut args = p.to_vec();
-    args.extend(["--texture", "5=r.bitmap", "-o", "r.bitmap"]);
-    refused(&s, &args, &["is the input r.bitmap"]);
-    let mut args = p.to_vec();
-    args.extend(["-o", "f.png", "--dump-rays", "f.png"]);
-    refused(&s, &args, &["are the same file"]);
-    // report: its folder's files against the list and its pictures.
+    #[cfg(unix)]
+    cases.push(("dither link.png -o r.png".into(), "is the input link.png"));
     s.write("engine-cost.png", &std::fs::read(s.path("g.png")).unwrap());
     s.write("r.textures", b"1 engine-cost.png\n");
-    refused(
-        &s,
-        &[
-            "report",
-            "--quick",
-            "--textures",
-            "r.textures",
-            "--map",
-            "arena1.txt",
-            "--symbols",
-            "arena1.sym",
-            "-o",
-            ".",
-        ],
-        &["output ./engine-cost.png is the input engine-cost.png"],
-    );
+    for (line, needle) in &cases {
+        let args: Vec<&str> = line.split(' ').collect();
+        refused(&s, &args, &[needle]);
+    }
 }

@@ -118,7 +118,8 @@ impl DitherArgs {
             }),
         };
         let pens = self.pens(matches!(mode, Mode::Seed(_)));
-        dith::check_pens(&pens)?;
+        // Only the options choose the pens: two alike is a usage error.
+        dith::check_pens(&pens).map_err(usage)?;
         Ok(Settings { mode, pens })
     }
 }

@@ -14,8 +14,7 @@ use std::io::IsTerminal;
 use std::process::ExitCode;
 
 /// Why a command did not finish: a usage error (exit 2), or a library error
-/// (exit 1, or 2 where only options can cause it), with an optional hint
-/// naming the option that changes it.
+/// (exit 1) with an optional hint naming the option that changes it.
 #[derive(Debug)]
 pub enum Failure {
     /// The command line asks for something that cannot be done.
@@ -47,7 +46,7 @@ impl Failure {
     /// The process exit code: 2 for usage, 1 otherwise.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Failure::Usage(_) | Failure::Failed(crazy_tools::Error::SamePens { .. }, _) => 2,
+            Failure::Usage(_) => 2,
             Failure::Failed(..) => 1,
         }
     }

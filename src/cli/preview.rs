@@ -127,8 +127,8 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         ));
     }
     let files = a.texture_files()?;
-    let key_path = a.key.clone().unwrap_or_else(|| a.map.with_extension("key"));
-    let mut inputs = vec![a.map.as_path(), a.symbols.as_deref().unwrap_or(&key_path)];
+    let scene_files = Scene::files(&a.map, a.key.as_deref(), a.symbols.as_deref());
+    let mut inputs: Vec<&std::path::Path> = scene_files.iter().map(PathBuf::as_path).collect();
     inputs.extend(a.textures.as_deref());
     inputs.extend(files.values().map(PathBuf::as_path));
     let outputs: Vec<&std::path::Path> = [&a.output, &a.koala, &a.prg, &a.dump_rays]

@@ -115,8 +115,11 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         "engine-cost.png",
     ];
     let outputs: Vec<PathBuf> = names.iter().map(|n| a.output.join(n)).collect();
-    let mut inputs = vec![a.textures.as_path(), a.map.as_path(), a.symbols.as_path()];
-    inputs.extend(a.key.as_deref());
+    let is_text = a.map.extension().is_some_and(|e| e == "txt");
+    let symbols = is_text.then_some(a.symbols.as_path());
+    let scene_files = Scene::files(&a.map, a.key.as_deref(), symbols);
+    let mut inputs = vec![a.textures.as_path()];
+    inputs.extend(scene_files.iter().map(PathBuf::as_path));
     inputs.extend(list.files.values().map(PathBuf::as_path));
     let outs: Vec<&Path> = outputs.iter().map(PathBuf::as_path).collect();
     super::guard::check(&inputs, &outs)?;
@@ -137,8 +140,6 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     if a.quick {
         sources.truncate(4);
     }
-    let is_text = a.map.extension().is_some_and(|e| e == "txt");
-    let symbols = is_text.then_some(a.symbols.as_path());
     let scene = Scene::load(&a.map, a.key.as_deref(), symbols, MapSize::default())?;
     scene.check_border()?;
     let mut outside = Vec::new();

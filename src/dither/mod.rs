@@ -81,9 +81,8 @@ impl Method {
 crate::named::named_enum! {
     /// The four algorithms of `dither_test.m` (its `dtype` 1..4), replayed
     /// bit for bit.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
     pub enum SeedMethod {
-        #[default]
         FloydSteinberg => "floyd-steinberg", "dtype 1: its Floyd–Steinberg table, as printed";
         SierraLite => "sierra-lite", "dtype 2: its Sierra lite table, as printed";
         Stucki => "stucki", "dtype 3: Stucki";
@@ -94,13 +93,7 @@ crate::named::named_enum! {
 impl SeedMethod {
     /// The seed's version of `m`, if the seed has one.
     pub fn of(m: Method) -> Option<SeedMethod> {
-        Some(match m {
-            Method::FloydSteinberg => SeedMethod::FloydSteinberg,
-            Method::SierraLite => SeedMethod::SierraLite,
-            Method::Stucki => SeedMethod::Stucki,
-            Method::Nearest => SeedMethod::Nearest,
-            _ => return None,
-        })
+        SeedMethod::ALL.into_iter().find(|s| s.method() == m)
     }
 
     /// The textbook algorithm this one is the seed's version of.
@@ -583,12 +576,16 @@ mod tests {
 
     #[test]
     fn the_seed_has_four_of_the_methods() {
-        for m in Method::ALL {
-            let seed = SeedMethod::of(m);
-            assert_eq!(seed.is_some(), SeedMethod::ALL.iter().any(|s| s.method() == m));
-            if let Some(sm) = seed {
-                assert_eq!(sm.name(), m.name());
-            }
+        // dither_test.m's dtype 1..4.
+        let seeded: Vec<Method> = Method::ALL
+            .into_iter()
+            .filter(|&m| SeedMethod::of(m).is_some())
+            .collect();
+        use Method::*;
+        assert_eq!(seeded, [FloydSteinberg, SierraLite, Stucki, Nearest]);
+        for m in seeded {
+            let sm = SeedMethod::of(m).unwrap();
+            assert_eq!((sm.method(), sm.name()), (m, m.name()));
         }
     }
 }

@@ -13,7 +13,7 @@ pub mod csv;
 use crate::blaster::{TextureBank, draw_column};
 use crate::c64::bitmap::{ScreenBitmap, Texture};
 use crate::fixed::Fx;
-use crate::raycast::{Camera, Engine, Hit, Pose, cast_frame};
+use crate::raycast::{Camera, Engine, Hit, Pose, cast_columns};
 use crate::scene::Scene;
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -43,8 +43,7 @@ pub struct Ray {
 
 /// Casts the frame's 160 rays and picks each hit's texture.
 pub fn cast(scene: &Scene, pose: Pose, cam: &Camera, engine: Engine) -> Vec<Ray> {
-    cast_frame(&scene.map, pose, cam, engine)
-        .into_iter()
+    cast_columns(&scene.map, pose, cam, engine)
         .map(|c| Ray {
             column: c.column,
             dx: c.dx,
