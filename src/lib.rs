@@ -20,6 +20,7 @@ pub mod fixed;
 pub mod io;
 pub mod map;
 pub mod measure;
+pub mod metrics;
 pub mod named;
 pub mod poses;
 pub mod preview;
