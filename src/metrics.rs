@@ -169,7 +169,7 @@ pub fn far_wall_error(source: &image::RgbImage, colour_at: impl Fn(usize, usize)
     let mut sum = 0.0;
     for h in FAR_HEIGHTS {
         let w = far_width(h);
-        let reference: Grid = crate::dither::source::area_average(source, w as u32, h as u32)
+        let reference: Grid = crate::dither::source::area_average(source, w as u32, h)
             .pixels()
             .map(|p| p.0.map(f64::from))
             .collect();
