@@ -6,7 +6,7 @@ use crazy_tools::map::{self, SymbolTable};
 use crazy_tools::measure::compare;
 use crazy_tools::poses::random_walk;
 use crazy_tools::raycast::{Camera, Engine};
-use crazy_tools::report::metrics::{ShimmerSpec, shimmer};
+use crazy_tools::metrics::{ShimmerSpec, shimmer};
 use std::path::Path;
 
 #[test]
