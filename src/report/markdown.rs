@@ -57,7 +57,7 @@ const DITHER_INTRO: &str = "## Dithering
 * **time** — median µs per texture, in process (median over textures of the median of repeated runs);
 * **PSNR** — of the pooled squared sRGB error against the 80x160 source, dB;
 * **PSNR blur / ΔE blur** — the same, and the mean OKLab ΔE (x100), after a Gaussian blur of σ = 1 multicolor pixel (1 texel across, 2 rows down) applied to both: roughly how the eye sees a dither;
-* **shimmer** — the texture scaled through the blaster's height tables to every height from 40 to 400 rows: the mean OKLab ΔE (x100) of what a fixed point of the wall shows at one height and the next, minus the same for the undithered source (see `src/report/metrics.rs`). 0 means no more flicker than the picture itself.
+* **shimmer** — the texture scaled through the blaster's height tables to every height from 40 to 400 rows: the mean OKLab ΔE (x100) of what a fixed point of the wall shows at one height and the next, minus the same for the undithered source (see `src/metrics.rs`). 0 means no more flicker than the picture itself.
 
 **Pareto-best** (srgb distance, raster order): for time against blurred error (in process only): {best_time}; for shimmer against blurred error: {best_shimmer}.
 
