@@ -190,92 +190,88 @@ pub fn mean_delta_e(a: &Grid, b: &Grid) -> f64 {
     a.iter().zip(b).map(|(p, q)| delta_e(*p, *q)).sum::<f64>() / a.len() as f64
 }
 
-/// Heights and sampling of the shimmer measure.
+/// The heights h of the shimmer measure's pairs (h, h+1).
 #[derive(Debug, Clone, Copy)]
 pub struct ShimmerSpec {
     /// First height (rows).
     pub from: u32,
-    /// Last height.
+    /// Last height h (the pair is h, h+1; at most 159).
     pub to: u32,
-    /// Height step between compared pairs (1 = consecutive heights).
+    /// Step between pairs.
     pub step: u32,
-    /// Use every n-th texture column.
-    pub column_step: usize,
 }
 
 impl ShimmerSpec {
-    /// The smaller run of `report --quick`: every 8th height, every 4th column.
+    /// The smaller run of `report --quick`: ten pairs, h = 40, 52, …, 148.
     pub const QUICK: ShimmerSpec = ShimmerSpec {
         from: 40,
-        to: 400,
-        step: 8,
-        column_step: 4,
+        to: 148,
+        step: 12,
     };
+
+    /// The heights h.
+    pub fn heights(self) -> impl Iterator<Item = u32> {
+        (self.from..=self.to.min(VIEW_H as u32 - 1)).step_by(self.step as usize)
+    }
 }
 
 impl Default for ShimmerSpec {
+    /// 37 pairs, h = 40, 43, …, 148.
     fn default() -> Self {
         ShimmerSpec {
             from: 40,
-            to: 400,
-            step: 1,
-            column_step: 2,
+            to: 148,
+            step: 3,
         }
     }
 }
 
-/// **Shimmer**: how much a wall's picture jumps when the player steps
-/// closer, the flicker the seed complains of in appendix A.2.
+/// A face-on wall of height `h` (< 160) brought back to the texture's
+/// 80x160 grid, nearest: the texture column and row each grid point shows.
+pub fn wall_on_texture_grid(h: u32) -> (Vec<usize>, Vec<usize>) {
+    let (w, rows) = (far_width(h), far_rows(h));
+    let cols = far_cols(w);
+    (
+        (0..TEXTURE_W).map(|x| cols[x * w / TEXTURE_W]).collect(),
+        (0..TEXTURE_H).map(|y| rows[y * h as usize / TEXTURE_H]).collect(),
+    )
+}
+
+/// **Shimmer**: how much a far wall's picture jumps when the player steps
+/// closer by one row of height, the flicker the seed complains of in
+/// appendix A.2.
 ///
-/// The picture is scaled through the blaster's own height tables (with the
-/// seed's quirks) to every height h from `from` to `to`. A fixed set of 160
-/// points down the wall, at fractions `(j + 0.5)/160` of its height, is
-/// looked at in each texture column: at height h a point falls on screen row
-/// `80 - h/2 + f·h` and shows the texture row that row's table entry names.
-/// Shimmer is the mean OKLab ΔE between what a point shows at h and at
-/// h + step, over all points on screen at both heights, all columns and all
-/// h. Pixel-replicated scaling shimmers even for a smooth picture (rows drop
-/// in and out), so the report gives the excess of a texture's shimmer over
-/// its undithered source's, scaled the same way.
+/// For each height h of `spec`, the texture as the blaster shows a face-on
+/// wall at h and at h+1 (its height tables' rows, the engine's columns:
+/// [`far_view`]) is brought back to the 80x160 grid (nearest,
+/// [`wall_on_texture_grid`]); both are blurred by the eye ([`EYE_SIGMA`]),
+/// and shimmer is the mean OKLab ΔE (x100) between them over the grid and
+/// the pairs. Scaling by dropping rows makes even a smooth picture jump a
+/// little, so the report gives a texture's shimmer in excess of its
+/// undithered source's. Fine dither patterns alias when rows drop, and the
+/// blur sees that as a change of colour.
 pub fn shimmer(colour_at: impl Fn(usize, usize) -> [f64; 3], spec: ShimmerSpec) -> f64 {
-    // OKLab of every texel once: the inner loop is then a 3-D distance.
-    let lab: Vec<[f64; 3]> = (0..TEXTURE_W * TEXTURE_H)
-        .map(|i| srgb_to_oklab(colour_at(i % TEXTURE_W, i / TEXTURE_W)))
-        .collect();
-    let tables = HeightTables::get();
-    let rows_at = |h: u32| -> Vec<Option<usize>> {
-        let (top, n) = line_rows(h);
-        let th = table_height(h);
-        (0..VIEW_H)
-            .map(|j| {
-                let r = (80.0 - (h / 2) as f64 + (j as f64 + 0.5) / VIEW_H as f64 * h as f64).floor();
-                let r = r as i64;
-                (r >= top as i64 && r < (top + n) as i64).then(|| tables.row(th, r as usize) as usize)
-            })
-            .collect()
+    let view = |h: u32| -> Vec<[f64; 3]> {
+        let (cols, rows) = wall_on_texture_grid(h);
+        let g: Grid = rows
+            .iter()
+            .flat_map(|&y| cols.iter().map(move |&x| (x, y)))
+            .map(|(x, y)| colour_at(x, y))
+            .collect();
+        blur(&g, EYE_SIGMA).into_iter().map(srgb_to_oklab).collect()
     };
-    let (mut sum, mut count) = (0.0, 0usize);
-    let mut prev = rows_at(spec.from);
-    let mut h = spec.from;
-    while h + spec.step <= spec.to {
-        let next = rows_at(h + spec.step);
-        for (a, b) in prev.iter().zip(&next) {
-            if let (Some(ra), Some(rb)) = (a, b) {
-                if ra == rb {
-                    count += TEXTURE_W.div_ceil(spec.column_step);
-                    continue;
-                }
-                for u in (0..TEXTURE_W).step_by(spec.column_step) {
-                    let (p, q) = (lab[ra * TEXTURE_W + u], lab[rb * TEXTURE_W + u]);
-                    sum += ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
-                    count += 1;
-                }
-            }
-        }
-        prev = next;
-        h += spec.step;
+    let (mut sum, mut pairs) = (0.0, 0);
+    for h in spec.heights() {
+        let (a, b) = (view(h), view(h + 1));
+        sum += a
+            .iter()
+            .zip(&b)
+            .map(|(p, q)| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt())
+            .sum::<f64>()
+            / a.len() as f64;
+        pairs += 1;
     }
-    100.0 * sum / count.max(1) as f64
+    100.0 * sum / pairs.max(1) as f64
 }
 
 #[cfg(test)]
@@ -390,14 +386,13 @@ mod tests {
 
     #[test]
     fn a_flat_picture_does_not_shimmer_and_stripes_do() {
-        let spec = ShimmerSpec {
-            from: 40,
-            to: 120,
-            step: 1,
-            column_step: 1,
-        };
+        let spec = ShimmerSpec::QUICK;
         assert_eq!(shimmer(|_, _| [90.0, 20.0, 200.0], spec), 0.0);
+        // One-row stripes alias into bands that move as rows drop.
         let stripes = shimmer(|_, y| if y % 2 == 0 { [0.0; 3] } else { [255.0; 3] }, spec);
         assert!(stripes > 10.0, "{stripes}");
+        // Broad bands move little.
+        let bands = shimmer(|_, y| if y / 40 % 2 == 0 { [0.0; 3] } else { [255.0; 3] }, spec);
+        assert!(bands < stripes / 4.0, "{bands} vs {stripes}");
     }
 }

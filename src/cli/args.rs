@@ -86,6 +86,26 @@ pub fn strength(s: &str) -> Result<Strength, String> {
     Strength::new(f).ok_or_else(|| "out of range 0..1".to_string())
 }
 
+/// `--blur`: a σ in 0.25..=4 multicolor pixels.
+pub fn blur_sigma(s: &str) -> Result<f64, String> {
+    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
+    if (0.25..=4.0).contains(&f) {
+        Ok(f)
+    } else {
+        Err("out of range 0.25..4".to_string())
+    }
+}
+
+/// `--shimmer-weight`: 0..=100.
+pub fn shimmer_weight(s: &str) -> Result<f64, String> {
+    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
+    if (0.0..=100.0).contains(&f) {
+        Ok(f)
+    } else {
+        Err("out of range 0..100".to_string())
+    }
+}
+
 /// `X,Y` as two numbers.
 fn pair<T: std::str::FromStr>(s: &str, what: &str) -> Result<(T, T), String> {
     let (a, b) = s.split_once(',').ok_or_else(|| "not X,Y".to_string())?;

@@ -1,12 +1,15 @@
 //! `crazy-tools dither`.
 
-use super::args::{ColourArgs, choice, rgb_list, strength};
+use super::args::{ColourArgs, blur_sigma, choice, rgb_list, shimmer_weight, strength};
 use super::{Ctx, Result, usage};
 use clap::{Args, ValueEnum};
 use crazy_tools::c64::bitmap::texture_file_bytes;
 use crazy_tools::c64::palette::{Rgb, SEED_GENERAL_COLORMAP};
+use crazy_tools::dither::dbs::Search;
 use crazy_tools::dither::source::{Alpha, Fit};
-use crazy_tools::dither::{self as dith, Distance, Method, Mode, SeedMethod, Settings, Strength, Textbook};
+use crazy_tools::dither::{
+    self as dith, Algorithm, Distance, Mode, SeedMethod, Settings, Strength, Textbook,
+};
 use crazy_tools::io::{self, encode_png};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -38,8 +41,8 @@ pub struct DitherArgs {
     #[arg(short, long, value_name = "path")]
     pub output: PathBuf,
     /// Dithering algorithm
-    #[arg(short, long, value_parser = choice::<Method>(), value_name = "name", default_value_t)]
-    pub algorithm: Method,
+    #[arg(short, long, value_parser = choice::<Algorithm>(), value_name = "name", default_value_t)]
+    pub algorithm: Algorithm,
     #[command(flatten)]
     pub colours: ColourArgs,
     /// Four explicit sRGB colours instead: rrggbb,rrggbb,rrggbb,rrggbb
@@ -54,6 +57,15 @@ pub struct DitherArgs {
     /// Fraction of the error diffused, 0..1
     #[arg(long, value_name = "f", default_value = "1", allow_negative_numbers = true, value_parser = strength)]
     pub strength: Strength,
+    /// dbs: σ of the eye's blur in multicolor pixels (σ across, 2σ rows down)
+    #[arg(long, value_name = "sigma", default_value = "1", allow_negative_numbers = true, value_parser = blur_sigma)]
+    pub blur: f64,
+    /// dbs: upper bound on search passes
+    #[arg(long, value_name = "n", default_value_t = Search::MAX_PASSES, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub max_passes: u32,
+    /// dbs: weight of far views and height steps, against shimmer (0 = off)
+    #[arg(long, value_name = "w", default_value = "0", allow_negative_numbers = true, value_parser = shimmer_weight, long_help = SHIMMER_HELP)]
+    pub shimmer_weight: f64,
     /// How a picture that is not 80x160 is resized
     #[arg(long, value_parser = choice::<Fit>(), value_name = "how", default_value_t)]
     pub fit: Fit,
@@ -75,6 +87,14 @@ with four widely spaced pens it seldom differs from the perceptual spaces
 (crazy-tools report measures how often). linear compares in linear light,
 oklab in OKLab. The diffused error is the sRGB difference in every case.";
 
+const SHIMMER_HELP: &str = "\
+dbs: weight of the textures as the blaster shows them on far walls (40, 56,
+80 and 112 rows high: they should look like the picture) and of the change
+between a wall at height h and h+1 (it should not jump when the player
+steps: shimmer). 0 searches for the still picture alone (about 20 ms a
+texture); 1 is the balance the README measures (lower far-wall error and
+shimmer than floyd-steinberg, still a lower static error; about 80 ms).";
+
 const COMPAT_HELP: &str = "\
 seed: reproduce dither_test.m (appendix A.2) bit for bit: 8-bit working image
 rounded and saturated at every step, its kernel tables as printed (its
@@ -95,9 +115,21 @@ impl DitherArgs {
     }
 
     fn settings(&self) -> Result<Settings> {
+        let one_pass = match self.algorithm {
+            Algorithm::OnePass(m) => Some(m),
+            Algorithm::Dbs => None,
+        };
+        let search_options =
+            self.blur != Search::BLUR || self.max_passes != Search::MAX_PASSES || self.shimmer_weight != 0.0;
+        if one_pass.is_some() && search_options {
+            return Err(usage(format!(
+                "--blur, --max-passes and --shimmer-weight are options of -a dbs, not of {}",
+                self.algorithm
+            )));
+        }
         let mode = match self.compat {
             Some(Compat::Seed) => {
-                let m = SeedMethod::of(self.algorithm).ok_or_else(|| {
+                let m = one_pass.and_then(SeedMethod::of).ok_or_else(|| {
                     usage(format!(
                         "--compat seed has only floyd-steinberg, sierra-lite, stucki and nearest, not {}",
                         self.algorithm
@@ -110,8 +142,21 @@ impl DitherArgs {
                 }
                 Mode::Seed(m)
             }
+            None if one_pass.is_none() => {
+                if self.serpentine || self.strength != Strength::FULL || self.distance != Distance::Srgb {
+                    return Err(usage(
+                        "--serpentine, --strength and --distance are options of the one-pass algorithms, not of dbs",
+                    ));
+                }
+                Mode::Search(Search {
+                    blur: self.blur,
+                    max_passes: self.max_passes,
+                    shimmer_weight: self.shimmer_weight,
+                    ..Search::default()
+                })
+            }
             None => Mode::Textbook(Textbook {
-                method: self.algorithm,
+                method: one_pass.unwrap_or_default(),
                 distance: self.distance,
                 serpentine: self.serpentine,
                 strength: self.strength,

@@ -20,6 +20,7 @@
 //! of a four-level ramp (255/3) times `--strength`; it diffuses nothing.
 
 pub mod colour;
+pub mod dbs;
 pub mod kernel;
 pub mod source;
 
@@ -75,6 +76,65 @@ impl Method {
             Method::Bayer8 => Some(3),
             _ => None,
         }
+    }
+}
+
+/// What `-a` names: a one-pass [`Method`], or the search ([`dbs`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Algorithm {
+    /// A one-pass algorithm.
+    OnePass(Method),
+    /// Direct binary search.
+    Dbs,
+}
+
+impl Default for Algorithm {
+    fn default() -> Self {
+        Algorithm::OnePass(Method::default())
+    }
+}
+
+impl Algorithm {
+    /// Every algorithm: the one-pass ones, then `dbs`.
+    pub const ALL: [Algorithm; Method::ALL.len() + 1] = {
+        let mut all = [Algorithm::Dbs; Method::ALL.len() + 1];
+        let mut i = 0;
+        while i < Method::ALL.len() {
+            all[i] = Algorithm::OnePass(Method::ALL[i]);
+            i += 1;
+        }
+        all
+    };
+}
+
+impl crate::named::Named for Algorithm {
+    fn all() -> &'static [Self] {
+        &Self::ALL
+    }
+    fn name(self) -> &'static str {
+        match self {
+            Algorithm::OnePass(m) => m.name(),
+            Algorithm::Dbs => "dbs",
+        }
+    }
+    fn about(self) -> &'static str {
+        match self {
+            Algorithm::OnePass(m) => crate::named::Named::about(m),
+            Algorithm::Dbs => "Direct binary search: the lowest error the eye sees (about 20 ms a texture)",
+        }
+    }
+}
+
+impl std::str::FromStr for Algorithm {
+    type Err = crate::named::UnknownName;
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
+        crate::named::parse(s)
+    }
+}
+
+impl std::fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(crate::named::Named::name(*self))
     }
 }
 
@@ -165,6 +225,8 @@ pub enum Mode {
     Textbook(Textbook),
     /// `dither_test.m` bit for bit (`--compat seed`).
     Seed(SeedMethod),
+    /// The optimising search, `-a dbs` ([`dbs`]).
+    Search(dbs::Search),
 }
 
 impl Default for Mode {
@@ -187,6 +249,7 @@ impl Mode {
         match self {
             Mode::Textbook(t) => t.method.name(),
             Mode::Seed(m) => m.name(),
+            Mode::Search(_) => "dbs",
         }
     }
 }
@@ -299,6 +362,7 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
             }
             return diffuse_seed(SeedStore(buf), m, &s.pens);
         }
+        Mode::Search(search) => return dbs::search(src, &s.pens, &search).0,
         Mode::Textbook(t) => t,
     };
     // Four lanes (the fourth stays 0) so the channel arithmetic vectorises.

@@ -1,11 +1,11 @@
 //! The dithering experiment: every algorithm x colour distance x serpentine
 //! on/off, over every source picture, timed and measured.
 
-use crate::metrics::{Grid, ShimmerSpec, blur, mean_delta_e, psnr_of, shimmer, squared_error};
 use super::{Input, median};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::dither::{self, Distance, Method, Mode, Settings, Textbook};
+use crate::metrics::{Grid, ShimmerSpec, blur, mean_delta_e, psnr_of, shimmer, squared_error};
 use rayon::prelude::*;
 use std::time::Instant;
 
