@@ -60,7 +60,9 @@ fn without_timings(md: &str) -> String {
             out.push_str("PARETO\n");
             continue;
         }
-        if line.starts_with("| algorithm") {
+        if line.starts_with("| algorithm | time ms") {
+            table = "dbs";
+        } else if line.starts_with("| algorithm") {
             table = "dither";
         } else if line.starts_with("| engine") {
             table = "engine";
@@ -73,7 +75,11 @@ fn without_timings(md: &str) -> String {
             .split('|')
             .enumerate()
             .map(|(i, c)| match (table, i) {
-                ("dither", 4) | ("engine", 2) | ("cost", 4) | ("cost", 5) if !c.contains("---") => "T",
+                ("dither", 4) | ("dbs", 2) | ("engine", 2) | ("cost", 4) | ("cost", 5)
+                    if !c.contains("---") =>
+                {
+                    "T"
+                }
                 _ => c,
             })
             .collect();
@@ -112,6 +118,11 @@ fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
         "## Dithering",
         "Pareto-best",
         "| floyd-steinberg | srgb | no |",
+        "ΔE00 blur",
+        "far wall",
+        "| dbs W=0 | srgb | no |",
+        "| dbs W=1 | srgb | no |",
+        "### The search against its shimmer weight",
         "## The engine",
         "| fixed16 |",
         "| fixed16-dda |",
@@ -128,6 +139,45 @@ fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
         let img = image::open(s.path(&format!("a/{png}"))).unwrap();
         assert_eq!((img.width(), img.height()), (900, 560), "{png}");
     }
+    // Three pictures by four algorithms.
+    let cmp = image::open(s.path("a/dither-compare.png")).unwrap();
+    assert_eq!(
+        (cmp.width(), cmp.height()),
+        (12 + 4 * (160 + 12 + 56 + 12), 22 + 3 * (160 + 22 + 12) + 12)
+    );
+    // The search beats Floyd–Steinberg on the headline error, and its
+    // shimmer falls as its weight rises.
+    let row = |name: &str| -> Vec<f64> {
+        let line = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| {name} | srgb | no |")))
+            .unwrap();
+        line.split('|').filter_map(|c| c.trim().parse().ok()).collect()
+    };
+    let (fs, w0, w1, w2) = (
+        row("floyd-steinberg"),
+        row("dbs W=0"),
+        row("dbs W=1"),
+        row("dbs W=2"),
+    );
+    // Cells: time, PSNR, ΔE00 blur, PSNR blur, ΔE_OK blur, far wall, shimmer.
+    assert!(
+        w0[2] < 0.88 * fs[2],
+        "dbs {} against floyd-steinberg {}",
+        w0[2],
+        fs[2]
+    );
+    assert!(
+        w1[2] < fs[2] && w1[5] < fs[5] && w1[6] < fs[6],
+        "dbs W=1 {w1:?} against floyd-steinberg {fs:?}"
+    );
+    assert!(
+        w2[6] < w1[6] && w1[6] < w0[6],
+        "shimmer falls as W rises: {} {} {}",
+        w0[6],
+        w1[6],
+        w2[6]
+    );
     let md_b = String::from_utf8(s.read("b/report.md")).unwrap();
     assert_eq!(without_timings(&md), without_timings(&md_b));
 }

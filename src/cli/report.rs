@@ -112,6 +112,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         "report.md",
         "dither-error-vs-time.png",
         "dither-shimmer-vs-error.png",
+        "dither-compare.png",
         "engine-cost.png",
     ];
     let outputs: Vec<PathBuf> = names.iter().map(|n| a.output.join(n)).collect();
@@ -161,7 +162,22 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         outside,
         notes,
     };
-    let r = report::run(&input);
+    let bar = ctx.progress.then(|| {
+        let b = indicatif::ProgressBar::new(report::steps(&input));
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} measuring {elapsed}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let r = report::run(&input, &|| {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     ctx.note(format_args!("measured in {:.1} s", t.elapsed().as_secs_f64()));
     let command = format!("crazy-tools report{}", if a.quick { " --quick" } else { "" });
     let head = r.headline();
@@ -169,6 +185,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         r.markdown(&machine(), &command).into_bytes(),
         plot::error_vs_time(&head, &r.dither)?,
         plot::shimmer_vs_error(&head, &r.dither)?,
+        plot::compare(&r.compare, &pens)?,
         plot::engine_cost(&r.engines.cost)?,
     ];
     let files: Vec<(PathBuf, Vec<u8>)> = outputs.into_iter().zip(contents).collect();

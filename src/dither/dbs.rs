@@ -579,10 +579,42 @@ pub fn search_in(
         Toggle(u8),
         Swap(usize),
     }
+    // Skipping what cannot have changed (the static term alone): a move at
+    // (x, y) changes c within the band around it, so only pixels of the
+    // 8x8 blocks that band (plus one, for swaps) reaches need a new look.
+    // A pixel is skipped only if nothing near it moved since it was last
+    // looked at and found no improving move, so skipping changes nothing.
+    let local = terms.len() == 1;
+    let (reach_x, reach_y) = (terms[0].ax.r + 1, terms[0].ay.r + 1);
+    const BLOCK: usize = 8;
+    const BW: usize = TEXTURE_W / BLOCK;
+    const BH: usize = TEXTURE_H / BLOCK;
+    let mut dirty = vec![true; BW * BH];
+    let mut dirty_next = vec![!local; BW * BH];
+    let mark = |dirty: &mut [bool], dirty_next: &mut [bool], p: usize| {
+        let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
+        let (bx0, bx1) = (
+            x.saturating_sub(reach_x) / BLOCK,
+            (x + reach_x).min(TEXTURE_W - 1) / BLOCK,
+        );
+        let (by0, by1) = (
+            y.saturating_sub(reach_y) / BLOCK,
+            (y + reach_y).min(TEXTURE_H - 1) / BLOCK,
+        );
+        for by in by0..=by1 {
+            for bx in bx0..=bx1 {
+                dirty[by * BW + bx] = true;
+                dirty_next[by * BW + bx] = true;
+            }
+        }
+    };
     for _ in 0..s.max_passes {
         let mut moves = 0;
         for p in 0..TEXTURE_W * TEXTURE_H {
             let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
+            if !dirty[(y / BLOCK) * BW + x / BLOCK] {
+                continue;
+            }
             let i = t[p];
             let l = lin(&terms, p);
             let mut best: Option<(f64, Move)> = None;
@@ -626,6 +658,7 @@ pub fn search_in(
                     let d = diff(j, i);
                     t[p] = j;
                     terms.iter_mut().for_each(|term| term.apply(p, d));
+                    mark(&mut dirty, &mut dirty_next, p);
                     moves += 1;
                 }
                 Some((_, Move::Swap(r))) => {
@@ -636,10 +669,14 @@ pub fn search_in(
                         term.apply(p, d);
                         term.apply(r, d.map(|v| -v));
                     }
+                    mark(&mut dirty, &mut dirty_next, p);
+                    mark(&mut dirty, &mut dirty_next, r);
                     moves += 1;
                 }
             }
         }
+        std::mem::swap(&mut dirty, &mut dirty_next);
+        dirty_next.fill(!local);
         stats.moves.push(moves);
         stats.objective.push(objective(&terms));
         if moves == 0 {

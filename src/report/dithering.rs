@@ -4,8 +4,12 @@
 use super::{Input, median};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
+use crate::dither::dbs::Search;
 use crate::dither::{self, Distance, Method, Mode, Settings, Textbook};
-use crate::metrics::{Grid, ShimmerSpec, blur, mean_delta_e, psnr_of, shimmer, squared_error};
+use crate::metrics::{
+    EYE_SIGMA, Grid, ShimmerSpec, blur, far_wall_error, mean_ciede2000, mean_delta_e, psnr_of, shimmer,
+    squared_error,
+};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -16,9 +20,14 @@ pub struct Quality {
     pub psnr: f64,
     /// The same after the blur.
     pub psnr_blur: f64,
+    /// Mean CIEDE2000 after the blur: the headline error.
+    pub de2000_blur: f64,
     /// Mean ΔE_OK (x100) after the blur.
     pub de_blur: f64,
-    /// Mean shimmer in excess of the source's (ΔE_OK per point and height step).
+    /// Mean far-wall error ([`crate::metrics::far_wall_error`]), ΔE00.
+    pub far_wall: f64,
+    /// Mean shimmer in excess of the source's (blurred ΔE_OK x100 between
+    /// walls of heights h and h+1).
     pub shimmer: f64,
 }
 
@@ -42,6 +51,7 @@ pub struct DitherRow {
 
 /// The sources as the metrics take them, with their own shimmer.
 struct Sources {
+    images: Vec<image::RgbImage>,
     grids: Vec<Grid>,
     shimmer: Vec<f64>,
     spec: ShimmerSpec,
@@ -61,6 +71,7 @@ fn grid_of_texture(t: &Texture, pens: &[Rgb; 4]) -> Grid {
 impl Sources {
     fn new(input: &Input, spec: ShimmerSpec) -> Sources {
         Sources {
+            images: input.sources.iter().map(|(_, i)| i.clone()).collect(),
             grids: input.sources.iter().map(|(_, i)| grid_of_image(i)).collect(),
             shimmer: input
                 .sources
@@ -73,29 +84,45 @@ impl Sources {
 
     /// The error metrics of `textures` against the sources.
     fn quality(&self, textures: &[Texture], pens: &[Rgb; 4]) -> Quality {
-        let (mut se, mut se_b, mut n, mut de, mut sh) = (0.0, 0.0, 0, 0.0, 0.0);
-        for ((src, tex), s0) in self.grids.iter().zip(textures).zip(&self.shimmer) {
+        let (mut se, mut se_b, mut n, mut de, mut de00, mut far, mut sh) = (0.0, 0.0, 0, 0.0, 0.0, 0.0, 0.0);
+        for (((src, img), tex), s0) in self
+            .grids
+            .iter()
+            .zip(&self.images)
+            .zip(textures)
+            .zip(&self.shimmer)
+        {
             let g = grid_of_texture(tex, pens);
+            let colour = |x: usize, y: usize| pens[tex.pen(x, y) as usize].map(f64::from);
             se += squared_error(src, &g);
-            let (bs, bg) = (blur(src, 1.0), blur(&g, 1.0));
+            let (bs, bg) = (blur(src, EYE_SIGMA), blur(&g, EYE_SIGMA));
             se_b += squared_error(&bs, &bg);
             de += mean_delta_e(&bs, &bg);
+            de00 += mean_ciede2000(&bs, &bg);
+            far += far_wall_error(img, colour);
             n += src.len() * 3;
-            sh += shimmer(|x, y| pens[tex.pen(x, y) as usize].map(f64::from), self.spec) - s0;
+            sh += shimmer(colour, self.spec) - s0;
         }
         let k = self.grids.len().max(1) as f64;
         Quality {
             psnr: psnr_of(se, n),
             psnr_blur: psnr_of(se_b, n),
+            de2000_blur: de00 / k,
             de_blur: de / k,
+            far_wall: far / k,
             shimmer: sh / k,
         }
     }
 }
 
+/// The shimmer weights of the report's `dbs` rows.
+pub const DBS_WEIGHTS: [f64; 4] = [0.0, 0.5, 1.0, 2.0];
+
 /// Runs the experiment: timings first and one at a time (the other core
 /// idle), then the metrics in parallel; outside tools' results last.
-pub fn run(input: &Input) -> Vec<DitherRow> {
+/// `progress` is told of each configuration timed and each one measured
+/// (`total` is [`steps`]).
+pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
     let q = input.quick;
     let spec = if q {
         ShimmerSpec::QUICK
@@ -103,28 +130,17 @@ pub fn run(input: &Input) -> Vec<DitherRow> {
         ShimmerSpec::default()
     };
     let sources = Sources::new(input, spec);
-    let distances: &[Distance] = if q { &[Distance::Srgb] } else { &Distance::ALL };
     let runs = if q { 3 } else { 7 };
-    let mut configs = Vec::new();
-    for m in Method::ALL {
-        for &distance in distances {
-            for serpentine in [false, true] {
-                configs.push(Textbook {
-                    method: m,
-                    distance,
-                    serpentine,
-                    ..Textbook::default()
-                });
-            }
-        }
-    }
+    let configs = configs(q);
     let timed: Vec<(f64, Vec<Texture>)> = configs
         .iter()
-        .map(|&t| {
+        .map(|&mode| {
             let s = Settings {
-                mode: Mode::Textbook(t),
+                mode,
                 pens: input.pens,
             };
+            // The search takes milliseconds: one run is a steady time.
+            let runs = if matches!(mode, Mode::Search(_)) { 1 } else { runs };
             let mut per_texture = Vec::new();
             let mut out = Vec::new();
             for (_, img) in &input.sources {
@@ -138,22 +154,33 @@ pub fn run(input: &Input) -> Vec<DitherRow> {
                 per_texture.push(median(times));
                 out.push(tex);
             }
+            progress();
             (median(per_texture), out)
         })
         .collect();
     let mut rows: Vec<DitherRow> = configs
         .par_iter()
         .zip(&timed)
-        .map(|(t, (time, textures))| DitherRow {
-            name: t.method.name().to_string(),
-            distance: t.distance,
-            serpentine: t.serpentine,
-            time_us: *time,
-            quality: sources.quality(textures, &input.pens),
-            outside: false,
+        .map(|(mode, (time, textures))| {
+            let quality = sources.quality(textures, &input.pens);
+            progress();
+            let (name, distance, serpentine) = match mode {
+                Mode::Textbook(t) => (t.method.name().to_string(), t.distance, t.serpentine),
+                Mode::Search(s) => (format!("dbs W={}", s.shimmer_weight), Distance::Srgb, false),
+                Mode::Seed(m) => (format!("seed {m}"), Distance::Srgb, false),
+            };
+            DitherRow {
+                name,
+                distance,
+                serpentine,
+                time_us: *time,
+                quality,
+                outside: false,
+            }
         })
         .collect();
     for o in &input.outside {
+        progress();
         rows.push(DitherRow {
             name: o.label.clone(),
             distance: Distance::Srgb,
@@ -164,4 +191,35 @@ pub fn run(input: &Input) -> Vec<DitherRow> {
         });
     }
     rows
+}
+
+/// The configurations: every one-pass algorithm x distance x serpentine
+/// (srgb only when `quick`), then `dbs` at each of [`DBS_WEIGHTS`].
+fn configs(quick: bool) -> Vec<Mode> {
+    let distances: &[Distance] = if quick { &[Distance::Srgb] } else { &Distance::ALL };
+    let mut configs = Vec::new();
+    for m in Method::ALL {
+        for &distance in distances {
+            for serpentine in [false, true] {
+                configs.push(Mode::Textbook(Textbook {
+                    method: m,
+                    distance,
+                    serpentine,
+                    ..Textbook::default()
+                }));
+            }
+        }
+    }
+    for w in DBS_WEIGHTS {
+        configs.push(Mode::Search(Search {
+            shimmer_weight: w,
+            ..Search::default()
+        }));
+    }
+    configs
+}
+
+/// How many times [`run`] calls `progress`.
+pub fn steps(input: &Input) -> u64 {
+    2 * configs(input.quick).len() as u64 + input.outside.len() as u64
 }

@@ -54,16 +54,24 @@ const DITHER_INTRO: &str = "## Dithering
 
 {textures} textures (80x160), each dithered by every configuration. Columns:
 
-* **time** — median µs per texture, in process (median over textures of the median of repeated runs);
+* **time** — median µs per texture, in process (median over textures of the median of repeated runs; `dbs` runs once per texture);
 * **PSNR** — of the pooled squared sRGB error against the 80x160 source, dB;
-* **PSNR blur / ΔE blur** — the same, and the mean OKLab ΔE (x100), after a Gaussian blur of σ = 1 multicolor pixel (1 texel across, 2 rows down) applied to both: roughly how the eye sees a dither;
-* **shimmer** — the texture scaled through the blaster's height tables to every height from 40 to 400 rows: the mean OKLab ΔE (x100) of what a fixed point of the wall shows at one height and the next, minus the same for the undithered source (see `src/metrics.rs`). 0 means no more flicker than the picture itself.
+* **ΔE00 blur** — the headline: the mean CIEDE2000 between source and texture after a Gaussian blur of σ = 1 multicolor pixel (1 texel across, 2 rows down) applied to both in sRGB values, roughly how the eye sees a dither; **PSNR blur** and **ΔE_OK blur** (OKLab x100) are the same comparison in other units;
+* **far wall** — the texture as the blaster shows a face-on wall 40, 56, 80 and 112 rows high (its height tables' rows, the engine's columns) against the source area-averaged to that size, both blurred: the mean ΔE00 (`metrics::far_wall_error`);
+* **shimmer** — for 37 heights h from 40 to 148 rows (10 with `--quick`), the wall at h and at h+1 brought back to 80x160 (nearest) and blurred: the mean OKLab ΔE (x100) between the two, minus the same for the undithered source (`metrics::shimmer`). 0 means no more flicker than the picture itself.
 
 **Pareto-best** (srgb distance, raster order): for time against blurred error (in process only): {best_time}; for shimmer against blurred error: {best_shimmer}.
 
 ![error against time](dither-error-vs-time.png)
 
 ![shimmer against error](dither-shimmer-vs-error.png)
+";
+
+const DBS_INTRO: &str = "### The search against its shimmer weight
+
+`-a dbs --shimmer-weight W`: the static error, the far-wall error and the shimmer as W rises (W = 0 is the still picture alone), beside Floyd–Steinberg. `dither-compare.png` shows three demo textures by each, full size and as far walls of 56 and 40 rows.
+
+![comparison](dither-compare.png)
 ";
 
 const ENGINE_INTRO: &str = "## The engine
@@ -114,10 +122,13 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
     let mut s = fill(INTRO, &[("command", command), ("machine", machine)]);
     let head = r.headline();
     let inproc: Vec<_> = head.iter().filter(|r| !r.outside).collect();
-    let pts_time: Vec<(f64, f64)> = inproc.iter().map(|r| (r.time_us, r.quality.de_blur)).collect();
+    let pts_time: Vec<(f64, f64)> = inproc
+        .iter()
+        .map(|r| (r.time_us, r.quality.de2000_blur))
+        .collect();
     let pts_sh: Vec<(f64, f64)> = head
         .iter()
-        .map(|r| (r.quality.shimmer, r.quality.de_blur))
+        .map(|r| (r.quality.shimmer, r.quality.de2000_blur))
         .collect();
     let best_time: Vec<&str> = pareto(&pts_time)
         .iter()
@@ -142,8 +153,10 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
         "serpentine",
         "time µs>",
         "PSNR dB>",
+        "ΔE00 blur>",
         "PSNR blur dB>",
-        "ΔE blur>",
+        "ΔE_OK blur>",
+        "far wall>",
         "shimmer>",
     ]);
     for d in &r.dither {
@@ -154,12 +167,42 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
             if d.serpentine { "yes" } else { "no" }.into(),
             format!("{:.1}", d.time_us),
             db(q.psnr),
+            format!("{:.3}", q.de2000_blur),
             db(q.psnr_blur),
             format!("{:.2}", q.de_blur),
+            format!("{:.3}", q.far_wall),
             format!("{:.3}", q.shimmer),
         ]);
     }
     s += &t.to_string();
+    let fs = r
+        .dither
+        .iter()
+        .find(|d| d.name == "floyd-steinberg" && !d.serpentine && !d.outside);
+    let dbs: Vec<_> = r.dither.iter().filter(|d| d.name.starts_with("dbs")).collect();
+    if let (Some(fs), false) = (fs, dbs.is_empty()) {
+        let _ = writeln!(s, "\n{DBS_INTRO}");
+        let mut t = Table::new(&[
+            "algorithm",
+            "time ms>",
+            "ΔE00 blur>",
+            "vs floyd-steinberg>",
+            "far wall>",
+            "shimmer>",
+        ]);
+        for d in std::iter::once(fs).chain(dbs) {
+            let q = &d.quality;
+            t.row(vec![
+                d.name.clone(),
+                format!("{:.2}", d.time_us / 1000.0),
+                format!("{:.3}", q.de2000_blur),
+                format!("{:+.1}%", 100.0 * (q.de2000_blur / fs.quality.de2000_blur - 1.0)),
+                format!("{:.3}", q.far_wall),
+                format!("{:.3}", q.shimmer),
+            ]);
+        }
+        s += &t.to_string();
+    }
     for n in &r.notes {
         let _ = writeln!(s, "\nNote: {n}");
     }

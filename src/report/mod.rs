@@ -23,10 +23,12 @@ pub mod plot;
 
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
-use crate::dither::{Distance, Method, Settings, dither};
+use crate::dither::dbs::Search;
+use crate::dither::{Distance, Method, Mode, Settings, dither};
 use crate::scene::Scene;
 pub use dithering::{DitherRow, Quality};
 pub use engines::{CostPoint, EngineRow, Engines};
+use rayon::prelude::*;
 
 /// What the report is run on.
 pub struct Input {
@@ -58,6 +60,8 @@ pub struct OutsideResult {
 pub struct Report {
     /// Dithering rows.
     pub dither: Vec<DitherRow>,
+    /// The pictures of `dither-compare.png`.
+    pub compare: Vec<plot::CompareRow>,
     /// The engine experiment.
     pub engines: Engines,
     /// Textures dithered.
@@ -66,11 +70,17 @@ pub struct Report {
     pub notes: Vec<String>,
 }
 
-/// Runs both experiments.
-pub fn run(input: &Input) -> Report {
+/// Runs both experiments; `progress` is called [`steps`] times as the work
+/// goes on (the CLI draws a bar with it).
+pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Report {
+    let dither = dithering::run(input, progress);
+    let compare = compare_rows(input);
+    let engines = engines::run(input);
+    progress();
     Report {
-        dither: dithering::run(input),
-        engines: engines::run(input),
+        dither,
+        compare,
+        engines,
         textures: input.sources.len(),
         notes: input.notes.clone(),
     }
@@ -90,6 +100,54 @@ impl Report {
     pub fn markdown(&self, machine: &str, command: &str) -> String {
         markdown::markdown(self, machine, command)
     }
+}
+
+/// Three pictures (wood, marble and the smiley when the sources have them)
+/// by Floyd–Steinberg, nearest, and `dbs` without and with the shimmer
+/// terms.
+fn compare_rows(input: &Input) -> Vec<plot::CompareRow> {
+    let mut picked: Vec<&(String, image::RgbImage)> = ["wood", "marble512", "smiley"]
+        .iter()
+        .filter_map(|n| input.sources.iter().find(|(name, _)| name == n))
+        .collect();
+    for s in &input.sources {
+        if picked.len() < 3 && !picked.iter().any(|p| p.0 == s.0) {
+            picked.push(s);
+        }
+    }
+    let modes = [
+        ("floyd-steinberg", Mode::method(Method::FloydSteinberg)),
+        ("nearest", Mode::method(Method::Nearest)),
+        ("dbs", Mode::Search(Search::default())),
+        (
+            "dbs W=1",
+            Mode::Search(Search {
+                shimmer_weight: 1.0,
+                ..Search::default()
+            }),
+        ),
+    ];
+    picked
+        .par_iter()
+        .map(|(name, img)| plot::CompareRow {
+            name: name.clone(),
+            textures: modes
+                .iter()
+                .map(|(label, mode)| {
+                    let s = Settings {
+                        mode: *mode,
+                        pens: input.pens,
+                    };
+                    (label.to_string(), dither(img, &s))
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// How many times [`run`] calls its `progress`.
+pub fn steps(input: &Input) -> u64 {
+    dithering::steps(input) + 1
 }
 
 /// The median (upper median for an even count; 0 for none).

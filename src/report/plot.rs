@@ -6,7 +6,10 @@
 //! registered once: the report draws the same on every machine.
 
 use super::{CostPoint, DitherRow, pareto};
+use crate::c64::bitmap::Texture;
+use crate::c64::palette::Rgb;
 use crate::error::{Error, Result};
+use crate::metrics::{far_view, far_width};
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
@@ -99,16 +102,17 @@ pub fn error_vs_time(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> 
     let all: Vec<(f64, f64)> = all
         .iter()
         .filter(|r| !r.outside)
-        .map(|r| (r.time_us, r.quality.de_blur))
+        .map(|r| (r.time_us.log10(), r.quality.de2000_blur))
         .collect();
+    // dbs takes a hundred times longer than one pass: a log axis.
     scatter(
         "Dithering: blurred error against time (red: Pareto-best)",
-        "µs per 80x160 texture",
-        "mean ΔE_OK x100 after σ=1 blur",
+        "log10 µs per 80x160 texture",
+        "mean CIEDE2000 after σ=1 blur",
         rows,
         &all,
-        |r| r.time_us,
-        |r| r.quality.de_blur,
+        |r| r.time_us.log10(),
+        |r| r.quality.de2000_blur,
     )
 }
 
@@ -116,16 +120,16 @@ pub fn error_vs_time(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> 
 pub fn shimmer_vs_error(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> {
     let all: Vec<(f64, f64)> = all
         .iter()
-        .map(|r| (r.quality.shimmer, r.quality.de_blur))
+        .map(|r| (r.quality.shimmer, r.quality.de2000_blur))
         .collect();
     scatter(
         "Dithering: shimmer against blurred error (red: Pareto-best)",
-        "shimmer: ΔE_OK x100 per height step, beyond the source's",
-        "mean ΔE_OK x100 after σ=1 blur",
+        "shimmer: blurred ΔE_OK x100 per height step, beyond the source's",
+        "mean CIEDE2000 after σ=1 blur",
         rows,
         &all,
         |r| r.quality.shimmer,
-        |r| r.quality.de_blur,
+        |r| r.quality.de2000_blur,
     )
 }
 
@@ -174,4 +178,77 @@ pub fn engine_cost(points: &[CostPoint]) -> Result<Vec<u8>> {
         root.present().map_err(plot_err)?;
     }
     Ok(png(buf))
+}
+
+/// One row of `dither-compare.png`: a source and its textures, labelled.
+pub struct CompareRow {
+    /// The picture's name.
+    pub name: String,
+    /// The textures, each with its algorithm's label.
+    pub textures: Vec<(String, Texture)>,
+}
+
+/// The heights of the far walls `dither-compare.png` shows.
+pub const COMPARE_HEIGHTS: [u32; 2] = [56, 40];
+
+/// `dither-compare.png`: a row per picture, a column per algorithm; each
+/// cell the texture at full size (multicolor pixels two screen pixels wide)
+/// and as the blaster draws face-on walls of [`COMPARE_HEIGHTS`] rows.
+pub fn compare(rows: &[CompareRow], pens: &[Rgb; 4]) -> Result<Vec<u8>> {
+    font()?;
+    const PAD: u32 = 12;
+    const LABEL: u32 = 22;
+    let far_w: u32 = COMPARE_HEIGHTS
+        .iter()
+        .map(|&h| 2 * far_width(h) as u32)
+        .max()
+        .unwrap_or(0);
+    let cell_w = 160 + PAD + far_w;
+    let columns = rows.iter().map(|r| r.textures.len()).max().unwrap_or(0) as u32;
+    let (w, h) = (
+        PAD + columns * (cell_w + PAD),
+        LABEL + rows.len() as u32 * (160 + LABEL + PAD) + PAD,
+    );
+    let mut canvas = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    let mut labels = Vec::new();
+    for (i, row) in rows.iter().enumerate() {
+        let top = LABEL + i as u32 * (160 + LABEL + PAD);
+        for (j, (label, t)) in row.textures.iter().enumerate() {
+            let left = PAD + j as u32 * (cell_w + PAD);
+            labels.push((format!("{} — {label}", row.name), left, top));
+            for y in 0..160u32 {
+                for x in 0..160u32 {
+                    let p = pens[t.pen(x as usize / 2, y as usize) as usize];
+                    canvas.put_pixel(left + x, top + y, image::Rgb(p));
+                }
+            }
+            let mut y0 = top;
+            for &fh in &COMPARE_HEIGHTS {
+                let view = far_view(|x, y| pens[t.pen(x, y) as usize].map(f64::from), fh);
+                let fw = far_width(fh);
+                for (k, c) in view.iter().enumerate() {
+                    let (vx, vy) = ((k % fw) as u32, (k / fw) as u32);
+                    let rgb = image::Rgb(c.map(|v| v as u8));
+                    for dx in 0..2 {
+                        canvas.put_pixel(left + 160 + PAD + 2 * vx + dx, y0 + vy, rgb);
+                    }
+                }
+                y0 += fh + PAD;
+            }
+        }
+    }
+    let (cw, ch) = canvas.dimensions();
+    let mut buf = canvas.into_raw();
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (cw, ch)).into_drawing_area();
+        let style = ("sans-serif", 15).into_font().color(&BLACK);
+        for (text, x, y) in &labels {
+            root.draw_text(text, &style, (*x as i32, *y as i32 - LABEL as i32 + 3))
+                .map_err(plot_err)?;
+        }
+        root.present().map_err(plot_err)?;
+    }
+    Ok(crate::io::encode_png(
+        &image::RgbImage::from_raw(cw, ch, buf).expect("canvas size"),
+    ))
 }
