@@ -24,8 +24,11 @@ $(BIN): $(SRC)
 textures: $(BITMAPS)
 
 # One texture per picture, and a PNG of what it will look like beside it.
+# -a dbs --shimmer-weight 1: of every algorithm, the lowest error on far
+# walls and the least shimmer when the player moves, and a still picture
+# still better than every one-pass method (README, `crazy-tools dither`).
 out/textures/%.bitmap: assets/%.png $(BIN)
-	$(BIN) dither $< -o $@ --png out/textures/$*.png
+	$(BIN) dither -a dbs --shimmer-weight 1 $< -o $@ --png out/textures/$*.png
 
 map: out/arena1.map
 

@@ -2,6 +2,9 @@
 //!
 //! * dither: one 80x160 texture per algorithm (target: under 200 µs each),
 //!   and the whole decode + resize + dither of a 512x512 PNG.
+//! * dbs: the search on three demo textures (target: 20 ms each; 200 ms
+//!   with `--shimmer-weight 1`), and the demo's 40 textures as a batch on
+//!   every core (target: 1 s).
 
 use crazy_tools::dither::{self, Method, Mode, SeedMethod, Settings, Textbook, source};
 use crazy_tools::io;
@@ -157,9 +160,62 @@ fn bench_preview(c: &mut Criterion) {
     g.finish();
 }
 
+fn bench_dbs(c: &mut Criterion) {
+    use crazy_tools::dither::dbs::Search;
+    use rayon::prelude::*;
+    let read = |name: &str| {
+        io::read_picture(
+            &root().join("assets").join(name),
+            source::Fit::Stretch,
+            source::Alpha::Over([0; 3]),
+        )
+        .unwrap()
+    };
+    let mut g = c.benchmark_group("dbs-80x160");
+    g.sample_size(10);
+    for w in [0.0, 1.0] {
+        let s = Settings {
+            mode: Mode::Search(Search {
+                shimmer_weight: w,
+                ..Search::default()
+            }),
+            ..Settings::default()
+        };
+        for name in ["greybrick", "wood", "letterK"] {
+            let src = read(&format!("{name}.png"));
+            g.bench_function(format!("{name}/W={w}"), |b| {
+                b.iter(|| dither::dither(black_box(&src), &s))
+            });
+        }
+    }
+    g.finish();
+    let list = io::read_texture_list(&root().join("maps/arena1.textures")).unwrap();
+    let sources: Vec<_> = list
+        .files
+        .values()
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .map(|p| io::read_picture(p, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap())
+        .collect();
+    let s = Settings {
+        mode: Mode::Search(Search::default()),
+        ..Settings::default()
+    };
+    let mut g = c.benchmark_group("dbs-batch");
+    g.sample_size(10);
+    g.bench_function(format!("{} demo textures, every core", sources.len()), |b| {
+        b.iter(|| {
+            sources
+                .par_iter()
+                .map(|src| dither::dither(src, &s))
+                .collect::<Vec<_>>()
+        })
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
-    targets = bench_dither, bench_mapmake, bench_preview
+    targets = bench_dither, bench_dbs, bench_mapmake, bench_preview
 }
 criterion_main!(benches);

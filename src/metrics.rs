@@ -75,22 +75,35 @@ pub fn blur_sized(g: &Grid, w: usize, h: usize, sigma_px: f64) -> Grid {
 }
 
 /// One separable pass of `k` along direction `(dx, dy)`, edges mirrored.
-fn blur_pass(g: &Grid, (w, h): (usize, usize), k: &[f64], (dx, dy): (i64, i64)) -> Grid {
-    let (w, h) = (w as i64, h as i64);
+/// Written as one axpy of a whole row per tap (the rows mirror-extended
+/// first), which vectorises; each output still sums its taps in kernel
+/// order, so the result is the same to the bit as tap by tap.
+fn blur_pass(g: &Grid, (w, h): (usize, usize), k: &[f64], (dx, _dy): (i64, i64)) -> Grid {
     let r = (k.len() / 2) as i64;
     let mut out = vec![[0.0; 3]; g.len()];
-    for y in 0..h {
-        for x in 0..w {
-            let mut acc = [0.0; 3];
-            for (i, wt) in k.iter().enumerate() {
-                let o = i as i64 - r;
-                let (sx, sy) = (mirror(x + o * dx, w), mirror(y + o * dy, h));
-                let p = g[(sy * w + sx) as usize];
-                for c in 0..3 {
-                    acc[c] += wt * p[c];
+    if dx != 0 {
+        let mut padded = vec![[0.0; 3]; w + 2 * r as usize];
+        for (row, out_row) in g.chunks_exact(w).zip(out.chunks_exact_mut(w)) {
+            for (i, p) in padded.iter_mut().enumerate() {
+                *p = row[mirror(i as i64 - r, w as i64) as usize];
+            }
+            let (src, dst) = (padded.as_flattened(), out_row.as_flattened_mut());
+            for (i, &wt) in k.iter().enumerate() {
+                for (o, &v) in dst.iter_mut().zip(&src[3 * i..3 * i + 3 * w]) {
+                    *o += wt * v;
                 }
             }
-            out[(y * w + x) as usize] = acc;
+        }
+    } else {
+        let flat = g.as_flattened();
+        for (y, out_row) in out.chunks_exact_mut(w).enumerate() {
+            let dst = out_row.as_flattened_mut();
+            for (i, &wt) in k.iter().enumerate() {
+                let sy = mirror(y as i64 + i as i64 - r, h as i64) as usize;
+                for (o, &v) in dst.iter_mut().zip(&flat[3 * sy * w..3 * (sy + 1) * w]) {
+                    *o += wt * v;
+                }
+            }
         }
     }
     out
@@ -166,16 +179,50 @@ pub fn far_view(colour_at: impl Fn(usize, usize) -> [f64; 3], h: u32) -> Grid {
 /// ([`far_view`]) and the source area-averaged to the same size. How much
 /// a far wall looks like the picture.
 pub fn far_wall_error(source: &image::RgbImage, colour_at: impl Fn(usize, usize) -> [f64; 3]) -> f64 {
-    let mut sum = 0.0;
-    for h in FAR_HEIGHTS {
-        let w = far_width(h);
-        let reference: Grid = crate::dither::source::area_average(source, w as u32, h)
-            .pixels()
-            .map(|p| p.0.map(f64::from))
-            .collect();
-        sum += blurred_ciede2000(&reference, &far_view(&colour_at, h), (w, h as usize));
+    FarWalls::new(source).error(colour_at)
+}
+
+/// A source's side of [`far_wall_error`], computed once for scoring many
+/// textures: each far wall's reference, blurred, in CIELAB.
+pub struct FarWalls {
+    references: Vec<Vec<Lab<palette::white_point::D65, f64>>>,
+}
+
+impl FarWalls {
+    /// The references of `source`.
+    pub fn new(source: &image::RgbImage) -> FarWalls {
+        FarWalls {
+            references: FAR_HEIGHTS
+                .iter()
+                .map(|&h| {
+                    let w = far_width(h);
+                    let reference: Grid = crate::dither::source::area_average(source, w as u32, h)
+                        .pixels()
+                        .map(|p| p.0.map(f64::from))
+                        .collect();
+                    blur_sized(&reference, w, h as usize, EYE_SIGMA)
+                        .into_iter()
+                        .map(lab)
+                        .collect()
+                })
+                .collect(),
+        }
     }
-    sum / FAR_HEIGHTS.len() as f64
+
+    /// [`far_wall_error`] of a texture against these references.
+    pub fn error(&self, colour_at: impl Fn(usize, usize) -> [f64; 3]) -> f64 {
+        let mut sum = 0.0;
+        for (&h, reference) in FAR_HEIGHTS.iter().zip(&self.references) {
+            let view = blur_sized(&far_view(&colour_at, h), far_width(h), h as usize, EYE_SIGMA);
+            sum += view
+                .into_iter()
+                .zip(reference)
+                .map(|(c, r)| lab(c).difference(*r))
+                .sum::<f64>()
+                / reference.len() as f64;
+        }
+        sum / FAR_HEIGHTS.len() as f64
+    }
 }
 
 /// OKLab difference ΔE_OK (Euclidean, scaled by 100 so that about 1 is
@@ -202,11 +249,11 @@ pub struct ShimmerSpec {
 }
 
 impl ShimmerSpec {
-    /// The smaller run of `report --quick`: ten pairs, h = 40, 52, …, 148.
+    /// The smaller run of `report --quick`: four pairs, h = 41, 77, 113, 149.
     pub const QUICK: ShimmerSpec = ShimmerSpec {
-        from: 40,
-        to: 148,
-        step: 12,
+        from: 41,
+        to: 149,
+        step: 36,
     };
 
     /// The heights h.
@@ -216,12 +263,14 @@ impl ShimmerSpec {
 }
 
 impl Default for ShimmerSpec {
-    /// 37 pairs, h = 40, 43, …, 148.
+    /// Ten pairs, h = 41, 53, …, 149: odd heights, which `dbs` does not
+    /// optimise (it takes the even ones), so the measure sees more than
+    /// what was optimised.
     fn default() -> Self {
         ShimmerSpec {
-            from: 40,
-            to: 148,
-            step: 3,
+            from: 41,
+            to: 149,
+            step: 12,
         }
     }
 }
@@ -245,8 +294,9 @@ pub fn wall_on_texture_grid(h: u32) -> (Vec<usize>, Vec<usize>) {
 /// wall at h and at h+1 (its height tables' rows, the engine's columns:
 /// [`far_view`]) is brought back to the 80x160 grid (nearest,
 /// [`wall_on_texture_grid`]); both are blurred by the eye ([`EYE_SIGMA`]),
-/// and shimmer is the mean OKLab ΔE (x100) between them over the grid and
-/// the pairs. Scaling by dropping rows makes even a smooth picture jump a
+/// and shimmer is the mean OKLab ΔE (x100) between them over the grid (every
+/// other row and column of it: the blur makes that a close estimate, at a
+/// quarter of the colour conversions) and the pairs. Scaling by dropping rows makes even a smooth picture jump a
 /// little, so the report gives a texture's shimmer in excess of its
 /// undithered source's. Fine dither patterns alias when rows drop, and the
 /// blur sees that as a change of colour.
@@ -258,7 +308,12 @@ pub fn shimmer(colour_at: impl Fn(usize, usize) -> [f64; 3], spec: ShimmerSpec) 
             .flat_map(|&y| cols.iter().map(move |&x| (x, y)))
             .map(|(x, y)| colour_at(x, y))
             .collect();
-        blur(&g, EYE_SIGMA).into_iter().map(srgb_to_oklab).collect()
+        let b = blur(&g, EYE_SIGMA);
+        (0..TEXTURE_H)
+            .step_by(2)
+            .flat_map(|y| (0..TEXTURE_W).step_by(2).map(move |x| y * TEXTURE_W + x))
+            .map(|i| srgb_to_oklab(b[i]))
+            .collect()
     };
     let (mut sum, mut pairs) = (0.0, 0);
     for h in spec.heights() {

@@ -447,3 +447,64 @@ mod properties {
         }
     }
 }
+
+/// `-a dbs`: goldens, the same bytes whatever the thread count, and its
+/// options refused where they mean nothing.
+#[test]
+fn dbs_is_deterministic_and_its_options_are_checked() {
+    let s = Scratch::new("dither-dbs");
+    let input = fixture("smiley-80x160.png");
+    let input = input.to_str().unwrap();
+    s.run(&["dither", "-a", "dbs", input, "-o", "dbs.bitmap"]).ok();
+    golden_bytes("dither/smiley-dbs.bitmap", &s.read("dbs.bitmap"));
+    s.run(&[
+        "dither",
+        "-a",
+        "dbs",
+        "--shimmer-weight",
+        "1",
+        input,
+        "-o",
+        "dbs-w1.bitmap",
+    ])
+    .ok();
+    golden_bytes("dither/smiley-dbs-w1.bitmap", &s.read("dbs-w1.bitmap"));
+    let inputs: Vec<String> = FIXTURES
+        .iter()
+        .map(|f| fixture(&format!("{f}-80x160.png")).display().to_string())
+        .collect();
+    for w in ["0", "1"] {
+        let mut outs = Vec::new();
+        for j in ["1", "2"] {
+            let dir = format!("w{w}-j{j}");
+            let mut args = vec!["dither", "-a", "dbs", "--shimmer-weight", w, "-j", j, "-o", &dir];
+            args.extend(inputs.iter().map(String::as_str));
+            s.run(&args).ok();
+            outs.push(FIXTURES.map(|f| s.read(&format!("{dir}/{f}-80x160.bitmap"))));
+        }
+        assert!(outs[0] == outs[1], "W = {w}: -j 1 and -j 2 differ");
+    }
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["--compat", "seed", "-a", "dbs"], &["--compat seed", "not dbs"]),
+        (&["--blur", "2"], &["options of -a dbs", "floyd-steinberg"]),
+        (
+            &["-a", "nearest", "--shimmer-weight", "1"],
+            &["options of -a dbs"],
+        ),
+        (&["-a", "dbs", "--serpentine"], &["one-pass", "not of dbs"]),
+        (&["-a", "dbs", "--distance", "oklab"], &["not of dbs"]),
+        (
+            &["-a", "dbs", "--shimmer-weight", "-1"],
+            &["--shimmer-weight -1", "out of range"],
+        ),
+        (&["-a", "dbs", "--blur", "0"], &["--blur 0", "out of range"]),
+        (&["-a", "dbs", "--max-passes", "0"], &["--max-passes", "0"]),
+    ];
+    for (opts, needles) in cases {
+        let mut args = vec!["dither"];
+        args.extend_from_slice(opts);
+        args.extend([input, "-o", "refused.bitmap"]);
+        s.run(&args).fails(2, needles);
+        assert!(!s.path("refused.bitmap").exists(), "{opts:?} wrote its output");
+    }
+}

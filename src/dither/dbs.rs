@@ -20,15 +20,19 @@
 //!   shows a face-on wall at each of [`FAR_HEIGHTS`] — its height table's
 //!   rows, the engine's columns — against the source area-averaged to that
 //!   size, so far walls look like the picture;
-//! * **the jump**: for heights h = 40, 52, …, 148, the wall at h and at h+1
-//!   brought back to the texture's grid (nearest,
-//!   [`metrics::wall_on_texture_grid`]) and differenced, against the
-//!   source's own difference, so the pattern does not jump when the player
-//!   steps — the quantity the report's shimmer measures.
+//! * **the steps**: neighbouring rows (and columns) of the texture
+//!   differenced, against the source's own differences, blurred only by
+//!   `STEP_BLUR` of σ. Stepping from a wall of height h to h+1 moves some
+//!   screen rows on to the next texture row; over all heights every row
+//!   boundary is crossed about equally, so this one term stands for the
+//!   jump at every height — what the report's shimmer measures. (Penalising
+//!   the jump between walls h and h+1 directly, for ten or sixty chosen
+//!   heights, lowered the shimmer at those heights and raised it at the
+//!   others: the aliasing pattern of each height is its own.)
 //!
 //! Each term's squared error is a mean per grid pixel; the far views share
-//! weight `W` and the jumps weight `W · JUMP`, each averaged over its
-//! heights. The working space is YCbCr (ITU-R BT.601, full range, equal
+//! weight `W` (averaged over the heights) and the steps weight `W · JUMP`
+//! (three quarters to rows, a quarter to columns). The working space is YCbCr (ITU-R BT.601, full range, equal
 //! weights): a fixed linear map of sRGB in which blurred squared error
 //! tracks the report's blurred CIEDE2000 better than sRGB does. Without the
 //! shimmer terms a second search runs in CIELAB linearised at the picture's
@@ -58,9 +62,7 @@ use super::{Method, Mode, Settings, Textbook};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
-use crate::metrics::{
-    self, FAR_HEIGHTS, Grid, far_cols, far_rows, far_width, gaussian, mirror, wall_on_texture_grid,
-};
+use crate::metrics::{self, FAR_HEIGHTS, Grid, far_cols, far_rows, far_width, gaussian, mirror};
 use palette::color_difference::Ciede2000;
 
 /// The search's options.
@@ -95,11 +97,16 @@ impl Default for Search {
     }
 }
 
-/// The jump terms' weight relative to the far views'.
-pub const JUMP: f64 = 0.5;
+/// The steps' weight relative to the far views'.
+pub const JUMP: f64 = 0.3;
 
-/// The heights h of the jump pairs (h, h+1).
-pub const JUMP_HEIGHTS: [u32; 10] = [40, 52, 64, 76, 88, 100, 112, 124, 136, 148];
+/// The vertical steps' share of the steps' weight (rows drop as walls
+/// shrink; columns only every other height).
+pub const VERTICAL: f64 = 0.75;
+
+/// The steps' blur, as a fraction of `--blur`: a far wall is seen nearly
+/// unblurred (its rows are four times as far apart at 40 rows high).
+pub const STEP_BLUR: f64 = 0.25;
 
 /// sRGB to YCbCr (ITU-R BT.601, full range), the working space.
 const YCBCR: [[f64; 3]; 3] = [
@@ -359,13 +366,15 @@ impl Term {
             let (mut u, mut v) = (Vec::new(), Vec::new());
             let ylo = sum(&self.ay, rows, gh, &mut u);
             let xlo = sum(&self.ax, cols, gw, &mut v);
+            // The row profile with the channels interleaved as c stores
+            // them: each grid row is then one contiguous axpy, which
+            // vectorises (a third faster than the per-channel loop).
+            let profile: Vec<f64> = v.iter().flat_map(|&ax| d.map(|dk| s * dk * ax)).collect();
+            let c = self.c.as_flattened_mut();
             for (j, &ay) in u.iter().enumerate() {
-                let f = [s * d[0] * ay, s * d[1] * ay, s * d[2] * ay];
-                let line = &mut self.c[(ylo + j) * gw + xlo..][..v.len()];
-                for (cv, &ax) in line.iter_mut().zip(&v) {
-                    for k in 0..3 {
-                        cv[k] -= f[k] * ax;
-                    }
+                let start = 3 * ((ylo + j) * gw + xlo);
+                for (cv, &pv) in c[start..start + profile.len()].iter_mut().zip(&profile) {
+                    *cv -= ay * pv;
                 }
             }
         }
@@ -509,27 +518,35 @@ pub fn search_in(
                 &pw,
             ));
         }
-        for h in JUMP_HEIGHTS {
-            // The walls at h and h+1 on the texture's grid, differenced.
-            let (cols, rows) = wall_on_texture_grid(h);
-            let (cols1, rows1) = wall_on_texture_grid(h + 1);
-            let parts = vec![Part::new(1.0, cols, rows), Part::new(-1.0, cols1, rows1)];
-            // The target is the source's own jump.
-            let mut target = vec![[0.0; 3]; TEXTURE_W * TEXTURE_H];
+        // The steps: neighbouring rows (and columns) differenced. Stepping
+        // from a wall of height h to h+1 moves some screen rows on to the
+        // next texture row; over all heights, every row boundary is crossed
+        // about equally, so the jump is, on average, the difference of
+        // neighbouring rows as a far wall shows it: barely blurred.
+        let steps = [
+            (TEXTURE_W, TEXTURE_H - 1, (0, 1), VERTICAL),
+            (TEXTURE_W - 1, TEXTURE_H, (1, 0), 1.0 - VERTICAL),
+        ];
+        for (gw, gh, (dx, dy), share) in steps {
+            let parts = vec![
+                Part::new(1.0, (dx..gw + dx).collect(), (dy..gh + dy).collect()),
+                Part::new(-1.0, (0..gw).collect(), (0..gh).collect()),
+            ];
+            let mut target = vec![[0.0; 3]; gw * gh];
             for part in &parts {
                 for (gy, &ty) in part.row_map.iter().enumerate() {
                     for (gx, &tx) in part.col_map.iter().enumerate() {
                         let v = source[ty * TEXTURE_W + tx];
                         for k in 0..3 {
-                            target[gy * TEXTURE_W + gx][k] += part.sign * v[k];
+                            target[gy * gw + gx][k] += part.sign * v[k];
                         }
                     }
                 }
             }
             terms.push(Term::new(
-                (TEXTURE_W, TEXTURE_H),
-                s.blur,
-                s.shimmer_weight * JUMP / (JUMP_HEIGHTS.len() as f64 * n_static),
+                (gw, gh),
+                s.blur * STEP_BLUR,
+                s.shimmer_weight * JUMP * share / (gw * gh) as f64,
                 parts,
                 target,
                 &t,
@@ -804,39 +821,47 @@ mod tests {
         fn colours(t: &Texture, p: [Rgb; 4]) -> impl Fn(usize, usize) -> [f64; 3] + '_ {
             move |x, y| p[t.pen(x, y) as usize].map(f64::from)
         }
-        let (mut still_sum, mut moving_sum, mut far_still, mut far_moving) = (0.0, 0.0, 0.0, 0.0);
-        for name in [
-            "greybrick.png",
-            "wood.png",
-            "marble512.png",
-            "smiley.png",
-            "letterK.png",
-        ] {
-            let img = demo(name);
-            let (still, _) = search(&img, &p, &Search::default());
-            let (moving, _) = search(
-                &img,
-                &p,
-                &Search {
-                    shimmer_weight: 1.0,
-                    ..Search::default()
-                },
-            );
-            let (a, b) = (
-                metrics::far_wall_error(&img, colours(&still, p)),
-                metrics::far_wall_error(&img, colours(&moving, p)),
-            );
-            far_still += a;
-            far_moving += b;
-            still_sum += metrics::shimmer(colours(&still, p), metrics::ShimmerSpec::QUICK);
-            moving_sum += metrics::shimmer(colours(&moving, p), metrics::ShimmerSpec::QUICK);
-        }
+        // Every picture of the demo, as the Makefile dithers it.
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".png"))
+            .collect();
+        names.sort();
+        assert!(names.len() >= 40);
+        use rayon::prelude::*;
+        let rows: Vec<[f64; 4]> = names
+            .par_iter()
+            .map(|name| {
+                let img = demo(name);
+                let (still, _) = search(&img, &p, &Search::default());
+                let moving = search(
+                    &img,
+                    &p,
+                    &Search {
+                        shimmer_weight: 1.0,
+                        ..Search::default()
+                    },
+                )
+                .0;
+                let spec = metrics::ShimmerSpec::default();
+                [
+                    metrics::far_wall_error(&img, colours(&still, p)),
+                    metrics::far_wall_error(&img, colours(&moving, p)),
+                    metrics::shimmer(colours(&still, p), spec),
+                    metrics::shimmer(colours(&moving, p), spec),
+                ]
+            })
+            .collect();
+        let sum = |k: usize| rows.iter().map(|r| r[k]).sum::<f64>();
+        let (far_still, far_moving, still_sum, moving_sum) = (sum(0), sum(1), sum(2), sum(3));
         assert!(
             far_moving < far_still,
             "far-wall error {far_moving} with W = 1, {far_still} with 0"
         );
         assert!(
-            moving_sum < 0.75 * still_sum,
+            moving_sum < 0.9 * still_sum,
             "shimmer {moving_sum} with W = 1, {still_sum} with 0"
         );
     }

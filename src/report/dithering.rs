@@ -4,12 +4,12 @@
 use super::{Input, median};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
+use crate::dither::colour::srgb_to_oklab;
 use crate::dither::dbs::Search;
 use crate::dither::{self, Distance, Method, Mode, Settings, Textbook};
-use crate::metrics::{
-    EYE_SIGMA, Grid, ShimmerSpec, blur, far_wall_error, mean_ciede2000, mean_delta_e, psnr_of, shimmer,
-    squared_error,
-};
+use crate::metrics::{EYE_SIGMA, FarWalls, Grid, ShimmerSpec, blur, lab, psnr_of, shimmer, squared_error};
+use palette::Lab;
+use palette::color_difference::Ciede2000;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -51,8 +51,12 @@ pub struct DitherRow {
 
 /// The sources as the metrics take them, with their own shimmer.
 struct Sources {
-    images: Vec<image::RgbImage>,
     grids: Vec<Grid>,
+    /// Each source blurred, that in OKLab and in CIELAB, and its far walls.
+    blurred: Vec<Grid>,
+    oklab: Vec<Vec<[f64; 3]>>,
+    lab: Vec<Vec<Lab<palette::white_point::D65, f64>>>,
+    far: Vec<FarWalls>,
     shimmer: Vec<f64>,
     spec: ShimmerSpec,
 }
@@ -70,9 +74,20 @@ fn grid_of_texture(t: &Texture, pens: &[Rgb; 4]) -> Grid {
 
 impl Sources {
     fn new(input: &Input, spec: ShimmerSpec) -> Sources {
+        let grids: Vec<Grid> = input.sources.iter().map(|(_, i)| grid_of_image(i)).collect();
+        let blurred: Vec<Grid> = grids.par_iter().map(|g| blur(g, EYE_SIGMA)).collect();
         Sources {
-            images: input.sources.iter().map(|(_, i)| i.clone()).collect(),
-            grids: input.sources.iter().map(|(_, i)| grid_of_image(i)).collect(),
+            oklab: blurred
+                .par_iter()
+                .map(|b| b.iter().map(|&c| srgb_to_oklab(c)).collect())
+                .collect(),
+            lab: blurred
+                .par_iter()
+                .map(|b| b.iter().map(|&c| lab(c)).collect())
+                .collect(),
+            far: input.sources.par_iter().map(|(_, i)| FarWalls::new(i)).collect(),
+            blurred,
+            grids,
             shimmer: input
                 .sources
                 .par_iter()
@@ -85,23 +100,31 @@ impl Sources {
     /// The error metrics of `textures` against the sources.
     fn quality(&self, textures: &[Texture], pens: &[Rgb; 4]) -> Quality {
         let (mut se, mut se_b, mut n, mut de, mut de00, mut far, mut sh) = (0.0, 0.0, 0, 0.0, 0.0, 0.0, 0.0);
-        for (((src, img), tex), s0) in self
-            .grids
-            .iter()
-            .zip(&self.images)
-            .zip(textures)
-            .zip(&self.shimmer)
-        {
+        for (i, (src, tex)) in self.grids.iter().zip(textures).enumerate() {
             let g = grid_of_texture(tex, pens);
             let colour = |x: usize, y: usize| pens[tex.pen(x, y) as usize].map(f64::from);
             se += squared_error(src, &g);
-            let (bs, bg) = (blur(src, EYE_SIGMA), blur(&g, EYE_SIGMA));
-            se_b += squared_error(&bs, &bg);
-            de += mean_delta_e(&bs, &bg);
-            de00 += mean_ciede2000(&bs, &bg);
-            far += far_wall_error(img, colour);
+            let bg = blur(&g, EYE_SIGMA);
+            se_b += squared_error(&self.blurred[i], &bg);
+            let count = bg.len() as f64;
+            de += 100.0
+                * bg.iter()
+                    .zip(&self.oklab[i])
+                    .map(|(&c, r)| {
+                        let p = srgb_to_oklab(c);
+                        ((p[0] - r[0]).powi(2) + (p[1] - r[1]).powi(2) + (p[2] - r[2]).powi(2)).sqrt()
+                    })
+                    .sum::<f64>()
+                / count;
+            de00 += bg
+                .iter()
+                .zip(&self.lab[i])
+                .map(|(&c, r)| lab(c).difference(*r))
+                .sum::<f64>()
+                / count;
+            far += self.far[i].error(colour);
             n += src.len() * 3;
-            sh += shimmer(colour, self.spec) - s0;
+            sh += shimmer(colour, self.spec) - self.shimmer[i];
         }
         let k = self.grids.len().max(1) as f64;
         Quality {
