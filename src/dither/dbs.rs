@@ -217,6 +217,10 @@ struct Term {
     c: Vec<[f64; 3]>,
     /// (VᵀBᵀBV)_pp for every texture pixel p.
     quad: Vec<f64>,
+    /// The view is the texture itself (the static term): `lin` is `c`.
+    identity: bool,
+    /// Buffers `apply` reuses.
+    scratch: [Vec<f64>; 3],
 }
 
 impl Term {
@@ -282,7 +286,14 @@ impl Term {
             e,
             c,
             quad: Vec::new(),
+            identity: false,
+            scratch: Default::default(),
         };
+        term.identity = term.parts.len() == 1
+            && term.parts[0].sign == 1.0
+            && (gw, gh) == (TEXTURE_W, TEXTURE_H)
+            && term.parts[0].col_map.iter().enumerate().all(|(i, &v)| i == v)
+            && term.parts[0].row_map.iter().enumerate().all(|(i, &v)| i == v);
         term.quad = (0..TEXTURE_W * TEXTURE_H).map(|p| term.cross(p, p)).collect();
         term
     }
@@ -315,6 +326,9 @@ impl Term {
     /// (Vᵀc)_p.
     #[inline]
     fn lin(&self, p: usize) -> [f64; 3] {
+        if self.identity {
+            return self.c[p];
+        }
         let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
         let mut acc = [0.0; 3];
         for part in &self.parts {
@@ -336,6 +350,7 @@ impl Term {
     fn apply(&mut self, p: usize, d: [f64; 3]) {
         let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
         let (gw, gh) = (self.gw, self.gh);
+        let [mut u, mut v, mut profile] = std::mem::take(&mut self.scratch);
         for part in &self.parts {
             let (rows, cols) = (&part.rows[y], &part.cols[x]);
             if rows.is_empty() || cols.is_empty() {
@@ -363,13 +378,13 @@ impl Term {
                 }
                 lo
             };
-            let (mut u, mut v) = (Vec::new(), Vec::new());
             let ylo = sum(&self.ay, rows, gh, &mut u);
             let xlo = sum(&self.ax, cols, gw, &mut v);
             // The row profile with the channels interleaved as c stores
             // them: each grid row is then one contiguous axpy, which
             // vectorises (a third faster than the per-channel loop).
-            let profile: Vec<f64> = v.iter().flat_map(|&ax| d.map(|dk| s * dk * ax)).collect();
+            profile.clear();
+            profile.extend(v.iter().flat_map(|&ax| d.map(|dk| s * dk * ax)));
             let c = self.c.as_flattened_mut();
             for (j, &ay) in u.iter().enumerate() {
                 let start = 3 * ((ylo + j) * gw + xlo);
@@ -378,6 +393,7 @@ impl Term {
                 }
             }
         }
+        self.scratch = [u, v, profile];
     }
 
     /// eᵀBᵀBe, weighted.
@@ -403,12 +419,13 @@ pub struct Stats {
 
 /// The search from a 80x160 sRGB source; see the module docs.
 pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, Stats) {
-    let ycbcr = search_in(src, pens, s, &YCBCR);
     if s.shimmer_weight > 0.0 {
-        return ycbcr;
+        return search_in(src, pens, s, &YCBCR);
     }
     // The static picture alone: also search in CIELAB linearised at the
     // picture's mean colour, and keep whichever the eye's measure prefers.
+    // The two searches are independent: side by side on two cores (which
+    // cannot change either result).
     let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
     let mut mean = [0.0; 3];
     for p in &source {
@@ -416,7 +433,10 @@ pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, S
             mean[k] += p[k] / source.len() as f64;
         }
     }
-    let lab = search_in(src, pens, s, &lab_jacobian(mean));
+    let (ycbcr, lab) = rayon::join(
+        || search_in(src, pens, s, &YCBCR),
+        || search_in(src, pens, s, &lab_jacobian(mean)),
+    );
     // Scored as the report scores (blurred CIEDE2000), on every other pixel
     // of every other row of the blurred pictures: the blur makes that a
     // close estimate at a quarter of the cost.
