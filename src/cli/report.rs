@@ -14,12 +14,14 @@ use std::time::Instant;
 
 /// Arguments of `crazy-tools report`.
 #[derive(Debug, Args)]
-#[command(after_help = "Example:\n  crazy-tools report -o out/report/          (make report)")]
+#[command(
+    after_help = "Examples:\n  crazy-tools report -o out/report/          (make report: about a minute on two cores)\n  crazy-tools report --quick -o out/quick/   (about 4 s)"
+)]
 pub struct ReportArgs {
     /// Output folder: report.md and the plots
     #[arg(short, long, value_name = "dir", default_value = "out/report")]
     pub output: PathBuf,
-    /// A smaller run (4 textures, fewer configurations and poses), as CI uses
+    /// A smaller run (4 textures, fewer configurations and poses; about 4 s), as CI uses
     #[arg(long)]
     pub quick: bool,
     /// Texture list whose PNGs are the pictures to dither
