@@ -365,22 +365,41 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
         Mode::Search(search) => return dbs::search(src, &s.pens, &search).0,
         Mode::Textbook(t) => t,
     };
-    // Four lanes (the fourth stays 0) so the channel arithmetic vectorises.
-    let mut buf = vec![[0i32; 4]; len];
-    for (i, p) in pixels() {
-        buf[i] = [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0];
-    }
     match t.distance {
         Distance::Srgb => {
             // The palette transposed: one array per channel, one lane per pen,
             // so the four distances are computed side by side.
             let pal_t: [[i32; 4]; 3] =
                 std::array::from_fn(|c| std::array::from_fn(|k| s.pens[k][c] as i32 * ONE));
-            diffuse(buf, &t, &s.pens, move |v, _| nearest_srgb(v, &pal_t))
+            if t.method.kernel().is_none_or(|k| k.taps().is_empty()) {
+                return pointwise_srgb(src, &t, &pal_t);
+            }
+            textbook(src, &t, &s.pens, move |v| nearest_srgb(v, &pal_t))
+        }
+        Distance::Linear if t.method.bayer_order().is_none() => {
+            // Diffusion keeps the working value in 0..=255*64: one table of
+            // linear light for every value, the same numbers `to_space`
+            // computes (a quarter of the time of three powf a pixel).
+            let table = linear_table();
+            let in_space = s.pens.map(|p| Distance::Linear.to_space(p.map(f64::from)));
+            textbook(src, &t, &s.pens, move |v| {
+                colour::nearest([v[0], v[1], v[2]].map(|c| table[c as usize]), &in_space)
+            })
+        }
+        Distance::Oklab if t.method.bayer_order().is_none() => {
+            // The same table, then the OKLab matrices and cube roots.
+            let table = linear_table();
+            let in_space = s.pens.map(|p| Distance::Oklab.to_space(p.map(f64::from)));
+            textbook(src, &t, &s.pens, move |v| {
+                colour::nearest(
+                    colour::linear_to_oklab([v[0], v[1], v[2]].map(|c| table[c as usize])),
+                    &in_space,
+                )
+            })
         }
         d => {
             let in_space = s.pens.map(|p| d.to_space(p.map(f64::from)));
-            diffuse(buf, &t, &s.pens, move |v, _| {
+            textbook(src, &t, &s.pens, move |v| {
                 colour::nearest(
                     d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
                     &in_space,
@@ -388,6 +407,119 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
             })
         }
     }
+}
+
+/// Linear light of every working value 0..=255*64 (`srgb_to_linear` of
+/// `v / 64`), built once.
+fn linear_table() -> &'static [f64] {
+    static T: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    T.get_or_init(|| {
+        (0..=255 * ONE)
+            .map(|v| colour::srgb_to_linear(v as f64 / ONE as f64))
+            .collect()
+    })
+}
+
+/// The textbook algorithms: ordered and nearest pixel by pixel, error
+/// diffusion through [`diffuse`] with the kernel's taps as a fixed-size
+/// array (so the tap loop unrolls).
+fn textbook(
+    src: &image::RgbImage,
+    t: &Textbook,
+    pens: &[Rgb; 4],
+    choose: impl Fn([i32; 4]) -> usize,
+) -> Texture {
+    let kernel = match t.method.kernel() {
+        Some(k) if !k.taps().is_empty() => k,
+        _ => return pointwise(src, t, pens, choose),
+    };
+    let strength = t.strength.get();
+    let weight =
+        |w: u8, div: u16| ((w as f64 / div as f64 * strength) * (1 << WEIGHT_BITS) as f64).round() as i32;
+    let mut next_w = 0;
+    // (rows down, column offset, weight)
+    let mut taps: Vec<(usize, isize, i32)> = Vec::new();
+    for tap in kernel.taps() {
+        if tap.dy == 0 && tap.dx == 1 {
+            next_w = weight(tap.weight, kernel.divisor);
+        } else {
+            taps.push((tap.dy, tap.dx, weight(tap.weight, kernel.divisor)));
+        }
+    }
+    macro_rules! with_taps {
+        ($($n:literal)+) => {
+            match taps.len() {
+                $($n => diffuse::<$n>(src, t.serpentine, pens, next_w, taps.try_into().expect("n taps"), choose),)+
+                n => unreachable!("a kernel of {n} taps"),
+            }
+        };
+    }
+    with_taps!(0 1 2 3 4 5 6 7 8 9 10 11)
+}
+
+/// [`pointwise`] with the seed's squared sRGB distance, written so that a
+/// row's pixels are computed side by side (it vectorises): the same
+/// integers and the same ties as [`nearest_srgb`].
+fn pointwise_srgb(src: &image::RgbImage, t: &Textbook, pal_t: &[[i32; 4]; 3]) -> Texture {
+    let (n, thresholds) = bayer_thresholds(t).unwrap_or((1, vec![0]));
+    let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
+    for (y, (row, out_row)) in src
+        .as_raw()
+        .chunks_exact(3 * TEXTURE_W)
+        .zip(out.chunks_exact_mut(TEXTURE_W))
+        .enumerate()
+    {
+        let dv_row = &thresholds[(y & (n - 1)) * n..][..n];
+        for (x, (p, o)) in row.chunks_exact(3).zip(out_row.iter_mut()).enumerate() {
+            let dv = dv_row[x & (n - 1)];
+            let v = [p[0] as i32 * ONE + dv, p[1] as i32 * ONE + dv, p[2] as i32 * ONE + dv];
+            let d: [i32; 4] = std::array::from_fn(|k| {
+                let e = [v[0] - pal_t[0][k], v[1] - pal_t[1][k], v[2] - pal_t[2][k]];
+                e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
+            });
+            *o = colour::closest(d) as u8;
+        }
+    }
+    Texture::from_pens(out)
+}
+
+/// Ordered dithering's thresholds: the side n of the Bayer matrix and each
+/// cell's offset in working units (one step of a four-level ramp times the
+/// strength); `None` for the other methods.
+fn bayer_thresholds(t: &Textbook) -> Option<(usize, Vec<i32>)> {
+    let strength = t.strength.get();
+    t.method.bayer_order().map(|o| {
+        let (n, m) = bayer_matrix(o);
+        let amplitude = 255.0 / 3.0 * strength * ONE as f64;
+        let t: Vec<i32> = m
+            .iter()
+            .map(|&v| (amplitude * ((v as f64 + 0.5) / (n * n) as f64 - 0.5)).round() as i32)
+            .collect();
+        (n, t)
+    })
+}
+
+/// Nearest and ordered dithering: no error travels, so every pixel is
+/// chosen on its own (no serial chain). The working value and threshold are
+/// those `diffuse` would use with no kernel.
+fn pointwise(src: &image::RgbImage, t: &Textbook, pens: &[Rgb; 4], choose: impl Fn([i32; 4]) -> usize) -> Texture {
+    let _ = pens;
+    let bayer = bayer_thresholds(t);
+    let out: Vec<u8> = src
+        .pixels()
+        .enumerate()
+        .map(|(i, p)| {
+            let (x, y) = (i % TEXTURE_W, i / TEXTURE_W);
+            let mut v = [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0];
+            if let Some((n, t)) = &bayer {
+                // n is a power of two: masks, not divisions.
+                let dv = t[(y & (n - 1)) * n + (x & (n - 1))];
+                v = [v[0] + dv, v[1] + dv, v[2] + dv, 0];
+            }
+            choose(v) as u8
+        })
+        .collect();
+    Texture::from_pens(out)
 }
 
 /// The textbook working image is fixed point: 1/64 of an 8-bit level.
@@ -419,74 +551,69 @@ fn share(err: i32, w: i32) -> i32 {
     (err * w + HALF_WEIGHT) >> WEIGHT_BITS
 }
 
-/// The textbook loop: every kernel, serpentine, strength, Bayer, any pen
-/// chooser. The share for the next pixel in scan order travels in a
-/// register (`carry`), the others go to the buffer; shares landing in the
-/// padding are dropped.
-fn diffuse(
-    mut buf: Vec<[i32; 4]>,
-    s: &Textbook,
+/// Rows of working image `diffuse` keeps: the kernels reach two rows down.
+const RING: usize = 3;
+
+/// The error-diffusion loop: every kernel, serpentine, strength, any pen
+/// chooser. The working image lives in a ring of three padded rows (row y
+/// in slot y % 3; a slot is refilled from the source when its row is done),
+/// so it stays in L1 and nothing is allocated per pixel row. The share for
+/// the next pixel in scan order travels in a register (`carry`), the others
+/// go to the ring; shares landing in the padding or below the image are
+/// dropped.
+fn diffuse<const N: usize>(
+    src: &image::RgbImage,
+    serpentine: bool,
     pens: &[Rgb; 4],
-    choose: impl Fn([i32; 4], &[[i32; 4]; 4]) -> usize,
+    next_w: i32,
+    taps: [(usize, isize, i32); N],
+    choose: impl Fn([i32; 4]) -> usize,
 ) -> Texture {
-    let strength = s.strength.get();
     let pal: [[i32; 4]; 4] = pens.map(|p| [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0]);
     let max = 255 * ONE;
-    let weight =
-        |w: u8, div: u16| ((w as f64 / div as f64 * strength) * (1 << WEIGHT_BITS) as f64).round() as i32;
-    let mut next_w = 0;
-    // (buffer offset left to right, right to left, weight)
-    let mut taps: Vec<(isize, isize, i32)> = Vec::new();
-    if let Some(k) = s.method.kernel() {
-        for t in k.taps() {
-            if t.dy == 0 && t.dx == 1 {
-                next_w = weight(t.weight, k.divisor);
-            } else {
-                let row = (t.dy * STRIDE) as isize;
-                taps.push((row + t.dx, row - t.dx, weight(t.weight, k.divisor)));
-            }
+    // Four lanes (the fourth stays 0) so the channel arithmetic vectorises.
+    let mut ring = [[0i32; 4]; RING * STRIDE];
+    let raw = src.as_raw();
+    let load = |ring: &mut [[i32; 4]], y: usize| {
+        let slot = &mut ring[(y % RING) * STRIDE..][..STRIDE];
+        for (q, p) in slot[PAD..PAD + TEXTURE_W].iter_mut().zip(raw[y * TEXTURE_W * 3..].chunks_exact(3)) {
+            *q = [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0];
         }
+    };
+    for y in 0..RING.min(TEXTURE_H) {
+        load(&mut ring, y);
     }
-    // Ordered dithering: the threshold of each matrix cell, in working units.
-    let bayer = s.method.bayer_order().map(|o| {
-        let (n, m) = bayer_matrix(o);
-        let amplitude = 255.0 / 3.0 * strength * ONE as f64;
-        let t: Vec<i32> = m
-            .iter()
-            .map(|&v| (amplitude * ((v as f64 + 0.5) / (n * n) as f64 - 0.5)).round() as i32)
-            .collect();
-        (n, t)
-    });
-
     let mut pens = vec![0u8; TEXTURE_W * TEXTURE_H];
     for y in 0..TEXTURE_H {
-        let reverse = s.serpentine && y % 2 == 1;
+        let reverse = serpentine && y % 2 == 1;
+        let base = (y % RING) * STRIDE + PAD;
+        // Each tap's ring index for x = 0, this row and this direction.
+        let offsets: [(usize, i32); N] = taps.map(|(dy, dx, w)| {
+            let dx = if reverse { -dx } else { dx };
+            ((((y + dy) % RING) * STRIDE + PAD).wrapping_add_signed(dx), w)
+        });
         let mut carry = [0i32; 4];
         for i in 0..TEXTURE_W {
             let x = if reverse { TEXTURE_W - 1 - i } else { i };
-            let idx = y * STRIDE + x + PAD;
-            let b = buf[idx];
+            let b = ring[base + x];
             let mut v = [0; 4];
             for k in 0..4 {
                 v[k] = (b[k] + carry[k]).clamp(0, max);
             }
-            if let Some((n, t)) = &bayer {
-                // n is a power of two: masks, not divisions, in the hot loop.
-                let dv = t[(y & (n - 1)) * n + (x & (n - 1))];
-                v = [v[0] + dv, v[1] + dv, v[2] + dv, 0];
-            }
-            let pen = choose(v, &pal);
+            let pen = choose(v);
             pens[y * TEXTURE_W + x] = pen as u8;
             let p = pal[pen];
             let err = [v[0] - p[0], v[1] - p[1], v[2] - p[2], 0];
             carry = err.map(|e| share(e, next_w));
-            for &(fwd, rev, w) in &taps {
-                let j = idx.wrapping_add_signed(if reverse { rev } else { fwd });
-                let q = &mut buf[j];
+            for &(o, w) in &offsets {
+                let q = &mut ring[o.wrapping_add(x)];
                 for k in 0..4 {
                     q[k] += share(err[k], w);
                 }
             }
+        }
+        if y + RING < TEXTURE_H {
+            load(&mut ring, y + RING);
         }
     }
     Texture::from_pens(pens)
@@ -611,6 +738,40 @@ mod tests {
         let black = t.pens().iter().filter(|&&p| p == 0).count();
         assert_eq!(white + black, 12800);
         assert!((white as i64 - 6400).abs() < 200, "{white} white of 12800");
+    }
+
+    /// The tables and the pixel-by-pixel loop are only faster ways to the
+    /// same bytes: every algorithm and distance, on demo pictures, against
+    /// the plain `to_space` per pixel through the general loop.
+    #[test]
+    fn the_fast_paths_give_the_same_bytes_as_the_plain_ones() {
+        let s = Settings::default();
+        let pal_t: [[i32; 4]; 3] = std::array::from_fn(|c| std::array::from_fn(|k| s.pens[k][c] as i32 * ONE));
+        for name in ["wood.png", "smiley.png", "gradient.png"] {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets").join(name);
+            let img = crate::io::read_picture(&path, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap();
+            for method in Method::ALL {
+                for distance in Distance::ALL {
+                    for serpentine in [false, true] {
+                        let t = Textbook {
+                            method,
+                            distance,
+                            serpentine,
+                            strength: Strength::new(0.75).unwrap(),
+                        };
+                        let fast = dither(&img, &Settings { mode: Mode::Textbook(t), ..s.clone() });
+                        let in_space = s.pens.map(|p| distance.to_space(p.map(f64::from)));
+                        let plain = match distance {
+                            Distance::Srgb => textbook(&img, &t, &s.pens, |v| nearest_srgb(v, &pal_t)),
+                            d => textbook(&img, &t, &s.pens, |v| {
+                                colour::nearest(d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)), &in_space)
+                            }),
+                        };
+                        assert!(fast == plain, "{name} {method} {distance} serpentine {serpentine}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
