@@ -382,30 +382,56 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
             // computes (a quarter of the time of three powf a pixel).
             let table = linear_table();
             let in_space = s.pens.map(|p| Distance::Linear.to_space(p.map(f64::from)));
-            textbook(src, &t, &s.pens, move |v| {
-                colour::nearest([v[0], v[1], v[2]].map(|c| table[c as usize]), &in_space)
-            })
+            textbook(
+                src,
+                &t,
+                &s.pens,
+                with_error(&s.pens, move |v| {
+                    colour::nearest([v[0], v[1], v[2]].map(|c| table[c as usize]), &in_space)
+                }),
+            )
         }
         Distance::Oklab if t.method.bayer_order().is_none() => {
             // The same table, then the OKLab matrices and cube roots.
             let table = linear_table();
             let in_space = s.pens.map(|p| Distance::Oklab.to_space(p.map(f64::from)));
-            textbook(src, &t, &s.pens, move |v| {
-                colour::nearest(
-                    colour::linear_to_oklab([v[0], v[1], v[2]].map(|c| table[c as usize])),
-                    &in_space,
-                )
-            })
+            textbook(
+                src,
+                &t,
+                &s.pens,
+                with_error(&s.pens, move |v| {
+                    colour::nearest(
+                        colour::linear_to_oklab([v[0], v[1], v[2]].map(|c| table[c as usize])),
+                        &in_space,
+                    )
+                }),
+            )
         }
         d => {
             let in_space = s.pens.map(|p| d.to_space(p.map(f64::from)));
-            textbook(src, &t, &s.pens, move |v| {
-                colour::nearest(
-                    d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
-                    &in_space,
-                )
-            })
+            textbook(
+                src,
+                &t,
+                &s.pens,
+                with_error(&s.pens, move |v| {
+                    colour::nearest(
+                        d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
+                        &in_space,
+                    )
+                }),
+            )
         }
+    }
+}
+
+/// A pen chooser that also gives the error diffused, the working value
+/// minus the pen's colour.
+fn with_error(pens: &[Rgb; 4], choose: impl Fn([i32; 4]) -> usize) -> impl Fn([i32; 4]) -> (usize, [i32; 4]) {
+    let pal: [[i32; 4]; 4] = pens.map(|p| [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0]);
+    move |v| {
+        let pen = choose(v);
+        let p = pal[pen];
+        (pen, [v[0] - p[0], v[1] - p[1], v[2] - p[2], 0])
     }
 }
 
@@ -427,11 +453,11 @@ fn textbook(
     src: &image::RgbImage,
     t: &Textbook,
     pens: &[Rgb; 4],
-    choose: impl Fn([i32; 4]) -> usize,
+    choose: impl Fn([i32; 4]) -> (usize, [i32; 4]),
 ) -> Texture {
     let kernel = match t.method.kernel() {
         Some(k) if !k.taps().is_empty() => k,
-        _ => return pointwise(src, t, pens, choose),
+        _ => return pointwise(src, t, pens, |v| choose(v).0),
     };
     let strength = t.strength.get();
     let weight =
@@ -472,7 +498,11 @@ fn pointwise_srgb(src: &image::RgbImage, t: &Textbook, pal_t: &[[i32; 4]; 3]) ->
         let dv_row = &thresholds[(y & (n - 1)) * n..][..n];
         for (x, (p, o)) in row.chunks_exact(3).zip(out_row.iter_mut()).enumerate() {
             let dv = dv_row[x & (n - 1)];
-            let v = [p[0] as i32 * ONE + dv, p[1] as i32 * ONE + dv, p[2] as i32 * ONE + dv];
+            let v = [
+                p[0] as i32 * ONE + dv,
+                p[1] as i32 * ONE + dv,
+                p[2] as i32 * ONE + dv,
+            ];
             let d: [i32; 4] = std::array::from_fn(|k| {
                 let e = [v[0] - pal_t[0][k], v[1] - pal_t[1][k], v[2] - pal_t[2][k]];
                 e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
@@ -502,7 +532,12 @@ fn bayer_thresholds(t: &Textbook) -> Option<(usize, Vec<i32>)> {
 /// Nearest and ordered dithering: no error travels, so every pixel is
 /// chosen on its own (no serial chain). The working value and threshold are
 /// those `diffuse` would use with no kernel.
-fn pointwise(src: &image::RgbImage, t: &Textbook, pens: &[Rgb; 4], choose: impl Fn([i32; 4]) -> usize) -> Texture {
+fn pointwise(
+    src: &image::RgbImage,
+    t: &Textbook,
+    pens: &[Rgb; 4],
+    choose: impl Fn([i32; 4]) -> usize,
+) -> Texture {
     let _ = pens;
     let bayer = bayer_thresholds(t);
     let out: Vec<u8> = src
@@ -532,17 +567,26 @@ const WEIGHT_BITS: u32 = 14;
 const HALF_WEIGHT: i32 = 1 << (WEIGHT_BITS - 1);
 
 /// Nearest pen by squared sRGB distance in the fixed-point units (exact in
-/// i32: at most 3 * (255*64)^2 < 2^30); ties to the lower pen.
+/// i32: at most 3 * (255*64)^2 < 2^30), ties to the lower pen, and the error
+/// `v - pen`. The error is picked with the pen in the same tournament as
+/// [`colour::closest`] (same comparisons, so the same pen), not loaded
+/// afterwards: that takes a load off the loop's serial chain.
 #[inline]
-fn nearest_srgb(v: [i32; 4], pal_t: &[[i32; 4]; 3]) -> usize {
-    let mut d = [0i32; 4];
-    for c in 0..3 {
-        for k in 0..4 {
-            let e = v[c] - pal_t[c][k];
-            d[k] += e * e;
-        }
-    }
-    colour::closest(d)
+fn nearest_srgb(v: [i32; 4], pal_t: &[[i32; 4]; 3]) -> (usize, [i32; 4]) {
+    let e: [[i32; 4]; 4] =
+        std::array::from_fn(|k| [v[0] - pal_t[0][k], v[1] - pal_t[1][k], v[2] - pal_t[2][k], 0]);
+    let d: [i32; 4] = std::array::from_fn(|k| e[k][0] * e[k][0] + e[k][1] * e[k][1] + e[k][2] * e[k][2]);
+    let (a, da, ea) = if d[1] < d[0] {
+        (1, d[1], e[1])
+    } else {
+        (0, d[0], e[0])
+    };
+    let (b, db, eb) = if d[3] < d[2] {
+        (3, d[3], e[3])
+    } else {
+        (2, d[2], e[2])
+    };
+    if db < da { (b, eb) } else { (a, ea) }
 }
 
 /// One share of an error: `err * w / 2^14`, rounded half up.
@@ -567,16 +611,19 @@ fn diffuse<const N: usize>(
     pens: &[Rgb; 4],
     next_w: i32,
     taps: [(usize, isize, i32); N],
-    choose: impl Fn([i32; 4]) -> usize,
+    choose: impl Fn([i32; 4]) -> (usize, [i32; 4]),
 ) -> Texture {
-    let pal: [[i32; 4]; 4] = pens.map(|p| [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0]);
+    let _ = pens;
     let max = 255 * ONE;
     // Four lanes (the fourth stays 0) so the channel arithmetic vectorises.
     let mut ring = [[0i32; 4]; RING * STRIDE];
     let raw = src.as_raw();
     let load = |ring: &mut [[i32; 4]], y: usize| {
         let slot = &mut ring[(y % RING) * STRIDE..][..STRIDE];
-        for (q, p) in slot[PAD..PAD + TEXTURE_W].iter_mut().zip(raw[y * TEXTURE_W * 3..].chunks_exact(3)) {
+        for (q, p) in slot[PAD..PAD + TEXTURE_W]
+            .iter_mut()
+            .zip(raw[y * TEXTURE_W * 3..].chunks_exact(3))
+        {
             *q = [p[0] as i32 * ONE, p[1] as i32 * ONE, p[2] as i32 * ONE, 0];
         }
     };
@@ -600,10 +647,8 @@ fn diffuse<const N: usize>(
             for k in 0..4 {
                 v[k] = (b[k] + carry[k]).clamp(0, max);
             }
-            let pen = choose(v);
+            let (pen, err) = choose(v);
             pens[y * TEXTURE_W + x] = pen as u8;
-            let p = pal[pen];
-            let err = [v[0] - p[0], v[1] - p[1], v[2] - p[2], 0];
             carry = err.map(|e| share(e, next_w));
             for &(o, w) in &offsets {
                 let q = &mut ring[o.wrapping_add(x)];
@@ -746,10 +791,14 @@ mod tests {
     #[test]
     fn the_fast_paths_give_the_same_bytes_as_the_plain_ones() {
         let s = Settings::default();
-        let pal_t: [[i32; 4]; 3] = std::array::from_fn(|c| std::array::from_fn(|k| s.pens[k][c] as i32 * ONE));
+        let pal_t: [[i32; 4]; 3] =
+            std::array::from_fn(|c| std::array::from_fn(|k| s.pens[k][c] as i32 * ONE));
         for name in ["wood.png", "smiley.png", "gradient.png"] {
-            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets").join(name);
-            let img = crate::io::read_picture(&path, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap();
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("assets")
+                .join(name);
+            let img =
+                crate::io::read_picture(&path, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap();
             for method in Method::ALL {
                 for distance in Distance::ALL {
                     for serpentine in [false, true] {
@@ -759,15 +808,41 @@ mod tests {
                             serpentine,
                             strength: Strength::new(0.75).unwrap(),
                         };
-                        let fast = dither(&img, &Settings { mode: Mode::Textbook(t), ..s.clone() });
+                        let fast = dither(
+                            &img,
+                            &Settings {
+                                mode: Mode::Textbook(t),
+                                ..s.clone()
+                            },
+                        );
                         let in_space = s.pens.map(|p| distance.to_space(p.map(f64::from)));
                         let plain = match distance {
-                            Distance::Srgb => textbook(&img, &t, &s.pens, |v| nearest_srgb(v, &pal_t)),
-                            d => textbook(&img, &t, &s.pens, |v| {
-                                colour::nearest(d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)), &in_space)
-                            }),
+                            Distance::Srgb => textbook(
+                                &img,
+                                &t,
+                                &s.pens,
+                                with_error(&s.pens, |v| {
+                                    colour::closest(std::array::from_fn(|k| {
+                                        (0..3).map(|c| (v[c] - pal_t[c][k]).pow(2)).sum::<i32>()
+                                    }))
+                                }),
+                            ),
+                            d => textbook(
+                                &img,
+                                &t,
+                                &s.pens,
+                                with_error(&s.pens, |v| {
+                                    colour::nearest(
+                                        d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
+                                        &in_space,
+                                    )
+                                }),
+                            ),
                         };
-                        assert!(fast == plain, "{name} {method} {distance} serpentine {serpentine}");
+                        assert!(
+                            fast == plain,
+                            "{name} {method} {distance} serpentine {serpentine}"
+                        );
                     }
                 }
             }
