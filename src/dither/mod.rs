@@ -487,7 +487,30 @@ fn textbook(
 /// row's pixels are computed side by side (it vectorises): the same
 /// integers and the same ties as [`nearest_srgb`].
 fn pointwise_srgb(src: &image::RgbImage, t: &Textbook, pal_t: &[[i32; 4]; 3]) -> Texture {
-    let (n, thresholds) = bayer_thresholds(t).unwrap_or((1, vec![0]));
+    let Some((n, thresholds)) = bayer_thresholds(t) else {
+        // Nearest: a channel's share of the four distances depends on its
+        // 8-bit value alone, so it is a table of 256 x 4 squares; a pixel
+        // is then three loads and two adds, no multiply (the loop was bound
+        // by its twelve multiplies a pixel).
+        let tables: [Vec<[i32; 4]>; 3] = std::array::from_fn(|c| {
+            (0..256)
+                .map(|x| std::array::from_fn(|k| (x * ONE - pal_t[c][k]).pow(2)))
+                .collect()
+        });
+        let out = src
+            .as_raw()
+            .chunks_exact(3)
+            .map(|p| {
+                let (r, g, b) = (
+                    &tables[0][p[0] as usize],
+                    &tables[1][p[1] as usize],
+                    &tables[2][p[2] as usize],
+                );
+                colour::closest(std::array::from_fn(|k| r[k] + g[k] + b[k])) as u8
+            })
+            .collect();
+        return Texture::from_pens(out);
+    };
     let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
     for (y, (row, out_row)) in src
         .as_raw()
