@@ -7,7 +7,8 @@
 //!    address `$8000`), replacing the seed's `dither_test.m` (appendix A.2).
 //! 2. `map` — a text map and a symbol table to the map (`$c000`) and key
 //!    (`$5000`) files, replacing `mapmaker.m` (appendix A.3, §5.2).
-//! 3. `preview` — a frame as Crazy draws it (§2–4).
+//! 3. `preview` — a frame as the seed's engine computes it, with stated
+//!    choices where the seed is silent (§2–4).
 //!
 //! The library never prints and never exits; the `crazy-tools` binary turns
 //! its [`Result`] into messages and exit codes.

@@ -130,6 +130,29 @@ pub struct Camera {
     pub fov: Option<f64>,
     /// Iteration cap of the stepping loop (§4.3), 1..=255.
     pub max_steps: u32,
+    /// A ray fan given as the engine holds it, instead of one from theta.
+    pub fan: Option<Fan>,
+}
+
+/// A ray fan as the engine holds it: the centre ray and the per-column
+/// camera-plane step, raw 8.8 (256 = 1.0). Column c casts
+/// `dir + (c - 80)·step`, exactly as a fan from theta does. For probing any
+/// ray (`preview --raw-dir/--raw-cam`): one LSB off an axis, exactly along
+/// it, through a corner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Fan {
+    /// The centre ray (column 80).
+    pub dir: (i32, i32),
+    /// The step from one column to the next.
+    pub step: (i32, i32),
+}
+
+impl Fan {
+    /// Largest |component| of the centre ray: 64.0, so that with the
+    /// largest step every ray stays within the engines' 16-bit range.
+    pub const MAX_DIR: i32 = 16384;
+    /// Largest |component| of the step: 80 columns of it stay below 64.0.
+    pub const MAX_STEP: i32 = 204;
 }
 
 impl Default for Camera {
@@ -138,6 +161,7 @@ impl Default for Camera {
             g: DEFAULT_G,
             fov: None,
             max_steps: DEFAULT_MAX_STEPS,
+            fan: None,
         }
     }
 }
@@ -155,9 +179,15 @@ impl Camera {
     }
 
     /// The 8.8 ray of `column` (0..160) for look direction `theta`.
+    /// With a [`Fan`], theta is not used.
     pub fn ray(&self, theta: u8, column: usize) -> (Fx, Fx) {
-        let (dx, dy) = (cos(theta).raw(), sin(theta).raw());
-        let (cx, cy) = self.step(dx, dy);
+        let ((dx, dy), (cx, cy)) = match self.fan {
+            Some(f) => (f.dir, f.step),
+            None => {
+                let (dx, dy) = (cos(theta).raw(), sin(theta).raw());
+                ((dx, dy), self.step(dx, dy))
+            }
+        };
         let k = column as i32 - CENTRE;
         (Fx(dx + k * cx), Fx(dy + k * cy))
     }

@@ -72,6 +72,23 @@ fn bad_option_values_are_usage_errors_that_name_the_option() {
         ),
         (preview(&["--raw-pos", "-1,3"]), &["--raw-pos -1,3"]),
         (
+            preview(&["--raw-dir", "16385,1", "--raw-cam", "0,-128"]),
+            &["--raw-dir 16385,1: out of range -16384..16384"],
+        ),
+        (
+            preview(&["--raw-dir", "0,0", "--raw-cam", "0,-128"]),
+            &["--raw-dir 0,0: not a direction"],
+        ),
+        (
+            preview(&["--raw-dir", "16384,0", "--raw-cam", "0,-300"]),
+            &["--raw-cam 0,-300: out of range -204..204"],
+        ),
+        (preview(&["--raw-dir", "16384,0"]), &["--raw-cam", "required"]),
+        (
+            preview(&["--raw-dir", "16384,0", "--raw-cam", "0,-128", "--theta", "3"]),
+            &["--raw-dir", "cannot be used with", "--theta"],
+        ),
+        (
             preview(&["--texture", "300=a.png"]),
             &["--texture 300=a.png: the number must be 1..236"],
         ),

@@ -572,3 +572,74 @@ fn the_binary_map_and_key_render_like_the_text_map() {
     s.run(&refs).ok();
     assert_eq!(s.read("bm.prg"), s.read("text.prg"));
 }
+
+/// `--raw-dir/--raw-cam` cast the fan as given: the same frame as the
+/// theta it equals, and any ray one asks for (one LSB off the x axis here).
+#[test]
+fn a_raw_ray_fan_is_cast_as_given() {
+    let s = Scratch::new("preview-raw-fan");
+    let r = root();
+    let base = |extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = [
+            "preview",
+            "--map",
+            &r.join("maps/arena1.txt").display().to_string(),
+            "--symbols",
+            &r.join("maps/arena1.sym").display().to_string(),
+            "--textures",
+            &r.join("maps/arena1.textures").display().to_string(),
+        ]
+        .iter()
+        .map(|a| a.to_string())
+        .collect();
+        v.extend(extra.iter().map(|a| a.to_string()));
+        v
+    };
+    let run = |args: Vec<String>| {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        s.run(&a).ok();
+    };
+    // theta 16 is dir (0, 64.0) with the seed's step (dir/128 turned).
+    let cam = Camera::default();
+    for theta in [0u8, 16, 37] {
+        let (dx, dy) = cam.ray(theta, 80);
+        let (d81x, d81y) = cam.ray(theta, 81);
+        let (cx, cy) = (d81x.raw() - dx.raw(), d81y.raw() - dy.raw());
+        run(base(&[
+            "--theta",
+            &theta.to_string(),
+            "-o",
+            "t.png",
+            "--dump-rays",
+            "t.csv",
+        ]));
+        run(base(&[
+            "--raw-dir",
+            &format!("{},{}", dx.raw(), dy.raw()),
+            "--raw-cam",
+            &format!("{cx},{cy}"),
+            "-o",
+            "r.png",
+            "--dump-rays",
+            "r.csv",
+        ]));
+        assert_eq!(s.read("t.png"), s.read("r.png"), "theta {theta}");
+        assert_eq!(s.read("t.csv"), s.read("r.csv"), "theta {theta}");
+    }
+    run(base(&[
+        "--raw-dir",
+        "16384,1",
+        "--raw-cam",
+        "0,-128",
+        "--dump-rays",
+        "lsb.csv",
+    ]));
+    let csv = String::from_utf8(s.read("lsb.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 160);
+    // Column 80 is the centre ray, one LSB (1/256) off the x axis; column
+    // c is dir + (c - 80)·cam.
+    assert_eq!((rows[80][3], rows[80][4]), ("64", "0.00390625"));
+    assert_eq!((rows[81][3], rows[81][4]), ("64", "-0.49609375"));
+    assert_eq!((rows[0][3], rows[0][4]), ("64", "40.00390625"));
+}

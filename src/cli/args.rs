@@ -131,6 +131,30 @@ pub fn raw_position(s: &str) -> Result<(u16, u16), String> {
     pair::<u16>(s, "an integer 0..65535")
 }
 
+/// `--raw-dir`: the centre ray, raw 8.8, each component within ±16384 and
+/// not both zero.
+pub fn raw_dir(s: &str) -> Result<(i32, i32), String> {
+    let (x, y) = pair::<i32>(s, "an integer")?;
+    let m = crazy_tools::raycast::Fan::MAX_DIR;
+    if x.abs() > m || y.abs() > m {
+        return Err(format!("out of range -{m}..{m} (raw 8.8: 256 = 1.0)"));
+    }
+    if (x, y) == (0, 0) {
+        return Err("not a direction".into());
+    }
+    Ok((x, y))
+}
+
+/// `--raw-cam`: the per-column step, raw 8.8, each component within ±204.
+pub fn raw_cam(s: &str) -> Result<(i32, i32), String> {
+    let (x, y) = pair::<i32>(s, "an integer")?;
+    let m = crazy_tools::raycast::Fan::MAX_STEP;
+    if x.abs() > m || y.abs() > m {
+        return Err(format!("out of range -{m}..{m} (raw 8.8: 256 = 1.0)"));
+    }
+    Ok((x, y))
+}
+
 /// `--theta`: 0..63.
 pub fn theta(s: &str) -> Result<u8, String> {
     let t: i64 = s.trim().parse().map_err(|_| "not a whole number".to_string())?;

@@ -95,7 +95,8 @@ pub enum Command {
     Dither(dither::DitherArgs),
     /// Text map + symbol table to the map ($c000) and key ($5000) files
     Mapmake(mapmake::MapmakeArgs),
-    /// A frame as Crazy draws it: raycaster + emulated blaster
+    /// A frame as the seed's engine computes it: raycaster + emulated blaster
+    #[command(long_about = preview::PREVIEW_ABOUT)]
     Preview(Box<preview::PreviewArgs>),
     /// Speed against error: dithering and the engine, measured
     Report(Box<report::ReportArgs>),

@@ -1,6 +1,6 @@
 //! `crazy-tools preview`.
 
-use super::args::{ColourArgs, choice, fov, position, raw_position, texture, theta};
+use super::args::{ColourArgs, choice, fov, position, raw_cam, raw_dir, raw_position, texture, theta};
 use super::{Ctx, Result, hint, usage};
 use clap::Args;
 use crazy_tools::c64::BUFFER_1;
@@ -12,7 +12,7 @@ use crazy_tools::fixed::Fx;
 use crazy_tools::io;
 use crazy_tools::map::MapSize;
 use crazy_tools::preview::{self, csv};
-use crazy_tools::raycast::{Camera, Engine, Pose};
+use crazy_tools::raycast::{Camera, Engine, Fan, Pose};
 use crazy_tools::scene::{self, Scene};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -23,6 +23,21 @@ Examples:
   crazy-tools preview --map maps/arena1.txt --symbols maps/arena1.sym \\
       --textures maps/arena1.textures --pos 20.5,16.5 --theta 0 -o hall.png --koala hall.koa
   crazy-tools preview ... --engine exact --dump-rays rays.csv";
+
+pub const PREVIEW_ABOUT: &str = "\
+A frame as the seed's engine computes it: raycaster + emulated blaster
+
+As the seed's engine computes it, with these choices where the seed is
+silent (README, \"How the engine computes\"), each beside what it changes:
+  g = 4                      every wall height, in proportion
+  |dir| = 64, cam = dir/128  the field of view (64 degrees), the edge columns
+  1/d: 16 fractional bits from an 8-bit table, $ffff for |d| <= 1.0
+                             which square a near-axis ray hits
+  g/z table, 16 fractional bits, whole rows
+                             wall heights, by up to a row
+  height table round(80 + (r-80)*159/(h-1)), half up, the seed's quirks
+                             which texture rows a wall shows
+Exact: the blaster's bytes for given hits, and the file formats.";
 
 /// Arguments of `crazy-tools preview`.
 #[derive(Debug, Args)]
@@ -61,6 +76,12 @@ pub struct PreviewArgs {
     /// Look direction, 0..63 (64 steps a turn; 0 east, 16 north)
     #[arg(long, value_name = "t", default_value_t = 16, allow_negative_numbers = true, value_parser = theta)]
     pub theta: u8,
+    /// Centre ray as the engine holds it, raw 8.8 (256 = 1.0), instead of --theta
+    #[arg(long, value_name = "DX,DY", allow_hyphen_values = true, value_parser = raw_dir, requires = "raw_cam", conflicts_with = "theta")]
+    pub raw_dir: Option<(i32, i32)>,
+    /// Per-column camera step with --raw-dir, raw 8.8: column c casts dir+(c-80)*cam
+    #[arg(long, value_name = "CX,CY", allow_hyphen_values = true, value_parser = raw_cam, requires = "raw_dir")]
+    pub raw_cam: Option<(i32, i32)>,
     #[command(flatten)]
     pub colours: ColourArgs,
     /// The seed's fixed point, fixed16 (16-bit reciprocals), fixed16-dda, exact
@@ -147,6 +168,7 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         g: a.g,
         fov: a.fov,
         max_steps: a.max_steps,
+        fan: a.raw_dir.zip(a.raw_cam).map(|(dir, step)| Fan { dir, step }),
     };
     let rays = preview::cast(&scene, pose, &cam, a.engine);
 
