@@ -643,3 +643,62 @@ fn a_raw_ray_fan_is_cast_as_given() {
     assert_eq!((rows[81][3], rows[81][4]), ("64", "-0.49609375"));
     assert_eq!((rows[0][3], rows[0][4]), ("64", "40.00390625"));
 }
+
+/// Every word on the demo's walls reads left to right from inside its room:
+/// from poses along the wall, the letter textures the frame shows, left to
+/// right, are each time a run of the word in its order, and together they
+/// cover the whole word. (Found by reading the text map: every word is on a
+/// north wall, which the player sees looking north, east to the right.)
+#[test]
+fn the_demo_maps_words_read_left_to_right() {
+    let s = demo();
+    let text = std::fs::read_to_string(root().join("maps/arena1.txt")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let letter = |c: u8| -> u8 { if c == b'.' { 90 } else { 64 + (c - b'A') } };
+    let cam = Camera::default();
+    let words = ["THE.LAST.ROOM", "HELLO.WORLD", "CRAZY", "RAYCASTER", "SUPER.CPU"];
+    for word in words {
+        // Where the word's letters are, written either way round: the frame
+        // must show them in the word's order.
+        let reversed: String = word.chars().rev().collect();
+        let (line, col) = lines
+            .iter()
+            .enumerate()
+            .find_map(|(i, l)| l.find(word).or_else(|| l.find(&reversed)).map(|c| (i, c)))
+            .unwrap_or_else(|| panic!("{word} is not in the map"));
+        // Text line i is y = 63 - i; the room is below (south of) the word.
+        let wall_y = 63 - line as i32;
+        let want: Vec<u8> = word.bytes().map(letter).collect();
+        let mut seen = std::collections::BTreeSet::new();
+        for k in 0..word.len() {
+            let x = (col + k) as f64 + 0.5;
+            // The nearest free square 1.5 to 3.5 squares from the wall.
+            let Some(p) = (1..=3)
+                .map(|d| pose(x, wall_y as f64 - d as f64 - 0.5, 16))
+                .find(|p| s.check_pose(*p).is_ok())
+            else {
+                continue;
+            };
+            let mut shown: Vec<u8> = preview::cast(&s, p, &cam, Engine::Exact)
+                .iter()
+                .filter_map(|r| r.wall.filter(|w| w.hit.map_y == wall_y).map(|w| w.texture))
+                .filter(|t| want.contains(t))
+                .collect();
+            shown.dedup();
+            if shown.is_empty() {
+                continue;
+            }
+            // Runs of one letter (HELLO's LL) show as one run.
+            let mut runs = want.clone();
+            runs.dedup();
+            assert!(
+                runs.windows(shown.len()).any(|w| w == shown.as_slice()),
+                "{word} from ({x}, {}): the wall shows {shown:?}, not a run of {want:?}",
+                p.y
+            );
+            seen.extend(shown);
+        }
+        let all: std::collections::BTreeSet<u8> = want.iter().copied().collect();
+        assert_eq!(seen, all, "{word}: not every letter was seen");
+    }
+}
