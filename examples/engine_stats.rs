@@ -21,7 +21,7 @@ fn main() {
         .map;
     let poses = random_poses(&m, n, 1);
     let cam = Camera::default();
-    for engine in [Engine::Fixed, Engine::Fixed16, Engine::Fixed16Dda] {
+    for engine in [Engine::Fixed, Engine::Fixed16, Engine::Fixed16Dda, Engine::Robust] {
         let t = std::time::Instant::now();
         let e = compare(&m, &poses, &cam, engine, Engine::Exact);
         println!(

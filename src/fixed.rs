@@ -190,6 +190,15 @@ pub fn project(x: u32, g: u32, z: u32) -> u32 {
     ((xs as u64 * g_table(g)[zs as usize] as u64) >> 16) as u32
 }
 
+/// [`project`] rounded to the nearest whole unit instead of truncated
+/// (`robust`: one more add, half the height error at far walls).
+#[inline]
+pub fn project_rounded(x: u32, g: u32, z: u32) -> u32 {
+    let s = (32 - z.leading_zeros()).saturating_sub(8);
+    let (xs, zs) = (x >> s, z >> s);
+    ((xs as u64 * g_table(g)[zs as usize] as u64 + (1 << 15)) >> 16) as u32
+}
+
 /// `frac * 80 / 256` for a fraction 0..=256: the texture column of a
 /// fractional hit coordinate (§4.4: "another lookup table of 80/x").
 #[inline]

@@ -38,6 +38,11 @@ pub struct EngineError {
     pub worst_tex: Option<Worst>,
     /// The first column that hit a different square (or hit/miss).
     pub first_mismatch: Option<Worst>,
+    /// Columns whose ray has a component with |d| <= 1.0 (256 raw): where
+    /// the seed's 1/d saturates.
+    pub near_axis: usize,
+    /// Of those, the ones that hit a different square (or hit/miss).
+    pub near_axis_mismatch: usize,
 }
 
 impl EngineError {
@@ -45,6 +50,11 @@ impl EngineError {
     /// missed).
     pub fn mismatch_share(&self) -> f64 {
         (self.hit_mismatch + self.different_square) as f64 / self.columns.max(1) as f64
+    }
+
+    /// [`EngineError::mismatch_share`] of the near-axis columns alone.
+    pub fn near_axis_share(&self) -> f64 {
+        self.near_axis_mismatch as f64 / self.near_axis.max(1) as f64
     }
 
     /// Mean of the relative height error.
@@ -96,6 +106,14 @@ pub fn compare(map: &Map, poses: &[Pose], cam: &Camera, engine: Engine, referenc
         for (ca, cb) in a.iter().zip(&b) {
             e.columns += 1;
             e.max_steps = e.max_steps.max(ca.steps);
+            let near = ca.dx.raw().abs().min(ca.dy.raw().abs()) <= 256;
+            e.near_axis += usize::from(near);
+            let mismatch = match (ca.hit, cb.hit) {
+                (None, None) => false,
+                (Some(a), Some(b)) => (a.map_x, a.map_y, a.side) != (b.map_x, b.map_y, b.side),
+                _ => true,
+            };
+            e.near_axis_mismatch += usize::from(near && mismatch);
             let here = |value| Worst {
                 value,
                 pose,

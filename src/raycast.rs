@@ -60,7 +60,7 @@
 
 use crate::c64::{SCREEN_W as COLUMNS, TEXTURE_W};
 
-use crate::fixed::{Fx, cos, project, recip, recip16, sin, tex_column};
+use crate::fixed::{Fx, cos, project, project_rounded, recip, recip16, sin};
 use crate::map::Map;
 
 /// The centre column, which looks along `dir` (§3: `xr = 80`).
@@ -105,6 +105,7 @@ crate::named::named_enum! {
         Fixed => "fixed", "The seed's 8.8 fixed-point arithmetic, tables and caps";
         Fixed16 => "fixed16", "The fixed engine with the seed's proposed 16-bit reciprocal table";
         Fixed16Dda => "fixed16-dda", "Fixed16, with texture columns from the stepper's state (a proposal)";
+        Robust => "robust", "Fixed16-dda with 24-bit reciprocals where |d| <= 1.0, so near-axis rays hit right (a proposal)";
         Exact => "exact", "Exact DDA and f64 heights: the reference";
     }
 }
@@ -113,10 +114,10 @@ impl Engine {
     /// The fixed engines' reciprocal: the seed's 8-bit table (shift, look
     /// up, shift back) or its proposed 16-bit one ("at the cost of a bank of
     /// SuperRAM", §4.3).
-    fn recip(self) -> fn(u32) -> u32 {
+    fn recip(self) -> fn(u32) -> u64 {
         match self {
-            Engine::Fixed => recip,
-            _ => recip16,
+            Engine::Fixed => |d| recip(d) as u64,
+            _ => |d| recip16(d) as u64,
         }
     }
 }
@@ -250,6 +251,7 @@ pub struct Column {
 pub fn cast(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine) -> (u32, Option<Hit>) {
     match engine {
         Engine::Fixed | Engine::Fixed16 | Engine::Fixed16Dda => cast_fixed(map, pose, ray, cam, engine),
+        Engine::Robust => cast_robust(map, pose, ray, cam),
         Engine::Exact => cast_exact(map, pose, ray, cam),
     }
 }
@@ -308,6 +310,88 @@ fn edge_distance(frac: i32, negative: bool) -> u32 {
     }
 }
 
+/// `robust`'s reciprocal for the texture, `floor(2^32/d)`.
+#[inline]
+fn recip_wide(d: u64) -> u64 {
+    (1u64 << 32) / d
+}
+
+/// `robust`: the seed's ray with its one weakness repaired. The stepper
+/// compares `t_x = nx/|dx|` with `t_y = ny/|dy|` by cross-multiplying,
+/// `D = nx·|dy| - ny·|dx|` (an x step adds `256·|dy|`, a y step subtracts
+/// `256·|dx|`: adds only, no reciprocal), so a component of 0 never
+/// crosses its axis and a near-axis component is never taken for a large
+/// one (the seed's 1/d saturates at `$ffff` for |d| <= 1.0); ties step y,
+/// as the seed's `deltaXY >= 0`. Heights are the seed's projection rounded
+/// to the nearest row; the texture column comes from D as in
+/// `fixed16-dda` (the distance to the next edge of the other axis is
+/// `|D|/|d|`), with 16 fractional bits. Cost on the real machine: D is 32
+/// bits (two 16-bit adds a step instead of one and a carry), two 9x15-bit
+/// multiplies to start it, one `|D|/|d|` at the hit (a divide, or a
+/// reciprocal table: 256 entries of 4 bytes with the seed's shift trick),
+/// and no 1/dx, 1/dy per ray.
+fn cast_robust(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Option<Hit>) {
+    let (dx, dy) = (ray.0.raw() as i64, ray.1.raw() as i64);
+    let (negx, negy) = (dx < 0, dy < 0);
+    let (adx, ady) = (dx.abs(), dy.abs());
+    let lx = edge_distance(pose.x.frac(), negx) as i64;
+    let ly = edge_distance(pose.y.frac(), negy) as i64;
+    let mut d_xy = lx * ady - ly * adx;
+    let (x0, y0) = (pose.x.int(), pose.y.int());
+    let (mut mx, mut my) = (x0, y0);
+    let (sx, sy) = (if negx { -1 } else { 1 }, if negy { -1 } else { 1 });
+    for step in 1..=cam.max_steps {
+        let before = d_xy;
+        // A zero component never crosses: with |dx| = 0, D >= 0 always.
+        let side = if d_xy < 0 || (ady == 0 && adx != 0) {
+            mx += sx;
+            d_xy += 256 * ady;
+            Side::X
+        } else {
+            my += sy;
+            d_xy -= 256 * adx;
+            Side::Y
+        };
+        let v = match lookup(map, mx, my) {
+            Some(v) => v,
+            None => return (step, None),
+        };
+        if v == 0 {
+            continue;
+        }
+        let (n, l, d, neg_other) = match side {
+            Side::X => ((mx - x0).unsigned_abs() - 1, lx as u32, adx, negy),
+            Side::Y => ((my - y0).unsigned_abs() - 1, ly as u32, ady, negx),
+        };
+        let h = project_rounded(d as u32, cam.g, n * 256 + l);
+        let hc = h.min(MAX_HEIGHT);
+        // Distance from the hit to the next edge of the other axis in the
+        // direction of travel, 1/65536 square: |D|/|d|.
+        let short = ((before.unsigned_abs() as u128 * recip_wide(d as u64) as u128) >> 24) as i64;
+        let f = if neg_other { short } else { 65536 - short };
+        let frac = (f & 0xffff) as u64;
+        let column = |f: u64| ((f * TEX_W as u64) >> 16) as u32;
+        let tex = if flipped(side, negx, negy) {
+            column(65536 - frac)
+        } else {
+            column(frac)
+        };
+        return (
+            step,
+            Some(Hit {
+                map_x: mx,
+                map_y: my,
+                value: v,
+                side,
+                height: h as f64,
+                drawn_height: hc,
+                tex_x: tex.min(TEX_W - 1) as u8,
+            }),
+        );
+    }
+    (cam.max_steps, None)
+}
+
 /// The seed's fixed-point ray (see the module docs for each step), with
 /// `engine`'s reciprocal table. `fixed16-dda` takes the texture column from
 /// the stepper's state instead of from the height: at an x-side hit,
@@ -324,9 +408,12 @@ fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine
     let lx = edge_distance(pose.x.frac(), negx);
     let ly = edge_distance(pose.y.frac(), negy);
     let r = engine.recip();
-    let (invdx, invdy) = (r(adx) as i32, r(ady) as i32);
+    // i64: the seed's values (17-bit deltaXY) fit i32, robust's 24-bit
+    // reciprocals and NEVER do not.
+    let bits = 16;
+    let (invdx, invdy) = (r(adx) as i64, r(ady) as i64);
     // lx (9 bits) times 1/dx (16 fractional bits), back to 16 fractional bits.
-    let mut delta = ((lx * invdx as u32) >> 8) as i32 - ((ly * invdy as u32) >> 8) as i32;
+    let mut delta = ((lx as i64 * invdx) >> 8) - ((ly as i64 * invdy) >> 8);
     let (x0, y0) = (pose.x.int(), pose.y.int());
     let (mut mx, mut my) = (x0, y0);
     let (sx, sy) = (if negx { -1 } else { 1 }, if negy { -1 } else { 1 });
@@ -360,12 +447,17 @@ fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine
             Side::X => (pose.y.raw(), negy),
             Side::Y => (pose.x.raw(), negx),
         };
-        let frac = if dda_texture && d_other > 256 {
-            // Distance (1/256 square) from the hit to the next edge of the
-            // other axis, in the direction of travel: |t_x - t_y|·|d_other|.
-            let short = ((before.unsigned_abs() as u64 * d_other as u64) >> 16) as i32;
-            let f = if neg_other { short } else { 256 - short };
-            (f & 0xff) as u32
+        // The hit's place along the wall, as a fraction of a square with
+        // `fbits` bits: from the stepper's state where the reciprocal did
+        // not saturate (|d_other| > 1.0), else the seed's way.
+        let (frac, fbits) = if dda_texture && d_other > 256 {
+            // Distance from the hit to the next edge of the other axis, in
+            // the direction of travel: |t_x - t_y|·|d_other|, 8 bits.
+            let fbits = 8;
+            let one = 1i64 << fbits;
+            let short = ((before.unsigned_abs() as u128 * d_other as u128) >> (bits + 8 - fbits)) as i64;
+            let f = if neg_other { short } else { one - short };
+            ((f & (one - 1)) as u32, fbits)
         } else {
             // Hit coordinate along the wall: p_other ± g·d_other/h.
             let offset = project(d_other, cam.g, hc) as i32;
@@ -374,12 +466,13 @@ fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine
             } else {
                 p_other + offset
             };
-            (coord & 0xff) as u32
+            ((coord & 0xff) as u32, 8)
         };
+        let column = |f: u32| ((f as u64 * TEX_W as u64) >> fbits) as u32;
         let tex = if flipped(side, negx, negy) {
-            tex_column(256 - frac, TEX_W)
+            column((1 << fbits) - frac)
         } else {
-            tex_column(frac, TEX_W)
+            column(frac)
         };
         return (
             step,

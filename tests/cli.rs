@@ -5,6 +5,7 @@ mod util;
 
 mod dither;
 mod guard;
+mod hard_cases;
 mod help;
 mod mapmake;
 mod preview;

@@ -291,6 +291,26 @@ fn hundred_thousand_random_poses_stay_within_the_stated_bounds() {
     assert!(e.mismatch_share() <= 0.0025, "{}", e.mismatch_share());
     assert!(e.tex_mean() <= 0.5, "{}", e.tex_mean());
     assert!(e.tex_over_one() <= 0.005, "{}", e.tex_over_one());
+    // The near-axis columns are where fixed16 goes wrong most.
+    let f16 = compare(&s.map, &poses, &cam, Engine::Fixed16, Engine::Exact);
+    assert!(
+        f16.near_axis_share() > 5.0 * f16.mismatch_share(),
+        "{}",
+        f16.near_axis_share()
+    );
+    // robust: the targets are a different square in at most 0.02%
+    // of columns, a texture column off by more than one in at most 0.2%,
+    // and a height p99 no worse than fixed16's. Measured: no column hits a
+    // different square (it steps as exact does), texture mean 0.001 and
+    // none more than one off but seams, height p99 1.9% (rounded rows).
+    let r = compare(&s.map, &poses, &cam, Engine::Robust, Engine::Exact);
+    assert_eq!(r.hit_mismatch + r.different_square, 0);
+    assert!(r.tex_over_one() <= 0.002, "{}", r.tex_over_one());
+    assert!(
+        r.height_quantile(0.99) <= f16.height_quantile(0.99),
+        "{}",
+        r.height_quantile(0.99)
+    );
 }
 
 /// The blaster (pre-shifted copies, height tables, the seed's quirks) against

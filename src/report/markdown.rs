@@ -76,7 +76,7 @@ const DBS_INTRO: &str = "### The search against its shimmer weight
 
 const ENGINE_INTRO: &str = "## The engine
 
-Error against `--engine exact` over {poses} poses: the preview's hard cases (axis-parallel looks, positions on grid lines and corners, walls nearer than a quarter square, the long hall, the border, every theta) and a seeded random walk through the demo map. Height error is relative, `|h - h_exact| / h_exact`; texture error in columns. Time: one frame (160 rays + blaster), median.
+Error against `--engine exact` over {poses} poses (near-axis: the columns whose ray has a component of at most 1.0, where the seed's 1/d saturates): the preview's hard cases (axis-parallel looks, positions on grid lines and corners, walls nearer than a quarter square, the long hall, the border, every theta) and a seeded random walk through the demo map. Height error is relative, `|h - h_exact| / h_exact`; texture error in columns. Time: one frame (160 rays + blaster), median.
 ";
 
 const WORST_INTRO: &str = "Where the worst cases are (look at one with `crazy-tools preview --pos X,Y --theta T --dump-rays rays.csv`):
@@ -215,6 +215,7 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
         "engine",
         "frame µs>",
         "different square>",
+        "near-axis different square>",
         "height mean>",
         "height p99>",
         "height worst>",
@@ -229,6 +230,7 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
             row.engine.name().into(),
             format!("{:.1}", row.frame_us),
             format!("{:.3}%", 100.0 * e.mismatch_share()),
+            format!("{:.2}%", 100.0 * e.near_axis_share()),
             format!("{:.3}%", 100.0 * e.height_mean()),
             format!("{:.2}%", 100.0 * e.height_quantile(0.99)),
             format!("{:.2}%", 100.0 * e.height_quantile(1.0)),
