@@ -15,6 +15,8 @@ out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
 out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 
 .PHONY: all textures map previews report clean
+# A rule that fails leaves no half-made target behind for the next make.
+.DELETE_ON_ERROR:
 all: textures map previews
 
 $(BIN): $(SRC)
