@@ -667,15 +667,15 @@ fn diffuse<const N: usize>(
             let x = if reverse { TEXTURE_W - 1 - i } else { i };
             let b = ring[base + x];
             let mut v = [0; 4];
-            for k in 0..4 {
+            for k in 0..3 {
                 v[k] = (b[k] + carry[k]).clamp(0, max);
             }
             let (pen, err) = choose(v);
             pens[y * TEXTURE_W + x] = pen as u8;
-            carry = err.map(|e| share(e, next_w));
+            carry = [share(err[0], next_w), share(err[1], next_w), share(err[2], next_w), 0];
             for &(o, w) in &offsets {
                 let q = &mut ring[o.wrapping_add(x)];
-                for k in 0..4 {
+                for k in 0..3 {
                     q[k] += share(err[k], w);
                 }
             }
