@@ -672,7 +672,12 @@ fn diffuse<const N: usize>(
             }
             let (pen, err) = choose(v);
             pens[y * TEXTURE_W + x] = pen as u8;
-            carry = [share(err[0], next_w), share(err[1], next_w), share(err[2], next_w), 0];
+            carry = [
+                share(err[0], next_w),
+                share(err[1], next_w),
+                share(err[2], next_w),
+                0,
+            ];
             for &(o, w) in &offsets {
                 let q = &mut ring[o.wrapping_add(x)];
                 for k in 0..3 {

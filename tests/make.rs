@@ -1,0 +1,100 @@
+//! The demo pipeline under make, on a copy of the demo in a scratch folder
+//! (with the binary cargo built for the tests: `BIN=... SRC=`): a second
+//! make does nothing; touching one picture remakes that texture and the
+//! frames and nothing else; `make -j2` writes the same bytes as `make`.
+
+use crate::util::{Scratch, root, walk};
+use std::path::Path;
+use std::process::Command;
+
+fn copy_demo(to: &Path) {
+    for dir in ["assets", "maps"] {
+        let from = root().join(dir);
+        std::fs::create_dir_all(to.join(dir)).unwrap();
+        for e in std::fs::read_dir(&from).unwrap() {
+            let p = e.unwrap().path();
+            std::fs::copy(&p, to.join(dir).join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    std::fs::copy(root().join("Makefile"), to.join("Makefile")).unwrap();
+}
+
+fn make(dir: &Path, args: &[&str]) -> std::process::Output {
+    Command::new("make")
+        .arg(format!("BIN={}", env!("CARGO_BIN_EXE_crazy-tools")))
+        .arg("SRC=")
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run make")
+}
+
+fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = walk(&dir.join("out"))
+        .into_iter()
+        .map(|p| {
+            let name = p.strip_prefix(dir).unwrap().display().to_string();
+            (name, std::fs::read(&p).unwrap())
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
+    let s = Scratch::new("make");
+    let (a, b) = (s.path("a"), s.path("b"));
+    copy_demo(&a);
+    copy_demo(&b);
+    let first = make(&a, &["all"]);
+    assert!(
+        first.status.success(),
+        "make: {}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    // A second make has nothing to do.
+    assert!(
+        make(&a, &["-q", "all"]).status.success(),
+        "make is not up to date after a build"
+    );
+    // Touch one picture (a second ahead, so its time is surely newer): what
+    // make would do now is that texture and the three frames.
+    let later = std::time::SystemTime::now() + std::time::Duration::from_secs(5);
+    std::fs::File::options()
+        .write(true)
+        .open(a.join("assets/wood.png"))
+        .unwrap()
+        .set_modified(later)
+        .unwrap();
+    let plan = String::from_utf8(make(&a, &["-n", "all"]).stdout).unwrap();
+    let lines: Vec<&str> = plan
+        .lines()
+        .filter(|l| l.contains(env!("CARGO_BIN_EXE_crazy-tools")))
+        .collect();
+    let dithers: Vec<&&str> = lines.iter().filter(|l| l.contains(" dither ")).collect();
+    assert_eq!(dithers.len(), 1, "{plan}");
+    assert!(dithers[0].contains("assets/wood.png"), "{plan}");
+    assert_eq!(
+        lines.iter().filter(|l| l.contains(" preview ")).count(),
+        3,
+        "{plan}"
+    );
+    assert!(!plan.contains(" mapmake "), "{plan}");
+    // make -j2 from scratch: the same files, the same bytes.
+    let par = make(&b, &["-j2", "all"]);
+    assert!(
+        par.status.success(),
+        "make -j2: {}",
+        String::from_utf8_lossy(&par.stderr)
+    );
+    let (oa, ob) = (outputs(&a), outputs(&b));
+    assert!(oa.len() >= 40 + 2 + 6, "{} outputs", oa.len());
+    assert_eq!(
+        oa.iter().map(|o| &o.0).collect::<Vec<_>>(),
+        ob.iter().map(|o| &o.0).collect::<Vec<_>>()
+    );
+    for (x, y) in oa.iter().zip(&ob) {
+        assert!(x.1 == y.1, "{} differs between make and make -j2", x.0);
+    }
+}
