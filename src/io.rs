@@ -68,6 +68,42 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     write_all(&[(path.to_path_buf(), bytes.to_vec())])
 }
 
+/// Temporary files `write_all` has made and not yet renamed into place:
+/// what [`remove_staged`] deletes when the process is stopped by a signal
+/// (destructors do not run then, so `tempfile` cannot clean up itself).
+/// A temporary file is created and registered, and renamed and
+/// unregistered, under this lock, so a signal sees either both or neither.
+static STAGED: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn registry() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    STAGED.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Deletes every temporary file a write has not finished: for a signal
+/// handler, just before the process exits (no output is ever half-written,
+/// and no `.crazy-tools-*.tmp` is left behind). The returned value holds the
+/// registry's lock, so no write can start a new one before the exit.
+pub fn remove_staged() -> Stopped {
+    let mut list = registry();
+    let removed = remove_listed(&mut list);
+    Stopped { _lock: list, removed }
+}
+
+fn remove_listed(list: &mut Vec<PathBuf>) -> usize {
+    let n = list.len();
+    for p in list.drain(..) {
+        let _ = std::fs::remove_file(p);
+    }
+    n
+}
+
+/// What [`remove_staged`] did; writes wait while it is held.
+pub struct Stopped {
+    _lock: std::sync::MutexGuard<'static, Vec<PathBuf>>,
+    /// Temporary files deleted.
+    pub removed: usize,
+}
+
 /// Writes several files so that either all of them are replaced or none is
 /// (short of a failure between two renames). Parent folders are created.
 pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
@@ -78,15 +114,35 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
             _ => PathBuf::from("."),
         };
         std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-        let mut tmp = tempfile::Builder::new()
-            .prefix(".crazy-tools-")
-            .suffix(".tmp")
-            .tempfile_in(&dir)
-            .map_err(|e| Error::io(path, e))?;
-        tmp.write_all(bytes).map_err(|e| Error::io(path, e))?;
-        tmp.flush().map_err(|e| Error::io(path, e))?;
+        let mut tmp = {
+            let mut list = registry();
+            let tmp = tempfile::Builder::new()
+                .prefix(".crazy-tools-")
+                .suffix(".tmp")
+                .tempfile_in(&dir)
+                .map_err(|e| Error::io(path, e))?;
+            list.push(tmp.path().to_path_buf());
+            tmp
+        };
+        let unregister = |tmp: &Path| registry().retain(|p| p != tmp);
+        if let Err(e) = tmp.write_all(bytes) {
+            unregister(tmp.path());
+            return Err(Error::io(path, e));
+        }
+        if let Err(e) = tmp.flush() {
+            unregister(tmp.path());
+            return Err(Error::io(path, e));
+        }
         staged.push((path, tmp));
     }
+    // Whatever happens below, nothing staged stays registered.
+    struct Unregister(Vec<PathBuf>);
+    impl Drop for Unregister {
+        fn drop(&mut self) {
+            registry().retain(|p| !self.0.contains(p));
+        }
+    }
+    let _guard = Unregister(staged.iter().map(|(_, t)| t.path().to_path_buf()).collect());
     for (path, tmp) in staged {
         // Keep the permissions an ordinary `File::create` would give (tempfile
         // creates 0600), so outputs are readable by the rest of a build.
@@ -97,7 +153,12 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
                 .as_file()
                 .set_permissions(std::fs::Permissions::from_mode(0o644));
         }
-        tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
+        let mut list = registry();
+        let tmp_path = tmp.path().to_path_buf();
+        let done = tmp.persist(path);
+        list.retain(|p| *p != tmp_path);
+        drop(list);
+        done.map_err(|e| Error::io(path, e.error))?;
     }
     Ok(())
 }
@@ -208,6 +269,26 @@ pub fn read_texture_list(path: &Path) -> Result<TextureList> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn unfinished_writes_are_registered_and_removed_finished_ones_are_not() {
+        let dir = tempfile::tempdir().unwrap();
+        // A finished write leaves nothing registered under its folder.
+        let done = dir.path().join("done.bin");
+        write(&done, b"whole").unwrap();
+        assert!(registry().iter().all(|p| !p.starts_with(dir.path())));
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no temporary file left"
+        );
+        // What the signal handler does to an unfinished one.
+        let stray = dir.path().join(".crazy-tools-x.tmp");
+        std::fs::write(&stray, b"half").unwrap();
+        let mut list = vec![stray.clone()];
+        assert_eq!(remove_listed(&mut list), 1);
+        assert!(!stray.exists() && done.exists() && list.is_empty());
+    }
 
     #[test]
     fn write_all_creates_folders_and_leaves_no_temporaries() {

@@ -60,3 +60,121 @@ fn texture_lists_of_odd_text_never_panic() {
         let _ = TextureList::parse(p, text);
     }
 }
+
+/// SIGINT or SIGTERM in the middle of a batch: every output present is
+/// complete (the same bytes an uninterrupted run writes), and no temporary
+/// file is left behind.
+#[test]
+fn a_signal_mid_batch_leaves_no_partial_output_and_no_temporary_file() {
+    use std::process::Command;
+    let s = crate::util::Scratch::new("signals");
+    let assets = crate::util::root().join("assets");
+    let mut inputs: Vec<String> = std::fs::read_dir(&assets)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .map(|p| p.display().to_string())
+        .collect();
+    inputs.sort();
+    let args = |out: &str| -> Vec<String> {
+        let mut v: Vec<String> = [
+            "dither",
+            "-a",
+            "dbs",
+            "--shimmer-weight",
+            "1",
+            "-j",
+            "1",
+            "-o",
+            out,
+        ]
+        .iter()
+        .map(|a| a.to_string())
+        .collect();
+        v.extend(inputs.iter().cloned());
+        v
+    };
+    let whole = s.run(&args("whole/").iter().map(String::as_str).collect::<Vec<_>>());
+    whole.ok();
+    for (signal, wait_ms) in [("TERM", 300u64), ("INT", 600)] {
+        let out = format!("cut-{signal}");
+        let mut child = Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+            .args(args(&format!("{out}/")))
+            .current_dir(&s.dir)
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(wait_ms));
+        let killed = Command::new("kill")
+            .args([&format!("-{signal}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let status = child.wait().unwrap();
+        // 130: the handler ran (it removes unfinished temporary files
+        // first); a process killed outright has no exit code.
+        assert_eq!(status.code(), Some(130), "SIG{signal}: {status}");
+        let dir = s.path(&out);
+        let names: Vec<String> = std::fs::read_dir(&dir)
+            .map(|r| {
+                r.map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        assert!(
+            names.iter().all(|n| !n.ends_with(".tmp")),
+            "SIG{signal} left temporary files: {names:?}"
+        );
+        assert!(
+            names.len() < inputs.len(),
+            "SIG{signal} came too late to test anything"
+        );
+        for n in &names {
+            assert_eq!(
+                std::fs::read(dir.join(n)).unwrap(),
+                std::fs::read(s.path("whole").join(n)).unwrap(),
+                "SIG{signal}: {n} is not the complete output"
+            );
+        }
+    }
+}
+
+/// Two processes writing the same output at once: one complete, valid file
+/// (either one's), no temporary file left.
+#[test]
+fn two_writers_of_one_output_leave_one_complete_file() {
+    use std::process::Command;
+    let s = crate::util::Scratch::new("two-writers");
+    let a = crate::util::root().join("assets/wood.png");
+    let b = crate::util::root().join("assets/marble512.png");
+    s.run(&["dither", a.to_str().unwrap(), "-o", "a.bitmap"]).ok();
+    s.run(&["dither", b.to_str().unwrap(), "-o", "b.bitmap"]).ok();
+    let (want_a, want_b) = (s.read("a.bitmap"), s.read("b.bitmap"));
+    for round in 0..5 {
+        let spawn = |input: &std::path::Path| {
+            Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+                .args(["dither", input.to_str().unwrap(), "-o", "same.bitmap"])
+                .arg("--png")
+                .arg("same.png")
+                .current_dir(&s.dir)
+                .spawn()
+                .unwrap()
+        };
+        let (mut p, mut q) = (spawn(&a), spawn(&b));
+        let (p, q) = (p.wait().unwrap(), q.wait().unwrap());
+        assert!(p.success() && q.success(), "round {round}");
+        let got = s.read("same.bitmap");
+        assert!(
+            got == want_a || got == want_b,
+            "round {round}: {} bytes, neither output",
+            got.len()
+        );
+        let names: Vec<String> = std::fs::read_dir(&s.dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(
+            names.iter().all(|n| !n.ends_with(".tmp")),
+            "round {round}: {names:?}"
+        );
+    }
+}

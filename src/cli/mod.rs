@@ -160,6 +160,13 @@ fn invalid_value(e: &clap::Error) -> String {
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> Result<()> {
+    // Ctrl-C or a kill mid-batch: remove the temporary files of unfinished
+    // writes and stop with 130. Finished outputs are complete (each was
+    // renamed into place whole); the rest were never there.
+    let _ = ctrlc::set_handler(|| {
+        let _held = crazy_tools::io::remove_staged();
+        std::process::exit(130);
+    });
     if let Some(n) = cli.jobs {
         // Only fails when the pool was already built, which cannot happen here.
         let _ = rayon::ThreadPoolBuilder::new()
