@@ -104,6 +104,19 @@ pub struct Stopped {
     pub removed: usize,
 }
 
+/// Why the folder `dir` of output `path` could not be made: a file where a
+/// folder should be is named, anything else is the system's reason.
+fn folder_error(path: &Path, dir: &Path, e: std::io::Error) -> Error {
+    let file = dir.ancestors().find(|a| a.is_file());
+    match file {
+        Some(f) => Error::input(
+            path,
+            format!("cannot write it: {} is a file, not a folder", f.display()),
+        ),
+        None => Error::input(path, format!("cannot make the folder {}: {e}", dir.display())),
+    }
+}
+
 /// Writes several files so that either all of them are replaced or none is
 /// (short of a failure between two renames). Parent folders are created.
 pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
@@ -113,14 +126,22 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        std::fs::create_dir_all(&dir).map_err(|e| folder_error(path, &dir, e))?;
         let mut tmp = {
             let mut list = registry();
             let tmp = tempfile::Builder::new()
                 .prefix(".crazy-tools-")
                 .suffix(".tmp")
                 .tempfile_in(&dir)
-                .map_err(|e| Error::io(path, e))?;
+                .map_err(|e| {
+                    let why = match e.kind() {
+                        std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+                        std::io::ErrorKind::ReadOnlyFilesystem => "a read-only file system".to_string(),
+                        std::io::ErrorKind::NotFound => "that folder takes no new files".to_string(),
+                        _ => e.to_string(),
+                    };
+                    Error::input(path, format!("cannot create a file in {}: {why}", dir.display()))
+                })?;
             list.push(tmp.path().to_path_buf());
             tmp
         };

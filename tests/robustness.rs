@@ -178,3 +178,25 @@ fn two_writers_of_one_output_leave_one_complete_file() {
         );
     }
 }
+
+/// A folder that takes no files, and a file where a folder should be: one
+/// line naming the output and the folder, exit 1, nothing left behind.
+#[test]
+fn an_output_folder_that_cannot_be_written_is_named() {
+    let s = crate::util::Scratch::new("unwritable");
+    let input = crate::util::root().join("assets/wood.png");
+    let input = input.to_str().unwrap();
+    s.write("afile", b"not a folder");
+    s.run(&["dither", input, "-o", "afile/x.bitmap"])
+        .fails(1, &["afile/x.bitmap", "afile is a file, not a folder"]);
+    if std::path::Path::new("/proc/self").exists() {
+        // procfs refuses new files, even to root.
+        s.run(&["dither", input, "-o", "/proc/x.bitmap"])
+            .fails(1, &["/proc/x.bitmap", "cannot create a file in /proc"]);
+    }
+    let names: Vec<String> = std::fs::read_dir(&s.dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["afile"], "{names:?}");
+}
