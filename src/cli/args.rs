@@ -82,29 +82,10 @@ pub fn rgb_list(s: &str) -> Result<[Rgb; 4], String> {
 
 /// `--strength`: a fraction 0..1.
 pub fn strength(s: &str) -> Result<Strength, String> {
-    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
-    Strength::new(f).ok_or_else(|| "out of range 0..1".to_string())
+    crazy_tools::dither::options::strength(s)
 }
 
-/// `--blur`: a σ in 0.25..=4 multicolor pixels.
-pub fn blur_sigma(s: &str) -> Result<f64, String> {
-    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
-    if (0.25..=4.0).contains(&f) {
-        Ok(f)
-    } else {
-        Err("out of range 0.25..4".to_string())
-    }
-}
-
-/// `--shimmer-weight`: 0..=100.
-pub fn shimmer_weight(s: &str) -> Result<f64, String> {
-    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
-    if (0.0..=100.0).contains(&f) {
-        Ok(f)
-    } else {
-        Err("out of range 0..100".to_string())
-    }
-}
+pub use crazy_tools::dither::options::{blur as blur_sigma, shimmer_weight};
 
 /// `X,Y` as two numbers.
 fn pair<T: std::str::FromStr>(s: &str, what: &str) -> Result<(T, T), String> {

@@ -6,10 +6,9 @@ use clap::{Args, ValueEnum};
 use crazy_tools::c64::bitmap::texture_file_bytes;
 use crazy_tools::c64::palette::{Rgb, SEED_GENERAL_COLORMAP};
 use crazy_tools::dither::dbs::Search;
+use crazy_tools::dither::options::Options;
 use crazy_tools::dither::source::{Alpha, Fit};
-use crazy_tools::dither::{
-    self as dith, Algorithm, Distance, Mode, SeedMethod, Settings, Strength, Textbook,
-};
+use crazy_tools::dither::{self as dith, Algorithm, Distance, Mode, SeedMethod, Settings, Strength};
 use crazy_tools::io::{self, encode_png};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -114,53 +113,41 @@ impl DitherArgs {
         }
     }
 
-    fn settings(&self) -> Result<Settings> {
-        let one_pass = match self.algorithm {
-            Algorithm::OnePass(m) => Some(m),
-            Algorithm::Dbs => None,
-        };
-        let search_options =
-            self.blur != Search::BLUR || self.max_passes != Search::MAX_PASSES || self.shimmer_weight != 0.0;
-        if one_pass.is_some() && search_options {
-            return Err(usage(format!(
-                "--blur, --max-passes and --shimmer-weight are options of -a dbs, not of {}",
-                self.algorithm
-            )));
+    fn options(&self) -> Options {
+        Options {
+            algorithm: self.algorithm,
+            distance: self.distance,
+            serpentine: self.serpentine,
+            strength: self.strength,
+            blur: self.blur,
+            max_passes: self.max_passes,
+            shimmer_weight: self.shimmer_weight,
         }
+    }
+
+    fn settings(&self) -> Result<Settings> {
+        let options = self.options();
         let mode = match self.compat {
             Some(Compat::Seed) => {
-                let m = one_pass.and_then(SeedMethod::of).ok_or_else(|| {
+                let m = options.method().and_then(SeedMethod::of).ok_or_else(|| {
                     usage(format!(
                         "--compat seed has only floyd-steinberg, sierra-lite, stucki and nearest, not {}",
                         self.algorithm
                     ))
                 })?;
-                if self.serpentine || self.strength != Strength::FULL || self.distance != Distance::Srgb {
+                if options
+                    != (Options {
+                        algorithm: self.algorithm,
+                        ..Options::default()
+                    })
+                {
                     return Err(usage(
                         "--compat seed reproduces dither_test.m, which has no --serpentine, --strength or --distance",
                     ));
                 }
                 Mode::Seed(m)
             }
-            None if one_pass.is_none() => {
-                if self.serpentine || self.strength != Strength::FULL || self.distance != Distance::Srgb {
-                    return Err(usage(
-                        "--serpentine, --strength and --distance are options of the one-pass algorithms, not of dbs",
-                    ));
-                }
-                Mode::Search(Search {
-                    blur: self.blur,
-                    max_passes: self.max_passes,
-                    shimmer_weight: self.shimmer_weight,
-                    ..Search::default()
-                })
-            }
-            None => Mode::Textbook(Textbook {
-                method: one_pass.unwrap_or_default(),
-                distance: self.distance,
-                serpentine: self.serpentine,
-                strength: self.strength,
-            }),
+            None => options.mode().map_err(usage)?,
         };
         let pens = self.pens(matches!(mode, Mode::Seed(_)));
         // Only the options choose the pens: two alike is a usage error.

@@ -22,6 +22,7 @@
 pub mod colour;
 pub mod dbs;
 pub mod kernel;
+pub mod options;
 pub mod source;
 
 use crate::c64::bitmap::Texture;

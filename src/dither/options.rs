@@ -1,0 +1,182 @@
+//! The options that choose a textbook algorithm or the search, in one
+//! place: the command line (`crazy-tools dither`) and the texture list's
+//! per-line options (`12 ../assets/face.png -a stucki`) both come here, so
+//! they accept the same values and refuse the same mixtures.
+
+use super::dbs::Search;
+use super::{Algorithm, Distance, Method, Mode, Strength, Textbook};
+
+/// What `-a`, `--distance`, `--serpentine`, `--strength`, `--blur`,
+/// `--max-passes` and `--shimmer-weight` say.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// `-a`.
+    pub algorithm: Algorithm,
+    /// `--distance`.
+    pub distance: Distance,
+    /// `--serpentine`.
+    pub serpentine: bool,
+    /// `--strength`.
+    pub strength: Strength,
+    /// `--blur`.
+    pub blur: f64,
+    /// `--max-passes`.
+    pub max_passes: u32,
+    /// `--shimmer-weight`.
+    pub shimmer_weight: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            algorithm: Algorithm::default(),
+            distance: Distance::default(),
+            serpentine: false,
+            strength: Strength::FULL,
+            blur: Search::BLUR,
+            max_passes: Search::MAX_PASSES,
+            shimmer_weight: 0.0,
+        }
+    }
+}
+
+/// `--strength`: 0..1.
+pub fn strength(s: &str) -> Result<Strength, String> {
+    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
+    Strength::new(f).ok_or_else(|| "out of range 0..1".to_string())
+}
+
+/// `--blur`: a σ in 0.25..=4 multicolor pixels.
+pub fn blur(s: &str) -> Result<f64, String> {
+    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
+    if (0.25..=4.0).contains(&f) {
+        Ok(f)
+    } else {
+        Err("out of range 0.25..4".to_string())
+    }
+}
+
+/// `--shimmer-weight`: 0..=100.
+pub fn shimmer_weight(s: &str) -> Result<f64, String> {
+    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
+    if (0.0..=100.0).contains(&f) {
+        Ok(f)
+    } else {
+        Err("out of range 0..100".to_string())
+    }
+}
+
+/// `--max-passes`: 1..=1000.
+pub fn max_passes(s: &str) -> Result<u32, String> {
+    let n: u32 = s.trim().parse().map_err(|_| "not a whole number".to_string())?;
+    if (1..=1000).contains(&n) {
+        Ok(n)
+    } else {
+        Err("out of range 1..1000".to_string())
+    }
+}
+
+impl Options {
+    /// The options of a texture-list line: `-a NAME`, `--distance NAME`,
+    /// `--serpentine`, `--strength F`, `--blur S`, `--max-passes N`,
+    /// `--shimmer-weight W`. A mistake is described with the token's index.
+    pub fn parse(tokens: &[&str]) -> Result<Options, (usize, String)> {
+        let mut o = Options::default();
+        let mut i = 0;
+        while i < tokens.len() {
+            let flag = tokens[i];
+            if flag == "--serpentine" {
+                o.serpentine = true;
+                i += 1;
+                continue;
+            }
+            let value = tokens
+                .get(i + 1)
+                .ok_or_else(|| (i, format!("{flag} needs a value")))?;
+            let bad = |e: String| (i + 1, format!("{flag} {value}: {e}"));
+            match flag {
+                "-a" | "--algorithm" => {
+                    o.algorithm = crate::named::parse(value).map_err(|e| bad(e.to_string()))?
+                }
+                "--distance" => o.distance = crate::named::parse(value).map_err(|e| bad(e.to_string()))?,
+                "--strength" => o.strength = strength(value).map_err(bad)?,
+                "--blur" => o.blur = blur(value).map_err(bad)?,
+                "--max-passes" => o.max_passes = max_passes(value).map_err(bad)?,
+                "--shimmer-weight" => o.shimmer_weight = shimmer_weight(value).map_err(bad)?,
+                _ => return Err((i, format!("'{flag}' is not a dither option a texture list takes"))),
+            }
+            i += 2;
+        }
+        o.mode().map_err(|e| (0, e))?;
+        Ok(o)
+    }
+
+    /// The mode these options choose, or why they do not fit together.
+    pub fn mode(&self) -> Result<Mode, String> {
+        let search_options =
+            self.blur != Search::BLUR || self.max_passes != Search::MAX_PASSES || self.shimmer_weight != 0.0;
+        match self.algorithm {
+            Algorithm::OnePass(m) => {
+                if search_options {
+                    return Err(format!(
+                        "--blur, --max-passes and --shimmer-weight are options of -a dbs, not of {m}"
+                    ));
+                }
+                Ok(Mode::Textbook(Textbook {
+                    method: m,
+                    distance: self.distance,
+                    serpentine: self.serpentine,
+                    strength: self.strength,
+                }))
+            }
+            Algorithm::Dbs => {
+                if self.serpentine || self.strength != Strength::FULL || self.distance != Distance::Srgb {
+                    return Err(
+                        "--serpentine, --strength and --distance are options of the one-pass algorithms, not of dbs"
+                            .to_string(),
+                    );
+                }
+                Ok(Mode::Search(Search {
+                    blur: self.blur,
+                    max_passes: self.max_passes,
+                    shimmer_weight: self.shimmer_weight,
+                    ..Search::default()
+                }))
+            }
+        }
+    }
+
+    /// The one-pass method, if `-a` names one.
+    pub fn method(&self) -> Option<Method> {
+        match self.algorithm {
+            Algorithm::OnePass(m) => Some(m),
+            Algorithm::Dbs => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn list_options_parse_and_refuse_like_the_command_line() {
+        let o = Options::parse(&["-a", "dbs", "--shimmer-weight", "1"]).unwrap();
+        assert_eq!(o.algorithm, Algorithm::Dbs);
+        assert!(matches!(o.mode(), Ok(Mode::Search(s)) if s.shimmer_weight == 1.0));
+        let o = Options::parse(&["-a", "stucki", "--serpentine", "--distance", "oklab"]).unwrap();
+        assert!(matches!(o.mode(), Ok(Mode::Textbook(t)) if t.serpentine && t.distance == Distance::Oklab));
+        for (tokens, at, needle) in [
+            (&["-a", "fancy"][..], 1, "-a fancy: 'fancy' is not one of"),
+            (&["--strength", "2"], 1, "--strength 2: out of range 0..1"),
+            (&["--blur"], 0, "--blur needs a value"),
+            (&["--frobnicate", "1"], 0, "'--frobnicate' is not a dither option"),
+            (&["-a", "dbs", "--serpentine"], 0, "not of dbs"),
+            (&["--shimmer-weight", "1"], 0, "options of -a dbs"),
+        ] {
+            let (i, e) = Options::parse(tokens).unwrap_err();
+            assert_eq!(i, at, "{tokens:?}");
+            assert!(e.contains(needle), "{tokens:?}: {e}");
+        }
+    }
+}
