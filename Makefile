@@ -25,12 +25,11 @@ $(BIN): $(SRC)
 
 textures: $(BITMAPS)
 
-# One texture per picture, and a PNG of what it will look like beside it.
-# -a dbs --shimmer-weight 1: of every algorithm, the lowest error on far
-# walls and the least shimmer when the player moves, and a still picture
-# still better than every one-pass method (README, `crazy-tools dither`).
-out/textures/%.bitmap: assets/%.png $(BIN)
-	$(BIN) dither -a dbs --shimmer-weight 1 $< -o $@ --png out/textures/$*.png
+# One texture per picture, and a PNG of what it will look like beside it,
+# dithered with the options of its line in the texture list (the list's
+# default: -a dbs --shimmer-weight 1, see the list for why).
+out/textures/%.bitmap: assets/%.png maps/arena1.textures $(BIN)
+	$(BIN) dither --options-from maps/arena1.textures $< -o $@ --png out/textures/$*.png
 
 map: out/arena1.map
 

@@ -166,12 +166,15 @@ pub fn load_texture(path: &Path, settings: &Settings) -> Result<Texture> {
 }
 
 /// Loads the textures `needed` from `files` (texture number to file), in
-/// parallel. A number no file provides is an error naming every such number
-/// (about `key_path`, the key that asks for them); otherwise the first
-/// failure in number order is returned.
+/// parallel; a PNG is dithered with its number's mode in `modes` (the
+/// texture list's options for it), else with `settings`' mode. A number no
+/// file provides is an error naming every such number (about `key_path`,
+/// the key that asks for them); otherwise the first failure in number order
+/// is returned.
 pub fn load_textures(
     needed: &BTreeSet<u8>,
     files: &BTreeMap<u8, PathBuf>,
+    modes: &BTreeMap<u8, crate::dither::Mode>,
     key_path: &Path,
     settings: &Settings,
 ) -> Result<Textures> {
@@ -185,7 +188,16 @@ pub fn load_textures(
     }
     let loaded: Vec<Result<(u8, Texture)>> = needed
         .par_iter()
-        .map(|&n| Ok((n, load_texture(&files[&n], settings)?)))
+        .map(|&n| {
+            let s = match modes.get(&n) {
+                Some(&mode) => Settings {
+                    mode,
+                    pens: settings.pens,
+                },
+                None => settings.clone(),
+            };
+            Ok((n, load_texture(&files[&n], &s)?))
+        })
         .collect();
     let mut textures = Textures::default();
     for r in loaded {

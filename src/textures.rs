@@ -1,10 +1,18 @@
-//! The project's texture list: which file holds texture number N.
+//! The project's texture list: which file holds texture number N, and how
+//! a picture becomes it.
 //!
-//! One `NUMBER PATH` per line; `#` starts a comment; blank lines are
-//! ignored; a path is relative to the list's own folder. NUMBER is what the
-//! key files hold and `AddTexture` takes, 1..236 (§5.1.2). The Makefile, the
-//! `mapmake --textures` check and `preview` all read the same list.
+//! One `NUMBER PATH [DITHER OPTIONS]` per line, e.g.
+//! `12 ../assets/face.png -a stucki`; a line `default OPTIONS` gives the
+//! options of every line that has none. `#` starts a comment; blank lines
+//! are ignored; a path is relative to the list's own folder (it ends where
+//! the first option, a word starting with `-`, begins). NUMBER is what the
+//! key files hold and `AddTexture` takes, 1..236 (§5.1.2). The options are
+//! those of `dither` ([`crate::dither::options`]). The Makefile
+//! (`dither --options-from`), the `mapmake --textures` check and `preview`
+//! all read the same list, so a texture is dithered the same way
+//! everywhere.
 
+use crate::dither::options::Options;
 use crate::error::{Error, Result};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -15,10 +23,13 @@ pub const MIN_TEXTURE: u8 = 1;
 pub const MAX_TEXTURE: u8 = 236;
 
 /// A parsed texture list.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct TextureList {
     /// Texture number to file, paths already joined to the list's folder.
     pub files: BTreeMap<u8, PathBuf>,
+    /// Texture number to the dither options of its line (or the default
+    /// line's), and the line number.
+    pub options: BTreeMap<u8, (Options, usize)>,
 }
 
 impl TextureList {
@@ -27,6 +38,8 @@ impl TextureList {
     pub fn parse(path: &Path, text: &str) -> Result<TextureList> {
         let base = path.parent().unwrap_or(Path::new(""));
         let mut files = BTreeMap::new();
+        let mut options = BTreeMap::new();
+        let mut default: Option<(Options, usize)> = None;
         let mut lines_of: BTreeMap<u8, usize> = BTreeMap::new();
         for (i, raw) in text.lines().enumerate() {
             let line_no = i + 1;
@@ -36,7 +49,51 @@ impl TextureList {
             }
             let mut parts = line.splitn(2, char::is_whitespace);
             let num = parts.next().unwrap_or("");
-            let file = parts.next().map(str::trim).unwrap_or("");
+            let rest = parts.next().map(str::trim).unwrap_or("");
+            // The path ends where the first option begins.
+            let start = if rest.starts_with('-') {
+                Some(0)
+            } else {
+                rest.find(" -")
+            };
+            let (file, opts) = match start {
+                Some(i) => (rest[..i].trim(), rest[i..].trim()),
+                None => (rest, ""),
+            };
+            let parse_options = |opts: &str| -> Result<Option<Options>> {
+                if opts.is_empty() {
+                    return Ok(None);
+                }
+                let tokens: Vec<&str> = opts.split_whitespace().collect();
+                Options::parse(&tokens).map(Some).map_err(|(i, e)| {
+                    // The column of the token the mistake is in.
+                    let col = raw.find(opts).unwrap_or(0)
+                        + opts
+                            .match_indices(tokens[i.min(tokens.len() - 1)])
+                            .next()
+                            .map_or(0, |m| m.0)
+                        + 1;
+                    Error::input_at(path, format!("{line_no}:{col}"), e)
+                })
+            };
+            if num == "default" {
+                if !file.is_empty() {
+                    return Err(Error::input_at(
+                        path,
+                        format!("{line_no}:1"),
+                        "expected 'default OPTIONS' (no path)",
+                    ));
+                }
+                if let Some((_, prev)) = default {
+                    return Err(Error::input_at(
+                        path,
+                        format!("{line_no}:1"),
+                        format!("the default options are already given on line {prev}"),
+                    ));
+                }
+                default = parse_options(opts)?.map(|o| (o, line_no));
+                continue;
+            }
             if file.is_empty() {
                 return Err(Error::input_at(
                     path,
@@ -67,14 +124,39 @@ impl TextureList {
                 ));
             }
             files.insert(n, base.join(file));
+            if let Some(o) = parse_options(opts)? {
+                options.insert(n, (o, line_no));
+            }
         }
-        Ok(TextureList { files })
+        // Lines without options take the default line's, wherever it is.
+        if let Some(d) = default {
+            for n in files.keys() {
+                options.entry(*n).or_insert(d);
+            }
+        }
+        Ok(TextureList { files, options })
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn per_line_options_and_a_default() {
+        use crate::dither::{Algorithm, Method};
+        let p = Path::new("maps/t.textures");
+        let l = TextureList::parse(
+            &p,
+            "1 a.png\n2 b c.png -a stucki --serpentine  # a path with a space\ndefault -a dbs --shimmer-weight 1\n",
+        )
+        .unwrap();
+        assert_eq!(l.files[&2], Path::new("maps/b c.png"));
+        assert_eq!(l.options[&2].0.algorithm, Algorithm::OnePass(Method::Stucki));
+        assert!(l.options[&2].0.serpentine);
+        assert_eq!((l.options[&1].0.algorithm, l.options[&1].1), (Algorithm::Dbs, 3));
+        assert!(TextureList::parse(&p, "1 a.png\n").unwrap().options.is_empty());
+    }
 
     #[test]
     fn parses_and_refuses() {
@@ -89,6 +171,13 @@ mod tests {
             ("0 a\n", "outside 1..236"),
             ("x a\n", "'x' is not a texture number"),
             ("7\n", "expected 'NUMBER PATH'"),
+            ("3 a.png -a fancy\n", "1:12: -a fancy: 'fancy' is not one of"),
+            ("3 a.png --strength\n", "1:9: --strength needs a value"),
+            (
+                "default -a dbs\ndefault -a nearest\n",
+                "2:1: the default options are already given on line 1",
+            ),
+            ("default x.png\n", "expected 'default OPTIONS'"),
         ] {
             let e = TextureList::parse(&p, text).unwrap_err().to_string();
             assert!(e.contains(needle), "{e}");

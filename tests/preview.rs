@@ -567,7 +567,9 @@ fn the_binary_map_and_key_render_like_the_text_map() {
     .ok();
     run(&s, &["--prg", "text.prg"]).ok();
     assert_eq!(s.read("bin.prg"), s.read("text.prg"));
-    // .bitmap textures made by dither give the same frame as the PNGs.
+    // .bitmap textures made by dither with the list's options (as the
+    // Makefile makes them) give the same frame as the PNGs dithered in
+    // memory with the same options.
     let mut args = vec![
         "preview".to_string(),
         "--map".into(),
@@ -575,18 +577,21 @@ fn the_binary_map_and_key_render_like_the_text_map() {
         "--prg".into(),
         "bm.prg".into(),
     ];
-    for line in std::fs::read_to_string(r.join("maps/arena1.textures"))
-        .unwrap()
-        .lines()
-    {
-        let l = line.split('#').next().unwrap().trim();
-        if let Some((n, p)) = l.split_once(char::is_whitespace) {
-            let png = r.join("maps").join(p.trim());
-            let out = format!("t{n}.bitmap");
-            s.run(&["dither", png.to_str().unwrap(), "-o", &out]).ok();
-            args.push("--texture".into());
-            args.push(format!("{n}={out}"));
-        }
+    let list = crazy_tools::io::read_texture_list(&r.join("maps/arena1.textures")).unwrap();
+    assert!(!list.options.is_empty(), "the demo list gives dither options");
+    for (n, png) in &list.files {
+        let out = format!("t{n}.bitmap");
+        s.run(&[
+            "dither",
+            "--options-from",
+            &tex,
+            png.to_str().unwrap(),
+            "-o",
+            &out,
+        ])
+        .ok();
+        args.push("--texture".into());
+        args.push(format!("{n}={out}"));
     }
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
     s.run(&refs).ok();

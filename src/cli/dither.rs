@@ -65,6 +65,13 @@ pub struct DitherArgs {
     /// dbs: weight of far views and height steps, against shimmer (0 = off)
     #[arg(long, value_name = "w", default_value = "0", allow_negative_numbers = true, value_parser = shimmer_weight, long_help = SHIMMER_HELP)]
     pub shimmer_weight: f64,
+    /// Each input's dither options from its line in this texture list
+    #[arg(
+        long,
+        value_name = "list",
+        conflicts_with_all = ["algorithm", "distance", "serpentine", "strength", "blur", "max_passes", "shimmer_weight", "compat", "decode"]
+    )]
+    pub options_from: Option<PathBuf>,
     /// How a picture that is not 80x160 is resized
     #[arg(long, value_parser = choice::<Fit>(), value_name = "how", default_value_t)]
     pub fit: Fit,
@@ -233,6 +240,43 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
     }
     let jobs = plan(&a, "bitmap")?;
     check_jobs(&jobs)?;
+    if let Some(list) = &a.options_from {
+        let outputs: Vec<&Path> = jobs
+            .iter()
+            .flat_map(|j| std::iter::once(j.output.as_path()).chain(j.png.as_deref()))
+            .collect();
+        super::guard::check(&[list.as_path()], &outputs)?;
+    }
+    // Each job's mode: the list's line for its input, or the options.
+    let modes: Vec<Mode> = match &a.options_from {
+        None => vec![s.mode; jobs.len()],
+        Some(list_path) => {
+            let list = io::read_texture_list(list_path)?;
+            let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+                (Ok(x), Ok(y)) => x == y,
+                _ => a == b,
+            };
+            jobs.iter()
+                .map(|j| {
+                    let n = list
+                        .files
+                        .iter()
+                        .find(|(_, f)| same(f, &j.input))
+                        .map(|(n, _)| *n)
+                        .ok_or_else(|| {
+                            crazy_tools::Error::input(
+                                list_path,
+                                format!("names no line for {}", j.input.display()),
+                            )
+                        })?;
+                    let options = list.options.get(&n).map(|(o, _)| *o).unwrap_or_default();
+                    // The list's parser checked that they fit together.
+                    Ok(options.mode().unwrap_or(s.mode))
+                })
+                .collect::<Result<_>>()?
+        }
+    };
+    let mode_of = |j: &Job| modes[jobs.iter().position(|k| std::ptr::eq(k, j)).unwrap_or(0)];
     let seed = matches!(s.mode, Mode::Seed(_));
     let alpha = if seed {
         Alpha::Ignore
@@ -241,7 +285,11 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
     };
     for_each(&jobs, ctx, |j| {
         let src = io::read_picture(&j.input, a.fit, alpha)?;
-        let tex = dith::dither(&src, &s);
+        let settings = Settings {
+            mode: mode_of(j),
+            pens: s.pens,
+        };
+        let tex = dith::dither(&src, &settings);
         let mut files = vec![(j.output.clone(), texture_file_bytes(&tex))];
         if let Some(p) = &j.png {
             files.push((p.clone(), encode_png(&tex.to_rgb(&s.pens))));
@@ -251,7 +299,7 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
             "{} -> {} ({}{})",
             j.input.display(),
             j.output.display(),
-            s.mode.name(),
+            mode_of(j).name(),
             if seed { ", compat seed" } else { "" }
         ));
         Ok(())

@@ -6,7 +6,7 @@ use clap::Args;
 use crazy_tools::c64::BUFFER_1;
 use crazy_tools::c64::koala::koala;
 use crazy_tools::c64::prg::Prg;
-use crazy_tools::dither::Settings;
+use crazy_tools::dither::{Mode, Settings};
 use crazy_tools::error::Problem;
 use crazy_tools::fixed::Fx;
 use crazy_tools::io;
@@ -129,14 +129,26 @@ impl PreviewArgs {
         }
     }
 
-    /// Texture number -> file: the list, then each --texture over it.
-    fn texture_files(&self) -> Result<BTreeMap<u8, PathBuf>> {
-        let mut files = match &self.textures {
-            Some(l) => io::read_texture_list(l)?.files,
-            None => BTreeMap::new(),
+    /// Texture number -> file: the list, then each --texture over it; and
+    /// the list's dither options for the numbers it still provides.
+    fn texture_files(&self) -> Result<(BTreeMap<u8, PathBuf>, BTreeMap<u8, Mode>)> {
+        let list = match &self.textures {
+            Some(l) => io::read_texture_list(l)?,
+            None => Default::default(),
         };
-        files.extend(self.texture.iter().cloned());
-        Ok(files)
+        let mut files = list.files;
+        let mut modes: BTreeMap<u8, Mode> = BTreeMap::new();
+        for (n, (o, _)) in &list.options {
+            // The list's parser checked that they fit together.
+            if let Ok(m) = o.mode() {
+                modes.insert(*n, m);
+            }
+        }
+        for (n, p) in &self.texture {
+            files.insert(*n, p.clone());
+            modes.remove(n);
+        }
+        Ok((files, modes))
     }
 }
 
@@ -147,7 +159,7 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
             "preview needs an output: -o PNG, --koala, --prg or --dump-rays",
         ));
     }
-    let files = a.texture_files()?;
+    let (files, modes) = a.texture_files()?;
     let scene_files = Scene::files(&a.map, a.key.as_deref(), a.symbols.as_deref());
     let mut inputs: Vec<&std::path::Path> = scene_files.iter().map(PathBuf::as_path).collect();
     inputs.extend(a.textures.as_deref());
@@ -179,7 +191,7 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         ..Settings::default()
     };
     let textures = hint(
-        scene::load_textures(&needed, &files, &scene.key_path, &settings),
+        scene::load_textures(&needed, &files, &modes, &scene.key_path, &settings),
         |p| {
             matches!(p, Problem::MissingTextures(_))
                 .then_some("--textures LIST or --texture N=PATH provides them")
