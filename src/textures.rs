@@ -147,7 +147,7 @@ mod tests {
         use crate::dither::{Algorithm, Method};
         let p = Path::new("maps/t.textures");
         let l = TextureList::parse(
-            &p,
+            p,
             "1 a.png\n2 b c.png -a stucki --serpentine  # a path with a space\ndefault -a dbs --shimmer-weight 1\n",
         )
         .unwrap();
@@ -155,7 +155,7 @@ mod tests {
         assert_eq!(l.options[&2].0.algorithm, Algorithm::OnePass(Method::Stucki));
         assert!(l.options[&2].0.serpentine);
         assert_eq!((l.options[&1].0.algorithm, l.options[&1].1), (Algorithm::Dbs, 3));
-        assert!(TextureList::parse(&p, "1 a.png\n").unwrap().options.is_empty());
+        assert!(TextureList::parse(p, "1 a.png\n").unwrap().options.is_empty());
     }
 
     #[test]
