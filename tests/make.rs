@@ -98,3 +98,82 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         assert!(x.1 == y.1, "{} differs between make and make -j2", x.0);
     }
 }
+
+/// The README's Makefile recipe, as written: copied out of the README into a
+/// scratch folder with two pictures, a tiny bordered map and a texture list,
+/// run with `crazy-tools` on PATH, and its outputs checked.
+#[test]
+fn the_readmes_makefile_recipe_works_as_written() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let section = &readme[readme
+        .find("## In a Makefile")
+        .expect("the README's Makefile section")..];
+    let start = section.find("```make\n").expect("a make block") + "```make\n".len();
+    let recipe = &section[start..start + section[start..].find("```").unwrap()];
+    assert!(
+        recipe.contains("\tcrazy-tools dither"),
+        "recipe lines start with a tab"
+    );
+    let s = Scratch::new("readme-recipe");
+    std::fs::write(s.path("Makefile"), recipe).unwrap();
+    for (name, colour) in [("a.png", [200u8, 40, 40]), ("b.png", [40, 40, 200])] {
+        let img = image::RgbImage::from_fn(80, 160, |x, y| {
+            image::Rgb(if (x / 8 + y / 16) % 2 == 0 {
+                colour
+            } else {
+                [230, 230, 230]
+            })
+        });
+        std::fs::create_dir_all(s.path("assets")).unwrap();
+        img.save(s.path("assets").join(name)).unwrap();
+    }
+    // A 64x64 room bordered by texture 1, with texture 2 on one pillar.
+    let mut map = String::new();
+    for y in 0..64 {
+        let row: String = (0..64)
+            .map(|x| {
+                if x == 0 || y == 0 || x == 63 || y == 63 {
+                    '1'
+                } else if (x, y) == (2, 50) {
+                    '2'
+                } else {
+                    ' '
+                }
+            })
+            .collect();
+        map.push_str(&row);
+        map.push('\n');
+    }
+    std::fs::create_dir_all(s.path("maps")).unwrap();
+    std::fs::write(s.path("maps/arena1.txt"), map).unwrap();
+    std::fs::write(s.path("maps/arena1.sym"), "1 1 1 1\n2 2 2 2\n").unwrap();
+    std::fs::write(
+        s.path("maps/arena1.textures"),
+        "1 ../assets/a.png\n2 ../assets/b.png -a nearest\n",
+    )
+    .unwrap();
+    let bin_dir = Path::new(env!("CARGO_BIN_EXE_crazy-tools")).parent().unwrap();
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let out = Command::new("make")
+        .args(["out/textures/a.bitmap", "out/textures/b.bitmap", "out/frame.png"])
+        .env("PATH", path)
+        .current_dir(&s.dir)
+        .output()
+        .expect("run make");
+    assert!(
+        out.status.success(),
+        "make: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in ["out/textures/a.bitmap", "out/textures/b.bitmap"] {
+        assert_eq!(std::fs::read(s.path(f)).unwrap().len(), 6402, "{f}");
+    }
+    assert_eq!(std::fs::read(s.path("out/arena1.map")).unwrap().len(), 4098);
+    assert_eq!(std::fs::read(s.path("out/arena1.key")).unwrap().len(), 258);
+    let frame = image::open(s.path("out/frame.png")).unwrap();
+    assert_eq!((frame.width(), frame.height()), (320, 200));
+}
