@@ -508,3 +508,83 @@ fn dbs_is_deterministic_and_its_options_are_checked() {
         assert!(!s.path("refused.bitmap").exists(), "{opts:?} wrote its output");
     }
 }
+
+/// `--options-from LIST`: each input dithered with its line's options; an
+/// input the list does not name is an input error naming both, options
+/// given beside it a usage error.
+#[test]
+fn options_from_a_texture_list() {
+    let s = Scratch::new("dither-options-from");
+    let smiley = fixture("smiley-80x160.png");
+    let gradient = fixture("gradient-80x160.png");
+    let noise = fixture("noise-80x160.png");
+    s.write(
+        "t.textures",
+        format!(
+            "1 {}\n2 {} -a nearest\ndefault -a stucki --serpentine\n",
+            smiley.display(),
+            gradient.display()
+        )
+        .as_bytes(),
+    );
+    s.run(&[
+        "dither",
+        "--options-from",
+        "t.textures",
+        smiley.to_str().unwrap(),
+        gradient.to_str().unwrap(),
+        "-o",
+        "out/",
+    ])
+    .ok();
+    s.run(&[
+        "dither",
+        "-a",
+        "stucki",
+        "--serpentine",
+        smiley.to_str().unwrap(),
+        "-o",
+        "s.bitmap",
+    ])
+    .ok();
+    s.run(&[
+        "dither",
+        "-a",
+        "nearest",
+        gradient.to_str().unwrap(),
+        "-o",
+        "g.bitmap",
+    ])
+    .ok();
+    assert_eq!(
+        s.read("out/smiley-80x160.bitmap"),
+        s.read("s.bitmap"),
+        "the default line"
+    );
+    assert_eq!(
+        s.read("out/gradient-80x160.bitmap"),
+        s.read("g.bitmap"),
+        "its own line"
+    );
+    s.run(&[
+        "dither",
+        "--options-from",
+        "t.textures",
+        noise.to_str().unwrap(),
+        "-o",
+        "n.bitmap",
+    ])
+    .fails(1, &["t.textures", "names no line for", "noise-80x160.png"]);
+    s.run(&[
+        "dither",
+        "--options-from",
+        "t.textures",
+        "-a",
+        "atkinson",
+        smiley.to_str().unwrap(),
+        "-o",
+        "n.bitmap",
+    ])
+    .fails(2, &["--options-from", "cannot be used with"]);
+    assert!(!s.path("n.bitmap").exists());
+}

@@ -181,3 +181,35 @@ fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
     let md_b = String::from_utf8(s.read("b/report.md")).unwrap();
     assert_eq!(without_timings(&md), without_timings(&md_b));
 }
+
+/// A texture list with no pictures, and a map that cannot be read: one
+/// line, exit 1, nothing written.
+#[test]
+fn report_input_errors_exit_1() {
+    let s = Scratch::new("report-errors");
+    s.write("none.textures", b"1 a.bitmap\n");
+    s.run(&[
+        "report",
+        "--quick",
+        "--no-outside",
+        "--textures",
+        "none.textures",
+        "-o",
+        "r",
+    ])
+    .fails(1, &["none.textures", "names no PNG pictures"]);
+    let list = root().join("maps/arena1.textures").display().to_string();
+    s.run(&[
+        "report",
+        "--quick",
+        "--no-outside",
+        "--textures",
+        &list,
+        "--map",
+        "missing.map",
+        "-o",
+        "r",
+    ])
+    .fails(1, &["missing.map", "no such file"]);
+    assert!(!s.path("r").exists());
+}
