@@ -4,7 +4,11 @@ CARGO  ?= cargo
 BIN    := target/release/crazy-tools
 SRC    := $(shell find src -name '*.rs') Cargo.toml Cargo.lock
 
-ASSETS  := $(wildcard assets/*.png)
+# The texture list is the one place that says which picture is which
+# texture (and how it is dithered): the pictures to build are read from it.
+LIST    := maps/arena1.textures
+LISTED  := $(shell awk '$$1 !~ /^(\#|default)/ && NF >= 2 {print $$2}' $(LIST))
+ASSETS  := $(patsubst ../%,%,$(filter ../assets/%.png,$(LISTED)))
 BITMAPS := $(patsubst assets/%.png,out/textures/%.bitmap,$(ASSETS))
 
 # Demo frames: the seed's start, the long hall (its far end is beyond the
@@ -28,8 +32,8 @@ textures: $(BITMAPS)
 # One texture per picture, and a PNG of what it will look like beside it,
 # dithered with the options of its line in the texture list (the list's
 # default: -a dbs --shimmer-weight 1, see the list for why).
-out/textures/%.bitmap: assets/%.png maps/arena1.textures $(BIN)
-	$(BIN) dither --options-from maps/arena1.textures $< -o $@ --png out/textures/$*.png
+out/textures/%.bitmap: assets/%.png $(LIST) $(BIN)
+	$(BIN) dither --options-from $(LIST) $< -o $@ --png out/textures/$*.png
 
 map: out/arena1.map
 
