@@ -18,7 +18,7 @@ out/preview/start.png:  POSE :=
 out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
 out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 
-.PHONY: all textures map previews report clean
+.PHONY: all textures map previews report clean fuzz
 # A rule that fails leaves no half-made target behind for the next make.
 .DELETE_ON_ERROR:
 all: textures map previews
@@ -50,6 +50,17 @@ out/preview/%.png: out/arena1.map maps/arena1.textures $(ASSETS) $(BIN)
 # Speed against error (about 30 s; `crazy-tools report --quick` is the CI one).
 report: $(BIN)
 	$(BIN) report -o out/report
+
+# Coverage-guided fuzzing (needs a nightly toolchain and cargo-fuzz:
+# `cargo install cargo-fuzz`): each target FUZZ_SECONDS long, from the
+# committed seeds (fuzz/seeds/) and what earlier runs kept (fuzz/corpus/).
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := text_map files engines
+fuzz:
+	@for t in $(FUZZ_TARGETS); do \
+	    mkdir -p fuzz/corpus/$$t && cp -r fuzz/seeds/$$t/. fuzz/corpus/$$t/ && \
+	    cargo +nightly fuzz run $$t fuzz/corpus/$$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=4096 || exit 1; \
+	done
 
 clean:
 	rm -rf out/textures out/arena1.* out/preview out/report

@@ -200,3 +200,49 @@ fn an_output_folder_that_cannot_be_written_is_named() {
         .collect();
     assert_eq!(names, ["afile"], "{names:?}");
 }
+
+/// The fuzz targets' seeds (and any input a fuzz run found, kept in
+/// `fuzz/seeds/`), replayed on stable by `cargo test`: every reader takes
+/// them without a panic, and text maps that compile decompile to text that
+/// compiles to the same bytes.
+#[test]
+fn the_fuzz_seeds_replay_without_a_panic() {
+    use crazy_tools::c64::bitmap::Texture;
+    use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
+    use crazy_tools::textures::TextureList;
+    use std::path::Path;
+    let seeds = crate::util::root().join("fuzz/seeds");
+    let read_dir = |t: &str| -> Vec<Vec<u8>> {
+        std::fs::read_dir(seeds.join(t))
+            .unwrap()
+            .map(|e| std::fs::read(e.unwrap().path()).unwrap())
+            .collect()
+    };
+    let p = Path::new("f");
+    let files = read_dir("files");
+    assert!(files.len() >= 5);
+    for data in &files {
+        let _ = Texture::from_file_bytes(p, data);
+        let _ = Map::from_file_bytes(p, data, MapSize::default());
+        let _ = Key::from_file_bytes(p, data);
+        let _ = TextureList::parse(p, &String::from_utf8_lossy(data));
+        let _ = crazy_tools::io::decode_png(p, data);
+    }
+    for data in read_dir("text_map") {
+        let text = String::from_utf8_lossy(&data);
+        let (sym, map_text) = text.split_once("\n\n").unwrap_or((&text, ""));
+        let Ok(table) = SymbolTable::parse(Path::new("f.sym"), sym) else {
+            continue;
+        };
+        let opt = CompileOptions {
+            size: MapSize { w: 8, h: 8 },
+            allow_open_border: true,
+        };
+        if let Ok(c) = map::compile(Path::new("f.txt"), map_text, &table, opt) {
+            let (text2, table2) =
+                map::decompile(Path::new("f.map"), Path::new("f.key"), &c.map, &c.key).unwrap();
+            let again = map::compile(Path::new("g.txt"), &text2, &table2, opt).unwrap();
+            assert_eq!(again.map.to_prg().to_bytes(), c.map.to_prg().to_bytes());
+        }
+    }
+}

@@ -1,0 +1,25 @@
+//! Arbitrary bytes as every file crazy-tools reads: a .bitmap, a .map, a
+//! .key, a texture list, a PNG (with the decode limits). None may panic.
+#![no_main]
+use crazy_tools::c64::bitmap::Texture;
+use crazy_tools::map::{Key, Map, MapSize};
+use crazy_tools::textures::TextureList;
+use libfuzzer_sys::fuzz_target;
+use std::path::Path;
+
+fuzz_target!(|data: &[u8]| {
+    let p = Path::new("f");
+    if let Ok(t) = Texture::from_file_bytes(p, data) {
+        assert_eq!(t.to_bitmap_bytes().len(), 6400);
+    }
+    let _ = Map::from_file_bytes(p, data, MapSize::default());
+    let _ = Key::from_file_bytes(p, data);
+    let _ = TextureList::parse(p, &String::from_utf8_lossy(data));
+    if let Ok(img) = crazy_tools::io::decode_png(p, data) {
+        let rgb = crazy_tools::dither::source::to_rgb8(&img, crazy_tools::dither::source::Alpha::Ignore);
+        if rgb.width() <= 512 && rgb.height() <= 512 && rgb.width() > 0 && rgb.height() > 0 {
+            let fitted = crazy_tools::dither::source::fit_to_texture(rgb, Default::default(), [0; 3]);
+            let _ = crazy_tools::dither::dither(&fitted, &Default::default());
+        }
+    }
+});
