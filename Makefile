@@ -43,8 +43,9 @@ out/arena1.map: maps/arena1.txt maps/arena1.sym maps/arena1.textures $(BIN)
 
 previews: $(PREVIEWS)
 
-out/preview/%.png: out/arena1.map maps/arena1.textures $(ASSETS) $(BIN)
-	$(BIN) preview --map out/arena1.map --textures maps/arena1.textures $(POSE) \
+# The frames show the .bitmaps the pipeline built: what the C64 will load.
+out/preview/%.png: out/arena1.map $(LIST) $(BITMAPS) $(BIN)
+	$(BIN) preview --map out/arena1.map --textures $(LIST) --built out/textures $(POSE) \
 	    -o $@ --scale 2 --koala out/preview/$*.koa
 
 # Speed against error (about 30 s; `crazy-tools report --quick` is the CI one).

@@ -165,16 +165,29 @@ pub fn load_texture(path: &Path, settings: &Settings) -> Result<Texture> {
     }
 }
 
+/// The pipeline's `.bitmap` for picture `file` in folder `built`, if the
+/// file is a PNG and it is there.
+pub fn built_bitmap(built: Option<&Path>, file: &Path) -> Option<PathBuf> {
+    let is_png = file.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let b = built?.join(file.file_stem()?).with_extension("bitmap");
+    (is_png && b.is_file()).then_some(b)
+}
+
 /// Loads the textures `needed` from `files` (texture number to file), in
 /// parallel; a PNG is dithered with its number's mode in `modes` (the
 /// texture list's options for it), else with `settings`' mode. A number no
 /// file provides is an error naming every such number (about `key_path`,
 /// the key that asks for them); otherwise the first failure in number order
 /// is returned.
+///
+/// With `built` (the folder the pipeline dithers into), a PNG whose
+/// `built/<stem>.bitmap` exists is read from there instead: what the C64
+/// will load.
 pub fn load_textures(
     needed: &BTreeSet<u8>,
     files: &BTreeMap<u8, PathBuf>,
     modes: &BTreeMap<u8, crate::dither::Mode>,
+    built: Option<&Path>,
     key_path: &Path,
     settings: &Settings,
 ) -> Result<Textures> {
@@ -196,6 +209,9 @@ pub fn load_textures(
                 },
                 None => settings.clone(),
             };
+            if let Some(b) = built_bitmap(built, &files[&n]) {
+                return Ok((n, io::read_texture(&b)?));
+            }
             Ok((n, load_texture(&files[&n], &s)?))
         })
         .collect();

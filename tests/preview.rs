@@ -727,3 +727,58 @@ fn the_demo_maps_words_read_left_to_right() {
         assert_eq!(seen, all, "{word}: not every letter was seen");
     }
 }
+
+/// `--built DIR`: a listed PNG is read from DIR/<stem>.bitmap when that is
+/// there (what the pipeline built, what the C64 loads), and dithered with
+/// its list line's options when it is not.
+#[test]
+fn preview_reads_the_pipelines_bitmaps_when_they_are_there() {
+    let s = Scratch::new("preview-built");
+    let r = root();
+    let base = |extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = [
+            "preview",
+            "--map",
+            &r.join("maps/arena1.txt").display().to_string(),
+            "--symbols",
+            &r.join("maps/arena1.sym").display().to_string(),
+            "--textures",
+            &r.join("maps/arena1.textures").display().to_string(),
+        ]
+        .iter()
+        .map(|a| a.to_string())
+        .collect();
+        v.extend(extra.iter().map(|a| a.to_string()));
+        v
+    };
+    let run = |args: Vec<String>| {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        s.run(&a).ok();
+    };
+    // No built folder yet: the same frame as without --built.
+    std::fs::create_dir_all(s.path("built")).unwrap();
+    run(base(&["--built", "built", "--prg", "none.prg"]));
+    run(base(&["--prg", "plain.prg"]));
+    assert_eq!(s.read("none.prg"), s.read("plain.prg"));
+    // A built greybrick (texture 1, the border in view at the start) that
+    // differs from what the list's options would make: the frame shows it.
+    let grey = r.join("assets/greybrick.png");
+    s.run(&[
+        "dither",
+        "-a",
+        "nearest",
+        grey.to_str().unwrap(),
+        "-o",
+        "built/greybrick.bitmap",
+    ])
+    .ok();
+    run(base(&["--built", "built", "--prg", "built.prg"]));
+    run(base(&[
+        "--texture",
+        "1=built/greybrick.bitmap",
+        "--prg",
+        "texture.prg",
+    ]));
+    assert_eq!(s.read("built.prg"), s.read("texture.prg"));
+    assert_ne!(s.read("built.prg"), s.read("plain.prg"));
+}

@@ -96,6 +96,9 @@ pub struct PreviewArgs {
     /// Field of view in degrees [default: the seed's dir/128 step, 64.01]
     #[arg(long, value_name = "deg", value_parser = fov, allow_negative_numbers = true)]
     pub fov: Option<f64>,
+    /// Folder of the pipeline's .bitmaps: a listed PNG is read from DIR/<stem>.bitmap when there
+    #[arg(long, value_name = "dir")]
+    pub built: Option<PathBuf>,
     /// Write the 320x200 screen as a PNG
     #[arg(short, long, value_name = "file")]
     pub output: Option<PathBuf>,
@@ -164,6 +167,11 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     let mut inputs: Vec<&std::path::Path> = scene_files.iter().map(PathBuf::as_path).collect();
     inputs.extend(a.textures.as_deref());
     inputs.extend(files.values().map(PathBuf::as_path));
+    let built: Vec<PathBuf> = files
+        .values()
+        .filter_map(|f| scene::built_bitmap(a.built.as_deref(), f))
+        .collect();
+    inputs.extend(built.iter().map(PathBuf::as_path));
     let outputs: Vec<&std::path::Path> = [&a.output, &a.koala, &a.prg, &a.dump_rays]
         .into_iter()
         .flatten()
@@ -191,7 +199,14 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         ..Settings::default()
     };
     let textures = hint(
-        scene::load_textures(&needed, &files, &modes, &scene.key_path, &settings),
+        scene::load_textures(
+            &needed,
+            &files,
+            &modes,
+            a.built.as_deref(),
+            &scene.key_path,
+            &settings,
+        ),
         |p| {
             matches!(p, Problem::MissingTextures(_))
                 .then_some("--textures LIST or --texture N=PATH provides them")
