@@ -60,7 +60,7 @@
 
 use crate::c64::{SCREEN_W as COLUMNS, TEXTURE_W};
 
-use crate::fixed::{Fx, cos, project, project_rounded, recip, recip16, sin};
+use crate::fixed::{Fx, cos, project, project_rounded, recip, recip16, sin, tex_column};
 use crate::map::Map;
 
 /// The centre column, which looks along `dir` (§3: `xr = 80`).
@@ -114,10 +114,10 @@ impl Engine {
     /// The fixed engines' reciprocal: the seed's 8-bit table (shift, look
     /// up, shift back) or its proposed 16-bit one ("at the cost of a bank of
     /// SuperRAM", §4.3).
-    fn recip(self) -> fn(u32) -> u64 {
+    fn recip(self) -> fn(u32) -> u32 {
         match self {
-            Engine::Fixed => |d| recip(d) as u64,
-            _ => |d| recip16(d) as u64,
+            Engine::Fixed => recip,
+            _ => recip16,
         }
     }
 }
@@ -342,8 +342,10 @@ fn cast_robust(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Opti
     let (sx, sy) = (if negx { -1 } else { 1 }, if negy { -1 } else { 1 });
     for step in 1..=cam.max_steps {
         let before = d_xy;
-        // A zero component never crosses: with |dx| = 0, D >= 0 always.
-        let side = if d_xy < 0 || (ady == 0 && adx != 0) {
+        // A zero component never crosses its axis: with |dx| = 0, D >= 0
+        // always; with |dy| = 0, D = -ny·|dx| < 0 always (ny >= 1 there,
+        // since it is looking forward).
+        let side = if d_xy < 0 {
             mx += sx;
             d_xy += 256 * ady;
             Side::X
@@ -408,12 +410,9 @@ fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine
     let lx = edge_distance(pose.x.frac(), negx);
     let ly = edge_distance(pose.y.frac(), negy);
     let r = engine.recip();
-    // i64: the seed's values (17-bit deltaXY) fit i32, robust's 24-bit
-    // reciprocals and NEVER do not.
-    let bits = 16;
-    let (invdx, invdy) = (r(adx) as i64, r(ady) as i64);
+    let (invdx, invdy) = (r(adx) as i32, r(ady) as i32);
     // lx (9 bits) times 1/dx (16 fractional bits), back to 16 fractional bits.
-    let mut delta = ((lx as i64 * invdx) >> 8) - ((ly as i64 * invdy) >> 8);
+    let mut delta = ((lx * invdx as u32) >> 8) as i32 - ((ly * invdy as u32) >> 8) as i32;
     let (x0, y0) = (pose.x.int(), pose.y.int());
     let (mut mx, mut my) = (x0, y0);
     let (sx, sy) = (if negx { -1 } else { 1 }, if negy { -1 } else { 1 });
@@ -447,17 +446,12 @@ fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine
             Side::X => (pose.y.raw(), negy),
             Side::Y => (pose.x.raw(), negx),
         };
-        // The hit's place along the wall, as a fraction of a square with
-        // `fbits` bits: from the stepper's state where the reciprocal did
-        // not saturate (|d_other| > 1.0), else the seed's way.
-        let (frac, fbits) = if dda_texture && d_other > 256 {
-            // Distance from the hit to the next edge of the other axis, in
-            // the direction of travel: |t_x - t_y|·|d_other|, 8 bits.
-            let fbits = 8;
-            let one = 1i64 << fbits;
-            let short = ((before.unsigned_abs() as u128 * d_other as u128) >> (bits + 8 - fbits)) as i64;
-            let f = if neg_other { short } else { one - short };
-            ((f & (one - 1)) as u32, fbits)
+        let frac = if dda_texture && d_other > 256 {
+            // Distance (1/256 square) from the hit to the next edge of the
+            // other axis, in the direction of travel: |t_x - t_y|·|d_other|.
+            let short = ((before.unsigned_abs() as u64 * d_other as u64) >> 16) as i32;
+            let f = if neg_other { short } else { 256 - short };
+            (f & 0xff) as u32
         } else {
             // Hit coordinate along the wall: p_other ± g·d_other/h.
             let offset = project(d_other, cam.g, hc) as i32;
@@ -466,13 +460,12 @@ fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine
             } else {
                 p_other + offset
             };
-            ((coord & 0xff) as u32, 8)
+            (coord & 0xff) as u32
         };
-        let column = |f: u32| ((f as u64 * TEX_W as u64) >> fbits) as u32;
         let tex = if flipped(side, negx, negy) {
-            column((1 << fbits) - frac)
+            tex_column(256 - frac, TEX_W)
         } else {
-            column(frac)
+            tex_column(frac, TEX_W)
         };
         return (
             step,

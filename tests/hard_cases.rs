@@ -9,22 +9,11 @@
 //! `deltaXY >= 0` branch), so a corner hit is compared like any other — no
 //! case needs "either answer".
 
-use crate::util::root;
+use crate::util::demo_scene as demo;
 use crazy_tools::fixed::Fx;
 use crazy_tools::map::Map;
 use crazy_tools::raycast::{Camera, Engine, Fan, Pose, cast, cast_frame};
 use crazy_tools::scene::Scene;
-
-fn demo() -> Scene {
-    let r = root();
-    Scene::load(
-        &r.join("maps/arena1.txt"),
-        None,
-        Some(&r.join("maps/arena1.sym")),
-        Default::default(),
-    )
-    .unwrap()
-}
 
 fn at(x: f64, y: f64, theta: u8) -> Pose {
     Pose {

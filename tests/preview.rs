@@ -2,7 +2,7 @@
 //! the hard cases, the blaster against a direct renderer, goldens, and every
 //! error of issue 4. Each bound is stated where it is asserted.
 
-use crate::util::{Scratch, golden_bytes, golden_png, root};
+use crate::util::{Scratch, demo_scene as demo, golden_bytes, golden_png, root};
 use crazy_tools::blaster::{draw_column_direct, table_height};
 use crazy_tools::c64::bitmap::{ScreenBitmap, Texture};
 use crazy_tools::fixed::Fx;
@@ -11,18 +11,6 @@ use crazy_tools::measure::compare;
 use crazy_tools::poses::random_poses;
 use crazy_tools::preview::{self, Ray, Textures};
 use crazy_tools::raycast::{Camera, Engine, MAX_HEIGHT, Pose, Side, cast, cast_frame};
-use crazy_tools::scene::Scene;
-
-fn demo() -> Scene {
-    let r = root();
-    Scene::load(
-        &r.join("maps/arena1.txt"),
-        None,
-        Some(&r.join("maps/arena1.sym")),
-        Default::default(),
-    )
-    .unwrap()
-}
 
 /// The test oracle for the blaster: every pixel computed from the hit and
 /// the texture, no tables.
@@ -603,62 +591,53 @@ fn the_binary_map_and_key_render_like_the_text_map() {
 #[test]
 fn a_raw_ray_fan_is_cast_as_given() {
     let s = Scratch::new("preview-raw-fan");
-    let r = root();
-    let base = |extra: &[&str]| -> Vec<String> {
-        let mut v: Vec<String> = [
-            "preview",
-            "--map",
-            &r.join("maps/arena1.txt").display().to_string(),
-            "--symbols",
-            &r.join("maps/arena1.sym").display().to_string(),
-            "--textures",
-            &r.join("maps/arena1.textures").display().to_string(),
-        ]
-        .iter()
-        .map(|a| a.to_string())
-        .collect();
-        v.extend(extra.iter().map(|a| a.to_string()));
-        v
-    };
-    let run = |args: Vec<String>| {
-        let a: Vec<&str> = args.iter().map(String::as_str).collect();
-        s.run(&a).ok();
-    };
     // theta 16 is dir (0, 64.0) with the seed's step (dir/128 turned).
     let cam = Camera::default();
     for theta in [0u8, 16, 37] {
         let (dx, dy) = cam.ray(theta, 80);
         let (d81x, d81y) = cam.ray(theta, 81);
         let (cx, cy) = (d81x.raw() - dx.raw(), d81y.raw() - dy.raw());
-        run(base(&[
-            "--theta",
-            &theta.to_string(),
-            "-o",
-            "t.png",
-            "--dump-rays",
-            "t.csv",
-        ]));
-        run(base(&[
-            "--raw-dir",
-            &format!("{},{}", dx.raw(), dy.raw()),
-            "--raw-cam",
-            &format!("{cx},{cy}"),
-            "-o",
-            "r.png",
-            "--dump-rays",
-            "r.csv",
-        ]));
+        run(
+            &s,
+            &[
+                "--theta",
+                &theta.to_string(),
+                "-o",
+                "t.png",
+                "--dump-rays",
+                "t.csv",
+            ],
+        )
+        .ok();
+        run(
+            &s,
+            &[
+                "--raw-dir",
+                &format!("{},{}", dx.raw(), dy.raw()),
+                "--raw-cam",
+                &format!("{cx},{cy}"),
+                "-o",
+                "r.png",
+                "--dump-rays",
+                "r.csv",
+            ],
+        )
+        .ok();
         assert_eq!(s.read("t.png"), s.read("r.png"), "theta {theta}");
         assert_eq!(s.read("t.csv"), s.read("r.csv"), "theta {theta}");
     }
-    run(base(&[
-        "--raw-dir",
-        "16384,1",
-        "--raw-cam",
-        "0,-128",
-        "--dump-rays",
-        "lsb.csv",
-    ]));
+    run(
+        &s,
+        &[
+            "--raw-dir",
+            "16384,1",
+            "--raw-cam",
+            "0,-128",
+            "--dump-rays",
+            "lsb.csv",
+        ],
+    )
+    .ok();
     let csv = String::from_utf8(s.read("lsb.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 160);
@@ -735,30 +714,10 @@ fn the_demo_maps_words_read_left_to_right() {
 fn preview_reads_the_pipelines_bitmaps_when_they_are_there() {
     let s = Scratch::new("preview-built");
     let r = root();
-    let base = |extra: &[&str]| -> Vec<String> {
-        let mut v: Vec<String> = [
-            "preview",
-            "--map",
-            &r.join("maps/arena1.txt").display().to_string(),
-            "--symbols",
-            &r.join("maps/arena1.sym").display().to_string(),
-            "--textures",
-            &r.join("maps/arena1.textures").display().to_string(),
-        ]
-        .iter()
-        .map(|a| a.to_string())
-        .collect();
-        v.extend(extra.iter().map(|a| a.to_string()));
-        v
-    };
-    let run = |args: Vec<String>| {
-        let a: Vec<&str> = args.iter().map(String::as_str).collect();
-        s.run(&a).ok();
-    };
     // No built folder yet: the same frame as without --built.
     std::fs::create_dir_all(s.path("built")).unwrap();
-    run(base(&["--built", "built", "--prg", "none.prg"]));
-    run(base(&["--prg", "plain.prg"]));
+    run(&s, &["--built", "built", "--prg", "none.prg"]).ok();
+    run(&s, &["--prg", "plain.prg"]).ok();
     assert_eq!(s.read("none.prg"), s.read("plain.prg"));
     // A built greybrick (texture 1, the border in view at the start) that
     // differs from what the list's options would make: the frame shows it.
@@ -772,13 +731,12 @@ fn preview_reads_the_pipelines_bitmaps_when_they_are_there() {
         "built/greybrick.bitmap",
     ])
     .ok();
-    run(base(&["--built", "built", "--prg", "built.prg"]));
-    run(base(&[
-        "--texture",
-        "1=built/greybrick.bitmap",
-        "--prg",
-        "texture.prg",
-    ]));
+    run(&s, &["--built", "built", "--prg", "built.prg"]).ok();
+    run(
+        &s,
+        &["--texture", "1=built/greybrick.bitmap", "--prg", "texture.prg"],
+    )
+    .ok();
     assert_eq!(s.read("built.prg"), s.read("texture.prg"));
     assert_ne!(s.read("built.prg"), s.read("plain.prg"));
 }

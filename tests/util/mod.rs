@@ -11,6 +11,18 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The demo arena (`maps/arena1.txt` with its symbol table), loaded.
+pub fn demo_scene() -> crazy_tools::scene::Scene {
+    let r = root();
+    crazy_tools::scene::Scene::load(
+        &r.join("maps/arena1.txt"),
+        None,
+        Some(&r.join("maps/arena1.sym")),
+        Default::default(),
+    )
+    .unwrap()
+}
+
 /// A fixture in `tests/fixtures/`.
 pub fn fixture(name: &str) -> PathBuf {
     root().join("tests/fixtures").join(name)
