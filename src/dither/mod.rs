@@ -377,34 +377,25 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
             }
             textbook(src, &t, &s.pens, move |v| nearest_srgb(v, &pal_t))
         }
-        Distance::Linear if t.method.bayer_order().is_none() => {
+        d @ (Distance::Linear | Distance::Oklab) if t.method.bayer_order().is_none() => {
             // Diffusion keeps the working value in 0..=255*64: one table of
             // linear light for every value, the same numbers `to_space`
-            // computes (a quarter of the time of three powf a pixel).
+            // computes (a quarter of the time of three powf a pixel); OKLab
+            // then adds its matrices and cube roots.
             let table = linear_table();
-            let in_space = s.pens.map(|p| Distance::Linear.to_space(p.map(f64::from)));
+            let in_space = s.pens.map(|p| d.to_space(p.map(f64::from)));
             textbook(
                 src,
                 &t,
                 &s.pens,
                 with_error(&s.pens, move |v| {
-                    colour::nearest([v[0], v[1], v[2]].map(|c| table[c as usize]), &in_space)
-                }),
-            )
-        }
-        Distance::Oklab if t.method.bayer_order().is_none() => {
-            // The same table, then the OKLab matrices and cube roots.
-            let table = linear_table();
-            let in_space = s.pens.map(|p| Distance::Oklab.to_space(p.map(f64::from)));
-            textbook(
-                src,
-                &t,
-                &s.pens,
-                with_error(&s.pens, move |v| {
-                    colour::nearest(
-                        colour::linear_to_oklab([v[0], v[1], v[2]].map(|c| table[c as usize])),
-                        &in_space,
-                    )
+                    let linear = [v[0], v[1], v[2]].map(|c| table[c as usize]);
+                    let c = if d == Distance::Oklab {
+                        colour::linear_to_oklab(linear)
+                    } else {
+                        linear
+                    };
+                    colour::nearest(c, &in_space)
                 }),
             )
         }

@@ -40,40 +40,38 @@ impl Default for Options {
     }
 }
 
+/// A number `s` within `range`, or why not (`what` the kind of number).
+fn within<T: std::str::FromStr + PartialOrd + std::fmt::Display>(
+    s: &str,
+    range: std::ops::RangeInclusive<T>,
+    what: &str,
+) -> Result<T, String> {
+    let v: T = s.trim().parse().map_err(|_| format!("not {what}"))?;
+    if range.contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("out of range {}..{}", range.start(), range.end()))
+    }
+}
+
 /// `--strength`: 0..1.
 pub fn strength(s: &str) -> Result<Strength, String> {
-    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
-    Strength::new(f).ok_or_else(|| "out of range 0..1".to_string())
+    within(s, 0.0..=1.0, "a number").map(|f| Strength::new(f).expect("in 0..=1"))
 }
 
 /// `--blur`: a σ in 0.25..=4 multicolor pixels.
 pub fn blur(s: &str) -> Result<f64, String> {
-    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
-    if (0.25..=4.0).contains(&f) {
-        Ok(f)
-    } else {
-        Err("out of range 0.25..4".to_string())
-    }
+    within(s, 0.25..=4.0, "a number")
 }
 
 /// `--shimmer-weight`: 0..=100.
 pub fn shimmer_weight(s: &str) -> Result<f64, String> {
-    let f: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
-    if (0.0..=100.0).contains(&f) {
-        Ok(f)
-    } else {
-        Err("out of range 0..100".to_string())
-    }
+    within(s, 0.0..=100.0, "a number")
 }
 
 /// `--max-passes`: 1..=1000.
 pub fn max_passes(s: &str) -> Result<u32, String> {
-    let n: u32 = s.trim().parse().map_err(|_| "not a whole number".to_string())?;
-    if (1..=1000).contains(&n) {
-        Ok(n)
-    } else {
-        Err("out of range 1..1000".to_string())
-    }
+    within(s, 1..=1000, "a whole number")
 }
 
 impl Options {
