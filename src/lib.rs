@@ -29,5 +29,6 @@ pub mod raycast;
 pub mod report;
 pub mod scene;
 pub mod textures;
+pub mod walk;
 
 pub use error::{Error, Result};

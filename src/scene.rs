@@ -92,16 +92,11 @@ impl Scene {
         })
     }
 
-    /// The texture number for a hit on `value`'s `side` (§4.2: `xmaptex`
-    /// for an x side, `ymaptex` for a y side); `None` for a value the key
-    /// has no entry for.
+    /// The texture number for a hit on `value`'s `side`
+    /// ([`crate::preview::texture_of`] with the scene's key).
     #[inline]
     pub fn texture_of(&self, value: u8, side: Side) -> Option<u8> {
-        let table = match side {
-            Side::X => &self.key.x,
-            Side::Y => &self.key.y,
-        };
-        table.get(value as usize).copied()
+        crate::preview::texture_of(&self.key, value, side)
     }
 
     /// Refuses a map whose outer ring has an empty square (see

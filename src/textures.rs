@@ -3,7 +3,10 @@
 //!
 //! One `NUMBER PATH [DITHER OPTIONS]` per line, e.g.
 //! `12 ../assets/face.png -a stucki`; a line `default OPTIONS` gives the
-//! options of every line that has none. `#` starts a comment; blank lines
+//! options of every line that has none; a line `animate VALUE=T1,T2,.../N`
+//! makes map value VALUE cycle through textures T1, T2, ... one step every
+//! N frames in a walk (`Animate()`, §5.3.3; [`crate::walk::Animation`]).
+//! `#` starts a comment; blank lines
 //! are ignored; a path is relative to the list's own folder (it ends where
 //! the first option, a word starting with `-`, begins). NUMBER is what the
 //! key files hold and `AddTexture` takes, 1..236 (§5.1.2). The options are
@@ -30,6 +33,8 @@ pub struct TextureList {
     /// Texture number to the dither options of its line (or the default
     /// line's), and the line number.
     pub options: BTreeMap<u8, (Options, usize)>,
+    /// The `animate` lines, each with its line number.
+    pub animations: Vec<(crate::walk::Animation, usize)>,
 }
 
 impl TextureList {
@@ -41,6 +46,7 @@ impl TextureList {
         let mut options = BTreeMap::new();
         let mut default: Option<(Options, usize)> = None;
         let mut lines_of: BTreeMap<u8, usize> = BTreeMap::new();
+        let mut animations: Vec<(crate::walk::Animation, usize)> = Vec::new();
         for (i, raw) in text.lines().enumerate() {
             let line_no = i + 1;
             let line = raw.split('#').next().unwrap_or("").trim();
@@ -76,6 +82,20 @@ impl TextureList {
                     Error::input_at(path, format!("{line_no}:{col}"), e)
                 })
             };
+            if num == "animate" {
+                let col = raw.find(rest).unwrap_or(0) + 1;
+                let a = crate::walk::Animation::parse(rest)
+                    .map_err(|e| Error::input_at(path, format!("{line_no}:{col}"), e))?;
+                if let Some((_, prev)) = animations.iter().find(|(b, _)| b.value == a.value) {
+                    return Err(Error::input_at(
+                        path,
+                        format!("{line_no}:{col}"),
+                        format!("map value {} is already animated on line {prev}", a.value),
+                    ));
+                }
+                animations.push((a, line_no));
+                continue;
+            }
             if num == "default" {
                 if !file.is_empty() {
                     return Err(Error::input_at(
@@ -134,7 +154,11 @@ impl TextureList {
                 options.entry(*n).or_insert(d);
             }
         }
-        Ok(TextureList { files, options })
+        Ok(TextureList {
+            files,
+            options,
+            animations,
+        })
     }
 }
 
@@ -156,6 +180,9 @@ mod tests {
         assert!(l.options[&2].0.serpentine);
         assert_eq!((l.options[&1].0.algorithm, l.options[&1].1), (Algorithm::Dbs, 3));
         assert!(TextureList::parse(p, "1 a.png\n").unwrap().options.is_empty());
+        let l = TextureList::parse(p, "animate 127=1,2/8  # a cycle\n1 a.png\n").unwrap();
+        assert_eq!(l.animations[0].0.to_string(), "127=1,2/8");
+        assert_eq!(l.animations[0].1, 1);
     }
 
     #[test]
@@ -178,6 +205,11 @@ mod tests {
                 "2:1: the default options are already given on line 1",
             ),
             ("default x.png\n", "expected 'default OPTIONS'"),
+            ("animate 127=1,2/0\n", "1:9: frames per step '0'"),
+            (
+                "animate 127=1\n animate 127=2\n",
+                "2:10: map value 127 is already animated on line 1",
+            ),
         ] {
             let e = TextureList::parse(&p, text).unwrap_err().to_string();
             assert!(e.contains(needle), "{e}");

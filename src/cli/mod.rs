@@ -8,6 +8,8 @@ mod guard;
 mod mapmake;
 mod preview;
 mod report;
+mod scene_args;
+mod walk;
 
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
@@ -100,6 +102,8 @@ pub enum Command {
     Preview(Box<preview::PreviewArgs>),
     /// Speed against error: dithering and the engine, measured
     Report(Box<report::ReportArgs>),
+    /// A walkthrough as Crazy's main loop plays it: animated GIF or APNG
+    Walk(Box<walk::WalkArgs>),
 }
 
 /// Parses the command line. Help and version go to stdout with exit 0; a
@@ -182,6 +186,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Mapmake(a) => mapmake::run(a, &ctx),
         Command::Preview(a) => preview::run(*a, &ctx),
         Command::Report(a) => report::run(*a, &ctx),
+        Command::Walk(a) => walk::run(*a, &ctx),
     }
 }
 

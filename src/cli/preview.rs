@@ -1,20 +1,16 @@
 //! `crazy-tools preview`.
 
-use super::args::{ColourArgs, choice, fov, position, raw_cam, raw_dir, raw_position, texture, theta};
-use super::{Ctx, Result, hint, usage};
+use super::args::{ColourArgs, position, raw_cam, raw_dir, raw_position, theta};
+use super::scene_args::{CameraArgs, SceneArgs};
+use super::{Ctx, Result, usage};
 use clap::Args;
 use crazy_tools::c64::BUFFER_1;
 use crazy_tools::c64::koala::koala;
 use crazy_tools::c64::prg::Prg;
-use crazy_tools::dither::{Mode, Settings};
-use crazy_tools::error::Problem;
 use crazy_tools::fixed::Fx;
 use crazy_tools::io;
-use crazy_tools::map::MapSize;
 use crazy_tools::preview::{self, csv};
-use crazy_tools::raycast::{Camera, Engine, Fan, Pose};
-use crazy_tools::scene::{self, Scene};
-use std::collections::BTreeMap;
+use crazy_tools::raycast::{Fan, Pose};
 use std::path::PathBuf;
 
 const PREVIEW_HELP: &str = "\
@@ -43,24 +39,8 @@ Exact: the blaster's bytes for given hits, and the file formats.";
 #[derive(Debug, Args)]
 #[command(after_help = PREVIEW_HELP)]
 pub struct PreviewArgs {
-    /// The map: a .map file, or a text map with --symbols
-    #[arg(long, value_name = "file")]
-    pub map: PathBuf,
-    /// The key file [default: the map's name with .key]
-    #[arg(long, value_name = "file")]
-    pub key: Option<PathBuf>,
-    /// Symbol table: compile a text --map in memory
-    #[arg(long, value_name = "file", conflicts_with = "key")]
-    pub symbols: Option<PathBuf>,
-    /// Map size in squares
-    #[arg(long, value_name = "WxH", default_value = "64x64")]
-    pub size: MapSize,
-    /// Texture list (NUMBER PATH lines; .bitmap or .png files)
-    #[arg(long, value_name = "list")]
-    pub textures: Option<PathBuf>,
-    /// One texture: N=PATH (repeatable; overrides the list)
-    #[arg(long = "texture", value_name = "N=PATH", value_parser = texture)]
-    pub texture: Vec<(u8, PathBuf)>,
+    #[command(flatten)]
+    pub scene: SceneArgs,
     /// Position in map squares, X,Y [default: the seed's 2,3.94921875]
     #[arg(
         long,
@@ -84,21 +64,8 @@ pub struct PreviewArgs {
     pub raw_cam: Option<(i32, i32)>,
     #[command(flatten)]
     pub colours: ColourArgs,
-    /// The seed's fixed point, fixed16 (16-bit reciprocals), fixed16-dda, exact
-    #[arg(long, value_parser = choice::<Engine>(), value_name = "name", default_value_t)]
-    pub engine: Engine,
-    /// Iteration cap of the ray stepper (the seed's 16)
-    #[arg(long, value_name = "n", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=255))]
-    pub max_steps: u32,
-    /// Magnification g of h = g*dx/(N+lx) (the seed's 4 suits 64 degrees)
-    #[arg(long, value_name = "g", default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=15))]
-    pub g: u32,
-    /// Field of view in degrees [default: the seed's dir/128 step, 64.01]
-    #[arg(long, value_name = "deg", value_parser = fov, allow_negative_numbers = true)]
-    pub fov: Option<f64>,
-    /// Folder of the pipeline's .bitmaps: a listed PNG is read from DIR/<stem>.bitmap when there
-    #[arg(long, value_name = "dir")]
-    pub built: Option<PathBuf>,
+    #[command(flatten)]
+    pub camera: CameraArgs,
     /// Write the 320x200 screen as a PNG
     #[arg(short, long, value_name = "file")]
     pub output: Option<PathBuf>,
@@ -131,28 +98,6 @@ impl PreviewArgs {
             theta: self.theta,
         }
     }
-
-    /// Texture number -> file: the list, then each --texture over it; and
-    /// the list's dither options for the numbers it still provides.
-    fn texture_files(&self) -> Result<(BTreeMap<u8, PathBuf>, BTreeMap<u8, Mode>)> {
-        let list = match &self.textures {
-            Some(l) => io::read_texture_list(l)?,
-            None => Default::default(),
-        };
-        let mut files = list.files;
-        let mut modes: BTreeMap<u8, Mode> = BTreeMap::new();
-        for (n, (o, _)) in &list.options {
-            // The list's parser checked that they fit together.
-            if let Ok(m) = o.mode() {
-                modes.insert(*n, m);
-            }
-        }
-        for (n, p) in &self.texture {
-            files.insert(*n, p.clone());
-            modes.remove(n);
-        }
-        Ok((files, modes))
-    }
 }
 
 /// Runs `crazy-tools preview`.
@@ -162,16 +107,9 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
             "preview needs an output: -o PNG, --koala, --prg or --dump-rays",
         ));
     }
-    let (files, modes) = a.texture_files()?;
-    let scene_files = Scene::files(&a.map, a.key.as_deref(), a.symbols.as_deref());
-    let mut inputs: Vec<&std::path::Path> = scene_files.iter().map(PathBuf::as_path).collect();
-    inputs.extend(a.textures.as_deref());
-    inputs.extend(files.values().map(PathBuf::as_path));
-    let built: Vec<PathBuf> = files
-        .values()
-        .filter_map(|f| scene::built_bitmap(a.built.as_deref(), f))
-        .collect();
-    inputs.extend(built.iter().map(PathBuf::as_path));
+    let tex = a.scene.texture_files()?;
+    let inputs = a.scene.inputs(&tex);
+    let inputs: Vec<&std::path::Path> = inputs.iter().map(PathBuf::as_path).collect();
     let outputs: Vec<&std::path::Path> = [&a.output, &a.koala, &a.prg, &a.dump_rays]
         .into_iter()
         .flatten()
@@ -181,37 +119,16 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     let colours = a.colours.colours();
     let rgb = a.colours.rgb();
     let pose = a.pose();
-    let scene = Scene::load(&a.map, a.key.as_deref(), a.symbols.as_deref(), a.size)?;
-    scene.check_border()?;
+    let scene = a.scene.load()?;
     scene.check_pose(pose)?;
-    let cam = Camera {
-        g: a.g,
-        fov: a.fov,
-        max_steps: a.max_steps,
-        fan: a.raw_dir.zip(a.raw_cam).map(|(dir, step)| Fan { dir, step }),
-    };
-    let rays = preview::cast(&scene, pose, &cam, a.engine);
+    let cam = a
+        .camera
+        .camera(a.raw_dir.zip(a.raw_cam).map(|(dir, step)| Fan { dir, step }));
+    let rays = preview::cast(&scene, pose, &cam, a.camera.engine);
 
     // Load only what the visible walls need.
     let needed = preview::needed(&rays);
-    let settings = Settings {
-        pens: rgb,
-        ..Settings::default()
-    };
-    let textures = hint(
-        scene::load_textures(
-            &needed,
-            &files,
-            &modes,
-            a.built.as_deref(),
-            &scene.key_path,
-            &settings,
-        ),
-        |p| {
-            matches!(p, Problem::MissingTextures(_))
-                .then_some("--textures LIST or --texture N=PATH provides them")
-        },
-    )?;
+    let textures = a.scene.load_textures(&needed, &tex, &scene, rgb)?;
     let bitmap = preview::render(&rays, &textures);
 
     let mut out = Vec::new();
@@ -234,7 +151,7 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         pose.x,
         pose.y,
         pose.theta,
-        a.engine,
+        a.camera.engine,
         needed.len()
     ));
     Ok(())

@@ -26,6 +26,7 @@
 //! twice (the last one wins), values of 128 and more (their key entries are
 //! silently lost).
 
+pub mod picture;
 pub mod symbols;
 
 use crate::c64::prg::Prg;

@@ -13,7 +13,8 @@ pub mod csv;
 use crate::blaster::{TextureBank, draw_column};
 use crate::c64::bitmap::{ScreenBitmap, Texture};
 use crate::fixed::Fx;
-use crate::raycast::{Camera, Engine, Hit, Pose, cast_columns};
+use crate::map::{Key, Map};
+use crate::raycast::{Camera, Engine, Hit, Pose, Side, cast_columns};
 use crate::scene::Scene;
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -43,7 +44,13 @@ pub struct Ray {
 
 /// Casts the frame's 160 rays and picks each hit's texture.
 pub fn cast(scene: &Scene, pose: Pose, cam: &Camera, engine: Engine) -> Vec<Ray> {
-    cast_columns(&scene.map, pose, cam, engine)
+    cast_keyed(&scene.map, &scene.key, pose, cam, engine)
+}
+
+/// [`cast`] with `key` for the scene's key: a walk's frame, after
+/// `Animate()` has changed the key ([`crate::walk`]).
+pub fn cast_keyed(map: &Map, key: &Key, pose: Pose, cam: &Camera, engine: Engine) -> Vec<Ray> {
+    cast_columns(map, pose, cam, engine)
         .map(|c| Ray {
             column: c.column,
             dx: c.dx,
@@ -51,10 +58,22 @@ pub fn cast(scene: &Scene, pose: Pose, cam: &Camera, engine: Engine) -> Vec<Ray>
             steps: c.steps,
             wall: c.hit.map(|hit| Wall {
                 hit,
-                texture: scene.texture_of(hit.value, hit.side).unwrap_or(0),
+                texture: texture_of(key, hit.value, hit.side).unwrap_or(0),
             }),
         })
         .collect()
+}
+
+/// The texture number `key` gives a hit on `value`'s `side` (§4.2:
+/// `xmaptex` for an x side, `ymaptex` for a y side); `None` for a value the
+/// key has no entry for.
+#[inline]
+pub fn texture_of(key: &Key, value: u8, side: Side) -> Option<u8> {
+    let table = match side {
+        Side::X => &key.x,
+        Side::Y => &key.y,
+    };
+    table.get(value as usize).copied()
 }
 
 /// The texture numbers the visible walls need.

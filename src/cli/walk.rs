@@ -1,0 +1,280 @@
+//! `crazy-tools walk`.
+
+use super::args::{ColourArgs, position, theta};
+use super::scene_args::{CameraArgs, SceneArgs};
+use super::{Ctx, Result, usage};
+use clap::Args;
+use crazy_tools::error::Error;
+use crazy_tools::fixed::Fx;
+use crazy_tools::io;
+use crazy_tools::map::picture::{Picture, average_colour};
+use crazy_tools::raycast::Pose;
+use crazy_tools::scene::Scene;
+use crazy_tools::walk::encode;
+use crazy_tools::walk::{self, Animation, Look, Walk};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+const WALK_HELP: &str = "\
+Keys (--keys, --keys-file): F forward, B back, L turn left, R turn right,
+FL/FR/BL/BR both, W wait; each followed by a count of frames (default 1).
+One frame per input; frame k shows the pose after the first k inputs, as
+Crazy's main loop draws before it reads the joystick. A step is 1/8 square
+along the look direction, taken only into an empty square (the seed's
+rule: no sliding, never into a wall); a turn is one of 64 steps.
+
+Path (--path): one pose a line, X Y THETA (X, Y in squares, THETA 0..63).
+
+Examples:
+  crazy-tools walk --map out/arena1.map --textures maps/arena1.textures \\
+      --keys 'F20 L16 F40' -o walk.gif --minimap
+  crazy-tools walk ... --path tour.path --apng tour.png --frames-dir frames/
+  crazy-tools walk ... --keys-file maps/arena1.walk --animate 127=16,17,18/8 -o w.gif";
+
+/// Arguments of `crazy-tools walk`.
+#[derive(Debug, Args)]
+#[command(after_help = WALK_HELP)]
+#[command(group(clap::ArgGroup::new("script").required(true).args(["keys", "keys_file", "path"])))]
+pub struct WalkArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Joystick script, one frame per input: 'F12 L4 F30 R16 B3'
+    #[arg(long, value_name = "script")]
+    pub keys: Option<String>,
+    /// Joystick script from a file (# comments)
+    #[arg(long, value_name = "file")]
+    pub keys_file: Option<PathBuf>,
+    /// Poses from a file, one frame a line: X Y THETA
+    #[arg(long, value_name = "file", conflicts_with_all = ["pos", "theta"])]
+    pub path: Option<PathBuf>,
+    /// Start of a --keys walk, in squares X,Y [default: the seed's 2,3.94921875]
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = position)]
+    pub pos: Option<(f64, f64)>,
+    /// Start direction of a --keys walk, 0..63 [default: the seed's 16, north]
+    #[arg(long, value_name = "t", allow_negative_numbers = true, value_parser = theta)]
+    pub theta: Option<u8>,
+    /// Animate(): map VALUE cycles through textures, one step every N frames (repeatable; over the list's)
+    #[arg(long, value_name = "V=T1,T2,../N", value_parser = Animation::parse)]
+    pub animate: Vec<Animation>,
+    #[command(flatten)]
+    pub colours: ColourArgs,
+    #[command(flatten)]
+    pub camera: CameraArgs,
+    /// Write an animated GIF
+    #[arg(short, long, value_name = "file")]
+    pub output: Option<PathBuf>,
+    /// Write an animated PNG (APNG)
+    #[arg(long, value_name = "file")]
+    pub apng: Option<PathBuf>,
+    /// Write each frame as DIR/frame-NNNNN.png too
+    #[arg(long, value_name = "dir")]
+    pub frames_dir: Option<PathBuf>,
+    /// Write the walk's poses as a --path file
+    #[arg(long, value_name = "file")]
+    pub poses: Option<PathBuf>,
+    /// Draw the map from above beside each frame: pose, field of view, path so far
+    #[arg(long)]
+    pub minimap: bool,
+    /// Scale the frames by n in both directions
+    #[arg(long, value_name = "n", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
+    pub scale: u32,
+    /// Frames a second (25: about Crazy's rate on a SuperCPU)
+    #[arg(long, value_name = "n", default_value_t = walk::DEFAULT_FPS, value_parser = clap::value_parser!(u32).range(1..=100))]
+    pub fps: u32,
+}
+
+/// The name of frame `k`'s PNG in --frames-dir.
+pub fn frame_name(k: usize) -> String {
+    format!("frame-{k:05}.png")
+}
+
+/// The poses of the walk, checked against the scene.
+fn poses(a: &WalkArgs, scene: &Scene) -> Result<Vec<Pose>> {
+    if let Some(p) = &a.path {
+        let poses = walk::parse_path(p, &io::read_text(p)?)?;
+        for pp in &poses {
+            if let Err(e) = scene.check_pose(pp.pose) {
+                let why = e.input_problem().map(ToString::to_string).unwrap_or_default();
+                return Err(Error::input_at(
+                    p,
+                    format!("{}:1", pp.line),
+                    format!("{why} of {}", scene.map_path.display()),
+                )
+                .into());
+            }
+        }
+        return Ok(poses.into_iter().map(|pp| pp.pose).collect());
+    }
+    let inputs = match (&a.keys, &a.keys_file) {
+        (Some(k), _) => walk::parse_keys(Path::new("--keys"), k).map_err(|e| usage(e.to_string()))?,
+        (None, Some(f)) => walk::parse_keys(f, &io::read_text(f)?)?,
+        (None, None) => unreachable!("clap requires one of --keys, --keys-file, --path"),
+    };
+    let start = match a.pos {
+        Some((x, y)) => Pose {
+            x: Fx::from_f64(x),
+            y: Fx::from_f64(y),
+            theta: a.theta.unwrap_or(Pose::SEED_START.theta),
+        },
+        None => Pose {
+            theta: a.theta.unwrap_or(Pose::SEED_START.theta),
+            ..Pose::SEED_START
+        },
+    };
+    scene.check_pose(start)?;
+    Ok(walk::poses_of_inputs(&scene.map, start, &inputs))
+}
+
+/// The animations: the texture list's lines, each --animate over them (by
+/// value); every texture they name must have a file.
+fn animations(
+    a: &WalkArgs,
+    list: &crazy_tools::textures::TextureList,
+    files: &BTreeMap<u8, PathBuf>,
+) -> Result<Vec<Animation>> {
+    let mut by_value: BTreeMap<u8, (Animation, String)> = BTreeMap::new();
+    let list_path = a.scene.textures.clone().unwrap_or_default();
+    for (an, line) in &list.animations {
+        by_value.insert(an.value, (an.clone(), format!("{}:{line}", list_path.display())));
+    }
+    for an in &a.animate {
+        by_value.insert(an.value, (an.clone(), format!("--animate {an}")));
+    }
+    for (an, from) in by_value.values() {
+        if let Some(t) = an.textures.iter().find(|t| !files.contains_key(t)) {
+            let msg = format!("animation {an} names texture {t}, which no file provides");
+            return Err(if from.starts_with("--") {
+                usage(format!("{from}: {msg} (--textures LIST or --texture {t}=PATH)"))
+            } else {
+                Error::input(from, msg).into()
+            });
+        }
+    }
+    Ok(by_value.into_values().map(|(an, _)| an).collect())
+}
+
+/// Runs `crazy-tools walk`.
+pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
+    if a.output.is_none() && a.apng.is_none() && a.frames_dir.is_none() && a.poses.is_none() {
+        return Err(usage(
+            "walk needs an output: -o GIF, --apng, --frames-dir or --poses",
+        ));
+    }
+    let tex = a.scene.texture_files()?;
+    let mut inputs = a.scene.inputs(&tex);
+    inputs.extend(a.path.clone());
+    inputs.extend(a.keys_file.clone());
+    let scene = a.scene.load()?;
+    let poses = poses(&a, &scene)?;
+    let mut outputs: Vec<PathBuf> = [&a.output, &a.apng, &a.poses]
+        .into_iter()
+        .flatten()
+        .cloned()
+        .collect();
+    if let Some(d) = &a.frames_dir {
+        outputs.extend((0..poses.len()).map(|k| d.join(frame_name(k))));
+    }
+    {
+        let i: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+        let o: Vec<&Path> = outputs.iter().map(PathBuf::as_path).collect();
+        super::guard::check(&i, &o)?;
+    }
+    let anims = animations(&a, &tex.list, &tex.files)?;
+    let rgb = a.colours.rgb();
+    let w = Walk {
+        map: &scene.map,
+        key: &scene.key,
+        poses: &poses,
+        animations: &anims,
+        cam: a.camera.camera(None),
+        engine: a.camera.engine,
+    };
+    let mut needed = w.needed();
+    // The minimap colours every wall by its textures' average.
+    let mut map_textures = BTreeSet::new();
+    if a.minimap {
+        for v in scene.map.cells.iter().copied().filter(|&v| v != 0) {
+            map_textures.extend(scene.texture_of(v, crazy_tools::raycast::Side::X));
+            map_textures.extend(scene.texture_of(v, crazy_tools::raycast::Side::Y));
+        }
+        map_textures.retain(|t| tex.files.contains_key(t));
+        needed.extend(&map_textures);
+    }
+    needed.remove(&0);
+    let textures = a.scene.load_textures(&needed, &tex, &scene, rgb)?;
+    let scale = a.scale as usize;
+    let picture = a.minimap.then(|| {
+        let averages: BTreeMap<u8, [u8; 3]> = map_textures
+            .iter()
+            .filter_map(|&t| textures.get(t).map(|x| (t, average_colour(x, &rgb))))
+            .collect();
+        let square = (200 * scale / scene.map.size.h).max(1);
+        Picture::new(&scene.map, &scene.key, &averages, &rgb, square)
+    });
+    let look = Look {
+        pens: rgb,
+        scale,
+        minimap: picture.as_ref(),
+    };
+    let palette = look.palette();
+    let frame = |k: usize| look.frame(&w, &textures, k);
+
+    let bar = ctx.progress.then(|| {
+        let b = indicatif::ProgressBar::new(
+            poses.len() as u64 * u64::from(a.output.is_some())
+                + poses.len() as u64 * u64::from(a.apng.is_some()),
+        );
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames {elapsed}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let done = || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
+    fn fail(what: &Path) -> impl Fn(String) -> super::Failure + '_ {
+        move |e| Error::input(what, e).into()
+    }
+    let mut out: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    if let Some(p) = &a.output {
+        out.push((
+            p.clone(),
+            encode::gif(poses.len(), frame, &palette, a.fps, &done).map_err(fail(p))?,
+        ));
+    }
+    if let Some(p) = &a.apng {
+        out.push((
+            p.clone(),
+            encode::apng(poses.len(), frame, &palette, a.fps, &done).map_err(fail(p))?,
+        ));
+    }
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    if let Some(d) = &a.frames_dir {
+        use rayon::prelude::*;
+        let pngs: Vec<(PathBuf, Vec<u8>)> = (0..poses.len())
+            .into_par_iter()
+            .map(|k| (d.join(frame_name(k)), io::encode_png(&frame(k).to_rgb(&palette))))
+            .collect();
+        out.extend(pngs);
+    }
+    if let Some(p) = &a.poses {
+        out.push((p.clone(), walk::path_text(&poses).into_bytes()));
+    }
+    io::write_all(&out)?;
+    let last = poses[poses.len() - 1];
+    ctx.note(format_args!(
+        "{} frames at {} fps, {} textures; last pose ({}, {}) theta {}",
+        poses.len(),
+        a.fps,
+        needed.len(),
+        last.x,
+        last.y,
+        last.theta
+    ));
+    Ok(())
+}

@@ -1,0 +1,311 @@
+//! A walk's frames as an animation: GIF (the `gif` crate's LZW) or APNG
+//! (the `png` crate). The frames are palette indexes, so nothing is
+//! quantised: the four pens and the minimap's few colours are the palette.
+//!
+//! The GIF is made small the way `gifsicle -O2` does it, by hand since it
+//! is about these frames: each frame after the first is only the rectangle
+//! that changed, drawn over the one before (disposal "keep"), and inside it
+//! the pixels that did not change are transparent when that compresses
+//! better (both are tried). A frame that changes nothing is one
+//! transparent pixel, so the frame count stays one per pose.
+
+use rayon::prelude::*;
+use std::borrow::Cow;
+
+/// The palette index the GIF uses for "unchanged": right after the four
+/// pens, so a frame of the view alone codes in 3 bits.
+pub const TRANSPARENT: u8 = 4;
+
+/// A frame as palette indexes, row by row.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Canvas {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// `width * height` palette indexes.
+    pub pixels: Vec<u8>,
+}
+
+impl Canvas {
+    /// A canvas of `fill`.
+    pub fn new(width: usize, height: usize, fill: u8) -> Canvas {
+        Canvas {
+            width,
+            height,
+            pixels: vec![fill; width * height],
+        }
+    }
+
+    /// The colours of the indexes.
+    pub fn to_rgb(&self, palette: &[[u8; 3]]) -> image::RgbImage {
+        image::RgbImage::from_fn(self.width as u32, self.height as u32, |x, y| {
+            image::Rgb(palette[self.pixels[y as usize * self.width + x as usize] as usize])
+        })
+    }
+
+    /// Sets one pixel, if it is on the canvas.
+    pub fn put(&mut self, x: i64, y: i64, c: u8) {
+        if (0..self.width as i64).contains(&x) && (0..self.height as i64).contains(&y) {
+            self.pixels[y as usize * self.width + x as usize] = c;
+        }
+    }
+
+    /// Fills a rectangle (clipped).
+    pub fn fill(&mut self, x: usize, y: usize, w: usize, h: usize, c: u8) {
+        for yy in y..(y + h).min(self.height) {
+            let row = yy * self.width;
+            let end = (x + w).min(self.width);
+            if x < end {
+                self.pixels[row + x..row + end].fill(c);
+            }
+        }
+    }
+}
+
+/// The smallest rectangle `(left, top, width, height)` holding every pixel
+/// where `a` and `b` differ, or `None` when they are the same.
+fn changed(a: &Canvas, b: &Canvas) -> Option<(usize, usize, usize, usize)> {
+    let w = a.width;
+    let rows: Vec<usize> = (0..a.height)
+        .filter(|&y| a.pixels[y * w..(y + 1) * w] != b.pixels[y * w..(y + 1) * w])
+        .collect();
+    let (&top, &bottom) = (rows.first()?, rows.last()?);
+    let (mut left, mut right) = (w, 0);
+    for &y in &rows {
+        let (ra, rb) = (&a.pixels[y * w..(y + 1) * w], &b.pixels[y * w..(y + 1) * w]);
+        if let Some(l) = (0..w).find(|&x| ra[x] != rb[x]) {
+            left = left.min(l);
+        }
+        if let Some(r) = (0..w).rev().find(|&x| ra[x] != rb[x]) {
+            right = right.max(r);
+        }
+    }
+    Some((left, top, right + 1 - left, bottom + 1 - top))
+}
+
+fn gif_frame(prev: Option<&Canvas>, cur: &Canvas, delay: u16) -> gif::Frame<'static> {
+    let full = |buffer: Vec<u8>, (left, top, width, height), transparent| gif::Frame {
+        delay,
+        dispose: gif::DisposalMethod::Keep,
+        transparent,
+        left: left as u16,
+        top: top as u16,
+        width: width as u16,
+        height: height as u16,
+        buffer: Cow::Owned(buffer),
+        ..gif::Frame::default()
+    };
+    let Some(prev) = prev else {
+        let mut f = full(cur.pixels.clone(), (0, 0, cur.width, cur.height), None);
+        f.make_lzw_pre_encoded();
+        return f;
+    };
+    let Some(rect) = changed(prev, cur) else {
+        let mut f = full(vec![TRANSPARENT], (0, 0, 1, 1), Some(TRANSPARENT));
+        f.make_lzw_pre_encoded();
+        return f;
+    };
+    let (left, top, width, height) = rect;
+    let mut opaque = Vec::with_capacity(width * height);
+    let mut holes = Vec::with_capacity(width * height);
+    for y in top..top + height {
+        let r = y * cur.width + left..y * cur.width + left + width;
+        for (&c, &p) in cur.pixels[r.clone()].iter().zip(&prev.pixels[r]) {
+            opaque.push(c);
+            holes.push(if c == p { TRANSPARENT } else { c });
+        }
+    }
+    let mut a = full(opaque, rect, None);
+    let mut b = full(holes, rect, Some(TRANSPARENT));
+    a.make_lzw_pre_encoded();
+    b.make_lzw_pre_encoded();
+    if b.buffer.len() < a.buffer.len() { b } else { a }
+}
+
+/// The GIF's frame delay in hundredths of a second for `fps` (GIF has no
+/// finer unit: 25 fps is exactly 4).
+pub fn gif_delay(fps: u32) -> u16 {
+    ((100.0 / fps.max(1) as f64).round() as u16).max(1)
+}
+
+/// An endless-loop GIF of `count` frames made by `frame(k)` (all the same
+/// size), with `palette` (index [`TRANSPARENT`] is kept free for
+/// "unchanged"). Frames are made and compressed in parallel; `done` is
+/// called once a frame. The bytes are the same whatever the thread count.
+pub fn gif(
+    count: usize,
+    frame: impl Fn(usize) -> Canvas + Sync,
+    palette: &[[u8; 3]],
+    fps: u32,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<u8>, String> {
+    let first = frame(0);
+    let (w, h) = (first.width, first.height);
+    if w > u16::MAX as usize || h > u16::MAX as usize {
+        return Err(format!("a {w}x{h} frame is too large for a GIF (65535 at most)"));
+    }
+    let mut flat: Vec<u8> = palette.iter().flatten().copied().collect();
+    let entries = palette.len().max(TRANSPARENT as usize + 1).next_power_of_two();
+    if entries > 256 {
+        return Err(format!(
+            "{} colours are too many for a GIF (256 at most)",
+            palette.len()
+        ));
+    }
+    flat.resize(3 * entries, 0);
+    let mut out = Vec::new();
+    let err = |e: gif::EncodingError| e.to_string();
+    {
+        let mut enc = gif::Encoder::new(&mut out, w as u16, h as u16, &flat).map_err(err)?;
+        enc.set_repeat(gif::Repeat::Infinite).map_err(err)?;
+        let delay = gif_delay(fps);
+        // In chunks, so the frames in memory stay few whatever the count.
+        let chunk = 64;
+        for start in (0..count).step_by(chunk) {
+            let end = (start + chunk).min(count);
+            let frames: Vec<gif::Frame> = (start..end)
+                .into_par_iter()
+                .map(|k| {
+                    let cur = if k == 0 { first.clone() } else { frame(k) };
+                    let prev = (k > 0).then(|| frame(k - 1));
+                    let f = gif_frame(prev.as_ref(), &cur, delay);
+                    done();
+                    f
+                })
+                .collect();
+            for f in &frames {
+                enc.write_lzw_pre_encoded_frame(f).map_err(err)?;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// An endless-loop APNG of `count` frames made by `frame(k)`, full frames,
+/// 8-bit palette indexes.
+pub fn apng(
+    count: usize,
+    frame: impl Fn(usize) -> Canvas + Sync,
+    palette: &[[u8; 3]],
+    fps: u32,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<u8>, String> {
+    let first = frame(0);
+    let (w, h) = (first.width as u32, first.height as u32);
+    let mut out = Vec::new();
+    let err = |e: png::EncodingError| e.to_string();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Indexed);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_palette(palette.iter().flatten().copied().collect::<Vec<u8>>());
+        enc.set_compression(png::Compression::Fast);
+        enc.set_animated(count as u32, 0).map_err(err)?;
+        enc.set_frame_delay(1, fps.clamp(1, u16::MAX as u32) as u16)
+            .map_err(err)?;
+        let mut writer = enc.write_header().map_err(err)?;
+        let chunk = 64;
+        for start in (0..count).step_by(chunk) {
+            let end = (start + chunk).min(count);
+            let frames: Vec<Canvas> = (start..end)
+                .into_par_iter()
+                .map(|k| {
+                    let c = if k == 0 { first.clone() } else { frame(k) };
+                    done();
+                    c
+                })
+                .collect();
+            for c in &frames {
+                writer.write_image_data(&c.pixels).map_err(err)?;
+            }
+        }
+        writer.finish().map_err(err)?;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frames() -> Vec<Canvas> {
+        let mut v = Vec::new();
+        for k in 0..5usize {
+            let mut c = Canvas::new(40, 30, 0);
+            if k != 3 {
+                c.fill(k * 5, 10, 6, 4, 1 + (k % 3) as u8);
+            } else {
+                c = v.last().cloned().unwrap(); // unchanged
+            }
+            v.push(c);
+        }
+        v
+    }
+
+    const PALETTE: [[u8; 3]; 5] = [
+        [0, 0, 0],
+        [192, 49, 29],
+        [0, 0, 150],
+        [187, 187, 187],
+        [255, 0, 255],
+    ];
+
+    #[test]
+    fn the_gif_decodes_to_every_frame() {
+        let v = frames();
+        let bytes = gif(v.len(), |k| v[k].clone(), &PALETTE, 25, &|| ()).unwrap();
+        let mut opts = gif::DecodeOptions::new();
+        opts.set_color_output(gif::ColorOutput::RGBA);
+        let mut dec = opts.read_info(&bytes[..]).unwrap();
+        let (w, h) = (dec.width() as usize, dec.height() as usize);
+        let mut screen = vec![0u8; w * h * 4];
+        let mut n = 0;
+        while let Some(f) = dec.read_next_frame().unwrap() {
+            assert_eq!(f.delay, 4);
+            for y in 0..f.height as usize {
+                for x in 0..f.width as usize {
+                    let s = &f.buffer[(y * f.width as usize + x) * 4..][..4];
+                    if s[3] != 0 {
+                        let d = ((f.top as usize + y) * w + f.left as usize + x) * 4;
+                        screen[d..d + 4].copy_from_slice(s);
+                    }
+                }
+            }
+            let want = v[n].to_rgb(&PALETTE);
+            for (i, p) in want.pixels().enumerate() {
+                assert_eq!(&screen[i * 4..i * 4 + 3], &p.0, "frame {n} pixel {i}");
+            }
+            n += 1;
+        }
+        assert_eq!(n, v.len());
+    }
+
+    #[test]
+    fn the_apng_has_every_frame() {
+        let v = frames();
+        let bytes = apng(v.len(), |k| v[k].clone(), &PALETTE, 25, &|| ()).unwrap();
+        let dec = png::Decoder::new(std::io::Cursor::new(bytes));
+        let mut r = dec.read_info().unwrap();
+        assert_eq!(r.info().animation_control().unwrap().num_frames, 5);
+        let mut buf = vec![0; r.output_buffer_size().unwrap()];
+        for c in &v {
+            let info = r.next_frame(&mut buf).unwrap();
+            assert_eq!(&buf[..info.buffer_size()], &c.pixels[..]);
+        }
+    }
+
+    #[test]
+    fn delays_and_rectangles() {
+        assert_eq!(
+            (gif_delay(25), gif_delay(50), gif_delay(30), gif_delay(1000)),
+            (4, 2, 3, 1)
+        );
+        let a = Canvas::new(10, 10, 0);
+        let mut b = a.clone();
+        assert_eq!(changed(&a, &b), None);
+        b.put(3, 4, 1);
+        b.put(7, 2, 1);
+        assert_eq!(changed(&a, &b), Some((3, 2, 5, 3)));
+    }
+}

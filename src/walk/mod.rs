@@ -1,0 +1,618 @@
+//! The rest of the seed's main loop (CRAZY write-up §5.3.3): `ReadJoy` and
+//! `Animate`, and the frames a walk shows. Only what a scene needs is
+//! modelled: the pose, the joystick and the key; not the SuperCPU.
+//!
+//! The loop is, in its entirety:
+//!
+//! ```text
+//! repeat
+//!   Animate()                           ; cycle key entries ([`Animation`])
+//!   DrawCamera(theta, xpos, ypos, ...)  ; the frame ([`crate::preview`])
+//!   dirx, diry = 64*cos, 64*sin(theta)  ; the look direction
+//!   ReadJoy()                           ; turn, trial step ([`read_joy`])
+//! forever
+//! ```
+//!
+//! So frame k shows the pose after inputs 0..k-1: the first frame is the
+//! start, and the last input is read but not drawn.
+//!
+//! Choices where the seed is silent:
+//! - **Step size.** `ReadJoy` steps along `dirx, diry` (`64·cos θ`, `64·sin
+//!   θ`, which the engine holds as 64.0 in 8.8); the seed does not say how
+//!   far. [`STEP_SHIFT`] = 9 makes it `dir >> 9`, an eighth of a square
+//!   (32/256): a shift, as a 6502 routine would do it. At 25 frames a
+//!   second that is about 3 squares a second, a brisk walk past a wall
+//!   that is about as tall as it is wide; a quarter square (`dir >> 8`)
+//!   jumps 10 to 15 texture columns a frame on a wall two squares away,
+//!   too far to follow.
+//! - **Order.** The step goes along the direction the loop set *before*
+//!   `ReadJoy` (the old theta), then the turn: the seed sets `dirx, diry`
+//!   before `jsr ReadJoy`.
+//! - **Collision.** The step is taken only if the square the new position
+//!   is in is empty (value 0), as the seed says: there is no sliding along
+//!   a wall, and the position never enters a wall.
+
+pub mod encode;
+
+use crate::c64::bitmap::ScreenBitmap;
+use crate::c64::palette::Rgb;
+use crate::c64::{SCREEN_H, SCREEN_W};
+use crate::error::{Error, Result};
+use crate::fixed::{Fx, cos, sin};
+use crate::map::picture::Picture;
+use crate::map::{KEY_ENTRIES, Key, Map};
+use crate::preview::{self, Ray, Textures};
+use crate::raycast::{Camera, Engine, Pose};
+use crate::textures::{MAX_TEXTURE, MIN_TEXTURE};
+use encode::Canvas;
+use rayon::prelude::*;
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// `ReadJoy`'s step is `dir >> STEP_SHIFT` with `|dir|` = 64.0 (16384
+/// raw): an eighth of a square (see the module docs for why).
+pub const STEP_SHIFT: u32 = 9;
+
+/// The most frames one walk may have (a `--keys` count, or path lines): a
+/// bound on the work a script can ask for (40 minutes at 25 frames a
+/// second).
+pub const MAX_FRAMES: usize = 60_000;
+
+/// Frames a second the GIF plays at by default: about Crazy's rate on a
+/// SuperCPU (README, "Walkthroughs", for the estimate).
+pub const DEFAULT_FPS: u32 = 25;
+
+/// One frame's joystick, as `ReadJoy` reads it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Input {
+    /// +1 forward, -1 backward, 0 neither.
+    pub move_by: i8,
+    /// +1 left (theta up: 0 east, 16 north), -1 right, 0 neither.
+    pub turn: i8,
+}
+
+/// `ReadJoy`: from `pose`, a trial step along the look direction (forward
+/// or back) taken only if it lands in an empty square of `map`, then the
+/// turn (theta ± 1, modulo 64).
+pub fn read_joy(map: &Map, pose: Pose, input: Input) -> Pose {
+    let mut p = pose;
+    if input.move_by != 0 {
+        let s = i32::from(input.move_by);
+        let nx = p.x.raw() + s * (cos(p.theta).raw() >> STEP_SHIFT);
+        let ny = p.y.raw() + s * (sin(p.theta).raw() >> STEP_SHIFT);
+        if is_free(map, nx, ny) {
+            p.x = Fx(nx);
+            p.y = Fx(ny);
+        }
+    }
+    p.theta = (i32::from(p.theta) + i32::from(input.turn)).rem_euclid(64) as u8;
+    p
+}
+
+/// The square holding 8.8 position (x, y) is on the map and empty.
+pub fn is_free(map: &Map, x: i32, y: i32) -> bool {
+    x >= 0
+        && y >= 0
+        && ((x >> 8) as usize) < map.size.w
+        && ((y >> 8) as usize) < map.size.h
+        && map.at((x >> 8) as usize, (y >> 8) as usize) == 0
+}
+
+/// The poses a joystick script plays: the start, then one more per input
+/// but the last (see the module docs): as many poses as inputs.
+pub fn poses_of_inputs(map: &Map, start: Pose, inputs: &[Input]) -> Vec<Pose> {
+    let mut out = Vec::with_capacity(inputs.len());
+    let mut p = start;
+    for &i in inputs {
+        out.push(p);
+        p = read_joy(map, p, i);
+    }
+    out
+}
+
+/// Parses a joystick script: words of the letters `F` (forward), `B`
+/// (back), `L` (turn left), `R` (turn right) or `W` (wait: no input), one
+/// of F/B with one of L/R for a diagonal (`FL`), then an optional count of
+/// frames: `F12 L4 FR3 W`. `#` starts a comment. Errors name `path` and the
+/// word's `line:col`.
+pub fn parse_keys(path: &Path, text: &str) -> Result<Vec<Input>> {
+    let mut out = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("");
+        let mut col = 0;
+        for word in line.split_inclusive(char::is_whitespace) {
+            let start = col;
+            col += word.len();
+            let word = word.trim_end();
+            if word.is_empty() {
+                continue;
+            }
+            let at = format!("{}:{}", i + 1, start + 1);
+            let (input, count) = parse_key_word(word).map_err(|e| Error::input_at(path, &at, e))?;
+            if out.len() + count > MAX_FRAMES {
+                return Err(Error::input_at(
+                    path,
+                    &at,
+                    format!("the walk is longer than {MAX_FRAMES} frames"),
+                ));
+            }
+            out.extend(std::iter::repeat_n(input, count));
+        }
+    }
+    if out.is_empty() {
+        return Err(Error::input(
+            path,
+            "the script has no input (expected words like F12 L4)",
+        ));
+    }
+    Ok(out)
+}
+
+fn parse_key_word(word: &str) -> std::result::Result<(Input, usize), String> {
+    let digits = word.find(|c: char| c.is_ascii_digit()).unwrap_or(word.len());
+    let (letters, count) = word.split_at(digits);
+    let mut input = Input::default();
+    let mut wait = false;
+    for c in letters.chars() {
+        let (slot, v) = match c.to_ascii_uppercase() {
+            'F' => (&mut input.move_by, 1),
+            'B' => (&mut input.move_by, -1),
+            'L' => (&mut input.turn, 1),
+            'R' => (&mut input.turn, -1),
+            'W' => {
+                wait = true;
+                continue;
+            }
+            _ => {
+                return Err(format!(
+                    "'{word}': unknown key '{c}' (F forward, B back, L left, R right, W wait, then a count)"
+                ));
+            }
+        };
+        if *slot != 0 {
+            return Err(format!("'{word}': two keys on the same axis at once"));
+        }
+        *slot = v;
+    }
+    if letters.is_empty() {
+        return Err(format!("'{word}': a count needs a key before it (F12)"));
+    }
+    if wait && input != Input::default() {
+        return Err(format!("'{word}': W (wait) with another key"));
+    }
+    let count = if count.is_empty() {
+        1
+    } else {
+        match count.parse::<usize>() {
+            Ok(n) if (1..=MAX_FRAMES).contains(&n) => n,
+            _ => {
+                return Err(format!(
+                    "'{word}': the count is not a whole number 1..{MAX_FRAMES}"
+                ));
+            }
+        }
+    };
+    Ok((input, count))
+}
+
+/// One pose of a path file and the line it is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PathPose {
+    /// The pose.
+    pub pose: Pose,
+    /// Its line (1-based).
+    pub line: usize,
+}
+
+/// Parses a path file: one pose a line, `X Y THETA` (X, Y in squares as
+/// `preview --pos` reads them, THETA 0..63), `#` comments, blank lines
+/// ignored. Whether a pose is inside a wall is the scene's to check
+/// ([`crate::scene::Scene::check_pose`]).
+pub fn parse_path(path: &Path, text: &str) -> Result<Vec<PathPose>> {
+    let mut out = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("");
+        if line.trim().is_empty() {
+            continue;
+        }
+        let mut fields = Vec::new();
+        let mut col = 0;
+        for w in line.split_inclusive(char::is_whitespace) {
+            let start = col;
+            col += w.len();
+            if !w.trim().is_empty() {
+                fields.push((start + 1, w.trim()));
+            }
+        }
+        let at = |c: usize| format!("{}:{c}", i + 1);
+        if fields.len() != 3 {
+            return Err(Error::input_at(
+                path,
+                at(fields.first().map_or(1, |f| f.0)),
+                format!(
+                    "expected X Y THETA, found {} field{}",
+                    fields.len(),
+                    if fields.len() == 1 { "" } else { "s" }
+                ),
+            ));
+        }
+        let number = |(c, s): (usize, &str)| -> Result<f64> {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && (0.0..256.0).contains(v))
+                .ok_or_else(|| {
+                    Error::input_at(path, at(c), format!("'{s}' is not a position 0..256 in squares"))
+                })
+        };
+        let (x, y) = (number(fields[0])?, number(fields[1])?);
+        let (tc, ts) = fields[2];
+        let theta = ts.parse::<u8>().ok().filter(|&t| t < 64).ok_or_else(|| {
+            Error::input_at(path, at(tc), format!("theta '{ts}' is not a whole number 0..63"))
+        })?;
+        if out.len() == MAX_FRAMES {
+            return Err(Error::input_at(
+                path,
+                at(1),
+                format!("the path is longer than {MAX_FRAMES} frames"),
+            ));
+        }
+        out.push(PathPose {
+            pose: Pose {
+                x: Fx::from_f64(x),
+                y: Fx::from_f64(y),
+                theta,
+            },
+            line: i + 1,
+        });
+    }
+    if out.is_empty() {
+        return Err(Error::input(
+            path,
+            "the path has no pose (expected lines of X Y THETA)",
+        ));
+    }
+    Ok(out)
+}
+
+/// Poses as a path file reads them back: `X Y THETA` a line, X and Y exact.
+pub fn path_text(poses: &[Pose]) -> String {
+    let mut s = String::from("# X Y THETA: one frame a line (crazy-tools walk --path)\n");
+    for p in poses {
+        s.push_str(&format!("{} {} {}\n", p.x, p.y, p.theta));
+    }
+    s
+}
+
+/// `Animate()`: a map value whose key entries (x and y side alike) step
+/// through a cycle of textures, one step every `every` frames. The seed
+/// reserves value 127 ("animated texture", appendix A.3).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Animation {
+    /// The map value, 1..127.
+    pub value: u8,
+    /// The textures of the cycle, in order.
+    pub textures: Vec<u8>,
+    /// Frames each texture is shown.
+    pub every: u32,
+}
+
+impl Animation {
+    /// Parses `VALUE=T1,T2,...[/EVERY]` (EVERY defaults to 1), e.g.
+    /// `127=48,49,50,51/4`.
+    pub fn parse(s: &str) -> std::result::Result<Animation, String> {
+        let (value, rest) = s
+            .split_once('=')
+            .ok_or_else(|| format!("'{s}' is not VALUE=T1,T2,.../EVERY"))?;
+        let value = value
+            .trim()
+            .parse::<u8>()
+            .ok()
+            .filter(|v| (1..KEY_ENTRIES as u8).contains(v))
+            .ok_or_else(|| format!("map value '{}' is not 1..127", value.trim()))?;
+        let (list, every) = match rest.split_once('/') {
+            Some((l, e)) => {
+                let e = e
+                    .trim()
+                    .parse::<u32>()
+                    .ok()
+                    .filter(|e| (1..=10_000).contains(e))
+                    .ok_or_else(|| format!("frames per step '{}' is not 1..10000", e.trim()))?;
+                (l, e)
+            }
+            None => (rest, 1),
+        };
+        let mut textures = Vec::new();
+        for t in list.split(',') {
+            let n = t
+                .trim()
+                .parse::<u8>()
+                .ok()
+                .filter(|n| (MIN_TEXTURE..=MAX_TEXTURE).contains(n))
+                .ok_or_else(|| {
+                    format!(
+                        "texture '{}' is not a number {MIN_TEXTURE}..{MAX_TEXTURE}",
+                        t.trim()
+                    )
+                })?;
+            textures.push(n);
+        }
+        Ok(Animation {
+            value,
+            textures,
+            every,
+        })
+    }
+
+    /// The texture shown at `frame`: step `frame / every` of the cycle.
+    pub fn texture_at(&self, frame: usize) -> u8 {
+        self.textures[(frame / self.every as usize) % self.textures.len()]
+    }
+}
+
+impl std::fmt::Display for Animation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let t: Vec<String> = self.textures.iter().map(u8::to_string).collect();
+        write!(f, "{}={}/{}", self.value, t.join(","), self.every)
+    }
+}
+
+/// `Animate()` for `frame`: the key with each animation's entries (x and y
+/// side) set to the texture that frame shows.
+pub fn animate(key: &Key, animations: &[Animation], frame: usize) -> Key {
+    let mut k = key.clone();
+    for a in animations {
+        let t = a.texture_at(frame);
+        k.x[a.value as usize] = t;
+        k.y[a.value as usize] = t;
+    }
+    k
+}
+
+/// A walk: the scene, the poses (one a frame) and the animations, cast by
+/// one engine. Every frame goes through the same engine and blaster as
+/// `preview`.
+#[derive(Debug, Clone, Copy)]
+pub struct Walk<'a> {
+    /// The map.
+    pub map: &'a Map,
+    /// The key as loaded (`Animate()` changes a copy each frame).
+    pub key: &'a Key,
+    /// One pose a frame.
+    pub poses: &'a [Pose],
+    /// The animated map values.
+    pub animations: &'a [Animation],
+    /// The camera.
+    pub cam: Camera,
+    /// The engine.
+    pub engine: Engine,
+}
+
+impl Walk<'_> {
+    /// The key frame `k` is drawn with.
+    pub fn key_at(&self, k: usize) -> Key {
+        animate(self.key, self.animations, k)
+    }
+
+    /// Frame `k`'s rays, each hit with the texture the frame's key gives it.
+    pub fn rays(&self, k: usize) -> Vec<Ray> {
+        preview::cast_keyed(self.map, &self.key_at(k), self.poses[k], &self.cam, self.engine)
+    }
+
+    /// The textures some frame shows.
+    pub fn needed(&self) -> BTreeSet<u8> {
+        (0..self.poses.len())
+            .into_par_iter()
+            .map(|k| preview::needed(&self.rays(k)))
+            .reduce(BTreeSet::new, |mut a, b| {
+                a.extend(b);
+                a
+            })
+    }
+
+    /// Frame `k` as the blaster writes it.
+    pub fn bitmap(&self, k: usize, textures: &Textures) -> ScreenBitmap {
+        preview::render(&self.rays(k), textures)
+    }
+}
+
+/// How a walk's frames look: the C64's 320x200 screen (2x-wide pixels) in
+/// the four pens, scaled, with the map from above beside it.
+#[derive(Debug, Clone, Copy)]
+pub struct Look<'a> {
+    /// The pens' colours.
+    pub pens: [Rgb; 4],
+    /// Pixels per C64 pixel row.
+    pub scale: usize,
+    /// The map from above, drawn to the right of the screen with the
+    /// pose, the field of view and the path so far.
+    pub minimap: Option<&'a Picture>,
+}
+
+impl Look<'_> {
+    /// The screen's width and height in pixels.
+    fn screen(&self) -> (usize, usize) {
+        (2 * SCREEN_W * self.scale, SCREEN_H * self.scale)
+    }
+
+    /// A frame's width and height.
+    pub fn size(&self) -> (usize, usize) {
+        let (w, h) = self.screen();
+        match self.minimap {
+            Some(m) => (w + m.canvas.width, h.max(m.canvas.height)),
+            None => (w, h),
+        }
+    }
+
+    /// The palette a frame's indexes mean: the pens, then the minimap's.
+    pub fn palette(&self) -> Vec<Rgb> {
+        match self.minimap {
+            Some(m) => m.palette.clone(),
+            None => {
+                let mut p = self.pens.to_vec();
+                p.push([255, 0, 255]); // the GIF's "unchanged"
+                p
+            }
+        }
+    }
+
+    /// Frame `k` of `walk`.
+    pub fn frame(&self, walk: &Walk, textures: &Textures, k: usize) -> Canvas {
+        let (w, h) = self.size();
+        let mut c = Canvas::new(w, h, 0);
+        let bitmap = walk.bitmap(k, textures);
+        let s = self.scale;
+        for y in 0..SCREEN_H {
+            let row = y * s * w;
+            for x in 0..SCREEN_W {
+                let pen = bitmap.pen(x, y);
+                c.pixels[row + 2 * s * x..row + 2 * s * (x + 1)].fill(pen);
+            }
+            for r in 1..s {
+                c.pixels.copy_within(row..row + self.screen().0, row + r * w);
+            }
+        }
+        if let Some(m) = self.minimap {
+            let ox = self.screen().0;
+            for y in 0..m.canvas.height {
+                let src = &m.canvas.pixels[y * m.canvas.width..(y + 1) * m.canvas.width];
+                c.pixels[y * w + ox..y * w + ox + src.len()].copy_from_slice(src);
+            }
+            m.mark(
+                &mut c,
+                (ox, 0),
+                walk.map,
+                walk.poses[k],
+                &walk.cam,
+                &walk.poses[..k],
+            );
+        }
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::MapSize;
+
+    /// 8x8, walls on the ring and at (4, 3).
+    fn room() -> Map {
+        let size = MapSize { w: 8, h: 8 };
+        let cells = (0..64)
+            .map(|i: usize| u8::from(i % 8 == 0 || i % 8 == 7 || !(8..56).contains(&i) || i == 3 * 8 + 4))
+            .collect();
+        Map { size, cells }
+    }
+
+    fn pose(x: f64, y: f64, theta: u8) -> Pose {
+        Pose {
+            x: Fx::from_f64(x),
+            y: Fx::from_f64(y),
+            theta,
+        }
+    }
+
+    #[test]
+    fn a_step_is_an_eighth_of_a_square_along_the_old_theta() {
+        let m = room();
+        let p = read_joy(&m, pose(2.5, 2.5, 0), Input { move_by: 1, turn: 1 });
+        assert_eq!((p.x, p.y, p.theta), (Fx::from_f64(2.625), Fx::from_f64(2.5), 1));
+        let p = read_joy(
+            &m,
+            pose(2.5, 2.5, 16),
+            Input {
+                move_by: -1,
+                turn: -1,
+            },
+        );
+        assert_eq!((p.x, p.y, p.theta), (Fx::from_f64(2.5), Fx::from_f64(2.375), 15));
+        assert_eq!(
+            read_joy(&m, pose(2.5, 2.5, 0), Input { move_by: 0, turn: -1 }).theta,
+            63
+        );
+    }
+
+    #[test]
+    fn walking_into_a_wall_stops_before_it_and_turning_64_times_comes_back() {
+        let m = room();
+        let inputs = parse_keys(Path::new("k"), "F40 L64 F3").unwrap();
+        let poses = poses_of_inputs(&m, pose(1.5, 3.5, 0), &inputs);
+        assert_eq!(poses.len(), 107);
+        assert!(poses.iter().all(|p| is_free(&m, p.x.raw(), p.y.raw())));
+        // Stopped in front of the wall at x = 4, within one step of it.
+        let x = poses[39].x.raw();
+        assert!((4 * 256 - 32..4 * 256).contains(&x), "{x}");
+        assert_eq!(poses[40 + 64].theta, 0);
+        assert_eq!(poses[40 + 63].theta, 63);
+    }
+
+    #[test]
+    fn key_scripts_and_their_errors() {
+        let p = Path::new("walk.keys");
+        let k = parse_keys(p, "F2 l # comment\n FR w3\n").unwrap();
+        let f = Input { move_by: 1, turn: 0 };
+        let l = Input { move_by: 0, turn: 1 };
+        let fr = Input { move_by: 1, turn: -1 };
+        let w = Input::default();
+        assert_eq!(k, vec![f, f, l, fr, w, w, w]);
+        for (text, needle) in [
+            ("F2 X3", "walk.keys:1:4: 'X3': unknown key 'X'"),
+            ("F2\n  FB", "walk.keys:2:3: 'FB': two keys on the same axis"),
+            ("F0", "1:1: 'F0': the count is not a whole number"),
+            ("12", "1:1: '12': a count needs a key"),
+            ("WF", "W (wait) with another key"),
+            ("# nothing\n", "walk.keys: the script has no input"),
+            ("F60000 F", "1:8: the walk is longer than 60000 frames"),
+        ] {
+            let e = parse_keys(p, text).unwrap_err().to_string();
+            assert!(e.contains(needle), "{e}");
+        }
+    }
+
+    #[test]
+    fn path_files_and_their_errors() {
+        let p = Path::new("walk.path");
+        let v = parse_path(p, "# X Y THETA\n2 3.94921875 16\n\n 20.5 16.5 0 # hall\n").unwrap();
+        assert_eq!(v[0].pose, Pose::SEED_START);
+        assert_eq!((v[1].pose, v[1].line), (pose(20.5, 16.5, 0), 4));
+        let back = parse_path(p, &path_text(&[v[0].pose, v[1].pose])).unwrap();
+        assert_eq!((back[0].pose, back[1].pose), (v[0].pose, v[1].pose));
+        for (text, needle) in [
+            ("1 2\n", "walk.path:1:1: expected X Y THETA, found 2 fields"),
+            ("1 2 64\n", "1:5: theta '64' is not a whole number 0..63"),
+            ("1 2 -1\n", "1:5: theta '-1'"),
+            ("1 nan 3\n", "1:3: 'nan' is not a position"),
+            ("\n", "walk.path: the path has no pose"),
+        ] {
+            let e = parse_path(p, text).unwrap_err().to_string();
+            assert!(e.contains(needle), "{e}");
+        }
+    }
+
+    #[test]
+    fn animations_cycle_every_n_frames() {
+        let a = Animation::parse("127=48,49,50,51/4").unwrap();
+        assert_eq!((a.value, a.every), (127, 4));
+        let shown: Vec<u8> = (0..18).map(|f| a.texture_at(f)).collect();
+        assert_eq!(
+            shown,
+            [
+                48, 48, 48, 48, 49, 49, 49, 49, 50, 50, 50, 50, 51, 51, 51, 51, 48, 48
+            ]
+        );
+        assert_eq!(Animation::parse("5=7").unwrap().every, 1);
+        assert_eq!(a.to_string(), "127=48,49,50,51/4");
+        let k = animate(&Key::default(), &[a], 9);
+        assert_eq!((k.x[127], k.y[127], k.x[126]), (50, 50, 0));
+        for (s, needle) in [
+            ("127", "not VALUE=T1"),
+            ("0=1", "map value '0' is not 1..127"),
+            ("128=1", "map value '128'"),
+            ("127=1,0", "texture '0' is not a number 1..236"),
+            ("127=1/0", "frames per step '0'"),
+        ] {
+            let e = Animation::parse(s).unwrap_err();
+            assert!(e.contains(needle), "{e}");
+        }
+    }
+}
