@@ -1,16 +1,24 @@
 //! `crazy-tools mapmake`.
 
+use super::args::{ColourArgs, position, theta};
 use super::{Ctx, Result, hint, usage};
 use clap::Args;
+use crazy_tools::dither::Settings;
 use crazy_tools::error::Problem;
+use crazy_tools::fixed::Fx;
+use crazy_tools::map::picture::{Picture, average_colour};
 use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
-use crazy_tools::{Error, io};
+use crazy_tools::raycast::{Camera, Pose};
+use crazy_tools::{Error, io, scene};
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 
 const MAPMAKE_HELP: &str = "\
 Examples:
   crazy-tools mapmake maps/arena1.txt --symbols maps/arena1.sym -o out/arena1.map
   crazy-tools mapmake --decompile out/arena1.map -o arena1.txt   (writes arena1.sym too)
+  crazy-tools mapmake maps/arena1.txt --symbols maps/arena1.sym \\
+      --textures maps/arena1.textures --png arena1-map.png   (the map from above)
 Makefile:
   out/arena1.map: maps/arena1.txt maps/arena1.sym
   \tcrazy-tools mapmake $< --symbols maps/arena1.sym -o $@";
@@ -26,8 +34,8 @@ pub struct MapmakeArgs {
     #[arg(short, long, value_name = "file")]
     pub symbols: Option<PathBuf>,
     /// Output .map file (with --decompile: the text map)
-    #[arg(short, long, value_name = "file")]
-    pub output: PathBuf,
+    #[arg(short, long, value_name = "file", required_unless_present = "png")]
+    pub output: Option<PathBuf>,
     /// Key file to write (with --decompile: to read) [default: <map>.key]
     #[arg(short, long, value_name = "file")]
     pub key: Option<PathBuf>,
@@ -44,8 +52,25 @@ pub struct MapmakeArgs {
     #[arg(long)]
     pub deny_warnings: bool,
     /// Turn a .map and .key back into a text map and symbol table
-    #[arg(long)]
+    #[arg(long, conflicts_with = "png")]
     pub decompile: bool,
+    /// Draw the map from above as a PNG: squares in their textures' average colour (needs --textures)
+    #[arg(long, value_name = "file", requires = "textures")]
+    pub png: Option<PathBuf>,
+    /// Pixels per square in --png
+    #[arg(long, value_name = "n", default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=64), requires = "png")]
+    pub square: u32,
+    /// The player marked in --png, in squares X,Y [default: the seed's 2,3.94921875]
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = position, requires = "png")]
+    pub pos: Option<(f64, f64)>,
+    /// The look direction marked in --png, 0..63 [default: 16]
+    #[arg(long, value_name = "t", default_value_t = 16, allow_negative_numbers = true, value_parser = theta, requires = "png")]
+    pub theta: u8,
+    /// Folder of the pipeline's .bitmaps for --png: a listed PNG is read from DIR/<stem>.bitmap when there
+    #[arg(long, value_name = "dir", requires = "png")]
+    pub built: Option<PathBuf>,
+    #[command(flatten)]
+    pub colours: ColourArgs,
 }
 
 /// Runs `crazy-tools mapmake`.
@@ -57,10 +82,18 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         .symbols
         .clone()
         .ok_or_else(|| usage("mapmake needs --symbols FILE (the symbol table)"))?;
-    let key_path = a.key.clone().unwrap_or_else(|| a.output.with_extension("key"));
+    let key_path = a
+        .key
+        .clone()
+        .or_else(|| a.output.as_ref().map(|o| o.with_extension("key")));
     let mut inputs = vec![a.input.as_path(), symbols_path.as_path()];
     inputs.extend(a.textures.as_deref());
-    super::guard::check(&inputs, &[&a.output, &key_path])?;
+    let outputs: Vec<&std::path::Path> = [&a.output, &key_path, &a.png]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    super::guard::check(&inputs, &outputs)?;
     let table = SymbolTable::parse(&symbols_path, &io::read_text(&symbols_path)?)?;
     let text = io::read_text(&a.input)?;
     let opt = CompileOptions {
@@ -108,33 +141,82 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     for w in &warnings {
         eprintln!("crazy-tools: warning: {w}");
     }
-    io::write_all(&[
-        (a.output.clone(), c.map.to_prg().to_bytes()),
-        (key_path.clone(), c.key.to_prg().to_bytes()),
-    ])?;
+    let mut out = Vec::new();
+    if let Some(o) = &a.output {
+        out.push((o.clone(), c.map.to_prg().to_bytes()));
+    }
+    if let Some(k) = &key_path
+        && a.output.is_some()
+    {
+        out.push((k.clone(), c.key.to_prg().to_bytes()));
+    }
+    if let Some(p) = &a.png {
+        out.push((p.clone(), map_picture(&a, &c.map, &c.key, &symbols_path)?));
+    }
+    io::write_all(&out)?;
     ctx.note(format_args!(
-        "{} -> {} and {} ({}x{})",
+        "{} -> {} ({}x{})",
         a.input.display(),
-        a.output.display(),
-        key_path.display(),
+        out.iter().map(|(p, _)| p.display().to_string()).collect::<Vec<_>>().join(", "),
         a.size.w,
         a.size.h
     ));
     Ok(())
 }
 
+/// `--png`: the map from above, each wall square in its textures' average
+/// colour, the player at --pos/--theta.
+fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::Path) -> Result<Vec<u8>> {
+    let list_path = a.textures.as_ref().expect("clap requires --textures with --png");
+    let list = io::read_texture_list(list_path)?;
+    let modes = list
+        .options
+        .iter()
+        .filter_map(|(n, (o, _))| o.mode().ok().map(|m| (*n, m)))
+        .collect();
+    let mut needed = BTreeSet::new();
+    for v in map.cells.iter().copied().filter(|&v| v != 0) {
+        needed.insert(key.x[v as usize]);
+        needed.insert(key.y[v as usize]);
+    }
+    needed.retain(|t| *t != 0 && list.files.contains_key(t));
+    let pens = a.colours.rgb();
+    let settings = Settings {
+        pens,
+        ..Settings::default()
+    };
+    let textures = scene::load_textures(&needed, &list.files, &modes, a.built.as_deref(), symbols_path, &settings)?;
+    let averages: BTreeMap<u8, [u8; 3]> = needed
+        .iter()
+        .filter_map(|&t| textures.get(t).map(|x| (t, average_colour(x, &pens))))
+        .collect();
+    let pic = Picture::new(map, key, &averages, &pens, a.square as usize);
+    let pose = match a.pos {
+        Some((x, y)) => Pose {
+            x: Fx::from_f64(x),
+            y: Fx::from_f64(y),
+            theta: a.theta,
+        },
+        None => Pose {
+            theta: a.theta,
+            ..Pose::SEED_START
+        },
+    };
+    let mut canvas = pic.canvas.clone();
+    pic.mark(&mut canvas, (0, 0), map, pose, &Camera::default(), &[]);
+    Ok(io::encode_png(&canvas.to_rgb(&pic.palette)))
+}
+
 fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
+    let output = a.output.clone().expect("clap requires -o without --png");
     let key_path = a.key.clone().unwrap_or_else(|| a.input.with_extension("key"));
-    let sym_path = a
-        .symbols
-        .clone()
-        .unwrap_or_else(|| a.output.with_extension("sym"));
-    super::guard::check(&[&a.input, &key_path], &[&a.output, &sym_path])?;
+    let sym_path = a.symbols.clone().unwrap_or_else(|| output.with_extension("sym"));
+    super::guard::check(&[&a.input, &key_path], &[&output, &sym_path])?;
     let map = Map::from_file_bytes(&a.input, &io::read(&a.input)?, a.size)?;
     let key = Key::from_file_bytes(&key_path, &io::read(&key_path)?)?;
     let (text, table) = map::decompile(&a.input, &key_path, &map, &key)?;
     io::write_all(&[
-        (a.output.clone(), text.into_bytes()),
+        (output.clone(), text.into_bytes()),
         (sym_path.clone(), table.to_text().into_bytes()),
     ])?;
     if !map.border_gaps().is_empty() {
@@ -143,7 +225,7 @@ fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     ctx.note(format_args!(
         "{} -> {} and {}",
         a.input.display(),
-        a.output.display(),
+        output.display(),
         sym_path.display()
     ));
     Ok(())

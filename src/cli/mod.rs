@@ -9,6 +9,7 @@ mod mapmake;
 mod preview;
 mod report;
 mod scene_args;
+mod sheet;
 mod walk;
 
 use clap::{Parser, Subcommand};
@@ -104,6 +105,8 @@ pub enum Command {
     Report(Box<report::ReportArgs>),
     /// A walkthrough as Crazy's main loop plays it: animated GIF or APNG
     Walk(Box<walk::WalkArgs>),
+    /// Every texture of a list beside its source, labelled, with its error
+    Sheet(sheet::SheetArgs),
 }
 
 /// Parses the command line. Help and version go to stdout with exit 0; a
@@ -187,6 +190,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Preview(a) => preview::run(*a, &ctx),
         Command::Report(a) => report::run(*a, &ctx),
         Command::Walk(a) => walk::run(*a, &ctx),
+        Command::Sheet(a) => sheet::run(a, &ctx),
     }
 }
 

@@ -20,6 +20,7 @@ pub mod dithering;
 pub mod engines;
 pub mod markdown;
 pub mod plot;
+pub mod sheet;
 
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;

@@ -20,7 +20,7 @@ pub const FONT: &[u8] = include_bytes!("font/DejaVuSans.ttf");
 const W: u32 = 900;
 const H: u32 = 560;
 
-fn font() -> Result<()> {
+pub(crate) fn font() -> Result<()> {
     static DONE: OnceLock<bool> = OnceLock::new();
     let ok =
         *DONE.get_or_init(|| plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
@@ -35,7 +35,7 @@ fn png(buf: Vec<u8>) -> Vec<u8> {
     crate::io::encode_png(&image::RgbImage::from_raw(W, H, buf).expect("plot buffer size"))
 }
 
-fn plot_err(e: impl std::fmt::Display) -> Error {
+pub(crate) fn plot_err(e: impl std::fmt::Display) -> Error {
     Error::input(Path::new("plot"), format!("drawing the plot failed: {e}"))
 }
 

@@ -1,0 +1,112 @@
+//! `crazy-tools sheet`.
+
+use super::args::ColourArgs;
+use super::{Ctx, Result, usage};
+use clap::Args;
+use crazy_tools::dither::options::Options;
+use crazy_tools::dither::source::{Alpha, Fit};
+use crazy_tools::dither::{Algorithm, Settings, dither};
+use crazy_tools::io;
+use crazy_tools::report::sheet::{self, Entry};
+use rayon::prelude::*;
+use std::path::PathBuf;
+
+const SHEET_HELP: &str = "\
+Each texture is a block: its number and name, the source as the dither reads
+it, then each result with its blurred CIEDE2000 error under it. Without
+--algorithms each picture is dithered with its list line's options.
+
+Examples:
+  crazy-tools sheet maps/arena1.textures -o out/sheet.png
+  crazy-tools sheet maps/arena1.textures --algorithms nearest,floyd-steinberg,dbs -o compare.png";
+
+/// Arguments of `crazy-tools sheet`.
+#[derive(Debug, Args)]
+#[command(after_help = SHEET_HELP)]
+pub struct SheetArgs {
+    /// Texture list (NUMBER PATH [OPTIONS] lines)
+    #[arg(value_name = "list")]
+    pub list: PathBuf,
+    /// Write the sheet as a PNG
+    #[arg(short, long, value_name = "file")]
+    pub output: PathBuf,
+    /// Show each texture through these algorithms, side by side (default: the list's options)
+    #[arg(long, value_name = "a,b,..", value_delimiter = ',')]
+    pub algorithms: Vec<Algorithm>,
+    /// Blocks per row [default: as many as make 8 tiles]
+    #[arg(long, value_name = "n", value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub columns: Option<u32>,
+    #[command(flatten)]
+    pub colours: ColourArgs,
+}
+
+/// Runs `crazy-tools sheet`.
+pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
+    let list = io::read_texture_list(&a.list)?;
+    if list.files.is_empty() {
+        return Err(crazy_tools::Error::input(&a.list, "the list names no texture").into());
+    }
+    let mut inputs = vec![a.list.as_path()];
+    inputs.extend(list.files.values().map(PathBuf::as_path));
+    super::guard::check(&inputs, &[&a.output])?;
+    let pens = a.colours.rgb();
+    let mut algorithms = Vec::new();
+    for alg in &a.algorithms {
+        let o = Options {
+            algorithm: *alg,
+            ..Options::default()
+        };
+        algorithms.push((alg.to_string(), o.mode().map_err(usage)?));
+    }
+    let entries: Vec<Result<Entry>> = list
+        .files
+        .par_iter()
+        .map(|(&n, path)| {
+            let name = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let is_png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+            if !is_png {
+                let t = io::read_texture(path)?;
+                return Ok(Entry {
+                    number: n,
+                    name,
+                    source: None,
+                    results: vec![("bitmap".into(), t)],
+                });
+            }
+            let src = io::read_picture(path, Fit::Stretch, Alpha::Over(pens[0]))?;
+            let modes: Vec<(String, crazy_tools::dither::Mode)> = if algorithms.is_empty() {
+                let o = list.options.get(&n).map(|(o, _)| o.clone()).unwrap_or_default();
+                // The list's parser checked that its options fit together.
+                let m = o.mode().map_err(|e| crazy_tools::Error::input(&a.list, e))?;
+                vec![(o.algorithm.to_string(), m)]
+            } else {
+                algorithms.clone()
+            };
+            let results = modes
+                .into_par_iter()
+                .map(|(label, mode)| (label, dither(&src, &Settings { mode, pens })))
+                .collect();
+            Ok(Entry {
+                number: n,
+                name,
+                source: Some(src),
+                results,
+            })
+        })
+        .collect();
+    let entries: Vec<Entry> = entries.into_iter().collect::<Result<_>>()?;
+    let tiles = 1 + entries.iter().map(|e| e.results.len()).max().unwrap_or(1);
+    let columns = a.columns.map_or((8 / tiles).max(1), |c| c as usize);
+    let png = sheet::sheet(&entries, &pens, columns)?;
+    io::write_all(&[(a.output.clone(), png)])?;
+    ctx.note(format_args!(
+        "{} textures, {} blocks a row -> {}",
+        entries.len(),
+        columns,
+        a.output.display()
+    ));
+    Ok(())
+}

@@ -1,0 +1,159 @@
+//! `crazy-tools sheet`: one PNG of every texture of a texture list, the
+//! source (as the dither reads it: stretched to 80x160) beside each
+//! dithered result, with multicolor pixels two screen pixels wide as the
+//! C64 shows them. Each block is labelled with the texture's number and
+//! name; under each result, its algorithm and its blurred ΔE00 against the
+//! source (the report's headline error, [`crate::metrics::blurred_ciede2000`]).
+//! The font is the one the report embeds.
+
+use super::plot::{font, plot_err};
+use crate::c64::bitmap::Texture;
+use crate::c64::palette::Rgb;
+use crate::c64::{TEXTURE_H, TEXTURE_W};
+use crate::error::Result;
+use crate::metrics::blurred_ciede2000;
+use plotters::prelude::*;
+
+/// A tile's width: 80 multicolor pixels, two screen pixels each.
+pub const TILE_W: u32 = 2 * TEXTURE_W as u32;
+/// A tile's height: 160 rows.
+pub const TILE_H: u32 = TEXTURE_H as u32;
+/// Space between tiles and blocks.
+pub const PAD: u32 = 10;
+/// The band above a block for its label.
+pub const LABEL: u32 = 20;
+/// The band under a tile for its caption.
+pub const CAPTION: u32 = 18;
+
+/// One texture of the sheet.
+#[derive(Debug, Clone)]
+pub struct Entry {
+    /// Its number in the list.
+    pub number: u8,
+    /// Its name (the file's stem).
+    pub name: String,
+    /// The picture as the dither reads it (80x160), if it is a picture.
+    pub source: Option<image::RgbImage>,
+    /// Each result and the name of what made it.
+    pub results: Vec<(String, Texture)>,
+}
+
+/// The blurred ΔE00 of `t` against `source`.
+pub fn error(source: &image::RgbImage, t: &Texture, pens: &[Rgb; 4]) -> f64 {
+    let a: Vec<[f64; 3]> = source.pixels().map(|p| p.0.map(f64::from)).collect();
+    let b: Vec<[f64; 3]> = t.pens().iter().map(|&p| pens[p as usize].map(f64::from)).collect();
+    blurred_ciede2000(&a, &b, (TEXTURE_W, TEXTURE_H))
+}
+
+/// Where the tiles go: `columns` blocks a row, each of `tiles` tiles (the
+/// source and the results).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    /// Blocks per row.
+    pub columns: usize,
+    /// Tiles per block.
+    pub tiles: usize,
+    /// Blocks.
+    pub blocks: usize,
+}
+
+impl Layout {
+    /// A block's width.
+    fn block_w(&self) -> u32 {
+        self.tiles as u32 * (TILE_W + PAD) - PAD
+    }
+
+    /// A row's height.
+    fn row_h(&self) -> u32 {
+        LABEL + TILE_H + CAPTION + PAD
+    }
+
+    /// The sheet's size.
+    pub fn size(&self) -> (u32, u32) {
+        let rows = self.blocks.div_ceil(self.columns.max(1)) as u32;
+        let cols = self.columns.min(self.blocks).max(1) as u32;
+        (PAD + cols * (self.block_w() + 2 * PAD), PAD + rows * self.row_h())
+    }
+
+    /// The top-left corner of block `b`'s tile `t`.
+    pub fn tile(&self, b: usize, t: usize) -> (u32, u32) {
+        let (col, row) = ((b % self.columns.max(1)) as u32, (b / self.columns.max(1)) as u32);
+        let x = PAD + col * (self.block_w() + 2 * PAD) + t as u32 * (TILE_W + PAD);
+        (x, PAD + row * self.row_h() + LABEL)
+    }
+}
+
+/// The sheet as a PNG: `entries` in `columns` blocks a row.
+pub fn sheet(entries: &[Entry], pens: &[Rgb; 4], columns: usize) -> Result<Vec<u8>> {
+    font()?;
+    let tiles = 1 + entries.iter().map(|e| e.results.len()).max().unwrap_or(0);
+    let layout = Layout {
+        columns: columns.max(1),
+        tiles,
+        blocks: entries.len(),
+    };
+    let (w, h) = layout.size();
+    let mut canvas = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    let mut labels: Vec<(String, u32, u32, u32)> = Vec::new();
+    for (b, e) in entries.iter().enumerate() {
+        let (x0, y0) = layout.tile(b, 0);
+        labels.push((format!("{} {}", e.number, e.name), x0, y0 - LABEL + 2, 15));
+        match &e.source {
+            Some(src) => {
+                for (x, y, p) in src.enumerate_pixels() {
+                    for dx in 0..2 {
+                        canvas.put_pixel(x0 + 2 * x + dx, y0 + y, *p);
+                    }
+                }
+                labels.push(("source".into(), x0, y0 + TILE_H + 2, 13));
+            }
+            None => labels.push(("(a .bitmap: no source)".into(), x0, y0 + TILE_H / 2, 13)),
+        }
+        for (t, (name, tex)) in e.results.iter().enumerate() {
+            let (x1, y1) = layout.tile(b, t + 1);
+            for y in 0..TILE_H {
+                for x in 0..TILE_W {
+                    let p = pens[tex.pen(x as usize / 2, y as usize) as usize];
+                    canvas.put_pixel(x1 + x, y1 + y, image::Rgb(p));
+                }
+            }
+            let caption = match &e.source {
+                Some(src) => format!("{name}  ΔE00 {:.2}", error(src, tex, pens)),
+                None => name.clone(),
+            };
+            labels.push((caption, x1, y1 + TILE_H + 2, 13));
+        }
+    }
+    let mut buf = canvas.into_raw();
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        for (text, x, y, size) in &labels {
+            let style = ("sans-serif", *size).into_font().color(&BLACK);
+            root.draw_text(text, &style, (*x as i32, *y as i32)).map_err(plot_err)?;
+        }
+        root.present().map_err(plot_err)?;
+    }
+    Ok(crate::io::encode_png(
+        &image::RgbImage::from_raw(w, h, buf).expect("canvas size"),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tiles_sit_in_rows_of_blocks() {
+        let l = Layout {
+            columns: 3,
+            tiles: 2,
+            blocks: 7,
+        };
+        // Blocks 330 wide (two tiles and a gap) with 20 between them.
+        assert_eq!(l.tile(0, 0), (10, 30));
+        assert_eq!(l.tile(0, 1), (180, 30));
+        assert_eq!(l.tile(1, 0), (360, 30));
+        assert_eq!(l.tile(3, 0), (10, 30 + 208));
+        assert_eq!(l.size(), (10 + 3 * 350, 10 + 3 * 208));
+    }
+}
