@@ -18,10 +18,10 @@ out/preview/start.png:  POSE :=
 out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
 out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 
-.PHONY: all textures map previews report clean fuzz
+.PHONY: all textures map previews walk sheet report clean fuzz
 # A rule that fails leaves no half-made target behind for the next make.
 .DELETE_ON_ERROR:
-all: textures map previews
+all: textures map previews walk sheet
 
 $(BIN): $(SRC)
 	$(CARGO) build --release --locked --quiet
@@ -48,6 +48,26 @@ out/preview/%.png: out/arena1.map $(LIST) $(BITMAPS) $(BIN)
 	$(BIN) preview --map out/arena1.map --textures $(LIST) --built out/textures $(POSE) \
 	    -o $@ --scale 2 --koala out/preview/$*.koa
 
+# The walkthrough: maps/arena1.walk's joystick script played by Crazy's main
+# loop (ReadJoy, Animate) past every word on the walls, down the hall beyond
+# the step cap and to the animated pillar, with the map from above beside
+# each frame; and the map from above alone.
+walk: out/walk.gif out/arena1-map.png
+
+out/walk.gif: out/arena1.map maps/arena1.walk $(LIST) $(BITMAPS) $(BIN)
+	$(BIN) walk --map out/arena1.map --textures $(LIST) --built out/textures \
+	    --keys-file maps/arena1.walk --pos 2.5,3.5 --minimap -o $@
+
+out/arena1-map.png: maps/arena1.txt maps/arena1.sym $(LIST) $(BITMAPS) $(BIN)
+	$(BIN) mapmake maps/arena1.txt --symbols maps/arena1.sym --textures $(LIST) \
+	    --built out/textures --png $@
+
+# Every texture beside its source, with its error.
+sheet: out/sheet.png
+
+out/sheet.png: $(LIST) $(ASSETS) $(BIN)
+	$(BIN) sheet $(LIST) -o $@
+
 # Speed against error (about 30 s; `crazy-tools report --quick` is the CI one).
 report: $(BIN)
 	$(BIN) report -o out/report
@@ -64,4 +84,4 @@ fuzz:
 	done
 
 clean:
-	rm -rf out/textures out/arena1.* out/preview out/report
+	rm -rf out/textures out/arena1.* out/arena1-map.png out/preview out/report out/walk.gif out/sheet.png

@@ -12,3 +12,4 @@ mod mapmake;
 mod preview;
 mod report;
 mod robustness;
+mod walk;

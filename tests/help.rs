@@ -12,6 +12,8 @@ fn readme_contains_the_current_help_of_every_command() {
         &["mapmake", "-h"],
         &["preview", "-h"],
         &["report", "-h"],
+        &["walk", "-h"],
+        &["sheet", "-h"],
     ] {
         let r = s.run(args);
         r.ok();

@@ -59,7 +59,8 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         "make is not up to date after a build"
     );
     // Touch one picture (a second ahead, so its time is surely newer): what
-    // make would do now is that texture and the three frames.
+    // make would do now is that texture, the three frames, the walk, the map
+    // picture (wall colours are texture averages) and the sheet; not the map.
     let later = std::time::SystemTime::now() + std::time::Duration::from_secs(5);
     std::fs::File::options()
         .write(true)
@@ -80,7 +81,11 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         3,
         "{plan}"
     );
-    assert!(!plan.contains(" mapmake "), "{plan}");
+    let mapmakes: Vec<&&str> = lines.iter().filter(|l| l.contains(" mapmake ")).collect();
+    assert!(mapmakes.len() == 1 && mapmakes[0].contains("--png"), "{plan}");
+    for cmd in [" walk ", " sheet "] {
+        assert_eq!(lines.iter().filter(|l| l.contains(cmd)).count(), 1, "{plan}");
+    }
     // make -j2 from scratch: the same files, the same bytes.
     let par = make(&b, &["-j2", "all"]);
     assert!(
@@ -89,7 +94,7 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         String::from_utf8_lossy(&par.stderr)
     );
     let (oa, ob) = (outputs(&a), outputs(&b));
-    assert!(oa.len() >= 40 + 2 + 6, "{} outputs", oa.len());
+    assert!(oa.len() >= 40 + 2 + 6 + 3, "{} outputs", oa.len());
     assert_eq!(
         oa.iter().map(|o| &o.0).collect::<Vec<_>>(),
         ob.iter().map(|o| &o.0).collect::<Vec<_>>()

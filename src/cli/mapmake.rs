@@ -157,7 +157,10 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     ctx.note(format_args!(
         "{} -> {} ({}x{})",
         a.input.display(),
-        out.iter().map(|(p, _)| p.display().to_string()).collect::<Vec<_>>().join(", "),
+        out.iter()
+            .map(|(p, _)| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
         a.size.w,
         a.size.h
     ));
@@ -185,7 +188,14 @@ fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::
         pens,
         ..Settings::default()
     };
-    let textures = scene::load_textures(&needed, &list.files, &modes, a.built.as_deref(), symbols_path, &settings)?;
+    let textures = scene::load_textures(
+        &needed,
+        &list.files,
+        &modes,
+        a.built.as_deref(),
+        symbols_path,
+        &settings,
+    )?;
     let averages: BTreeMap<u8, [u8; 3]> = needed
         .iter()
         .filter_map(|&t| textures.get(t).map(|x| (t, average_colour(x, &pens))))

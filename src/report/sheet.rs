@@ -41,7 +41,11 @@ pub struct Entry {
 /// The blurred ΔE00 of `t` against `source`.
 pub fn error(source: &image::RgbImage, t: &Texture, pens: &[Rgb; 4]) -> f64 {
     let a: Vec<[f64; 3]> = source.pixels().map(|p| p.0.map(f64::from)).collect();
-    let b: Vec<[f64; 3]> = t.pens().iter().map(|&p| pens[p as usize].map(f64::from)).collect();
+    let b: Vec<[f64; 3]> = t
+        .pens()
+        .iter()
+        .map(|&p| pens[p as usize].map(f64::from))
+        .collect();
     blurred_ciede2000(&a, &b, (TEXTURE_W, TEXTURE_H))
 }
 
@@ -129,7 +133,8 @@ pub fn sheet(entries: &[Entry], pens: &[Rgb; 4], columns: usize) -> Result<Vec<u
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         for (text, x, y, size) in &labels {
             let style = ("sans-serif", *size).into_font().color(&BLACK);
-            root.draw_text(text, &style, (*x as i32, *y as i32)).map_err(plot_err)?;
+            root.draw_text(text, &style, (*x as i32, *y as i32))
+                .map_err(plot_err)?;
         }
         root.present().map_err(plot_err)?;
     }
