@@ -78,7 +78,7 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
             }
             let src = io::read_picture(path, Fit::Stretch, Alpha::Over(pens[0]))?;
             let modes: Vec<(String, crazy_tools::dither::Mode)> = if algorithms.is_empty() {
-                let o = list.options.get(&n).map(|(o, _)| o.clone()).unwrap_or_default();
+                let o = list.options.get(&n).map(|(o, _)| *o).unwrap_or_default();
                 // The list's parser checked that its options fit together.
                 let m = o.mode().map_err(|e| crazy_tools::Error::input(&a.list, e))?;
                 vec![(o.algorithm.to_string(), m)]
