@@ -5,6 +5,8 @@
 //! * dbs: the search on three demo textures (target: 20 ms each; 200 ms
 //!   with `--shimmer-weight 1`), and the demo's 40 textures as a batch on
 //!   every core (target: 1 s).
+//! * walk: 1,000 frames of the demo walk rendered and encoded as a GIF
+//!   (target: 10 s).
 
 use crazy_tools::dither::{self, Method, Mode, SeedMethod, Settings, Textbook, source};
 use crazy_tools::io;
@@ -213,9 +215,81 @@ fn bench_dbs(c: &mut Criterion) {
     g.finish();
 }
 
+/// `walk`: the demo walk's first 1,000 frames (maps/arena1.walk), cast,
+/// blasted and encoded as a GIF, without and with the minimap (target:
+/// 1,000 frames in 10 s).
+fn bench_walk(c: &mut Criterion) {
+    use crazy_tools::map::picture::{Picture, average_colour};
+    use crazy_tools::preview::Textures;
+    use crazy_tools::raycast::{Camera, Engine, Pose};
+    use crazy_tools::scene::Scene;
+    use crazy_tools::walk::{self, Look, Walk, encode};
+    let r = root();
+    let scene = Scene::load(
+        &r.join("maps/arena1.txt"),
+        None,
+        Some(&r.join("maps/arena1.sym")),
+        Default::default(),
+    )
+    .unwrap();
+    let list = io::read_texture_list(&r.join("maps/arena1.textures")).unwrap();
+    let pens = Settings::default().pens;
+    let mut textures = Textures::default();
+    let mut averages = std::collections::BTreeMap::new();
+    for (&n, path) in &list.files {
+        let t = dither::dither(
+            &io::read_picture(path, source::Fit::Stretch, source::Alpha::Over(pens[0])).unwrap(),
+            &Settings::method(Method::Nearest),
+        );
+        averages.insert(n, average_colour(&t, &pens));
+        textures.add(n, t);
+    }
+    let script = std::fs::read_to_string(r.join("maps/arena1.walk")).unwrap();
+    let inputs = walk::parse_keys(Path::new("arena1.walk"), &script).unwrap();
+    let start = Pose {
+        x: crazy_tools::fixed::Fx(2 * 256 + 128),
+        y: crazy_tools::fixed::Fx(3 * 256 + 128),
+        theta: 16,
+    };
+    let poses = walk::poses_of_inputs(&scene.map, start, &inputs[..1000]);
+    let anims: Vec<_> = list.animations.iter().map(|(a, _)| a.clone()).collect();
+    let w = Walk {
+        map: &scene.map,
+        key: &scene.key,
+        poses: &poses,
+        animations: &anims,
+        cam: Camera::default(),
+        engine: Engine::Fixed,
+    };
+    let picture = Picture::new(&scene.map, &scene.key, &averages, &pens, 3);
+    let mut g = c.benchmark_group("walk-1000-frames");
+    g.sample_size(10);
+    for (name, minimap) in [("gif", None), ("gif-minimap", Some(&picture))] {
+        let look = Look {
+            pens,
+            scale: 1,
+            minimap,
+        };
+        let palette = look.palette();
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                encode::gif(
+                    poses.len(),
+                    |k| look.frame(&w, &textures, k),
+                    &palette,
+                    25,
+                    &|| (),
+                )
+                .unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
-    targets = bench_dither, bench_dbs, bench_mapmake, bench_preview
+    targets = bench_dither, bench_dbs, bench_mapmake, bench_preview, bench_walk
 }
 criterion_main!(benches);
