@@ -82,7 +82,12 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         "{plan}"
     );
     let mapmakes: Vec<&&str> = lines.iter().filter(|l| l.contains(" mapmake ")).collect();
-    assert!(mapmakes.len() == 1 && mapmakes[0].contains("--png"), "{plan}");
+    assert!(
+        mapmakes.len() == 1
+            && plan.contains("--png out/arena1-map.png")
+            && !plan.contains("-o out/arena1.map"),
+        "{plan}"
+    );
     for cmd in [" walk ", " sheet "] {
         assert_eq!(lines.iter().filter(|l| l.contains(cmd)).count(), 1, "{plan}");
     }
