@@ -122,6 +122,12 @@ fn every_frame_is_preview_at_its_pose_pixel_for_pixel() {
         r.info().animation_control().unwrap().num_frames as usize,
         frames.len()
     );
+    // The same bytes on one thread.
+    let one = [
+        "-j1", "--keys", keys, "--pos", "2.5,3.5", "-o", "w1.gif", "--apng", "w1.png",
+    ];
+    run(&s, "walk", &scene, &one).ok();
+    assert!(s.read("w1.gif") == s.read("w.gif") && s.read("w1.png") == s.read("w.png"));
     // --scale and --minimap change the size, not the frame count.
     run(
         &s,

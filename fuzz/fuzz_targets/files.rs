@@ -1,5 +1,6 @@
 //! Arbitrary bytes as every file crazy-tools reads: a .bitmap, a .map, a
-//! .key, a texture list, a PNG (with the decode limits). None may panic.
+//! .key, a texture list, a walk's key script and path file, a PNG (with the
+//! decode limits). None may panic; a path reads back what it wrote.
 #![no_main]
 use crazy_tools::c64::bitmap::Texture;
 use crazy_tools::map::{Key, Map, MapSize};
@@ -14,7 +15,16 @@ fuzz_target!(|data: &[u8]| {
     }
     let _ = Map::from_file_bytes(p, data, MapSize::default());
     let _ = Key::from_file_bytes(p, data);
-    let _ = TextureList::parse(p, &String::from_utf8_lossy(data));
+    let text = String::from_utf8_lossy(data);
+    let _ = TextureList::parse(p, &text);
+    if let Ok(keys) = crazy_tools::walk::parse_keys(p, &text) {
+        assert!(!keys.is_empty() && keys.len() <= crazy_tools::walk::MAX_FRAMES);
+    }
+    if let Ok(path) = crazy_tools::walk::parse_path(p, &text) {
+        let poses: Vec<_> = path.iter().map(|q| q.pose).collect();
+        let back = crazy_tools::walk::parse_path(p, &crazy_tools::walk::path_text(&poses)).unwrap();
+        assert!(back.iter().map(|q| q.pose).eq(poses));
+    }
     if let Ok(img) = crazy_tools::io::decode_png(p, data) {
         let rgb = crazy_tools::dither::source::to_rgb8(&img, crazy_tools::dither::source::Alpha::Ignore);
         if rgb.width() <= 512 && rgb.height() <= 512 && rgb.width() > 0 && rgb.height() > 0 {

@@ -220,10 +220,11 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
     let frame = |k: usize| look.frame(&w, &textures, k);
 
     let bar = ctx.progress.then(|| {
-        let b = indicatif::ProgressBar::new(
-            poses.len() as u64 * u64::from(a.output.is_some())
-                + poses.len() as u64 * u64::from(a.apng.is_some()),
-        );
+        let passes = [a.output.is_some(), a.apng.is_some(), a.frames_dir.is_some()]
+            .into_iter()
+            .filter(|&p| p)
+            .count();
+        let b = indicatif::ProgressBar::new((poses.len() * passes) as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames {elapsed}")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
@@ -251,16 +252,20 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
             encode::apng(poses.len(), frame, &palette, a.fps, &done).map_err(fail(p))?,
         ));
     }
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
     if let Some(d) = &a.frames_dir {
         use rayon::prelude::*;
         let pngs: Vec<(PathBuf, Vec<u8>)> = (0..poses.len())
             .into_par_iter()
-            .map(|k| (d.join(frame_name(k)), io::encode_png(&frame(k).to_rgb(&palette))))
+            .map(|k| {
+                let png = io::encode_png(&frame(k).to_rgb(&palette));
+                done();
+                (d.join(frame_name(k)), png)
+            })
             .collect();
         out.extend(pngs);
+    }
+    if let Some(b) = &bar {
+        b.finish_and_clear();
     }
     if let Some(p) = &a.poses {
         out.push((p.clone(), walk::path_text(&poses).into_bytes()));

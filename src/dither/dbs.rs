@@ -495,6 +495,18 @@ pub fn search_in(
     s: &Search,
     space: &[[f64; 3]; 3],
 ) -> (Texture, Stats) {
+    search_core(src, pens, s, space, true)
+}
+
+/// [`search_in`], skipping the 8x8 blocks nothing near has changed when
+/// `skip` (the test that skipping changes nothing turns it off).
+fn search_core(
+    src: &image::RgbImage,
+    pens: &[Rgb; 4],
+    s: &Search,
+    space: &[[f64; 3]; 3],
+    skip: bool,
+) -> (Texture, Stats) {
     let to_work = |c: [f64; 3]| apply3(space, c);
     let start = super::dither(
         src,
@@ -649,7 +661,7 @@ pub fn search_in(
         let mut moves = 0;
         for p in 0..TEXTURE_W * TEXTURE_H {
             let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
-            if !dirty[(y / BLOCK) * BW + x / BLOCK] {
+            if skip && !dirty[(y / BLOCK) * BW + x / BLOCK] {
                 continue;
             }
             let i = t[p];
@@ -770,6 +782,20 @@ mod tests {
                     assert_eq!(stats.moves.last(), Some(&0), "{name}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn skipping_unchanged_blocks_changes_nothing() {
+        // The same pens and the same moves, pass by pass, with and without
+        // the skip (the static search; with far views nothing is skipped).
+        for name in ["wood.png", "greybrick.png", "smiley.png", "letterK.png"] {
+            let img = demo(name);
+            let s = Search::default();
+            let (a, sa) = search_core(&img, &pens(), &s, &YCBCR, true);
+            let (b, sb) = search_core(&img, &pens(), &s, &YCBCR, false);
+            assert_eq!(a.pens(), b.pens(), "{name}");
+            assert_eq!(sa.moves, sb.moves, "{name}");
         }
     }
 

@@ -239,7 +239,8 @@ pub fn parse_path(path: &Path, text: &str) -> Result<Vec<PathPose>> {
         let number = |(c, s): (usize, &str)| -> Result<f64> {
             s.parse::<f64>()
                 .ok()
-                .filter(|v| v.is_finite() && (0.0..256.0).contains(v))
+                // The engine's 8.8 range: 0 to 255 + 255/256, after rounding.
+                .filter(|v| v.is_finite() && (0.0..256.0).contains(v) && Fx::from_f64(*v).raw() <= 0xffff)
                 .ok_or_else(|| {
                     Error::input_at(path, at(c), format!("'{s}' is not a position 0..256 in squares"))
                 })
@@ -582,6 +583,7 @@ mod tests {
             ("1 2 64\n", "1:5: theta '64' is not a whole number 0..63"),
             ("1 2 -1\n", "1:5: theta '-1'"),
             ("1 nan 3\n", "1:3: 'nan' is not a position"),
+            ("255.999 1 3\n", "1:1: '255.999' is not a position"),
             ("\n", "walk.path: the path has no pose"),
         ] {
             let e = parse_path(p, text).unwrap_err().to_string();
