@@ -132,21 +132,22 @@ fn animations(
     list: &crazy_tools::textures::TextureList,
     files: &BTreeMap<u8, PathBuf>,
 ) -> Result<Vec<Animation>> {
-    let mut by_value: BTreeMap<u8, (Animation, String)> = BTreeMap::new();
-    let list_path = a.scene.textures.clone().unwrap_or_default();
+    // Each animation with the list line it is from (None: --animate).
+    let mut by_value: BTreeMap<u8, (Animation, Option<usize>)> = BTreeMap::new();
     for (an, line) in &list.animations {
-        by_value.insert(an.value, (an.clone(), format!("{}:{line}", list_path.display())));
+        by_value.insert(an.value, (an.clone(), Some(*line)));
     }
     for an in &a.animate {
-        by_value.insert(an.value, (an.clone(), format!("--animate {an}")));
+        by_value.insert(an.value, (an.clone(), None));
     }
-    for (an, from) in by_value.values() {
+    for (an, line) in by_value.values() {
         if let Some(t) = an.textures.iter().find(|t| !files.contains_key(t)) {
             let msg = format!("animation {an} names texture {t}, which no file provides");
-            return Err(if from.starts_with("--") {
-                usage(format!("{from}: {msg} (--textures LIST or --texture {t}=PATH)"))
-            } else {
-                Error::input(from, msg).into()
+            return Err(match (line, &a.scene.textures) {
+                (Some(l), Some(list_path)) => Error::input_at(list_path, l, msg).into(),
+                _ => usage(format!(
+                    "--animate {an}: {msg} (--textures LIST or --texture {t}=PATH)"
+                )),
             });
         }
     }

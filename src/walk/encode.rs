@@ -162,14 +162,22 @@ pub fn gif(
         let delay = gif_delay(fps);
         // In chunks, so the frames in memory stay few whatever the count.
         let chunk = 64;
+        let mut prev: Option<Canvas> = None;
         for start in (0..count).step_by(chunk) {
             let end = (start + chunk).min(count);
-            let frames: Vec<gif::Frame> = (start..end)
+            let canvases: Vec<Canvas> = (start..end)
                 .into_par_iter()
-                .map(|k| {
-                    let cur = if k == 0 { first.clone() } else { frame(k) };
-                    let prev = (k > 0).then(|| frame(k - 1));
-                    let f = gif_frame(prev.as_ref(), &cur, delay);
+                .map(|k| if k == 0 { first.clone() } else { frame(k) })
+                .collect();
+            let frames: Vec<gif::Frame> = (0..canvases.len())
+                .into_par_iter()
+                .map(|i| {
+                    let before = if i == 0 {
+                        prev.as_ref()
+                    } else {
+                        Some(&canvases[i - 1])
+                    };
+                    let f = gif_frame(before, &canvases[i], delay);
                     done();
                     f
                 })
@@ -177,6 +185,7 @@ pub fn gif(
             for f in &frames {
                 enc.write_lzw_pre_encoded_frame(f).map_err(err)?;
             }
+            prev = canvases.into_iter().last();
         }
     }
     Ok(out)
