@@ -316,6 +316,77 @@ fn recip_wide(d: u64) -> u64 {
     (1u64 << 32) / d
 }
 
+/// What one engine's ray does at a step and at a hit; the grid walk
+/// ([`walk`]: step, look up, skip empty squares, stop at the cap) is the
+/// same for every engine.
+trait Stepper {
+    /// What the hit needs of the state before the last step.
+    type Before: Copy;
+    /// The state before a step.
+    fn before(&self) -> Self::Before;
+    /// One step: [`Side::X`] when the next x edge is nearer.
+    fn step(&mut self) -> Side;
+    /// What a hit through `side` shows; `n` is the squares stepped along
+    /// that side's axis, minus one (§4.4's N).
+    fn hit(&self, side: Side, before: Self::Before, n: u32) -> Seen;
+}
+
+/// A hit's height and texture column, as an engine computes them.
+struct Seen {
+    height: f64,
+    drawn: u32,
+    tex: u32,
+}
+
+/// The grid walk of every engine: from the pose's square, one square a
+/// step in the ray's x or y direction as `s` says, up to `max_steps`; the
+/// first square with a value is the hit.
+#[inline(always)]
+fn walk<S: Stepper>(
+    map: &Map,
+    pose: Pose,
+    (negx, negy): (bool, bool),
+    max_steps: u32,
+    s: &mut S,
+) -> (u32, Option<Hit>) {
+    let (x0, y0) = (pose.x.int(), pose.y.int());
+    let (mut mx, mut my) = (x0, y0);
+    let (sx, sy) = (if negx { -1 } else { 1 }, if negy { -1 } else { 1 });
+    for step in 1..=max_steps {
+        let before = s.before();
+        let side = s.step();
+        match side {
+            Side::X => mx += sx,
+            Side::Y => my += sy,
+        }
+        let v = match lookup(map, mx, my) {
+            Some(v) => v,
+            None => return (step, None),
+        };
+        if v == 0 {
+            continue;
+        }
+        let n = match side {
+            Side::X => (mx - x0).unsigned_abs() - 1,
+            Side::Y => (my - y0).unsigned_abs() - 1,
+        };
+        let seen = s.hit(side, before, n);
+        return (
+            step,
+            Some(Hit {
+                map_x: mx,
+                map_y: my,
+                value: v,
+                side,
+                height: seen.height,
+                drawn_height: seen.drawn,
+                tex_x: seen.tex.min(TEX_W - 1) as u8,
+            }),
+        );
+    }
+    (max_steps, None)
+}
+
 /// `robust`: the seed's ray with its one weakness repaired. The stepper
 /// compares `t_x = nx/|dx|` with `t_y = ny/|dy|` by cross-multiplying,
 /// `D = nx·|dy| - ny·|dx|` (an x step adds `256·|dy|`, a y step subtracts
@@ -330,68 +401,79 @@ fn recip_wide(d: u64) -> u64 {
 /// multiplies to start it, one `|D|/|d|` at the hit (a divide, or a
 /// reciprocal table: 256 entries of 4 bytes with the seed's shift trick),
 /// and no 1/dx, 1/dy per ray.
-fn cast_robust(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Option<Hit>) {
-    let (dx, dy) = (ray.0.raw() as i64, ray.1.raw() as i64);
-    let (negx, negy) = (dx < 0, dy < 0);
-    let (adx, ady) = (dx.abs(), dy.abs());
-    let lx = edge_distance(pose.x.frac(), negx) as i64;
-    let ly = edge_distance(pose.y.frac(), negy) as i64;
-    let mut d_xy = lx * ady - ly * adx;
-    let (x0, y0) = (pose.x.int(), pose.y.int());
-    let (mut mx, mut my) = (x0, y0);
-    let (sx, sy) = (if negx { -1 } else { 1 }, if negy { -1 } else { 1 });
-    for step in 1..=cam.max_steps {
-        let before = d_xy;
+struct Robust {
+    d_xy: i64,
+    adx: i64,
+    ady: i64,
+    lx: i64,
+    ly: i64,
+    negx: bool,
+    negy: bool,
+    g: u32,
+}
+
+impl Stepper for Robust {
+    type Before = i64;
+    #[inline(always)]
+    fn before(&self) -> i64 {
+        self.d_xy
+    }
+    #[inline(always)]
+    fn step(&mut self) -> Side {
         // A zero component never crosses its axis: with |dx| = 0, D >= 0
         // always; with |dy| = 0, D = -ny·|dx| < 0 always (ny >= 1 there,
         // since it is looking forward).
-        let side = if d_xy < 0 {
-            mx += sx;
-            d_xy += 256 * ady;
+        if self.d_xy < 0 {
+            self.d_xy += 256 * self.ady;
             Side::X
         } else {
-            my += sy;
-            d_xy -= 256 * adx;
+            self.d_xy -= 256 * self.adx;
             Side::Y
-        };
-        let v = match lookup(map, mx, my) {
-            Some(v) => v,
-            None => return (step, None),
-        };
-        if v == 0 {
-            continue;
         }
-        let (n, l, d, neg_other) = match side {
-            Side::X => ((mx - x0).unsigned_abs() - 1, lx as u32, adx, negy),
-            Side::Y => ((my - y0).unsigned_abs() - 1, ly as u32, ady, negx),
+    }
+    #[inline(always)]
+    fn hit(&self, side: Side, before: i64, n: u32) -> Seen {
+        let (l, d, neg_other) = match side {
+            Side::X => (self.lx as u32, self.adx, self.negy),
+            Side::Y => (self.ly as u32, self.ady, self.negx),
         };
-        let h = project_rounded(d as u32, cam.g, n * 256 + l);
-        let hc = h.min(MAX_HEIGHT);
+        let h = project_rounded(d as u32, self.g, n * 256 + l);
         // Distance from the hit to the next edge of the other axis in the
         // direction of travel, 1/65536 square: |D|/|d|.
         let short = ((before.unsigned_abs() as u128 * recip_wide(d as u64) as u128) >> 24) as i64;
         let f = if neg_other { short } else { 65536 - short };
         let frac = (f & 0xffff) as u64;
         let column = |f: u64| ((f * TEX_W as u64) >> 16) as u32;
-        let tex = if flipped(side, negx, negy) {
+        let tex = if flipped(side, self.negx, self.negy) {
             column(65536 - frac)
         } else {
             column(frac)
         };
-        return (
-            step,
-            Some(Hit {
-                map_x: mx,
-                map_y: my,
-                value: v,
-                side,
-                height: h as f64,
-                drawn_height: hc,
-                tex_x: tex.min(TEX_W - 1) as u8,
-            }),
-        );
+        Seen {
+            height: h as f64,
+            drawn: h.min(MAX_HEIGHT),
+            tex,
+        }
     }
-    (cam.max_steps, None)
+}
+
+fn cast_robust(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Option<Hit>) {
+    let (dx, dy) = (ray.0.raw() as i64, ray.1.raw() as i64);
+    let (negx, negy) = (dx < 0, dy < 0);
+    let (adx, ady) = (dx.abs(), dy.abs());
+    let lx = edge_distance(pose.x.frac(), negx) as i64;
+    let ly = edge_distance(pose.y.frac(), negy) as i64;
+    let mut s = Robust {
+        d_xy: lx * ady - ly * adx,
+        adx,
+        ady,
+        lx,
+        ly,
+        negx,
+        negy,
+        g: cam.g,
+    };
+    walk(map, pose, (negx, negy), cam.max_steps, &mut s)
 }
 
 /// The seed's fixed-point ray (see the module docs for each step), with
@@ -402,51 +484,52 @@ fn cast_robust(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Opti
 /// height, whose truncation is what costs the seed's method its texture
 /// accuracy. (When |d_other| <= 1.0 its reciprocal saturates and the seed's
 /// method is used; the offset is tiny there anyway.)
-fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine) -> (u32, Option<Hit>) {
-    let dda_texture = engine == Engine::Fixed16Dda;
-    let (dx, dy) = (ray.0.raw(), ray.1.raw());
-    let (negx, negy) = (dx < 0, dy < 0);
-    let (adx, ady) = (dx.unsigned_abs(), dy.unsigned_abs());
-    let lx = edge_distance(pose.x.frac(), negx);
-    let ly = edge_distance(pose.y.frac(), negy);
-    let r = engine.recip();
-    let (invdx, invdy) = (r(adx) as i32, r(ady) as i32);
-    // lx (9 bits) times 1/dx (16 fractional bits), back to 16 fractional bits.
-    let mut delta = ((lx * invdx as u32) >> 8) as i32 - ((ly * invdy as u32) >> 8) as i32;
-    let (x0, y0) = (pose.x.int(), pose.y.int());
-    let (mut mx, mut my) = (x0, y0);
-    let (sx, sy) = (if negx { -1 } else { 1 }, if negy { -1 } else { 1 });
-    for step in 1..=cam.max_steps {
-        let before = delta;
-        let side = if delta < 0 {
-            mx += sx;
-            delta += invdx;
+struct Fixed {
+    delta: i32,
+    invdx: i32,
+    invdy: i32,
+    lx: u32,
+    ly: u32,
+    adx: u32,
+    ady: u32,
+    negx: bool,
+    negy: bool,
+    pose: Pose,
+    g: u32,
+    dda_texture: bool,
+}
+
+impl Stepper for Fixed {
+    type Before = i32;
+    #[inline(always)]
+    fn before(&self) -> i32 {
+        self.delta
+    }
+    #[inline(always)]
+    fn step(&mut self) -> Side {
+        if self.delta < 0 {
+            self.delta += self.invdx;
             Side::X
         } else {
-            my += sy;
-            delta -= invdy;
+            self.delta -= self.invdy;
             Side::Y
-        };
-        let v = match lookup(map, mx, my) {
-            Some(v) => v,
-            None => return (step, None),
-        };
-        if v == 0 {
-            continue;
         }
-        // N + lx in 8.8, N = squares stepped along the axis minus one.
-        let (n, l, d, d_other) = match side {
-            Side::X => ((mx - x0).unsigned_abs() - 1, lx, adx, ady),
-            Side::Y => ((my - y0).unsigned_abs() - 1, ly, ady, adx),
+    }
+    #[inline(always)]
+    fn hit(&self, side: Side, before: i32, n: u32) -> Seen {
+        // N + lx in 8.8.
+        let (l, d, d_other) = match side {
+            Side::X => (self.lx, self.adx, self.ady),
+            Side::Y => (self.ly, self.ady, self.adx),
         };
         let dist = n * 256 + l;
-        let h = project(d, cam.g, dist);
+        let h = project(d, self.g, dist);
         let hc = h.min(MAX_HEIGHT);
         let (p_other, neg_other) = match side {
-            Side::X => (pose.y.raw(), negy),
-            Side::Y => (pose.x.raw(), negx),
+            Side::X => (self.pose.y.raw(), self.negy),
+            Side::Y => (self.pose.x.raw(), self.negx),
         };
-        let frac = if dda_texture && d_other > 256 {
+        let frac = if self.dda_texture && d_other > 256 {
             // Distance (1/256 square) from the hit to the next edge of the
             // other axis, in the direction of travel: |t_x - t_y|·|d_other|.
             let short = ((before.unsigned_abs() as u64 * d_other as u64) >> 16) as i32;
@@ -454,7 +537,7 @@ fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine
             (f & 0xff) as u32
         } else {
             // Hit coordinate along the wall: p_other ± g·d_other/h.
-            let offset = project(d_other, cam.g, hc) as i32;
+            let offset = project(d_other, self.g, hc) as i32;
             let coord = if neg_other {
                 p_other - offset
             } else {
@@ -462,74 +545,96 @@ fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine
             };
             (coord & 0xff) as u32
         };
-        let tex = if flipped(side, negx, negy) {
+        let tex = if flipped(side, self.negx, self.negy) {
             tex_column(256 - frac, TEX_W)
         } else {
             tex_column(frac, TEX_W)
         };
-        return (
-            step,
-            Some(Hit {
-                map_x: mx,
-                map_y: my,
-                value: v,
-                side,
-                height: h as f64,
-                drawn_height: hc,
-                tex_x: tex.min(TEX_W - 1) as u8,
-            }),
-        );
+        Seen {
+            height: h as f64,
+            drawn: hc,
+            tex,
+        }
     }
-    (cam.max_steps, None)
 }
 
-/// The exact reference ray (see the module docs).
-fn cast_exact(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Option<Hit>) {
-    let (dx, dy) = (ray.0.raw() as i64, ray.1.raw() as i64);
+fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine) -> (u32, Option<Hit>) {
+    let (dx, dy) = (ray.0.raw(), ray.1.raw());
     let (negx, negy) = (dx < 0, dy < 0);
-    let (adx, ady) = (dx.abs(), dy.abs());
-    // Raw distances (1/256 square) from the position to the next x and y edges.
-    let mut nx = edge_distance(pose.x.frac(), negx) as i64;
-    let mut ny = edge_distance(pose.y.frac(), negy) as i64;
-    let (mut mx, mut my) = (pose.x.int(), pose.y.int());
-    let (sx, sy) = (if negx { -1 } else { 1 }, if negy { -1 } else { 1 });
-    for step in 1..=cam.max_steps {
+    let (adx, ady) = (dx.unsigned_abs(), dy.unsigned_abs());
+    let lx = edge_distance(pose.x.frac(), negx);
+    let ly = edge_distance(pose.y.frac(), negy);
+    let r = engine.recip();
+    let (invdx, invdy) = (r(adx) as i32, r(ady) as i32);
+    let mut s = Fixed {
+        // lx (9 bits) times 1/dx (16 fractional bits), back to 16 fractional bits.
+        delta: ((lx * invdx as u32) >> 8) as i32 - ((ly * invdy as u32) >> 8) as i32,
+        invdx,
+        invdy,
+        lx,
+        ly,
+        adx,
+        ady,
+        negx,
+        negy,
+        pose,
+        g: cam.g,
+        dda_texture: engine == Engine::Fixed16Dda,
+    };
+    walk(map, pose, (negx, negy), cam.max_steps, &mut s)
+}
+
+/// The exact reference ray (see the module docs): the next edge by
+/// comparing `t_x = nx/|dx|` and `t_y = ny/|dy|` cross-multiplied in
+/// integers, heights in f64, the texture column exactly.
+struct Exact {
+    /// Raw distances (1/256 square) from the position to the next x and y edges.
+    nx: i64,
+    ny: i64,
+    dx: i64,
+    dy: i64,
+    negx: bool,
+    negy: bool,
+    pose: Pose,
+    g: u32,
+}
+
+impl Stepper for Exact {
+    type Before = (i64, i64);
+    #[inline(always)]
+    fn before(&self) -> (i64, i64) {
+        (self.nx, self.ny)
+    }
+    #[inline(always)]
+    fn step(&mut self) -> Side {
+        let (adx, ady) = (self.dx.abs(), self.dy.abs());
         // t_x = nx/adx < t_y = ny/ady, without dividing (a zero component
         // never wins: its t is infinite).
-        let x_first = adx != 0 && (ady == 0 || nx * ady < ny * adx);
-        let (side, n) = if x_first {
-            mx += sx;
-            let n = nx;
-            nx += 256;
-            (Side::X, n)
+        if adx != 0 && (ady == 0 || self.nx * ady < self.ny * adx) {
+            self.nx += 256;
+            Side::X
         } else {
-            my += sy;
-            let n = ny;
-            ny += 256;
-            (Side::Y, n)
-        };
-        let v = match lookup(map, mx, my) {
-            Some(v) => v,
-            None => return (step, None),
-        };
-        if v == 0 {
-            continue;
+            self.ny += 256;
+            Side::Y
         }
+    }
+    #[inline(always)]
+    fn hit(&self, side: Side, (nx, ny): (i64, i64), _: u32) -> Seen {
         // t = n / d (d the component along the side's axis).
-        let (d, d_other, p_other) = match side {
-            Side::X => (adx, dy, pose.y.raw() as i64),
-            Side::Y => (ady, dx, pose.x.raw() as i64),
+        let (n, d, d_other, p_other) = match side {
+            Side::X => (nx, self.dx.abs(), self.dy, self.pose.y.raw() as i64),
+            Side::Y => (ny, self.dy.abs(), self.dx, self.pose.x.raw() as i64),
         };
         let height = if n == 0 {
             f64::INFINITY
         } else {
-            cam.g as f64 * d as f64 / n as f64
+            self.g as f64 * d as f64 / n as f64
         };
         // Hit coordinate (raw) = p_other + n·d_other/d; its fraction exactly.
         let num = p_other * d + n * d_other;
         let den = d * 256;
         let rem = num.rem_euclid(den);
-        let tex = if flipped(side, negx, negy) {
+        let tex = if flipped(side, self.negx, self.negy) {
             (den - rem) * TEX_W as i64 / den
         } else {
             rem * TEX_W as i64 / den
@@ -539,20 +644,28 @@ fn cast_exact(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Optio
         } else {
             MAX_HEIGHT
         };
-        return (
-            step,
-            Some(Hit {
-                map_x: mx,
-                map_y: my,
-                value: v,
-                side,
-                height,
-                drawn_height: drawn,
-                tex_x: tex.min(TEX_W as i64 - 1) as u8,
-            }),
-        );
+        Seen {
+            height,
+            drawn,
+            tex: tex as u32,
+        }
     }
-    (cam.max_steps, None)
+}
+
+fn cast_exact(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Option<Hit>) {
+    let (dx, dy) = (ray.0.raw() as i64, ray.1.raw() as i64);
+    let (negx, negy) = (dx < 0, dy < 0);
+    let mut s = Exact {
+        nx: edge_distance(pose.x.frac(), negx) as i64,
+        ny: edge_distance(pose.y.frac(), negy) as i64,
+        dx,
+        dy,
+        negx,
+        negy,
+        pose,
+        g: cam.g,
+    };
+    walk(map, pose, (negx, negy), cam.max_steps, &mut s)
 }
 
 #[cfg(test)]
