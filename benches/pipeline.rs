@@ -18,6 +18,18 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The demo arena, compiled from its text map and symbol table.
+fn demo_scene() -> crazy_tools::scene::Scene {
+    let r = root();
+    crazy_tools::scene::Scene::load(
+        &r.join("maps/arena1.txt"),
+        None,
+        Some(&r.join("maps/arena1.sym")),
+        Default::default(),
+    )
+    .unwrap()
+}
+
 fn bench_dither(c: &mut Criterion) {
     let src = io::read_picture(
         &root().join("assets/smiley.png"),
@@ -96,15 +108,7 @@ fn bench_mapmake(c: &mut Criterion) {
 fn bench_preview(c: &mut Criterion) {
     use crazy_tools::preview::{self, Textures};
     use crazy_tools::raycast::{Camera, Engine, Pose};
-    use crazy_tools::scene::Scene;
-    let r = root();
-    let scene = Scene::load(
-        &r.join("maps/arena1.txt"),
-        None,
-        Some(&r.join("maps/arena1.sym")),
-        Default::default(),
-    )
-    .unwrap();
+    let scene = demo_scene();
     let mut textures = Textures::default();
     let tex = dither::dither(
         &io::read_picture(
@@ -222,16 +226,9 @@ fn bench_walk(c: &mut Criterion) {
     use crazy_tools::map::picture::{Picture, average_colour};
     use crazy_tools::preview::Textures;
     use crazy_tools::raycast::{Camera, Engine, Pose};
-    use crazy_tools::scene::Scene;
     use crazy_tools::walk::{self, Look, Walk, encode};
     let r = root();
-    let scene = Scene::load(
-        &r.join("maps/arena1.txt"),
-        None,
-        Some(&r.join("maps/arena1.sym")),
-        Default::default(),
-    )
-    .unwrap();
+    let scene = demo_scene();
     let list = io::read_texture_list(&r.join("maps/arena1.textures")).unwrap();
     let pens = Settings::default().pens;
     let mut textures = Textures::default();
