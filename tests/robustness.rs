@@ -33,6 +33,52 @@ proptest! {
         }
     }
 
+    /// ReadJoy on random maps: whatever the joystick does, the position
+    /// never enters a wall or leaves the map, theta stays 0..63, and a
+    /// script or path of any text never panics.
+    #[test]
+    fn a_joystick_never_walks_into_a_wall(walls in proptest::collection::vec(any::<bool>(), 64), start in 0usize..64, keys in proptest::collection::vec((0u8..6, 1usize..40), 1..40), text in "[FBLRW0-9 #.\n-]{0,60}") {
+        use crazy_tools::walk::{Input, is_free, parse_keys, parse_path, poses_of_inputs};
+        // 10x10: a border, and the 8x8 inside walled where `walls` says.
+        let size = MapSize { w: 10, h: 10 };
+        let cells: Vec<u8> = (0..100)
+            .map(|i| {
+                let (x, y) = (i % 10, i / 10);
+                let inside = (1..9).contains(&x) && (1..9).contains(&y);
+                u8::from(!inside || walls[(y - 1) * 8 + x - 1])
+            })
+            .collect();
+        let map = Map { size, cells };
+        let (sx, sy) = (1 + start % 8, 1 + start / 8);
+        prop_assume!(map.at(sx, sy) == 0);
+        let pose = crazy_tools::raycast::Pose {
+            x: crazy_tools::fixed::Fx((sx * 256 + 37) as i32),
+            y: crazy_tools::fixed::Fx((sy * 256 + 200) as i32),
+            theta: (start % 64) as u8,
+        };
+        let inputs: Vec<Input> = keys
+            .iter()
+            .flat_map(|&(k, n)| {
+                let i = match k {
+                    0 => Input { move_by: 1, turn: 0 },
+                    1 => Input { move_by: -1, turn: 0 },
+                    2 => Input { move_by: 1, turn: 1 },
+                    3 => Input { move_by: -1, turn: -1 },
+                    4 => Input { move_by: 0, turn: 1 },
+                    _ => Input::default(),
+                };
+                std::iter::repeat_n(i, n)
+            })
+            .collect();
+        let poses = poses_of_inputs(&map, pose, &inputs);
+        prop_assert_eq!(poses.len(), inputs.len());
+        for p in &poses {
+            prop_assert!(is_free(&map, p.x.raw(), p.y.raw()) && p.theta < 64);
+        }
+        let _ = parse_keys(Path::new("k"), &text);
+        let _ = parse_path(Path::new("p"), &text);
+    }
+
     #[test]
     fn pngs_of_any_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
         let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
