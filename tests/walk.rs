@@ -61,6 +61,32 @@ fn gif_frames(path: &Path) -> Vec<image::RgbImage> {
     out
 }
 
+/// The APNG's frames as full RGB pictures (each frame's rectangle drawn
+/// over the one before).
+fn apng_frames(path: &Path) -> Vec<image::RgbImage> {
+    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut r = dec.read_info().unwrap();
+    let (w, h) = (r.info().width, r.info().height);
+    let palette = r.info().palette.clone().unwrap().into_owned();
+    let n = r.info().animation_control().unwrap().num_frames;
+    let mut screen = image::RgbImage::new(w, h);
+    let mut buf = vec![0; r.output_buffer_size().unwrap()];
+    let mut out = Vec::new();
+    for _ in 0..n {
+        r.next_frame(&mut buf).unwrap();
+        let fc = *r.info().frame_control().unwrap();
+        for y in 0..fc.height {
+            for x in 0..fc.width {
+                let i = buf[(y * fc.width + x) as usize] as usize;
+                let p = image::Rgb([palette[3 * i], palette[3 * i + 1], palette[3 * i + 2]]);
+                screen.put_pixel(fc.x_offset + x, fc.y_offset + y, p);
+            }
+        }
+        out.push(screen.clone());
+    }
+    out
+}
+
 fn read_poses(path: &Path) -> Vec<(String, String, String)> {
     std::fs::read_to_string(path)
         .unwrap()
@@ -114,14 +140,9 @@ fn every_frame_is_preview_at_its_pose_pixel_for_pixel() {
         );
     }
     // The APNG has the same frames.
-    let dec = png::Decoder::new(std::io::BufReader::new(
-        std::fs::File::open(s.path("w.png")).unwrap(),
-    ));
-    let r = dec.read_info().unwrap();
-    assert_eq!(
-        r.info().animation_control().unwrap().num_frames as usize,
-        frames.len()
-    );
+    let apng = apng_frames(&s.path("w.png"));
+    assert_eq!(apng.len(), frames.len());
+    assert!(apng == frames, "the APNG's frames differ from the GIF's");
     // The same bytes on one thread.
     let one = [
         "-j1", "--keys", keys, "--pos", "2.5,3.5", "-o", "w1.gif", "--apng", "w1.png",

@@ -191,8 +191,10 @@ pub fn gif(
     Ok(out)
 }
 
-/// An endless-loop APNG of `count` frames made by `frame(k)`, full frames,
-/// 8-bit palette indexes.
+/// An endless-loop APNG of `count` frames made by `frame(k)`, 8-bit palette
+/// indexes; as in the GIF, each frame after the first is the rectangle that
+/// changed, drawn over the one before (a frame that changes nothing is one
+/// pixel of what is there).
 pub fn apng(
     count: usize,
     frame: impl Fn(usize) -> Canvas + Sync,
@@ -209,25 +211,51 @@ pub fn apng(
         enc.set_color(png::ColorType::Indexed);
         enc.set_depth(png::BitDepth::Eight);
         enc.set_palette(palette.iter().flatten().copied().collect::<Vec<u8>>());
-        enc.set_compression(png::Compression::Fast);
+        enc.set_compression(png::Compression::Balanced);
         enc.set_animated(count as u32, 0).map_err(err)?;
         enc.set_frame_delay(1, fps.clamp(1, u16::MAX as u32) as u16)
             .map_err(err)?;
         let mut writer = enc.write_header().map_err(err)?;
         let chunk = 64;
+        let mut prev: Option<Canvas> = None;
         for start in (0..count).step_by(chunk) {
             let end = (start + chunk).min(count);
-            let frames: Vec<Canvas> = (start..end)
+            let canvases: Vec<Canvas> = (start..end)
                 .into_par_iter()
-                .map(|k| {
-                    let c = if k == 0 { first.clone() } else { frame(k) };
+                .map(|k| if k == 0 { first.clone() } else { frame(k) })
+                .collect();
+            // Each frame's rectangle and its pixels.
+            let parts: Vec<((usize, usize, usize, usize), Vec<u8>)> = (0..canvases.len())
+                .into_par_iter()
+                .map(|i| {
+                    let cur = &canvases[i];
+                    let before = if i == 0 {
+                        prev.as_ref()
+                    } else {
+                        Some(&canvases[i - 1])
+                    };
+                    let rect = match before {
+                        None => (0, 0, cur.width, cur.height),
+                        Some(b) => changed(b, cur).unwrap_or((0, 0, 1, 1)),
+                    };
+                    let (left, top, rw, rh) = rect;
+                    let mut px = Vec::with_capacity(rw * rh);
+                    for y in top..top + rh {
+                        px.extend_from_slice(&cur.pixels[y * cur.width + left..][..rw]);
+                    }
                     done();
-                    c
+                    (rect, px)
                 })
                 .collect();
-            for c in &frames {
-                writer.write_image_data(&c.pixels).map_err(err)?;
+            for ((left, top, rw, rh), px) in &parts {
+                writer.reset_frame_position().map_err(err)?;
+                writer.set_frame_dimension(*rw as u32, *rh as u32).map_err(err)?;
+                writer
+                    .set_frame_position(*left as u32, *top as u32)
+                    .map_err(err)?;
+                writer.write_image_data(px).map_err(err)?;
             }
+            prev = canvases.into_iter().last();
         }
         writer.finish().map_err(err)?;
     }
@@ -291,16 +319,23 @@ mod tests {
     }
 
     #[test]
-    fn the_apng_has_every_frame() {
+    fn the_apng_decodes_to_every_frame() {
         let v = frames();
         let bytes = apng(v.len(), |k| v[k].clone(), &PALETTE, 25, &|| ()).unwrap();
         let dec = png::Decoder::new(std::io::Cursor::new(bytes));
         let mut r = dec.read_info().unwrap();
         assert_eq!(r.info().animation_control().unwrap().num_frames, 5);
+        let (w, h) = (r.info().width as usize, r.info().height as usize);
+        let mut screen = vec![0u8; w * h];
         let mut buf = vec![0; r.output_buffer_size().unwrap()];
         for c in &v {
-            let info = r.next_frame(&mut buf).unwrap();
-            assert_eq!(&buf[..info.buffer_size()], &c.pixels[..]);
+            r.next_frame(&mut buf).unwrap();
+            let fc = r.info().frame_control().copied().unwrap();
+            let (fx, fy, fw) = (fc.x_offset as usize, fc.y_offset as usize, fc.width as usize);
+            for y in 0..fc.height as usize {
+                screen[(fy + y) * w + fx..][..fw].copy_from_slice(&buf[y * fw..][..fw]);
+            }
+            assert_eq!(screen, c.pixels);
         }
     }
 
