@@ -63,9 +63,12 @@ impl Canvas {
     }
 }
 
-/// The smallest rectangle `(left, top, width, height)` holding every pixel
-/// where `a` and `b` differ, or `None` when they are the same.
-fn changed(a: &Canvas, b: &Canvas) -> Option<(usize, usize, usize, usize)> {
+/// A rectangle of a canvas: left, top, width, height.
+type Rect = (usize, usize, usize, usize);
+
+/// The smallest rectangle holding every pixel where `a` and `b` differ, or
+/// `None` when they are the same.
+fn changed(a: &Canvas, b: &Canvas) -> Option<Rect> {
     let w = a.width;
     let rows: Vec<usize> = (0..a.height)
         .filter(|&y| a.pixels[y * w..(y + 1) * w] != b.pixels[y * w..(y + 1) * w])
@@ -225,7 +228,7 @@ pub fn apng(
                 .map(|k| if k == 0 { first.clone() } else { frame(k) })
                 .collect();
             // Each frame's rectangle and its pixels.
-            let parts: Vec<((usize, usize, usize, usize), Vec<u8>)> = (0..canvases.len())
+            let parts: Vec<(Rect, Vec<u8>)> = (0..canvases.len())
                 .into_par_iter()
                 .map(|i| {
                     let cur = &canvases[i];
