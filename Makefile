@@ -18,7 +18,7 @@ out/preview/start.png:  POSE :=
 out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
 out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 
-.PHONY: all textures map previews walk sheet report clean fuzz
+.PHONY: all textures map previews walk sheet docs report clean fuzz
 # A rule that fails leaves no half-made target behind for the next make.
 .DELETE_ON_ERROR:
 all: textures map previews walk sheet
@@ -54,9 +54,20 @@ out/preview/%.png: out/arena1.map $(LIST) $(BITMAPS) $(BIN)
 # each frame; and the map from above alone.
 walk: out/walk.gif out/arena1-map.png
 
+WALK := $(BIN) walk --map out/arena1.map --textures $(LIST) --built out/textures \
+	    --keys-file maps/arena1.walk --pos 2.5,3.5 --minimap
+
 out/walk.gif: out/arena1.map maps/arena1.walk $(LIST) $(BITMAPS) $(BIN)
-	$(BIN) walk --map out/arena1.map --textures $(LIST) --built out/textures \
-	    --keys-file maps/arena1.walk --pos 2.5,3.5 --minimap -o $@
+	$(WALK) -o $@
+
+# The README's four frames of the walk (docs/walk/; not part of `all`).
+docs: out/walk.gif
+	rm -rf out/walk-frames
+	$(WALK) --frames-dir out/walk-frames
+	cp out/walk-frames/frame-00450.png docs/walk/raycaster.png
+	cp out/walk-frames/frame-01540.png docs/walk/hall.png
+	cp out/walk-frames/frame-01710.png docs/walk/pillar.png
+	cp out/walk-frames/frame-02030.png docs/walk/hello-world.png
 
 out/arena1-map.png: maps/arena1.txt maps/arena1.sym $(LIST) $(BITMAPS) $(BIN)
 	$(BIN) mapmake maps/arena1.txt --symbols maps/arena1.sym --textures $(LIST) \
@@ -84,4 +95,4 @@ fuzz:
 	done
 
 clean:
-	rm -rf out/textures out/arena1.* out/arena1-map.png out/preview out/report out/walk.gif out/sheet.png
+	rm -rf out/textures out/arena1.* out/arena1-map.png out/preview out/report out/walk.gif out/walk-frames out/sheet.png
