@@ -98,7 +98,7 @@ fn poses(a: &WalkArgs, scene: &Scene) -> Result<Vec<Pose>> {
                 return Err(Error::input_at(
                     p,
                     format!("{}:1", pp.line),
-                    format!("{why} of {}", scene.map_path.display()),
+                    format!("{why} (in {})", scene.map_path.display()),
                 )
                 .into());
             }
