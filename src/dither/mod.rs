@@ -484,9 +484,20 @@ fn pointwise_srgb(src: &image::RgbImage, t: &Textbook, pal_t: &[[i32; 4]; 3]) ->
         // 8-bit value alone, so it is a table of 256 x 4 squares; a pixel
         // is then three loads and two adds, no multiply (the loop was bound
         // by its twelve multiplies a pixel).
-        let tables: [Vec<[i32; 4]>; 3] = std::array::from_fn(|c| {
+        //
+        // The pens are whole 8-bit levels, so every square is 4096 times
+        // (x - pen)²: the tables hold that, times 4, and the pen index rides
+        // in the two low bits of the first channel's entry. The smallest sum
+        // is then the nearest pen, ties to the lower one (as
+        // [`colour::closest`]), with no tournament: three mins and a mask.
+        let tables: [Vec<[u32; 4]>; 3] = std::array::from_fn(|c| {
             (0..256)
-                .map(|x| std::array::from_fn(|k| (x * ONE - pal_t[c][k]).pow(2)))
+                .map(|x| {
+                    std::array::from_fn(|k| {
+                        let sq = ((x * ONE - pal_t[c][k]).pow(2) >> 12) as u32;
+                        (sq << 2) | if c == 0 { k as u32 } else { 0 }
+                    })
+                })
                 .collect()
         });
         let out = src
@@ -498,7 +509,8 @@ fn pointwise_srgb(src: &image::RgbImage, t: &Textbook, pal_t: &[[i32; 4]; 3]) ->
                     &tables[1][p[1] as usize],
                     &tables[2][p[2] as usize],
                 );
-                colour::closest(std::array::from_fn(|k| r[k] + g[k] + b[k])) as u8
+                let d: [u32; 4] = std::array::from_fn(|k| r[k] + g[k] + b[k]);
+                (d[0].min(d[1]).min(d[2].min(d[3])) & 3) as u8
             })
             .collect();
         return Texture::from_pens(out);
