@@ -821,6 +821,34 @@ mod tests {
     /// same bytes: every algorithm and distance, on demo pictures, against
     /// the plain `to_space` per pixel through the general loop.
     #[test]
+    fn nearest_by_tables_breaks_ties_to_the_lower_pen() {
+        // Pens a colour can be equally near to: every colour of a small
+        // cube, each against the squared distances directly.
+        let pens: [Rgb; 4] = [[0, 0, 0], [2, 2, 2], [0, 4, 0], [4, 0, 0]];
+        let colours: Vec<[u8; 3]> = (0..TEXTURE_W * TEXTURE_H)
+            .map(|i| {
+                let i = i % (23 * 23 * 23);
+                [(i % 23) as u8, (i / 23 % 23) as u8, (i / 529) as u8]
+            })
+            .collect();
+        let img = image::RgbImage::from_fn(TEXTURE_W as u32, TEXTURE_H as u32, |x, y| {
+            image::Rgb(colours[y as usize * TEXTURE_W + x as usize])
+        });
+        let t = dither(
+            &img,
+            &Settings {
+                pens,
+                ..Settings::method(Method::Nearest)
+            },
+        );
+        for (i, c) in colours.iter().enumerate() {
+            let d: [i32; 4] =
+                std::array::from_fn(|k| (0..3).map(|ch| (c[ch] as i32 - pens[k][ch] as i32).pow(2)).sum());
+            assert_eq!(t.pens()[i] as usize, colour::closest(d), "{c:?}");
+        }
+    }
+
+    #[test]
     fn the_fast_paths_give_the_same_bytes_as_the_plain_ones() {
         let s = Settings::default();
         let pal_t: [[i32; 4]; 3] =
