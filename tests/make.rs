@@ -157,6 +157,7 @@ fn the_readmes_makefile_recipe_works_as_written() {
     std::fs::create_dir_all(s.path("maps")).unwrap();
     std::fs::write(s.path("maps/arena1.txt"), map).unwrap();
     std::fs::write(s.path("maps/arena1.sym"), "1 1 1 1\n2 2 2 2\n").unwrap();
+    std::fs::write(s.path("maps/arena1.walk"), "F8 L16 F8\n").unwrap();
     std::fs::write(
         s.path("maps/arena1.textures"),
         "1 ../assets/a.png\n2 ../assets/b.png -a nearest\n",
@@ -169,7 +170,12 @@ fn the_readmes_makefile_recipe_works_as_written() {
         std::env::var("PATH").unwrap_or_default()
     );
     let out = Command::new("make")
-        .args(["out/textures/a.bitmap", "out/textures/b.bitmap", "out/frame.png"])
+        .args([
+            "out/textures/a.bitmap",
+            "out/textures/b.bitmap",
+            "out/frame.png",
+            "out/walk.gif",
+        ])
         .env("PATH", path)
         .current_dir(&s.dir)
         .output()
@@ -186,4 +192,14 @@ fn the_readmes_makefile_recipe_works_as_written() {
     assert_eq!(std::fs::read(s.path("out/arena1.key")).unwrap().len(), 258);
     let frame = image::open(s.path("out/frame.png")).unwrap();
     assert_eq!((frame.width(), frame.height()), (320, 200));
+    let mut dec = gif::DecodeOptions::new()
+        .read_info(std::fs::File::open(s.path("out/walk.gif")).unwrap())
+        .unwrap();
+    // The screen and the map beside it (64 squares of 3 pixels).
+    assert_eq!((dec.width(), dec.height()), (320 + 64 * 3, 200));
+    let mut frames = 0;
+    while dec.read_next_frame().unwrap().is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, 8 + 16 + 8);
 }
