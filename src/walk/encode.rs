@@ -126,6 +126,46 @@ fn gif_frame(prev: Option<&Canvas>, cur: &Canvas, delay: u16) -> gif::Frame<'sta
     if b.buffer.len() < a.buffer.len() { b } else { a }
 }
 
+/// Frames `0..count` (frame 0 is `first`) in chunks of 64, each made and
+/// then encoded by `encode(frame before, frame)` in parallel, then written
+/// in order by `write`: the frames in memory stay few whatever the count,
+/// each is made once, and the bytes do not depend on the thread count.
+fn each_frame<T: Send>(
+    count: usize,
+    first: Canvas,
+    frame: &(impl Fn(usize) -> Canvas + Sync),
+    encode: impl Fn(Option<&Canvas>, &Canvas) -> T + Sync,
+    mut write: impl FnMut(&T) -> Result<(), String>,
+) -> Result<(), String> {
+    const CHUNK: usize = 64;
+    let mut prev: Option<Canvas> = None;
+    let mut first = Some(first);
+    for start in (0..count).step_by(CHUNK) {
+        let end = (start + CHUNK).min(count);
+        let head = if start == 0 { first.take() } else { None };
+        let mut canvases: Vec<Canvas> = Vec::with_capacity(end - start);
+        canvases.extend(head);
+        let from = start + canvases.len();
+        canvases.par_extend((from..end).into_par_iter().map(frame));
+        let encoded: Vec<T> = (0..canvases.len())
+            .into_par_iter()
+            .map(|i| {
+                let before = if i == 0 {
+                    prev.as_ref()
+                } else {
+                    Some(&canvases[i - 1])
+                };
+                encode(before, &canvases[i])
+            })
+            .collect();
+        for e in &encoded {
+            write(e)?;
+        }
+        prev = canvases.pop();
+    }
+    Ok(())
+}
+
 /// The GIF's frame delay in hundredths of a second for `fps` (GIF has no
 /// finer unit: 25 fps is exactly 4).
 pub fn gif_delay(fps: u32) -> u16 {
@@ -143,6 +183,9 @@ pub fn gif(
     fps: u32,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<u8>, String> {
+    if count == 0 {
+        return Err("an animation needs at least one frame".into());
+    }
     let first = frame(0);
     let (w, h) = (first.width, first.height);
     if w > u16::MAX as usize || h > u16::MAX as usize {
@@ -163,33 +206,17 @@ pub fn gif(
         let mut enc = gif::Encoder::new(&mut out, w as u16, h as u16, &flat).map_err(err)?;
         enc.set_repeat(gif::Repeat::Infinite).map_err(err)?;
         let delay = gif_delay(fps);
-        // In chunks, so the frames in memory stay few whatever the count.
-        let chunk = 64;
-        let mut prev: Option<Canvas> = None;
-        for start in (0..count).step_by(chunk) {
-            let end = (start + chunk).min(count);
-            let canvases: Vec<Canvas> = (start..end)
-                .into_par_iter()
-                .map(|k| if k == 0 { first.clone() } else { frame(k) })
-                .collect();
-            let frames: Vec<gif::Frame> = (0..canvases.len())
-                .into_par_iter()
-                .map(|i| {
-                    let before = if i == 0 {
-                        prev.as_ref()
-                    } else {
-                        Some(&canvases[i - 1])
-                    };
-                    let f = gif_frame(before, &canvases[i], delay);
-                    done();
-                    f
-                })
-                .collect();
-            for f in &frames {
-                enc.write_lzw_pre_encoded_frame(f).map_err(err)?;
-            }
-            prev = canvases.into_iter().last();
-        }
+        each_frame(
+            count,
+            first,
+            &frame,
+            |before, cur| {
+                let f = gif_frame(before, cur, delay);
+                done();
+                f
+            },
+            |f| enc.write_lzw_pre_encoded_frame(f).map_err(err),
+        )?;
     }
     Ok(out)
 }
@@ -205,6 +232,9 @@ pub fn apng(
     fps: u32,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<u8>, String> {
+    if count == 0 {
+        return Err("an animation needs at least one frame".into());
+    }
     let first = frame(0);
     let (w, h) = (first.width as u32, first.height as u32);
     let mut out = Vec::new();
@@ -219,47 +249,31 @@ pub fn apng(
         enc.set_frame_delay(1, fps.clamp(1, u16::MAX as u32) as u16)
             .map_err(err)?;
         let mut writer = enc.write_header().map_err(err)?;
-        let chunk = 64;
-        let mut prev: Option<Canvas> = None;
-        for start in (0..count).step_by(chunk) {
-            let end = (start + chunk).min(count);
-            let canvases: Vec<Canvas> = (start..end)
-                .into_par_iter()
-                .map(|k| if k == 0 { first.clone() } else { frame(k) })
-                .collect();
-            // Each frame's rectangle and its pixels.
-            let parts: Vec<(Rect, Vec<u8>)> = (0..canvases.len())
-                .into_par_iter()
-                .map(|i| {
-                    let cur = &canvases[i];
-                    let before = if i == 0 {
-                        prev.as_ref()
-                    } else {
-                        Some(&canvases[i - 1])
-                    };
-                    let rect = match before {
-                        None => (0, 0, cur.width, cur.height),
-                        Some(b) => changed(b, cur).unwrap_or((0, 0, 1, 1)),
-                    };
-                    let (left, top, rw, rh) = rect;
-                    let mut px = Vec::with_capacity(rw * rh);
-                    for y in top..top + rh {
-                        px.extend_from_slice(&cur.pixels[y * cur.width + left..][..rw]);
-                    }
-                    done();
-                    (rect, px)
-                })
-                .collect();
-            for ((left, top, rw, rh), px) in &parts {
+        each_frame(
+            count,
+            first,
+            &frame,
+            |before, cur| {
+                let (left, top, rw, rh) = match before {
+                    None => (0, 0, cur.width, cur.height),
+                    Some(b) => changed(b, cur).unwrap_or((0, 0, 1, 1)),
+                };
+                let mut px = Vec::with_capacity(rw * rh);
+                for y in top..top + rh {
+                    px.extend_from_slice(&cur.pixels[y * cur.width + left..][..rw]);
+                }
+                done();
+                ((left, top, rw, rh), px)
+            },
+            |((left, top, rw, rh), px): &(Rect, Vec<u8>)| {
                 writer.reset_frame_position().map_err(err)?;
                 writer.set_frame_dimension(*rw as u32, *rh as u32).map_err(err)?;
                 writer
                     .set_frame_position(*left as u32, *top as u32)
                     .map_err(err)?;
-                writer.write_image_data(px).map_err(err)?;
-            }
-            prev = canvases.into_iter().last();
-        }
+                writer.write_image_data(px).map_err(err)
+            },
+        )?;
         writer.finish().map_err(err)?;
     }
     Ok(out)
