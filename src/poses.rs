@@ -5,6 +5,7 @@
 use crate::fixed::{Fx, cos, sin};
 use crate::map::Map;
 use crate::raycast::Pose;
+use crate::walk::is_free as free;
 
 /// xorshift64*: tiny, deterministic, good enough to spread poses (not for
 /// anything that needs real randomness).
@@ -30,14 +31,6 @@ impl Rng {
     pub fn below(&mut self, n: u64) -> u64 {
         self.next_u48() % n
     }
-}
-
-fn free(map: &Map, x: i32, y: i32) -> bool {
-    x >= 0
-        && y >= 0
-        && ((x >> 8) as usize) < map.size.w
-        && ((y >> 8) as usize) < map.size.h
-        && map.at((x >> 8) as usize, (y >> 8) as usize) == 0
 }
 
 /// `n` poses in free squares of `map`, from a fixed seed: uniformly random
