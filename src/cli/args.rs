@@ -107,6 +107,21 @@ pub fn position(s: &str) -> Result<(f64, f64), String> {
     Ok((x, y))
 }
 
+/// The pose `--pos X,Y` (squares) and `--theta` give, the seed's start
+/// for what is not given.
+pub fn pose_of(pos: Option<(f64, f64)>, theta: Option<u8>) -> crazy_tools::raycast::Pose {
+    use crazy_tools::fixed::Fx;
+    use crazy_tools::raycast::Pose;
+    let (x, y) = pos.map_or((Pose::SEED_START.x, Pose::SEED_START.y), |(x, y)| {
+        (Fx::from_f64(x), Fx::from_f64(y))
+    });
+    Pose {
+        x,
+        y,
+        theta: theta.unwrap_or(Pose::SEED_START.theta),
+    }
+}
+
 /// `--raw-pos`: a position in the seed's 8.8 form, two integers 0..65535.
 pub fn raw_position(s: &str) -> Result<(u16, u16), String> {
     pair::<u16>(s, "an integer 0..65535")

@@ -1,14 +1,13 @@
 //! `crazy-tools mapmake`.
 
-use super::args::{ColourArgs, position, theta};
+use super::args::{ColourArgs, pose_of, position, theta};
 use super::{Ctx, Result, hint, usage};
 use clap::Args;
 use crazy_tools::dither::Settings;
 use crazy_tools::error::Problem;
-use crazy_tools::fixed::Fx;
 use crazy_tools::map::picture::{Picture, average_colour};
 use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
-use crazy_tools::raycast::{Camera, Pose};
+use crazy_tools::raycast::Camera;
 use crazy_tools::{Error, io, scene};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
@@ -201,17 +200,7 @@ fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::
         .filter_map(|&t| textures.get(t).map(|x| (t, average_colour(x, &pens))))
         .collect();
     let pic = Picture::new(map, key, &averages, &pens, a.square as usize);
-    let pose = match a.pos {
-        Some((x, y)) => Pose {
-            x: Fx::from_f64(x),
-            y: Fx::from_f64(y),
-            theta: a.theta,
-        },
-        None => Pose {
-            theta: a.theta,
-            ..Pose::SEED_START
-        },
-    };
+    let pose = pose_of(a.pos, Some(a.theta));
     let mut canvas = pic.canvas.clone();
     pic.mark(&mut canvas, (0, 0), map, pose, &Camera::default(), &[]);
     Ok(io::encode_png(&canvas.to_rgb(&pic.palette)))

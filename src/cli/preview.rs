@@ -1,6 +1,6 @@
 //! `crazy-tools preview`.
 
-use super::args::{ColourArgs, position, raw_cam, raw_dir, raw_position, theta};
+use super::args::{ColourArgs, pose_of, position, raw_cam, raw_dir, raw_position, theta};
 use super::scene_args::{CameraArgs, SceneArgs};
 use super::{Ctx, Result, usage};
 use clap::Args;
@@ -85,17 +85,13 @@ pub struct PreviewArgs {
 
 impl PreviewArgs {
     fn pose(&self) -> Pose {
-        let (x, y) = if let Some((x, y)) = self.pos {
-            (Fx::from_f64(x), Fx::from_f64(y))
-        } else if let Some((x, y)) = self.raw_pos {
-            (Fx(x.into()), Fx(y.into()))
-        } else {
-            (Pose::SEED_START.x, Pose::SEED_START.y)
-        };
-        Pose {
-            x,
-            y,
-            theta: self.theta,
+        match self.raw_pos {
+            Some((x, y)) => Pose {
+                x: Fx(x.into()),
+                y: Fx(y.into()),
+                theta: self.theta,
+            },
+            None => pose_of(self.pos, Some(self.theta)),
         }
     }
 }

@@ -1,11 +1,10 @@
 //! `crazy-tools walk`.
 
-use super::args::{ColourArgs, position, theta};
+use super::args::{ColourArgs, pose_of, position, theta};
 use super::scene_args::{CameraArgs, SceneArgs};
 use super::{Ctx, Result, usage};
 use clap::Args;
 use crazy_tools::error::Error;
-use crazy_tools::fixed::Fx;
 use crazy_tools::io;
 use crazy_tools::map::picture::{Picture, average_colour};
 use crazy_tools::raycast::Pose;
@@ -110,17 +109,7 @@ fn poses(a: &WalkArgs, scene: &Scene) -> Result<Vec<Pose>> {
         (None, Some(f)) => walk::parse_keys(f, &io::read_text(f)?)?,
         (None, None) => unreachable!("clap requires one of --keys, --keys-file, --path"),
     };
-    let start = match a.pos {
-        Some((x, y)) => Pose {
-            x: Fx::from_f64(x),
-            y: Fx::from_f64(y),
-            theta: a.theta.unwrap_or(Pose::SEED_START.theta),
-        },
-        None => Pose {
-            theta: a.theta.unwrap_or(Pose::SEED_START.theta),
-            ..Pose::SEED_START
-        },
-    };
+    let start = pose_of(a.pos, a.theta);
     scene.check_pose(start)?;
     Ok(walk::poses_of_inputs(&scene.map, start, &inputs))
 }
