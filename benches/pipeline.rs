@@ -223,7 +223,7 @@ fn bench_dbs(c: &mut Criterion) {
 /// blasted and encoded as a GIF, without and with the minimap (target:
 /// 1,000 frames in 10 s).
 fn bench_walk(c: &mut Criterion) {
-    use crazy_tools::map::picture::{Picture, average_colour};
+    use crazy_tools::map::picture::{Picture, averages, wall_textures};
     use crazy_tools::preview::Textures;
     use crazy_tools::raycast::{Camera, Engine, Pose};
     use crazy_tools::walk::{self, Look, Walk, encode};
@@ -232,13 +232,11 @@ fn bench_walk(c: &mut Criterion) {
     let list = io::read_texture_list(&r.join("maps/arena1.textures")).unwrap();
     let pens = Settings::default().pens;
     let mut textures = Textures::default();
-    let mut averages = std::collections::BTreeMap::new();
     for (&n, path) in &list.files {
         let t = dither::dither(
             &io::read_picture(path, source::Fit::Stretch, source::Alpha::Over(pens[0])).unwrap(),
             &Settings::method(Method::Nearest),
         );
-        averages.insert(n, average_colour(&t, &pens));
         textures.add(n, t);
     }
     let script = std::fs::read_to_string(r.join("maps/arena1.walk")).unwrap();
@@ -258,7 +256,14 @@ fn bench_walk(c: &mut Criterion) {
         cam: Camera::default(),
         engine: Engine::Fixed,
     };
-    let picture = Picture::new(&scene.map, &scene.key, &averages, &pens, 3);
+    let walls = wall_textures(&scene.map, &scene.key);
+    let picture = Picture::new(
+        &scene.map,
+        &scene.key,
+        &averages(&textures, &walls, &pens),
+        &pens,
+        3,
+    );
     let mut g = c.benchmark_group("walk-1000-frames");
     g.sample_size(10);
     for (name, minimap) in [("gif", None), ("gif-minimap", Some(&picture))] {

@@ -38,6 +38,15 @@ pub struct TextureList {
 }
 
 impl TextureList {
+    /// The dither mode of every number a line's options (or the default
+    /// line's) are given for. The parser checked that each fits together.
+    pub fn modes(&self) -> BTreeMap<u8, crate::dither::Mode> {
+        self.options
+            .iter()
+            .filter_map(|(n, (o, _))| o.mode().ok().map(|m| (*n, m)))
+            .collect()
+    }
+
     /// Parses the list `text`, read from `path`: paths in it are relative
     /// to `path`'s folder.
     pub fn parse(path: &Path, text: &str) -> Result<TextureList> {

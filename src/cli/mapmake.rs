@@ -5,11 +5,10 @@ use super::{Ctx, Result, hint, usage};
 use clap::Args;
 use crazy_tools::dither::Settings;
 use crazy_tools::error::Problem;
-use crazy_tools::map::picture::{Picture, average_colour};
+use crazy_tools::map::picture::{Picture, averages, wall_textures};
 use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
 use crazy_tools::raycast::Camera;
 use crazy_tools::{Error, io, scene};
-use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 
 const MAPMAKE_HELP: &str = "\
@@ -171,17 +170,8 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
 fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::Path) -> Result<Vec<u8>> {
     let list_path = a.textures.as_ref().expect("clap requires --textures with --png");
     let list = io::read_texture_list(list_path)?;
-    let modes = list
-        .options
-        .iter()
-        .filter_map(|(n, (o, _))| o.mode().ok().map(|m| (*n, m)))
-        .collect();
-    let mut needed = BTreeSet::new();
-    for v in map.cells.iter().copied().filter(|&v| v != 0) {
-        needed.insert(key.x[v as usize]);
-        needed.insert(key.y[v as usize]);
-    }
-    needed.retain(|t| *t != 0 && list.files.contains_key(t));
+    let mut needed = wall_textures(map, key);
+    needed.retain(|t| list.files.contains_key(t));
     let pens = a.colours.rgb();
     let settings = Settings {
         pens,
@@ -190,15 +180,12 @@ fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::
     let textures = scene::load_textures(
         &needed,
         &list.files,
-        &modes,
+        &list.modes(),
         a.built.as_deref(),
         symbols_path,
         &settings,
     )?;
-    let averages: BTreeMap<u8, [u8; 3]> = needed
-        .iter()
-        .filter_map(|&t| textures.get(t).map(|x| (t, average_colour(x, &pens))))
-        .collect();
+    let averages = averages(&textures, &needed, &pens);
     let pic = Picture::new(map, key, &averages, &pens, a.square as usize);
     let pose = pose_of(a.pos, Some(a.theta));
     let mut canvas = pic.canvas.clone();

@@ -92,13 +92,7 @@ impl SceneArgs {
             None => Default::default(),
         };
         let mut files = list.files.clone();
-        let mut modes: BTreeMap<u8, Mode> = BTreeMap::new();
-        for (n, (o, _)) in &list.options {
-            // The list's parser checked that they fit together.
-            if let Ok(m) = o.mode() {
-                modes.insert(*n, m);
-            }
-        }
+        let mut modes = list.modes();
         for (n, p) in &self.texture {
             files.insert(*n, p.clone());
             modes.remove(n);

@@ -6,7 +6,7 @@ use super::{Ctx, Result, usage};
 use clap::Args;
 use crazy_tools::error::Error;
 use crazy_tools::io;
-use crazy_tools::map::picture::{Picture, average_colour};
+use crazy_tools::map::picture::{Picture, averages, wall_textures};
 use crazy_tools::raycast::Pose;
 use crazy_tools::scene::Scene;
 use crazy_tools::walk::encode;
@@ -183,10 +183,7 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
     // The minimap colours every wall by its textures' average.
     let mut map_textures = BTreeSet::new();
     if a.minimap {
-        for v in scene.map.cells.iter().copied().filter(|&v| v != 0) {
-            map_textures.extend(scene.texture_of(v, crazy_tools::raycast::Side::X));
-            map_textures.extend(scene.texture_of(v, crazy_tools::raycast::Side::Y));
-        }
+        map_textures = wall_textures(&scene.map, &scene.key);
         map_textures.retain(|t| tex.files.contains_key(t));
         needed.extend(&map_textures);
     }
@@ -194,12 +191,14 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
     let textures = a.scene.load_textures(&needed, &tex, &scene, rgb)?;
     let scale = a.scale as usize;
     let picture = a.minimap.then(|| {
-        let averages: BTreeMap<u8, [u8; 3]> = map_textures
-            .iter()
-            .filter_map(|&t| textures.get(t).map(|x| (t, average_colour(x, &rgb))))
-            .collect();
         let square = (200 * scale / scene.map.size.h).max(1);
-        Picture::new(&scene.map, &scene.key, &averages, &rgb, square)
+        Picture::new(
+            &scene.map,
+            &scene.key,
+            &averages(&textures, &map_textures, &rgb),
+            &rgb,
+            square,
+        )
     });
     let look = Look {
         pens: rgb,

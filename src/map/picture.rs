@@ -12,9 +12,10 @@
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::map::{KEY_ENTRIES, Key, Map};
+use crate::preview::Textures;
 use crate::raycast::{Camera, Pose};
 use crate::walk::encode::{Canvas, TRANSPARENT};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// Empty squares.
 pub const FLOOR: Rgb = [48, 48, 48];
@@ -42,6 +43,32 @@ pub fn average_colour(t: &Texture, pens: &[Rgb; 4]) -> Rgb {
     }
     let n = t.pens().len() as u64;
     sum.map(|s| ((s + n / 2) / n) as u8)
+}
+
+/// The textures the walls of `map` show, either side (0, no texture, left
+/// out): what a picture of it needs.
+pub fn wall_textures(map: &Map, key: &Key) -> BTreeSet<u8> {
+    let mut out = BTreeSet::new();
+    for v in map
+        .cells
+        .iter()
+        .map(|&v| v as usize)
+        .filter(|&v| v != 0 && v < KEY_ENTRIES)
+    {
+        out.insert(key.x[v]);
+        out.insert(key.y[v]);
+    }
+    out.remove(&0);
+    out
+}
+
+/// The average colour ([`average_colour`]) of each of `numbers` that
+/// `textures` has.
+pub fn averages(textures: &Textures, numbers: &BTreeSet<u8>, pens: &[Rgb; 4]) -> BTreeMap<u8, Rgb> {
+    numbers
+        .iter()
+        .filter_map(|&n| textures.get(n).map(|t| (n, average_colour(t, pens))))
+        .collect()
 }
 
 /// The colour of map value `v`'s squares: the mean of its two sides'
