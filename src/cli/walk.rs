@@ -187,7 +187,6 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
         map_textures.retain(|t| tex.files.contains_key(t));
         needed.extend(&map_textures);
     }
-    needed.remove(&0);
     let textures = a.scene.load_textures(&needed, &tex, &scene, rgb)?;
     let scale = a.scale as usize;
     let picture = a.minimap.then(|| {
