@@ -117,17 +117,9 @@ pub fn poses_of_inputs(map: &Map, start: Pose, inputs: &[Input]) -> Vec<Pose> {
 /// word's `line:col`.
 pub fn parse_keys(path: &Path, text: &str) -> Result<Vec<Input>> {
     let mut out = Vec::new();
-    for (i, raw) in text.lines().enumerate() {
-        let line = raw.split('#').next().unwrap_or("");
-        let mut col = 0;
-        for word in line.split_inclusive(char::is_whitespace) {
-            let start = col;
-            col += word.len();
-            let word = word.trim_end();
-            if word.is_empty() {
-                continue;
-            }
-            let at = format!("{}:{}", i + 1, start + 1);
+    for (i, line) in text.lines().enumerate() {
+        for (col, word) in words(line) {
+            let at = format!("{}:{col}", i + 1);
             let (input, count) = parse_key_word(word).map_err(|e| Error::input_at(path, &at, e))?;
             if out.len() + count > MAX_FRAMES {
                 return Err(Error::input_at(
@@ -195,6 +187,19 @@ fn parse_key_word(word: &str) -> std::result::Result<(Input, usize), String> {
     Ok((input, count))
 }
 
+/// The words of `line` before any `#` comment, each with its column
+/// (1-based, in bytes).
+fn words(line: &str) -> impl Iterator<Item = (usize, &str)> {
+    let line = line.split('#').next().unwrap_or("");
+    line.split_inclusive(char::is_whitespace)
+        .scan(0, |col, w| {
+            let start = *col;
+            *col += w.len();
+            Some((start + 1, w.trim_end()))
+        })
+        .filter(|(_, w)| !w.is_empty())
+}
+
 /// One pose of a path file and the line it is on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PathPose {
@@ -210,19 +215,10 @@ pub struct PathPose {
 /// ([`crate::scene::Scene::check_pose`]).
 pub fn parse_path(path: &Path, text: &str) -> Result<Vec<PathPose>> {
     let mut out = Vec::new();
-    for (i, raw) in text.lines().enumerate() {
-        let line = raw.split('#').next().unwrap_or("");
-        if line.trim().is_empty() {
+    for (i, line) in text.lines().enumerate() {
+        let fields: Vec<(usize, &str)> = words(line).collect();
+        if fields.is_empty() {
             continue;
-        }
-        let mut fields = Vec::new();
-        let mut col = 0;
-        for w in line.split_inclusive(char::is_whitespace) {
-            let start = col;
-            col += w.len();
-            if !w.trim().is_empty() {
-                fields.push((start + 1, w.trim()));
-            }
         }
         let at = |c: usize| format!("{}:{c}", i + 1);
         if fields.len() != 3 {
