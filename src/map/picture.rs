@@ -14,7 +14,7 @@ use crate::c64::palette::Rgb;
 use crate::map::{KEY_ENTRIES, Key, Map};
 use crate::preview::Textures;
 use crate::raycast::{Camera, Pose};
-use crate::walk::encode::{Canvas, TRANSPARENT};
+use crate::walk::encode::{Canvas, TRANSPARENT, pens_palette};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// Empty squares.
@@ -115,8 +115,8 @@ impl Picture {
         square: usize,
     ) -> Picture {
         let s = square.max(1);
-        let mut palette: Vec<Rgb> = pens.to_vec();
-        palette.extend([[255, 0, 255], FLOOR, PATH, PLAYER, VIEW]);
+        let mut palette = pens_palette(pens);
+        palette.extend([FLOOR, PATH, PLAYER, VIEW]);
         let mut index_of = [I_FLOOR; 256];
         let mut seen: BTreeMap<Rgb, u8> = BTreeMap::new();
         for v in 1..=255u8 {

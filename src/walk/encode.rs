@@ -16,6 +16,14 @@ use std::borrow::Cow;
 /// pens, so a frame of the view alone codes in 3 bits.
 pub const TRANSPARENT: u8 = 4;
 
+/// The palette of a view: the four pens, then [`TRANSPARENT`] (which no
+/// pixel uses: a colour no picture has, magenta).
+pub fn pens_palette(pens: &[[u8; 3]; 4]) -> Vec<[u8; 3]> {
+    let mut p = pens.to_vec();
+    p.push([255, 0, 255]);
+    p
+}
+
 /// A frame as palette indexes, row by row.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Canvas {

@@ -444,11 +444,7 @@ impl Look<'_> {
     pub fn palette(&self) -> Vec<Rgb> {
         match self.minimap {
             Some(m) => m.palette.clone(),
-            None => {
-                let mut p = self.pens.to_vec();
-                p.push([255, 0, 255]); // the GIF's "unchanged"
-                p
-            }
+            None => encode::pens_palette(&self.pens),
         }
     }
 
