@@ -311,14 +311,9 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
 /// failing input in command-line order, so the message does not depend on
 /// thread timing.
 fn for_each(jobs: &[Job], ctx: &Ctx, f: impl Fn(&Job) -> Result<()> + Sync) -> Result<()> {
-    let bar = (ctx.progress && jobs.len() > 1).then(|| {
-        let b = indicatif::ProgressBar::new(jobs.len() as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {wide_msg}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    });
+    let bar = ctx
+        .bar(jobs.len() as u64, "{bar:40} {pos}/{len} {wide_msg}")
+        .filter(|_| jobs.len() > 1);
     let step = |j: &Job| {
         let r = f(j);
         if let Some(b) = &bar {

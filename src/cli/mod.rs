@@ -203,6 +203,19 @@ pub struct Ctx {
 }
 
 impl Ctx {
+    /// A progress bar of `len` steps drawn with `template` (indicatif's),
+    /// when stderr is a terminal.
+    pub fn bar(&self, len: u64, template: &str) -> Option<indicatif::ProgressBar> {
+        self.progress.then(|| {
+            let b = indicatif::ProgressBar::new(len);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(template)
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b
+        })
+    }
+
     /// Prints a `-v` line.
     pub fn note(&self, msg: impl std::fmt::Display) {
         if self.verbose {

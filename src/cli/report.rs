@@ -164,14 +164,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         outside,
         notes,
     };
-    let bar = ctx.progress.then(|| {
-        let b = indicatif::ProgressBar::new(report::steps(&input));
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} measuring {elapsed}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    });
+    let bar = ctx.bar(report::steps(&input), "{bar:40} {pos}/{len} measuring {elapsed}");
     let r = report::run(&input, &|| {
         if let Some(b) = &bar {
             b.inc(1);

@@ -207,18 +207,14 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
     let palette = look.palette();
     let frame = |k: usize| look.frame(&w, &textures, k);
 
-    let bar = ctx.progress.then(|| {
-        let passes = [a.output.is_some(), a.apng.is_some(), a.frames_dir.is_some()]
-            .into_iter()
-            .filter(|&p| p)
-            .count();
-        let b = indicatif::ProgressBar::new((poses.len() * passes) as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames {elapsed}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    });
+    let passes = [a.output.is_some(), a.apng.is_some(), a.frames_dir.is_some()]
+        .into_iter()
+        .filter(|&p| p)
+        .count();
+    let bar = ctx.bar(
+        (poses.len() * passes) as u64,
+        "{bar:40} {pos}/{len} frames {elapsed}",
+    );
     let done = || {
         if let Some(b) = &bar {
             b.inc(1);
