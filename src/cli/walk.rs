@@ -1,7 +1,7 @@
 //! `crazy-tools walk`.
 
 use super::args::{ColourArgs, pose_of, position, theta};
-use super::scene_args::{CameraArgs, SceneArgs};
+use super::scene_args::{CameraArgs, SceneArgs, TextureFiles};
 use super::{Ctx, Result, usage};
 use clap::Args;
 use crazy_tools::error::Error;
@@ -143,6 +143,93 @@ fn animations(
     Ok(by_value.into_values().map(|(an, _)| an).collect())
 }
 
+/// The animations and frame files the walk's options ask for (none for
+/// `--poses` alone: then no texture is loaded and no frame drawn).
+fn frames(
+    a: &WalkArgs,
+    ctx: &Ctx,
+    scene: &Scene,
+    tex: &TextureFiles,
+    w: &Walk,
+) -> Result<Vec<(PathBuf, Vec<u8>)>> {
+    let passes = [a.output.is_some(), a.apng.is_some(), a.frames_dir.is_some()]
+        .into_iter()
+        .filter(|&p| p)
+        .count();
+    let mut out: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    if passes == 0 {
+        return Ok(out);
+    }
+    let count = w.poses.len();
+    let rgb = a.colours.rgb();
+    let mut needed = w.needed();
+    // The minimap colours every wall by its textures' average.
+    let mut map_textures = BTreeSet::new();
+    if a.minimap {
+        map_textures = wall_textures(&scene.map, &scene.key);
+        map_textures.retain(|t| tex.files.contains_key(t));
+        needed.extend(&map_textures);
+    }
+    let textures = a.scene.load_textures(&needed, tex, scene, rgb)?;
+    ctx.note(format_args!("{} textures loaded", needed.len()));
+    let scale = a.scale as usize;
+    let picture = a.minimap.then(|| {
+        let square = (200 * scale / scene.map.size.h).max(1);
+        Picture::new(
+            &scene.map,
+            &scene.key,
+            &averages(&textures, &map_textures, &rgb),
+            &rgb,
+            square,
+        )
+    });
+    let look = Look {
+        pens: rgb,
+        scale,
+        minimap: picture.as_ref(),
+    };
+    let palette = look.palette();
+    let frame = |k: usize| look.frame(w, &textures, k);
+
+    let bar = ctx.bar((count * passes) as u64, "{bar:40} {pos}/{len} frames {elapsed}");
+    let done = || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
+    fn fail(what: &Path) -> impl Fn(String) -> super::Failure + '_ {
+        move |e| Error::input(what, e).into()
+    }
+    if let Some(p) = &a.output {
+        out.push((
+            p.clone(),
+            encode::gif(count, frame, &palette, a.fps, &done).map_err(fail(p))?,
+        ));
+    }
+    if let Some(p) = &a.apng {
+        out.push((
+            p.clone(),
+            encode::apng(count, frame, &palette, a.fps, &done).map_err(fail(p))?,
+        ));
+    }
+    if let Some(d) = &a.frames_dir {
+        use rayon::prelude::*;
+        let pngs: Vec<(PathBuf, Vec<u8>)> = (0..count)
+            .into_par_iter()
+            .map(|k| {
+                let png = io::encode_png(&frame(k).to_rgb(&palette));
+                done();
+                (d.join(frame_name(k)), png)
+            })
+            .collect();
+        out.extend(pngs);
+    }
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    Ok(out)
+}
+
 /// Runs `crazy-tools walk`.
 pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
     if a.output.is_none() && a.apng.is_none() && a.frames_dir.is_none() && a.poses.is_none() {
@@ -170,7 +257,6 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
         super::guard::check(&i, &o)?;
     }
     let anims = animations(&a, &tex.list, &tex.files)?;
-    let rgb = a.colours.rgb();
     let w = Walk {
         map: &scene.map,
         key: &scene.key,
@@ -179,88 +265,16 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
         cam: a.camera.camera(None),
         engine: a.camera.engine,
     };
-    let mut needed = w.needed();
-    // The minimap colours every wall by its textures' average.
-    let mut map_textures = BTreeSet::new();
-    if a.minimap {
-        map_textures = wall_textures(&scene.map, &scene.key);
-        map_textures.retain(|t| tex.files.contains_key(t));
-        needed.extend(&map_textures);
-    }
-    let textures = a.scene.load_textures(&needed, &tex, &scene, rgb)?;
-    let scale = a.scale as usize;
-    let picture = a.minimap.then(|| {
-        let square = (200 * scale / scene.map.size.h).max(1);
-        Picture::new(
-            &scene.map,
-            &scene.key,
-            &averages(&textures, &map_textures, &rgb),
-            &rgb,
-            square,
-        )
-    });
-    let look = Look {
-        pens: rgb,
-        scale,
-        minimap: picture.as_ref(),
-    };
-    let palette = look.palette();
-    let frame = |k: usize| look.frame(&w, &textures, k);
-
-    let passes = [a.output.is_some(), a.apng.is_some(), a.frames_dir.is_some()]
-        .into_iter()
-        .filter(|&p| p)
-        .count();
-    let bar = ctx.bar(
-        (poses.len() * passes) as u64,
-        "{bar:40} {pos}/{len} frames {elapsed}",
-    );
-    let done = || {
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-    };
-    fn fail(what: &Path) -> impl Fn(String) -> super::Failure + '_ {
-        move |e| Error::input(what, e).into()
-    }
-    let mut out: Vec<(PathBuf, Vec<u8>)> = Vec::new();
-    if let Some(p) = &a.output {
-        out.push((
-            p.clone(),
-            encode::gif(poses.len(), frame, &palette, a.fps, &done).map_err(fail(p))?,
-        ));
-    }
-    if let Some(p) = &a.apng {
-        out.push((
-            p.clone(),
-            encode::apng(poses.len(), frame, &palette, a.fps, &done).map_err(fail(p))?,
-        ));
-    }
-    if let Some(d) = &a.frames_dir {
-        use rayon::prelude::*;
-        let pngs: Vec<(PathBuf, Vec<u8>)> = (0..poses.len())
-            .into_par_iter()
-            .map(|k| {
-                let png = io::encode_png(&frame(k).to_rgb(&palette));
-                done();
-                (d.join(frame_name(k)), png)
-            })
-            .collect();
-        out.extend(pngs);
-    }
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    let mut out = frames(&a, ctx, &scene, &tex, &w)?;
     if let Some(p) = &a.poses {
         out.push((p.clone(), walk::path_text(&poses).into_bytes()));
     }
     io::write_all(&out)?;
     let last = poses[poses.len() - 1];
     ctx.note(format_args!(
-        "{} frames at {} fps, {} textures; last pose ({}, {}) theta {}",
+        "{} frames at {} fps; last pose ({}, {}) theta {}",
         poses.len(),
         a.fps,
-        needed.len(),
         last.x,
         last.y,
         last.theta
