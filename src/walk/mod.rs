@@ -22,9 +22,11 @@
 //!   far. [`STEP_SHIFT`] = 9 makes it `dir >> 9`, an eighth of a square
 //!   (32/256): a shift, as a 6502 routine would do it. At 25 frames a
 //!   second that is about 3 squares a second, a brisk walk past a wall
-//!   that is about as tall as it is wide; a quarter square (`dir >> 8`)
-//!   jumps 10 to 15 texture columns a frame on a wall two squares away,
-//!   too far to follow.
+//!   that is about as tall as it is wide. Walking at a face-on wall, the
+//!   point seen in the edge column (32° off the look direction) slides
+//!   `step · tan 32° = 0.62 · step` squares a frame: 6 of a texture's 80
+//!   columns for an eighth of a square, 12 for a quarter (`dir >> 8`), too
+//!   far to follow.
 //! - **Order.** The step goes along the direction the loop set *before*
 //!   `ReadJoy` (the old theta), then the turn: the seed sets `dirx, diry`
 //!   before `jsr ReadJoy`.
