@@ -189,7 +189,7 @@ fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::
     let pic = Picture::new(map, key, &averages, &pens, a.square as usize);
     let pose = pose_of(a.pos, Some(a.theta));
     let mut canvas = pic.canvas.clone();
-    pic.mark(&mut canvas, (0, 0), map, pose, &Camera::default(), &[]);
+    pic.mark(&mut canvas, (0, 0), pose, &Camera::default(), &[]);
     Ok(io::encode_png(&canvas.to_rgb(&pic.palette)))
 }
 

@@ -100,8 +100,8 @@ pub struct Picture {
     pub square: usize,
     /// The palette the indexes mean (pens first).
     pub palette: Vec<Rgb>,
-    map_w: usize,
-    map_h: usize,
+    /// The map drawn (the marks stop at its walls).
+    map: Map,
 }
 
 impl Picture {
@@ -144,8 +144,7 @@ impl Picture {
             canvas,
             square: s,
             palette,
-            map_w: w,
-            map_h: h,
+            map: map.clone(),
         }
     }
 
@@ -154,23 +153,15 @@ impl Picture {
         let s = self.square as f64;
         (
             (x * s).floor() as i64,
-            ((self.map_h as f64 - y) * s).floor() as i64,
+            ((self.map.size.h as f64 - y) * s).floor() as i64,
         )
     }
 
     /// Draws the marks onto `out` (a copy of [`Picture::canvas`] at `(ox,
     /// oy)` in it): the `path` walked so far, then for `pose` the field of
-    /// view's edge rays and the look direction out to the first wall of
-    /// `map`, then the player.
-    pub fn mark(
-        &self,
-        out: &mut Canvas,
-        (ox, oy): (usize, usize),
-        map: &Map,
-        pose: Pose,
-        cam: &Camera,
-        path: &[Pose],
-    ) {
+    /// view's edge rays and the look direction out to the first wall, then
+    /// the player.
+    pub fn mark(&self, out: &mut Canvas, (ox, oy): (usize, usize), pose: Pose, cam: &Camera, path: &[Pose]) {
         let put = |out: &mut Canvas, (x, y): (i64, i64), c| out.put(x + ox as i64, y + oy as i64, c);
         for p in path {
             put(out, self.pixel(p.x.to_f64(), p.y.to_f64()), I_PATH);
@@ -185,21 +176,24 @@ impl Picture {
             }
             // A pixel at a time, to the first wall or the map's edge.
             let step = 0.5 / self.square as f64 / len;
-            let bound = 2 * (self.map_w + self.map_h) * self.square * 2;
+            // Half-pixel steps: the map's width and height together bound
+            // its diagonal.
+            let (w, h) = (self.map.size.w, self.map.size.h);
+            let bound = (w + h) * self.square * 2 + 1;
             for i in 1..bound {
                 let (x, y) = (px + dx * step * i as f64, py + dy * step * i as f64);
                 let (sx, sy) = (x.floor(), y.floor());
-                if sx < 0.0 || sy < 0.0 || sx >= self.map_w as f64 || sy >= self.map_h as f64 {
+                if sx < 0.0 || sy < 0.0 || sx >= w as f64 || sy >= h as f64 {
                     break;
                 }
-                if map.at(sx as usize, sy as usize) != 0 {
+                if self.map.at(sx as usize, sy as usize) != 0 {
                     break;
                 }
                 put(out, self.pixel(x, y), I_VIEW);
             }
         }
         let (cx, cy) = self.pixel(px, py);
-        let r = (self.square as i64 / 3).max(if self.square >= 3 { 1 } else { 0 });
+        let r = self.square as i64 / 3;
         for y in -r..=r {
             for x in -r..=r {
                 put(out, (cx + x, cy + y), I_PLAYER);
@@ -245,7 +239,7 @@ mod tests {
             y: Fx::from_f64(1.5),
             theta: 0,
         };
-        p.mark(&mut out, (0, 0), &map, pose, &Camera::default(), &[]);
+        p.mark(&mut out, (0, 0), pose, &Camera::default(), &[]);
         let rgb = out.to_rgb(&p.palette);
         assert_eq!(rgb.get_pixel(7, 7).0, PLAYER);
         // The look line runs east to the map's edge (no wall on row 1).

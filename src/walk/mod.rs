@@ -472,14 +472,7 @@ impl Look<'_> {
                 let src = &m.canvas.pixels[y * m.canvas.width..(y + 1) * m.canvas.width];
                 c.pixels[y * w + ox..y * w + ox + src.len()].copy_from_slice(src);
             }
-            m.mark(
-                &mut c,
-                (ox, 0),
-                walk.map,
-                walk.poses[k],
-                &walk.cam,
-                &walk.poses[..k],
-            );
+            m.mark(&mut c, (ox, 0), walk.poses[k], &walk.cam, &walk.poses[..k]);
         }
         c
     }
