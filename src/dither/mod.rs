@@ -19,6 +19,7 @@
 //! each pixel before choosing the nearest pen, with an amplitude of one step
 //! of a four-level ramp (255/3) times `--strength`; it diffuses nothing.
 
+mod bands;
 pub mod colour;
 pub mod dbs;
 pub mod kernel;
@@ -375,7 +376,8 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
             if t.method.kernel().is_none_or(|k| k.taps().is_empty()) {
                 return pointwise_srgb(src, &t, &pal_t);
             }
-            textbook(src, &t, &s.pens, move |v| nearest_srgb(v, &pal_t))
+            // Raster order goes eight rows at a time ([`bands`]).
+            textbook(src, &t, &s.pens, !t.serpentine, move |v| nearest_srgb(v, &pal_t))
         }
         d @ (Distance::Linear | Distance::Oklab) if t.method.bayer_order().is_none() => {
             // Diffusion keeps the working value in 0..=255*64: one table of
@@ -388,6 +390,7 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
                 src,
                 &t,
                 &s.pens,
+                false,
                 with_error(&s.pens, move |v| {
                     let linear = [v[0], v[1], v[2]].map(|c| table[c as usize]);
                     let c = if d == Distance::Oklab {
@@ -405,6 +408,7 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
                 src,
                 &t,
                 &s.pens,
+                false,
                 with_error(&s.pens, move |v| {
                     colour::nearest(
                         d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
@@ -440,39 +444,55 @@ fn linear_table() -> &'static [f64] {
 
 /// The textbook algorithms: ordered and nearest pixel by pixel, error
 /// diffusion through [`diffuse`] with the kernel's taps as a fixed-size
-/// array (so the tap loop unrolls).
+/// array (so the tap loop unrolls). With `bands` (only when `choose` is
+/// [`nearest_srgb`] and the scan is raster order) diffusion goes through
+/// [`bands`] wherever the kernel fits it: the same bytes, faster.
 fn textbook(
     src: &image::RgbImage,
     t: &Textbook,
     pens: &[Rgb; 4],
+    bands: bool,
     choose: impl Fn([i32; 4]) -> (usize, [i32; 4]),
 ) -> Texture {
     let kernel = match t.method.kernel() {
         Some(k) if !k.taps().is_empty() => k,
         _ => return pointwise(src, t, pens, |v| choose(v).0),
     };
-    let strength = t.strength.get();
-    let weight =
-        |w: u8, div: u16| ((w as f64 / div as f64 * strength) * (1 << WEIGHT_BITS) as f64).round() as i32;
-    let mut next_w = 0;
-    // (rows down, column offset, weight)
-    let mut taps: Vec<(usize, isize, i32)> = Vec::new();
-    for tap in kernel.taps() {
-        if tap.dy == 0 && tap.dx == 1 {
-            next_w = weight(tap.weight, kernel.divisor);
-        } else {
-            taps.push((tap.dy, tap.dx, weight(tap.weight, kernel.divisor)));
-        }
-    }
+    let (next_w, taps) = fixed_taps(kernel, t.strength);
     macro_rules! with_taps {
         ($($n:literal)+) => {
             match taps.len() {
-                $($n => diffuse::<$n>(src, t.serpentine, pens, next_w, taps.try_into().expect("n taps"), choose),)+
+                $($n => {
+                    let taps: [_; $n] = taps.try_into().expect("n taps");
+                    match bands.then(|| bands::Bands::new(next_w, &taps)).flatten() {
+                        Some(b) => b.dither(src, pens),
+                        None => diffuse::<$n>(src, t.serpentine, pens, next_w, taps, choose),
+                    }
+                })+
                 n => unreachable!("a kernel of {n} taps"),
             }
         };
     }
     with_taps!(0 1 2 3 4 5 6 7 8 9 10 11)
+}
+
+/// A kernel's weights as 14-bit fractions times the strength: the next
+/// pixel's (it travels in a register) and the other taps as
+/// `(rows down, columns right, weight)`.
+fn fixed_taps(kernel: &Kernel, strength: Strength) -> (i32, Vec<(usize, isize, i32)>) {
+    let weight = |w: u8| {
+        ((w as f64 / kernel.divisor as f64 * strength.get()) * (1 << WEIGHT_BITS) as f64).round() as i32
+    };
+    let mut next_w = 0;
+    let mut taps = Vec::new();
+    for tap in kernel.taps() {
+        if tap.dy == 0 && tap.dx == 1 {
+            next_w = weight(tap.weight);
+        } else {
+            taps.push((tap.dy, tap.dx, weight(tap.weight)));
+        }
+    }
+    (next_w, taps)
 }
 
 /// [`pointwise`] with the seed's squared sRGB distance, written so that a
@@ -849,6 +869,45 @@ mod tests {
     }
 
     #[test]
+    fn bands_give_the_ring_loops_bytes_on_extreme_pictures_and_pens() {
+        // Noise and hard edges between black and white drive the working
+        // values to both ends of the bands' 16-bit range.
+        let mut seed = 0x2545_f491_u32;
+        let mut noise = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed
+        };
+        let noisy = RgbImage::from_fn(80, 160, |_, _| {
+            let n = noise();
+            image::Rgb([n as u8, (n >> 8) as u8, (n >> 16) as u8])
+        });
+        let edges = RgbImage::from_fn(80, 160, |x, y| image::Rgb([255 * ((x / 3 + y / 2) % 2) as u8; 3]));
+        let white = RgbImage::from_pixel(80, 160, image::Rgb([255; 3]));
+        let pens = [
+            Settings::default().pens,
+            [[0, 0, 0], [255, 255, 255], [255, 0, 0], [0, 0, 255]],
+            [[10, 10, 10], [20, 20, 20], [30, 30, 30], [40, 40, 40]],
+        ];
+        for img in [&noisy, &edges, &white] {
+            for pens in &pens {
+                let pal_t: [[i32; 4]; 3] =
+                    std::array::from_fn(|c| std::array::from_fn(|k| pens[k][c] as i32 * ONE));
+                for method in Method::ALL.into_iter().filter(|m| m.kernel().is_some()) {
+                    let t = Textbook {
+                        method,
+                        ..Textbook::default()
+                    };
+                    let ring = textbook(img, &t, pens, false, |v| nearest_srgb(v, &pal_t));
+                    let bands = textbook(img, &t, pens, true, |v| nearest_srgb(v, &pal_t));
+                    assert!(ring == bands, "{method} {pens:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn the_fast_paths_give_the_same_bytes_as_the_plain_ones() {
         let s = Settings::default();
         let pal_t: [[i32; 4]; 3] =
@@ -861,12 +920,12 @@ mod tests {
                 crate::io::read_picture(&path, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap();
             for method in Method::ALL {
                 for distance in Distance::ALL {
-                    for serpentine in [false, true] {
+                    for (serpentine, strength) in [(false, 1.0), (false, 0.75), (true, 1.0), (true, 0.3)] {
                         let t = Textbook {
                             method,
                             distance,
                             serpentine,
-                            strength: Strength::new(0.75).unwrap(),
+                            strength: Strength::new(strength).unwrap(),
                         };
                         let fast = dither(
                             &img,
@@ -881,6 +940,7 @@ mod tests {
                                 &img,
                                 &t,
                                 &s.pens,
+                                false,
                                 with_error(&s.pens, |v| {
                                     colour::closest(std::array::from_fn(|k| {
                                         (0..3).map(|c| (v[c] - pal_t[c][k]).pow(2)).sum::<i32>()
@@ -891,6 +951,7 @@ mod tests {
                                 &img,
                                 &t,
                                 &s.pens,
+                                false,
                                 with_error(&s.pens, |v| {
                                     colour::nearest(
                                         d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
@@ -901,7 +962,7 @@ mod tests {
                         };
                         assert!(
                             fast == plain,
-                            "{name} {method} {distance} serpentine {serpentine}"
+                            "{name} {method} {distance} serpentine {serpentine} strength {strength}"
                         );
                     }
                 }
