@@ -3,18 +3,26 @@
 //!
 //! Error diffusion looks serial, but a pixel waits only for its left
 //! neighbour and for the pixels of the rows above that diffuse into it. Row
-//! `y + 1` can therefore run `LAG` columns behind row `y` (a wavefront): with
+//! `y + 1` can therefore run `lag` columns behind row `y` (a wavefront): with
 //! Floyd–Steinberg's taps, pixel `(x, y + 1)` needs `(x + 1, y)`, so a lag of
-//! 2 is enough. Eight rows (a band) run side by side, one per SIMD lane, and
+//! 2 is enough. Eight rows run side by side, one per 16-bit SIMD lane, and
 //! one step of the loop chooses eight pixels with the instructions of one.
+//! When a lane ends its row it goes on with the row eight below, after a
+//! gap of two columns (where shares off the left and right edges land and
+//! are dropped): lane `j` holds rows `j, j + 8, …, j + 152`, each row
+//! `PERIOD` = 82 steps after the one before, and no lane idles but at the
+//! very start and end.
 //!
-//! The working image is stored skewed, `cell[x + LAG·lane][channel][lane]`,
-//! so that a step reads its eight cells as one vector, and a tap `(dy, dx)`
-//! lands for every lane at the same step `s + dx + LAG·dy` and lane
-//! `lane + dy`: one vector add, shifted `dy` lanes. Lanes 8 and 9 collect
-//! what the band diffuses into the two rows below it, which become lanes 0
-//! and 1 of the next band. A lane before its row starts or after it ends
-//! has its error masked to zero, so it diffuses nothing.
+//! The working image is stored skewed: pixel `(x, j + 8q)` lives in lane
+//! `j` of the cell for step `s = q·PERIOD + x + lag·j`, so a step reads its
+//! eight pixels as one vector, and a tap `(dy, dx)` lands, for every lane,
+//! in the cell for step `s + dx + lag·dy` and lane `j + dy`: one vector add,
+//! `dy` lanes over. A cell has ten lanes; what lands in lanes 8 and 9 (the
+//! rows below lane 7's) belongs to lanes 0 and 1 of the cell
+//! `PERIOD − 8·lag` steps later, and is moved there when its step comes.
+//! The cells live in a ring of [`RING`] steps. A lane in a gap, or before
+//! its first row or after its last, has its error masked to zero, so it
+//! diffuses nothing.
 //!
 //! Why it is the same bytes: every share is computed by the same formula
 //! from the same error, a pixel is read only after every share into it has
@@ -22,15 +30,18 @@
 //! about order.
 //!
 //! The arithmetic is 16-bit wherever it can be, to fill eight lanes of a
-//! 128-bit register on baseline x86-64 (SSE2):
+//! 128-bit register on baseline x86-64 (SSE2), through the `wide` crate:
 //! * working values: 0..=255·64 after the clamp, and before it a source
 //!   value plus shares whose weights sum to at most one, checked per kernel
 //!   in [`Bands::new`] to stay inside `i16`;
 //! * the nearest pen by the squared distance's linear part: with pens `P`
 //!   in 8-bit levels and `v` in 1/64 units, `|v − 64P|² = |v|² + 128·h`,
 //!   `h = 32·|P|² − P·v`, so the smallest `h` is the nearest pen with the
-//!   same ties; `4h + pen` keeps the pen in the two low bits, and three
-//!   `min`s choose it, ties to the lower pen as [`super::nearest_srgb`];
+//!   same ties (the tournament of [`super::nearest_srgb`]). Red and green
+//!   are stored as pairs so that one `dot` (`pmaddwd`) takes both: the even
+//!   lanes' pairs in one register, the odd lanes' in another; blue is one
+//!   plain register, and a `dot` with the blue factor in every other
+//!   16-bit slot picks its even or odd lanes;
 //! * a share `(e·w + 2^13) >> 14` as an unsigned high multiply: with
 //!   `u = e + 2^14` (never negative) it equals
 //!   `((u·4w + 2^15) >> 16) − w`, which is `pmulhuw` plus the rounding bit
@@ -42,48 +53,102 @@ use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use wide::{i16x8, i32x4, u16x8};
 
-/// Rows in a band: one per lane of eight 16-bit lanes.
+/// Rows side by side: one per lane of eight 16-bit lanes.
 const LANES: usize = 8;
-const _: () = assert!(TEXTURE_H % LANES == 0, "whole bands");
-/// Lanes of a stored cell: the band's rows and the two below it (the
-/// kernels reach two rows down).
-const WIDE: usize = LANES + 2;
+const _: () = assert!(TEXTURE_H % LANES == 0, "every lane has as many rows");
+/// Row blocks: each lane's number of rows.
+const BLOCKS: usize = TEXTURE_H / LANES;
+/// Steps from a lane's row to its next: the width and a gap of two
+/// columns, as far as a tap reaches sideways.
+const PERIOD: usize = TEXTURE_W + 2;
+/// Cells kept: a power of two above the farthest ahead a step writes
+/// (`PERIOD − 8·lag` plus a tap's reach) and above a row block's span
+/// (`80 + 7·lag`, initialised at once); `new` checks both.
+const RING: usize = 128;
 /// The largest working value, 255 in 1/64 units.
 const MAX: i16 = (255 * ONE) as i16;
 /// The bias that makes every error non-negative for the high multiply.
 const BIAS: i16 = 1 << 14;
 
-/// One plane of a stored step: a pair of 16-bit values for each of the ten
-/// lanes. Plane 0 holds red and green, plane 1 blue and a zero, so that one
-/// `dot` (`pmaddwd`) takes a lane's red and green and another its blue.
-type Plane = [i16; 2 * WIDE];
-/// One stored step, both planes.
-type Cell = [Plane; 2];
+/// One step's cell: ten lanes' red-green pairs, even lanes (0, 2, …, 8)
+/// from [`EVEN`] and odd lanes from [`ODD`], then ten lanes' blue from
+/// [`BLUE`].
+type Cell = [i16; 30];
+const EVEN: usize = 0;
+const ODD: usize = 10;
+const BLUE: usize = 20;
 
-/// Four lanes of a plane, starting at `lane`: one 128-bit register.
-#[inline(always)]
-fn get(p: &Plane, lane: usize) -> i16x8 {
-    i16x8::new(p[2 * lane..][..8].try_into().expect("eight values"))
+/// Where lane `lane`'s red, green and blue live in a cell.
+fn slots(lane: usize) -> [usize; 3] {
+    let rg = if lane % 2 == 0 { EVEN } else { ODD } + 2 * (lane / 2);
+    [rg, rg + 1, BLUE + lane]
 }
 
-/// Adds `v` to four lanes of a plane, starting at `lane`.
+/// Eight values of a cell from `at`: one register.
 #[inline(always)]
-fn add(p: &mut Plane, lane: usize, v: i16x8) {
-    let d: &mut [i16; 8] = (&mut p[2 * lane..][..8]).try_into().expect("eight values");
+fn get(c: &Cell, at: usize) -> i16x8 {
+    i16x8::new(c[at.min(22)..][..8].try_into().expect("eight values"))
+}
+
+/// Adds `v` to eight values of a cell from `at`.
+#[inline(always)]
+fn add(c: &mut Cell, at: usize, v: i16x8) {
+    let d: &mut [i16; 8] = (&mut c[at.min(22)..][..8]).try_into().expect("eight values");
     *d = (i16x8::new(*d) + v).to_array();
+}
+
+/// Which lanes hold a pixel at each step, for a lag: a bit per lane, and
+/// the masks of every bit pattern (even lanes' pairs, odd lanes' pairs,
+/// blue). Made once per lag.
+fn lanes_holding(lag: usize) -> (&'static [u8], &'static [[i16x8; 3]]) {
+    static MASKS: std::sync::OnceLock<Vec<[i16x8; 3]>> = std::sync::OnceLock::new();
+    static BITS: [std::sync::OnceLock<Vec<u8>>; 4] = [const { std::sync::OnceLock::new() }; 4];
+    let masks = MASKS.get_or_init(|| {
+        (0..=u8::MAX)
+            .map(|b| {
+                let on = |j: usize| -i16::from(b >> j & 1 == 1);
+                let pairs = |j: usize| {
+                    i16x8::new([
+                        on(j),
+                        on(j),
+                        on(j + 2),
+                        on(j + 2),
+                        on(j + 4),
+                        on(j + 4),
+                        on(j + 6),
+                        on(j + 6),
+                    ])
+                };
+                [pairs(0), pairs(1), i16x8::new(std::array::from_fn(on))]
+            })
+            .collect()
+    });
+    let bits = BITS[lag].get_or_init(|| {
+        let holds = |s: usize, j: usize| {
+            s.checked_sub(lag * j)
+                .is_some_and(|z| z % PERIOD < TEXTURE_W && z / PERIOD < BLOCKS)
+        };
+        (0..steps(lag))
+            .map(|s| (0..LANES).map(|j| u8::from(holds(s, j)) << j).sum())
+            .collect()
+    });
+    (bits, masks)
+}
+
+/// Steps for every lane's every row, at a lag.
+fn steps(lag: usize) -> usize {
+    (BLOCKS - 1) * PERIOD + lag * (LANES - 1) + TEXTURE_W
 }
 
 /// A kernel ready for the band loop.
 pub(super) struct Bands<const N: usize> {
     /// How many columns each row runs behind the row above.
     lag: usize,
-    /// The farthest step a share lands ahead of the pixel that sends it.
-    reach: usize,
     /// The next pixel's weight (it travels in a register).
     next: Share,
-    /// The other taps: the step offset `dx + lag·dy`, the lane offset `dy`,
-    /// and the weight.
-    taps: [(usize, usize, Share); N],
+    /// The other taps: the step offset `dx + lag·dy`, where the even-lane,
+    /// odd-lane and blue registers land in that cell, and the weight.
+    taps: [(usize, [usize; 3], Share); N],
 }
 
 /// A 14-bit weight as the high multiply uses it.
@@ -122,7 +187,7 @@ impl<const N: usize> Bands<N> {
         // lag·dy > −dx. The in-row taps (dy = 0) point right.
         let mut lag = 1;
         for &(dy, dx, _) in taps {
-            if dy > WIDE - LANES {
+            if dy > 2 || dx.abs() > 2 {
                 return None;
             }
             if dy == 0 {
@@ -140,16 +205,27 @@ impl<const N: usize> Bands<N> {
         if reach > i16::MAX as i32 {
             return None;
         }
-        let mut out = [(0, 0, Share::new(0)?); N];
-        let mut reach_steps = 1;
+        let mut out = [(0, [0; 3], Share::new(0)?); N];
+        let mut ahead = 0;
         for (o, &(dy, dx, w)) in out.iter_mut().zip(taps) {
-            let step = dx + (lag * dy) as isize;
-            *o = (usize::try_from(step).ok()?, dy, Share::new(w)?);
-            reach_steps = reach_steps.max(o.0);
+            let step = usize::try_from(dx + (lag * dy) as isize).ok()?;
+            // The register of even lanes 0, 2, 4, 6 lands on lanes dy,
+            // dy + 2, …; the odd one on 1 + dy, …; blue on dy.
+            let at = [slots(dy)[0], slots(1 + dy)[0], slots(dy)[2]];
+            *o = (step, at, Share::new(w)?);
+            ahead = ahead.max(step);
+        }
+        // Lane 7 waits for the row above's shares (lag·8 < PERIOD), and
+        // the ring holds every cell a step writes or a block starts.
+        if lag > 3
+            || PERIOD <= lag * LANES
+            || (PERIOD - LANES * lag) + ahead >= RING
+            || TEXTURE_W + 7 * lag >= RING
+        {
+            return None;
         }
         Some(Bands {
             lag,
-            reach: reach_steps,
             next: Share::new(next_w)?,
             taps: out,
         })
@@ -158,134 +234,117 @@ impl<const N: usize> Bands<N> {
     /// Dithers `src` (80x160) with the squared sRGB distance.
     pub(super) fn dither(&self, src: &image::RgbImage, pens: &[Rgb; 4]) -> Texture {
         let lag = self.lag;
-        let steps = TEXTURE_W + lag * (LANES - 1);
-        // Every step a share can land on, and lane 9's last column.
-        let len = (steps + self.reach).max(TEXTURE_W + lag * (WIDE - 1));
-        // `4h + pen` = `128·|P|² + pen − 4·P·v`, the dot products in 16-bit
-        // pairs (4·255 at most).
-        let base: [i32x4; 4] = std::array::from_fn(|k| {
-            i32x4::splat(128 * pens[k].iter().map(|&c| c as i32 * c as i32).sum::<i32>() + k as i32)
-        });
-        let pair = |a: i32, b: i32| {
-            i16x8::new([
-                a as i16, b as i16, a as i16, b as i16, a as i16, b as i16, a as i16, b as i16,
-            ])
+        let steps = steps(lag);
+        // Lanes 8 and 9 of a cell are lanes 0 and 1 this many steps on.
+        let fold = PERIOD - LANES * lag;
+        let splat4 = |a: i32, b: i32| {
+            let (a, b) = (a as i16, b as i16);
+            i16x8::new([a, b, a, b, a, b, a, b])
         };
-        let scale: [[i16x8; 4]; 2] = [
-            std::array::from_fn(|k| pair(4 * pens[k][0] as i32, 4 * pens[k][1] as i32)),
-            std::array::from_fn(|k| pair(4 * pens[k][2] as i32, 0)),
+        let base: [i32x4; 4] = std::array::from_fn(|k| {
+            i32x4::splat(32 * pens[k].iter().map(|&c| c as i32 * c as i32).sum::<i32>())
+        });
+        let p = |k: usize, c: usize| pens[k][c] as i32;
+        let scale_rg: [i16x8; 4] = std::array::from_fn(|k| splat4(p(k, 0), p(k, 1)));
+        // Blue's factor in the even or the odd 16-bit slots.
+        let scale_b: [[i16x8; 4]; 2] = [
+            std::array::from_fn(|k| splat4(p(k, 2), 0)),
+            std::array::from_fn(|k| splat4(0, p(k, 2))),
         ];
-        // Each pen's colour as a plane's pair, seen as one 32-bit lane.
-        let colour: [[i32x4; 4]; 2] = [
-            std::array::from_fn(|k| {
-                wide::bytemuck::cast(pair(pens[k][0] as i32 * ONE, pens[k][1] as i32 * ONE))
-            }),
-            std::array::from_fn(|k| wide::bytemuck::cast(pair(pens[k][2] as i32 * ONE, 0))),
+        // Each pen's colour as pairs, seen as 32-bit lanes: red-green, and
+        // blue in the even or the odd slot.
+        let colour = |a: i32, b: i32| wide::bytemuck::cast::<i16x8, i32x4>(splat4(a * ONE, b * ONE));
+        let colour_rg: [i32x4; 4] = std::array::from_fn(|k| colour(p(k, 0), p(k, 1)));
+        let colour_b: [[i32x4; 4]; 2] = [
+            std::array::from_fn(|k| colour(p(k, 2), 0)),
+            std::array::from_fn(|k| colour(0, p(k, 2))),
         ];
-        // Lane j holds a pixel of its row for steps lag·j .. lag·j + 79.
-        let masks: Vec<[i16x8; 2]> = (0..steps)
-            .map(|s| {
-                std::array::from_fn(|half| {
-                    let on = |j: usize| -i16::from((lag * j..lag * j + TEXTURE_W).contains(&s));
-                    let j = 4 * half;
-                    pair(0, 0)
-                        | i16x8::new([
-                            on(j),
-                            on(j),
-                            on(j + 1),
-                            on(j + 1),
-                            on(j + 2),
-                            on(j + 2),
-                            on(j + 3),
-                            on(j + 3),
-                        ])
-                })
-            })
-            .collect();
+        let (bits, masks) = lanes_holding(lag);
         let (zero, max, bias) = (i16x8::ZERO, i16x8::splat(MAX), i16x8::splat(BIAS));
         let (one, two) = (i32x4::splat(1), i32x4::splat(2));
         let raw = src.as_raw();
-        let mut cells: Vec<Cell> = vec![[[0; 2 * WIDE]; 2]; len];
+        let unit = ONE as i16;
+        let mut ring = [[0i16; 30]; RING];
         let mut chosen: Vec<[i32x4; 2]> = vec![[i32x4::ZERO; 2]; steps];
-        // Shares the last band left in the two rows below it.
-        let mut below = [[[0i16; 3]; TEXTURE_W]; 2];
+        // Registers: even lanes' red-green, odd lanes', blue.
+        let mut carry = [zero; 3];
+        for s in 0..steps {
+            if s % PERIOD == 0 && s / PERIOD < BLOCKS {
+                // A row block starts: add its source values (its cells are
+                // clear, or hold only shares from the rows above).
+                let q = s / PERIOD;
+                for j in 0..LANES {
+                    let row = &raw[(q * LANES + j) * TEXTURE_W * 3..][..TEXTURE_W * 3];
+                    let [r, g, b] = slots(j);
+                    // The row's cells, in at most two runs round the ring.
+                    let start = (s + lag * j) % RING;
+                    let (tail, head) = ring.split_at_mut(start);
+                    let cells = head.iter_mut().chain(tail.iter_mut());
+                    for (cell, p) in cells.zip(row.chunks_exact(3)) {
+                        cell[r] += p[0] as i16 * unit;
+                        cell[g] += p[1] as i16 * unit;
+                        cell[b] += p[2] as i16 * unit;
+                    }
+                }
+            }
+            let cell = &mut ring[s % RING];
+            let x = [get(cell, EVEN), get(cell, ODD), get(cell, BLUE)];
+            // Lanes 8 and 9 onto lanes 0 and 1, then the cell is clear for
+            // the step RING on.
+            let below = [cell[8], cell[9], cell[18], cell[19], cell[28], cell[29]];
+            *cell = [0; 30];
+            let later = &mut ring[(s + fold) % RING];
+            later[0] += below[0];
+            later[1] += below[1];
+            later[10] += below[2];
+            later[11] += below[3];
+            later[20] += below[4];
+            later[21] += below[5];
+            let mut v = [zero; 3];
+            for r in 0..3 {
+                v[r] = (x[r] + carry[r]).max(zero).min(max);
+            }
+            let [even, odd, blue] = masks[bits[s] as usize];
+            let mut sel_b = zero;
+            let mut u = [u16x8::ZERO; 3];
+            for (half, mask) in [even, odd].into_iter().enumerate() {
+                let mut h = [i32x4::ZERO; 4];
+                for k in 0..4 {
+                    h[k] = base[k] - (v[half].dot(scale_rg[k]) + v[2].dot(scale_b[half][k]));
+                }
+                // The tournament of `nearest_srgb`: strict comparisons,
+                // ties to the lower pen.
+                let m01 = h[1].simd_lt(h[0]);
+                let m23 = h[3].simd_lt(h[2]);
+                let last = m23.select(h[3], h[2]).simd_lt(m01.select(h[1], h[0]));
+                chosen[s][half] = last.select(two + (m23 & one), m01 & one);
+                let pick = |c: &[i32x4; 4]| {
+                    wide::bytemuck::cast::<i32x4, i16x8>(
+                        last.select(m23.select(c[3], c[2]), m01.select(c[1], c[0])),
+                    )
+                };
+                sel_b |= pick(&colour_b[half]);
+                // The error, biased non-negative for `Share::of`; lanes
+                // without a pixel have an error of 0, whose every share is
+                // 0.
+                u[half] = wide::bytemuck::cast(((v[half] - pick(&colour_rg)) & mask) + bias);
+            }
+            u[2] = wide::bytemuck::cast(((v[2] - sel_b) & blue) + bias);
+            for r in 0..3 {
+                carry[r] = self.next.of(u[r]);
+            }
+            for &(step, at, w) in &self.taps {
+                let cell = &mut ring[(s + step) % RING];
+                for r in 0..3 {
+                    add(cell, at[r], w.of(u[r]));
+                }
+            }
+        }
         let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
-        for top in (0..TEXTURE_H).step_by(LANES) {
-            cells.fill([[0; 2 * WIDE]; 2]);
-            let unit = ONE as i16;
-            for j in 0..LANES {
-                let row = &raw[(top + j) * TEXTURE_W * 3..][..TEXTURE_W * 3];
-                for (cell, p) in cells[lag * j..][..TEXTURE_W].iter_mut().zip(row.chunks_exact(3)) {
-                    cell[0][2 * j] = p[0] as i16 * unit;
-                    cell[0][2 * j + 1] = p[1] as i16 * unit;
-                    cell[1][2 * j] = p[2] as i16 * unit;
-                }
-            }
-            for (j, b) in below.iter().enumerate() {
-                for (cell, b) in cells[lag * j..][..TEXTURE_W].iter_mut().zip(b) {
-                    cell[0][2 * j] += b[0];
-                    cell[0][2 * j + 1] += b[1];
-                    cell[1][2 * j] += b[2];
-                }
-            }
-            // Registers: plane 0 lanes 0-3, 4-7, then plane 1's.
-            let mut carry = [zero; 4];
-            for s in 0..steps {
-                let cell = &cells[s];
-                let mut v = [zero; 4];
-                for r in 0..4 {
-                    v[r] = (get(&cell[r / 2], 4 * (r % 2)) + carry[r]).max(zero).min(max);
-                }
-                let mut u = [u16x8::ZERO; 4];
-                for half in 0..2 {
-                    let mut h = [i32x4::ZERO; 4];
-                    for k in 0..4 {
-                        h[k] = base[k] - (v[half].dot(scale[0][k]) + v[2 + half].dot(scale[1][k]));
-                    }
-                    // The tournament of `nearest_srgb`: strict comparisons,
-                    // ties to the lower pen.
-                    let m01 = h[1].simd_lt(h[0]);
-                    let m23 = h[3].simd_lt(h[2]);
-                    let last = m23.select(h[3], h[2]).simd_lt(m01.select(h[1], h[0]));
-                    chosen[s][half] = last.select(two + (m23 & one), m01 & one);
-                    for (p, c) in colour.iter().enumerate() {
-                        let sel = last.select(m23.select(c[3], c[2]), m01.select(c[1], c[0]));
-                        let r = 2 * p + half;
-                        // The error, biased non-negative for `Share::of`;
-                        // masked lanes have an error of 0, whose every
-                        // share is 0.
-                        let e = (v[r] - wide::bytemuck::cast::<i32x4, i16x8>(sel)) & masks[s][half];
-                        u[r] = wide::bytemuck::cast(e + bias);
-                    }
-                }
-                for r in 0..4 {
-                    carry[r] = self.next.of(u[r]);
-                }
-                for &(step, dy, w) in &self.taps {
-                    // At most two rows down (`new` refuses more): tells
-                    // the compiler the lanes stay inside the plane.
-                    let dy = dy.min(2);
-                    let cell = &mut cells[s + step];
-                    for r in 0..4 {
-                        add(&mut cell[r / 2], 4 * (r % 2) + dy, w.of(u[r]));
-                    }
-                }
-            }
-            for (j, row) in out[top * TEXTURE_W..]
-                .chunks_exact_mut(TEXTURE_W)
-                .take(LANES)
-                .enumerate()
-            {
-                for (x, o) in row.iter_mut().enumerate() {
-                    *o = chosen[x + lag * j][j / 4].as_array()[j % 4] as u8;
-                }
-            }
-            for (j, b) in below.iter_mut().enumerate() {
-                let lane = LANES + j;
-                for (x, b) in b.iter_mut().enumerate() {
-                    let cell = &cells[x + lag * lane];
-                    *b = [cell[0][2 * lane], cell[0][2 * lane + 1], cell[1][2 * lane]];
-                }
+        for (y, row) in out.chunks_exact_mut(TEXTURE_W).enumerate() {
+            let (q, j) = (y / LANES, y % LANES);
+            for (x, o) in row.iter_mut().enumerate() {
+                *o = chosen[q * PERIOD + lag * j + x][j % 2].as_array()[j / 2] as u8;
             }
         }
         Texture::from_pens(out)
