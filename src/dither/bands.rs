@@ -73,7 +73,9 @@ const BIAS: i16 = 1 << 14;
 /// One step's cell: ten lanes' red-green pairs, even lanes (0, 2, …, 8)
 /// from [`EVEN`] and odd lanes from [`ODD`], then ten lanes' blue from
 /// [`BLUE`].
-type Cell = [i16; 30];
+/// (Two values of padding make it 64 bytes: a shift, not a multiply, to
+/// find a cell.)
+type Cell = [i16; 32];
 const EVEN: usize = 0;
 const ODD: usize = 10;
 const BLUE: usize = 20;
@@ -264,7 +266,7 @@ impl<const N: usize> Bands<N> {
         let (one, two) = (i32x4::splat(1), i32x4::splat(2));
         let raw = src.as_raw();
         let unit = ONE as i16;
-        let mut ring = [[0i16; 30]; RING];
+        let mut ring = [[0i16; 32]; RING];
         let mut chosen: Vec<[i32x4; 2]> = vec![[i32x4::ZERO; 2]; steps];
         // Registers: even lanes' red-green, odd lanes', blue.
         let mut carry = [zero; 3];
@@ -278,12 +280,15 @@ impl<const N: usize> Bands<N> {
                     let [r, g, b] = slots(j);
                     // The row's cells, in at most two runs round the ring.
                     let start = (s + lag * j) % RING;
-                    let (tail, head) = ring.split_at_mut(start);
-                    let cells = head.iter_mut().chain(tail.iter_mut());
-                    for (cell, p) in cells.zip(row.chunks_exact(3)) {
-                        cell[r] += p[0] as i16 * unit;
-                        cell[g] += p[1] as i16 * unit;
-                        cell[b] += p[2] as i16 * unit;
+                    let first = (RING - start).min(TEXTURE_W);
+                    let (row_a, row_b) = row.split_at(3 * first);
+                    let (ring_b, ring_a) = ring.split_at_mut(start);
+                    for (cells, row) in [(ring_a, row_a), (ring_b, row_b)] {
+                        for (cell, p) in cells.iter_mut().zip(row.chunks_exact(3)) {
+                            cell[r] += p[0] as i16 * unit;
+                            cell[g] += p[1] as i16 * unit;
+                            cell[b] += p[2] as i16 * unit;
+                        }
                     }
                 }
             }
@@ -292,7 +297,7 @@ impl<const N: usize> Bands<N> {
             // Lanes 8 and 9 onto lanes 0 and 1, then the cell is clear for
             // the step RING on.
             let below = [cell[8], cell[9], cell[18], cell[19], cell[28], cell[29]];
-            *cell = [0; 30];
+            *cell = [0; 32];
             let later = &mut ring[(s + fold) % RING];
             later[0] += below[0];
             later[1] += below[1];
@@ -343,8 +348,9 @@ impl<const N: usize> Bands<N> {
         let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
         for (y, row) in out.chunks_exact_mut(TEXTURE_W).enumerate() {
             let (q, j) = (y / LANES, y % LANES);
-            for (x, o) in row.iter_mut().enumerate() {
-                *o = chosen[q * PERIOD + lag * j + x][j % 2].as_array()[j / 2] as u8;
+            let from = &chosen[q * PERIOD + lag * j..][..TEXTURE_W];
+            for (o, c) in row.iter_mut().zip(from) {
+                *o = c[j % 2].as_array()[j / 2] as u8;
             }
         }
         Texture::from_pens(out)
