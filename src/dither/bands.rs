@@ -20,9 +20,10 @@
 //! `dy` lanes over. A cell has ten lanes; what lands in lanes 8 and 9 (the
 //! rows below lane 7's) belongs to lanes 0 and 1 of the cell
 //! `PERIOD − 8·lag` steps later, and is moved there when its step comes.
-//! The cells live in a ring of [`RING`] steps. A lane in a gap, or before
-//! its first row or after its last, has its error masked to zero, so it
-//! diffuses nothing.
+//! The cells live in a ring of [`RING`] steps and hold only shares; each
+//! step reads its lanes' source pixels straight from the picture (a table
+//! made once per lag says where). A lane in a gap, or before its first row
+//! or after its last, has its error masked to zero, so it diffuses nothing.
 //!
 //! Why it is the same bytes: every share is computed by the same formula
 //! from the same error, a pixel is read only after every share into it has
@@ -51,7 +52,7 @@ use super::{HALF_WEIGHT, ONE, WEIGHT_BITS};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
-use wide::{i16x8, i32x4, u16x8};
+use wide::{i16x8, i32x4, u8x16, u16x8, u32x4};
 
 /// Rows side by side: one per lane of eight 16-bit lanes.
 const LANES: usize = 8;
@@ -62,8 +63,7 @@ const BLOCKS: usize = TEXTURE_H / LANES;
 /// columns, as far as a tap reaches sideways.
 const PERIOD: usize = TEXTURE_W + 2;
 /// Cells kept: a power of two above the farthest ahead a step writes
-/// (`PERIOD − 8·lag` plus a tap's reach) and above a row block's span
-/// (`80 + 7·lag`, initialised at once); `new` checks both.
+/// (`PERIOD − 8·lag` plus a tap's reach); `new` checks it.
 const RING: usize = 128;
 /// The largest working value, 255 in 1/64 units.
 const MAX: i16 = (255 * ONE) as i16;
@@ -99,13 +99,40 @@ fn add(c: &mut Cell, at: usize, v: i16x8) {
     *d = (i16x8::new(*d) + v).to_array();
 }
 
-/// Which lanes hold a pixel at each step, for a lag: a bit per lane, and
-/// the masks of every bit pattern (even lanes' pairs, odd lanes' pairs,
-/// blue). Made once per lag.
-fn lanes_holding(lag: usize) -> (&'static [u8], &'static [[i16x8; 3]]) {
-    static MASKS: std::sync::OnceLock<Vec<[i16x8; 3]>> = std::sync::OnceLock::new();
-    static BITS: [std::sync::OnceLock<Vec<u8>>; 4] = [const { std::sync::OnceLock::new() }; 4];
-    let masks = MASKS.get_or_init(|| {
+/// What each step's lanes hold, for a lag: a bit per lane that holds a
+/// pixel, and where each lane's pixel starts in the source's bytes (0 for
+/// a lane that holds none). Made once per lag.
+struct Schedule {
+    bits: Vec<u8>,
+    at: Vec<[u16; LANES]>,
+}
+
+fn schedule(lag: usize) -> &'static Schedule {
+    static MADE: [std::sync::OnceLock<Schedule>; 4] = [const { std::sync::OnceLock::new() }; 4];
+    MADE[lag].get_or_init(|| {
+        // Lane j at step s: row j + 8q, column x, if s − lag·j = q·PERIOD + x.
+        let pixel = |s: usize, j: usize| {
+            let z = s.checked_sub(lag * j)?;
+            let (q, x) = (z / PERIOD, z % PERIOD);
+            (x < TEXTURE_W && q < BLOCKS).then_some((q * LANES + j) * TEXTURE_W + x)
+        };
+        let steps = steps(lag);
+        Schedule {
+            bits: (0..steps)
+                .map(|s| (0..LANES).map(|j| u8::from(pixel(s, j).is_some()) << j).sum())
+                .collect(),
+            at: (0..steps)
+                .map(|s| std::array::from_fn(|j| pixel(s, j).map_or(0, |i| 3 * i as u16)))
+                .collect(),
+        }
+    })
+}
+
+/// The masks of every bit pattern of lanes: even lanes' pairs, odd lanes'
+/// pairs, blue.
+fn masks() -> &'static [[i16x8; 3]] {
+    static MADE: std::sync::OnceLock<Vec<[i16x8; 3]>> = std::sync::OnceLock::new();
+    MADE.get_or_init(|| {
         (0..=u8::MAX)
             .map(|b| {
                 let on = |j: usize| -i16::from(b >> j & 1 == 1);
@@ -124,17 +151,38 @@ fn lanes_holding(lag: usize) -> (&'static [u8], &'static [[i16x8; 3]]) {
                 [pairs(0), pairs(1), i16x8::new(std::array::from_fn(on))]
             })
             .collect()
-    });
-    let bits = BITS[lag].get_or_init(|| {
-        let holds = |s: usize, j: usize| {
-            s.checked_sub(lag * j)
-                .is_some_and(|z| z % PERIOD < TEXTURE_W && z / PERIOD < BLOCKS)
+    })
+}
+
+/// Eight lanes' source pixels, from their byte offsets, as the three
+/// registers (even lanes' red-green pairs, odd lanes', blue) in 1/64 units.
+#[inline(always)]
+fn pixels(raw: &[u8], at: &[u16; LANES]) -> [i16x8; 3] {
+    // Four bytes a lane (the fourth is the next pixel's, or 0 past the
+    // end), so each is one load.
+    let mut w = [0u32; LANES];
+    for j in 0..LANES {
+        let i = at[j] as usize;
+        w[j] = match raw.get(i..i + 4) {
+            Some(b) => u32::from_le_bytes([b[0], b[1], b[2], 0]),
+            None => u32::from_le_bytes([raw[i], raw[i + 1], raw[i + 2], 0]),
         };
-        (0..steps(lag))
-            .map(|s| (0..LANES).map(|j| u8::from(holds(s, j)) << j).sum())
-            .collect()
-    });
-    (bits, masks)
+    }
+    // Bytes to 16 bits: red and green of a lane side by side, blue and 0.
+    let words = |a: u32, b: u32| wide::bytemuck::cast::<[u32; 4], u8x16>([a, b, 0, 0]);
+    let pairs = |a: usize, b: usize, c: usize, d: usize| {
+        let lo: [u32; 4] = wide::bytemuck::cast(i16x8::from_u8x16_low(words(w[a], w[b])));
+        let hi: [u32; 4] = wide::bytemuck::cast(i16x8::from_u8x16_low(words(w[c], w[d])));
+        // [rg a, b0 a, rg b, b0 b] and the same for c, d.
+        (
+            u32x4::new([lo[0], lo[2], hi[0], hi[2]]),
+            u32x4::new([lo[1], lo[3], hi[1], hi[3]]),
+        )
+    };
+    let (even, blue_even) = pairs(0, 2, 4, 6);
+    let (odd, blue_odd) = pairs(1, 3, 5, 7);
+    let blue = blue_even | (blue_odd << 16);
+    [even, odd, blue].map(|r| wide::bytemuck::cast::<u32x4, i16x8>(r) << super::FRAC_BITS)
 }
 
 /// Steps for every lane's every row, at a lag.
@@ -217,13 +265,9 @@ impl<const N: usize> Bands<N> {
             *o = (step, at, Share::new(w)?);
             ahead = ahead.max(step);
         }
-        // Lane 7 waits for the row above's shares (lag·8 < PERIOD), and
-        // the ring holds every cell a step writes or a block starts.
-        if lag > 3
-            || PERIOD <= lag * LANES
-            || (PERIOD - LANES * lag) + ahead >= RING
-            || TEXTURE_W + 7 * lag >= RING
-        {
+        // Lane 0 waits for lane 7's shares a block before (lag·8 <
+        // PERIOD), and the ring holds every cell a step writes.
+        if lag > 3 || PERIOD <= lag * LANES || (PERIOD - LANES * lag) + ahead >= RING {
             return None;
         }
         Some(Bands {
@@ -261,39 +305,19 @@ impl<const N: usize> Bands<N> {
             std::array::from_fn(|k| colour(p(k, 2), 0)),
             std::array::from_fn(|k| colour(0, p(k, 2))),
         ];
-        let (bits, masks) = lanes_holding(lag);
+        let Schedule { bits, at } = schedule(lag);
+        let masks = masks();
         let (zero, max, bias) = (i16x8::ZERO, i16x8::splat(MAX), i16x8::splat(BIAS));
         let (one, two) = (i32x4::splat(1), i32x4::splat(2));
         let raw = src.as_raw();
-        let unit = ONE as i16;
         let mut ring = [[0i16; 32]; RING];
-        let mut chosen: Vec<[i32x4; 2]> = vec![[i32x4::ZERO; 2]; steps];
+        let mut chosen: Vec<[i32x4; 2]> = Vec::with_capacity(steps);
         // Registers: even lanes' red-green, odd lanes', blue.
         let mut carry = [zero; 3];
         for s in 0..steps {
-            if s % PERIOD == 0 && s / PERIOD < BLOCKS {
-                // A row block starts: add its source values (its cells are
-                // clear, or hold only shares from the rows above).
-                let q = s / PERIOD;
-                for j in 0..LANES {
-                    let row = &raw[(q * LANES + j) * TEXTURE_W * 3..][..TEXTURE_W * 3];
-                    let [r, g, b] = slots(j);
-                    // The row's cells, in at most two runs round the ring.
-                    let start = (s + lag * j) % RING;
-                    let first = (RING - start).min(TEXTURE_W);
-                    let (row_a, row_b) = row.split_at(3 * first);
-                    let (ring_b, ring_a) = ring.split_at_mut(start);
-                    for (cells, row) in [(ring_a, row_a), (ring_b, row_b)] {
-                        for (cell, p) in cells.iter_mut().zip(row.chunks_exact(3)) {
-                            cell[r] += p[0] as i16 * unit;
-                            cell[g] += p[1] as i16 * unit;
-                            cell[b] += p[2] as i16 * unit;
-                        }
-                    }
-                }
-            }
             let cell = &mut ring[s % RING];
             let x = [get(cell, EVEN), get(cell, ODD), get(cell, BLUE)];
+            let source = pixels(raw, &at[s]);
             // Lanes 8 and 9 onto lanes 0 and 1, then the cell is clear for
             // the step RING on.
             let below = [cell[8], cell[9], cell[18], cell[19], cell[28], cell[29]];
@@ -307,10 +331,11 @@ impl<const N: usize> Bands<N> {
             later[21] += below[5];
             let mut v = [zero; 3];
             for r in 0..3 {
-                v[r] = (x[r] + carry[r]).max(zero).min(max);
+                v[r] = (x[r] + source[r] + carry[r]).max(zero).min(max);
             }
             let [even, odd, blue] = masks[bits[s] as usize];
             let mut sel_b = zero;
+            let mut pens_at = [i32x4::ZERO; 2];
             let mut u = [u16x8::ZERO; 3];
             for (half, mask) in [even, odd].into_iter().enumerate() {
                 let mut h = [i32x4::ZERO; 4];
@@ -322,7 +347,7 @@ impl<const N: usize> Bands<N> {
                 let m01 = h[1].simd_lt(h[0]);
                 let m23 = h[3].simd_lt(h[2]);
                 let last = m23.select(h[3], h[2]).simd_lt(m01.select(h[1], h[0]));
-                chosen[s][half] = last.select(two + (m23 & one), m01 & one);
+                pens_at[half] = last.select(two + (m23 & one), m01 & one);
                 let pick = |c: &[i32x4; 4]| {
                     wide::bytemuck::cast::<i32x4, i16x8>(
                         last.select(m23.select(c[3], c[2]), m01.select(c[1], c[0])),
@@ -334,6 +359,7 @@ impl<const N: usize> Bands<N> {
                 // 0.
                 u[half] = wide::bytemuck::cast(((v[half] - pick(&colour_rg)) & mask) + bias);
             }
+            chosen.push(pens_at);
             u[2] = wide::bytemuck::cast(((v[2] - sel_b) & blue) + bias);
             for r in 0..3 {
                 carry[r] = self.next.of(u[r]);
