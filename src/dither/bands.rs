@@ -190,6 +190,122 @@ fn steps(lag: usize) -> usize {
     (BLOCKS - 1) * PERIOD + lag * (LANES - 1) + TEXTURE_W
 }
 
+/// The nearest of four pens by squared sRGB distance, for eight lanes at
+/// once (see the module docs for the arithmetic).
+struct Pens {
+    /// `32·|P|²` of each pen.
+    base: [i32x4; 4],
+    /// Each pen's red and green as pairs, for `dot` with a red-green
+    /// register.
+    scale_rg: [i16x8; 4],
+    /// Each pen's blue in the even or the odd 16-bit slots, for `dot` with
+    /// the blue register: it picks the even or the odd lanes.
+    scale_b: [[i16x8; 4]; 2],
+    /// Each pen's colour in 1/64 units as pairs, seen as 32-bit lanes:
+    /// red-green, and blue in the even or the odd slot.
+    colour_rg: [i32x4; 4],
+    colour_b: [[i32x4; 4]; 2],
+}
+
+impl Pens {
+    fn new(pens: &[Rgb; 4]) -> Pens {
+        let p = |k: usize, c: usize| pens[k][c] as i32;
+        let pairs = |a: i32, b: i32| {
+            let (a, b) = (a as i16, b as i16);
+            i16x8::new([a, b, a, b, a, b, a, b])
+        };
+        let colour = |a: i32, b: i32| wide::bytemuck::cast::<i16x8, i32x4>(pairs(a * ONE, b * ONE));
+        let each = |f: &dyn Fn(usize) -> i16x8| [f(0), f(1), f(2), f(3)];
+        let each32 = |f: &dyn Fn(usize) -> i32x4| [f(0), f(1), f(2), f(3)];
+        Pens {
+            base: each32(&|k| i32x4::splat(32 * (p(k, 0).pow(2) + p(k, 1).pow(2) + p(k, 2).pow(2)))),
+            scale_rg: each(&|k| pairs(p(k, 0), p(k, 1))),
+            scale_b: [each(&|k| pairs(p(k, 2), 0)), each(&|k| pairs(0, p(k, 2)))],
+            colour_rg: each32(&|k| colour(p(k, 0), p(k, 1))),
+            colour_b: [each32(&|k| colour(p(k, 2), 0)), each32(&|k| colour(0, p(k, 2)))],
+        }
+    }
+
+    /// For working values `v` (even lanes' red-green, odd lanes', blue;
+    /// 0..=255·64): each lane's pen (even lanes, odd lanes, as 32-bit
+    /// lanes), and its colour in the three registers' layout.
+    #[inline(always)]
+    fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
+        let (one, two) = (i32x4::splat(1), i32x4::splat(2));
+        let mut pens = [i32x4::ZERO; 2];
+        let mut colour = [i16x8::ZERO; 3];
+        for half in 0..2 {
+            let mut h = [i32x4::ZERO; 4];
+            for k in 0..4 {
+                h[k] = self.base[k] - (v[half].dot(self.scale_rg[k]) + v[2].dot(self.scale_b[half][k]));
+            }
+            // The tournament of `nearest_srgb`: strict comparisons, ties
+            // to the lower pen.
+            let m01 = h[1].simd_lt(h[0]);
+            let m23 = h[3].simd_lt(h[2]);
+            let last = m23.select(h[3], h[2]).simd_lt(m01.select(h[1], h[0]));
+            pens[half] = last.select(two + (m23 & one), m01 & one);
+            let pick = |c: &[i32x4; 4]| {
+                wide::bytemuck::cast::<i32x4, i16x8>(
+                    last.select(m23.select(c[3], c[2]), m01.select(c[1], c[0])),
+                )
+            };
+            colour[half] = pick(&self.colour_rg);
+            colour[2] |= pick(&self.colour_b[half]);
+        }
+        (pens, colour)
+    }
+}
+
+/// The nearest pen of every pixel by squared sRGB distance, eight pixels
+/// at a time, after adding `offset[y % offset.len()][x % 8]` (1/64 units)
+/// to all three channels: no offset for nearest, a Bayer matrix's rows
+/// for ordered dithering. The same pens as [`super::nearest_srgb`] pixel
+/// by pixel: the distance's linear part holds for any value, and the
+/// values stay inside `i16` for offsets under 255·64/2.
+pub(super) fn nearest(src: &image::RgbImage, pens: &[Rgb; 4], offset: &[[i16; LANES]]) -> Texture {
+    const _: () = assert!(TEXTURE_W % LANES == 0, "eight pixels never cross a row");
+    let chooser = Pens::new(pens);
+    let raw = src.as_raw();
+    let adds: Vec<[i16x8; 3]> = offset
+        .iter()
+        .map(|o| {
+            let pairs = |j: usize| {
+                i16x8::new([
+                    o[j],
+                    o[j],
+                    o[j + 2],
+                    o[j + 2],
+                    o[j + 4],
+                    o[j + 4],
+                    o[j + 6],
+                    o[j + 6],
+                ])
+            };
+            [pairs(0), pairs(1), i16x8::new(*o)]
+        })
+        .collect();
+    let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
+    for (y, row) in out.chunks_exact_mut(TEXTURE_W).enumerate() {
+        let add = &adds[y % adds.len()];
+        for (g, o) in row.chunks_exact_mut(LANES).enumerate() {
+            let first = 3 * (y * TEXTURE_W + g * LANES);
+            let at: [u16; LANES] = std::array::from_fn(|j| (first + 3 * j) as u16);
+            let mut v = pixels(raw, &at);
+            for r in 0..3 {
+                v[r] += add[r];
+            }
+            let ([even, odd], _) = chooser.nearest(&v);
+            let (even, odd) = (even.as_array(), odd.as_array());
+            for j in 0..LANES / 2 {
+                o[2 * j] = even[j] as u8;
+                o[2 * j + 1] = odd[j] as u8;
+            }
+        }
+    }
+    Texture::from_pens(out)
+}
+
 /// A kernel ready for the band loop.
 pub(super) struct Bands<const N: usize> {
     /// How many columns each row runs behind the row above.
@@ -283,32 +399,10 @@ impl<const N: usize> Bands<N> {
         let steps = steps(lag);
         // Lanes 8 and 9 of a cell are lanes 0 and 1 this many steps on.
         let fold = PERIOD - LANES * lag;
-        let splat4 = |a: i32, b: i32| {
-            let (a, b) = (a as i16, b as i16);
-            i16x8::new([a, b, a, b, a, b, a, b])
-        };
-        let base: [i32x4; 4] = std::array::from_fn(|k| {
-            i32x4::splat(32 * pens[k].iter().map(|&c| c as i32 * c as i32).sum::<i32>())
-        });
-        let p = |k: usize, c: usize| pens[k][c] as i32;
-        let scale_rg: [i16x8; 4] = std::array::from_fn(|k| splat4(p(k, 0), p(k, 1)));
-        // Blue's factor in the even or the odd 16-bit slots.
-        let scale_b: [[i16x8; 4]; 2] = [
-            std::array::from_fn(|k| splat4(p(k, 2), 0)),
-            std::array::from_fn(|k| splat4(0, p(k, 2))),
-        ];
-        // Each pen's colour as pairs, seen as 32-bit lanes: red-green, and
-        // blue in the even or the odd slot.
-        let colour = |a: i32, b: i32| wide::bytemuck::cast::<i16x8, i32x4>(splat4(a * ONE, b * ONE));
-        let colour_rg: [i32x4; 4] = std::array::from_fn(|k| colour(p(k, 0), p(k, 1)));
-        let colour_b: [[i32x4; 4]; 2] = [
-            std::array::from_fn(|k| colour(p(k, 2), 0)),
-            std::array::from_fn(|k| colour(0, p(k, 2))),
-        ];
+        let chooser = Pens::new(pens);
         let Schedule { bits, at } = schedule(lag);
         let masks = masks();
         let (zero, max, bias) = (i16x8::ZERO, i16x8::splat(MAX), i16x8::splat(BIAS));
-        let (one, two) = (i32x4::splat(1), i32x4::splat(2));
         let raw = src.as_raw();
         let mut ring = [[0i16; 32]; RING];
         let mut chosen: Vec<[i32x4; 2]> = Vec::with_capacity(steps);
@@ -334,33 +428,14 @@ impl<const N: usize> Bands<N> {
                 v[r] = (x[r] + source[r] + carry[r]).max(zero).min(max);
             }
             let [even, odd, blue] = masks[bits[s] as usize];
-            let mut sel_b = zero;
-            let mut pens_at = [i32x4::ZERO; 2];
-            let mut u = [u16x8::ZERO; 3];
-            for (half, mask) in [even, odd].into_iter().enumerate() {
-                let mut h = [i32x4::ZERO; 4];
-                for k in 0..4 {
-                    h[k] = base[k] - (v[half].dot(scale_rg[k]) + v[2].dot(scale_b[half][k]));
-                }
-                // The tournament of `nearest_srgb`: strict comparisons,
-                // ties to the lower pen.
-                let m01 = h[1].simd_lt(h[0]);
-                let m23 = h[3].simd_lt(h[2]);
-                let last = m23.select(h[3], h[2]).simd_lt(m01.select(h[1], h[0]));
-                pens_at[half] = last.select(two + (m23 & one), m01 & one);
-                let pick = |c: &[i32x4; 4]| {
-                    wide::bytemuck::cast::<i32x4, i16x8>(
-                        last.select(m23.select(c[3], c[2]), m01.select(c[1], c[0])),
-                    )
-                };
-                sel_b |= pick(&colour_b[half]);
-                // The error, biased non-negative for `Share::of`; lanes
-                // without a pixel have an error of 0, whose every share is
-                // 0.
-                u[half] = wide::bytemuck::cast(((v[half] - pick(&colour_rg)) & mask) + bias);
-            }
+            let (pens_at, sel) = chooser.nearest(&v);
             chosen.push(pens_at);
-            u[2] = wide::bytemuck::cast(((v[2] - sel_b) & blue) + bias);
+            // The error, biased non-negative for `Share::of`; lanes without
+            // a pixel have an error of 0, whose every share is 0.
+            let mut u = [u16x8::ZERO; 3];
+            for (r, mask) in [even, odd, blue].into_iter().enumerate() {
+                u[r] = wide::bytemuck::cast(((v[r] - sel[r]) & mask) + bias);
+            }
             for r in 0..3 {
                 carry[r] = self.next.of(u[r]);
             }

@@ -374,7 +374,7 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
             let pal_t: [[i32; 4]; 3] =
                 std::array::from_fn(|c| std::array::from_fn(|k| s.pens[k][c] as i32 * ONE));
             if t.method.kernel().is_none_or(|k| k.taps().is_empty()) {
-                return pointwise_srgb(src, &t, &pal_t);
+                return pointwise_srgb(src, &t, &s.pens);
             }
             // Raster order goes eight rows at a time ([`bands`]).
             textbook(src, &t, &s.pens, !t.serpentine, move |v| nearest_srgb(v, &pal_t))
@@ -495,69 +495,18 @@ fn fixed_taps(kernel: &Kernel, strength: Strength) -> (i32, Vec<(usize, isize, i
     (next_w, taps)
 }
 
-/// [`pointwise`] with the seed's squared sRGB distance, written so that a
-/// row's pixels are computed side by side (it vectorises): the same
-/// integers and the same ties as [`nearest_srgb`].
-fn pointwise_srgb(src: &image::RgbImage, t: &Textbook, pal_t: &[[i32; 4]; 3]) -> Texture {
-    let Some((n, thresholds)) = bayer_thresholds(t) else {
-        // Nearest: a channel's share of the four distances depends on its
-        // 8-bit value alone, so it is a table of 256 x 4 squares; a pixel
-        // is then three loads and two adds, no multiply (the loop was bound
-        // by its twelve multiplies a pixel).
-        //
-        // The pens are whole 8-bit levels, so every square is 4096 times
-        // (x - pen)²: the tables hold that, times 4, and the pen index rides
-        // in the two low bits of the first channel's entry. The smallest sum
-        // is then the nearest pen, ties to the lower one (as
-        // [`colour::closest`]), with no tournament: three mins and a mask.
-        let tables: [Vec<[u32; 4]>; 3] = std::array::from_fn(|c| {
-            (0..256)
-                .map(|x| {
-                    std::array::from_fn(|k| {
-                        let sq = ((x * ONE - pal_t[c][k]).pow(2) >> 12) as u32;
-                        (sq << 2) | if c == 0 { k as u32 } else { 0 }
-                    })
-                })
-                .collect()
-        });
-        let out = src
-            .as_raw()
-            .chunks_exact(3)
-            .map(|p| {
-                let (r, g, b) = (
-                    &tables[0][p[0] as usize],
-                    &tables[1][p[1] as usize],
-                    &tables[2][p[2] as usize],
-                );
-                let d: [u32; 4] = std::array::from_fn(|k| r[k] + g[k] + b[k]);
-                (d[0].min(d[1]).min(d[2].min(d[3])) & 3) as u8
-            })
-            .collect();
-        return Texture::from_pens(out);
+/// [`pointwise`] with the seed's squared sRGB distance, eight pixels side
+/// by side: the same pens and the same ties as [`nearest_srgb`].
+fn pointwise_srgb(src: &image::RgbImage, t: &Textbook, pens: &[Rgb; 4]) -> Texture {
+    // Eight pixels at a time ([`bands::nearest`]), with each row's
+    // thresholds repeated to eight columns (the sides divide eight).
+    let offsets: Vec<[i16; 8]> = match bayer_thresholds(t) {
+        None => vec![[0; 8]],
+        Some((n, thresholds)) => (0..n)
+            .map(|y| std::array::from_fn(|x| thresholds[y * n + x % n] as i16))
+            .collect(),
     };
-    let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
-    for (y, (row, out_row)) in src
-        .as_raw()
-        .chunks_exact(3 * TEXTURE_W)
-        .zip(out.chunks_exact_mut(TEXTURE_W))
-        .enumerate()
-    {
-        let dv_row = &thresholds[(y & (n - 1)) * n..][..n];
-        for (x, (p, o)) in row.chunks_exact(3).zip(out_row.iter_mut()).enumerate() {
-            let dv = dv_row[x & (n - 1)];
-            let v = [
-                p[0] as i32 * ONE + dv,
-                p[1] as i32 * ONE + dv,
-                p[2] as i32 * ONE + dv,
-            ];
-            let d: [i32; 4] = std::array::from_fn(|k| {
-                let e = [v[0] - pal_t[0][k], v[1] - pal_t[1][k], v[2] - pal_t[2][k]];
-                e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
-            });
-            *o = colour::closest(d) as u8;
-        }
-    }
-    Texture::from_pens(out)
+    bands::nearest(src, pens, &offsets)
 }
 
 /// Ordered dithering's thresholds: the side n of the Bayer matrix and each
