@@ -235,9 +235,9 @@ impl Pens {
         let mut pens = [i32x4::ZERO; 2];
         let mut colour = [i16x8::ZERO; 3];
         for half in 0..2 {
-            let mut h = [i32x4::ZERO; 4];
-            for k in 0..4 {
-                h[k] = self.base[k] - (v[half].dot(self.scale_rg[k]) + v[2].dot(self.scale_b[half][k]));
+            let mut h = self.base;
+            for (k, h) in h.iter_mut().enumerate() {
+                *h -= v[half].dot(self.scale_rg[k]) + v[2].dot(self.scale_b[half][k]);
             }
             // The tournament of `nearest_srgb`: strict comparisons, ties
             // to the lower pen.
