@@ -818,7 +818,7 @@ mod tests {
     }
 
     #[test]
-    fn bands_give_the_ring_loops_bytes_on_extreme_pictures_and_pens() {
+    fn eight_at_a_time_gives_the_plain_loops_bytes_on_extreme_pictures_and_pens() {
         // Noise and hard edges between black and white drive the working
         // values to both ends of the bands' 16-bit range.
         let mut seed = 0x2545_f491_u32;
@@ -843,14 +843,20 @@ mod tests {
             for pens in &pens {
                 let pal_t: [[i32; 4]; 3] =
                     std::array::from_fn(|c| std::array::from_fn(|k| pens[k][c] as i32 * ONE));
-                for method in Method::ALL.into_iter().filter(|m| m.kernel().is_some()) {
+                for method in Method::ALL {
                     let t = Textbook {
                         method,
                         ..Textbook::default()
                     };
-                    let ring = textbook(img, &t, pens, false, |v| nearest_srgb(v, &pal_t));
-                    let bands = textbook(img, &t, pens, true, |v| nearest_srgb(v, &pal_t));
-                    assert!(ring == bands, "{method} {pens:?}");
+                    let plain = textbook(img, &t, pens, false, |v| nearest_srgb(v, &pal_t));
+                    let fast = dither(
+                        img,
+                        &Settings {
+                            mode: Mode::Textbook(t),
+                            pens: *pens,
+                        },
+                    );
+                    assert!(plain == fast, "{method} {pens:?}");
                 }
             }
         }
