@@ -192,7 +192,7 @@ fn steps(lag: usize) -> usize {
 
 /// The nearest of four pens by squared sRGB distance, for eight lanes at
 /// once (see the module docs for the arithmetic).
-struct Pens {
+pub(super) struct Pens {
     /// `32·|P|²` of each pen.
     base: [i32x4; 4],
     /// Each pen's red and green as pairs, for `dot` with a red-green
@@ -208,7 +208,7 @@ struct Pens {
 }
 
 impl Pens {
-    fn new(pens: &[Rgb; 4]) -> Pens {
+    pub(super) fn new(pens: &[Rgb; 4]) -> Pens {
         let p = |k: usize, c: usize| pens[k][c] as i32;
         let pairs = |a: i32, b: i32| {
             let (a, b) = (a as i16, b as i16);
@@ -254,6 +254,170 @@ impl Pens {
             colour[2] |= pick(&self.colour_b[half]);
         }
         (pens, colour)
+    }
+}
+
+/// A pen chooser for eight lanes: for working values `v` (even lanes'
+/// red-green, odd lanes', blue; 0..=255·64), each lane's pen (even lanes,
+/// odd lanes, as 32-bit lanes) and its colour in the registers' layout.
+pub(super) trait Choose {
+    fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]);
+}
+
+impl Choose for Pens {
+    #[inline(always)]
+    fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
+        Pens::nearest(self, v)
+    }
+}
+
+/// Each lane's colour for pens given as indices (even lanes, odd lanes).
+#[inline(always)]
+fn colours_of(pens: &[i32x4; 2], colour_rg: &[i32x4; 4], colour_b: &[[i32x4; 4]; 2]) -> [i16x8; 3] {
+    let (one, two) = (i32x4::splat(1), i32x4::splat(2));
+    let mut out = [i16x8::ZERO; 3];
+    for half in 0..2 {
+        let odd = (pens[half] & one).simd_eq(one);
+        let high = (pens[half] & two).simd_eq(two);
+        let pick = |c: &[i32x4; 4]| {
+            wide::bytemuck::cast::<i32x4, i16x8>(high.select(odd.select(c[3], c[2]), odd.select(c[1], c[0])))
+        };
+        out[half] = pick(colour_rg);
+        out[2] |= pick(&colour_b[half]);
+    }
+    out
+}
+
+/// The nearest pen by squared distance in linear light, decided as
+/// `colour::nearest` decides it on the f64 linear values of the working
+/// value, ties to the lower pen.
+///
+/// Fast and exact at once: the distances are first taken in 16-bit fixed
+/// point (linear light times 2^14, rounded, from a table; the squares by
+/// `pmaddwd`). Each rounded value is within 1/2 of its exact scaled value,
+/// so a channel's difference is within 1 and its square within
+/// `2·2^14 + 1`; a distance is within [`LinearPens::SLACK`] of the exact
+/// one (scaled by 2^28). Where a comparison the tournament relies on is
+/// closer than twice that, the lane is decided again in f64 exactly as the
+/// ring loop does; everywhere else the fixed-point winner is the f64
+/// winner.
+pub(super) struct LinearPens {
+    /// Linear light of every working value, times 2^14, rounded.
+    fixed: &'static [i16; 1 << 14],
+    /// The same in f64 (for the lanes decided exactly).
+    exact: &'static [f64],
+    /// The pens in linear light: as pairs for the red-green registers,
+    /// blue for every lane; and in f64.
+    pen_rg: [i16x8; 4],
+    pen_b: [i16x8; 4],
+    pen_exact: [[f64; 3]; 4],
+    colour_rg: [i32x4; 4],
+    colour_b: [[i32x4; 4]; 2],
+}
+
+impl LinearPens {
+    /// How far a fixed-point distance can be from the exact one: three
+    /// channels of `2·2^14·1 + 1`, and one more for the f64 rounding of
+    /// the exact sum (under 10^-6 in these units).
+    const SLACK: i32 = 3 * (2 * (1 << 14) + 1) + 1;
+
+    pub(super) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> LinearPens {
+        static FIXED: std::sync::OnceLock<Box<[i16; 1 << 14]>> = std::sync::OnceLock::new();
+        let fixed = FIXED.get_or_init(|| {
+            let mut t = Box::new([0i16; 1 << 14]);
+            for (v, f) in t.iter_mut().enumerate().take(exact.len()) {
+                *f = (exact[v] * (1 << 14) as f64).round() as i16;
+            }
+            t
+        });
+        let lin = |k: usize, c: usize| exact[pens[k][c] as usize * ONE as usize];
+        let q = |k: usize, c: usize| (lin(k, c) * (1 << 14) as f64).round() as i16;
+        let each = |f: &dyn Fn(usize) -> i16x8| [f(0), f(1), f(2), f(3)];
+        let srgb = Pens::new(pens);
+        LinearPens {
+            fixed,
+            exact,
+            pen_rg: each(&|k| {
+                i16x8::new([
+                    q(k, 0),
+                    q(k, 1),
+                    q(k, 0),
+                    q(k, 1),
+                    q(k, 0),
+                    q(k, 1),
+                    q(k, 0),
+                    q(k, 1),
+                ])
+            }),
+            pen_b: each(&|k| i16x8::splat(q(k, 2))),
+            pen_exact: std::array::from_fn(|k| [lin(k, 0), lin(k, 1), lin(k, 2)]),
+            colour_rg: srgb.colour_rg,
+            colour_b: srgb.colour_b,
+        }
+    }
+
+    /// The f64 pen of one lane, as the ring loop chooses it.
+    #[cold]
+    fn exact_pen(&self, rgb: [i16; 3]) -> i32 {
+        let c = rgb.map(|v| self.exact[v as usize]);
+        super::colour::nearest(c, &self.pen_exact) as i32
+    }
+}
+
+impl Choose for LinearPens {
+    #[inline(always)]
+    fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
+        let look = |r: &i16x8| {
+            let a = r.as_array();
+            let t = |i: usize| self.fixed[a[i] as usize & ((1 << 14) - 1)];
+            i16x8::new([t(0), t(1), t(2), t(3), t(4), t(5), t(6), t(7)])
+        };
+        let lin = [look(&v[0]), look(&v[1]), look(&v[2])];
+        let keep = [
+            i16x8::new([-1, 0, -1, 0, -1, 0, -1, 0]),
+            i16x8::new([0, -1, 0, -1, 0, -1, 0, -1]),
+        ];
+        let (one, two) = (i32x4::splat(1), i32x4::splat(2));
+        let near = i32x4::splat(2 * Self::SLACK);
+        let mut pens = [i32x4::ZERO; 2];
+        let mut unsure = [i32x4::ZERO; 2];
+        for half in 0..2 {
+            let mut d = [i32x4::ZERO; 4];
+            for (k, d) in d.iter_mut().enumerate() {
+                let rg = lin[half] - self.pen_rg[k];
+                let b = lin[2] - self.pen_b[k];
+                *d = rg.dot(rg) + (b & keep[half]).dot(b);
+            }
+            let close = |a: i32x4, b: i32x4| {
+                let gap = a - b;
+                !(gap.simd_gt(near) | (i32x4::ZERO - gap).simd_gt(near))
+            };
+            let m01 = d[1].simd_lt(d[0]);
+            let m23 = d[3].simd_lt(d[2]);
+            let (w01, w23) = (m01.select(d[1], d[0]), m23.select(d[3], d[2]));
+            let last = w23.simd_lt(w01);
+            pens[half] = last.select(two + (m23 & one), m01 & one);
+            // Sure where the final and the winner's first comparison are
+            // farther apart than the two distances' slack together.
+            unsure[half] = close(w01, w23) | last.select(close(d[2], d[3]), close(d[0], d[1]));
+        }
+        if (unsure[0] | unsure[1]).any() {
+            let (u, lanes) = (unsure.map(|u| u.to_array()), v.map(|r| r.to_array()));
+            for half in 0..2 {
+                let mut p = pens[half].to_array();
+                for i in 0..4 {
+                    if u[half][i] != 0 {
+                        p[i] = self.exact_pen([
+                            lanes[half][2 * i],
+                            lanes[half][2 * i + 1],
+                            lanes[2][2 * i + half],
+                        ]);
+                    }
+                }
+                pens[half] = i32x4::new(p);
+            }
+        }
+        (pens, colours_of(&pens, &self.colour_rg, &self.colour_b))
     }
 }
 
@@ -394,12 +558,11 @@ impl<const N: usize> Bands<N> {
     }
 
     /// Dithers `src` (80x160) with the squared sRGB distance.
-    pub(super) fn dither(&self, src: &image::RgbImage, pens: &[Rgb; 4]) -> Texture {
+    pub(super) fn dither(&self, src: &image::RgbImage, chooser: &impl Choose) -> Texture {
         let lag = self.lag;
         let steps = steps(lag);
         // Lanes 8 and 9 of a cell are lanes 0 and 1 this many steps on.
         let fold = PERIOD - LANES * lag;
-        let chooser = Pens::new(pens);
         let Schedule { bits, at } = schedule(lag);
         let masks = masks();
         let (zero, max, bias) = (i16x8::ZERO, i16x8::splat(MAX), i16x8::splat(BIAS));

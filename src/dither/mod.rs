@@ -377,7 +377,8 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
                 return pointwise_srgb(src, &t, &s.pens);
             }
             // Raster order goes eight rows at a time ([`bands`]).
-            textbook(src, &t, &s.pens, !t.serpentine, move |v| nearest_srgb(v, &pal_t))
+            let bands = (!t.serpentine).then_some(Banded::Srgb);
+            textbook(src, &t, &s.pens, bands, move |v| nearest_srgb(v, &pal_t))
         }
         d @ (Distance::Linear | Distance::Oklab) if t.method.bayer_order().is_none() => {
             // Diffusion keeps the working value in 0..=255*64: one table of
@@ -390,7 +391,7 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
                 src,
                 &t,
                 &s.pens,
-                false,
+                (d == Distance::Linear && !t.serpentine).then_some(Banded::Linear),
                 with_error(&s.pens, move |v| {
                     let linear = [v[0], v[1], v[2]].map(|c| table[c as usize]);
                     let c = if d == Distance::Oklab {
@@ -408,7 +409,7 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
                 src,
                 &t,
                 &s.pens,
-                false,
+                None,
                 with_error(&s.pens, move |v| {
                     colour::nearest(
                         d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
@@ -442,16 +443,25 @@ fn linear_table() -> &'static [f64] {
     })
 }
 
+/// Which of [`bands`]' pen choosers gives the pens `choose` gives.
+#[derive(Debug, Clone, Copy)]
+enum Banded {
+    /// [`nearest_srgb`].
+    Srgb,
+    /// The nearest in linear light through [`linear_table`].
+    Linear,
+}
+
 /// The textbook algorithms: ordered and nearest pixel by pixel, error
 /// diffusion through [`diffuse`] with the kernel's taps as a fixed-size
-/// array (so the tap loop unrolls). With `bands` (only when `choose` is
-/// [`nearest_srgb`] and the scan is raster order) diffusion goes through
-/// [`bands`] wherever the kernel fits it: the same bytes, faster.
+/// array (so the tap loop unrolls). With `bands` (a chooser that gives the
+/// pens `choose` gives, in raster order) diffusion goes through [`bands`]
+/// wherever the kernel fits it: the same bytes, faster.
 fn textbook(
     src: &image::RgbImage,
     t: &Textbook,
     pens: &[Rgb; 4],
-    bands: bool,
+    bands: Option<Banded>,
     choose: impl Fn([i32; 4]) -> (usize, [i32; 4]),
 ) -> Texture {
     let kernel = match t.method.kernel() {
@@ -464,8 +474,11 @@ fn textbook(
             match taps.len() {
                 $($n => {
                     let taps: [_; $n] = taps.try_into().expect("n taps");
-                    match bands.then(|| bands::Bands::new(next_w, &taps)).flatten() {
-                        Some(b) => b.dither(src, pens),
+                    match bands.and_then(|c| Some((bands::Bands::new(next_w, &taps)?, c))) {
+                        Some((b, Banded::Srgb)) => b.dither(src, &bands::Pens::new(pens)),
+                        Some((b, Banded::Linear)) => {
+                            b.dither(src, &bands::LinearPens::new(pens, linear_table()))
+                        }
                         None => diffuse::<$n>(src, t.serpentine, pens, next_w, taps, choose),
                     }
                 })+
@@ -848,7 +861,7 @@ mod tests {
                         method,
                         ..Textbook::default()
                     };
-                    let plain = textbook(img, &t, pens, false, |v| nearest_srgb(v, &pal_t));
+                    let plain = textbook(img, &t, pens, None, |v| nearest_srgb(v, &pal_t));
                     let fast = dither(
                         img,
                         &Settings {
@@ -857,6 +870,34 @@ mod tests {
                         },
                     );
                     assert!(plain == fast, "{method} {pens:?}");
+                }
+                // Linear light: close pens make near ties, which the bands
+                // decide again in f64.
+                let in_space = pens.map(|p| Distance::Linear.to_space(p.map(f64::from)));
+                let table = linear_table();
+                for method in [Method::FloydSteinberg, Method::Stucki, Method::Atkinson] {
+                    let t = Textbook {
+                        method,
+                        distance: Distance::Linear,
+                        ..Textbook::default()
+                    };
+                    let plain = textbook(
+                        img,
+                        &t,
+                        pens,
+                        None,
+                        with_error(pens, |v| {
+                            colour::nearest([0, 1, 2].map(|c| table[v[c] as usize]), &in_space)
+                        }),
+                    );
+                    let fast = dither(
+                        img,
+                        &Settings {
+                            mode: Mode::Textbook(t),
+                            pens: *pens,
+                        },
+                    );
+                    assert!(plain == fast, "{method} linear {pens:?}");
                 }
             }
         }
@@ -895,7 +936,7 @@ mod tests {
                                 &img,
                                 &t,
                                 &s.pens,
-                                false,
+                                None,
                                 with_error(&s.pens, |v| {
                                     colour::closest(std::array::from_fn(|k| {
                                         (0..3).map(|c| (v[c] - pal_t[c][k]).pow(2)).sum::<i32>()
@@ -906,7 +947,7 @@ mod tests {
                                 &img,
                                 &t,
                                 &s.pens,
-                                false,
+                                None,
                                 with_error(&s.pens, |v| {
                                     colour::nearest(
                                         d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
