@@ -293,19 +293,21 @@ fn colours_of(pens: &[i32x4; 2], colour_rg: &[i32x4; 4], colour_b: &[[i32x4; 4];
 /// value, ties to the lower pen.
 ///
 /// Fast and exact at once: the distances are first taken in 16-bit fixed
-/// point (linear light times 2^14, rounded, from a table; the squares by
-/// `pmaddwd`). Each rounded value is within 1/2 of its exact scaled value,
-/// so a channel's difference is within 1 and its square within
-/// `2·2^14 + 1`; a distance is within [`LinearPens::SLACK`] of the exact
-/// one (scaled by 2^28). Where a comparison the tournament relies on is
-/// closer than twice that, the lane is decided again in f64 exactly as the
-/// ring loop does; everywhere else the fixed-point winner is the f64
-/// winner.
+/// point, linear light times 2^14 ([`linear_fixed`], within
+/// [`LinearPens::slack`]'s measured error of the exact value; the pens'
+/// values rounded, within 1/2), the squares by `pmaddwd`. A channel's
+/// difference is then within `e + 1/2` of the exact scaled one, its square
+/// within `2·2^14·(e + 1/2) + (e + 1/2)²`, and a distance within three of
+/// those. Where a comparison the tournament relies on is closer than twice
+/// that, the lane is decided again in f64 exactly as the ring loop does;
+/// everywhere else the fixed-point winner is the f64 winner.
 pub(super) struct LinearPens {
-    /// Linear light of every working value, times 2^14, rounded.
-    fixed: &'static [i16; 1 << 14],
-    /// The same in f64 (for the lanes decided exactly).
+    /// Linear light of every working value in f64 (for the lanes decided
+    /// exactly).
     exact: &'static [f64],
+    /// How far a fixed-point distance can be from the exact one, scaled by
+    /// 2^28.
+    slack: i32,
     /// The pens in linear light: as pairs for the red-green registers,
     /// blue for every lane; and in f64.
     pen_rg: [i16x8; 4],
@@ -315,28 +317,56 @@ pub(super) struct LinearPens {
     colour_b: [[i32x4; 4]; 2],
 }
 
-impl LinearPens {
-    /// How far a fixed-point distance can be from the exact one: three
-    /// channels of `2·2^14·1 + 1`, and one more for the f64 rounding of
-    /// the exact sum (under 10^-6 in these units).
-    const SLACK: i32 = 3 * (2 * (1 << 14) + 1) + 1;
+/// Linear light (IEC 61966-2-1) of working values `x` (0..=255·64), times
+/// 2^14, in 16-bit fixed point with no table: the curve's straight foot
+/// below 0.04045 as one high multiply, and above it a degree-5 polynomial
+/// in `(x − 8704) / 2^14` with `pmulhw` (fitted by least squares over
+/// every working value; the error is measured over all of them in
+/// [`LinearPens::new`], and a test holds it under 2).
+#[inline(always)]
+fn linear_fixed(x: i16x8) -> i16x8 {
+    const FOOT: i16 = 660; // 0.04045 · 255 · 64
+    const SLOPE: i16 = 5092; // 2^14 / (255·64 · 12.92) · 2^16
+    const CENTRE: i16 = 8704;
+    const POLY: [i16; 6] = [4034, 16521, 19748, 4450, -1339, 910];
+    // u = s·2^16 for s = (x − CENTRE)/2^14 (|s| < 1/2 above the foot), so
+    // a high multiply by u multiplies by s. (Estrin's scheme, shallower,
+    // measured worse: an error of 3.1 and more lanes decided again.)
+    let u: i16x8 = (x - i16x8::splat(CENTRE)) << 2;
+    let mut acc = i16x8::splat(POLY[5]);
+    for &c in POLY[..5].iter().rev() {
+        acc = i16x8::splat(c) + acc.mul_keep_high(u);
+    }
+    let foot = x.mul_keep_high(i16x8::splat(SLOPE));
+    x.simd_gt(i16x8::splat(FOOT)).select(acc, foot)
+}
 
+impl LinearPens {
     pub(super) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> LinearPens {
-        static FIXED: std::sync::OnceLock<Box<[i16; 1 << 14]>> = std::sync::OnceLock::new();
-        let fixed = FIXED.get_or_init(|| {
-            let mut t = Box::new([0i16; 1 << 14]);
-            for (v, f) in t.iter_mut().enumerate().take(exact.len()) {
-                *f = (exact[v] * (1 << 14) as f64).round() as i16;
+        static SLACK: std::sync::OnceLock<i32> = std::sync::OnceLock::new();
+        let slack = *SLACK.get_or_init(|| {
+            // The largest error of `linear_fixed`, over every working value.
+            let mut worst = 0f64;
+            for group in (0..exact.len()).collect::<Vec<_>>().chunks(LANES) {
+                let mut x = [0i16; LANES];
+                for (x, &v) in x.iter_mut().zip(group) {
+                    *x = v as i16;
+                }
+                let y = linear_fixed(i16x8::new(x)).to_array();
+                for (&v, &y) in group.iter().zip(&y) {
+                    worst = worst.max((y as f64 - exact[v] * (1 << 14) as f64).abs());
+                }
             }
-            t
+            let e = worst + 0.5;
+            (3.0 * (2.0 * (1 << 14) as f64 * e + e * e)).ceil() as i32 + 1
         });
         let lin = |k: usize, c: usize| exact[pens[k][c] as usize * ONE as usize];
         let q = |k: usize, c: usize| (lin(k, c) * (1 << 14) as f64).round() as i16;
         let each = |f: &dyn Fn(usize) -> i16x8| [f(0), f(1), f(2), f(3)];
         let srgb = Pens::new(pens);
         LinearPens {
-            fixed,
             exact,
+            slack,
             pen_rg: each(&|k| {
                 i16x8::new([
                     q(k, 0),
@@ -367,55 +397,54 @@ impl LinearPens {
 impl Choose for LinearPens {
     #[inline(always)]
     fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
-        let look = |r: &i16x8| {
-            let a = r.as_array();
-            let t = |i: usize| self.fixed[a[i] as usize & ((1 << 14) - 1)];
-            i16x8::new([t(0), t(1), t(2), t(3), t(4), t(5), t(6), t(7)])
-        };
-        let lin = [look(&v[0]), look(&v[1]), look(&v[2])];
+        let lin = [linear_fixed(v[0]), linear_fixed(v[1]), linear_fixed(v[2])];
         let keep = [
             i16x8::new([-1, 0, -1, 0, -1, 0, -1, 0]),
             i16x8::new([0, -1, 0, -1, 0, -1, 0, -1]),
         ];
         let (one, two) = (i32x4::splat(1), i32x4::splat(2));
-        let near = i32x4::splat(2 * Self::SLACK);
+        let (near, below) = (i32x4::splat(2 * self.slack), i32x4::splat(-2 * self.slack));
+        // Farther apart than two distances' slack together: the sign is
+        // the f64 sign.
+        let far = |gap: i32x4| gap.simd_gt(near) | below.simd_gt(gap);
+        let blue: [i16x8; 4] = std::array::from_fn(|k| lin[2] - self.pen_b[k]);
         let mut pens = [i32x4::ZERO; 2];
-        let mut unsure = [i32x4::ZERO; 2];
+        let mut sure = [i32x4::ZERO; 2];
+        let mut colour = [i16x8::ZERO; 3];
         for half in 0..2 {
             let mut d = [i32x4::ZERO; 4];
             for (k, d) in d.iter_mut().enumerate() {
                 let rg = lin[half] - self.pen_rg[k];
-                let b = lin[2] - self.pen_b[k];
-                *d = rg.dot(rg) + (b & keep[half]).dot(b);
+                *d = rg.dot(rg) + (blue[k] & keep[half]).dot(blue[k]);
             }
-            let close = |a: i32x4, b: i32x4| {
-                let gap = a - b;
-                !(gap.simd_gt(near) | (i32x4::ZERO - gap).simd_gt(near))
-            };
             let m01 = d[1].simd_lt(d[0]);
             let m23 = d[3].simd_lt(d[2]);
             let (w01, w23) = (m01.select(d[1], d[0]), m23.select(d[3], d[2]));
             let last = w23.simd_lt(w01);
             pens[half] = last.select(two + (m23 & one), m01 & one);
-            // Sure where the final and the winner's first comparison are
-            // farther apart than the two distances' slack together.
-            unsure[half] = close(w01, w23) | last.select(close(d[2], d[3]), close(d[0], d[1]));
+            // Sure where the final comparison and the winning pair's are.
+            sure[half] = far(w01 - w23) & far(last.select(d[2] - d[3], d[0] - d[1]));
+            let pick = |c: &[i32x4; 4]| {
+                wide::bytemuck::cast::<i32x4, i16x8>(
+                    last.select(m23.select(c[3], c[2]), m01.select(c[1], c[0])),
+                )
+            };
+            colour[half] = pick(&self.colour_rg);
+            colour[2] |= pick(&self.colour_b[half]);
         }
-        if (unsure[0] | unsure[1]).any() {
-            let (u, lanes) = (unsure.map(|u| u.to_array()), v.map(|r| r.to_array()));
-            for half in 0..2 {
-                let mut p = pens[half].to_array();
-                for i in 0..4 {
-                    if u[half][i] != 0 {
-                        p[i] = self.exact_pen([
-                            lanes[half][2 * i],
-                            lanes[half][2 * i + 1],
-                            lanes[2][2 * i + half],
-                        ]);
-                    }
+        if (sure[0] & sure[1]).all() {
+            return (pens, colour);
+        }
+        let (sure, lanes) = (sure.map(|u| u.to_array()), v.map(|r| r.to_array()));
+        for half in 0..2 {
+            let mut p = pens[half].to_array();
+            for i in 0..4 {
+                if sure[half][i] == 0 {
+                    p[i] =
+                        self.exact_pen([lanes[half][2 * i], lanes[half][2 * i + 1], lanes[2][2 * i + half]]);
                 }
-                pens[half] = i32x4::new(p);
             }
+            pens[half] = i32x4::new(p);
         }
         (pens, colours_of(&pens, &self.colour_rg, &self.colour_b))
     }
@@ -669,6 +698,22 @@ mod tests {
         assert!(Bands::new(16384, &[(1, 0, 0)]).is_none());
         // A tap into a visited pixel (left, same row) cannot be banded.
         assert!(Bands::new(0, &[(0, -1, 100)]).is_none());
+    }
+
+    #[test]
+    fn fixed_point_linear_light_is_within_two_of_the_exact_curve() {
+        let exact = crate::dither::linear_table();
+        let mut worst = 0f64;
+        for x in 0..exact.len() {
+            let y = linear_fixed(i16x8::splat(x as i16)).as_array()[0];
+            worst = worst.max((y as f64 - exact[x] * (1 << 14) as f64).abs());
+        }
+        assert!(worst < 2.0, "worst error {worst}");
+        // The slack the bands use follows from it.
+        let e = worst + 0.5;
+        let want = (3.0 * (2.0 * (1 << 14) as f64 * e + e * e)).ceil() as i32 + 1;
+        let pens = crate::dither::Settings::default().pens;
+        assert_eq!(LinearPens::new(&pens, exact).slack, want);
     }
 
     #[test]
