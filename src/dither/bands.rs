@@ -704,9 +704,9 @@ mod tests {
     fn fixed_point_linear_light_is_within_two_of_the_exact_curve() {
         let exact = crate::dither::linear_table();
         let mut worst = 0f64;
-        for x in 0..exact.len() {
+        for (x, &l) in exact.iter().enumerate() {
             let y = linear_fixed(i16x8::splat(x as i16)).as_array()[0];
-            worst = worst.max((y as f64 - exact[x] * (1 << 14) as f64).abs());
+            worst = worst.max((y as f64 - l * (1 << 14) as f64).abs());
         }
         assert!(worst < 2.0, "worst error {worst}");
         // The slack the bands use follows from it.
