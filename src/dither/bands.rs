@@ -182,7 +182,9 @@ fn pixels(raw: &[u8], at: &[u16; LANES]) -> [i16x8; 3] {
     let (even, blue_even) = pairs(0, 2, 4, 6);
     let (odd, blue_odd) = pairs(1, 3, 5, 7);
     let blue = blue_even | (blue_odd << 16);
-    [even, odd, blue].map(|r| wide::bytemuck::cast::<u32x4, i16x8>(r) << super::FRAC_BITS)
+    // (Written out: closures through array `map` were not inlined.)
+    let scaled = |r: u32x4| wide::bytemuck::cast::<u32x4, i16x8>(r) << super::FRAC_BITS;
+    [scaled(even), scaled(odd), scaled(blue)]
 }
 
 /// Steps for every lane's every row, at a lag.
@@ -328,15 +330,21 @@ fn linear_fixed(x: i16x8) -> i16x8 {
     const FOOT: i16 = 660; // 0.04045 · 255 · 64
     const SLOPE: i16 = 5092; // 2^14 / (255·64 · 12.92) · 2^16
     const CENTRE: i16 = 8704;
-    const POLY: [i16; 6] = [4034, 16521, 19748, 4450, -1339, 910];
+    const POLY: [i16; 6] = [4035, 16521, 19746, 4450, -1339, 910];
     // u = s·2^16 for s = (x − CENTRE)/2^14 (|s| < 1/2 above the foot), so
-    // a high multiply by u multiplies by s. (Estrin's scheme, shallower,
-    // measured worse: an error of 3.1 and more lanes decided again.)
+    // a high multiply by u multiplies by s, and u² comes out in the same
+    // form. The polynomial is on the serial chain of error diffusion, so it
+    // goes three multiplies deep, not Horner's five: (c0 + c1·s) +
+    // s²·((c2 + c3·s) + s²·(c4 + c5·s)). (The coefficients are the least-
+    // squares fit's, nudged by one or two for this order of rounding:
+    // 1.63 at most.)
     let u: i16x8 = (x - i16x8::splat(CENTRE)) << 2;
-    let mut acc = i16x8::splat(POLY[5]);
-    for &c in POLY[..5].iter().rev() {
-        acc = i16x8::splat(c) + acc.mul_keep_high(u);
-    }
+    let c = |i: usize| i16x8::splat(POLY[i]);
+    let u2 = u.mul_keep_high(u);
+    let low = c(0) + c(1).mul_keep_high(u);
+    let mid = c(2) + c(3).mul_keep_high(u);
+    let high = c(4) + c(5).mul_keep_high(u);
+    let acc = low + (mid + high.mul_keep_high(u2)).mul_keep_high(u2);
     let foot = x.mul_keep_high(i16x8::splat(SLOPE));
     x.simd_gt(i16x8::splat(FOOT)).select(acc, foot)
 }
@@ -407,7 +415,10 @@ impl Choose for LinearPens {
         // Farther apart than two distances' slack together: the sign is
         // the f64 sign.
         let far = |gap: i32x4| gap.simd_gt(near) | below.simd_gt(gap);
-        let blue: [i16x8; 4] = std::array::from_fn(|k| lin[2] - self.pen_b[k]);
+        let mut blue = self.pen_b;
+        for b in &mut blue {
+            *b = lin[2] - *b;
+        }
         let mut pens = [i32x4::ZERO; 2];
         let mut sure = [i32x4::ZERO; 2];
         let mut colour = [i16x8::ZERO; 3];
@@ -483,7 +494,10 @@ pub(super) fn nearest(src: &image::RgbImage, pens: &[Rgb; 4], offset: &[[i16; LA
         let add = &adds[y % adds.len()];
         for (g, o) in row.chunks_exact_mut(LANES).enumerate() {
             let first = 3 * (y * TEXTURE_W + g * LANES);
-            let at: [u16; LANES] = std::array::from_fn(|j| (first + 3 * j) as u16);
+            let mut at = [0u16; LANES];
+            for (j, a) in at.iter_mut().enumerate() {
+                *a = (first + 3 * j) as u16;
+            }
             let mut v = pixels(raw, &at);
             for r in 0..3 {
                 v[r] += add[r];
@@ -597,7 +611,9 @@ impl<const N: usize> Bands<N> {
         let (zero, max, bias) = (i16x8::ZERO, i16x8::splat(MAX), i16x8::splat(BIAS));
         let raw = src.as_raw();
         let mut ring = [[0i16; 32]; RING];
-        let mut chosen: Vec<[i32x4; 2]> = Vec::with_capacity(steps);
+        // (Stored by index into a cleared vector: pushing measured 6% more
+        // instructions than the clearing costs.)
+        let mut chosen: Vec<[i32x4; 2]> = vec![[i32x4::ZERO; 2]; steps];
         // Registers: even lanes' red-green, odd lanes', blue.
         let mut carry = [zero; 3];
         for s in 0..steps {
@@ -621,7 +637,7 @@ impl<const N: usize> Bands<N> {
             }
             let [even, odd, blue] = masks[bits[s] as usize];
             let (pens_at, sel) = chooser.nearest(&v);
-            chosen.push(pens_at);
+            chosen[s] = pens_at;
             // The error, biased non-negative for `Share::of`; lanes without
             // a pixel have an error of 0, whose every share is 0.
             let mut u = [u16x8::ZERO; 3];
