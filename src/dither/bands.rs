@@ -158,17 +158,18 @@ fn masks() -> &'static [[i16x8; 3]] {
 /// registers (even lanes' red-green pairs, odd lanes', blue) in 1/64 units.
 #[inline(always)]
 fn pixels(raw: &[u8], at: &[u16; LANES]) -> [i16x8; 3] {
-    // Four bytes a lane (the fourth is the next pixel's, or 0 past the
-    // end), so each is one load.
+    // Four bytes a lane, one load each: the fourth (the next pixel's red,
+    // or 0 past the end) is dropped below.
     let mut w = [0u32; LANES];
     for j in 0..LANES {
         let i = at[j] as usize;
         w[j] = match raw.get(i..i + 4) {
-            Some(b) => u32::from_le_bytes([b[0], b[1], b[2], 0]),
+            Some(b) => u32::from_le_bytes([b[0], b[1], b[2], b[3]]),
             None => u32::from_le_bytes([raw[i], raw[i + 1], raw[i + 2], 0]),
         };
     }
-    // Bytes to 16 bits: red and green of a lane side by side, blue and 0.
+    // Bytes to 16 bits: red and green of a lane side by side, blue and the
+    // fourth byte.
     let words = |a: u32, b: u32| wide::bytemuck::cast::<[u32; 4], u8x16>([a, b, 0, 0]);
     let pairs = |a: usize, b: usize, c: usize, d: usize| {
         let lo: [u32; 4] = wide::bytemuck::cast(i16x8::from_u8x16_low(words(w[a], w[b])));
@@ -181,7 +182,9 @@ fn pixels(raw: &[u8], at: &[u16; LANES]) -> [i16x8; 3] {
     };
     let (even, blue_even) = pairs(0, 2, 4, 6);
     let (odd, blue_odd) = pairs(1, 3, 5, 7);
-    let blue = blue_even | (blue_odd << 16);
+    // Blue and the dropped byte in each 32-bit lane: keep the low half of
+    // the even lanes', shift the odd lanes' over it.
+    let blue = (blue_even & u32x4::splat(0xffff)) | (blue_odd << 16);
     // (Written out: closures through array `map` were not inlined.)
     let scaled = |r: u32x4| wide::bytemuck::cast::<u32x4, i16x8>(r) << super::FRAC_BITS;
     [scaled(even), scaled(odd), scaled(blue)]
