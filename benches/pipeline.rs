@@ -1,7 +1,10 @@
 //! `cargo bench`: the speed targets of the issues, in process.
 //!
-//! * dither: one 80x160 texture per algorithm (target: under 200 µs each),
-//!   and the whole decode + resize + dither of a 512x512 PNG.
+//! * dither: one 80x160 texture per algorithm (targets: floyd-steinberg
+//!   60 µs, nearest 25 µs, `--distance linear` and `oklab` 1.5x srgb; every
+//!   other one under 200 µs), and the whole decode + resize + dither of a
+//!   512x512 PNG. On a shared VM the means carry its noise: compare old
+//!   and new in the same run.
 //! * dbs: the search on three demo textures (target: 20 ms each; 200 ms
 //!   with `--shimmer-weight 1`), and the demo's 40 textures as a batch on
 //!   every core (target: 1 s).

@@ -3,13 +3,17 @@
 //! Replaces the seed's `dither_test.m` (CRAZY write-up, appendix A.2). Two
 //! [`Mode`]s, each with its own loop:
 //!
-//! * **[`Mode::Textbook`]** (`diffuse`) — every textbook algorithm. The working image is fixed point
+//! * **[`Mode::Textbook`]** (`diffuse`, and `bands` for speed) — every textbook algorithm. The working image is fixed point
 //!   (1/64 of an 8-bit level, in `i32`: integer adds keep the serial chain of
 //!   error diffusion short); before a pixel is quantized its value is clamped
 //!   to 0..255, and the error diffused is that clamped value minus the chosen
 //!   pen's colour, so error cannot build up without bound in flat areas.
 //!   Weights are 14-bit fractions, shares rounded half up. Shares that would
-//!   land outside the image are dropped (the seed does the same).
+//!   land outside the image are dropped (the seed does the same). `diffuse`
+//!   is the plain loop, a pixel at a time; `bands` computes the same
+//!   integers eight rows at a time in SIMD lanes (raster order, the `srgb`
+//!   and `linear` distances), and nearest and ordered dithering eight
+//!   pixels at a time: the same bytes, three times faster.
 //! * **[`Mode::Seed`]** (`diffuse_seed`, `--compat seed`) — `dither_test.m` bit for bit: the working image is
 //!   8-bit, every diffused share is `round(old + c*err)` saturated to 0..255
 //!   (Octave's `uint8 + double`), the kernels exactly as printed (see
@@ -803,7 +807,7 @@ mod tests {
     /// same bytes: every algorithm and distance, on demo pictures, against
     /// the plain `to_space` per pixel through the general loop.
     #[test]
-    fn nearest_by_tables_breaks_ties_to_the_lower_pen() {
+    fn nearest_eight_at_a_time_breaks_ties_to_the_lower_pen() {
         // Pens a colour can be equally near to: every colour of a small
         // cube, each against the squared distances directly.
         let pens: [Rgb; 4] = [[0, 0, 0], [2, 2, 2], [0, 4, 0], [4, 0, 0]];
