@@ -79,7 +79,7 @@ sheet: out/sheet.png
 out/sheet.png: $(LIST) $(ASSETS) $(BIN)
 	$(BIN) sheet $(LIST) -o $@
 
-# Speed against error (about 30 s; `crazy-tools report --quick` is the CI one).
+# Speed against error (about 50 s; `crazy-tools report --quick` is the CI one).
 report: $(BIN)
 	$(BIN) report -o out/report
 
