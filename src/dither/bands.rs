@@ -464,6 +464,48 @@ impl Choose for LinearPens {
     }
 }
 
+/// The nearest pen in OKLab, lane by lane in f64 through
+/// [`super::colour::nearest_oklab`] (the pens of the f64 rule): the
+/// choice is scalar, but the eight lanes are independent, so their cube
+/// roots overlap instead of waiting on one another as in the ring loop.
+pub(super) struct OklabPens {
+    /// Linear light of every working value.
+    linear: &'static [f64],
+    /// The pens in OKLab.
+    pens: [[f64; 3]; 4],
+    colour_rg: [i32x4; 4],
+    colour_b: [[i32x4; 4]; 2],
+}
+
+impl OklabPens {
+    pub(super) fn new(pens: &[Rgb; 4], linear: &'static [f64]) -> OklabPens {
+        let srgb = Pens::new(pens);
+        OklabPens {
+            linear,
+            pens: pens.map(|p| super::colour::srgb_to_oklab(p.map(f64::from))),
+            colour_rg: srgb.colour_rg,
+            colour_b: srgb.colour_b,
+        }
+    }
+}
+
+impl Choose for OklabPens {
+    #[inline(always)]
+    fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
+        let (even, odd, blue) = (v[0].to_array(), v[1].to_array(), v[2].to_array());
+        let lin = |x: i16| self.linear[x as usize];
+        let mut pens = [[0i32; 4]; 2];
+        for i in 0..LANES / 2 {
+            for (half, rg) in [&even, &odd].into_iter().enumerate() {
+                let rgb = [lin(rg[2 * i]), lin(rg[2 * i + 1]), lin(blue[2 * i + half])];
+                pens[half][i] = super::colour::nearest_oklab(rgb, &self.pens) as i32;
+            }
+        }
+        let pens = [i32x4::new(pens[0]), i32x4::new(pens[1])];
+        (pens, colours_of(&pens, &self.colour_rg, &self.colour_b))
+    }
+}
+
 /// The nearest pen of every pixel by squared sRGB distance, eight pixels
 /// at a time, after adding `offset[y % offset.len()][x % 8]` (1/64 units)
 /// to all three channels: no offset for nearest, a Bayer matrix's rows

@@ -395,15 +395,21 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
                 src,
                 &t,
                 &s.pens,
-                (d == Distance::Linear && !t.serpentine).then_some(Banded::Linear),
+                (!t.serpentine).then_some(if d == Distance::Linear {
+                    Banded::Linear
+                } else {
+                    Banded::Oklab
+                }),
                 with_error(&s.pens, move |v| {
                     let linear = [v[0], v[1], v[2]].map(|c| table[c as usize]);
-                    let c = if d == Distance::Oklab {
-                        colour::linear_to_oklab(linear)
+                    if d == Distance::Oklab {
+                        // The same pen as `nearest(linear_to_oklab(..))`,
+                        // with the cube roots certified close instead of
+                        // correctly rounded (a third of the time).
+                        colour::nearest_oklab(linear, &in_space)
                     } else {
-                        linear
-                    };
-                    colour::nearest(c, &in_space)
+                        colour::nearest(linear, &in_space)
+                    }
                 }),
             )
         }
@@ -454,6 +460,8 @@ enum Banded {
     Srgb,
     /// The nearest in linear light through [`linear_table`].
     Linear,
+    /// The nearest in OKLab through [`linear_table`].
+    Oklab,
 }
 
 /// The textbook algorithms: ordered and nearest pixel by pixel, error
@@ -482,6 +490,9 @@ fn textbook(
                         Some((b, Banded::Srgb)) => b.dither(src, &bands::Pens::new(pens)),
                         Some((b, Banded::Linear)) => {
                             b.dither(src, &bands::LinearPens::new(pens, linear_table()))
+                        }
+                        Some((b, Banded::Oklab)) => {
+                            b.dither(src, &bands::OklabPens::new(pens, linear_table()))
                         }
                         None => diffuse::<$n>(src, t.serpentine, pens, next_w, taps, choose),
                     }
