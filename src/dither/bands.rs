@@ -52,7 +52,7 @@ use super::{HALF_WEIGHT, ONE, WEIGHT_BITS};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
-use wide::{i16x8, i32x4, u8x16, u16x8, u32x4};
+use wide::{f32x4, i16x8, i32x4, u8x16, u16x8, u32x4};
 
 /// Rows side by side: one per lane of eight 16-bit lanes.
 const LANES: usize = 8;
@@ -464,25 +464,79 @@ impl Choose for LinearPens {
     }
 }
 
-/// The nearest pen in OKLab, lane by lane in f64 through
-/// [`super::colour::nearest_oklab`] (the pens of the f64 rule): the
-/// choice is scalar, but the eight lanes are independent, so their cube
-/// roots overlap instead of waiting on one another as in the ring loop.
+/// The nearest pen in OKLab, deciding as `colour::nearest(linear_to_oklab(
+/// linear))` decides on the f64 values.
+///
+/// Fast and exact at once, as [`LinearPens`]: OKLab is first taken in f32,
+/// four lanes a register, with the cube roots by [`cbrt4`]; where a lane's
+/// nearest pen is not clear of the others by the distances' error bounds,
+/// the f64 rule decides it. The bound, for a distance `d` with differences
+/// `q` (f32 rounding `u` = 2^-24): linear light rounded to f32 (`u`), the
+/// first matrix's positive rows (`6u` relative), the cube root (its own
+/// error, measured under 3·10^-7, plus a third of its input's) give cube
+/// roots of at most about 1 within 10^-6; the second matrix's rows sum to
+/// at most 4.9 in absolute value, so each OKLab component is within
+/// 3·10^-6 of the f64 one with its rounding. [`OklabPens::E`] is ten times
+/// that, and a distance is within `E·(2·Σ|q| + 3E) + 4u·d` of the f64 one.
 pub(super) struct OklabPens {
-    /// Linear light of every working value.
-    linear: &'static [f64],
-    /// The pens in OKLab.
-    pens: [[f64; 3]; 4],
+    /// Linear light of every working value, in f32 and in f64 (for the
+    /// lanes decided exactly).
+    linear: &'static [f32],
+    exact: &'static [f64],
+    /// The pens in OKLab, in f32 for every lane and in f64.
+    pens: [[f32x4; 3]; 4],
+    pens_exact: [[f64; 3]; 4],
     colour_rg: [i32x4; 4],
     colour_b: [[i32x4; 4]; 2],
 }
 
+/// A cube root of `x ≥ 0` in f32, within 3·10^-7 relatively (a test
+/// measures it): a start from the exponent bits, two Halley steps.
+#[inline(always)]
+fn cbrt4(x: f32x4) -> f32x4 {
+    // A third of the bits (through f32: the start only needs 5 bits) plus
+    // two thirds of the bias, less a tuning of 0.03 (fdlibm's cbrtf).
+    let bits: i32x4 = wide::bytemuck::cast(x);
+    let third = (f32x4::from_i32x4(bits) * f32x4::splat(1.0 / 3.0)).trunc_int();
+    let mut y: f32x4 = wide::bytemuck::cast(third + i32x4::splat(709_958_130));
+    for _ in 0..2 {
+        let y3 = y * y * y;
+        y *= (y3 + x + x) / (y3 + y3 + x);
+    }
+    x.simd_eq(f32x4::ZERO).select(f32x4::ZERO, y)
+}
+
+/// Linear-light RGB (f32, four lanes) to OKLab, the matrices of
+/// [`super::colour::linear_to_oklab`].
+#[inline(always)]
+fn oklab4([r, g, b]: [f32x4; 3]) -> [f32x4; 3] {
+    let mix = |m: [f32; 3], a: f32x4, b: f32x4, c: f32x4| {
+        a * f32x4::splat(m[0]) + b * f32x4::splat(m[1]) + c * f32x4::splat(m[2])
+    };
+    let l = cbrt4(mix([0.412_221_47, 0.536_332_5, 0.051_445_995], r, g, b));
+    let m = cbrt4(mix([0.211_903_5, 0.680_699_5, 0.107_396_96], r, g, b));
+    let s = cbrt4(mix([0.088_302_46, 0.281_718_85, 0.629_978_7], r, g, b));
+    [
+        mix([0.210_454_26, 0.793_617_8, -0.004_072_047], l, m, s),
+        mix([1.977_998_5, -2.428_592_2, 0.450_593_7], l, m, s),
+        mix([0.025_904_037, 0.782_771_77, -0.808_675_77], l, m, s),
+    ]
+}
+
 impl OklabPens {
-    pub(super) fn new(pens: &[Rgb; 4], linear: &'static [f64]) -> OklabPens {
+    /// How far an f32 OKLab component may be from the f64 one.
+    const E: f32 = 3e-5;
+
+    pub(super) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> OklabPens {
+        static LINEAR: std::sync::OnceLock<Vec<f32>> = std::sync::OnceLock::new();
+        let linear = LINEAR.get_or_init(|| exact.iter().map(|&v| v as f32).collect());
         let srgb = Pens::new(pens);
+        let pens_exact = pens.map(|p| super::colour::srgb_to_oklab(p.map(f64::from)));
         OklabPens {
             linear,
-            pens: pens.map(|p| super::colour::srgb_to_oklab(p.map(f64::from))),
+            exact,
+            pens: pens_exact.map(|p| p.map(|c| f32x4::splat(c as f32))),
+            pens_exact,
             colour_rg: srgb.colour_rg,
             colour_b: srgb.colour_b,
         }
@@ -494,14 +548,59 @@ impl Choose for OklabPens {
     fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
         let (even, odd, blue) = (v[0].to_array(), v[1].to_array(), v[2].to_array());
         let lin = |x: i16| self.linear[x as usize];
-        let mut pens = [[0i32; 4]; 2];
-        for i in 0..LANES / 2 {
-            for (half, rg) in [&even, &odd].into_iter().enumerate() {
-                let rgb = [lin(rg[2 * i]), lin(rg[2 * i + 1]), lin(blue[2 * i + half])];
-                pens[half][i] = super::colour::nearest_oklab(rgb, &self.pens) as i32;
+        let e = f32x4::splat(Self::E);
+        let rounding = f32x4::splat(4.0 / (1 << 24) as f32);
+        let mut pens = [i32x4::ZERO; 2];
+        let mut sure = [i32x4::ZERO; 2];
+        for (half, rg) in [&even, &odd].into_iter().enumerate() {
+            let channel = |c: usize| {
+                let at = |i: usize| if c < 2 { rg[2 * i + c] } else { blue[2 * i + half] };
+                f32x4::new([lin(at(0)), lin(at(1)), lin(at(2)), lin(at(3))])
+            };
+            let lab = oklab4([channel(0), channel(1), channel(2)]);
+            let mut d = [f32x4::ZERO; 4];
+            let mut bound = [f32x4::ZERO; 4];
+            for k in 0..4 {
+                let q = [
+                    lab[0] - self.pens[k][0],
+                    lab[1] - self.pens[k][1],
+                    lab[2] - self.pens[k][2],
+                ];
+                d[k] = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+                let spread = q[0].abs() + q[1].abs() + q[2].abs();
+                bound[k] = e * (spread + spread + e * f32x4::splat(3.0)) + rounding * d[k];
+            }
+            // The tournament, ties to the lower pen.
+            let m01 = d[1].simd_lt(d[0]);
+            let m23 = d[3].simd_lt(d[2]);
+            let (d01, d23) = (m01.select(d[1], d[0]), m23.select(d[3], d[2]));
+            let (b01, b23) = (m01.select(bound[1], bound[0]), m23.select(bound[3], bound[2]));
+            let last = d23.simd_lt(d01);
+            let (best, best_bound) = (last.select(d23, d01), last.select(b23, b01));
+            let index = last.select(f32x4::splat(2.0) + (m23 & f32x4::ONE), m01 & f32x4::ONE);
+            pens[half] = index.round_int();
+            // Every other pen farther than both bounds together.
+            let mut clear = f32x4::splat(f32::from_bits(u32::MAX));
+            for k in 0..4 {
+                let other = index.simd_ne(f32x4::splat(k as f32));
+                clear &= !other | (d[k] - best).simd_gt(bound[k] + best_bound);
+            }
+            sure[half] = wide::bytemuck::cast(clear);
+        }
+        if !(sure[0] & sure[1]).all() {
+            let (sure, lanes) = (sure.map(|u| u.to_array()), [even, odd]);
+            for half in 0..2 {
+                let mut p = pens[half].to_array();
+                for i in 0..4 {
+                    if sure[half][i] == 0 {
+                        let rgb = [lanes[half][2 * i], lanes[half][2 * i + 1], blue[2 * i + half]];
+                        let c = super::colour::linear_to_oklab(rgb.map(|x| self.exact[x as usize]));
+                        p[i] = super::colour::nearest(c, &self.pens_exact) as i32;
+                    }
+                }
+                pens[half] = i32x4::new(p);
             }
         }
-        let pens = [i32x4::new(pens[0]), i32x4::new(pens[1])];
         (pens, colours_of(&pens, &self.colour_rg, &self.colour_b))
     }
 }
@@ -775,6 +874,41 @@ mod tests {
         let want = (3.0 * (2.0 * (1 << 14) as f64 * e + e * e)).ceil() as i32 + 1;
         let pens = crate::dither::Settings::default().pens;
         assert_eq!(LinearPens::new(&pens, exact).slack, want);
+    }
+
+    #[test]
+    fn f32_oklab_is_within_a_tenth_of_its_bound() {
+        let exact = crate::dither::linear_table();
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % exact.len() as u64) as usize
+        };
+        let (mut cube, mut lab) = (0f64, 0f64);
+        for i in 0..100_000 {
+            // Working values at random, and black, white and the greys.
+            let v: [usize; 3] = if i < 256 {
+                [i * 64; 3]
+            } else {
+                [next(), next(), next()]
+            };
+            let lin = v.map(|v| exact[v]);
+            let want = crate::dither::colour::linear_to_oklab(lin);
+            let got = oklab4(lin.map(|c| f32x4::splat(c as f32)));
+            for c in 0..3 {
+                lab = lab.max((got[c].as_array()[0] as f64 - want[c]).abs());
+            }
+            let x = lin[0] + lin[1] * 0.5;
+            if x > 0.0 {
+                let r = cbrt4(f32x4::splat(x as f32)).as_array()[0] as f64;
+                cube = cube.max((r - x.cbrt()).abs() / x.cbrt());
+            }
+        }
+        assert!(cube < 3e-7, "cube root: {cube:e}");
+        assert!(lab < OklabPens::E as f64 / 10.0, "OKLab component: {lab:e}");
+        assert_eq!(cbrt4(f32x4::ZERO).as_array()[0], 0.0);
     }
 
     #[test]

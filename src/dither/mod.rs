@@ -886,14 +886,20 @@ mod tests {
                     );
                     assert!(plain == fast, "{method} {pens:?}");
                 }
-                // Linear light: close pens make near ties, which the bands
-                // decide again in f64.
-                let in_space = pens.map(|p| Distance::Linear.to_space(p.map(f64::from)));
+                // Linear light and OKLab: close pens make near ties, which
+                // the bands decide again in f64.
                 let table = linear_table();
-                for method in [Method::FloydSteinberg, Method::Stucki, Method::Atkinson] {
+                for (method, distance) in [
+                    (Method::FloydSteinberg, Distance::Linear),
+                    (Method::Stucki, Distance::Linear),
+                    (Method::Atkinson, Distance::Linear),
+                    (Method::FloydSteinberg, Distance::Oklab),
+                    (Method::Stucki, Distance::Oklab),
+                ] {
+                    let in_space = pens.map(|p| distance.to_space(p.map(f64::from)));
                     let t = Textbook {
                         method,
-                        distance: Distance::Linear,
+                        distance,
                         ..Textbook::default()
                     };
                     let plain = textbook(
@@ -902,7 +908,13 @@ mod tests {
                         pens,
                         None,
                         with_error(pens, |v| {
-                            colour::nearest([0, 1, 2].map(|c| table[v[c] as usize]), &in_space)
+                            let linear = [0, 1, 2].map(|c| table[v[c] as usize]);
+                            let c = if distance == Distance::Oklab {
+                                colour::linear_to_oklab(linear)
+                            } else {
+                                linear
+                            };
+                            colour::nearest(c, &in_space)
                         }),
                     );
                     let fast = dither(
@@ -912,7 +924,7 @@ mod tests {
                             pens: *pens,
                         },
                     );
-                    assert!(plain == fast, "{method} linear {pens:?}");
+                    assert!(plain == fast, "{method} {distance} {pens:?}");
                 }
             }
         }
