@@ -476,8 +476,9 @@ impl Choose for LinearPens {
 /// error, measured under 3·10^-7, plus a third of its input's) give cube
 /// roots of at most about 1 within 10^-6; the second matrix's rows sum to
 /// at most 4.9 in absolute value, so each OKLab component is within
-/// 3·10^-6 of the f64 one with its rounding. [`OklabPens::E`] is ten times
-/// that, and a distance is within `E·(2·Σ|q| + 3E) + 4u·d` of the f64 one.
+/// 3·10^-6 of the f64 one with its rounding (a test measures 6.7·10^-7).
+/// [`OklabPens::E`] is ten times that, and a distance is within
+/// [`OklabPens::BOUND`] of the f64 one.
 pub(super) struct OklabPens {
     /// Linear light of every working value, in f32 and in f64 (for the
     /// lanes decided exactly).
@@ -491,7 +492,7 @@ pub(super) struct OklabPens {
 }
 
 /// A cube root of `x ≥ 0` in f32, within 3·10^-7 relatively (a test
-/// measures it): a start from the exponent bits, two Halley steps.
+/// measures 2.2·10^-7): a start from the exponent bits, two Halley steps.
 #[inline(always)]
 fn cbrt4(x: f32x4) -> f32x4 {
     // A third of the bits (through f32: the start only needs 5 bits) plus
@@ -526,6 +527,10 @@ fn oklab4([r, g, b]: [f32x4; 3]) -> [f32x4; 3] {
 impl OklabPens {
     /// How far an f32 OKLab component may be from the f64 one.
     const E: f32 = 3e-5;
+    /// How far an f32 distance may be from the f64 one: `E·(2·Σ|q| + 3E) +
+    /// 4u·d` with the sRGB gamut's OKLab spans (L 1, a 0.51, b 0.51: Σ|q|
+    /// under 2.1) and `d` under 1.6.
+    const BOUND: f32 = Self::E * (2.0 * 2.1 + 3.0 * Self::E) + 4.0 * 1.6 / (1 << 24) as f32;
 
     pub(super) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> OklabPens {
         static LINEAR: std::sync::OnceLock<Vec<f32>> = std::sync::OnceLock::new();
@@ -548,8 +553,7 @@ impl Choose for OklabPens {
     fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
         let (even, odd, blue) = (v[0].to_array(), v[1].to_array(), v[2].to_array());
         let lin = |x: i16| self.linear[x as usize];
-        let e = f32x4::splat(Self::E);
-        let rounding = f32x4::splat(4.0 / (1 << 24) as f32);
+        let apart = f32x4::splat(2.0 * Self::BOUND);
         let mut pens = [i32x4::ZERO; 2];
         let mut sure = [i32x4::ZERO; 2];
         for (half, rg) in [&even, &odd].into_iter().enumerate() {
@@ -559,7 +563,6 @@ impl Choose for OklabPens {
             };
             let lab = oklab4([channel(0), channel(1), channel(2)]);
             let mut d = [f32x4::ZERO; 4];
-            let mut bound = [f32x4::ZERO; 4];
             for k in 0..4 {
                 let q = [
                     lab[0] - self.pens[k][0],
@@ -567,25 +570,18 @@ impl Choose for OklabPens {
                     lab[2] - self.pens[k][2],
                 ];
                 d[k] = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
-                let spread = q[0].abs() + q[1].abs() + q[2].abs();
-                bound[k] = e * (spread + spread + e * f32x4::splat(3.0)) + rounding * d[k];
             }
             // The tournament, ties to the lower pen.
             let m01 = d[1].simd_lt(d[0]);
             let m23 = d[3].simd_lt(d[2]);
-            let (d01, d23) = (m01.select(d[1], d[0]), m23.select(d[3], d[2]));
-            let (b01, b23) = (m01.select(bound[1], bound[0]), m23.select(bound[3], bound[2]));
-            let last = d23.simd_lt(d01);
-            let (best, best_bound) = (last.select(d23, d01), last.select(b23, b01));
+            let last = m23.select(d[3], d[2]).simd_lt(m01.select(d[1], d[0]));
             let index = last.select(f32x4::splat(2.0) + (m23 & f32x4::ONE), m01 & f32x4::ONE);
             pens[half] = index.round_int();
-            // Every other pen farther than both bounds together.
-            let mut clear = f32x4::splat(f32::from_bits(u32::MAX));
-            for k in 0..4 {
-                let other = index.simd_ne(f32x4::splat(k as f32));
-                clear &= !other | (d[k] - best).simd_gt(bound[k] + best_bound);
-            }
-            sure[half] = wide::bytemuck::cast(clear);
+            // Clear when the runner-up is farther than both bounds.
+            let (lo01, hi01) = (d[0].min(d[1]), d[0].max(d[1]));
+            let (lo23, hi23) = (d[2].min(d[3]), d[2].max(d[3]));
+            let (best, second) = (lo01.min(lo23), lo01.max(lo23).min(hi01.min(hi23)));
+            sure[half] = wide::bytemuck::cast((second - best).simd_gt(apart));
         }
         if !(sure[0] & sure[1]).all() {
             let (sure, lanes) = (sure.map(|u| u.to_array()), [even, odd]);
