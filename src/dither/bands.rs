@@ -563,13 +563,9 @@ impl Choose for OklabPens {
             };
             let lab = oklab4([channel(0), channel(1), channel(2)]);
             let mut d = [f32x4::ZERO; 4];
-            for k in 0..4 {
-                let q = [
-                    lab[0] - self.pens[k][0],
-                    lab[1] - self.pens[k][1],
-                    lab[2] - self.pens[k][2],
-                ];
-                d[k] = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+            for (d, pen) in d.iter_mut().zip(&self.pens) {
+                let q = [lab[0] - pen[0], lab[1] - pen[1], lab[2] - pen[2]];
+                *d = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
             }
             // The tournament, ties to the lower pen.
             let m01 = d[1].simd_lt(d[0]);
