@@ -14,7 +14,7 @@
 //!   integers eight rows at a time in SIMD lanes (raster order, every
 //!   distance: `linear` and `oklab` in fixed point or f32 with stated error
 //!   bounds, and f64 wherever a choice is within them), and nearest and
-//!   ordered dithering eight pixels at a time: the same bytes, 2.4 to
+//!   ordered dithering eight pixels at a time: the same bytes, 1.9 to
 //!   3.8 times faster.
 //! * **[`Mode::Seed`]** (`diffuse_seed`, `--compat seed`) — `dither_test.m` bit for bit: the working image is
 //!   8-bit, every diffused share is `round(old + c*err)` saturated to 0..255
