@@ -99,6 +99,37 @@ fn add(c: &mut Cell, at: usize, v: i16x8) {
     *d = (i16x8::new(*d) + v).to_array();
 }
 
+/// Eight lanes' values in the three registers' layout: the even lanes'
+/// and the odd lanes' each twice (where their red-green pairs are), and
+/// all eight (blue).
+fn layout(v: [i16; LANES]) -> [i16x8; 3] {
+    let twice = |j: usize| {
+        i16x8::new([
+            v[j],
+            v[j],
+            v[j + 2],
+            v[j + 2],
+            v[j + 4],
+            v[j + 4],
+            v[j + 6],
+            v[j + 6],
+        ])
+    };
+    [twice(0), twice(1), i16x8::new(v)]
+}
+
+/// `[a, b]` in all four pairs of a register.
+fn pairs(a: i32, b: i32) -> i16x8 {
+    let (a, b) = (a as i16, b as i16);
+    i16x8::new([a, b, a, b, a, b, a, b])
+}
+
+/// The values of lane `2i + half` in the three registers' layout (given as
+/// arrays): red, green, blue.
+fn lane(v: &[[i16; LANES]; 3], half: usize, i: usize) -> [i16; 3] {
+    [v[half][2 * i], v[half][2 * i + 1], v[2][2 * i + half]]
+}
+
 /// What each step's lanes hold, for a lag: a bit per lane that holds a
 /// pixel, and where each lane's pixel starts in the source's bytes (0 for
 /// a lane that holds none). Made once per lag.
@@ -134,22 +165,7 @@ fn masks() -> &'static [[i16x8; 3]] {
     static MADE: std::sync::OnceLock<Vec<[i16x8; 3]>> = std::sync::OnceLock::new();
     MADE.get_or_init(|| {
         (0..=u8::MAX)
-            .map(|b| {
-                let on = |j: usize| -i16::from(b >> j & 1 == 1);
-                let pairs = |j: usize| {
-                    i16x8::new([
-                        on(j),
-                        on(j),
-                        on(j + 2),
-                        on(j + 2),
-                        on(j + 4),
-                        on(j + 4),
-                        on(j + 6),
-                        on(j + 6),
-                    ])
-                };
-                [pairs(0), pairs(1), i16x8::new(std::array::from_fn(on))]
-            })
+            .map(|b| layout(std::array::from_fn(|j| -i16::from(b >> j & 1 == 1))))
             .collect()
     })
 }
@@ -215,10 +231,6 @@ pub(super) struct Pens {
 impl Pens {
     pub(super) fn new(pens: &[Rgb; 4]) -> Pens {
         let p = |k: usize, c: usize| pens[k][c] as i32;
-        let pairs = |a: i32, b: i32| {
-            let (a, b) = (a as i16, b as i16);
-            i16x8::new([a, b, a, b, a, b, a, b])
-        };
         let colour = |a: i32, b: i32| wide::bytemuck::cast::<i16x8, i32x4>(pairs(a * ONE, b * ONE));
         let each = |f: &dyn Fn(usize) -> i16x8| [f(0), f(1), f(2), f(3)];
         let each32 = |f: &dyn Fn(usize) -> i32x4| [f(0), f(1), f(2), f(3)];
@@ -230,36 +242,6 @@ impl Pens {
             colour_b: [each32(&|k| colour(p(k, 2), 0)), each32(&|k| colour(0, p(k, 2)))],
         }
     }
-
-    /// For working values `v` (even lanes' red-green, odd lanes', blue;
-    /// 0..=255·64): each lane's pen (even lanes, odd lanes, as 32-bit
-    /// lanes), and its colour in the three registers' layout.
-    #[inline(always)]
-    fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
-        let (one, two) = (i32x4::splat(1), i32x4::splat(2));
-        let mut pens = [i32x4::ZERO; 2];
-        let mut colour = [i16x8::ZERO; 3];
-        for half in 0..2 {
-            let mut h = self.base;
-            for (k, h) in h.iter_mut().enumerate() {
-                *h -= v[half].dot(self.scale_rg[k]) + v[2].dot(self.scale_b[half][k]);
-            }
-            // The tournament of `nearest_srgb`: strict comparisons, ties
-            // to the lower pen.
-            let m01 = h[1].simd_lt(h[0]);
-            let m23 = h[3].simd_lt(h[2]);
-            let last = m23.select(h[3], h[2]).simd_lt(m01.select(h[1], h[0]));
-            pens[half] = last.select(two + (m23 & one), m01 & one);
-            let pick = |c: &[i32x4; 4]| {
-                wide::bytemuck::cast::<i32x4, i16x8>(
-                    last.select(m23.select(c[3], c[2]), m01.select(c[1], c[0])),
-                )
-            };
-            colour[half] = pick(&self.colour_rg);
-            colour[2] |= pick(&self.colour_b[half]);
-        }
-        (pens, colour)
-    }
 }
 
 /// A pen chooser for eight lanes: for working values `v` (even lanes'
@@ -269,10 +251,84 @@ pub(super) trait Choose {
     fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]);
 }
 
+/// The tournament of `nearest_srgb` over four lanes' four distances:
+/// strict comparisons, ties to the lower pen.
+struct Tournament {
+    m01: i32x4,
+    m23: i32x4,
+    /// The pairs' winners' distances, and whether the second pair's won.
+    w01: i32x4,
+    w23: i32x4,
+    last: i32x4,
+}
+
+impl Tournament {
+    #[inline(always)]
+    fn of(d: &[i32x4; 4]) -> Tournament {
+        let m01 = d[1].simd_lt(d[0]);
+        let m23 = d[3].simd_lt(d[2]);
+        let (w01, w23) = (m01.select(d[1], d[0]), m23.select(d[3], d[2]));
+        let last = w23.simd_lt(w01);
+        Tournament {
+            m01,
+            m23,
+            w01,
+            w23,
+            last,
+        }
+    }
+
+    /// The winners' indices.
+    #[inline(always)]
+    fn pens(&self) -> i32x4 {
+        let (one, two) = (i32x4::splat(1), i32x4::splat(2));
+        self.last.select(two + (self.m23 & one), self.m01 & one)
+    }
+
+    /// The winners' entries of a per-pen table.
+    #[inline(always)]
+    fn pick(&self, c: &[i32x4; 4]) -> i16x8 {
+        let t = self;
+        wide::bytemuck::cast(t.last.select(t.m23.select(c[3], c[2]), t.m01.select(c[1], c[0])))
+    }
+}
+
 impl Choose for Pens {
     #[inline(always)]
     fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
-        Pens::nearest(self, v)
+        let mut pens = [i32x4::ZERO; 2];
+        let mut colour = [i16x8::ZERO; 3];
+        for half in 0..2 {
+            let mut h = self.base;
+            for (k, h) in h.iter_mut().enumerate() {
+                *h -= v[half].dot(self.scale_rg[k]) + v[2].dot(self.scale_b[half][k]);
+            }
+            let t = Tournament::of(&h);
+            pens[half] = t.pens();
+            colour[half] = t.pick(&self.colour_rg);
+            colour[2] |= t.pick(&self.colour_b[half]);
+        }
+        (pens, colour)
+    }
+}
+
+/// Decides again, by `exact` (on a lane's red, green and blue), the lanes
+/// of `pens` whose `sure` mask is clear.
+#[cold]
+fn decide_unsure(
+    pens: &mut [i32x4; 2],
+    sure: &[i32x4; 2],
+    v: &[[i16; LANES]; 3],
+    exact: impl Fn([i16; 3]) -> i32,
+) {
+    for half in 0..2 {
+        let (mut p, sure) = (pens[half].to_array(), sure[half].to_array());
+        for i in 0..LANES / 2 {
+            if sure[i] == 0 {
+                p[i] = exact(lane(v, half, i));
+            }
+        }
+        pens[half] = i32x4::new(p);
     }
 }
 
@@ -378,30 +434,12 @@ impl LinearPens {
         LinearPens {
             exact,
             slack,
-            pen_rg: each(&|k| {
-                i16x8::new([
-                    q(k, 0),
-                    q(k, 1),
-                    q(k, 0),
-                    q(k, 1),
-                    q(k, 0),
-                    q(k, 1),
-                    q(k, 0),
-                    q(k, 1),
-                ])
-            }),
+            pen_rg: each(&|k| pairs(q(k, 0).into(), q(k, 1).into())),
             pen_b: each(&|k| i16x8::splat(q(k, 2))),
             pen_exact: std::array::from_fn(|k| [lin(k, 0), lin(k, 1), lin(k, 2)]),
             colour_rg: srgb.colour_rg,
             colour_b: srgb.colour_b,
         }
-    }
-
-    /// The f64 pen of one lane, as the ring loop chooses it.
-    #[cold]
-    fn exact_pen(&self, rgb: [i16; 3]) -> i32 {
-        let c = rgb.map(|v| self.exact[v as usize]);
-        super::colour::nearest(c, &self.pen_exact) as i32
     }
 }
 
@@ -413,7 +451,6 @@ impl Choose for LinearPens {
             i16x8::new([-1, 0, -1, 0, -1, 0, -1, 0]),
             i16x8::new([0, -1, 0, -1, 0, -1, 0, -1]),
         ];
-        let (one, two) = (i32x4::splat(1), i32x4::splat(2));
         let (near, below) = (i32x4::splat(2 * self.slack), i32x4::splat(-2 * self.slack));
         // Farther apart than two distances' slack together: the sign is
         // the f64 sign.
@@ -431,35 +468,19 @@ impl Choose for LinearPens {
                 let rg = lin[half] - self.pen_rg[k];
                 *d = rg.dot(rg) + (blue[k] & keep[half]).dot(blue[k]);
             }
-            let m01 = d[1].simd_lt(d[0]);
-            let m23 = d[3].simd_lt(d[2]);
-            let (w01, w23) = (m01.select(d[1], d[0]), m23.select(d[3], d[2]));
-            let last = w23.simd_lt(w01);
-            pens[half] = last.select(two + (m23 & one), m01 & one);
+            let t = Tournament::of(&d);
+            pens[half] = t.pens();
             // Sure where the final comparison and the winning pair's are.
-            sure[half] = far(w01 - w23) & far(last.select(d[2] - d[3], d[0] - d[1]));
-            let pick = |c: &[i32x4; 4]| {
-                wide::bytemuck::cast::<i32x4, i16x8>(
-                    last.select(m23.select(c[3], c[2]), m01.select(c[1], c[0])),
-                )
-            };
-            colour[half] = pick(&self.colour_rg);
-            colour[2] |= pick(&self.colour_b[half]);
+            sure[half] = far(t.w01 - t.w23) & far(t.last.select(d[2] - d[3], d[0] - d[1]));
+            colour[half] = t.pick(&self.colour_rg);
+            colour[2] |= t.pick(&self.colour_b[half]);
         }
         if (sure[0] & sure[1]).all() {
             return (pens, colour);
         }
-        let (sure, lanes) = (sure.map(|u| u.to_array()), v.map(|r| r.to_array()));
-        for half in 0..2 {
-            let mut p = pens[half].to_array();
-            for i in 0..4 {
-                if sure[half][i] == 0 {
-                    p[i] =
-                        self.exact_pen([lanes[half][2 * i], lanes[half][2 * i + 1], lanes[2][2 * i + half]]);
-                }
-            }
-            pens[half] = i32x4::new(p);
-        }
+        decide_unsure(&mut pens, &sure, &v.map(|r| r.to_array()), |rgb| {
+            super::colour::nearest(rgb.map(|c| self.exact[c as usize]), &self.pen_exact) as i32
+        });
         (pens, colours_of(&pens, &self.colour_rg, &self.colour_b))
     }
 }
@@ -551,14 +572,20 @@ impl OklabPens {
 impl Choose for OklabPens {
     #[inline(always)]
     fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
-        let (even, odd, blue) = (v[0].to_array(), v[1].to_array(), v[2].to_array());
+        let lanes = [v[0].to_array(), v[1].to_array(), v[2].to_array()];
         let lin = |x: i16| self.linear[x as usize];
         let apart = f32x4::splat(2.0 * Self::BOUND);
         let mut pens = [i32x4::ZERO; 2];
         let mut sure = [i32x4::ZERO; 2];
-        for (half, rg) in [&even, &odd].into_iter().enumerate() {
+        for half in 0..2 {
             let channel = |c: usize| {
-                let at = |i: usize| if c < 2 { rg[2 * i + c] } else { blue[2 * i + half] };
+                let at = |i: usize| {
+                    if c < 2 {
+                        lanes[half][2 * i + c]
+                    } else {
+                        lanes[2][2 * i + half]
+                    }
+                };
                 f32x4::new([lin(at(0)), lin(at(1)), lin(at(2)), lin(at(3))])
             };
             let lab = oklab4([channel(0), channel(1), channel(2)]);
@@ -580,18 +607,10 @@ impl Choose for OklabPens {
             sure[half] = wide::bytemuck::cast((second - best).simd_gt(apart));
         }
         if !(sure[0] & sure[1]).all() {
-            let (sure, lanes) = (sure.map(|u| u.to_array()), [even, odd]);
-            for half in 0..2 {
-                let mut p = pens[half].to_array();
-                for i in 0..4 {
-                    if sure[half][i] == 0 {
-                        let rgb = [lanes[half][2 * i], lanes[half][2 * i + 1], blue[2 * i + half]];
-                        let c = super::colour::linear_to_oklab(rgb.map(|x| self.exact[x as usize]));
-                        p[i] = super::colour::nearest(c, &self.pens_exact) as i32;
-                    }
-                }
-                pens[half] = i32x4::new(p);
-            }
+            decide_unsure(&mut pens, &sure, &lanes, |rgb| {
+                let c = super::colour::linear_to_oklab(rgb.map(|x| self.exact[x as usize]));
+                super::colour::nearest(c, &self.pens_exact) as i32
+            });
         }
         (pens, colours_of(&pens, &self.colour_rg, &self.colour_b))
     }
@@ -607,24 +626,7 @@ pub(super) fn nearest(src: &image::RgbImage, pens: &[Rgb; 4], offset: &[[i16; LA
     const _: () = assert!(TEXTURE_W % LANES == 0, "eight pixels never cross a row");
     let chooser = Pens::new(pens);
     let raw = src.as_raw();
-    let adds: Vec<[i16x8; 3]> = offset
-        .iter()
-        .map(|o| {
-            let pairs = |j: usize| {
-                i16x8::new([
-                    o[j],
-                    o[j],
-                    o[j + 2],
-                    o[j + 2],
-                    o[j + 4],
-                    o[j + 4],
-                    o[j + 6],
-                    o[j + 6],
-                ])
-            };
-            [pairs(0), pairs(1), i16x8::new(*o)]
-        })
-        .collect();
+    let adds: Vec<[i16x8; 3]> = offset.iter().map(|&o| layout(o)).collect();
     let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
     for (y, row) in out.chunks_exact_mut(TEXTURE_W).enumerate() {
         let add = &adds[y % adds.len()];
