@@ -847,6 +847,30 @@ mod tests {
         }
     }
 
+    /// `t` by the plain loops, a pixel at a time: the full squared distance
+    /// in integers for `srgb`, `to_space` of the working value for the
+    /// others. The reference the fast paths are held to.
+    fn plain(img: &RgbImage, t: &Textbook, pens: &[Rgb; 4]) -> Texture {
+        let pal_t: [[i32; 4]; 3] = std::array::from_fn(|c| std::array::from_fn(|k| pens[k][c] as i32 * ONE));
+        let in_space = pens.map(|p| t.distance.to_space(p.map(f64::from)));
+        let d = t.distance;
+        textbook(
+            img,
+            t,
+            pens,
+            None,
+            with_error(pens, |v| match d {
+                Distance::Srgb => colour::closest(std::array::from_fn(|k| {
+                    (0..3).map(|c| (v[c] - pal_t[c][k]).pow(2)).sum::<i32>()
+                })),
+                d => colour::nearest(
+                    d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
+                    &in_space,
+                ),
+            }),
+        )
+    }
+
     #[test]
     fn eight_at_a_time_gives_the_plain_loops_bytes_on_extreme_pictures_and_pens() {
         // Noise and hard edges between black and white drive the working
@@ -869,56 +893,23 @@ mod tests {
             [[0, 0, 0], [255, 255, 255], [255, 0, 0], [0, 0, 255]],
             [[10, 10, 10], [20, 20, 20], [30, 30, 30], [40, 40, 40]],
         ];
-        for img in [&noisy, &edges, &white] {
-            for pens in &pens {
-                let pal_t: [[i32; 4]; 3] =
-                    std::array::from_fn(|c| std::array::from_fn(|k| pens[k][c] as i32 * ONE));
-                for method in Method::ALL {
-                    let t = Textbook {
-                        method,
-                        ..Textbook::default()
-                    };
-                    let plain = textbook(img, &t, pens, None, |v| nearest_srgb(v, &pal_t));
-                    let fast = dither(
-                        img,
-                        &Settings {
-                            mode: Mode::Textbook(t),
-                            pens: *pens,
-                        },
-                    );
-                    assert!(plain == fast, "{method} {pens:?}");
-                }
-                // Linear light and OKLab: close pens make near ties, which
-                // the bands decide again in f64.
-                let table = linear_table();
-                for (method, distance) in [
-                    (Method::FloydSteinberg, Distance::Linear),
-                    (Method::Stucki, Distance::Linear),
-                    (Method::Atkinson, Distance::Linear),
-                    (Method::FloydSteinberg, Distance::Oklab),
-                    (Method::Stucki, Distance::Oklab),
-                ] {
-                    let in_space = pens.map(|p| distance.to_space(p.map(f64::from)));
+        // Linear light and OKLab too: close pens make near ties, which the
+        // bands decide again in f64.
+        let configs = Method::ALL.map(|m| (m, Distance::Srgb)).into_iter().chain([
+            (Method::FloydSteinberg, Distance::Linear),
+            (Method::Stucki, Distance::Linear),
+            (Method::Atkinson, Distance::Linear),
+            (Method::FloydSteinberg, Distance::Oklab),
+            (Method::Stucki, Distance::Oklab),
+        ]);
+        for (method, distance) in configs {
+            for img in [&noisy, &edges, &white] {
+                for pens in &pens {
                     let t = Textbook {
                         method,
                         distance,
                         ..Textbook::default()
                     };
-                    let plain = textbook(
-                        img,
-                        &t,
-                        pens,
-                        None,
-                        with_error(pens, |v| {
-                            let linear = [0, 1, 2].map(|c| table[v[c] as usize]);
-                            let c = if distance == Distance::Oklab {
-                                colour::linear_to_oklab(linear)
-                            } else {
-                                linear
-                            };
-                            colour::nearest(c, &in_space)
-                        }),
-                    );
                     let fast = dither(
                         img,
                         &Settings {
@@ -926,7 +917,7 @@ mod tests {
                             pens: *pens,
                         },
                     );
-                    assert!(plain == fast, "{method} {distance} {pens:?}");
+                    assert!(plain(img, &t, pens) == fast, "{method} {distance} {pens:?}");
                 }
             }
         }
@@ -935,8 +926,6 @@ mod tests {
     #[test]
     fn the_fast_paths_give_the_same_bytes_as_the_plain_ones() {
         let s = Settings::default();
-        let pal_t: [[i32; 4]; 3] =
-            std::array::from_fn(|c| std::array::from_fn(|k| s.pens[k][c] as i32 * ONE));
         for name in ["wood.png", "smiley.png", "gradient.png"] {
             let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join("assets")
@@ -959,32 +948,7 @@ mod tests {
                                 ..s.clone()
                             },
                         );
-                        let in_space = s.pens.map(|p| distance.to_space(p.map(f64::from)));
-                        let plain = match distance {
-                            Distance::Srgb => textbook(
-                                &img,
-                                &t,
-                                &s.pens,
-                                None,
-                                with_error(&s.pens, |v| {
-                                    colour::closest(std::array::from_fn(|k| {
-                                        (0..3).map(|c| (v[c] - pal_t[c][k]).pow(2)).sum::<i32>()
-                                    }))
-                                }),
-                            ),
-                            d => textbook(
-                                &img,
-                                &t,
-                                &s.pens,
-                                None,
-                                with_error(&s.pens, |v| {
-                                    colour::nearest(
-                                        d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
-                                        &in_space,
-                                    )
-                                }),
-                            ),
-                        };
+                        let plain = plain(&img, &t, &s.pens);
                         assert!(
                             fast == plain,
                             "{name} {method} {distance} serpentine {serpentine} strength {strength}"
