@@ -480,7 +480,7 @@ fn textbook(
 ) -> Texture {
     let kernel = match t.method.kernel() {
         Some(k) if !k.taps().is_empty() => k,
-        _ => return pointwise(src, t, pens, |v| choose(v).0),
+        _ => return pointwise(src, t, |v| choose(v).0),
     };
     let (next_w, taps) = fixed_taps(kernel, t.strength);
     macro_rules! with_taps {
@@ -496,7 +496,7 @@ fn textbook(
                         Some((b, Banded::Oklab)) => {
                             b.dither(src, &bands::OklabPens::new(pens, linear_table()))
                         }
-                        None => diffuse::<$n>(src, t.serpentine, pens, next_w, taps, choose),
+                        None => diffuse::<$n>(src, t.serpentine, next_w, taps, choose),
                     }
                 })+
                 n => unreachable!("a kernel of {n} taps"),
@@ -558,13 +558,7 @@ fn bayer_thresholds(t: &Textbook) -> Option<(usize, Vec<i32>)> {
 /// Nearest and ordered dithering: no error travels, so every pixel is
 /// chosen on its own (no serial chain). The working value and threshold are
 /// those `diffuse` would use with no kernel.
-fn pointwise(
-    src: &image::RgbImage,
-    t: &Textbook,
-    pens: &[Rgb; 4],
-    choose: impl Fn([i32; 4]) -> usize,
-) -> Texture {
-    let _ = pens;
+fn pointwise(src: &image::RgbImage, t: &Textbook, choose: impl Fn([i32; 4]) -> usize) -> Texture {
     let bayer = bayer_thresholds(t);
     let out: Vec<u8> = src
         .pixels()
@@ -634,12 +628,10 @@ const RING: usize = 3;
 fn diffuse<const N: usize>(
     src: &image::RgbImage,
     serpentine: bool,
-    pens: &[Rgb; 4],
     next_w: i32,
     taps: [(usize, isize, i32); N],
     choose: impl Fn([i32; 4]) -> (usize, [i32; 4]),
 ) -> Texture {
-    let _ = pens;
     let max = 255 * ONE;
     // Four lanes (the fourth stays 0) so the channel arithmetic vectorises.
     let mut ring = [[0i32; 4]; RING * STRIDE];
