@@ -408,25 +408,31 @@ fn linear_fixed(x: i16x8) -> i16x8 {
     x.simd_gt(i16x8::splat(FOOT)).select(acc, foot)
 }
 
+/// The largest error of [`linear_fixed`] over every working value, in its
+/// units (2^-14), measured once.
+fn linear_fixed_error() -> f64 {
+    static WORST: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    *WORST.get_or_init(|| {
+        let exact = super::linear_table();
+        let mut worst = 0f64;
+        for group in (0..exact.len()).collect::<Vec<_>>().chunks(LANES) {
+            let mut x = [0i16; LANES];
+            for (x, &v) in x.iter_mut().zip(group) {
+                *x = v as i16;
+            }
+            let y = linear_fixed(i16x8::new(x)).to_array();
+            for (&v, &y) in group.iter().zip(&y) {
+                worst = worst.max((y as f64 - exact[v] * (1 << 14) as f64).abs());
+            }
+        }
+        worst
+    })
+}
+
 impl LinearPens {
     pub(super) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> LinearPens {
-        static SLACK: std::sync::OnceLock<i32> = std::sync::OnceLock::new();
-        let slack = *SLACK.get_or_init(|| {
-            // The largest error of `linear_fixed`, over every working value.
-            let mut worst = 0f64;
-            for group in (0..exact.len()).collect::<Vec<_>>().chunks(LANES) {
-                let mut x = [0i16; LANES];
-                for (x, &v) in x.iter_mut().zip(group) {
-                    *x = v as i16;
-                }
-                let y = linear_fixed(i16x8::new(x)).to_array();
-                for (&v, &y) in group.iter().zip(&y) {
-                    worst = worst.max((y as f64 - exact[v] * (1 << 14) as f64).abs());
-                }
-            }
-            let e = worst + 0.5;
-            (3.0 * (2.0 * (1 << 14) as f64 * e + e * e)).ceil() as i32 + 1
-        });
+        let e = linear_fixed_error() + 0.5;
+        let slack = (3.0 * (2.0 * (1 << 14) as f64 * e + e * e)).ceil() as i32 + 1;
         let lin = |k: usize, c: usize| exact[pens[k][c] as usize * ONE as usize];
         let q = |k: usize, c: usize| (lin(k, c) * (1 << 14) as f64).round() as i16;
         let each = |f: &dyn Fn(usize) -> i16x8| [f(0), f(1), f(2), f(3)];
@@ -488,125 +494,204 @@ impl Choose for LinearPens {
 /// The nearest pen in OKLab, deciding as `colour::nearest(linear_to_oklab(
 /// linear))` decides on the f64 values.
 ///
-/// Fast and exact at once, as [`LinearPens`]: OKLab is first taken in f32,
-/// four lanes a register, with the cube roots by [`cbrt4`]; where a lane's
-/// nearest pen is not clear of the others by the distances' error bounds,
-/// the f64 rule decides it. The bound, for a distance `d` with differences
-/// `q` (f32 rounding `u` = 2^-24): linear light rounded to f32 (`u`), the
-/// first matrix's positive rows (`6u` relative), the cube root (its own
-/// error, measured under 3·10^-7, plus a third of its input's) give cube
-/// roots of at most about 1 within 10^-6; the second matrix's rows sum to
-/// at most 4.9 in absolute value, so each OKLab component is within
-/// 3·10^-6 of the f64 one with its rounding (a test measures 6.7·10^-7).
-/// [`OklabPens::E`] is ten times that, and a distance is within
-/// [`OklabPens::BOUND`] of the f64 one.
+/// Fast and exact at once, as [`LinearPens`], with two facts about OKLab
+/// that make it cheap:
+/// * a pen's squared distance is `|Lab|² − 2·P·Lab + |P|²`, and Lab is the
+///   second matrix times the cube roots `x` of LMS, so the comparison of
+///   two pens is *linear in `x`*: `h = |P|² − 2·(LABᵀ·P)·x` per pen, the
+///   smallest `h` the nearest pen. The second matrix is never applied.
+/// * LMS is linear light times a matrix of positive entries, so it is
+///   taken in 16-bit fixed point: [`linear_fixed`] for linear light, one
+///   `pmaddwd` per row, exact 32-bit sums (`a`, LMS times 2^29).
+///
+/// The cube roots are then taken in f32 with no division
+/// ([`inverse_cbrt4`]: `x = a·r²`, `r ≈ a^(−1/3)`), four lanes a register,
+/// and a lane is sure when its runner-up's `h` is clear of the best by
+/// more than the error bound, worked out per lane from the cube root's
+/// slope (the cube root is steep near black, so a fixed bound would be
+/// too wide there or wrong):
+/// * `a` is within `δa` of the exact value: `linear_fixed`'s measured
+///   error times the row's coefficients, plus their rounding to 2^-15,
+///   plus the f32 rounding;
+/// * so `x` is within `0.365·δa·r²` of the exact cube root where `a ≥
+///   8·δa` (the slope `⅓·a^(−2/3)` at `a − δa ≥ ⅞·a`), and within
+///   `∛δa` anywhere (`∛` is subadditive); plus the cube root's own error,
+///   [`INVERSE_CBRT`] relatively;
+/// * an `h` difference is then within `Σ wᵢ·δxᵢ` plus the f32 rounding of
+///   the sums, `wᵢ` the largest difference of two pens' `x` weights.
+///
+/// Everywhere else the f64 rule decides (about one lane in a thousand on
+/// the demo's textures).
 pub(super) struct OklabPens {
-    /// Linear light of every working value, in f32 and in f64 (for the
-    /// lanes decided exactly).
-    linear: &'static [f32],
+    /// Linear light of every working value in f64 (for the lanes decided
+    /// exactly).
     exact: &'static [f64],
-    /// The pens in OKLab, in f32 for every lane and in f64.
-    pens: [[f32x4; 3]; 4],
     pens_exact: [[f64; 3]; 4],
+    /// The first matrix's rows in 2^-15 units: red-green pairs, and blue
+    /// in the even or the odd slot (as [`Pens`]' `scale_b`).
+    lms_rg: [i16x8; 3],
+    lms_b: [[i16x8; 3]; 2],
+    /// Each pen's `|P|²` and `x` weights `2·(LABᵀ·P)·2^(−29/3)`.
+    base: [f32x4; 4],
+    slope: [[f32x4; 3]; 4],
+    /// The error bound's parts: `wᵢ`; `0.365·δa`; `8·δa`; `∛δa`; and the
+    /// part that does not depend on the lane (the cube root's own error
+    /// and the rounding).
+    weight: [f32x4; 3],
+    steep: f32x4,
+    flat_from: f32x4,
+    near_black: f32x4,
+    fixed: f32x4,
     colour_rg: [i32x4; 4],
     colour_b: [[i32x4; 4]; 2],
 }
 
-/// A cube root of `x ≥ 0` in f32, within 3·10^-7 relatively (a test
-/// measures 2.2·10^-7): a start from the exponent bits, two Halley steps.
-#[inline(always)]
-fn cbrt4(x: f32x4) -> f32x4 {
-    // A third of the bits (through f32: the start only needs 5 bits) plus
-    // two thirds of the bias, less a tuning of 0.03 (fdlibm's cbrtf).
-    let bits: i32x4 = wide::bytemuck::cast(x);
-    let third = (f32x4::from_i32x4(bits) * f32x4::splat(1.0 / 3.0)).trunc_int();
-    let mut y: f32x4 = wide::bytemuck::cast(third + i32x4::splat(709_958_130));
-    for _ in 0..2 {
-        let y3 = y * y * y;
-        y *= (y3 + x + x) / (y3 + y3 + x);
-    }
-    x.simd_eq(f32x4::ZERO).select(f32x4::ZERO, y)
-}
+/// How far [`inverse_cbrt4`] may be from the exact `a^(−1/3)`,
+/// relatively: the start is within 3.4%, and a Newton step takes an error
+/// `ε` to `2ε² + ε³`, 2.39·10^-3 then 1.14·10^-5; this allows for the f32
+/// rounding too (a test measures it).
+const INVERSE_CBRT: f64 = 1.2e-5;
 
-/// Linear-light RGB (f32, four lanes) to OKLab, the matrices of
-/// [`super::colour::linear_to_oklab`].
+/// `a^(−1/3)` for `a ≥ 0` in f32 with no division, within
+/// [`INVERSE_CBRT`] relatively (for `a = 0`, a large finite value: `a·r²`
+/// is then 0): a start from the exponent bits, `K − bits/3`, and two
+/// Newton steps `r ← r·(4 − a·r³)/3`.
 #[inline(always)]
-fn oklab4([r, g, b]: [f32x4; 3]) -> [f32x4; 3] {
-    let mix = |m: [f32; 3], a: f32x4, b: f32x4, c: f32x4| {
-        a * f32x4::splat(m[0]) + b * f32x4::splat(m[1]) + c * f32x4::splat(m[2])
-    };
-    let l = cbrt4(mix([0.412_221_47, 0.536_332_5, 0.051_445_995], r, g, b));
-    let m = cbrt4(mix([0.211_903_5, 0.680_699_5, 0.107_396_96], r, g, b));
-    let s = cbrt4(mix([0.088_302_46, 0.281_718_85, 0.629_978_7], r, g, b));
-    [
-        mix([0.210_454_26, 0.793_617_8, -0.004_072_047], l, m, s),
-        mix([1.977_998_5, -2.428_592_2, 0.450_593_7], l, m, s),
-        mix([0.025_904_037, 0.782_771_77, -0.808_675_77], l, m, s),
-    ]
+fn inverse_cbrt4(a: f32x4) -> f32x4 {
+    // The constant that minimises the start's worst error (found by a scan
+    // over every mantissa of three octaves, the start's period).
+    const K: i32 = 0x54a2_3280;
+    let bits: i32x4 = wide::bytemuck::cast(a);
+    // A third of the bits through f32: the start needs only 5 of them.
+    // (Truncated without `trunc_int`'s overflow fix-ups: the bits of a
+    // float ≥ 0 are under 2^31.)
+    let third = (f32x4::from_i32x4(bits) * f32x4::splat(1.0 / 3.0)).fast_trunc_int();
+    let mut r: f32x4 = wide::bytemuck::cast(i32x4::splat(K) - third);
+    let a3 = a * f32x4::splat(1.0 / 3.0);
+    for _ in 0..2 {
+        // a/3·r and r² side by side: the chain is three multiplies deep.
+        r *= f32x4::splat(4.0 / 3.0) - (a3 * r) * (r * r);
+    }
+    r
 }
 
 impl OklabPens {
-    /// How far an f32 OKLab component may be from the f64 one.
-    const E: f32 = 3e-5;
-    /// How far an f32 distance may be from the f64 one: `E·(2·Σ|q| + 3E) +
-    /// 4u·d` with the sRGB gamut's OKLab spans (L 1, a 0.51, b 0.51: Σ|q|
-    /// under 2.1) and `d` under 1.6.
-    const BOUND: f32 = Self::E * (2.0 * 2.1 + 3.0 * Self::E) + 4.0 * 1.6 / (1 << 24) as f32;
-
     pub(super) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> OklabPens {
-        static LINEAR: std::sync::OnceLock<Vec<f32>> = std::sync::OnceLock::new();
-        let linear = LINEAR.get_or_init(|| exact.iter().map(|&v| v as f32).collect());
+        use super::colour::{LAB, LMS};
         let srgb = Pens::new(pens);
         let pens_exact = pens.map(|p| super::colour::srgb_to_oklab(p.map(f64::from)));
+        let m: [[i32; 3]; 3] = LMS.map(|row| row.map(|c| (c * (1 << 15) as f64).round() as i32));
+        // How far `a` can be from LMS·2^29: linear light's error through
+        // the rounded row, the row's rounding through linear light (at
+        // most 2^14), and the f32 rounding of `a` (at most 2^29·(1 + 10^-4)).
+        let e = linear_fixed_error();
+        let delta_a = (0..3)
+            .map(|i| {
+                (0..3)
+                    .map(|c| {
+                        e * m[i][c] as f64
+                            + (m[i][c] as f64 - LMS[i][c] * (1 << 15) as f64).abs() * (1 << 14) as f64
+                    })
+                    .sum::<f64>()
+            })
+            .fold(0f64, f64::max)
+            + 2f64.powi(29 - 24) * 1.0001;
+        let scale = 2f64.powf(-29.0 / 3.0);
+        let slope: [[f64; 3]; 4] = pens_exact
+            .map(|p| std::array::from_fn(|i| 2.0 * (0..3).map(|r| LAB[r][i] * p[r]).sum::<f64>() * scale));
+        let base = pens_exact.map(|p| p.iter().map(|c| c * c).sum::<f64>());
+        let weight: [f64; 3] = std::array::from_fn(|i| {
+            let mut w = 0f64;
+            for j in 0..4 {
+                for k in 0..4 {
+                    w = w.max((slope[j][i] - slope[k][i]).abs());
+                }
+            }
+            // The weights' own f32 rounding, both pens'.
+            w * (1.0 + 2f64.powi(-22))
+        });
+        // The largest cube root, scaled: of 2^29·(1 + 10^-4).
+        let x_max = 2f64.powf(29.0 / 3.0) * 1.0001;
+        // The cube root's own error, `x = a·r²`: twice r's, and the
+        // rounding of r² and of a·r².
+        let nu = 2.0 * INVERSE_CBRT + INVERSE_CBRT * INVERSE_CBRT + 3.0 * 2f64.powi(-24);
+        // The f32 rounding of two `h` (four products, three differences of
+        // at most `mag` each) and of the slopes and bases.
+        let mag = (0..4)
+            .map(|k| base[k].abs() + (0..3).map(|i| slope[k][i].abs() * x_max).sum::<f64>())
+            .fold(0f64, f64::max);
+        let fixed = (0..3).map(|i| weight[i] * nu * x_max).sum::<f64>() + 16.0 * 2f64.powi(-24) * mag + 1e-12;
+        let pair = |a: i32, b: i32| pairs(a, b);
+        let f = |v: f64| f32x4::splat(v as f32);
         OklabPens {
-            linear,
             exact,
-            pens: pens_exact.map(|p| p.map(|c| f32x4::splat(c as f32))),
             pens_exact,
+            lms_rg: std::array::from_fn(|i| pair(m[i][0], m[i][1])),
+            lms_b: [
+                std::array::from_fn(|i| pair(m[i][2], 0)),
+                std::array::from_fn(|i| pair(0, m[i][2])),
+            ],
+            base: base.map(f),
+            slope: slope.map(|s| s.map(f)),
+            weight: weight.map(f),
+            steep: f(0.365 * delta_a),
+            flat_from: f(8.0 * delta_a),
+            // Rounded up: f32 of the cube root, and 10^-6 more.
+            near_black: f(delta_a.cbrt() * (1.0 + 1e-6)),
+            fixed: f(fixed),
             colour_rg: srgb.colour_rg,
             colour_b: srgb.colour_b,
         }
     }
 }
 
+impl OklabPens {
+    /// Four lanes' (the even or the odd ones) `h` for each pen, from
+    /// linear light `lin` in [`linear_fixed`]'s units, and how far the
+    /// difference of two of them may be from the f64 distances' difference.
+    #[inline(always)]
+    fn scores(&self, lin: &[i16x8; 3], half: usize) -> ([f32x4; 4], f32x4) {
+        let mut x = [f32x4::ZERO; 3];
+        let mut bound = self.fixed;
+        for (i, x) in x.iter_mut().enumerate() {
+            let a = f32x4::from_i32x4(lin[half].dot(self.lms_rg[i]) + lin[2].dot(self.lms_b[half][i]));
+            let r = inverse_cbrt4(a);
+            let r2 = r * r;
+            *x = a * r2;
+            let dx = a.simd_ge(self.flat_from).select(self.steep * r2, self.near_black);
+            bound += self.weight[i] * dx;
+        }
+        let mut h = self.base;
+        for (h, s) in h.iter_mut().zip(&self.slope) {
+            *h = *h - s[0] * x[0] - s[1] * x[1] - s[2] * x[2];
+        }
+        (h, bound)
+    }
+}
+
 impl Choose for OklabPens {
     #[inline(always)]
     fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
-        let lanes = [v[0].to_array(), v[1].to_array(), v[2].to_array()];
-        let lin = |x: i16| self.linear[x as usize];
-        let apart = f32x4::splat(2.0 * Self::BOUND);
+        let lin = [linear_fixed(v[0]), linear_fixed(v[1]), linear_fixed(v[2])];
         let mut pens = [i32x4::ZERO; 2];
         let mut sure = [i32x4::ZERO; 2];
         for half in 0..2 {
-            let channel = |c: usize| {
-                let at = |i: usize| {
-                    if c < 2 {
-                        lanes[half][2 * i + c]
-                    } else {
-                        lanes[2][2 * i + half]
-                    }
-                };
-                f32x4::new([lin(at(0)), lin(at(1)), lin(at(2)), lin(at(3))])
-            };
-            let lab = oklab4([channel(0), channel(1), channel(2)]);
-            let mut d = [f32x4::ZERO; 4];
-            for (d, pen) in d.iter_mut().zip(&self.pens) {
-                let q = [lab[0] - pen[0], lab[1] - pen[1], lab[2] - pen[2]];
-                *d = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
-            }
+            let (h, bound) = self.scores(&lin, half);
             // The tournament, ties to the lower pen.
-            let m01 = d[1].simd_lt(d[0]);
-            let m23 = d[3].simd_lt(d[2]);
-            let last = m23.select(d[3], d[2]).simd_lt(m01.select(d[1], d[0]));
-            let index = last.select(f32x4::splat(2.0) + (m23 & f32x4::ONE), m01 & f32x4::ONE);
-            pens[half] = index.round_int();
-            // Clear when the runner-up is farther than both bounds.
-            let (lo01, hi01) = (d[0].min(d[1]), d[0].max(d[1]));
-            let (lo23, hi23) = (d[2].min(d[3]), d[2].max(d[3]));
+            let m01 = h[1].simd_lt(h[0]);
+            let m23 = h[3].simd_lt(h[2]);
+            let last = m23.select(h[3], h[2]).simd_lt(m01.select(h[1], h[0]));
+            let mask = |m: f32x4| wide::bytemuck::cast::<f32x4, i32x4>(m);
+            let (one, two) = (i32x4::splat(1), i32x4::splat(2));
+            pens[half] = mask(last).select(two + (mask(m23) & one), mask(m01) & one);
+            // Sure when the runner-up is farther than the bound.
+            let (lo01, hi01) = (h[0].min(h[1]), h[0].max(h[1]));
+            let (lo23, hi23) = (h[2].min(h[3]), h[2].max(h[3]));
             let (best, second) = (lo01.min(lo23), lo01.max(lo23).min(hi01.min(hi23)));
-            sure[half] = wide::bytemuck::cast((second - best).simd_gt(apart));
+            sure[half] = wide::bytemuck::cast((second - best).simd_gt(bound));
         }
         if !(sure[0] & sure[1]).all() {
+            let lanes = [v[0].to_array(), v[1].to_array(), v[2].to_array()];
             decide_unsure(&mut pens, &sure, &lanes, |rgb| {
                 let c = super::colour::linear_to_oklab(rgb.map(|x| self.exact[x as usize]));
                 super::colour::nearest(c, &self.pens_exact) as i32
@@ -871,38 +956,87 @@ mod tests {
     }
 
     #[test]
-    fn f32_oklab_is_within_a_tenth_of_its_bound() {
+    fn the_inverse_cube_root_is_within_its_bound() {
+        // The start's error repeats every three octaves: every 7th
+        // mantissa of three of them, then every integer `a` below 2^16
+        // and powers of two up to the largest `a`.
+        let mut worst = 0f64;
+        let mut check = |a: f32| {
+            let r = inverse_cbrt4(f32x4::splat(a)).as_array()[0] as f64;
+            worst = worst.max((r * (a as f64).cbrt() - 1.0).abs());
+        };
+        for m in (0..3u32 << 23).step_by(7) {
+            check(f32::from_bits((150 << 23) + m));
+        }
+        for a in 1..1 << 16 {
+            check(a as f32);
+        }
+        for e in 0..30 {
+            check((1u32 << e) as f32);
+        }
+        assert!(worst < INVERSE_CBRT, "worst {worst:e}");
+        assert!(worst > INVERSE_CBRT / 2.0, "the bound is close: worst {worst:e}");
+        let zero = f32x4::ZERO;
+        let r = inverse_cbrt4(zero);
+        assert_eq!((zero * r * r).as_array()[0], 0.0, "a = 0 gives x = 0");
+    }
+
+    #[test]
+    fn every_oklab_comparison_is_within_its_lanes_bound() {
+        // The claim the fast path rests on: for any working values, a
+        // difference of two f32 `h` is within the lane's bound of the f64
+        // distances' difference. Random values, and the greys (black's
+        // steep cube root among them), for two pen sets.
         let exact = crate::dither::linear_table();
         let mut seed = 0x2545_f491_4f6c_dd1d_u64;
         let mut next = move || {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
-            (seed % exact.len() as u64) as usize
+            (seed % exact.len() as u64) as i16
         };
-        let (mut cube, mut lab) = (0f64, 0f64);
-        for i in 0..100_000 {
-            // Working values at random, and black, white and the greys.
-            let v: [usize; 3] = if i < 256 {
-                [i * 64; 3]
-            } else {
-                [next(), next(), next()]
-            };
-            let lin = v.map(|v| exact[v]);
-            let want = crate::dither::colour::linear_to_oklab(lin);
-            let got = oklab4(lin.map(|c| f32x4::splat(c as f32)));
-            for c in 0..3 {
-                lab = lab.max((got[c].as_array()[0] as f64 - want[c]).abs());
+        let greys = [[0, 0, 0], [10, 10, 10], [20, 20, 20], [30, 30, 30]];
+        for pens in [crate::dither::Settings::default().pens, greys] {
+            let o = OklabPens::new(&pens, exact);
+            let mut worst = 0f64;
+            for round in 0..40_000 {
+                let c: [[i16; 3]; LANES] = std::array::from_fn(|j| {
+                    let i = round * LANES + j;
+                    if i < exact.len() {
+                        [i as i16; 3]
+                    } else {
+                        [next(), next(), next()]
+                    }
+                });
+                // The registers' layout: red-green pairs of the even lanes,
+                // of the odd lanes, then blue.
+                let pair = |half: usize| i16x8::new(std::array::from_fn(|s| c[2 * (s / 2) + half][s % 2]));
+                let v = [pair(0), pair(1), i16x8::new(c.map(|c| c[2]))];
+                let lin = v.map(linear_fixed);
+                for half in 0..2 {
+                    let (h, bound) = o.scores(&lin, half);
+                    for i in 0..LANES / 2 {
+                        let lab = crate::dither::colour::linear_to_oklab(
+                            c[2 * i + half].map(|x| exact[x as usize]),
+                        );
+                        let d = o
+                            .pens_exact
+                            .map(|p| (0..3).map(|k| (lab[k] - p[k]).powi(2)).sum::<f64>());
+                        let b = bound.as_array()[i] as f64;
+                        for p in 0..4 {
+                            for q in 0..4 {
+                                let fast = (h[p].as_array()[i] - h[q].as_array()[i]) as f64;
+                                let err = (fast - (d[p] - d[q])).abs();
+                                assert!(err <= b, "{:?}: pens {p}, {q}: {err:e} > {b:e}", c[2 * i + half]);
+                                worst = worst.max(err / b);
+                            }
+                        }
+                    }
+                }
             }
-            let x = lin[0] + lin[1] * 0.5;
-            if x > 0.0 {
-                let r = cbrt4(f32x4::splat(x as f32)).as_array()[0] as f64;
-                cube = cube.max((r - x.cbrt()).abs() / x.cbrt());
-            }
+            // The bound is not idle: some error comes within a tenth of it.
+            assert!(worst > 0.1, "worst error {worst} of the bound");
         }
-        assert!(cube < 3e-7, "cube root: {cube:e}");
-        assert!(lab < OklabPens::E as f64 / 10.0, "OKLab component: {lab:e}");
-        assert_eq!(cbrt4(f32x4::ZERO).as_array()[0], 0.0);
     }
 
     #[test]

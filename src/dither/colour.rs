@@ -34,16 +34,31 @@ pub fn srgb_to_linear(v: f64) -> f64 {
     }
 }
 
+/// OKLab's first matrix (Ottosson 2020): linear sRGB to LMS cone
+/// responses. Every entry is positive, so LMS grows with each channel.
+pub const LMS: [[f64; 3]; 3] = [
+    [0.412_221_470_8, 0.536_332_536_3, 0.051_445_992_9],
+    [0.211_903_498_2, 0.680_699_545_1, 0.107_396_956_6],
+    [0.088_302_461_9, 0.281_718_837_6, 0.629_978_700_5],
+];
+
+/// OKLab's second matrix: the cube roots of LMS to L, a, b.
+pub const LAB: [[f64; 3]; 3] = [
+    [0.210_454_255_3, 0.793_617_785_0, -0.004_072_046_8],
+    [1.977_998_495_1, -2.428_592_205_0, 0.450_593_709_9],
+    [0.025_904_037_1, 0.782_771_766_2, -0.808_675_766_0],
+];
+
+/// One row of a matrix times a vector, left to right.
+#[inline(always)]
+fn row(m: &[f64; 3], [a, b, c]: [f64; 3]) -> f64 {
+    m[0] * a + m[1] * b + m[2] * c
+}
+
 /// Linear-light RGB (0..1) to OKLab (Ottosson 2020).
-pub fn linear_to_oklab([r, g, b]: [f64; 3]) -> [f64; 3] {
-    let l = (0.412_221_470_8 * r + 0.536_332_536_3 * g + 0.051_445_992_9 * b).cbrt();
-    let m = (0.211_903_498_2 * r + 0.680_699_545_1 * g + 0.107_396_956_6 * b).cbrt();
-    let s = (0.088_302_461_9 * r + 0.281_718_837_6 * g + 0.629_978_700_5 * b).cbrt();
-    [
-        0.210_454_255_3 * l + 0.793_617_785_0 * m - 0.004_072_046_8 * s,
-        1.977_998_495_1 * l - 2.428_592_205_0 * m + 0.450_593_709_9 * s,
-        0.025_904_037_1 * l + 0.782_771_766_2 * m - 0.808_675_766_0 * s,
-    ]
+pub fn linear_to_oklab(linear: [f64; 3]) -> [f64; 3] {
+    let lms = LMS.map(|m| row(&m, linear).cbrt());
+    LAB.map(|m| row(&m, lms))
 }
 
 /// sRGB 0..255 to OKLab.
@@ -95,15 +110,12 @@ pub const CBRT_CLOSE: f64 = 1e-11;
 /// closer than their bounds together, the exact path decides.
 #[inline]
 pub fn nearest_oklab(linear: [f64; 3], pens: &[[f64; 3]; 4]) -> usize {
-    let [r, g, b] = linear;
-    let l = cbrt_close(0.412_221_470_8 * r + 0.536_332_536_3 * g + 0.051_445_992_9 * b);
-    let m = cbrt_close(0.211_903_498_2 * r + 0.680_699_545_1 * g + 0.107_396_956_6 * b);
-    let s = cbrt_close(0.088_302_461_9 * r + 0.281_718_837_6 * g + 0.629_978_700_5 * b);
-    let c = [
-        0.210_454_255_3 * l + 0.793_617_785_0 * m - 0.004_072_046_8 * s,
-        1.977_998_495_1 * l - 2.428_592_205_0 * m + 0.450_593_709_9 * s,
-        0.025_904_037_1 * l + 0.782_771_766_2 * m - 0.808_675_766_0 * s,
+    let lms = [
+        cbrt_close(row(&LMS[0], linear)),
+        cbrt_close(row(&LMS[1], linear)),
+        cbrt_close(row(&LMS[2], linear)),
     ];
+    let c = [row(&LAB[0], lms), row(&LAB[1], lms), row(&LAB[2], lms)];
     // Each component within e of the exact one (and 10^-15 more for the
     // rounding of either computation).
     let e = 4.9 * CBRT_CLOSE * 1.1 + 1e-15;
