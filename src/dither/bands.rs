@@ -531,9 +531,10 @@ pub(super) struct OklabPens {
     /// in the even or the odd slot (as [`Pens`]' `scale_b`).
     lms_rg: [i16x8; 3],
     lms_b: [[i16x8; 3]; 2],
-    /// Each pen's `|P|²` and `x` weights `2·(LABᵀ·P)·2^(−29/3)`.
-    base: [f32x4; 4],
-    slope: [[f32x4; 3]; 4],
+    /// Each pen's `|P|²` and `x` weights `2·(LABᵀ·P)·2^(−29/3)`, less
+    /// pen 0's (for pens 1, 2, 3).
+    base: [f32x4; 3],
+    slope: [[f32x4; 3]; 3],
     /// The error bound's parts: `wᵢ`; `0.365·δa`; `8·δa`; `∛δa`; and the
     /// part that does not depend on the lane (the cube root's own error
     /// and the rounding).
@@ -615,9 +616,15 @@ impl OklabPens {
         // The cube root's own error, `x = a·r²`: twice r's, and the
         // rounding of r² and of a·r².
         let nu = 2.0 * INVERSE_CBRT + INVERSE_CBRT * INVERSE_CBRT + 3.0 * 2f64.powi(-24);
-        // The f32 rounding of two `h` (four products, three differences of
-        // at most `mag` each) and of the slopes and bases.
-        let mag = (0..4)
+        // The f32 rounding of two `h` (three products and three
+        // differences of at most `mag` each, and the constants'), and of
+        // their difference.
+        // Only differences count: every pen's `h` less pen 0's, so pen 0's
+        // is 0 and is not computed.
+        let base: [f64; 3] = std::array::from_fn(|k| base[k + 1] - base[0]);
+        let slope: [[f64; 3]; 3] =
+            std::array::from_fn(|k| std::array::from_fn(|i| slope[k + 1][i] - slope[0][i]));
+        let mag = (0..3)
             .map(|k| base[k].abs() + (0..3).map(|i| slope[k][i].abs() * x_max).sum::<f64>())
             .fold(0f64, f64::max);
         let fixed = (0..3).map(|i| weight[i] * nu * x_max).sum::<f64>() + 16.0 * 2f64.powi(-24) * mag + 1e-12;
@@ -661,9 +668,9 @@ impl OklabPens {
             let dx = a.simd_ge(self.flat_from).select(self.steep * r2, self.near_black);
             bound += self.weight[i] * dx;
         }
-        let mut h = self.base;
-        for (h, s) in h.iter_mut().zip(&self.slope) {
-            *h = *h - s[0] * x[0] - s[1] * x[1] - s[2] * x[2];
+        let mut h = [f32x4::ZERO; 4];
+        for ((h, b), s) in h[1..].iter_mut().zip(&self.base).zip(&self.slope) {
+            *h = *b - s[0] * x[0] - s[1] * x[1] - s[2] * x[2];
         }
         (h, bound)
     }
@@ -677,24 +684,26 @@ impl Choose for OklabPens {
         let mut sure = [i32x4::ZERO; 2];
         for half in 0..2 {
             let (h, bound) = self.scores(&lin, half);
-            // The tournament, ties to the lower pen.
+            // The tournament, ties to the lower pen (a pair's winner's `h`
+            // is the pair's smaller one).
+            let (lo01, hi01) = (h[0].min(h[1]), h[0].max(h[1]));
+            let (lo23, hi23) = (h[2].min(h[3]), h[2].max(h[3]));
             let m01 = h[1].simd_lt(h[0]);
             let m23 = h[3].simd_lt(h[2]);
-            let last = m23.select(h[3], h[2]).simd_lt(m01.select(h[1], h[0]));
+            let last = lo23.simd_lt(lo01);
             let mask = |m: f32x4| wide::bytemuck::cast::<f32x4, i32x4>(m);
             let (one, two) = (i32x4::splat(1), i32x4::splat(2));
             pens[half] = mask(last).select(two + (mask(m23) & one), mask(m01) & one);
             // Sure when the runner-up is farther than the bound.
-            let (lo01, hi01) = (h[0].min(h[1]), h[0].max(h[1]));
-            let (lo23, hi23) = (h[2].min(h[3]), h[2].max(h[3]));
             let (best, second) = (lo01.min(lo23), lo01.max(lo23).min(hi01.min(hi23)));
             sure[half] = wide::bytemuck::cast((second - best).simd_gt(bound));
         }
         if !(sure[0] & sure[1]).all() {
             let lanes = [v[0].to_array(), v[1].to_array(), v[2].to_array()];
+            // As the ring loop decides (`nearest_oklab` is certified to give
+            // `nearest(linear_to_oklab(..))`'s pen, in a third of its time).
             decide_unsure(&mut pens, &sure, &lanes, |rgb| {
-                let c = super::colour::linear_to_oklab(rgb.map(|x| self.exact[x as usize]));
-                super::colour::nearest(c, &self.pens_exact) as i32
+                super::colour::nearest_oklab(rgb.map(|x| self.exact[x as usize]), &self.pens_exact) as i32
             });
         }
         (pens, colours_of(&pens, &self.colour_rg, &self.colour_b))
