@@ -686,8 +686,9 @@ impl Choose for OklabPens {
             let (h, bound) = self.scores(&lin, half);
             // The tournament, ties to the lower pen (a pair's winner's `h`
             // is the pair's smaller one).
-            let (lo01, hi01) = (h[0].min(h[1]), h[0].max(h[1]));
-            let (lo23, hi23) = (h[2].min(h[3]), h[2].max(h[3]));
+            // (`fast_min`, `minps` with no NaN fix-ups: every `h` is finite.)
+            let (lo01, hi01) = (h[0].fast_min(h[1]), h[0].fast_max(h[1]));
+            let (lo23, hi23) = (h[2].fast_min(h[3]), h[2].fast_max(h[3]));
             let m01 = h[1].simd_lt(h[0]);
             let m23 = h[3].simd_lt(h[2]);
             let last = lo23.simd_lt(lo01);
@@ -695,7 +696,7 @@ impl Choose for OklabPens {
             let (one, two) = (i32x4::splat(1), i32x4::splat(2));
             pens[half] = mask(last).select(two + (mask(m23) & one), mask(m01) & one);
             // Sure when the runner-up is farther than the bound.
-            let (best, second) = (lo01.min(lo23), lo01.max(lo23).min(hi01.min(hi23)));
+            let (best, second) = (lo01.fast_min(lo23), lo01.fast_max(lo23).fast_min(hi01.fast_min(hi23)));
             sure[half] = wide::bytemuck::cast((second - best).simd_gt(bound));
         }
         if !(sure[0] & sure[1]).all() {
