@@ -251,33 +251,15 @@ pub(super) trait Choose {
     fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]);
 }
 
-/// The tournament of `nearest_srgb` over four lanes' four distances:
-/// strict comparisons, ties to the lower pen.
-struct Tournament {
+/// Which pen won each of four lanes' tournament: pen 1 over pen 0, pen 3
+/// over pen 2, and the second pair's winner over the first's (masks).
+struct Winners {
     m01: i32x4,
     m23: i32x4,
-    /// The pairs' winners' distances, and whether the second pair's won.
-    w01: i32x4,
-    w23: i32x4,
     last: i32x4,
 }
 
-impl Tournament {
-    #[inline(always)]
-    fn of(d: &[i32x4; 4]) -> Tournament {
-        let m01 = d[1].simd_lt(d[0]);
-        let m23 = d[3].simd_lt(d[2]);
-        let (w01, w23) = (m01.select(d[1], d[0]), m23.select(d[3], d[2]));
-        let last = w23.simd_lt(w01);
-        Tournament {
-            m01,
-            m23,
-            w01,
-            w23,
-            last,
-        }
-    }
-
+impl Winners {
     /// The winners' indices.
     #[inline(always)]
     fn pens(&self) -> i32x4 {
@@ -293,6 +275,30 @@ impl Tournament {
     }
 }
 
+/// The tournament of `nearest_srgb` over four lanes' four distances:
+/// strict comparisons, ties to the lower pen.
+struct Tournament {
+    won: Winners,
+    /// The pairs' winners' distances.
+    w01: i32x4,
+    w23: i32x4,
+}
+
+impl Tournament {
+    #[inline(always)]
+    fn of(d: &[i32x4; 4]) -> Tournament {
+        let m01 = d[1].simd_lt(d[0]);
+        let m23 = d[3].simd_lt(d[2]);
+        let (w01, w23) = (m01.select(d[1], d[0]), m23.select(d[3], d[2]));
+        let last = w23.simd_lt(w01);
+        Tournament {
+            won: Winners { m01, m23, last },
+            w01,
+            w23,
+        }
+    }
+}
+
 impl Choose for Pens {
     #[inline(always)]
     fn nearest(&self, v: &[i16x8; 3]) -> ([i32x4; 2], [i16x8; 3]) {
@@ -303,7 +309,7 @@ impl Choose for Pens {
             for (k, h) in h.iter_mut().enumerate() {
                 *h -= v[half].dot(self.scale_rg[k]) + v[2].dot(self.scale_b[half][k]);
             }
-            let t = Tournament::of(&h);
+            let t = Tournament::of(&h).won;
             pens[half] = t.pens();
             colour[half] = t.pick(&self.colour_rg);
             colour[2] |= t.pick(&self.colour_b[half]);
@@ -475,9 +481,10 @@ impl Choose for LinearPens {
                 *d = rg.dot(rg) + (blue[k] & keep[half]).dot(blue[k]);
             }
             let t = Tournament::of(&d);
+            let (w01, w23, t) = (t.w01, t.w23, t.won);
             pens[half] = t.pens();
             // Sure where the final comparison and the winning pair's are.
-            sure[half] = far(t.w01 - t.w23) & far(t.last.select(d[2] - d[3], d[0] - d[1]));
+            sure[half] = far(w01 - w23) & far(t.last.select(d[2] - d[3], d[0] - d[1]));
             colour[half] = t.pick(&self.colour_rg);
             colour[2] |= t.pick(&self.colour_b[half]);
         }
@@ -582,10 +589,14 @@ impl OklabPens {
         let srgb = Pens::new(pens);
         let pens_exact = pens.map(|p| super::colour::srgb_to_oklab(p.map(f64::from)));
         let m: [[i32; 3]; 3] = LMS.map(|row| row.map(|c| (c * (1 << 15) as f64).round() as i32));
+        // The largest `a`: the largest linear light (white's, 2^14, and the
+        // polynomial's error) through the largest rounded row.
+        let e = linear_fixed_error();
+        let a_max =
+            ((1 << 14) as f64 + e) * m.iter().map(|r| r.iter().sum::<i32>()).max().unwrap_or(0) as f64;
         // How far `a` can be from LMS·2^29: linear light's error through
         // the rounded row, the row's rounding through linear light (at
-        // most 2^14), and the f32 rounding of `a` (at most 2^29·(1 + 10^-4)).
-        let e = linear_fixed_error();
+        // most 2^14), and the f32 rounding of `a`.
         let delta_a = (0..3)
             .map(|i| {
                 (0..3)
@@ -596,7 +607,7 @@ impl OklabPens {
                     .sum::<f64>()
             })
             .fold(0f64, f64::max)
-            + 2f64.powi(29 - 24) * 1.0001;
+            + a_max * 2f64.powi(-24);
         let scale = 2f64.powf(-29.0 / 3.0);
         let slope: [[f64; 3]; 4] = pens_exact
             .map(|p| std::array::from_fn(|i| 2.0 * (0..3).map(|r| LAB[r][i] * p[r]).sum::<f64>() * scale));
@@ -611,8 +622,8 @@ impl OklabPens {
             // The weights' own f32 rounding, both pens'.
             w * (1.0 + 2f64.powi(-22))
         });
-        // The largest cube root, scaled: of 2^29·(1 + 10^-4).
-        let x_max = 2f64.powf(29.0 / 3.0) * 1.0001;
+        // The largest cube root, scaled, with its own error.
+        let x_max = a_max.cbrt() * (1.0 + 1e-4);
         // The cube root's own error, `x = a·r²`: twice r's, and the
         // rounding of r² and of a·r².
         let nu = 2.0 * INVERSE_CBRT + INVERSE_CBRT * INVERSE_CBRT + 3.0 * 2f64.powi(-24);
@@ -682,6 +693,7 @@ impl Choose for OklabPens {
         let lin = [linear_fixed(v[0]), linear_fixed(v[1]), linear_fixed(v[2])];
         let mut pens = [i32x4::ZERO; 2];
         let mut sure = [i32x4::ZERO; 2];
+        let mut colour = [i16x8::ZERO; 3];
         for half in 0..2 {
             let (h, bound) = self.scores(&lin, half);
             // The tournament, ties to the lower pen (a pair's winner's `h`
@@ -689,14 +701,20 @@ impl Choose for OklabPens {
             // (`fast_min`, `minps` with no NaN fix-ups: every `h` is finite.)
             let (lo01, hi01) = (h[0].fast_min(h[1]), h[0].fast_max(h[1]));
             let (lo23, hi23) = (h[2].fast_min(h[3]), h[2].fast_max(h[3]));
-            let m01 = h[1].simd_lt(h[0]);
-            let m23 = h[3].simd_lt(h[2]);
-            let last = lo23.simd_lt(lo01);
             let mask = |m: f32x4| wide::bytemuck::cast::<f32x4, i32x4>(m);
-            let (one, two) = (i32x4::splat(1), i32x4::splat(2));
-            pens[half] = mask(last).select(two + (mask(m23) & one), mask(m01) & one);
+            let t = Winners {
+                m01: mask(h[1].simd_lt(h[0])),
+                m23: mask(h[3].simd_lt(h[2])),
+                last: mask(lo23.simd_lt(lo01)),
+            };
+            pens[half] = t.pens();
+            colour[half] = t.pick(&self.colour_rg);
+            colour[2] |= t.pick(&self.colour_b[half]);
             // Sure when the runner-up is farther than the bound.
-            let (best, second) = (lo01.fast_min(lo23), lo01.fast_max(lo23).fast_min(hi01.fast_min(hi23)));
+            let (best, second) = (
+                lo01.fast_min(lo23),
+                lo01.fast_max(lo23).fast_min(hi01.fast_min(hi23)),
+            );
             sure[half] = wide::bytemuck::cast((second - best).simd_gt(bound));
         }
         if !(sure[0] & sure[1]).all() {
@@ -706,8 +724,9 @@ impl Choose for OklabPens {
             decide_unsure(&mut pens, &sure, &lanes, |rgb| {
                 super::colour::nearest_oklab(rgb.map(|x| self.exact[x as usize]), &self.pens_exact) as i32
             });
+            colour = colours_of(&pens, &self.colour_rg, &self.colour_b);
         }
-        (pens, colours_of(&pens, &self.colour_rg, &self.colour_b))
+        (pens, colour)
     }
 }
 
