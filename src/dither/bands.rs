@@ -527,8 +527,12 @@ impl Choose for LinearPens {
 /// * an `h` difference is then within `Σ wᵢ·δxᵢ` plus the f32 rounding of
 ///   the sums, `wᵢ` the largest difference of two pens' `x` weights.
 ///
-/// Everywhere else the f64 rule decides (about one lane in a thousand on
-/// the demo's textures).
+/// Everywhere else `colour::nearest_oklab` decides, as the ring loop does:
+/// 0.4% of the pixels of the demo's 40 textures, 2.4% of the smiley's (303
+/// lanes, in 265 of its 1,640 steps). The bound is widest near black,
+/// where linear light's 16-bit error of about 10^-4 becomes up to `∛δa` ≈
+/// 0.05 in a cube root; a dark lane is still sure unless two pens are
+/// about equally near it.
 pub(super) struct OklabPens {
     /// Linear light of every working value in f64 (for the lanes decided
     /// exactly).
