@@ -54,6 +54,9 @@ use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use wide::{f32x4, i16x8, i32x4, u8x16, u16x8, u32x4};
 
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+
 /// Rows side by side: one per lane of eight 16-bit lanes.
 const LANES: usize = 8;
 const _: () = assert!(TEXTURE_H % LANES == 0, "every lane has as many rows");
@@ -587,9 +590,52 @@ fn inverse_cbrt4(a: f32x4) -> f32x4 {
     r
 }
 
+/// The pens' side of the OKLab choice: each pen's `h = |P|² − s·x`, with
+/// `s = 2·LABᵀ·P` times a scale (of the cube roots `x`), less pen 0's (so
+/// pen 0's is 0): for pens 1, 2, 3; and for each cube root the largest
+/// difference of two pens' `s`, with the f32 rounding of both.
+struct PenWeights {
+    base: [f64; 3],
+    slope: [[f64; 3]; 3],
+    weight: [f64; 3],
+}
+
+impl PenWeights {
+    fn of(pens: &[[f64; 3]; 4], scale: f64) -> PenWeights {
+        use super::colour::LAB;
+        let slope: [[f64; 3]; 4] = pens
+            .map(|p| std::array::from_fn(|i| 2.0 * (0..3).map(|r| LAB[r][i] * p[r]).sum::<f64>() * scale));
+        let base = pens.map(|p| p.iter().map(|c| c * c).sum::<f64>());
+        let weight = std::array::from_fn(|i| {
+            let mut w = 0f64;
+            for j in 0..4 {
+                for k in 0..4 {
+                    w = w.max((slope[j][i] - slope[k][i]).abs());
+                }
+            }
+            w * (1.0 + 2f64.powi(-22))
+        });
+        PenWeights {
+            base: std::array::from_fn(|k| base[k + 1] - base[0]),
+            slope: std::array::from_fn(|k| std::array::from_fn(|i| slope[k + 1][i] - slope[0][i])),
+            weight,
+        }
+    }
+
+    /// The f32 rounding of two `h` for cube roots up to `x_max` (three
+    /// products and three differences of at most `mag` each, and the
+    /// constants'), and of their difference: 16 roundings of `mag`.
+    fn rounding(&self, x_max: f64) -> f64 {
+        let mag = (0..3)
+            .map(|k| self.base[k].abs() + (0..3).map(|i| self.slope[k][i].abs() * x_max).sum::<f64>())
+            .fold(0f64, f64::max);
+        16.0 * 2f64.powi(-24) * mag + 1e-12
+    }
+}
+
 impl OklabPens {
     pub(super) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> OklabPens {
-        use super::colour::{LAB, LMS};
+        use super::colour::LMS;
         let srgb = Pens::new(pens);
         let pens_exact = pens.map(|p| super::colour::srgb_to_oklab(p.map(f64::from)));
         let m: [[i32; 3]; 3] = LMS.map(|row| row.map(|c| (c * (1 << 15) as f64).round() as i32));
@@ -612,37 +658,13 @@ impl OklabPens {
             })
             .fold(0f64, f64::max)
             + a_max * 2f64.powi(-24);
-        let scale = 2f64.powf(-29.0 / 3.0);
-        let slope: [[f64; 3]; 4] = pens_exact
-            .map(|p| std::array::from_fn(|i| 2.0 * (0..3).map(|r| LAB[r][i] * p[r]).sum::<f64>() * scale));
-        let base = pens_exact.map(|p| p.iter().map(|c| c * c).sum::<f64>());
-        let weight: [f64; 3] = std::array::from_fn(|i| {
-            let mut w = 0f64;
-            for j in 0..4 {
-                for k in 0..4 {
-                    w = w.max((slope[j][i] - slope[k][i]).abs());
-                }
-            }
-            // The weights' own f32 rounding, both pens'.
-            w * (1.0 + 2f64.powi(-22))
-        });
+        let pen = PenWeights::of(&pens_exact, 2f64.powf(-29.0 / 3.0));
         // The largest cube root, scaled, with its own error.
         let x_max = a_max.cbrt() * (1.0 + 1e-4);
         // The cube root's own error, `x = a·r²`: twice r's, and the
         // rounding of r² and of a·r².
         let nu = 2.0 * INVERSE_CBRT + INVERSE_CBRT * INVERSE_CBRT + 3.0 * 2f64.powi(-24);
-        // The f32 rounding of two `h` (three products and three
-        // differences of at most `mag` each, and the constants'), and of
-        // their difference.
-        // Only differences count: every pen's `h` less pen 0's, so pen 0's
-        // is 0 and is not computed.
-        let base: [f64; 3] = std::array::from_fn(|k| base[k + 1] - base[0]);
-        let slope: [[f64; 3]; 3] =
-            std::array::from_fn(|k| std::array::from_fn(|i| slope[k + 1][i] - slope[0][i]));
-        let mag = (0..3)
-            .map(|k| base[k].abs() + (0..3).map(|i| slope[k][i].abs() * x_max).sum::<f64>())
-            .fold(0f64, f64::max);
-        let fixed = (0..3).map(|i| weight[i] * nu * x_max).sum::<f64>() + 16.0 * 2f64.powi(-24) * mag + 1e-12;
+        let fixed = (0..3).map(|i| pen.weight[i] * nu * x_max).sum::<f64>() + pen.rounding(x_max);
         let pair = |a: i32, b: i32| pairs(a, b);
         let f = |v: f64| f32x4::splat(v as f32);
         OklabPens {
@@ -653,9 +675,9 @@ impl OklabPens {
                 std::array::from_fn(|i| pair(m[i][2], 0)),
                 std::array::from_fn(|i| pair(0, m[i][2])),
             ],
-            base: base.map(f),
-            slope: slope.map(|s| s.map(f)),
-            weight: weight.map(f),
+            base: pen.base.map(f),
+            slope: pen.slope.map(|s| s.map(f)),
+            weight: pen.weight.map(f),
             steep: f(0.365 * delta_a),
             flat_from: f(8.0 * delta_a),
             // Rounded up: f32 of the cube root, and 10^-6 more.
@@ -778,6 +800,10 @@ pub(super) struct Bands<const N: usize> {
     /// The other taps: the step offset `dx + lag·dy`, where the even-lane,
     /// odd-lane and blue registers land in that cell, and the weight.
     taps: [(usize, [usize; 3], Share); N],
+    /// The weights as 14-bit integers, and each tap's step offset and rows
+    /// down (for [`avx2`]'s sixteen lanes).
+    next_w: i32,
+    rows: [(usize, usize, i32); N],
 }
 
 /// A 14-bit weight as the high multiply uses it.
@@ -835,13 +861,15 @@ impl<const N: usize> Bands<N> {
             return None;
         }
         let mut out = [(0, [0; 3], Share::new(0)?); N];
+        let mut rows = [(0, 0, 0); N];
         let mut ahead = 0;
-        for (o, &(dy, dx, w)) in out.iter_mut().zip(taps) {
+        for ((o, r), &(dy, dx, w)) in out.iter_mut().zip(&mut rows).zip(taps) {
             let step = usize::try_from(dx + (lag * dy) as isize).ok()?;
             // The register of even lanes 0, 2, 4, 6 lands on lanes dy,
             // dy + 2, …; the odd one on 1 + dy, …; blue on dy.
             let at = [slots(dy)[0], slots(1 + dy)[0], slots(dy)[2]];
             *o = (step, at, Share::new(w)?);
+            *r = (step, dy, w);
             ahead = ahead.max(step);
         }
         // Lane 0 waits for lane 7's shares a block before (lag·8 <
@@ -853,10 +881,24 @@ impl<const N: usize> Bands<N> {
             lag,
             next: Share::new(next_w)?,
             taps: out,
+            next_w,
+            rows,
         })
     }
 
-    /// Dithers `src` (80x160) with the squared sRGB distance.
+    /// Dithers `src` (80x160) by the nearest pen in OKLab: sixteen rows at a
+    /// time where the processor has AVX2 and FMA ([`avx2`]), eight
+    /// elsewhere ([`OklabPens`]); the same pens either way.
+    pub(super) fn dither_oklab(&self, src: &image::RgbImage, pens: &[Rgb; 4]) -> Texture {
+        let exact = super::linear_table();
+        #[cfg(target_arch = "x86_64")]
+        if let Some(t) = avx2::Oklab::new(pens, exact).and_then(|c| avx2::dither(self, src, &c)) {
+            return t;
+        }
+        self.dither(src, &OklabPens::new(pens, exact))
+    }
+
+    /// Dithers `src` (80x160), each pen chosen by `chooser`.
     pub(super) fn dither(&self, src: &image::RgbImage, chooser: &impl Choose) -> Texture {
         let lag = self.lag;
         let steps = steps(lag);

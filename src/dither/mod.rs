@@ -493,9 +493,7 @@ fn textbook(
                         Some((b, Banded::Linear)) => {
                             b.dither(src, &bands::LinearPens::new(pens, linear_table()))
                         }
-                        Some((b, Banded::Oklab)) => {
-                            b.dither(src, &bands::OklabPens::new(pens, linear_table()))
-                        }
+                        Some((b, Banded::Oklab)) => b.dither_oklab(src, pens),
                         None => diffuse::<$n>(src, t.serpentine, next_w, taps, choose),
                     }
                 })+

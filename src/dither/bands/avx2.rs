@@ -1,0 +1,520 @@
+//! `--distance oklab` sixteen rows at a time with AVX2 and FMA, found at
+//! run time: the same pens as [`super::OklabPens`] (the f64 rule's), the
+//! same integers as the ring loop.
+//!
+//! Why a second loop: choosing in OKLab puts about 130 cycles on the serial
+//! chain of error diffusion (a pixel waits for its left neighbour's error:
+//! linear light, LMS, two Newton steps of a cube root, the pens' `h`, the
+//! pick), and eight rows side by side leave the core idle through most of
+//! them. Sixteen rows side by side (16-bit lanes of a 256-bit register, the
+//! same skewed ring as [`super`] with sixteen lanes and two spare) halve the
+//! steps, and every f32 operation takes eight lanes. Linear light is read
+//! exactly (the f32 of the f64 table, by `vpgatherdd`), so the error bound
+//! is relative and small and f64 is rarely needed.
+//!
+//! Why each lane's pen is the f64 rule's:
+//! * linear light is within `u` = 2^-24 of the f64 table, relatively;
+//! * LMS, by FMA from the first matrix in f32: every term is positive, so
+//!   the sum is within `ρ = 6u` of the exact one relatively;
+//! * the cube root, `x = a·r²` with `r` from [`inverse_cbrt8`] (within
+//!   [`super::INVERSE_CBRT`]), is within `ρ/3` for its input's error and
+//!   `2·INVERSE_CBRT` and three roundings for its own, relatively (`κ`);
+//! * so a difference of two pens' `h` is within `Σ wᵢ·κ·xᵢ` (`wᵢ` as in
+//!   [`super::PenWeights`]) and the rounding of the `h` themselves of the
+//!   f64 distances' difference; a lane whose runner-up is farther than that
+//!   from the best is sure, and any other is decided by `nearest_oklab`, as
+//!   the ring loop decides.
+//!
+//! `unsafe` (allowed in this module only): calling the functions compiled
+//! for AVX2 and FMA, sound where those exist, which [`Oklab::new`] checks
+//! (so an `Oklab` is the proof); and the gathers' reads, every index of
+//! which is checked in bounds where it is made.
+#![allow(unsafe_code)]
+
+use super::{Bands, MAX, PERIOD, PenWeights, RING};
+use crate::c64::bitmap::Texture;
+use crate::c64::palette::Rgb;
+use crate::c64::{TEXTURE_H, TEXTURE_W};
+use std::arch::x86_64::*;
+
+/// Rows side by side: one per 16-bit lane of a 256-bit register.
+const LANES: usize = 16;
+const _: () = assert!(TEXTURE_H % LANES == 0, "every lane has as many rows");
+const BLOCKS: usize = TEXTURE_H / LANES;
+
+/// One step's cell: eighteen lanes' red-green pairs, even lanes from
+/// [`EVEN`] and odd lanes from [`ODD`], then eighteen lanes' blue from
+/// [`BLUE`] (lanes 16 and 17 are the next block's lanes 0 and 1), padded
+/// to 128 bytes.
+type Cell = [i16; 64];
+const EVEN: usize = 0;
+const ODD: usize = 18;
+const BLUE: usize = 36;
+
+/// Where the even-lane, odd-lane and blue registers of lanes shifted `dy`
+/// down land in a cell (the even lanes' pairs on lanes `dy`, `dy + 2`, …).
+fn landing(dy: usize) -> [usize; 3] {
+    if dy % 2 == 0 {
+        [EVEN + dy, ODD + dy, BLUE + dy]
+    } else {
+        [ODD + dy - 1, EVEN + dy + 1, BLUE + dy]
+    }
+}
+
+/// Sixteen values of a cell from `at`.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn get(c: &Cell, at: usize) -> __m256i {
+    let v: [i16; 16] = c[at..at + 16].try_into().expect("sixteen values");
+    wide::bytemuck::cast(v)
+}
+
+/// Adds `v` to sixteen values of a cell from `at`.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn add(c: &mut Cell, at: usize, v: __m256i) {
+    let d: &mut [i16; 16] = (&mut c[at..at + 16]).try_into().expect("sixteen values");
+    *d = wide::bytemuck::cast(_mm256_add_epi16(wide::bytemuck::cast(*d), v));
+}
+
+/// A 14-bit weight as the high multiply uses it (as [`super::Share`]).
+#[derive(Clone, Copy)]
+struct Share {
+    w: i16,
+    w4: i16,
+}
+
+impl Share {
+    fn new(w: i32) -> Share {
+        Share {
+            w: w as i16,
+            w4: (4 * w) as u16 as i16,
+        }
+    }
+
+    /// `(e·w + 2^13) >> 14` for errors given biased, `u = e + 2^14`.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn of(self, u: __m256i) -> __m256i {
+        let w4 = _mm256_set1_epi16(self.w4);
+        let hi = _mm256_mulhi_epu16(u, w4);
+        let round = _mm256_srli_epi16::<15>(_mm256_mullo_epi16(u, w4));
+        _mm256_sub_epi16(_mm256_add_epi16(hi, round), _mm256_set1_epi16(self.w))
+    }
+}
+
+/// What each step's lanes hold, for a lag: a bit per lane that holds a
+/// pixel, and each lane's pixel's first byte in the source (0 for none),
+/// even lanes then odd lanes.
+struct Schedule {
+    bits: Vec<u32>,
+    at: Vec<[i32; LANES]>,
+}
+
+fn steps(lag: usize) -> usize {
+    (BLOCKS - 1) * PERIOD + lag * (LANES - 1) + TEXTURE_W
+}
+
+fn schedule(lag: usize) -> &'static Schedule {
+    static MADE: [std::sync::OnceLock<Schedule>; 4] = [const { std::sync::OnceLock::new() }; 4];
+    MADE[lag].get_or_init(|| {
+        // Lane j at step s: row j + 16q, column x, if s − lag·j = q·PERIOD + x.
+        let pixel = |s: usize, j: usize| {
+            let z = s.checked_sub(lag * j)?;
+            let (q, x) = (z / PERIOD, z % PERIOD);
+            (x < TEXTURE_W && q < BLOCKS).then_some((q * LANES + j) * TEXTURE_W + x)
+        };
+        let order = |i: usize| if i < 8 { 2 * i } else { 2 * (i - 8) + 1 };
+        Schedule {
+            bits: (0..steps(lag))
+                .map(|s| (0..LANES).map(|j| u32::from(pixel(s, j).is_some()) << j).sum())
+                .collect(),
+            at: (0..steps(lag))
+                .map(|s| std::array::from_fn(|i| pixel(s, order(i)).map_or(0, |p| 3 * p as i32)))
+                .collect(),
+        }
+    })
+}
+
+/// Each slot's lane bit in the three registers' layout: even lanes'
+/// pairs, odd lanes' pairs, blue.
+const LANE_BITS: [[i16; 16]; 3] = {
+    let mut b = [[0i16; 16]; 3];
+    let mut k = 0;
+    while k < 16 {
+        b[0][k] = (1u16 << (2 * (k / 2))) as i16;
+        b[1][k] = (1u16 << (2 * (k / 2) + 1)) as i16;
+        b[2][k] = (1u16 << k) as i16;
+        k += 1;
+    }
+    b
+};
+
+/// The masks of the lanes set in `bits`, in the three registers' layout.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn masks(bits: u32) -> [__m256i; 3] {
+    let b = _mm256_set1_epi16(bits as u16 as i16);
+    let mut out = [_mm256_setzero_si256(); 3];
+    for (o, lane) in out.iter_mut().zip(&LANE_BITS) {
+        let c: __m256i = wide::bytemuck::cast(*lane);
+        *o = _mm256_cmpeq_epi16(_mm256_and_si256(b, c), c);
+    }
+    out
+}
+
+/// The nearest pen in OKLab for sixteen lanes, by AVX2 and FMA.
+pub(in crate::dither) struct Oklab {
+    /// Linear light of every working value, in f32 and in f64.
+    linear: &'static [f32],
+    exact: &'static [f64],
+    pens_exact: [[f64; 3]; 4],
+    /// The first matrix in f32.
+    lms: [[f32; 3]; 3],
+    /// Pens 1, 2, 3's `h` less pen 0's: constant and cube-root weights.
+    base: [f32; 3],
+    slope: [[f32; 3]; 3],
+    /// The error bound: each cube root's weight (`wᵢ·κ`) and the rest.
+    weight: [f32; 3],
+    fixed: f32,
+    /// Each pen's colour (1/64 units) as 32-bit lanes: red-green pairs;
+    /// blue in the low or the high half.
+    colour_rg: [i32; 4],
+    colour_b: [[i32; 4]; 2],
+}
+
+impl Oklab {
+    /// The chooser, where this processor has AVX2 and FMA.
+    pub(in crate::dither) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> Option<Oklab> {
+        if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
+            return None;
+        }
+        static LINEAR: std::sync::OnceLock<Vec<f32>> = std::sync::OnceLock::new();
+        let linear = LINEAR.get_or_init(|| exact.iter().map(|&v| v as f32).collect());
+        // Every index a gather takes is a clamped working value.
+        assert!(
+            linear.len() > MAX as usize,
+            "a table entry for every working value"
+        );
+        let pens_exact = pens.map(|p| super::super::colour::srgb_to_oklab(p.map(f64::from)));
+        let pen = PenWeights::of(&pens_exact, 1.0);
+        let u = 2f64.powi(-24);
+        // LMS's relative error, and the cube root's (the input's third, its
+        // own, the rounding of r² and a·r²), with 1% to spare.
+        let kappa = (6.0 * u / 3.0 + 2.0 * super::INVERSE_CBRT + 3.0 * u) * 1.01;
+        // The largest cube root: of LMS's largest row sum, with its error.
+        let lms = super::super::colour::LMS;
+        let x_max = lms
+            .iter()
+            .map(|r| r.iter().sum::<f64>())
+            .fold(0f64, f64::max)
+            .cbrt()
+            * (1.0 + 1e-4);
+        let one = super::ONE;
+        let p = |k: usize, c: usize| pens[k][c] as i32 * one;
+        Some(Oklab {
+            linear,
+            exact,
+            pens_exact,
+            lms: lms.map(|r| r.map(|c| c as f32)),
+            base: pen.base.map(|b| b as f32),
+            slope: pen.slope.map(|s| s.map(|c| c as f32)),
+            // Rounded up for the f32 rounding of the weights and the sums.
+            weight: pen.weight.map(|w| (w * kappa * (1.0 + 8.0 * u)) as f32),
+            fixed: (pen.rounding(x_max) * (1.0 + 8.0 * u)) as f32,
+            colour_rg: std::array::from_fn(|k| p(k, 0) | p(k, 1) << 16),
+            colour_b: [
+                std::array::from_fn(|k| p(k, 2)),
+                std::array::from_fn(|k| p(k, 2) << 16),
+            ],
+        })
+    }
+}
+
+/// `a^(−1/3)` for eight `a ≥ 0`: [`super::inverse_cbrt4`]'s start and two
+/// Newton steps, each `4/3 − (a/3·r)·r²` one FMA.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn inverse_cbrt8(a: __m256) -> __m256 {
+    const K: i32 = 0x54a2_3280;
+    let third = _mm256_cvttps_epi32(_mm256_mul_ps(
+        _mm256_cvtepi32_ps(_mm256_castps_si256(a)),
+        _mm256_set1_ps(1.0 / 3.0),
+    ));
+    let mut r = _mm256_castsi256_ps(_mm256_sub_epi32(_mm256_set1_epi32(K), third));
+    let a3 = _mm256_mul_ps(a, _mm256_set1_ps(1.0 / 3.0));
+    for _ in 0..2 {
+        let q = _mm256_fnmadd_ps(
+            _mm256_mul_ps(a3, r),
+            _mm256_mul_ps(r, r),
+            _mm256_set1_ps(4.0 / 3.0),
+        );
+        r = _mm256_mul_ps(r, q);
+    }
+    r
+}
+
+/// Eight lanes' tournament: the masks of pen 1 over pen 0, pen 3 over pen
+/// 2, the second pair over the first, and of the lanes that are sure.
+struct Won {
+    m01: __m256i,
+    m23: __m256i,
+    last: __m256i,
+    sure: __m256i,
+}
+
+impl Won {
+    /// The winners' entries of a per-pen table of 32-bit values.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn pick(&self, c: &[i32; 4]) -> __m256i {
+        let f = _mm256_set1_epi32;
+        let low = _mm256_blendv_epi8(f(c[0]), f(c[1]), self.m01);
+        let high = _mm256_blendv_epi8(f(c[2]), f(c[3]), self.m23);
+        _mm256_blendv_epi8(low, high, self.last)
+    }
+
+    /// The winners' indices.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn pens(&self) -> __m256i {
+        let one = _mm256_set1_epi32(1);
+        let low = _mm256_and_si256(self.m01, one);
+        let high = _mm256_add_epi32(_mm256_and_si256(self.m23, one), _mm256_set1_epi32(2));
+        _mm256_blendv_epi8(low, high, self.last)
+    }
+}
+
+impl Oklab {
+    /// The scores and the tournament for eight lanes' working values
+    /// (32-bit red, green, blue, each 0..=MAX).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn choose(&self, at: [__m256i; 3]) -> Won {
+        let mut lin = [_mm256_setzero_ps(); 3];
+        for (l, i) in lin.iter_mut().zip(at) {
+            // SAFETY: every index is a clamped working value (0..=MAX), and
+            // `new` checked that the table has an entry for each.
+            *l = unsafe { _mm256_i32gather_ps::<4>(self.linear.as_ptr(), i) };
+        }
+        let f = _mm256_set1_ps;
+        let mut x = [_mm256_setzero_ps(); 3];
+        for (x, m) in x.iter_mut().zip(&self.lms) {
+            let a = _mm256_fmadd_ps(
+                f(m[0]),
+                lin[0],
+                _mm256_fmadd_ps(f(m[1]), lin[1], _mm256_mul_ps(f(m[2]), lin[2])),
+            );
+            let r = inverse_cbrt8(a);
+            *x = _mm256_mul_ps(a, _mm256_mul_ps(r, r));
+        }
+        let w = &self.weight;
+        let bound = _mm256_fmadd_ps(
+            f(w[0]),
+            x[0],
+            _mm256_fmadd_ps(f(w[1]), x[1], _mm256_fmadd_ps(f(w[2]), x[2], f(self.fixed))),
+        );
+        let mut h = [_mm256_setzero_ps(); 4];
+        for ((h, b), s) in h[1..].iter_mut().zip(&self.base).zip(&self.slope) {
+            *h = _mm256_fnmadd_ps(
+                f(s[0]),
+                x[0],
+                _mm256_fnmadd_ps(f(s[1]), x[1], _mm256_fnmadd_ps(f(s[2]), x[2], f(*b))),
+            );
+        }
+        // Ties to the lower pen; a pair's winner's `h` is its smaller one
+        // (no NaN: every `h` is finite).
+        let (lo01, hi01) = (_mm256_min_ps(h[0], h[1]), _mm256_max_ps(h[0], h[1]));
+        let (lo23, hi23) = (_mm256_min_ps(h[2], h[3]), _mm256_max_ps(h[2], h[3]));
+        let best = _mm256_min_ps(lo01, lo23);
+        let second = _mm256_min_ps(_mm256_max_ps(lo01, lo23), _mm256_min_ps(hi01, hi23));
+        let mask = _mm256_castps_si256;
+        Won {
+            m01: mask(_mm256_cmp_ps::<_CMP_LT_OQ>(h[1], h[0])),
+            m23: mask(_mm256_cmp_ps::<_CMP_LT_OQ>(h[3], h[2])),
+            last: mask(_mm256_cmp_ps::<_CMP_LT_OQ>(lo23, lo01)),
+            sure: mask(_mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_sub_ps(second, best), bound)),
+        }
+    }
+
+    /// Each lane's pen (even lanes, odd lanes, as 32-bit lanes) and its
+    /// colour in the registers' layout, for working values `v` (even lanes'
+    /// red-green pairs, odd lanes', blue).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn nearest(&self, v: &[__m256i; 3]) -> ([__m256i; 2], [__m256i; 3]) {
+        let low = _mm256_set1_epi32(0xffff);
+        let even = self.choose([
+            _mm256_and_si256(v[0], low),
+            _mm256_srli_epi32::<16>(v[0]),
+            _mm256_and_si256(v[2], low),
+        ]);
+        let odd = self.choose([
+            _mm256_and_si256(v[1], low),
+            _mm256_srli_epi32::<16>(v[1]),
+            _mm256_srli_epi32::<16>(v[2]),
+        ]);
+        let pens = [even.pens(), odd.pens()];
+        let sure = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(even.sure, odd.sure)));
+        if sure == 0xff {
+            let blue = _mm256_or_si256(even.pick(&self.colour_b[0]), odd.pick(&self.colour_b[1]));
+            return (
+                pens,
+                [even.pick(&self.colour_rg), odd.pick(&self.colour_rg), blue],
+            );
+        }
+        self.decide_unsure(pens, [even.sure, odd.sure], v)
+    }
+
+    /// Decides again by the f64 rule the lanes not `sure`, and gives every
+    /// lane's colour for its pen.
+    #[cold]
+    #[inline(never)]
+    fn decide_unsure(
+        &self,
+        mut pens: [__m256i; 2],
+        sure: [__m256i; 2],
+        v: &[__m256i; 3],
+    ) -> ([__m256i; 2], [__m256i; 3]) {
+        let v: [[i16; 16]; 3] = [
+            wide::bytemuck::cast(v[0]),
+            wide::bytemuck::cast(v[1]),
+            wide::bytemuck::cast(v[2]),
+        ];
+        let mut colour = [[0i32; 8]; 3];
+        for half in 0..2 {
+            let mut p: [i32; 8] = wide::bytemuck::cast(pens[half]);
+            let s: [i32; 8] = wide::bytemuck::cast(sure[half]);
+            for i in 0..8 {
+                if s[i] == 0 {
+                    // Lane 2i + half: its pair in its register, its blue.
+                    let rgb = [v[half][2 * i], v[half][2 * i + 1], v[2][2 * i + half]];
+                    let linear = rgb.map(|c| self.exact[c as usize]);
+                    p[i] = super::super::colour::nearest_oklab(linear, &self.pens_exact) as i32;
+                }
+                let k = p[i] as usize;
+                colour[half][i] = self.colour_rg[k];
+                colour[2][i] |= self.colour_b[half][k];
+            }
+            pens[half] = wide::bytemuck::cast(p);
+        }
+        let colour = colour.map(wide::bytemuck::cast::<[i32; 8], __m256i>);
+        (pens, colour)
+    }
+}
+
+/// Sixteen lanes' source pixels, from their byte offsets (even lanes then
+/// odd lanes), in 1/64 units: even lanes' red-green pairs, odd lanes',
+/// blue. `raw` has four bytes of padding, so every 4-byte read is in it.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn pixels(raw: &[u8], at: &[i32; LANES]) -> [__m256i; 3] {
+    let read = |i: &[i32]| {
+        let i: __m256i = wide::bytemuck::cast::<[i32; 8], __m256i>(i.try_into().expect("eight offsets"));
+        // SAFETY: each offset is a pixel's first byte, at most the
+        // picture's length less 3, and `raw` has four bytes more.
+        unsafe { _mm256_i32gather_epi32::<1>(raw.as_ptr() as *const i32, i) }
+    };
+    let (even, odd) = (read(&at[..8]), read(&at[8..]));
+    let byte = _mm256_set1_epi32(0xff);
+    // [r, g] as the 16-bit halves of a 32-bit lane, times 64.
+    let rg = |w: __m256i| {
+        let r = _mm256_and_si256(w, byte);
+        let g = _mm256_slli_epi32::<8>(_mm256_and_si256(w, _mm256_set1_epi32(0xff00)));
+        _mm256_slli_epi32::<6>(_mm256_or_si256(r, g))
+    };
+    let b = |w: __m256i| _mm256_and_si256(_mm256_srli_epi32::<16>(w), byte);
+    let blue = _mm256_slli_epi32::<6>(_mm256_or_si256(b(even), _mm256_slli_epi32::<16>(b(odd))));
+    [rg(even), rg(odd), blue]
+}
+
+/// Dithers `src` (80x160) with `bands`' kernel and `chooser`.
+pub(in crate::dither) fn dither<const N: usize>(
+    bands: &Bands<N>,
+    src: &image::RgbImage,
+    chooser: &Oklab,
+) -> Option<Texture> {
+    // Lane 0 waits for lane 15's shares a block before, and the ring holds
+    // every cell a step writes.
+    let lag = bands.lag;
+    let ahead = bands.rows.iter().map(|r| r.0).max().unwrap_or(0);
+    if PERIOD <= lag * LANES || (PERIOD - LANES * lag) + ahead >= RING {
+        return None;
+    }
+    // SAFETY: an `Oklab` exists only where `new` found AVX2 and FMA.
+    Some(unsafe { run(bands, src, chooser) })
+}
+
+#[target_feature(enable = "avx2,fma")]
+fn run<const N: usize>(bands: &Bands<N>, src: &image::RgbImage, chooser: &Oklab) -> Texture {
+    let lag = bands.lag;
+    let steps = steps(lag);
+    let fold = PERIOD - LANES * lag;
+    let Schedule { bits, at } = schedule(lag);
+    let mut raw = src.as_raw().clone();
+    raw.extend([0; 4]);
+    let taps: [(usize, [usize; 3], Share); N] =
+        bands.rows.map(|(step, dy, w)| (step, landing(dy), Share::new(w)));
+    let next = Share::new(bands.next_w);
+    let (zero, max, bias) = (
+        _mm256_setzero_si256(),
+        _mm256_set1_epi16(MAX),
+        _mm256_set1_epi16(super::BIAS),
+    );
+    let mut ring = vec![[0i16; 64]; RING];
+    let mut chosen = vec![[[0i32; 8]; 2]; steps];
+    let mut carry = [zero; 3];
+    for s in 0..steps {
+        let cell = &mut ring[s % RING];
+        let x = [get(cell, EVEN), get(cell, ODD), get(cell, BLUE)];
+        // Lanes 16 and 17 onto lanes 0 and 1, then the cell is clear for
+        // the step RING on.
+        let below = [
+            cell[16],
+            cell[17],
+            cell[ODD + 16],
+            cell[ODD + 17],
+            cell[BLUE + 16],
+            cell[BLUE + 17],
+        ];
+        *cell = [0; 64];
+        let later = &mut ring[(s + fold) % RING];
+        later[EVEN] += below[0];
+        later[EVEN + 1] += below[1];
+        later[ODD] += below[2];
+        later[ODD + 1] += below[3];
+        later[BLUE] += below[4];
+        later[BLUE + 1] += below[5];
+        let source = pixels(&raw, &at[s]);
+        let mut v = [zero; 3];
+        for r in 0..3 {
+            let sum = _mm256_add_epi16(_mm256_add_epi16(x[r], source[r]), carry[r]);
+            v[r] = _mm256_min_epi16(_mm256_max_epi16(sum, zero), max);
+        }
+        let mask = masks(bits[s]);
+        let (pens, sel) = chooser.nearest(&v);
+        chosen[s] = [wide::bytemuck::cast(pens[0]), wide::bytemuck::cast(pens[1])];
+        let mut u = [zero; 3];
+        for r in 0..3 {
+            u[r] = _mm256_add_epi16(_mm256_and_si256(_mm256_sub_epi16(v[r], sel[r]), mask[r]), bias);
+        }
+        for r in 0..3 {
+            carry[r] = next.of(u[r]);
+        }
+        for &(step, land, w) in &taps {
+            let cell = &mut ring[(s + step) % RING];
+            for r in 0..3 {
+                add(cell, land[r], w.of(u[r]));
+            }
+        }
+    }
+    let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
+    for (y, row) in out.chunks_exact_mut(TEXTURE_W).enumerate() {
+        let (q, j) = (y / LANES, y % LANES);
+        let from = &chosen[q * PERIOD + lag * j..][..TEXTURE_W];
+        for (o, c) in row.iter_mut().zip(from) {
+            *o = c[j % 2][j / 2] as u8;
+        }
+    }
+    Texture::from_pens(out)
+}
