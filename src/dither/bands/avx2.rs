@@ -69,6 +69,14 @@ fn get(c: &Cell, at: usize) -> __m256i {
     wide::bytemuck::cast(v)
 }
 
+/// Sets sixteen values of a cell from `at` to `v`.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn set(c: &mut Cell, at: usize, v: __m256i) {
+    let d: &mut [i16; 16] = (&mut c[at..at + 16]).try_into().expect("sixteen values");
+    *d = wide::bytemuck::cast(v);
+}
+
 /// Adds `v` to sixteen values of a cell from `at`.
 #[target_feature(enable = "avx2,fma")]
 #[inline]
@@ -464,6 +472,7 @@ fn run<const N: usize>(bands: &Bands<N>, src: &image::RgbImage, chooser: &Oklab)
     let mut ring = vec![[0i16; 64]; RING];
     let mut chosen = vec![[[0i32; 8]; 2]; steps];
     let mut carry = [zero; 3];
+    let mut source = pixels(&raw, &at[0]);
     for s in 0..steps {
         let cell = &mut ring[s % RING];
         let x = [get(cell, EVEN), get(cell, ODD), get(cell, BLUE)];
@@ -477,7 +486,10 @@ fn run<const N: usize>(bands: &Bands<N>, src: &image::RgbImage, chooser: &Oklab)
             cell[BLUE + 16],
             cell[BLUE + 17],
         ];
-        *cell = [0; 64];
+        // (Four stores: a plain `[0; 64]` compiled to a call of memset.)
+        for at in [0, 16, 32, 48] {
+            set(cell, at, zero);
+        }
         let later = &mut ring[(s + fold) % RING];
         later[EVEN] += below[0];
         later[EVEN + 1] += below[1];
@@ -485,12 +497,14 @@ fn run<const N: usize>(bands: &Bands<N>, src: &image::RgbImage, chooser: &Oklab)
         later[ODD + 1] += below[3];
         later[BLUE] += below[4];
         later[BLUE + 1] += below[5];
-        let source = pixels(&raw, &at[s]);
         let mut v = [zero; 3];
         for r in 0..3 {
             let sum = _mm256_add_epi16(_mm256_add_epi16(x[r], source[r]), carry[r]);
             v[r] = _mm256_min_epi16(_mm256_max_epi16(sum, zero), max);
         }
+        // The next step's pixels now: their gathers' latency then hides
+        // behind this step's chain.
+        source = pixels(&raw, &at[(s + 1).min(steps - 1)]);
         let mask = masks(bits[s]);
         let (pens, sel) = chooser.nearest(&v);
         chosen[s] = [wide::bytemuck::cast(pens[0]), wide::bytemuck::cast(pens[1])];
