@@ -85,29 +85,27 @@ fn add(c: &mut Cell, at: usize, v: __m256i) {
     *d = wide::bytemuck::cast(_mm256_add_epi16(wide::bytemuck::cast(*d), v));
 }
 
-/// A 14-bit weight as the high multiply uses it (as [`super::Share`]).
+/// A 14-bit weight `w` as `pmulhrsw` uses it: `(e·2w + 2^14) >> 15` is
+/// `(e·w + 2^13) >> 14`, the ring loop's share, for every error `e` (`2w`
+/// fits: every weight is at most 2^13), in one instruction where SSE2 takes
+/// five ([`super::Share`]).
 #[derive(Clone, Copy)]
 struct Share {
-    w: i16,
-    w4: i16,
+    twice: i16,
 }
 
 impl Share {
     fn new(w: i32) -> Share {
         Share {
-            w: w as i16,
-            w4: (4 * w) as u16 as i16,
+            twice: (2 * w) as i16,
         }
     }
 
-    /// `(e·w + 2^13) >> 14` for errors given biased, `u = e + 2^14`.
+    /// The shares of errors `e`.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn of(self, u: __m256i) -> __m256i {
-        let w4 = _mm256_set1_epi16(self.w4);
-        let hi = _mm256_mulhi_epu16(u, w4);
-        let round = _mm256_srli_epi16::<15>(_mm256_mullo_epi16(u, w4));
-        _mm256_sub_epi16(_mm256_add_epi16(hi, round), _mm256_set1_epi16(self.w))
+    fn of(self, e: __m256i) -> __m256i {
+        _mm256_mulhrs_epi16(e, _mm256_set1_epi16(self.twice))
     }
 }
 
@@ -207,9 +205,9 @@ impl Oklab {
         let pens_exact = pens.map(|p| super::super::colour::srgb_to_oklab(p.map(f64::from)));
         let pen = PenWeights::of(&pens_exact, 1.0);
         let u = 2f64.powi(-24);
-        // LMS's relative error, and the cube root's (the input's third, its
-        // own, the rounding of r² and a·r²), with 1% to spare.
-        let kappa = (6.0 * u / 3.0 + 2.0 * super::INVERSE_CBRT + 3.0 * u) * 1.01;
+        // LMS's relative error, and the cube root's (the input's third and
+        // its own), with 1% to spare.
+        let kappa = (6.0 * u / 3.0 + CUBE_ROOT8) * 1.01;
         // The largest cube root: of LMS's largest row sum, with its error.
         let lms = super::super::colour::LMS;
         let x_max = lms
@@ -239,27 +237,39 @@ impl Oklab {
     }
 }
 
-/// `a^(−1/3)` for eight `a ≥ 0`: [`super::inverse_cbrt4`]'s start and two
-/// Newton steps, each `4/3 − (a/3·r)·r²` one FMA.
+/// How far [`cube_root8`] may be from the exact cube root, relatively: its
+/// start is within 3.8% of `a^(−1/3)`, two Newton steps take that to
+/// 1.37·10^-5 (`ε → 2ε² + ε³`), `x` then has twice that and four
+/// roundings. A test measures it.
+const CUBE_ROOT8: f64 = 2.0 * 1.37e-5 + 4.0 / (1u32 << 24) as f64;
+
+/// `∛a` for eight `a ≥ 0` (0 for 0) with no division: `a·r²`, with `r ≈
+/// a^(−1/3)` from the exponent bits (`K − bits/3`, the third by one 16-bit
+/// high multiply of each half, where [`super::inverse_cbrt4`] converts to
+/// f32 and back) and two Newton steps `r ← r·(4/3 − (a/3·r)·r²)`, the
+/// last folded into the product: `a·r²·q²`.
 #[target_feature(enable = "avx2,fma")]
 #[inline]
-fn inverse_cbrt8(a: __m256) -> __m256 {
-    const K: i32 = 0x54a2_3280;
-    let third = _mm256_cvttps_epi32(_mm256_mul_ps(
-        _mm256_cvtepi32_ps(_mm256_castps_si256(a)),
-        _mm256_set1_ps(1.0 / 3.0),
-    ));
-    let mut r = _mm256_castsi256_ps(_mm256_sub_epi32(_mm256_set1_epi32(K), third));
+fn cube_root8(a: __m256) -> __m256 {
+    // The constant that minimises the worst error after two steps (a scan
+    // over three octaves of mantissas, the start's period).
+    const K: i32 = 0x54a1_cf20;
+    // Each 16-bit half times 21846/2^16: bits/3 within 1.34·2^16 (the high
+    // half's error, always up; K allows for it).
+    let third = _mm256_mulhi_epu16(_mm256_castps_si256(a), _mm256_set1_epi16(21846));
+    let r = _mm256_castsi256_ps(_mm256_sub_epi32(_mm256_set1_epi32(K), third));
     let a3 = _mm256_mul_ps(a, _mm256_set1_ps(1.0 / 3.0));
-    for _ in 0..2 {
-        let q = _mm256_fnmadd_ps(
+    let step = |r: __m256| {
+        _mm256_fnmadd_ps(
             _mm256_mul_ps(a3, r),
             _mm256_mul_ps(r, r),
             _mm256_set1_ps(4.0 / 3.0),
-        );
-        r = _mm256_mul_ps(r, q);
-    }
-    r
+        )
+    };
+    let r = _mm256_mul_ps(r, step(r));
+    // x = a·(r·q)², taken as (a·r²)·q² so that a·r² waits for r alone.
+    let q = step(r);
+    _mm256_mul_ps(_mm256_mul_ps(a, _mm256_mul_ps(r, r)), _mm256_mul_ps(q, q))
 }
 
 /// Eight lanes' tournament: the masks of pen 1 over pen 0, pen 3 over pen
@@ -313,8 +323,7 @@ impl Oklab {
                 lin[0],
                 _mm256_fmadd_ps(f(m[1]), lin[1], _mm256_mul_ps(f(m[2]), lin[2])),
             );
-            let r = inverse_cbrt8(a);
-            *x = _mm256_mul_ps(a, _mm256_mul_ps(r, r));
+            *x = cube_root8(a);
         }
         let w = &self.weight;
         let bound = _mm256_fmadd_ps(
@@ -464,11 +473,7 @@ fn run<const N: usize>(bands: &Bands<N>, src: &image::RgbImage, chooser: &Oklab)
     let taps: [(usize, [usize; 3], Share); N] =
         bands.rows.map(|(step, dy, w)| (step, landing(dy), Share::new(w)));
     let next = Share::new(bands.next_w);
-    let (zero, max, bias) = (
-        _mm256_setzero_si256(),
-        _mm256_set1_epi16(MAX),
-        _mm256_set1_epi16(super::BIAS),
-    );
+    let (zero, max) = (_mm256_setzero_si256(), _mm256_set1_epi16(MAX));
     let mut ring = vec![[0i16; 64]; RING];
     let mut chosen = vec![[[0i32; 8]; 2]; steps];
     let mut carry = [zero; 3];
@@ -508,9 +513,11 @@ fn run<const N: usize>(bands: &Bands<N>, src: &image::RgbImage, chooser: &Oklab)
         let mask = masks(bits[s]);
         let (pens, sel) = chooser.nearest(&v);
         chosen[s] = [wide::bytemuck::cast(pens[0]), wide::bytemuck::cast(pens[1])];
+        // The error; lanes without a pixel have an error of 0, whose every
+        // share is 0.
         let mut u = [zero; 3];
         for r in 0..3 {
-            u[r] = _mm256_add_epi16(_mm256_and_si256(_mm256_sub_epi16(v[r], sel[r]), mask[r]), bias);
+            u[r] = _mm256_and_si256(_mm256_sub_epi16(v[r], sel[r]), mask[r]);
         }
         for r in 0..3 {
             carry[r] = next.of(u[r]);
