@@ -464,6 +464,10 @@ enum Banded {
     Linear,
     /// The nearest in OKLab through [`linear_table`].
     Oklab,
+    /// [`Banded::Oklab`] eight rows at a time on any processor, for tests
+    /// on those where sixteen would run.
+    #[cfg(test)]
+    OklabEight,
 }
 
 /// The textbook algorithms: ordered and nearest pixel by pixel, error
@@ -494,6 +498,10 @@ fn textbook(
                             b.dither(src, &bands::LinearPens::new(pens, linear_table()))
                         }
                         Some((b, Banded::Oklab)) => b.dither_oklab(src, pens),
+                        #[cfg(test)]
+                        Some((b, Banded::OklabEight)) => {
+                            b.dither(src, &bands::OklabPens::new(pens, linear_table()))
+                        }
                         None => diffuse::<$n>(src, t.serpentine, next_w, taps, choose),
                     }
                 })+
@@ -859,6 +867,53 @@ mod tests {
                 ),
             }),
         )
+    }
+
+    #[test]
+    fn oklab_eight_rows_at_a_time_gives_the_plain_loops_bytes_on_any_processor() {
+        // `dither` takes sixteen rows at a time where AVX2 and FMA are
+        // found; the eight-row SSE2 path is held to the plain loop here.
+        let mut seed = 0x9e37_79b9_u32;
+        let mut noise = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed
+        };
+        let noisy = RgbImage::from_fn(80, 160, |_, _| {
+            let n = noise();
+            image::Rgb([n as u8, (n >> 8) as u8, (n >> 16) as u8])
+        });
+        let edges = RgbImage::from_fn(80, 160, |x, y| image::Rgb([255 * ((x / 3 + y / 2) % 2) as u8; 3]));
+        let smiley = crate::io::read_picture(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/smiley.png"),
+            source::Fit::Stretch,
+            source::Alpha::Over([0; 3]),
+        )
+        .unwrap();
+        let pens = [
+            Settings::default().pens,
+            [[0, 0, 0], [255, 255, 255], [255, 0, 0], [0, 0, 255]],
+            [[10, 10, 10], [20, 20, 20], [30, 30, 30], [40, 40, 40]],
+        ];
+        for method in [
+            Method::FloydSteinberg,
+            Method::SierraLite,
+            Method::Stucki,
+            Method::Atkinson,
+        ] {
+            let t = Textbook {
+                method,
+                distance: Distance::Oklab,
+                ..Textbook::default()
+            };
+            for img in [&noisy, &edges, &smiley] {
+                for pens in &pens {
+                    let eight = textbook(img, &t, pens, Some(Banded::OklabEight), |_| unreachable!("bands"));
+                    assert!(plain(img, &t, pens) == eight, "{method} {pens:?}");
+                }
+            }
+        }
     }
 
     #[test]

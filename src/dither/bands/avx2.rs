@@ -238,10 +238,11 @@ impl Oklab {
 }
 
 /// How far [`cube_root8`] may be from the exact cube root, relatively: its
-/// start is within 3.8% of `a^(−1/3)`, two Newton steps take that to
-/// 1.37·10^-5 (`ε → 2ε² + ε³`), `x` then has twice that and four
-/// roundings. A test measures it.
-const CUBE_ROOT8: f64 = 2.0 * 1.37e-5 + 4.0 / (1u32 << 24) as f64;
+/// start is within 3.8% of `a^(−1/3)`, two Newton steps take that to about
+/// 1.37·10^-5 (`ε → 2ε² + ε³`), and `x` has twice that and some roundings:
+/// a test measures 2.77·10^-5 at most, over three octaves of mantissas
+/// (the start's period) and every working value's grey.
+const CUBE_ROOT8: f64 = 3.0e-5;
 
 /// `∛a` for eight `a ≥ 0` (0 for 0) with no division: `a·r²`, with `r ≈
 /// a^(−1/3)` from the exponent bits (`K − bits/3`, the third by one 16-bit
@@ -304,11 +305,12 @@ impl Won {
 }
 
 impl Oklab {
-    /// The scores and the tournament for eight lanes' working values
-    /// (32-bit red, green, blue, each 0..=MAX).
+    /// Eight lanes' `h` for each pen (pen 0's is 0) and how far the
+    /// difference of two of them may be from the f64 distances' difference,
+    /// for working values (32-bit red, green, blue, each 0..=MAX).
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn choose(&self, at: [__m256i; 3]) -> Won {
+    fn scores(&self, at: [__m256i; 3]) -> ([__m256; 4], __m256) {
         let mut lin = [_mm256_setzero_ps(); 3];
         for (l, i) in lin.iter_mut().zip(at) {
             // SAFETY: every index is a clamped working value (0..=MAX), and
@@ -339,8 +341,17 @@ impl Oklab {
                 _mm256_fnmadd_ps(f(s[1]), x[1], _mm256_fnmadd_ps(f(s[2]), x[2], f(*b))),
             );
         }
-        // Ties to the lower pen; a pair's winner's `h` is its smaller one
-        // (no NaN: every `h` is finite).
+        (h, bound)
+    }
+
+    /// The tournament for eight lanes' working values, ties to the lower
+    /// pen.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn choose(&self, at: [__m256i; 3]) -> Won {
+        let (h, bound) = self.scores(at);
+        // A pair's winner's `h` is its smaller one (no NaN: every `h` is
+        // finite).
         let (lo01, hi01) = (_mm256_min_ps(h[0], h[1]), _mm256_max_ps(h[0], h[1]));
         let (lo23, hi23) = (_mm256_min_ps(h[2], h[3]), _mm256_max_ps(h[2], h[3]));
         let best = _mm256_min_ps(lo01, lo23);
@@ -538,4 +549,131 @@ fn run<const N: usize>(bands: &Bands<N>, src: &image::RgbImage, chooser: &Oklab)
         }
     }
     Texture::from_pens(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The AVX2 and FMA paths run only where the processor has them.
+    fn here() -> bool {
+        let yes = is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma");
+        if !yes {
+            eprintln!("no AVX2 and FMA here: the sixteen-lane path is not tested");
+        }
+        yes
+    }
+
+    #[test]
+    fn the_cube_root_is_within_its_bound() {
+        if !here() {
+            return;
+        }
+        #[target_feature(enable = "avx2,fma")]
+        fn root(a: f32) -> f64 {
+            let x: [f32; 8] = wide::bytemuck::cast(cube_root8(_mm256_set1_ps(a)));
+            x[0] as f64
+        }
+        // The start's error repeats every three octaves: every 7th
+        // mantissa of three of them, then powers of two down to the
+        // smallest LMS (black's neighbour) and every working value's grey.
+        let mut worst = 0f64;
+        let mut check = |a: f32| {
+            // SAFETY: `here` found AVX2 and FMA.
+            let x = unsafe { root(a) };
+            worst = worst.max((x / (a as f64).cbrt() - 1.0).abs());
+        };
+        for m in (0..3u32 << 23).step_by(7) {
+            check(f32::from_bits((124 << 23) + m));
+        }
+        for e in 0..40 {
+            check(2f32.powi(-e));
+        }
+        for &l in crate::dither::linear_table().iter().skip(1) {
+            check(l as f32);
+        }
+        assert!(worst < CUBE_ROOT8, "worst {worst:e}");
+        assert!(worst > CUBE_ROOT8 / 4.0, "the bound is close: worst {worst:e}");
+        // SAFETY: as above.
+        assert_eq!(unsafe { root(0.0) }, 0.0);
+    }
+
+    #[test]
+    fn every_comparison_is_within_its_lanes_bound() {
+        if !here() {
+            return;
+        }
+        // As the SSE2 chooser's test: a difference of two f32 `h` is within
+        // the lane's bound of the f64 distances' difference, for random
+        // working values and the greys, for two pen sets.
+        let exact = crate::dither::linear_table();
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % exact.len() as u64) as i32
+        };
+        let greys = [[0, 0, 0], [10, 10, 10], [20, 20, 20], [30, 30, 30]];
+        #[target_feature(enable = "avx2,fma")]
+        fn scores(o: &Oklab, c: &[[i32; 3]; 8]) -> ([[f32; 8]; 4], [f32; 8]) {
+            let at = [0, 1, 2].map(|k| wide::bytemuck::cast::<[i32; 8], __m256i>(c.map(|c| c[k])));
+            let (h, bound) = o.scores(at);
+            (h.map(wide::bytemuck::cast), wide::bytemuck::cast(bound))
+        }
+        for pens in [crate::dither::Settings::default().pens, greys] {
+            let o = Oklab::new(&pens, exact).expect("AVX2 and FMA");
+            let mut worst = 0f64;
+            for round in 0..40_000 {
+                let c: [[i32; 3]; 8] = std::array::from_fn(|j| {
+                    let i = (round * 8 + j) as i32;
+                    if i <= MAX as i32 {
+                        [i; 3]
+                    } else {
+                        [next(), next(), next()]
+                    }
+                });
+                // SAFETY: `here` found AVX2 and FMA.
+                let (h, bound) = unsafe { scores(&o, &c) };
+                for (j, c) in c.iter().enumerate() {
+                    let lab = crate::dither::colour::linear_to_oklab(c.map(|x| exact[x as usize]));
+                    let d = o
+                        .pens_exact
+                        .map(|p| (0..3).map(|k| (lab[k] - p[k]).powi(2)).sum::<f64>());
+                    let b = bound[j] as f64;
+                    for p in 0..4 {
+                        for q in 0..4 {
+                            let err = ((h[p][j] - h[q][j]) as f64 - (d[p] - d[q])).abs();
+                            assert!(err <= b, "{c:?}: pens {p}, {q}: {err:e} > {b:e}");
+                            worst = worst.max(err / b);
+                        }
+                    }
+                }
+            }
+            assert!(worst > 0.1, "worst error {worst} of the bound");
+        }
+    }
+
+    #[test]
+    fn pmulhrsw_gives_the_ring_loops_share() {
+        if !here() {
+            return;
+        }
+        #[target_feature(enable = "avx2,fma")]
+        fn share(e: i16, w: i32) -> i16 {
+            let s: [i16; 16] = wide::bytemuck::cast(Share::new(w).of(_mm256_set1_epi16(e)));
+            s[0]
+        }
+        let one = super::super::super::ONE;
+        for w in [0, 1, 1024, 3072, 5120, 7168, 8192] {
+            for e in (-255 * one..=255 * one)
+                .step_by(3)
+                .chain([-255 * one, 255 * one, -1, 0, 1])
+            {
+                let want = (e * w + super::super::super::HALF_WEIGHT) >> super::super::super::WEIGHT_BITS;
+                // SAFETY: `here` found AVX2 and FMA.
+                assert_eq!(unsafe { share(e as i16, w) } as i32, want, "e {e} w {w}");
+            }
+        }
+    }
 }
