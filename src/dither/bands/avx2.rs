@@ -1,34 +1,45 @@
-//! `--distance oklab` sixteen rows at a time with AVX2 and FMA, found at
-//! run time: the same pens as [`super::OklabPens`] (the f64 rule's), the
-//! same integers as the ring loop.
+//! `--distance oklab` sixteen rows at a time with AVX2 and FMA, where the
+//! processor has them (checked at run time): the same pens as
+//! [`super::OklabPens`] (the f64 rule's), the same integers as the ring
+//! loop, in half the time.
 //!
-//! Why a second loop: choosing in OKLab puts about 130 cycles on the serial
-//! chain of error diffusion (a pixel waits for its left neighbour's error:
-//! linear light, LMS, two Newton steps of a cube root, the pens' `h`, the
-//! pick), and eight rows side by side leave the core idle through most of
-//! them. Sixteen rows side by side (16-bit lanes of a 256-bit register, the
-//! same skewed ring as [`super`] with sixteen lanes and two spare) halve the
-//! steps, and every f32 operation takes eight lanes. Linear light is read
-//! exactly (the f32 of the f64 table, by `vpgatherdd`), so the error bound
-//! is relative and small and f64 is rarely needed.
+//! Why a second loop: with SSE2 the OKLab choice is about 375 instructions
+//! of a step's 880, most of them f32 multiplies four lanes wide, and its
+//! serial chain (a pixel waits for its left neighbour's error: linear
+//! light, LMS, a cube root's two Newton steps, the pens' `h`, the pick) is
+//! long. Here the same skewed ring as [`super`] holds sixteen lanes (and
+//! two spare) in 256-bit registers, so there are half the steps; each f32
+//! operation takes eight lanes, FMA merges the multiply-adds, and:
+//! * linear light is read exactly (the f32 of the f64 table, by
+//!   `vpgatherdd`), so the error bound is relative and small and f64 is
+//!   rarely needed (it is 16-bit, and wide near black, on SSE2);
+//! * the next step's source pixels are gathered a step ahead, off the
+//!   chain;
+//! * the cube root's start takes one 16-bit high multiply where SSE2 goes
+//!   through f32 and back, and its last Newton step is folded into `x`;
+//! * a share is one `pmulhrsw` (SSSE3, which SSE2 lacks).
+//!
+//! Measured on the smiley (`examples/dither_speed`): 129 µs on the SSE2
+//! path; 80 µs for the first sixteen-lane loop; 74 with the pixels a step
+//! ahead; 67 with the last three.
 //!
 //! Why each lane's pen is the f64 rule's:
 //! * linear light is within `u` = 2^-24 of the f64 table, relatively;
 //! * LMS, by FMA from the first matrix in f32: every term is positive, so
 //!   the sum is within `ρ = 6u` of the exact one relatively;
-//! * the cube root, `x = a·r²` with `r` from [`inverse_cbrt8`] (within
-//!   [`super::INVERSE_CBRT`]), is within `ρ/3` for its input's error and
-//!   `2·INVERSE_CBRT` and three roundings for its own, relatively (`κ`);
+//! * the cube root [`cube_root8`] is within `ρ/3` for its input's error
+//!   and [`CUBE_ROOT8`] for its own, relatively (`κ`);
 //! * so a difference of two pens' `h` is within `Σ wᵢ·κ·xᵢ` (`wᵢ` as in
 //!   [`super::PenWeights`]) and the rounding of the `h` themselves of the
 //!   f64 distances' difference; a lane whose runner-up is farther than that
 //!   from the best is sure, and any other is decided by `nearest_oklab`, as
-//!   the ring loop decides.
+//!   the ring loop decides. Tests hold the cube root to its bound and every
+//!   pen pair's difference to its lane's bound.
 //!
-//! `unsafe` (allowed in this module only): calling the functions compiled
-//! for AVX2 and FMA, sound where those exist, which [`Oklab::new`] checks
-//! (so an `Oklab` is the proof); and the gathers' reads, every index of
-//! which is checked in bounds where it is made.
+//! `unsafe` (allowed in this module only, for the speed above): calling
+//! the functions compiled for AVX2 and FMA, sound where those exist, which
+//! [`Oklab::new`] checks (so an `Oklab` is the proof); and the gathers'
+//! reads, each index of which is in bounds by where it is made.
 #![allow(unsafe_code)]
 
 use super::{Bands, MAX, PERIOD, PenWeights, RING};
