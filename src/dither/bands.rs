@@ -590,10 +590,11 @@ fn inverse_cbrt4(a: f32x4) -> f32x4 {
     r
 }
 
-/// The pens' side of the OKLab choice: each pen's `h = |P|² − s·x`, with
-/// `s = 2·LABᵀ·P` times a scale (of the cube roots `x`), less pen 0's (so
-/// pen 0's is 0): for pens 1, 2, 3; and for each cube root the largest
-/// difference of two pens' `s`, with the f32 rounding of both.
+/// The pens' side of a choice whose distances differ linearly in some `x`
+/// (OKLab's cube roots of LMS, or linear light): each pen's `h = |P|² −
+/// s·x`, with `s = 2·mᵀ·P` times a scale, less pen 0's (so pen 0's is 0):
+/// for pens 1, 2, 3; and for each component of `x` the largest difference
+/// of two pens' `s`, with the f32 rounding of both.
 struct PenWeights {
     base: [f64; 3],
     slope: [[f64; 3]; 3],
@@ -601,10 +602,11 @@ struct PenWeights {
 }
 
 impl PenWeights {
-    fn of(pens: &[[f64; 3]; 4], scale: f64) -> PenWeights {
-        use super::colour::LAB;
-        let slope: [[f64; 3]; 4] = pens
-            .map(|p| std::array::from_fn(|i| 2.0 * (0..3).map(|r| LAB[r][i] * p[r]).sum::<f64>() * scale));
+    /// For pens `pens` in a space whose points are `m·x` (OKLab: `LAB` of
+    /// the cube roots; linear light: the identity).
+    fn of(pens: &[[f64; 3]; 4], m: &[[f64; 3]; 3], scale: f64) -> PenWeights {
+        let slope: [[f64; 3]; 4] =
+            pens.map(|p| std::array::from_fn(|i| 2.0 * (0..3).map(|r| m[r][i] * p[r]).sum::<f64>() * scale));
         let base = pens.map(|p| p.iter().map(|c| c * c).sum::<f64>());
         let weight = std::array::from_fn(|i| {
             let mut w = 0f64;
@@ -658,7 +660,7 @@ impl OklabPens {
             })
             .fold(0f64, f64::max)
             + a_max * 2f64.powi(-24);
-        let pen = PenWeights::of(&pens_exact, 2f64.powf(-29.0 / 3.0));
+        let pen = PenWeights::of(&pens_exact, &super::colour::LAB, 2f64.powf(-29.0 / 3.0));
         // The largest cube root, scaled, with its own error.
         let x_max = a_max.cbrt() * (1.0 + 1e-4);
         // The cube root's own error, `x = a·r²`: twice r's, and the
@@ -892,10 +894,22 @@ impl<const N: usize> Bands<N> {
     pub(super) fn dither_oklab(&self, src: &image::RgbImage, pens: &[Rgb; 4]) -> Texture {
         let exact = super::linear_table();
         #[cfg(target_arch = "x86_64")]
-        if let Some(t) = avx2::Oklab::new(pens, exact).and_then(|c| avx2::dither(self, src, &c)) {
+        if let Some(t) = avx2::Sixteen::oklab(pens, exact).and_then(|c| avx2::dither(self, src, &c)) {
             return t;
         }
         self.dither(src, &OklabPens::new(pens, exact))
+    }
+
+    /// Dithers `src` (80x160) by the nearest pen in linear light: sixteen
+    /// rows at a time where the processor has AVX2 and FMA ([`avx2`]),
+    /// eight elsewhere ([`LinearPens`]); the same pens either way.
+    pub(super) fn dither_linear(&self, src: &image::RgbImage, pens: &[Rgb; 4]) -> Texture {
+        let exact = super::linear_table();
+        #[cfg(target_arch = "x86_64")]
+        if let Some(t) = avx2::Sixteen::linear(pens, exact).and_then(|c| avx2::dither(self, src, &c)) {
+            return t;
+        }
+        self.dither(src, &LinearPens::new(pens, exact))
     }
 
     /// Dithers `src` (80x160), each pen chosen by `chooser`.

@@ -465,10 +465,12 @@ enum Banded {
     Linear,
     /// The nearest in OKLab through [`linear_table`].
     Oklab,
-    /// [`Banded::Oklab`] eight rows at a time on any processor, for tests
-    /// on those where sixteen would run.
+    /// [`Banded::Oklab`] and [`Banded::Linear`] eight rows at a time on
+    /// any processor, for tests on those where sixteen would run.
     #[cfg(test)]
     OklabEight,
+    #[cfg(test)]
+    LinearEight,
 }
 
 /// The textbook algorithms: ordered and nearest pixel by pixel, error
@@ -495,7 +497,9 @@ fn textbook(
                     let taps: [_; $n] = taps.try_into().expect("n taps");
                     match bands.and_then(|c| Some((bands::Bands::new(next_w, &taps)?, c))) {
                         Some((b, Banded::Srgb)) => b.dither(src, &bands::Pens::new(pens)),
-                        Some((b, Banded::Linear)) => {
+                        Some((b, Banded::Linear)) => b.dither_linear(src, pens),
+                        #[cfg(test)]
+                        Some((b, Banded::LinearEight)) => {
                             b.dither(src, &bands::LinearPens::new(pens, linear_table()))
                         }
                         Some((b, Banded::Oklab)) => b.dither_oklab(src, pens),
@@ -871,9 +875,10 @@ mod tests {
     }
 
     #[test]
-    fn oklab_eight_rows_at_a_time_gives_the_plain_loops_bytes_on_any_processor() {
-        // `dither` takes sixteen rows at a time where AVX2 and FMA are
-        // found; the eight-row SSE2 path is held to the plain loop here.
+    fn eight_rows_at_a_time_give_the_plain_loops_bytes_on_any_processor() {
+        // `dither` takes `oklab` and `linear` sixteen rows at a time where
+        // AVX2 and FMA are found; the eight-row SSE2 paths are held to the
+        // plain loop here.
         let mut seed = 0x9e37_79b9_u32;
         let mut noise = move || {
             seed ^= seed << 13;
@@ -897,21 +902,27 @@ mod tests {
             [[0, 0, 0], [255, 255, 255], [255, 0, 0], [0, 0, 255]],
             [[10, 10, 10], [20, 20, 20], [30, 30, 30], [40, 40, 40]],
         ];
-        for method in [
+        let methods = [
             Method::FloydSteinberg,
             Method::SierraLite,
             Method::Stucki,
             Method::Atkinson,
+        ];
+        for (distance, banded) in [
+            (Distance::Oklab, Banded::OklabEight),
+            (Distance::Linear, Banded::LinearEight),
         ] {
-            let t = Textbook {
-                method,
-                distance: Distance::Oklab,
-                ..Textbook::default()
-            };
-            for img in [&noisy, &edges, &smiley] {
-                for pens in &pens {
-                    let eight = textbook(img, &t, pens, Some(Banded::OklabEight), |_| unreachable!("bands"));
-                    assert!(plain(img, &t, pens) == eight, "{method} {pens:?}");
+            for method in methods {
+                let t = Textbook {
+                    method,
+                    distance,
+                    ..Textbook::default()
+                };
+                for img in [&noisy, &edges, &smiley] {
+                    for pens in &pens {
+                        let eight = textbook(img, &t, pens, Some(banded), |_| unreachable!("bands"));
+                        assert!(plain(img, &t, pens) == eight, "{method} {distance} {pens:?}");
+                    }
                 }
             }
         }

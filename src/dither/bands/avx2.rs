@@ -1,7 +1,7 @@
-//! `--distance oklab` sixteen rows at a time with AVX2 and FMA, where the
-//! processor has them (checked at run time): the same pens as
-//! [`super::OklabPens`] (the f64 rule's), the same integers as the ring
-//! loop, in half the time.
+//! `--distance oklab` and `linear` sixteen rows at a time with AVX2 and
+//! FMA, where the processor has them (checked at run time): the same pens
+//! as [`super::OklabPens`] and [`super::LinearPens`] (the f64 rule's), the
+//! same integers as the ring loop, in half the time for `oklab`.
 //!
 //! Why a second loop: with SSE2 the OKLab choice is about 375 instructions
 //! of a step's 880, most of them f32 multiplies four lanes wide, and its
@@ -36,9 +36,13 @@
 //!   the ring loop decides. Tests hold the cube root to its bound and every
 //!   pen pair's difference to its lane's bound.
 //!
+//! Linear light is the same with `x` the linear light itself (the
+//! distances differ linearly in it too), within `u`: no matrix, no cube
+//! root, and a bound of f32 rounding alone.
+//!
 //! `unsafe` (allowed in this module only, for the speed above): calling
 //! the functions compiled for AVX2 and FMA, sound where those exist, which
-//! [`Oklab::new`] checks (so an `Oklab` is the proof); and the gathers'
+//! [`Sixteen::new`] checks (so a `Sixteen` is the proof); and the gathers'
 //! reads, each index of which is in bounds by where it is made.
 #![allow(unsafe_code)]
 
@@ -180,18 +184,23 @@ fn masks(bits: u32) -> [__m256i; 3] {
     out
 }
 
-/// The nearest pen in OKLab for sixteen lanes, by AVX2 and FMA.
-pub(in crate::dither) struct Oklab {
+/// The nearest pen for sixteen lanes by AVX2 and FMA, in OKLab or in linear
+/// light: either way the distances differ linearly in some `x` (OKLab's
+/// cube roots of LMS; linear light itself).
+pub(in crate::dither) struct Sixteen {
+    /// Whether `x` is OKLab's cube roots (or linear light).
+    oklab: bool,
     /// Linear light of every working value, in f32 and in f64.
     linear: &'static [f32],
     exact: &'static [f64],
+    /// The pens in the distance's space, in f64.
     pens_exact: [[f64; 3]; 4],
-    /// The first matrix in f32.
+    /// OKLab's first matrix in f32.
     lms: [[f32; 3]; 3],
-    /// Pens 1, 2, 3's `h` less pen 0's: constant and cube-root weights.
+    /// Pens 1, 2, 3's `h` less pen 0's: constant and `x` weights.
     base: [f32; 3],
     slope: [[f32; 3]; 3],
-    /// The error bound: each cube root's weight (`wᵢ·κ`) and the rest.
+    /// The error bound: each component's weight (`wᵢ·κ`) and the rest.
     weight: [f32; 3],
     fixed: f32,
     /// Each pen's colour (1/64 units) as 32-bit lanes: red-green pairs;
@@ -200,9 +209,40 @@ pub(in crate::dither) struct Oklab {
     colour_b: [[i32; 4]; 2],
 }
 
-impl Oklab {
-    /// The chooser, where this processor has AVX2 and FMA.
-    pub(in crate::dither) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> Option<Oklab> {
+impl Sixteen {
+    /// The OKLab chooser, where this processor has AVX2 and FMA.
+    pub(in crate::dither) fn oklab(pens: &[Rgb; 4], exact: &'static [f64]) -> Option<Sixteen> {
+        let space = pens.map(|p| super::super::colour::srgb_to_oklab(p.map(f64::from)));
+        // LMS's relative error, and the cube root's (the input's third and
+        // its own), with 1% to spare; the largest cube root, of LMS's
+        // largest row sum.
+        let kappa = (6.0 * U / 3.0 + CUBE_ROOT8) * 1.01;
+        let lms = super::super::colour::LMS;
+        let x_max = lms
+            .iter()
+            .map(|r| r.iter().sum::<f64>())
+            .fold(0f64, f64::max)
+            .cbrt();
+        Sixteen::new(true, pens, space, &super::super::colour::LAB, kappa, x_max, exact)
+    }
+
+    /// The linear-light chooser, where this processor has AVX2 and FMA.
+    pub(in crate::dither) fn linear(pens: &[Rgb; 4], exact: &'static [f64]) -> Option<Sixteen> {
+        let space = pens.map(|p| p.map(|c| exact[c as usize * super::super::ONE as usize]));
+        let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        // Linear light's own rounding to f32, with 1% to spare; at most 1.
+        Sixteen::new(false, pens, space, &identity, U * 1.01, 1.0, exact)
+    }
+
+    fn new(
+        oklab: bool,
+        pens: &[Rgb; 4],
+        space: [[f64; 3]; 4],
+        m: &[[f64; 3]; 3],
+        kappa: f64,
+        x_max: f64,
+        exact: &'static [f64],
+    ) -> Option<Sixteen> {
         if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
             return None;
         }
@@ -213,32 +253,19 @@ impl Oklab {
             linear.len() > MAX as usize,
             "a table entry for every working value"
         );
-        let pens_exact = pens.map(|p| super::super::colour::srgb_to_oklab(p.map(f64::from)));
-        let pen = PenWeights::of(&pens_exact, 1.0);
-        let u = 2f64.powi(-24);
-        // LMS's relative error, and the cube root's (the input's third and
-        // its own), with 1% to spare.
-        let kappa = (6.0 * u / 3.0 + CUBE_ROOT8) * 1.01;
-        // The largest cube root: of LMS's largest row sum, with its error.
-        let lms = super::super::colour::LMS;
-        let x_max = lms
-            .iter()
-            .map(|r| r.iter().sum::<f64>())
-            .fold(0f64, f64::max)
-            .cbrt()
-            * (1.0 + 1e-4);
-        let one = super::ONE;
-        let p = |k: usize, c: usize| pens[k][c] as i32 * one;
-        Some(Oklab {
+        let pen = PenWeights::of(&space, m, 1.0);
+        let p = |k: usize, c: usize| pens[k][c] as i32 * super::super::ONE;
+        Some(Sixteen {
+            oklab,
             linear,
             exact,
-            pens_exact,
-            lms: lms.map(|r| r.map(|c| c as f32)),
+            pens_exact: space,
+            lms: super::super::colour::LMS.map(|r| r.map(|c| c as f32)),
             base: pen.base.map(|b| b as f32),
             slope: pen.slope.map(|s| s.map(|c| c as f32)),
             // Rounded up for the f32 rounding of the weights and the sums.
-            weight: pen.weight.map(|w| (w * kappa * (1.0 + 8.0 * u)) as f32),
-            fixed: (pen.rounding(x_max) * (1.0 + 8.0 * u)) as f32,
+            weight: pen.weight.map(|w| (w * kappa * (1.0 + 8.0 * U)) as f32),
+            fixed: (pen.rounding(x_max * (1.0 + 1e-4)) * (1.0 + 8.0 * U)) as f32,
             colour_rg: std::array::from_fn(|k| p(k, 0) | p(k, 1) << 16),
             colour_b: [
                 std::array::from_fn(|k| p(k, 2)),
@@ -247,6 +274,9 @@ impl Oklab {
         })
     }
 }
+
+/// f32's rounding, relatively.
+const U: f64 = 1.0 / (1u32 << 24) as f64;
 
 /// How far [`cube_root8`] may be from the exact cube root, relatively: its
 /// start is within 3.8% of `a^(−1/3)`, two Newton steps take that to about
@@ -315,13 +345,13 @@ impl Won {
     }
 }
 
-impl Oklab {
+impl Sixteen {
     /// Eight lanes' `h` for each pen (pen 0's is 0) and how far the
     /// difference of two of them may be from the f64 distances' difference,
     /// for working values (32-bit red, green, blue, each 0..=MAX).
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn scores(&self, at: [__m256i; 3]) -> ([__m256; 4], __m256) {
+    fn scores<const OKLAB: bool>(&self, at: [__m256i; 3]) -> ([__m256; 4], __m256) {
         let mut lin = [_mm256_setzero_ps(); 3];
         for (l, i) in lin.iter_mut().zip(at) {
             // SAFETY: every index is a clamped working value (0..=MAX), and
@@ -329,14 +359,16 @@ impl Oklab {
             *l = unsafe { _mm256_i32gather_ps::<4>(self.linear.as_ptr(), i) };
         }
         let f = _mm256_set1_ps;
-        let mut x = [_mm256_setzero_ps(); 3];
-        for (x, m) in x.iter_mut().zip(&self.lms) {
-            let a = _mm256_fmadd_ps(
-                f(m[0]),
-                lin[0],
-                _mm256_fmadd_ps(f(m[1]), lin[1], _mm256_mul_ps(f(m[2]), lin[2])),
-            );
-            *x = cube_root8(a);
+        let mut x = lin;
+        if OKLAB {
+            for (x, m) in x.iter_mut().zip(&self.lms) {
+                let a = _mm256_fmadd_ps(
+                    f(m[0]),
+                    lin[0],
+                    _mm256_fmadd_ps(f(m[1]), lin[1], _mm256_mul_ps(f(m[2]), lin[2])),
+                );
+                *x = cube_root8(a);
+            }
         }
         let w = &self.weight;
         let bound = _mm256_fmadd_ps(
@@ -359,8 +391,8 @@ impl Oklab {
     /// pen.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn choose(&self, at: [__m256i; 3]) -> Won {
-        let (h, bound) = self.scores(at);
+    fn choose<const OKLAB: bool>(&self, at: [__m256i; 3]) -> Won {
+        let (h, bound) = self.scores::<OKLAB>(at);
         // A pair's winner's `h` is its smaller one (no NaN: every `h` is
         // finite).
         let (lo01, hi01) = (_mm256_min_ps(h[0], h[1]), _mm256_max_ps(h[0], h[1]));
@@ -381,14 +413,14 @@ impl Oklab {
     /// red-green pairs, odd lanes', blue).
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn nearest(&self, v: &[__m256i; 3]) -> ([__m256i; 2], [__m256i; 3]) {
+    fn nearest<const OKLAB: bool>(&self, v: &[__m256i; 3]) -> ([__m256i; 2], [__m256i; 3]) {
         let low = _mm256_set1_epi32(0xffff);
-        let even = self.choose([
+        let even = self.choose::<OKLAB>([
             _mm256_and_si256(v[0], low),
             _mm256_srli_epi32::<16>(v[0]),
             _mm256_and_si256(v[2], low),
         ]);
-        let odd = self.choose([
+        let odd = self.choose::<OKLAB>([
             _mm256_and_si256(v[1], low),
             _mm256_srli_epi32::<16>(v[1]),
             _mm256_srli_epi32::<16>(v[2]),
@@ -428,8 +460,13 @@ impl Oklab {
                 if s[i] == 0 {
                     // Lane 2i + half: its pair in its register, its blue.
                     let rgb = [v[half][2 * i], v[half][2 * i + 1], v[2][2 * i + half]];
+                    // As the ring loop decides.
                     let linear = rgb.map(|c| self.exact[c as usize]);
-                    p[i] = super::super::colour::nearest_oklab(linear, &self.pens_exact) as i32;
+                    p[i] = if self.oklab {
+                        super::super::colour::nearest_oklab(linear, &self.pens_exact)
+                    } else {
+                        super::super::colour::nearest(linear, &self.pens_exact)
+                    } as i32;
                 }
                 let k = p[i] as usize;
                 colour[half][i] = self.colour_rg[k];
@@ -471,7 +508,7 @@ fn pixels(raw: &[u8], at: &[i32; LANES]) -> [__m256i; 3] {
 pub(in crate::dither) fn dither<const N: usize>(
     bands: &Bands<N>,
     src: &image::RgbImage,
-    chooser: &Oklab,
+    chooser: &Sixteen,
 ) -> Option<Texture> {
     // Lane 0 waits for lane 15's shares a block before, and the ring holds
     // every cell a step writes.
@@ -480,12 +517,22 @@ pub(in crate::dither) fn dither<const N: usize>(
     if PERIOD <= lag * LANES || (PERIOD - LANES * lag) + ahead >= RING {
         return None;
     }
-    // SAFETY: an `Oklab` exists only where `new` found AVX2 and FMA.
-    Some(unsafe { run(bands, src, chooser) })
+    // SAFETY: a `Sixteen` exists only where `new` found AVX2 and FMA.
+    Some(unsafe {
+        if chooser.oklab {
+            run::<N, true>(bands, src, chooser)
+        } else {
+            run::<N, false>(bands, src, chooser)
+        }
+    })
 }
 
 #[target_feature(enable = "avx2,fma")]
-fn run<const N: usize>(bands: &Bands<N>, src: &image::RgbImage, chooser: &Oklab) -> Texture {
+fn run<const N: usize, const OKLAB: bool>(
+    bands: &Bands<N>,
+    src: &image::RgbImage,
+    chooser: &Sixteen,
+) -> Texture {
     let lag = bands.lag;
     let steps = steps(lag);
     let fold = PERIOD - LANES * lag;
@@ -533,7 +580,7 @@ fn run<const N: usize>(bands: &Bands<N>, src: &image::RgbImage, chooser: &Oklab)
         // behind this step's chain.
         source = pixels(&raw, &at[(s + 1).min(steps - 1)]);
         let mask = masks(bits[s]);
-        let (pens, sel) = chooser.nearest(&v);
+        let (pens, sel) = chooser.nearest::<OKLAB>(&v);
         chosen[s] = [wide::bytemuck::cast(pens[0]), wide::bytemuck::cast(pens[1])];
         // The error; lanes without a pixel have an error of 0, whose every
         // share is 0.
@@ -614,9 +661,9 @@ mod tests {
         if !here() {
             return;
         }
-        // As the SSE2 chooser's test: a difference of two f32 `h` is within
-        // the lane's bound of the f64 distances' difference, for random
-        // working values and the greys, for two pen sets.
+        // As the SSE2 choosers' tests: a difference of two f32 `h` is
+        // within the lane's bound of the f64 distances' difference, for
+        // random working values and the greys, two pen sets, both spaces.
         let exact = crate::dither::linear_table();
         let mut seed = 0x2545_f491_4f6c_dd1d_u64;
         let mut next = move || {
@@ -627,41 +674,57 @@ mod tests {
         };
         let greys = [[0, 0, 0], [10, 10, 10], [20, 20, 20], [30, 30, 30]];
         #[target_feature(enable = "avx2,fma")]
-        fn scores(o: &Oklab, c: &[[i32; 3]; 8]) -> ([[f32; 8]; 4], [f32; 8]) {
+        fn scores(o: &Sixteen, c: &[[i32; 3]; 8]) -> ([[f32; 8]; 4], [f32; 8]) {
             let at = [0, 1, 2].map(|k| wide::bytemuck::cast::<[i32; 8], __m256i>(c.map(|c| c[k])));
-            let (h, bound) = o.scores(at);
+            let (h, bound) = if o.oklab {
+                o.scores::<true>(at)
+            } else {
+                o.scores::<false>(at)
+            };
             (h.map(wide::bytemuck::cast), wide::bytemuck::cast(bound))
         }
-        for pens in [crate::dither::Settings::default().pens, greys] {
-            let o = Oklab::new(&pens, exact).expect("AVX2 and FMA");
-            let mut worst = 0f64;
-            for round in 0..40_000 {
-                let c: [[i32; 3]; 8] = std::array::from_fn(|j| {
-                    let i = (round * 8 + j) as i32;
-                    if i <= MAX as i32 {
-                        [i; 3]
-                    } else {
-                        [next(), next(), next()]
-                    }
-                });
-                // SAFETY: `here` found AVX2 and FMA.
-                let (h, bound) = unsafe { scores(&o, &c) };
-                for (j, c) in c.iter().enumerate() {
-                    let lab = crate::dither::colour::linear_to_oklab(c.map(|x| exact[x as usize]));
-                    let d = o
-                        .pens_exact
-                        .map(|p| (0..3).map(|k| (lab[k] - p[k]).powi(2)).sum::<f64>());
-                    let b = bound[j] as f64;
-                    for p in 0..4 {
-                        for q in 0..4 {
-                            let err = ((h[p][j] - h[q][j]) as f64 - (d[p] - d[q])).abs();
-                            assert!(err <= b, "{c:?}: pens {p}, {q}: {err:e} > {b:e}");
-                            worst = worst.max(err / b);
+        for oklab in [true, false] {
+            for pens in [crate::dither::Settings::default().pens, greys] {
+                let o = if oklab {
+                    Sixteen::oklab(&pens, exact)
+                } else {
+                    Sixteen::linear(&pens, exact)
+                };
+                let o = o.expect("AVX2 and FMA");
+                let mut worst = 0f64;
+                for round in 0..40_000 {
+                    let c: [[i32; 3]; 8] = std::array::from_fn(|j| {
+                        let i = (round * 8 + j) as i32;
+                        if i <= MAX as i32 {
+                            [i; 3]
+                        } else {
+                            [next(), next(), next()]
+                        }
+                    });
+                    // SAFETY: `here` found AVX2 and FMA.
+                    let (h, bound) = unsafe { scores(&o, &c) };
+                    for (j, c) in c.iter().enumerate() {
+                        let linear = c.map(|x| exact[x as usize]);
+                        let at = if oklab {
+                            crate::dither::colour::linear_to_oklab(linear)
+                        } else {
+                            linear
+                        };
+                        let d = o
+                            .pens_exact
+                            .map(|p| (0..3).map(|k| (at[k] - p[k]).powi(2)).sum::<f64>());
+                        let b = bound[j] as f64;
+                        for p in 0..4 {
+                            for q in 0..4 {
+                                let err = ((h[p][j] - h[q][j]) as f64 - (d[p] - d[q])).abs();
+                                assert!(err <= b, "oklab {oklab} {c:?}: pens {p}, {q}: {err:e} > {b:e}");
+                                worst = worst.max(err / b);
+                            }
                         }
                     }
                 }
+                assert!(worst > 0.1, "oklab {oklab}: worst error {worst} of the bound");
             }
-            assert!(worst > 0.1, "worst error {worst} of the bound");
         }
     }
 
