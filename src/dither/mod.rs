@@ -14,9 +14,9 @@
 //!   integers eight rows at a time in SIMD lanes (raster order, every
 //!   distance: `linear` in fixed point, `oklab` in fixed point and f32,
 //!   with stated error bounds, and f64 wherever a choice is within them;
-//!   `oklab` sixteen rows at a time where AVX2 and FMA are found,
-//!   `bands::avx2`), and nearest and ordered dithering eight pixels at a
-//!   time: the same bytes, 1.9 to 13 times faster.
+//!   `oklab` and `linear` sixteen rows at a time where AVX2 and FMA are
+//!   found, `bands::avx2`), and nearest and ordered dithering eight pixels
+//!   at a time: the same bytes, 1.9 to 13 times faster.
 //! * **[`Mode::Seed`]** (`diffuse_seed`, `--compat seed`) — `dither_test.m` bit for bit: the working image is
 //!   8-bit, every diffused share is `round(old + c*err)` saturated to 0..255
 //!   (Octave's `uint8 + double`), the kernels exactly as printed (see
