@@ -966,16 +966,23 @@ impl<const N: usize> Bands<N> {
                 }
             }
         }
-        let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
-        for (y, row) in out.chunks_exact_mut(TEXTURE_W).enumerate() {
-            let (q, j) = (y / LANES, y % LANES);
-            let from = &chosen[q * PERIOD + lag * j..][..TEXTURE_W];
-            for (o, c) in row.iter_mut().zip(from) {
-                *o = c[j % 2].as_array()[j / 2] as u8;
-            }
-        }
-        Texture::from_pens(out)
+        unskew(LANES, lag, |s, j| chosen[s][j % 2].as_array()[j / 2] as u8)
     }
+}
+
+/// The texture from the pens each step chose, `pen(step, lane)`, for
+/// `lanes` rows side by side at a lag: row `j + lanes·q`, column `x` is
+/// lane `j`'s at step `q·PERIOD + lag·j + x`.
+fn unskew(lanes: usize, lag: usize, pen: impl Fn(usize, usize) -> u8) -> Texture {
+    let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
+    for (y, row) in out.chunks_exact_mut(TEXTURE_W).enumerate() {
+        let (q, j) = (y / lanes, y % lanes);
+        let first = q * PERIOD + lag * j;
+        for (x, o) in row.iter_mut().enumerate() {
+            *o = pen(first + x, j);
+        }
+    }
+    Texture::from_pens(out)
 }
 
 #[cfg(test)]
@@ -1070,12 +1077,17 @@ mod tests {
         assert_eq!((zero * r * r).as_array()[0], 0.0, "a = 0 gives x = 0");
     }
 
-    #[test]
-    fn every_oklab_comparison_is_within_its_lanes_bound() {
-        // The claim the fast path rests on: for any working values, a
-        // difference of two f32 `h` is within the lane's bound of the f64
-        // distances' difference. Random values, and the greys (black's
-        // steep cube root among them), for two pen sets.
+    /// The claim the fast OKLab and linear paths rest on: for any working
+    /// values, a difference of two f32 `h` is within the lane's bound of
+    /// the f64 distances' difference (pens `pens` in the space `to_space`
+    /// takes linear light to). `scores` gives eight lanes' `h` and bounds
+    /// for their values; they are random, and first every grey (black's
+    /// steep cube root among them).
+    pub(super) fn assert_within_bounds(
+        pens: &[[f64; 3]; 4],
+        to_space: impl Fn([f64; 3]) -> [f64; 3],
+        mut scores: impl FnMut(&[[i16; 3]; 8]) -> ([[f32; 8]; 4], [f32; 8]),
+    ) {
         let exact = crate::dither::linear_table();
         let mut seed = 0x2545_f491_4f6c_dd1d_u64;
         let mut next = move || {
@@ -1084,47 +1096,64 @@ mod tests {
             seed ^= seed << 17;
             (seed % exact.len() as u64) as i16
         };
-        let greys = [[0, 0, 0], [10, 10, 10], [20, 20, 20], [30, 30, 30]];
-        for pens in [crate::dither::Settings::default().pens, greys] {
-            let o = OklabPens::new(&pens, exact);
-            let mut worst = 0f64;
-            for round in 0..40_000 {
-                let c: [[i16; 3]; LANES] = std::array::from_fn(|j| {
-                    let i = round * LANES + j;
-                    if i < exact.len() {
-                        [i as i16; 3]
-                    } else {
-                        [next(), next(), next()]
-                    }
-                });
-                // The registers' layout: red-green pairs of the even lanes,
-                // of the odd lanes, then blue.
-                let pair = |half: usize| i16x8::new(std::array::from_fn(|s| c[2 * (s / 2) + half][s % 2]));
-                let v = [pair(0), pair(1), i16x8::new(c.map(|c| c[2]))];
-                let lin = v.map(linear_fixed);
-                for half in 0..2 {
-                    let (h, bound) = o.scores(&lin, half);
-                    for i in 0..LANES / 2 {
-                        let lab = crate::dither::colour::linear_to_oklab(
-                            c[2 * i + half].map(|x| exact[x as usize]),
-                        );
-                        let d = o
-                            .pens_exact
-                            .map(|p| (0..3).map(|k| (lab[k] - p[k]).powi(2)).sum::<f64>());
-                        let b = bound.as_array()[i] as f64;
-                        for p in 0..4 {
-                            for q in 0..4 {
-                                let fast = (h[p].as_array()[i] - h[q].as_array()[i]) as f64;
-                                let err = (fast - (d[p] - d[q])).abs();
-                                assert!(err <= b, "{:?}: pens {p}, {q}: {err:e} > {b:e}", c[2 * i + half]);
-                                worst = worst.max(err / b);
-                            }
-                        }
+        let mut worst = 0f64;
+        for round in 0..40_000 {
+            let c: [[i16; 3]; 8] = std::array::from_fn(|j| {
+                let i = round * 8 + j;
+                if i < exact.len() {
+                    [i as i16; 3]
+                } else {
+                    [next(), next(), next()]
+                }
+            });
+            let (h, bound) = scores(&c);
+            for (j, c) in c.iter().enumerate() {
+                let at = to_space(c.map(|x| exact[x as usize]));
+                let d = pens.map(|p| (0..3).map(|k| (at[k] - p[k]).powi(2)).sum::<f64>());
+                let b = bound[j] as f64;
+                for p in 0..4 {
+                    for q in 0..4 {
+                        let err = ((h[p][j] - h[q][j]) as f64 - (d[p] - d[q])).abs();
+                        assert!(err <= b, "{c:?}: pens {p}, {q}: {err:e} > {b:e}");
+                        worst = worst.max(err / b);
                     }
                 }
             }
-            // The bound is not idle: some error comes within a tenth of it.
-            assert!(worst > 0.1, "worst error {worst} of the bound");
+        }
+        // The bound is not idle: some error comes within a tenth of it.
+        assert!(worst > 0.1, "worst error {worst} of the bound");
+    }
+
+    /// Two pen sets for the bound tests: the default and four near greys.
+    pub(super) const BOUND_PENS: [[Rgb; 4]; 2] = [
+        [[0, 0, 0], [129, 51, 56], [46, 44, 155], [178, 178, 178]],
+        [[0, 0, 0], [10, 10, 10], [20, 20, 20], [30, 30, 30]],
+    ];
+
+    #[test]
+    fn every_oklab_comparison_is_within_its_lanes_bound() {
+        let exact = crate::dither::linear_table();
+        assert_eq!(BOUND_PENS[0], crate::dither::Settings::default().pens);
+        for pens in BOUND_PENS {
+            let o = OklabPens::new(&pens, exact);
+            assert_within_bounds(&o.pens_exact, crate::dither::colour::linear_to_oklab, |c| {
+                // The registers' layout: red-green pairs of the even lanes,
+                // of the odd lanes, then blue; lane 2i + half is lane i of
+                // a half's scores.
+                let pair = |half: usize| i16x8::new(std::array::from_fn(|s| c[2 * (s / 2) + half][s % 2]));
+                let lin = [pair(0), pair(1), i16x8::new(c.map(|c| c[2]))].map(linear_fixed);
+                let (mut h, mut bound) = ([[0f32; 8]; 4], [0f32; 8]);
+                for half in 0..2 {
+                    let (hh, b) = o.scores(&lin, half);
+                    for i in 0..LANES / 2 {
+                        for k in 0..4 {
+                            h[k][2 * i + half] = hh[k].as_array()[i];
+                        }
+                        bound[2 * i + half] = b.as_array()[i];
+                    }
+                }
+                (h, bound)
+            });
         }
     }
 

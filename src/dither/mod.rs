@@ -874,12 +874,12 @@ mod tests {
         )
     }
 
-    #[test]
-    fn eight_rows_at_a_time_give_the_plain_loops_bytes_on_any_processor() {
-        // `dither` takes `oklab` and `linear` sixteen rows at a time where
-        // AVX2 and FMA are found; the eight-row SSE2 paths are held to the
-        // plain loop here.
-        let mut seed = 0x9e37_79b9_u32;
+    /// Noise and hard edges between black and white, which drive the
+    /// working values to both ends of the bands' 16-bit range, and three
+    /// pen sets: the default, the extremes, and four greys 10 apart (near
+    /// ties, which the bands decide again in f64).
+    fn extremes() -> (RgbImage, RgbImage, [[Rgb; 4]; 3]) {
+        let mut seed = 0x2545_f491_u32;
         let mut noise = move || {
             seed ^= seed << 13;
             seed ^= seed >> 17;
@@ -891,17 +891,26 @@ mod tests {
             image::Rgb([n as u8, (n >> 8) as u8, (n >> 16) as u8])
         });
         let edges = RgbImage::from_fn(80, 160, |x, y| image::Rgb([255 * ((x / 3 + y / 2) % 2) as u8; 3]));
+        let pens = [
+            Settings::default().pens,
+            [[0, 0, 0], [255, 255, 255], [255, 0, 0], [0, 0, 255]],
+            [[10, 10, 10], [20, 20, 20], [30, 30, 30], [40, 40, 40]],
+        ];
+        (noisy, edges, pens)
+    }
+
+    #[test]
+    fn eight_rows_at_a_time_give_the_plain_loops_bytes_on_any_processor() {
+        // `dither` takes `oklab` and `linear` sixteen rows at a time where
+        // AVX2 and FMA are found; the eight-row SSE2 paths are held to the
+        // plain loop here.
+        let (noisy, edges, pens) = extremes();
         let smiley = crate::io::read_picture(
             &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/smiley.png"),
             source::Fit::Stretch,
             source::Alpha::Over([0; 3]),
         )
         .unwrap();
-        let pens = [
-            Settings::default().pens,
-            [[0, 0, 0], [255, 255, 255], [255, 0, 0], [0, 0, 255]],
-            [[10, 10, 10], [20, 20, 20], [30, 30, 30], [40, 40, 40]],
-        ];
         let methods = [
             Method::FloydSteinberg,
             Method::SierraLite,
@@ -930,26 +939,8 @@ mod tests {
 
     #[test]
     fn eight_at_a_time_gives_the_plain_loops_bytes_on_extreme_pictures_and_pens() {
-        // Noise and hard edges between black and white drive the working
-        // values to both ends of the bands' 16-bit range.
-        let mut seed = 0x2545_f491_u32;
-        let mut noise = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 17;
-            seed ^= seed << 5;
-            seed
-        };
-        let noisy = RgbImage::from_fn(80, 160, |_, _| {
-            let n = noise();
-            image::Rgb([n as u8, (n >> 8) as u8, (n >> 16) as u8])
-        });
-        let edges = RgbImage::from_fn(80, 160, |x, y| image::Rgb([255 * ((x / 3 + y / 2) % 2) as u8; 3]));
+        let (noisy, edges, pens) = extremes();
         let white = RgbImage::from_pixel(80, 160, image::Rgb([255; 3]));
-        let pens = [
-            Settings::default().pens,
-            [[0, 0, 0], [255, 255, 255], [255, 0, 0], [0, 0, 255]],
-            [[10, 10, 10], [20, 20, 20], [30, 30, 30], [40, 40, 40]],
-        ];
         // Linear light and OKLab too: close pens make near ties, which the
         // bands decide again in f64.
         let configs = Method::ALL.map(|m| (m, Distance::Srgb)).into_iter().chain([

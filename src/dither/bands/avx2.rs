@@ -598,15 +598,7 @@ fn run<const N: usize, const OKLAB: bool>(
             }
         }
     }
-    let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
-    for (y, row) in out.chunks_exact_mut(TEXTURE_W).enumerate() {
-        let (q, j) = (y / LANES, y % LANES);
-        let from = &chosen[q * PERIOD + lag * j..][..TEXTURE_W];
-        for (o, c) in row.iter_mut().zip(from) {
-            *o = c[j % 2][j / 2] as u8;
-        }
-    }
-    Texture::from_pens(out)
+    super::unskew(LANES, lag, |s, j| chosen[s][j % 2][j / 2] as u8)
 }
 
 #[cfg(test)]
@@ -661,21 +653,9 @@ mod tests {
         if !here() {
             return;
         }
-        // As the SSE2 choosers' tests: a difference of two f32 `h` is
-        // within the lane's bound of the f64 distances' difference, for
-        // random working values and the greys, two pen sets, both spaces.
-        let exact = crate::dither::linear_table();
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % exact.len() as u64) as i32
-        };
-        let greys = [[0, 0, 0], [10, 10, 10], [20, 20, 20], [30, 30, 30]];
         #[target_feature(enable = "avx2,fma")]
-        fn scores(o: &Sixteen, c: &[[i32; 3]; 8]) -> ([[f32; 8]; 4], [f32; 8]) {
-            let at = [0, 1, 2].map(|k| wide::bytemuck::cast::<[i32; 8], __m256i>(c.map(|c| c[k])));
+        fn scores(o: &Sixteen, c: &[[i16; 3]; 8]) -> ([[f32; 8]; 4], [f32; 8]) {
+            let at = [0, 1, 2].map(|k| wide::bytemuck::cast::<[i32; 8], __m256i>(c.map(|c| c[k] as i32)));
             let (h, bound) = if o.oklab {
                 o.scores::<true>(at)
             } else {
@@ -683,47 +663,19 @@ mod tests {
             };
             (h.map(wide::bytemuck::cast), wide::bytemuck::cast(bound))
         }
-        for oklab in [true, false] {
-            for pens in [crate::dither::Settings::default().pens, greys] {
-                let o = if oklab {
-                    Sixteen::oklab(&pens, exact)
-                } else {
-                    Sixteen::linear(&pens, exact)
-                };
+        let exact = crate::dither::linear_table();
+        for pens in super::super::tests::BOUND_PENS {
+            for o in [Sixteen::oklab(&pens, exact), Sixteen::linear(&pens, exact)] {
                 let o = o.expect("AVX2 and FMA");
-                let mut worst = 0f64;
-                for round in 0..40_000 {
-                    let c: [[i32; 3]; 8] = std::array::from_fn(|j| {
-                        let i = (round * 8 + j) as i32;
-                        if i <= MAX as i32 {
-                            [i; 3]
-                        } else {
-                            [next(), next(), next()]
-                        }
-                    });
-                    // SAFETY: `here` found AVX2 and FMA.
-                    let (h, bound) = unsafe { scores(&o, &c) };
-                    for (j, c) in c.iter().enumerate() {
-                        let linear = c.map(|x| exact[x as usize]);
-                        let at = if oklab {
-                            crate::dither::colour::linear_to_oklab(linear)
-                        } else {
-                            linear
-                        };
-                        let d = o
-                            .pens_exact
-                            .map(|p| (0..3).map(|k| (at[k] - p[k]).powi(2)).sum::<f64>());
-                        let b = bound[j] as f64;
-                        for p in 0..4 {
-                            for q in 0..4 {
-                                let err = ((h[p][j] - h[q][j]) as f64 - (d[p] - d[q])).abs();
-                                assert!(err <= b, "oklab {oklab} {c:?}: pens {p}, {q}: {err:e} > {b:e}");
-                                worst = worst.max(err / b);
-                            }
-                        }
+                let space = |l: [f64; 3]| {
+                    if o.oklab {
+                        crate::dither::colour::linear_to_oklab(l)
+                    } else {
+                        l
                     }
-                }
-                assert!(worst > 0.1, "oklab {oklab}: worst error {worst} of the bound");
+                };
+                // SAFETY: `here` found AVX2 and FMA.
+                super::super::tests::assert_within_bounds(&o.pens_exact, space, |c| unsafe { scores(&o, c) });
             }
         }
     }
