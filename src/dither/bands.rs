@@ -972,7 +972,10 @@ impl<const N: usize> Bands<N> {
 
 /// The texture from the pens each step chose, `pen(step, lane)`, for
 /// `lanes` rows side by side at a lag: row `j + lanes·q`, column `x` is
-/// lane `j`'s at step `q·PERIOD + lag·j + x`.
+/// lane `j`'s at step `q·PERIOD + lag·j + x`. (Always inlined: a closure
+/// from [`avx2`]'s code compiled for AVX2 is not inlined into a function
+/// compiled without, and a call a pixel cost 12 µs a texture.)
+#[inline(always)]
 fn unskew(lanes: usize, lag: usize, pen: impl Fn(usize, usize) -> u8) -> Texture {
     let mut out = vec![0u8; TEXTURE_W * TEXTURE_H];
     for (y, row) in out.chunks_exact_mut(TEXTURE_W).enumerate() {
