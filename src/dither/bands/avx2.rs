@@ -537,6 +537,10 @@ fn run<const N: usize, const OKLAB: bool>(
     let steps = steps(lag);
     let fold = PERIOD - LANES * lag;
     let Schedule { bits, at } = schedule(lag);
+    // The schedule's offsets are a texture's pixels: the gathers' reads are
+    // in bounds only for a picture of exactly that size (padded by four
+    // bytes for the last pixel's 4-byte read).
+    assert_eq!(src.as_raw().len(), 3 * TEXTURE_W * TEXTURE_H, "an 80x160 picture");
     let mut raw = src.as_raw().clone();
     raw.extend([0; 4]);
     let taps: [(usize, [usize; 3], Share); N] =
