@@ -804,7 +804,9 @@ pub(super) struct Bands<const N: usize> {
     taps: [(usize, [usize; 3], Share); N],
     /// The weights as 14-bit integers, and each tap's step offset and rows
     /// down (for [`avx2`]'s sixteen lanes).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     next_w: i32,
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     rows: [(usize, usize, i32); N],
 }
 
