@@ -60,8 +60,6 @@ mod avx2;
 /// Rows side by side: one per lane of eight 16-bit lanes.
 const LANES: usize = 8;
 const _: () = assert!(TEXTURE_H % LANES == 0, "every lane has as many rows");
-/// Row blocks: each lane's number of rows.
-const BLOCKS: usize = TEXTURE_H / LANES;
 /// Steps from a lane's row to its next: the width and a gap of two
 /// columns, as far as a tap reaches sideways.
 const PERIOD: usize = TEXTURE_W + 2;
@@ -144,12 +142,7 @@ struct Schedule {
 fn schedule(lag: usize) -> &'static Schedule {
     static MADE: [std::sync::OnceLock<Schedule>; 4] = [const { std::sync::OnceLock::new() }; 4];
     MADE[lag].get_or_init(|| {
-        // Lane j at step s: row j + 8q, column x, if s − lag·j = q·PERIOD + x.
-        let pixel = |s: usize, j: usize| {
-            let z = s.checked_sub(lag * j)?;
-            let (q, x) = (z / PERIOD, z % PERIOD);
-            (x < TEXTURE_W && q < BLOCKS).then_some((q * LANES + j) * TEXTURE_W + x)
-        };
+        let pixel = |s: usize, j: usize| pixel_at(LANES, lag, s, j);
         let steps = steps(lag);
         Schedule {
             bits: (0..steps)
@@ -211,7 +204,7 @@ fn pixels(raw: &[u8], at: &[u16; LANES]) -> [i16x8; 3] {
 
 /// Steps for every lane's every row, at a lag.
 fn steps(lag: usize) -> usize {
-    (BLOCKS - 1) * PERIOD + lag * (LANES - 1) + TEXTURE_W
+    steps_of(LANES, lag)
 }
 
 /// The nearest of four pens by squared sRGB distance, for eight lanes at
@@ -972,9 +965,23 @@ impl<const N: usize> Bands<N> {
     }
 }
 
-/// The texture from the pens each step chose, `pen(step, lane)`, for
-/// `lanes` rows side by side at a lag: row `j + lanes·q`, column `x` is
-/// lane `j`'s at step `q·PERIOD + lag·j + x`. (Always inlined: a closure
+/// Steps for every lane's every row, `lanes` rows side by side at a lag.
+fn steps_of(lanes: usize, lag: usize) -> usize {
+    (TEXTURE_H / lanes - 1) * PERIOD + lag * (lanes - 1) + TEXTURE_W
+}
+
+/// The pixel (its index in the texture) that lane `j` of `lanes` holds at
+/// step `s`, at a lag: row `j + lanes·q`, column `x`, if `s − lag·j =
+/// q·PERIOD + x`; none in a gap, before its first row or after its last.
+fn pixel_at(lanes: usize, lag: usize, s: usize, j: usize) -> Option<usize> {
+    let z = s.checked_sub(lag * j)?;
+    let (q, x) = (z / PERIOD, z % PERIOD);
+    (x < TEXTURE_W && q < TEXTURE_H / lanes).then_some((q * lanes + j) * TEXTURE_W + x)
+}
+
+/// The texture from the pens each step chose, `pen(step, lane)`: the
+/// inverse of [`pixel_at`], row `j + lanes·q`, column `x` being lane `j`'s
+/// at step `q·PERIOD + lag·j + x`. (Always inlined: a closure
 /// from [`avx2`]'s code compiled for AVX2 is not inlined into a function
 /// compiled without, and a call a pixel cost 12 µs a texture.)
 #[inline(always)]

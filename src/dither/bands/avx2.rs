@@ -55,7 +55,6 @@ use std::arch::x86_64::*;
 /// Rows side by side: one per 16-bit lane of a 256-bit register.
 const LANES: usize = 16;
 const _: () = assert!(TEXTURE_H % LANES == 0, "every lane has as many rows");
-const BLOCKS: usize = TEXTURE_H / LANES;
 
 /// One step's cell: eighteen lanes' red-green pairs, even lanes from
 /// [`EVEN`] and odd lanes from [`ODD`], then eighteen lanes' blue from
@@ -133,18 +132,13 @@ struct Schedule {
 }
 
 fn steps(lag: usize) -> usize {
-    (BLOCKS - 1) * PERIOD + lag * (LANES - 1) + TEXTURE_W
+    super::steps_of(LANES, lag)
 }
 
 fn schedule(lag: usize) -> &'static Schedule {
     static MADE: [std::sync::OnceLock<Schedule>; 4] = [const { std::sync::OnceLock::new() }; 4];
     MADE[lag].get_or_init(|| {
-        // Lane j at step s: row j + 16q, column x, if s − lag·j = q·PERIOD + x.
-        let pixel = |s: usize, j: usize| {
-            let z = s.checked_sub(lag * j)?;
-            let (q, x) = (z / PERIOD, z % PERIOD);
-            (x < TEXTURE_W && q < BLOCKS).then_some((q * LANES + j) * TEXTURE_W + x)
-        };
+        let pixel = |s: usize, j: usize| super::pixel_at(LANES, lag, s, j);
         let order = |i: usize| if i < 8 { 2 * i } else { 2 * (i - 8) + 1 };
         Schedule {
             bits: (0..steps(lag))
