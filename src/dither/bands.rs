@@ -432,7 +432,8 @@ fn linear_fixed_error() -> f64 {
 }
 
 impl LinearPens {
-    pub(super) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> LinearPens {
+    pub(super) fn new(pens: &[Rgb; 4]) -> LinearPens {
+        let exact = super::linear_table();
         let e = linear_fixed_error() + 0.5;
         let slack = (3.0 * (2.0 * (1 << 14) as f64 * e + e * e)).ceil() as i32 + 1;
         let lin = |k: usize, c: usize| exact[pens[k][c] as usize * ONE as usize];
@@ -629,7 +630,8 @@ impl PenWeights {
 }
 
 impl OklabPens {
-    pub(super) fn new(pens: &[Rgb; 4], exact: &'static [f64]) -> OklabPens {
+    pub(super) fn new(pens: &[Rgb; 4]) -> OklabPens {
+        let exact = super::linear_table();
         use super::colour::LMS;
         let srgb = Pens::new(pens);
         let pens_exact = pens.map(|p| super::colour::srgb_to_oklab(p.map(f64::from)));
@@ -887,24 +889,22 @@ impl<const N: usize> Bands<N> {
     /// time where the processor has AVX2 and FMA ([`avx2`]), eight
     /// elsewhere ([`OklabPens`]); the same pens either way.
     pub(super) fn dither_oklab(&self, src: &image::RgbImage, pens: &[Rgb; 4]) -> Texture {
-        let exact = super::linear_table();
         #[cfg(target_arch = "x86_64")]
-        if let Some(t) = avx2::Sixteen::oklab(pens, exact).and_then(|c| avx2::dither(self, src, &c)) {
+        if let Some(t) = avx2::Sixteen::oklab(pens).and_then(|c| avx2::dither(self, src, &c)) {
             return t;
         }
-        self.dither(src, &OklabPens::new(pens, exact))
+        self.dither(src, &OklabPens::new(pens))
     }
 
     /// Dithers `src` (80x160) by the nearest pen in linear light: sixteen
     /// rows at a time where the processor has AVX2 and FMA ([`avx2`]),
     /// eight elsewhere ([`LinearPens`]); the same pens either way.
     pub(super) fn dither_linear(&self, src: &image::RgbImage, pens: &[Rgb; 4]) -> Texture {
-        let exact = super::linear_table();
         #[cfg(target_arch = "x86_64")]
-        if let Some(t) = avx2::Sixteen::linear(pens, exact).and_then(|c| avx2::dither(self, src, &c)) {
+        if let Some(t) = avx2::Sixteen::linear(pens).and_then(|c| avx2::dither(self, src, &c)) {
             return t;
         }
-        self.dither(src, &LinearPens::new(pens, exact))
+        self.dither(src, &LinearPens::new(pens))
     }
 
     /// Dithers `src` (80x160), each pen chosen by `chooser`.
@@ -1060,7 +1060,7 @@ mod tests {
         let e = worst + 0.5;
         let want = (3.0 * (2.0 * (1 << 14) as f64 * e + e * e)).ceil() as i32 + 1;
         let pens = crate::dither::Settings::default().pens;
-        assert_eq!(LinearPens::new(&pens, exact).slack, want);
+        assert_eq!(LinearPens::new(&pens).slack, want);
     }
 
     #[test]
@@ -1144,10 +1144,9 @@ mod tests {
 
     #[test]
     fn every_oklab_comparison_is_within_its_lanes_bound() {
-        let exact = crate::dither::linear_table();
         assert_eq!(BOUND_PENS[0], crate::dither::Settings::default().pens);
         for pens in BOUND_PENS {
-            let o = OklabPens::new(&pens, exact);
+            let o = OklabPens::new(&pens);
             assert_within_bounds(&o.pens_exact, crate::dither::colour::linear_to_oklab, |c| {
                 // The registers' layout: red-green pairs of the even lanes,
                 // of the odd lanes, then blue; lane 2i + half is lane i of

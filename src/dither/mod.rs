@@ -500,12 +500,12 @@ fn textbook(
                         Some((b, Banded::Linear)) => b.dither_linear(src, pens),
                         #[cfg(test)]
                         Some((b, Banded::LinearEight)) => {
-                            b.dither(src, &bands::LinearPens::new(pens, linear_table()))
+                            b.dither(src, &bands::LinearPens::new(pens))
                         }
                         Some((b, Banded::Oklab)) => b.dither_oklab(src, pens),
                         #[cfg(test)]
                         Some((b, Banded::OklabEight)) => {
-                            b.dither(src, &bands::OklabPens::new(pens, linear_table()))
+                            b.dither(src, &bands::OklabPens::new(pens))
                         }
                         None => diffuse::<$n>(src, t.serpentine, next_w, taps, choose),
                     }

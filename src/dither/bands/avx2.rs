@@ -205,7 +205,7 @@ pub(in crate::dither) struct Sixteen {
 
 impl Sixteen {
     /// The OKLab chooser, where this processor has AVX2 and FMA.
-    pub(in crate::dither) fn oklab(pens: &[Rgb; 4], exact: &'static [f64]) -> Option<Sixteen> {
+    pub(in crate::dither) fn oklab(pens: &[Rgb; 4]) -> Option<Sixteen> {
         let space = pens.map(|p| super::super::colour::srgb_to_oklab(p.map(f64::from)));
         // LMS's relative error, and the cube root's (the input's third and
         // its own), with 1% to spare; the largest cube root, of LMS's
@@ -217,15 +217,16 @@ impl Sixteen {
             .map(|r| r.iter().sum::<f64>())
             .fold(0f64, f64::max)
             .cbrt();
-        Sixteen::new(true, pens, space, &super::super::colour::LAB, kappa, x_max, exact)
+        Sixteen::new(true, pens, space, &super::super::colour::LAB, kappa, x_max)
     }
 
     /// The linear-light chooser, where this processor has AVX2 and FMA.
-    pub(in crate::dither) fn linear(pens: &[Rgb; 4], exact: &'static [f64]) -> Option<Sixteen> {
+    pub(in crate::dither) fn linear(pens: &[Rgb; 4]) -> Option<Sixteen> {
+        let exact = super::super::linear_table();
         let space = pens.map(|p| p.map(|c| exact[c as usize * super::super::ONE as usize]));
         let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
         // Linear light's own rounding to f32, with 1% to spare; at most 1.
-        Sixteen::new(false, pens, space, &identity, U * 1.01, 1.0, exact)
+        Sixteen::new(false, pens, space, &identity, U * 1.01, 1.0)
     }
 
     fn new(
@@ -235,8 +236,8 @@ impl Sixteen {
         m: &[[f64; 3]; 3],
         kappa: f64,
         x_max: f64,
-        exact: &'static [f64],
     ) -> Option<Sixteen> {
+        let exact = super::super::linear_table();
         if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
             return None;
         }
@@ -661,9 +662,8 @@ mod tests {
             };
             (h.map(wide::bytemuck::cast), wide::bytemuck::cast(bound))
         }
-        let exact = crate::dither::linear_table();
         for pens in super::super::tests::BOUND_PENS {
-            for o in [Sixteen::oklab(&pens, exact), Sixteen::linear(&pens, exact)] {
+            for o in [Sixteen::oklab(&pens), Sixteen::linear(&pens)] {
                 let o = o.expect("AVX2 and FMA");
                 let space = |l: [f64; 3]| {
                     if o.oklab {
