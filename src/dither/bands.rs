@@ -525,8 +525,9 @@ impl Choose for LinearPens {
 ///   the sums, `wᵢ` the largest difference of two pens' `x` weights.
 ///
 /// Everywhere else `colour::nearest_oklab` decides, as the ring loop does:
-/// 0.4% of the pixels of the demo's 40 textures, 2.4% of the smiley's (303
-/// lanes, in 265 of its 1,640 steps). The bound is widest near black,
+/// in 265 of the smiley's 1,640 steps (callgrind, at commit cd7da4c; a
+/// temporary counter gave 2.4% of its pixels and 0.4% of the demo
+/// textures'). The bound is widest near black,
 /// where linear light's 16-bit error of about 10^-4 becomes up to `∛δa` ≈
 /// 0.05 in a cube root; a dark lane is still sure unless two pens are
 /// about equally near it.

@@ -274,7 +274,7 @@ impl Sixteen {
 const U: f64 = 1.0 / (1u32 << 24) as f64;
 
 /// How far [`cube_root8`] may be from the exact cube root, relatively: its
-/// start is within 3.8% of `a^(−1/3)`, two Newton steps take that to about
+/// start is within about 3.6% of `a^(−1/3)`, two Newton steps take that to
 /// 1.37·10^-5 (`ε → 2ε² + ε³`), and `x` has twice that and some roundings:
 /// a test measures 2.77·10^-5 at most, over three octaves of mantissas
 /// (the start's period) and every working value's grey.
