@@ -11,8 +11,10 @@
 //! * walk: 1,000 frames of the demo walk rendered and encoded as a GIF
 //!   (target: 10 s).
 
+use crazy_tools::dither::source::read_picture;
 use crazy_tools::dither::{self, Method, Mode, SeedMethod, Settings, Textbook, source};
 use crazy_tools::io;
+use crazy_tools::textures::TextureList;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;
@@ -34,7 +36,7 @@ fn demo_scene() -> crazy_tools::scene::Scene {
 }
 
 fn bench_dither(c: &mut Criterion) {
-    let src = io::read_picture(
+    let src = read_picture(
         &root().join("assets/smiley.png"),
         source::Fit::Stretch,
         source::Alpha::Ignore,
@@ -84,7 +86,7 @@ fn bench_dither(c: &mut Criterion) {
         "dither-file-512x512 (read, decode, resize, dither, encode)",
         |b| {
             b.iter(|| {
-                let img = io::read_picture(&big, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap();
+                let img = read_picture(&big, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap();
                 let t = dither::dither(&img, &Settings::default());
                 black_box(crazy_tools::c64::bitmap::texture_file_bytes(&t))
             })
@@ -109,12 +111,13 @@ fn bench_mapmake(c: &mut Criterion) {
 }
 
 fn bench_preview(c: &mut Criterion) {
-    use crazy_tools::preview::{self, Textures};
+    use crazy_tools::blaster::Bank;
+    use crazy_tools::preview;
     use crazy_tools::raycast::{Camera, Engine, Pose};
     let scene = demo_scene();
-    let mut textures = Textures::default();
+    let mut textures = Bank::default();
     let tex = dither::dither(
-        &io::read_picture(
+        &read_picture(
             &root().join("assets/redbrick.png"),
             source::Fit::Stretch,
             source::Alpha::Ignore,
@@ -173,7 +176,7 @@ fn bench_dbs(c: &mut Criterion) {
     use crazy_tools::dither::dbs::Search;
     use rayon::prelude::*;
     let read = |name: &str| {
-        io::read_picture(
+        read_picture(
             &root().join("assets").join(name),
             source::Fit::Stretch,
             source::Alpha::Over([0; 3]),
@@ -198,12 +201,12 @@ fn bench_dbs(c: &mut Criterion) {
         }
     }
     g.finish();
-    let list = io::read_texture_list(&root().join("maps/arena1.textures")).unwrap();
+    let list = TextureList::read(&root().join("maps/arena1.textures")).unwrap();
     let sources: Vec<_> = list
         .files
         .values()
         .filter(|p| p.extension().is_some_and(|e| e == "png"))
-        .map(|p| io::read_picture(p, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap())
+        .map(|p| read_picture(p, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap())
         .collect();
     let s = Settings {
         mode: Mode::Search(Search::default()),
@@ -226,18 +229,18 @@ fn bench_dbs(c: &mut Criterion) {
 /// blasted and encoded as a GIF, without and with the minimap (target:
 /// 1,000 frames in 10 s).
 fn bench_walk(c: &mut Criterion) {
-    use crazy_tools::map::picture::{Picture, averages, wall_textures};
-    use crazy_tools::preview::Textures;
+    use crazy_tools::blaster::Bank;
+    use crazy_tools::minimap::{Minimap, averages, wall_textures};
     use crazy_tools::raycast::{Camera, Engine, Pose};
     use crazy_tools::walk::{self, Look, Walk, encode};
     let r = root();
     let scene = demo_scene();
-    let list = io::read_texture_list(&r.join("maps/arena1.textures")).unwrap();
+    let list = TextureList::read(&r.join("maps/arena1.textures")).unwrap();
     let pens = Settings::default().pens;
-    let mut textures = Textures::default();
+    let mut textures = Bank::default();
     for (&n, path) in &list.files {
         let t = dither::dither(
-            &io::read_picture(path, source::Fit::Stretch, source::Alpha::Over(pens[0])).unwrap(),
+            &read_picture(path, source::Fit::Stretch, source::Alpha::Over(pens[0])).unwrap(),
             &Settings::method(Method::Nearest),
         );
         textures.add(n, t);
@@ -260,7 +263,7 @@ fn bench_walk(c: &mut Criterion) {
         engine: Engine::Fixed,
     };
     let walls = wall_textures(&scene.map, &scene.key);
-    let picture = Picture::new(
+    let picture = Minimap::new(
         &scene.map,
         &scene.key,
         &averages(&textures, &walls, &pens),

@@ -13,7 +13,7 @@ use std::time::Instant;
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let src = crazy_tools::io::read_picture(
+    let src = crazy_tools::dither::source::read_picture(
         &root.join("assets/smiley.png"),
         source::Fit::Stretch,
         source::Alpha::Ignore,

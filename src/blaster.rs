@@ -1,7 +1,7 @@
 //! The emulated line blaster: what `AddTexture`, `InitGfx` and `DrawVLine`
 //! write (CRAZY write-up §4.5–4.6), as data — not 65816 code.
 //!
-//! * [`TextureBank`]: `AddTexture` stores four copies of each texture, one
+//! * [`Unpacked`]: `AddTexture` stores four copies of each texture, one
 //!   per bit-pair position (masks `11000000`, `00110000`, `00001100`,
 //!   `00000011`), 160 bytes per texture column (§4.5.1), so a texture pixel
 //!   can be ORed into any of the four pixels of a screen byte as it is.
@@ -27,31 +27,31 @@
 //! line fill rows 0..159 exactly, so crazy-tools follows the text.
 
 use crate::c64::bitmap::{ScreenBitmap, Texture, byte_index, pen_shift};
-use crate::c64::{TEXTURE_H, TEXTURE_W, VIEW_H};
-use crate::raycast::MAX_HEIGHT;
+use crate::c64::{MAX_HEIGHT, TEXTURE_H, TEXTURE_W, VIEW_H};
+use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
-/// Bytes per column in [`TextureBank`]: the seed's 160, padded to 256 here so
+/// Bytes per column in [`Unpacked`]: the seed's 160, padded to 256 here so
 /// that a `u8` texture row can index a column without a bounds check (the
 /// padding is never read: table rows are at most 159).
 const COLUMN_STRIDE: usize = 256;
 
 /// A texture as `AddTexture` leaves it in SuperRAM: four pre-shifted copies.
 #[derive(Clone)]
-pub struct TextureBank {
+pub struct Unpacked {
     /// `copies[k][col][row]` = pen << (6 - 2k).
     copies: Box<[[[u8; COLUMN_STRIDE]; TEXTURE_W]; 4]>,
 }
 
-impl std::fmt::Debug for TextureBank {
+impl std::fmt::Debug for Unpacked {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("TextureBank")
+        f.write_str("Unpacked")
     }
 }
 
-impl TextureBank {
+impl Unpacked {
     /// `AddTexture`: unpack a texture into its four column-major copies.
-    pub fn new(t: &Texture) -> TextureBank {
+    pub fn new(t: &Texture) -> Unpacked {
         let mut copies = Box::new([[[0u8; COLUMN_STRIDE]; TEXTURE_W]; 4]);
         for col in 0..TEXTURE_W {
             for row in 0..TEXTURE_H {
@@ -61,7 +61,7 @@ impl TextureBank {
                 }
             }
         }
-        TextureBank { copies }
+        Unpacked { copies }
     }
 
     /// The byte of copy `k` (the screen pixel's position in its byte, x & 3)
@@ -165,7 +165,7 @@ pub const fn table_height(h: u32) -> u32 {
 /// `DrawVLine`: ORs screen column `x` of a wall of height `h` showing column
 /// `tex_x` of `tex` into `bitmap`. Height 0 draws nothing.
 #[inline]
-pub fn draw_column(bitmap: &mut ScreenBitmap, x: usize, tex: &TextureBank, tex_x: u8, h: u32) {
+pub fn draw_column(bitmap: &mut ScreenBitmap, x: usize, tex: &Unpacked, tex_x: u8, h: u32) {
     let h = h.min(MAX_HEIGHT);
     if h == 0 {
         return;
@@ -231,6 +231,31 @@ pub fn draw_column_direct(bitmap: &mut ScreenBitmap, x: usize, tex: &Texture, te
     }
 }
 
+/// The textures Crazy has loaded, by number (`LoadGfx`, §5.3.1): each as its
+/// pens and as `AddTexture` unpacked it. What a frame is drawn from.
+#[derive(Debug, Default)]
+pub struct Bank {
+    banks: BTreeMap<u8, (Texture, Unpacked)>,
+}
+
+impl Bank {
+    /// Adds texture `n`.
+    pub fn add(&mut self, n: u8, t: Texture) {
+        let bank = Unpacked::new(&t);
+        self.banks.insert(n, (t, bank));
+    }
+
+    /// Texture `n`, if it is here.
+    pub fn get(&self, n: u8) -> Option<&Texture> {
+        self.banks.get(&n).map(|(t, _)| t)
+    }
+
+    /// Texture `n` as `AddTexture` unpacked it, if it is here.
+    pub fn unpacked(&self, n: u8) -> Option<&Unpacked> {
+        self.banks.get(&n).map(|(_, u)| u)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -291,7 +316,7 @@ mod tests {
                 })
                 .collect(),
         );
-        let bank = TextureBank::new(&t);
+        let bank = Unpacked::new(&t);
         let mut differing = Vec::new();
         for h in 1..=MAX_HEIGHT {
             for x in [0usize, 37, 158] {
@@ -322,7 +347,7 @@ mod tests {
     #[test]
     fn pre_shifted_copies_hold_each_pen_in_each_position() {
         let t = Texture::from_pens((0..12800).map(|i| (i % 4) as u8).collect());
-        let b = TextureBank::new(&t);
+        let b = Unpacked::new(&t);
         for k in 0..4 {
             assert_eq!(b.byte(k, 3, 0), 3 << (6 - 2 * k));
             assert_eq!(b.byte(k, 1, 0), 1 << (6 - 2 * k));

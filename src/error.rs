@@ -1,7 +1,8 @@
 //! The one error type of the library.
 //!
-//! Every message names the file it is about and, where the input has one, the
-//! place in it (`line:col` for text, a byte offset for binary files). The
+//! Every message about an input names the file it is about and, where the
+//! input has one, the place in it (`line:col` for text, a byte offset for
+//! binary files); [`Error::SamePens`] is about the pens an option gave. The
 //! library has no usage errors: it takes typed values, and the command line
 //! refuses bad options before the library sees them. `crazy-tools` prints
 //! the message on one line and exits 1, or 2 where the command line gave
@@ -76,19 +77,21 @@ pub enum Problem {
         expected: u16,
     },
     /// A text map with the wrong number of lines for its size.
-    #[error("the map has {got} lines, expected {} (a {}x{} map)", .size.h, .size.w, .size.h)]
+    #[error("the map has {got} lines, expected {h} (a {w}x{h} map)")]
     LineCount {
         /// Lines in the file.
         got: usize,
-        /// The map size asked for.
-        size: crate::map::MapSize,
+        /// Squares across of the map size asked for.
+        w: usize,
+        /// Squares up (the lines the map must have).
+        h: usize,
     },
     /// A map character no symbol stands for.
-    #[error("symbol {} is not in the symbol table", crate::map::symbols::show(*.0))]
+    #[error("symbol {} is not in the symbol table", show_char(*.0))]
     UnknownSymbol(u8),
     /// Empty squares on the map's outer ring.
     #[error("{0}")]
-    OpenBorder(crate::map::BorderGaps),
+    OpenBorder(BorderGaps),
     /// Texture numbers the walls in view need and no file provides.
     #[error("the walls in view need texture{} {}, which no file provides", if .0.len() == 1 { "" } else { "s" }, .0.iter().map(u8::to_string).collect::<Vec<_>>().join(", "))]
     MissingTextures(Vec<u8>),
@@ -114,6 +117,62 @@ fn io_reason(e: &io::Error) -> String {
             // io::Error's Display appends "(os error N)"; keep it, it helps.
             lowercase_first(e)
         }
+    }
+}
+
+/// A map character as messages show it: `'Q'`, or escaped (`'\t'`, `'\u{e9}'`).
+pub fn show_char(ch: u8) -> String {
+    format!("'{}'", (ch as char).escape_default())
+}
+
+/// How many open squares the open-border message lists before "and N more".
+const SHOW_GAPS: usize = 6;
+
+/// The empty squares of a map's outer ring: the one open-border message.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BorderGaps {
+    /// The squares, as (x, y), in text order.
+    pub squares: Vec<(usize, usize)>,
+    /// The map's squares across.
+    pub w: usize,
+    /// The map's squares up.
+    pub h: usize,
+    /// Positions are given as `line:col` of a text map, else as byte
+    /// offsets of a `.map` file.
+    pub text: bool,
+}
+
+impl BorderGaps {
+    /// Where square (x, y) is in the file: a text map's first line is its
+    /// top row (y = h - 1); a `.map` file is row-major after its 2-byte
+    /// load address.
+    pub fn position(&self, (x, y): (usize, usize)) -> String {
+        if self.text {
+            format!("{}:{}", self.h - y, x + 1)
+        } else {
+            format!("byte {}", 2 + y * self.w + x)
+        }
+    }
+}
+
+impl fmt::Display for BorderGaps {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut list: Vec<String> = self
+            .squares
+            .iter()
+            .take(SHOW_GAPS)
+            .map(|&sq| self.position(sq))
+            .collect();
+        if self.squares.len() > SHOW_GAPS {
+            list.push(format!("and {} more", self.squares.len() - SHOW_GAPS));
+        }
+        let (x, y) = self.squares.first().copied().unwrap_or_default();
+        write!(
+            f,
+            "open border: the outer ring has empty squares at {} (square ({x}, {y}) first, {} in all): the engine does not check map edges and would run off the map",
+            list.join(", "),
+            self.squares.len()
+        )
     }
 }
 

@@ -14,9 +14,7 @@
 //! first and renamed only when every one of them is complete.
 
 use crate::c64::bitmap::Texture;
-use crate::dither::source::{Alpha, Fit, fit_to_texture, to_rgb8};
 use crate::error::{Error, Problem, Result};
-use crate::textures::TextureList;
 use image::{DynamicImage, ImageFormat, RgbImage};
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
@@ -260,31 +258,9 @@ pub fn encode_png(img: &RgbImage) -> Vec<u8> {
     out
 }
 
-/// Reads, decodes and fits one picture: the whole path from a PNG file to
-/// the 80x160 sRGB image [`crate::dither::dither`] takes.
-pub fn read_picture(path: &Path, fit: Fit, alpha: Alpha) -> Result<RgbImage> {
-    let bytes = read(path)?;
-    let img = decode_png(path, &bytes)?;
-    let bg = match alpha {
-        Alpha::Over(c) => c,
-        Alpha::Ignore => [0; 3],
-    };
-    let rgb = match img {
-        // Moved, not copied.
-        DynamicImage::ImageRgb8(i) => i,
-        img => to_rgb8(&img, alpha),
-    };
-    Ok(fit_to_texture(rgb, fit, bg))
-}
-
 /// Reads a `.bitmap` texture file (load address `$8000`, 6400 bytes).
 pub fn read_texture(path: &Path) -> Result<Texture> {
     Texture::from_file_bytes(path, &read(path)?)
-}
-
-/// Reads and parses a texture list.
-pub fn read_texture_list(path: &Path) -> Result<TextureList> {
-    TextureList::parse(path, &read_text(path)?)
 }
 
 #[cfg(test)]

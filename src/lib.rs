@@ -15,6 +15,7 @@
 
 pub mod blaster;
 pub mod c64;
+pub mod canvas;
 pub mod dither;
 pub mod error;
 pub mod fixed;
@@ -22,6 +23,7 @@ pub mod io;
 pub mod map;
 pub mod measure;
 pub mod metrics;
+pub mod minimap;
 pub mod named;
 pub mod poses;
 pub mod preview;

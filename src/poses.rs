@@ -5,7 +5,6 @@
 use crate::fixed::{Fx, cos, sin};
 use crate::map::Map;
 use crate::raycast::Pose;
-use crate::walk::is_free as free;
 
 /// xorshift64*: tiny, deterministic, good enough to spread poses (not for
 /// anything that needs real randomness).
@@ -44,7 +43,7 @@ pub fn random_poses(map: &Map, n: usize, seed: u64) -> Vec<Pose> {
         let x = rng.below(w * 256) as i32;
         let y = rng.below(h * 256) as i32;
         let theta = rng.below(64) as u8;
-        if free(map, x, y) {
+        if map.is_free(x, y) {
             out.push(Pose {
                 x: Fx(x),
                 y: Fx(y),
@@ -81,7 +80,7 @@ pub fn hard_poses(map: &Map) -> Vec<Pose> {
             });
         }
     }
-    v.retain(|q| free(map, q.x.raw(), q.y.raw()));
+    v.retain(|q| map.is_free(q.x.raw(), q.y.raw()));
     v
 }
 
@@ -102,7 +101,7 @@ pub fn random_walk(map: &Map, n: usize, seed: u64) -> Vec<Pose> {
             let (dx, dy) = (cos(pose.theta).raw(), sin(pose.theta).raw());
             let nx = pose.x.raw() + dx * step / 16384;
             let ny = pose.y.raw() + dy * step / 16384;
-            if free(map, nx, ny) {
+            if map.is_free(nx, ny) {
                 pose.x = Fx(nx);
                 pose.y = Fx(ny);
             } else {
@@ -131,7 +130,7 @@ mod tests {
     fn poses_are_free_and_the_same_every_time() {
         let m = open_room();
         for poses in [random_poses(&m, 500, 3), random_walk(&m, 500, 3), hard_poses(&m)] {
-            assert!(poses.iter().all(|p| free(&m, p.x.raw(), p.y.raw())));
+            assert!(poses.iter().all(|p| m.is_free(p.x.raw(), p.y.raw())));
         }
         assert_eq!(random_poses(&m, 50, 9), random_poses(&m, 50, 9));
         assert_ne!(random_poses(&m, 50, 9), random_poses(&m, 50, 10));

@@ -31,7 +31,7 @@
 //! 5. Height `h = g·d/(N + lx)` by [`project`] (shift to 8 bits, `g/z`
 //!    table, a multiply: the seed's quarter-square one is exact, see
 //!    [`crate::fixed::mul8`]), an integer number of rows. The seed caps heights
-//!    at 1023 ([`MAX_HEIGHT`]).
+//!    at 1023 ([`MAX_HEIGHT`](crate::c64::MAX_HEIGHT)).
 //! 6. Texture column (§4.4): `offset = g·d_other/h` by the same projection
 //!    with the *capped* h as the denominator, added to or subtracted from
 //!    the position's other coordinate by quadrant; the fraction times 80
@@ -58,15 +58,13 @@
 //! coordinate with the same flip rule. It is the reference every error is
 //! measured against.
 
-use crate::c64::{SCREEN_W as COLUMNS, TEXTURE_W};
+use crate::c64::{MAX_HEIGHT, SCREEN_W as COLUMNS, TEXTURE_W};
 
 use crate::fixed::{Fx, cos, project, project_rounded, recip, recip16, sin, tex_column};
-use crate::map::Map;
+use crate::map::{Map, Side};
 
 /// The centre column, which looks along `dir` (§3: `xr = 80`).
 pub const CENTRE: i32 = 80;
-/// The seed's height cap: "heights up to 1023 are permitted" (§4.6).
-pub const MAX_HEIGHT: u32 = 1023;
 /// The seed's step cap (§4.3: "The maximum number of iterations is set at 16").
 pub const DEFAULT_MAX_STEPS: u32 = 16;
 /// The seed's `g`: 4 puts a wall one square away (perpendicular) at 256
@@ -202,15 +200,6 @@ impl Camera {
     }
 }
 
-/// Which axis the ray's last step crossed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Side {
-    /// A line x = const: the square's x side, textured from `xmaptex`.
-    X,
-    /// A line y = const: the y side, `ymaptex`.
-    Y,
-}
-
 /// What a ray hit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hit {
@@ -225,7 +214,7 @@ pub struct Hit {
     /// Height as the engine computed it, before any cap (fixed: an integer;
     /// exact: `g/t`, infinite at t = 0).
     pub height: f64,
-    /// The height the blaster draws: capped at [`MAX_HEIGHT`] (exact engine:
+    /// The height the blaster draws: capped at [`MAX_HEIGHT`](crate::c64::MAX_HEIGHT) (exact engine:
     /// rounded to the nearest row first).
     pub drawn_height: u32,
     /// Texture column 0..79, flipped and clamped.

@@ -6,14 +6,14 @@
 //! `.map` file with its `.key`, or a text map compiled in memory with its
 //! symbol table.
 
+use crate::blaster::Bank;
 use crate::c64::bitmap::Texture;
-use crate::dither::source::{Alpha, Fit};
+use crate::dither::source::{Alpha, Fit, read_picture};
 use crate::dither::{Settings, dither};
 use crate::error::{Error, Problem, Result};
 use crate::map::symbols::MAX_VALUE;
 use crate::map::{CompileOptions, Key, Map, MapSize, SymbolTable};
-use crate::preview::Textures;
-use crate::raycast::{Pose, Side};
+use crate::raycast::Pose;
 use crate::{io, map};
 use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -92,13 +92,6 @@ impl Scene {
         })
     }
 
-    /// The texture number for a hit on `value`'s `side`
-    /// ([`crate::preview::texture_of`] with the scene's key).
-    #[inline]
-    pub fn texture_of(&self, value: u8, side: Side) -> Option<u8> {
-        crate::preview::texture_of(&self.key, value, side)
-    }
-
     /// Refuses a map whose outer ring has an empty square (see
     /// [`Map::check_border`]).
     pub fn check_border(&self) -> Result<()> {
@@ -153,7 +146,7 @@ fn parse_map(map_path: &Path, bytes: &[u8], size: MapSize) -> Result<Map> {
 pub fn load_texture(path: &Path, settings: &Settings) -> Result<Texture> {
     let is_png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
     if is_png {
-        let img = io::read_picture(path, Fit::Stretch, Alpha::Over(settings.pens[0]))?;
+        let img = read_picture(path, Fit::Stretch, Alpha::Over(settings.pens[0]))?;
         Ok(dither(&img, settings))
     } else {
         io::read_texture(path)
@@ -185,7 +178,7 @@ pub fn load_textures(
     built: Option<&Path>,
     key_path: &Path,
     settings: &Settings,
-) -> Result<Textures> {
+) -> Result<Bank> {
     let missing: Vec<u8> = needed
         .iter()
         .copied()
@@ -210,7 +203,7 @@ pub fn load_textures(
             Ok((n, load_texture(&files[&n], &s)?))
         })
         .collect();
-    let mut textures = Textures::default();
+    let mut textures = Bank::default();
     for r in loaded {
         let (n, t) = r?;
         textures.add(n, t);

@@ -7,6 +7,7 @@ mod dither;
 mod guard;
 mod hard_cases;
 mod help;
+mod layers;
 mod make;
 mod mapmake;
 mod preview;

@@ -3,18 +3,21 @@
 //! error of issue 4. Each bound is stated where it is asserted.
 
 use crate::util::{Scratch, demo_scene as demo, golden_bytes, golden_png, root};
+use crazy_tools::blaster::Bank;
 use crazy_tools::blaster::{draw_column_direct, table_height};
+use crazy_tools::c64::MAX_HEIGHT;
 use crazy_tools::c64::bitmap::{ScreenBitmap, Texture};
 use crazy_tools::fixed::Fx;
 use crazy_tools::map::Map;
+use crazy_tools::map::Side;
 use crazy_tools::measure::compare;
 use crazy_tools::poses::random_poses;
-use crazy_tools::preview::{self, Ray, Textures};
-use crazy_tools::raycast::{Camera, Engine, MAX_HEIGHT, Pose, Side, cast, cast_frame};
+use crazy_tools::preview::{self, Ray};
+use crazy_tools::raycast::{Camera, Engine, Pose, cast, cast_frame};
 
 /// The test oracle for the blaster: every pixel computed from the hit and
 /// the texture, no tables.
-fn render_direct(rays: &[Ray], textures: &Textures) -> ScreenBitmap {
+fn render_direct(rays: &[Ray], textures: &Bank) -> ScreenBitmap {
     let mut bitmap = ScreenBitmap::default();
     for r in rays {
         if let Some(w) = r.wall
@@ -308,7 +311,7 @@ fn hundred_thousand_random_poses_stay_within_the_stated_bounds() {
 fn blaster_matches_the_direct_renderer_except_where_the_quirks_apply() {
     let s = demo();
     let cam = Camera::default();
-    let mut textures = Textures::default();
+    let mut textures = Bank::default();
     let mut z = 12345u64;
     for n in 1..=236u8 {
         let pens = (0..12800)
@@ -565,7 +568,7 @@ fn the_binary_map_and_key_render_like_the_text_map() {
         "--prg".into(),
         "bm.prg".into(),
     ];
-    let list = crazy_tools::io::read_texture_list(&r.join("maps/arena1.textures")).unwrap();
+    let list = crazy_tools::textures::TextureList::read(&r.join("maps/arena1.textures")).unwrap();
     assert!(!list.options.is_empty(), "the demo list gives dither options");
     for (n, png) in &list.files {
         let out = format!("t{n}.bitmap");

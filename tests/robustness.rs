@@ -38,7 +38,7 @@ proptest! {
     /// script or path of any text never panics.
     #[test]
     fn a_joystick_never_walks_into_a_wall(walls in proptest::collection::vec(any::<bool>(), 64), start in 0usize..64, keys in proptest::collection::vec((0u8..6, 1usize..40), 1..40), text in "[FBLRW0-9 #.\n-]{0,60}") {
-        use crazy_tools::walk::{Input, is_free, parse_keys, parse_path, poses_of_inputs};
+        use crazy_tools::walk::{Input, parse_keys, parse_path, poses_of_inputs};
         // 10x10: a border, and the 8x8 inside walled where `walls` says.
         let size = MapSize { w: 10, h: 10 };
         let cells: Vec<u8> = (0..100)
@@ -73,7 +73,7 @@ proptest! {
         let poses = poses_of_inputs(&map, pose, &inputs);
         prop_assert_eq!(poses.len(), inputs.len());
         for p in &poses {
-            prop_assert!(is_free(&map, p.x.raw(), p.y.raw()) && p.theta < 64);
+            prop_assert!(map.is_free(p.x.raw(), p.y.raw()) && p.theta < 64);
         }
         let _ = parse_keys(Path::new("k"), &text);
         let _ = parse_path(Path::new("p"), &text);

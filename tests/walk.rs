@@ -333,9 +333,9 @@ fn the_sheet_lays_out_tiles_and_the_map_picture_has_average_colours() {
     assert_eq!(m.get_pixel(2, 2).0, colodore_red);
     assert_eq!(
         m.get_pixel(4 * 6 + 1, 4 * (7 - 2) + 1).0,
-        crazy_tools::map::picture::FLOOR
+        crazy_tools::minimap::FLOOR
     );
-    assert_eq!(m.get_pixel(10, 32 - 10).0, crazy_tools::map::picture::PLAYER);
+    assert_eq!(m.get_pixel(10, 32 - 10).0, crazy_tools::minimap::PLAYER);
     assert!(!s.path("m.map").exists(), "--png alone writes no map");
 }
 

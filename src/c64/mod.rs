@@ -19,15 +19,6 @@ pub const KEY_LOAD: u16 = 0x5000;
 pub const YMAPTEX: u16 = 0x5080;
 /// Screen buffer 1, the multicolor bitmap at `$6000-$7fff` (§4.5, §5.1).
 pub const BUFFER_1: u16 = 0x6000;
-/// Screen buffer 2 at `$a000-$bfff` (§4.5, §5.1).
-pub const BUFFER_2: u16 = 0xa000;
-/// Colour map (screen RAM) of buffer 1 (§5.1).
-pub const SCREEN_RAM_1: u16 = 0x4c00;
-/// Colour map (screen RAM) of buffer 2 (§5.1).
-pub const SCREEN_RAM_2: u16 = 0x8c00;
-/// Colour RAM, shared by both buffers.
-pub const COLOUR_RAM: u16 = 0xd800;
-
 /// Multicolor pixels across the screen (§1: 160x160 view, 160x200 screen).
 pub const SCREEN_W: usize = 160;
 /// Rows of the bitmap.
@@ -40,6 +31,14 @@ pub const BITMAP_BYTES: usize = 8000;
 pub const TEXTURE_W: usize = 80;
 /// Texture height in pixels.
 pub const TEXTURE_H: usize = 160;
+/// Lowest texture number `AddTexture` takes (§5.1.2: "texture number in .A (1-236)").
+pub const MIN_TEXTURE: u8 = 1;
+/// Highest texture number `AddTexture` takes (§5.1.2).
+pub const MAX_TEXTURE: u8 = 236;
+/// The engine's height cap: "heights up to 1023 are permitted" (§4.6); the
+/// blaster's tables run to it.
+pub const MAX_HEIGHT: u32 = 1023;
+
 /// Bytes of bitmap in a `.bitmap` texture file: 20 character rows of 320 bytes
 /// (`dither_test.m` writes `zeros(8*40*20)`).
 pub const TEXTURE_BITMAP_BYTES: usize = 6400;

@@ -6,9 +6,9 @@
 use clap::Args;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use crazy_tools::c64::palette::{C64Palette, CRAZY_COLOURS, Colour, Rgb, parse_hex_rgb};
+use crazy_tools::c64::{MAX_TEXTURE, MIN_TEXTURE};
 use crazy_tools::dither::Strength;
 use crazy_tools::named::Named;
-use crazy_tools::textures::{MAX_TEXTURE, MIN_TEXTURE};
 use std::path::PathBuf;
 
 /// A parser for a [`Named`] enum: its names, each with its description in

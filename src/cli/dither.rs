@@ -7,9 +7,11 @@ use crazy_tools::c64::bitmap::texture_file_bytes;
 use crazy_tools::c64::palette::{Rgb, SEED_GENERAL_COLORMAP};
 use crazy_tools::dither::dbs::Search;
 use crazy_tools::dither::options::Options;
+use crazy_tools::dither::source::read_picture;
 use crazy_tools::dither::source::{Alpha, Fit};
 use crazy_tools::dither::{self as dith, Algorithm, Distance, Mode, SeedMethod, Settings, Strength};
 use crazy_tools::io::{self, encode_png};
+use crazy_tools::textures::TextureList;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -251,7 +253,7 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
     let modes: Vec<Mode> = match &a.options_from {
         None => vec![s.mode; jobs.len()],
         Some(list_path) => {
-            let list = io::read_texture_list(list_path)?;
+            let list = TextureList::read(list_path)?;
             let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
                 (Ok(x), Ok(y)) => x == y,
                 _ => a == b,
@@ -284,7 +286,7 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
         Alpha::Over(s.pens[0])
     };
     for_each(&jobs, ctx, |j| {
-        let src = io::read_picture(&j.input, a.fit, alpha)?;
+        let src = read_picture(&j.input, a.fit, alpha)?;
         let settings = Settings {
             mode: mode_of(j),
             pens: s.pens,

@@ -5,9 +5,10 @@ use super::{Ctx, Result, hint, usage};
 use clap::Args;
 use crazy_tools::dither::Settings;
 use crazy_tools::error::Problem;
-use crazy_tools::map::picture::{Picture, averages, wall_textures};
 use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
+use crazy_tools::minimap::{Minimap, averages, wall_textures};
 use crazy_tools::raycast::Camera;
+use crazy_tools::textures::TextureList;
 use crazy_tools::{Error, io, scene};
 use std::path::PathBuf;
 
@@ -109,7 +110,7 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         .map(|w| format!("{}: {}", symbols_path.display(), w.msg))
         .collect();
     if let Some(list_path) = &a.textures {
-        let list = io::read_texture_list(list_path)?;
+        let list = TextureList::read(list_path)?;
         for s in &table.symbols {
             for (side, t) in [("x", s.x_texture), ("y", s.y_texture)] {
                 if !list.files.contains_key(&t) {
@@ -117,7 +118,7 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
                         "{}:{}: texture {t} ({side} side of {}) has no file in {}",
                         symbols_path.display(),
                         s.line,
-                        map::symbols::show(s.ch),
+                        crazy_tools::error::show_char(s.ch),
                         list_path.display()
                     ));
                 }
@@ -169,7 +170,7 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
 /// colour, the player at --pos/--theta.
 fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::Path) -> Result<Vec<u8>> {
     let list_path = a.textures.as_ref().expect("clap requires --textures with --png");
-    let list = io::read_texture_list(list_path)?;
+    let list = TextureList::read(list_path)?;
     let mut needed = wall_textures(map, key);
     needed.retain(|t| list.files.contains_key(t));
     let pens = a.colours.rgb();
@@ -186,7 +187,7 @@ fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::
         &settings,
     )?;
     let averages = averages(&textures, &needed, &pens);
-    let pic = Picture::new(map, key, &averages, &pens, a.square as usize);
+    let pic = Minimap::new(map, key, &averages, &pens, a.square as usize);
     let pose = pose_of(a.pos, Some(a.theta));
     let mut canvas = pic.canvas.clone();
     pic.mark(&mut canvas, (0, 0), pose, &Camera::default(), &[]);

@@ -3,10 +3,12 @@
 use super::args::ColourArgs;
 use super::{Ctx, Result};
 use clap::Args;
+use crazy_tools::dither::source::read_picture;
 use crazy_tools::dither::source::{Alpha, Fit};
 use crazy_tools::map::MapSize;
 use crazy_tools::report::{self, Input, OutsideResult, plot};
 use crazy_tools::scene::Scene;
+use crazy_tools::textures::TextureList;
 use crazy_tools::{Error, io};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -95,7 +97,7 @@ fn run_imagemagick(
         if !status.success() {
             return Err(Error::input(&src, format!("{cmd} failed: {status}")).into());
         }
-        let got = io::read_picture(&out, Fit::Stretch, Alpha::Ignore)?;
+        let got = read_picture(&out, Fit::Stretch, Alpha::Ignore)?;
         textures.push(report::snap(&got, pens));
     }
     let ms = start.elapsed().as_secs_f64() * 1000.0 / sources.len().max(1) as f64;
@@ -109,7 +111,7 @@ fn run_imagemagick(
 /// Runs `crazy-tools report`.
 pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     let pens = a.colours.rgb();
-    let list = io::read_texture_list(&a.textures)?;
+    let list = TextureList::read(&a.textures)?;
     let names = [
         "report.md",
         "dither-error-vs-time.png",
@@ -129,7 +131,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     let mut sources = Vec::new();
     for (n, path) in &list.files {
         if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
-            let img = io::read_picture(path, Fit::Stretch, Alpha::Over(pens[0]))?;
+            let img = read_picture(path, Fit::Stretch, Alpha::Over(pens[0]))?;
             let name = path
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())

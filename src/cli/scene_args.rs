@@ -5,11 +5,10 @@
 use super::args::{choice, fov, texture};
 use super::{Result, hint};
 use clap::Args;
+use crazy_tools::blaster::Bank;
 use crazy_tools::dither::{Mode, Settings};
 use crazy_tools::error::Problem;
-use crazy_tools::io;
 use crazy_tools::map::MapSize;
-use crazy_tools::preview::Textures;
 use crazy_tools::raycast::{Camera, Engine, Fan};
 use crazy_tools::scene::{self, Scene};
 use crazy_tools::textures::TextureList;
@@ -88,7 +87,7 @@ impl SceneArgs {
     /// Reads the texture list (if any) and applies the --texture options.
     pub fn texture_files(&self) -> Result<TextureFiles> {
         let list = match &self.textures {
-            Some(l) => io::read_texture_list(l)?,
+            Some(l) => TextureList::read(l)?,
             None => Default::default(),
         };
         let mut files = list.files.clone();
@@ -134,7 +133,7 @@ impl SceneArgs {
         t: &TextureFiles,
         scene: &Scene,
         pens: [[u8; 3]; 4],
-    ) -> Result<Textures> {
+    ) -> Result<Bank> {
         let settings = Settings {
             pens,
             ..Settings::default()

@@ -4,10 +4,12 @@ use super::args::ColourArgs;
 use super::{Ctx, Result, usage};
 use clap::Args;
 use crazy_tools::dither::options::Options;
+use crazy_tools::dither::source::read_picture;
 use crazy_tools::dither::source::{Alpha, Fit};
 use crazy_tools::dither::{Algorithm, Settings, dither};
 use crazy_tools::io;
 use crazy_tools::report::sheet::{self, Entry};
+use crazy_tools::textures::TextureList;
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -42,7 +44,7 @@ pub struct SheetArgs {
 
 /// Runs `crazy-tools sheet`.
 pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
-    let list = io::read_texture_list(&a.list)?;
+    let list = TextureList::read(&a.list)?;
     if list.files.is_empty() {
         return Err(crazy_tools::Error::input(&a.list, "the list names no texture").into());
     }
@@ -76,7 +78,7 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
                     results: vec![("bitmap".into(), t)],
                 });
             }
-            let src = io::read_picture(path, Fit::Stretch, Alpha::Over(pens[0]))?;
+            let src = read_picture(path, Fit::Stretch, Alpha::Over(pens[0]))?;
             let modes: Vec<(String, crazy_tools::dither::Mode)> = if algorithms.is_empty() {
                 let o = list.options.get(&n).map(|(o, _)| *o).unwrap_or_default();
                 // The list's parser checked that its options fit together.

@@ -6,11 +6,12 @@ use super::{Ctx, Result, usage};
 use clap::Args;
 use crazy_tools::error::Error;
 use crazy_tools::io;
-use crazy_tools::map::picture::{Picture, averages, wall_textures};
+use crazy_tools::minimap::{Minimap, averages, wall_textures};
 use crazy_tools::raycast::Pose;
 use crazy_tools::scene::Scene;
+use crazy_tools::textures::Animation;
 use crazy_tools::walk::encode;
-use crazy_tools::walk::{self, Animation, Look, Walk};
+use crazy_tools::walk::{self, Look, Walk};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
@@ -175,7 +176,7 @@ fn frames(
     let scale = a.scale as usize;
     let picture = a.minimap.then(|| {
         let square = (200 * scale / scene.map.size.h).max(1);
-        Picture::new(
+        Minimap::new(
             &scene.map,
             &scene.key,
             &averages(&textures, &map_textures, &rgb),

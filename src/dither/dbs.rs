@@ -745,7 +745,7 @@ mod tests {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("assets")
             .join(name);
-        crate::io::read_picture(&path, Fit::Stretch, Alpha::Over([0; 3])).unwrap()
+        crate::dither::source::read_picture(&path, Fit::Stretch, Alpha::Over([0; 3])).unwrap()
     }
 
     fn pens() -> [Rgb; 4] {

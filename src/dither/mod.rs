@@ -905,7 +905,7 @@ mod tests {
         // AVX2 and FMA are found; the eight-row SSE2 paths are held to the
         // plain loop here.
         let (noisy, edges, pens) = extremes();
-        let smiley = crate::io::read_picture(
+        let smiley = crate::dither::source::read_picture(
             &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/smiley.png"),
             source::Fit::Stretch,
             source::Alpha::Over([0; 3]),
@@ -979,7 +979,8 @@ mod tests {
                 .join("assets")
                 .join(name);
             let img =
-                crate::io::read_picture(&path, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap();
+                crate::dither::source::read_picture(&path, source::Fit::Stretch, source::Alpha::Over([0; 3]))
+                    .unwrap();
             for method in Method::ALL {
                 for distance in Distance::ALL {
                     for (serpentine, strength) in [(false, 1.0), (false, 0.75), (true, 1.0), (true, 0.3)] {

@@ -3,7 +3,10 @@
 //! I/O edge: [`crate::io::decode_png`].)
 
 use crate::c64::{TEXTURE_H, TEXTURE_W};
+use crate::error::Result;
+use crate::io;
 use image::{DynamicImage, GenericImageView, RgbImage};
+use std::path::Path;
 
 crate::named::named_enum! {
     /// How an image that is not 80x160 becomes one. The target is square on
@@ -26,6 +29,24 @@ pub enum Alpha {
     Over([u8; 3]),
     /// Drop the alpha channel, as Octave's `imread` does (`--compat seed`).
     Ignore,
+}
+
+/// Reads, decodes and fits one picture: the whole path from a PNG file to
+/// the 80x160 sRGB image [`crate::dither::dither`] takes (reading and
+/// decoding, with their limits, are [`io`]'s).
+pub fn read_picture(path: &Path, fit: Fit, alpha: Alpha) -> Result<RgbImage> {
+    let bytes = io::read(path)?;
+    let img = io::decode_png(path, &bytes)?;
+    let bg = match alpha {
+        Alpha::Over(c) => c,
+        Alpha::Ignore => [0; 3],
+    };
+    let rgb = match img {
+        // Moved, not copied.
+        DynamicImage::ImageRgb8(i) => i,
+        img => to_rgb8(&img, alpha),
+    };
+    Ok(fit_to_texture(rgb, fit, bg))
 }
 
 /// 8-bit sRGB of any decoded PNG: grey is copied to all three channels, a

@@ -26,12 +26,11 @@
 //! twice (the last one wins), values of 128 and more (their key entries are
 //! silently lost).
 
-pub mod picture;
 pub mod symbols;
 
 use crate::c64::prg::Prg;
-use crate::c64::{KEY_LOAD, MAP_LOAD};
-use crate::error::{Error, Problem, Result};
+use crate::c64::{KEY_LOAD, MAP_LOAD, MAX_TEXTURE, MIN_TEXTURE};
+use crate::error::{BorderGaps, Error, Problem, Result, show_char};
 use std::path::Path;
 pub use symbols::{Symbol, SymbolTable};
 
@@ -39,8 +38,6 @@ pub use symbols::{Symbol, SymbolTable};
 pub const KEY_ENTRIES: usize = 128;
 /// Largest map side (§5.2: "up to 128x128").
 pub const MAX_SIDE: usize = 128;
-/// How many open-border squares an error lists before "and N more".
-const SHOW_GAPS: usize = 6;
 
 /// Width and height of a map, in squares.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -127,6 +124,16 @@ impl Map {
         gaps
     }
 
+    /// The square holding 8.8 position (x, y) (raw 8.8: the square is
+    /// `x >> 8`) is on the map and empty: where a player may stand.
+    pub fn is_free(&self, x: i32, y: i32) -> bool {
+        x >= 0
+            && y >= 0
+            && ((x >> 8) as usize) < self.size.w
+            && ((y >> 8) as usize) < self.size.h
+            && self.at((x >> 8) as usize, (y >> 8) as usize) == 0
+    }
+
     /// Refuses a map whose outer ring has an empty square: the engine does
     /// not check map edges (§5.2) and would run off the map. `path` is the
     /// map's file; `text` says whether it is a text map (positions as
@@ -138,7 +145,8 @@ impl Map {
         };
         let gaps = BorderGaps {
             squares,
-            size: self.size,
+            w: self.size.w,
+            h: self.size.h,
             text,
         };
         Err(Error::problem(
@@ -149,48 +157,14 @@ impl Map {
     }
 }
 
-/// The empty squares of a map's outer ring: the one open-border message.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct BorderGaps {
-    /// The squares, as (x, y), in text order.
-    pub squares: Vec<(usize, usize)>,
-    /// The map's size.
-    pub size: MapSize,
-    /// Positions are given as `line:col` of a text map, else as byte
-    /// offsets of a `.map` file.
-    pub text: bool,
-}
-
-impl BorderGaps {
-    /// Where square (x, y) is in the file.
-    pub fn position(&self, (x, y): (usize, usize)) -> String {
-        if self.text {
-            format!("{}:{}", self.size.h - y, x + 1)
-        } else {
-            format!("byte {}", 2 + y * self.size.w + x)
-        }
-    }
-}
-
-impl std::fmt::Display for BorderGaps {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let mut list: Vec<String> = self
-            .squares
-            .iter()
-            .take(SHOW_GAPS)
-            .map(|&sq| self.position(sq))
-            .collect();
-        if self.squares.len() > SHOW_GAPS {
-            list.push(format!("and {} more", self.squares.len() - SHOW_GAPS));
-        }
-        let (x, y) = self.squares.first().copied().unwrap_or_default();
-        write!(
-            f,
-            "open border: the outer ring has empty squares at {} (square ({x}, {y}) first, {} in all): the engine does not check map edges and would run off the map",
-            list.join(", "),
-            self.squares.len()
-        )
-    }
+/// Which side of a square a ray hit: which axis its last step crossed
+/// (§4.2), and so which half of the key textures it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// A line x = const: the square's x side, textured from `xmaptex`.
+    X,
+    /// A line y = const: the y side, `ymaptex`.
+    Y,
 }
 
 /// The key: x-side and y-side texture of each map value.
@@ -212,6 +186,18 @@ impl Default for Key {
 }
 
 impl Key {
+    /// The texture number this key gives a hit on `value`'s `side` (§4.2:
+    /// `xmaptex` for an x side, `ymaptex` for a y side); `None` for a value
+    /// the key has no entry for.
+    #[inline]
+    pub fn texture_of(&self, value: u8, side: Side) -> Option<u8> {
+        let table = match side {
+            Side::X => &self.x,
+            Side::Y => &self.y,
+        };
+        table.get(value as usize).copied()
+    }
+
     /// The `.key` file: `$5000`, then `xmaptex`, then `ymaptex`.
     pub fn to_prg(&self) -> Prg {
         let mut data = self.x.to_vec();
@@ -281,7 +267,8 @@ pub fn compile(
             Some(at),
             Problem::LineCount {
                 got: lines.len(),
-                size: opt.size,
+                w,
+                h,
             },
         ));
     }
@@ -346,7 +333,7 @@ pub fn compile(
             warnings.push(Warning {
                 msg: format!(
                     "symbol {} (table line {}) is not used in the map",
-                    symbols::show(s.ch),
+                    show_char(s.ch),
                     s.line
                 ),
             });
@@ -407,7 +394,7 @@ pub fn decompile(map_path: &Path, key_path: &Path, map: &Map, key: &Key) -> Resu
     let mut table = SymbolTable::default();
     for (i, &v) in values.iter().enumerate() {
         let (xt, yt) = (key.x[v as usize], key.y[v as usize]);
-        let range = crate::textures::MIN_TEXTURE..=crate::textures::MAX_TEXTURE;
+        let range = MIN_TEXTURE..=MAX_TEXTURE;
         if !range.contains(&xt) || !range.contains(&yt) {
             return Err(Error::input_at(
                 key_path,
@@ -415,7 +402,9 @@ pub fn decompile(map_path: &Path, key_path: &Path, map: &Map, key: &Key) -> Resu
                     "byte {}",
                     2 + v as usize + if range.contains(&xt) { KEY_ENTRIES } else { 0 }
                 ),
-                format!("value {v} has textures ({xt},{yt}); a symbol needs both in 1..236"),
+                format!(
+                    "value {v} has textures ({xt},{yt}); a symbol needs both in {MIN_TEXTURE}..{MAX_TEXTURE}"
+                ),
             ));
         }
         table.symbols.push(Symbol {
@@ -449,6 +438,16 @@ pub fn decompile(map_path: &Path, key_path: &Path, map: &Map, key: &Key) -> Resu
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_key_puts_ymaptex_at_its_address() {
+        let mut key = Key::default();
+        key.x[5] = 9;
+        key.y[5] = 7;
+        let bytes = key.to_prg().to_bytes();
+        let at = |addr: u16| bytes[2 + (addr - KEY_LOAD) as usize + 5];
+        assert_eq!((at(KEY_LOAD), at(crate::c64::YMAPTEX)), (9, 7));
+    }
+
     use super::*;
 
     fn table(t: &str) -> SymbolTable {

@@ -14,8 +14,8 @@
 //! (an `'O'`). Left as printed, the duplicate `'1'` is refused, naming the
 //! other line; `tests/fixtures/seed-mazeval.sym` is the repaired table.
 
-use crate::error::{Error, Result};
-use crate::textures::{MAX_TEXTURE, MIN_TEXTURE};
+use crate::c64::{MAX_TEXTURE, MIN_TEXTURE};
+use crate::error::{Error, Result, show_char};
 use std::path::Path;
 
 /// Highest map value: the key holds 128 entries per side (§5.2), and 0 is
@@ -115,7 +115,11 @@ impl SymbolTable {
                 return Err(Error::input_at(
                     path,
                     at(*scol),
-                    format!("symbol {} is already defined on line {}", show(ch), prev.line),
+                    format!(
+                        "symbol {} is already defined on line {}",
+                        show_char(ch),
+                        prev.line
+                    ),
                 ));
             }
             if let Some(prev) = symbols
@@ -127,8 +131,8 @@ impl SymbolTable {
                     at(fields[1].0),
                     format!(
                         "symbol {} has value {value} like symbol {} on line {}, but other textures ({x_texture},{y_texture} against {},{}): one value has one key entry",
-                        show(ch),
-                        show(prev.ch),
+                        show_char(ch),
+                        show_char(prev.ch),
                         prev.line,
                         prev.x_texture,
                         prev.y_texture
@@ -152,11 +156,6 @@ impl SymbolTable {
         }
         out
     }
-}
-
-/// A map character as messages show it: `'Q'`, or escaped (`'\t'`, `'\u{e9}'`).
-pub fn show(ch: u8) -> String {
-    format!("'{}'", (ch as char).escape_default())
 }
 
 fn parse_symbol(s: &str) -> Option<u8> {

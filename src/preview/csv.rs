@@ -2,7 +2,8 @@
 //! `--dump-rays` contract (the README's "Ray dump" section).
 
 use super::Ray;
-use crate::raycast::{Camera, Pose, Side};
+use crate::map::Side;
+use crate::raycast::{Camera, Pose};
 use std::fmt::Write as _;
 
 /// The header row.

@@ -3,20 +3,20 @@
 //!
 //! [`raycast`](crate::raycast) casts the 160 rays, each hit gets the texture
 //! §4.2 picks for it (the map value indexes `xmaptex` for an x-side hit and
-//! `ymaptex` for a y-side hit, [`Scene::texture_of`]), and
+//! `ymaptex` for a y-side hit, [`Key::texture_of`]), and
 //! [`blaster`](crate::blaster) ORs each hit's texture column into an
 //! emulated `$6000` bitmap: a real C64 multicolor bitmap (8000 bytes).
 //! [`csv`] writes the rays as `--dump-rays` does.
 
 pub mod csv;
 
-use crate::blaster::{TextureBank, draw_column};
-use crate::c64::bitmap::{ScreenBitmap, Texture};
+use crate::blaster::{Bank, draw_column};
+use crate::c64::bitmap::ScreenBitmap;
 use crate::fixed::Fx;
 use crate::map::{Key, Map};
-use crate::raycast::{Camera, Engine, Hit, Pose, Side, cast_columns};
+use crate::raycast::{Camera, Engine, Hit, Pose, cast_columns};
 use crate::scene::Scene;
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 
 /// A hit and the texture it shows.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,22 +58,10 @@ pub fn cast_keyed(map: &Map, key: &Key, pose: Pose, cam: &Camera, engine: Engine
             steps: c.steps,
             wall: c.hit.map(|hit| Wall {
                 hit,
-                texture: texture_of(key, hit.value, hit.side).unwrap_or(0),
+                texture: key.texture_of(hit.value, hit.side).unwrap_or(0),
             }),
         })
         .collect()
-}
-
-/// The texture number `key` gives a hit on `value`'s `side` (§4.2:
-/// `xmaptex` for an x side, `ymaptex` for a y side); `None` for a value the
-/// key has no entry for.
-#[inline]
-pub fn texture_of(key: &Key, value: u8, side: Side) -> Option<u8> {
-    let table = match side {
-        Side::X => &key.x,
-        Side::Y => &key.y,
-    };
-    table.get(value as usize).copied()
 }
 
 /// The texture numbers the visible walls need.
@@ -85,40 +73,21 @@ pub fn needed(rays: &[Ray]) -> BTreeSet<u8> {
         .collect()
 }
 
-/// Textures by number, each as its pens and as `AddTexture`'s copies.
-#[derive(Debug, Default)]
-pub struct Textures {
-    banks: BTreeMap<u8, (Texture, TextureBank)>,
-}
-
-impl Textures {
-    /// Adds texture `n`.
-    pub fn add(&mut self, n: u8, t: Texture) {
-        let bank = TextureBank::new(&t);
-        self.banks.insert(n, (t, bank));
-    }
-
-    /// Texture `n`, if it is here.
-    pub fn get(&self, n: u8) -> Option<&Texture> {
-        self.banks.get(&n).map(|(t, _)| t)
-    }
-}
-
 /// Renders the frame with the blaster: a cleared buffer, one column per hit.
-pub fn render(rays: &[Ray], textures: &Textures) -> ScreenBitmap {
+pub fn render(rays: &[Ray], textures: &Bank) -> ScreenBitmap {
     let mut bitmap = ScreenBitmap::default();
     render_into(&mut bitmap, rays, textures);
     bitmap
 }
 
 /// [`render`] into an existing buffer (cleared first, as `ClearBitmap`).
-pub fn render_into(bitmap: &mut ScreenBitmap, rays: &[Ray], textures: &Textures) {
+pub fn render_into(bitmap: &mut ScreenBitmap, rays: &[Ray], textures: &Bank) {
     bitmap.bytes.fill(0);
     for r in rays {
         if let Some(w) = r.wall
-            && let Some((_, bank)) = textures.banks.get(&w.texture)
+            && let Some(unpacked) = textures.unpacked(w.texture)
         {
-            draw_column(bitmap, r.column, bank, w.hit.tex_x, w.hit.drawn_height);
+            draw_column(bitmap, r.column, unpacked, w.hit.tex_x, w.hit.drawn_height);
         }
     }
 }

@@ -2,12 +2,13 @@
 //! the exact engine, and how the cost grows with rays x steps and map size.
 
 use super::{Input, median};
+use crate::blaster::Bank;
 use crate::c64::bitmap::{ScreenBitmap, Texture};
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::map::{Map, MapSize};
 use crate::measure::{EngineError, compare};
 use crate::poses::{hard_poses, random_walk};
-use crate::preview::{self, Textures};
+use crate::preview;
 use crate::raycast::{Camera, Engine, Pose, cast_frame};
 use std::time::Instant;
 
@@ -54,7 +55,7 @@ pub fn run(input: &Input) -> Engines {
     let mut poses = hard_poses(&scene.map);
     poses.extend(random_walk(&scene.map, if q { 200 } else { 1000 }, 64));
     // A texture for every number so the blaster does real work.
-    let mut textures = Textures::default();
+    let mut textures = Bank::default();
     let pens: Vec<u8> = (0..TEXTURE_W * TEXTURE_H)
         .map(|i| ((i * 7 + i / 80) % 4) as u8)
         .collect();

@@ -36,17 +36,18 @@
 
 pub mod encode;
 
+use crate::blaster::Bank;
 use crate::c64::bitmap::ScreenBitmap;
 use crate::c64::palette::Rgb;
 use crate::c64::{SCREEN_H, SCREEN_W};
+use crate::canvas::{Canvas, pens_palette};
 use crate::error::{Error, Result};
 use crate::fixed::{Fx, cos, sin};
-use crate::map::picture::Picture;
-use crate::map::{KEY_ENTRIES, Key, Map};
-use crate::preview::{self, Ray, Textures};
+use crate::map::{Key, Map};
+use crate::minimap::Minimap;
+use crate::preview::{self, Ray};
 use crate::raycast::{Camera, Engine, Pose};
-use crate::textures::{MAX_TEXTURE, MIN_TEXTURE};
-use encode::Canvas;
+use crate::textures::Animation;
 use rayon::prelude::*;
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -82,22 +83,13 @@ pub fn read_joy(map: &Map, pose: Pose, input: Input) -> Pose {
         let s = i32::from(input.move_by);
         let nx = p.x.raw() + s * (cos(p.theta).raw() >> STEP_SHIFT);
         let ny = p.y.raw() + s * (sin(p.theta).raw() >> STEP_SHIFT);
-        if is_free(map, nx, ny) {
+        if map.is_free(nx, ny) {
             p.x = Fx(nx);
             p.y = Fx(ny);
         }
     }
     p.theta = (i32::from(p.theta) + i32::from(input.turn)).rem_euclid(64) as u8;
     p
-}
-
-/// The square holding 8.8 position (x, y) is on the map and empty.
-pub fn is_free(map: &Map, x: i32, y: i32) -> bool {
-    x >= 0
-        && y >= 0
-        && ((x >> 8) as usize) < map.size.w
-        && ((y >> 8) as usize) < map.size.h
-        && map.at((x >> 8) as usize, (y >> 8) as usize) == 0
 }
 
 /// The poses a joystick script plays: the start, then one more per input
@@ -282,79 +274,6 @@ pub fn path_text(poses: &[Pose]) -> String {
     s
 }
 
-/// `Animate()`: a map value whose key entries (x and y side alike) step
-/// through a cycle of textures, one step every `every` frames. The seed
-/// reserves value 127 ("animated texture", appendix A.3).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Animation {
-    /// The map value, 1..127.
-    pub value: u8,
-    /// The textures of the cycle, in order.
-    pub textures: Vec<u8>,
-    /// Frames each texture is shown.
-    pub every: u32,
-}
-
-impl Animation {
-    /// Parses `VALUE=T1,T2,...[/EVERY]` (EVERY defaults to 1), e.g.
-    /// `127=48,49,50,51/4`.
-    pub fn parse(s: &str) -> std::result::Result<Animation, String> {
-        let (value, rest) = s
-            .split_once('=')
-            .ok_or_else(|| format!("'{s}' is not VALUE=T1,T2,.../EVERY"))?;
-        let value = value
-            .trim()
-            .parse::<u8>()
-            .ok()
-            .filter(|v| (1..KEY_ENTRIES as u8).contains(v))
-            .ok_or_else(|| format!("map value '{}' is not 1..127", value.trim()))?;
-        let (list, every) = match rest.split_once('/') {
-            Some((l, e)) => {
-                let e = e
-                    .trim()
-                    .parse::<u32>()
-                    .ok()
-                    .filter(|e| (1..=10_000).contains(e))
-                    .ok_or_else(|| format!("frames per step '{}' is not 1..10000", e.trim()))?;
-                (l, e)
-            }
-            None => (rest, 1),
-        };
-        let mut textures = Vec::new();
-        for t in list.split(',') {
-            let n = t
-                .trim()
-                .parse::<u8>()
-                .ok()
-                .filter(|n| (MIN_TEXTURE..=MAX_TEXTURE).contains(n))
-                .ok_or_else(|| {
-                    format!(
-                        "texture '{}' is not a number {MIN_TEXTURE}..{MAX_TEXTURE}",
-                        t.trim()
-                    )
-                })?;
-            textures.push(n);
-        }
-        Ok(Animation {
-            value,
-            textures,
-            every,
-        })
-    }
-
-    /// The texture shown at `frame`: step `frame / every` of the cycle.
-    pub fn texture_at(&self, frame: usize) -> u8 {
-        self.textures[(frame / self.every as usize) % self.textures.len()]
-    }
-}
-
-impl std::fmt::Display for Animation {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let t: Vec<String> = self.textures.iter().map(u8::to_string).collect();
-        write!(f, "{}={}/{}", self.value, t.join(","), self.every)
-    }
-}
-
 /// `Animate()` for `frame`: the key with each animation's entries (x and y
 /// side) set to the texture that frame shows.
 pub fn animate(key: &Key, animations: &[Animation], frame: usize) -> Key {
@@ -409,7 +328,7 @@ impl Walk<'_> {
     }
 
     /// Frame `k` as the blaster writes it.
-    pub fn bitmap(&self, k: usize, textures: &Textures) -> ScreenBitmap {
+    pub fn bitmap(&self, k: usize, textures: &Bank) -> ScreenBitmap {
         preview::render(&self.rays(k), textures)
     }
 }
@@ -424,7 +343,7 @@ pub struct Look<'a> {
     pub scale: usize,
     /// The map from above, drawn to the right of the screen with the
     /// pose, the field of view and the path so far.
-    pub minimap: Option<&'a Picture>,
+    pub minimap: Option<&'a Minimap>,
 }
 
 impl Look<'_> {
@@ -446,12 +365,12 @@ impl Look<'_> {
     pub fn palette(&self) -> Vec<Rgb> {
         match self.minimap {
             Some(m) => m.palette.clone(),
-            None => encode::pens_palette(&self.pens),
+            None => pens_palette(&self.pens),
         }
     }
 
     /// Frame `k` of `walk`.
-    pub fn frame(&self, walk: &Walk, textures: &Textures, k: usize) -> Canvas {
+    pub fn frame(&self, walk: &Walk, textures: &Bank, k: usize) -> Canvas {
         let (w, h) = self.size();
         let mut c = Canvas::new(w, h, 0);
         let bitmap = walk.bitmap(k, textures);
@@ -526,7 +445,7 @@ mod tests {
         let inputs = parse_keys(Path::new("k"), "F40 L64 F3").unwrap();
         let poses = poses_of_inputs(&m, pose(1.5, 3.5, 0), &inputs);
         assert_eq!(poses.len(), 107);
-        assert!(poses.iter().all(|p| is_free(&m, p.x.raw(), p.y.raw())));
+        assert!(poses.iter().all(|p| m.is_free(p.x.raw(), p.y.raw())));
         // Stopped in front of the wall at x = 4, within one step of it.
         let x = poses[39].x.raw();
         assert!((4 * 256 - 32..4 * 256).contains(&x), "{x}");
@@ -579,29 +498,9 @@ mod tests {
     }
 
     #[test]
-    fn animations_cycle_every_n_frames() {
+    fn animate_sets_both_sides_of_the_value() {
         let a = Animation::parse("127=48,49,50,51/4").unwrap();
-        assert_eq!((a.value, a.every), (127, 4));
-        let shown: Vec<u8> = (0..18).map(|f| a.texture_at(f)).collect();
-        assert_eq!(
-            shown,
-            [
-                48, 48, 48, 48, 49, 49, 49, 49, 50, 50, 50, 50, 51, 51, 51, 51, 48, 48
-            ]
-        );
-        assert_eq!(Animation::parse("5=7").unwrap().every, 1);
-        assert_eq!(a.to_string(), "127=48,49,50,51/4");
         let k = animate(&Key::default(), &[a], 9);
         assert_eq!((k.x[127], k.y[127], k.x[126]), (50, 50, 0));
-        for (s, needle) in [
-            ("127", "not VALUE=T1"),
-            ("0=1", "map value '0' is not 1..127"),
-            ("128=1", "map value '128'"),
-            ("127=1,0", "texture '0' is not a number 1..236"),
-            ("127=1/0", "frames per step '0'"),
-        ] {
-            let e = Animation::parse(s).unwrap_err();
-            assert!(e.contains(needle), "{e}");
-        }
     }
 }

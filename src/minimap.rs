@@ -5,16 +5,16 @@
 //! field of view's two edge rays out to the first wall; for a walk the path
 //! so far. North (high y, the text map's top line) is up.
 //!
-//! Drawn as palette indexes ([`Canvas`]) so a walk's frames and its minimap
+//! Drawn as palette indexes ([`Canvas`](crate::canvas::Canvas)) so a walk's frames and its minimap
 //! share one small palette: the four pens, the GIF's transparent index,
 //! the marks, then one colour per map value.
 
+use crate::blaster::Bank;
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
+use crate::canvas::{Canvas, TRANSPARENT, pens_palette};
 use crate::map::{KEY_ENTRIES, Key, Map};
-use crate::preview::Textures;
 use crate::raycast::{Camera, Pose};
-use crate::walk::encode::{Canvas, TRANSPARENT, pens_palette};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// Empty squares.
@@ -64,7 +64,7 @@ pub fn wall_textures(map: &Map, key: &Key) -> BTreeSet<u8> {
 
 /// The average colour ([`average_colour`]) of each of `numbers` that
 /// `textures` has.
-pub fn averages(textures: &Textures, numbers: &BTreeSet<u8>, pens: &[Rgb; 4]) -> BTreeMap<u8, Rgb> {
+pub fn averages(textures: &Bank, numbers: &BTreeSet<u8>, pens: &[Rgb; 4]) -> BTreeMap<u8, Rgb> {
     numbers
         .iter()
         .filter_map(|&n| textures.get(n).map(|t| (n, average_colour(t, pens))))
@@ -91,9 +91,10 @@ pub fn value_colour(v: u8, key: &Key, averages: &BTreeMap<u8, Rgb>) -> Option<Rg
     }
 }
 
-/// The map drawn from above, ready for marks.
+/// The map drawn from above, ready for marks (`mapmake --png` draws it
+/// alone, `walk --minimap` beside each frame).
 #[derive(Debug, Clone)]
-pub struct Picture {
+pub struct Minimap {
     /// The squares (no marks).
     pub canvas: Canvas,
     /// Pixels per square.
@@ -104,7 +105,7 @@ pub struct Picture {
     map: Map,
 }
 
-impl Picture {
+impl Minimap {
     /// Draws `map` with `square` pixels a square; wall colours from
     /// `key` and the texture `averages`, a value without one in grey.
     pub fn new(
@@ -113,7 +114,7 @@ impl Picture {
         averages: &BTreeMap<u8, Rgb>,
         pens: &[Rgb; 4],
         square: usize,
-    ) -> Picture {
+    ) -> Minimap {
         let s = square.max(1);
         let mut palette = pens_palette(pens);
         palette.extend([FLOOR, PATH, PLAYER, VIEW]);
@@ -140,7 +141,7 @@ impl Picture {
                 }
             }
         }
-        Picture {
+        Minimap {
             canvas,
             square: s,
             palette,
@@ -157,7 +158,7 @@ impl Picture {
         )
     }
 
-    /// Draws the marks onto `out` (a copy of [`Picture::canvas`] at `(ox,
+    /// Draws the marks onto `out` (a copy of [`Minimap::canvas`] at `(ox,
     /// oy)` in it): the `path` walked so far, then for `pose` the field of
     /// view's edge rays and the look direction out to the first wall, then
     /// the player.
@@ -227,7 +228,7 @@ mod tests {
         cells[1] = 2;
         cells[2 * 4 + 3] = 1;
         let map = Map { size, cells };
-        let p = Picture::new(&map, &key, &averages, &pens, 5);
+        let p = Minimap::new(&map, &key, &averages, &pens, 5);
         let rgb = p.canvas.to_rgb(&p.palette);
         assert_eq!((rgb.width(), rgb.height()), (20, 15));
         assert_eq!(rgb.get_pixel(5 + 2, 2 * 5 + 2).0, [95, 45, 120]);

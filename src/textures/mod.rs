@@ -5,7 +5,7 @@
 //! `12 ../assets/face.png -a stucki`; a line `default OPTIONS` gives the
 //! options of every line that has none; a line `animate VALUE=T1,T2,.../N`
 //! makes map value VALUE cycle through textures T1, T2, ... one step every
-//! N frames in a walk (`Animate()`, §5.3.3; [`crate::walk::Animation`]).
+//! N frames in a walk (`Animate()`, §5.3.3; [`Animation`]).
 //! `#` starts a comment; blank lines
 //! are ignored; a path is relative to the list's own folder (it ends where
 //! the first option, a word starting with `-`, begins). NUMBER is what the
@@ -15,15 +15,14 @@
 //! all read the same list, so a texture is dithered the same way
 //! everywhere.
 
+mod animation;
+
+use crate::c64::{MAX_TEXTURE, MIN_TEXTURE};
 use crate::dither::options::Options;
 use crate::error::{Error, Result};
+pub use animation::Animation;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-
-/// Lowest texture number `AddTexture` takes.
-pub const MIN_TEXTURE: u8 = 1;
-/// Highest texture number `AddTexture` takes (§5.1.2: "texture number in .A (1-236)").
-pub const MAX_TEXTURE: u8 = 236;
 
 /// A parsed texture list.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -34,7 +33,7 @@ pub struct TextureList {
     /// line's), and the line number.
     pub options: BTreeMap<u8, (Options, usize)>,
     /// The `animate` lines, each with its line number.
-    pub animations: Vec<(crate::walk::Animation, usize)>,
+    pub animations: Vec<(Animation, usize)>,
 }
 
 impl TextureList {
@@ -47,6 +46,11 @@ impl TextureList {
             .collect()
     }
 
+    /// Reads and parses the list at `path`.
+    pub fn read(path: &Path) -> Result<TextureList> {
+        TextureList::parse(path, &crate::io::read_text(path)?)
+    }
+
     /// Parses the list `text`, read from `path`: paths in it are relative
     /// to `path`'s folder.
     pub fn parse(path: &Path, text: &str) -> Result<TextureList> {
@@ -55,7 +59,7 @@ impl TextureList {
         let mut options = BTreeMap::new();
         let mut default: Option<(Options, usize)> = None;
         let mut lines_of: BTreeMap<u8, usize> = BTreeMap::new();
-        let mut animations: Vec<(crate::walk::Animation, usize)> = Vec::new();
+        let mut animations: Vec<(Animation, usize)> = Vec::new();
         for (i, raw) in text.lines().enumerate() {
             let line_no = i + 1;
             let line = raw.split('#').next().unwrap_or("").trim();
@@ -93,7 +97,7 @@ impl TextureList {
             };
             if num == "animate" {
                 let col = raw.find(rest).unwrap_or(0) + 1;
-                let a = crate::walk::Animation::parse(rest)
+                let a = Animation::parse(rest)
                     .map_err(|e| Error::input_at(path, format!("{line_no}:{col}"), e))?;
                 if let Some((_, prev)) = animations.iter().find(|(b, _)| b.value == a.value) {
                     return Err(Error::input_at(
