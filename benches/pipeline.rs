@@ -72,7 +72,7 @@ fn bench_dither(c: &mut Criterion) {
     let big_rgb = image::open(&big).unwrap().to_rgb8();
     let mut g = c.benchmark_group("resize-512x512-to-80x160");
     g.bench_function("area-average (ours)", |b| {
-        b.iter(|| source::area_average(black_box(&big_rgb), 80, 160))
+        b.iter(|| crazy_tools::resample::area_average(black_box(&big_rgb), 80, 160))
     });
     g.bench_function("imageops-thumbnail", |b| {
         b.iter(|| image::imageops::thumbnail(black_box(&big_rgb), 80, 160))

@@ -16,8 +16,10 @@
 pub mod blaster;
 pub mod c64;
 pub mod canvas;
+pub mod colour;
 pub mod dither;
 pub mod error;
+pub mod far;
 pub mod fixed;
 pub mod io;
 pub mod map;
@@ -29,6 +31,7 @@ pub mod poses;
 pub mod preview;
 pub mod raycast;
 pub mod report;
+pub mod resample;
 pub mod scene;
 pub mod textures;
 pub mod walk;

@@ -2,9 +2,9 @@
 
 use crate::util::{Scratch, root};
 use crazy_tools::dither::{Method, Settings, dither};
+use crazy_tools::far::{ShimmerSpec, shimmer};
 use crazy_tools::map::{self, SymbolTable};
 use crazy_tools::measure::compare;
-use crazy_tools::metrics::{ShimmerSpec, shimmer};
 use crazy_tools::poses::random_walk;
 use crazy_tools::raycast::{Camera, Engine};
 use std::path::Path;

@@ -489,7 +489,7 @@ impl Choose for LinearPens {
             return (pens, colour);
         }
         decide_unsure(&mut pens, &sure, &v.map(|r| r.to_array()), |rgb| {
-            super::colour::nearest(rgb.map(|c| self.exact[c as usize]), &self.pen_exact) as i32
+            super::distance::nearest(rgb.map(|c| self.exact[c as usize]), &self.pen_exact) as i32
         });
         (pens, colours_of(&pens, &self.colour_rg, &self.colour_b))
     }
@@ -633,9 +633,9 @@ impl PenWeights {
 impl OklabPens {
     pub(super) fn new(pens: &[Rgb; 4]) -> OklabPens {
         let exact = super::linear_table();
-        use super::colour::LMS;
+        use crate::colour::LMS;
         let srgb = Pens::new(pens);
-        let pens_exact = pens.map(|p| super::colour::srgb_to_oklab(p.map(f64::from)));
+        let pens_exact = pens.map(|p| crate::colour::srgb_to_oklab(p.map(f64::from)));
         let m: [[i32; 3]; 3] = LMS.map(|row| row.map(|c| (c * (1 << 15) as f64).round() as i32));
         // The largest `a`: the largest linear light (white's, 2^14, and the
         // polynomial's error) through the largest rounded row.
@@ -656,7 +656,7 @@ impl OklabPens {
             })
             .fold(0f64, f64::max)
             + a_max * 2f64.powi(-24);
-        let pen = PenWeights::of(&pens_exact, &super::colour::LAB, 2f64.powf(-29.0 / 3.0));
+        let pen = PenWeights::of(&pens_exact, &crate::colour::LAB, 2f64.powf(-29.0 / 3.0));
         // The largest cube root, scaled, with its own error.
         let x_max = a_max.cbrt() * (1.0 + 1e-4);
         // The cube root's own error, `x = a·r²`: twice r's, and the
@@ -746,7 +746,7 @@ impl Choose for OklabPens {
             // As the ring loop decides (`nearest_oklab` is certified to give
             // `nearest(linear_to_oklab(..))`'s pen, in a third of its time).
             decide_unsure(&mut pens, &sure, &lanes, |rgb| {
-                super::colour::nearest_oklab(rgb.map(|x| self.exact[x as usize]), &self.pens_exact) as i32
+                super::distance::nearest_oklab(rgb.map(|x| self.exact[x as usize]), &self.pens_exact) as i32
             });
             colour = colours_of(&pens, &self.colour_rg, &self.colour_b);
         }
@@ -1148,7 +1148,7 @@ mod tests {
         assert_eq!(BOUND_PENS[0], crate::dither::Settings::default().pens);
         for pens in BOUND_PENS {
             let o = OklabPens::new(&pens);
-            assert_within_bounds(&o.pens_exact, crate::dither::colour::linear_to_oklab, |c| {
+            assert_within_bounds(&o.pens_exact, crate::colour::linear_to_oklab, |c| {
                 // The registers' layout: red-green pairs of the even lanes,
                 // of the odd lanes, then blue; lane 2i + half is lane i of
                 // a half's scores.

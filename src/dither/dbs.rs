@@ -62,7 +62,8 @@ use super::{Method, Mode, Settings, Textbook};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
-use crate::metrics::{self, FAR_HEIGHTS, Grid, far_cols, far_rows, far_width, gaussian, mirror};
+use crate::far::{FAR_HEIGHTS, far_cols, far_rows, far_width};
+use crate::metrics::{self, Grid, gaussian, mirror};
 use palette::color_difference::Ciede2000;
 
 /// The search's options.
@@ -538,7 +539,7 @@ fn search_core(
     if s.shimmer_weight > 0.0 {
         for h in FAR_HEIGHTS {
             let w = far_width(h);
-            let target = work(&super::source::area_average(src, w as u32, h));
+            let target = work(&crate::resample::area_average(src, w as u32, h));
             let n = (w * h as usize) as f64;
             terms.push(Term::new(
                 (w, h as usize),
@@ -891,12 +892,12 @@ mod tests {
                     },
                 )
                 .0;
-                let spec = metrics::ShimmerSpec::default();
+                let spec = crate::far::ShimmerSpec::default();
                 [
-                    metrics::far_wall_error(&img, colours(&still, p)),
-                    metrics::far_wall_error(&img, colours(&moving, p)),
-                    metrics::shimmer(colours(&still, p), spec),
-                    metrics::shimmer(colours(&moving, p), spec),
+                    crate::far::far_wall_error(&img, colours(&still, p)),
+                    crate::far::far_wall_error(&img, colours(&moving, p)),
+                    crate::far::shimmer(colours(&still, p), spec),
+                    crate::far::shimmer(colours(&moving, p), spec),
                 ]
             })
             .collect();

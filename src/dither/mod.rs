@@ -27,8 +27,8 @@
 //! of a four-level ramp (255/3) times `--strength`; it diffuses nothing.
 
 mod bands;
-pub mod colour;
 pub mod dbs;
+pub mod distance;
 pub mod kernel;
 pub mod options;
 pub mod source;
@@ -37,7 +37,7 @@ use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::error::{Error, Result};
-pub use colour::Distance;
+pub use distance::Distance;
 use kernel::Kernel;
 
 crate::named::named_enum! {
@@ -409,9 +409,9 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
                         // The same pen as `nearest(linear_to_oklab(..))`,
                         // with the cube roots certified close instead of
                         // correctly rounded (a third of the time).
-                        colour::nearest_oklab(linear, &in_space)
+                        distance::nearest_oklab(linear, &in_space)
                     } else {
-                        colour::nearest(linear, &in_space)
+                        distance::nearest(linear, &in_space)
                     }
                 }),
             )
@@ -424,7 +424,7 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
                 &s.pens,
                 None,
                 with_error(&s.pens, move |v| {
-                    colour::nearest(
+                    distance::nearest(
                         d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
                         &in_space,
                     )
@@ -451,7 +451,7 @@ fn linear_table() -> &'static [f64] {
     static T: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
     T.get_or_init(|| {
         (0..=255 * ONE)
-            .map(|v| colour::srgb_to_linear(v as f64 / ONE as f64))
+            .map(|v| crate::colour::srgb_to_linear(v as f64 / ONE as f64))
             .collect()
     })
 }
@@ -600,7 +600,7 @@ const HALF_WEIGHT: i32 = 1 << (WEIGHT_BITS - 1);
 /// Nearest pen by squared sRGB distance in the fixed-point units (exact in
 /// i32: at most 3 * (255*64)^2 < 2^30), ties to the lower pen, and the error
 /// `v - pen`. The error is picked with the pen in the same tournament as
-/// [`colour::closest`] (same comparisons, so the same pen), not loaded
+/// [`distance::closest`] (same comparisons, so the same pen), not loaded
 /// afterwards: that takes a load off the loop's serial chain.
 #[inline]
 fn nearest_srgb(v: [i32; 4], pal_t: &[[i32; 4]; 3]) -> (usize, [i32; 4]) {
@@ -723,7 +723,7 @@ fn diffuse_seed(mut store: SeedStore, method: SeedMethod, pens: &[Rgb; 4]) -> Te
                 Some(err) => store.get_with(idx, next_c, &err),
                 None => store.get(idx),
             };
-            let pen = colour::nearest(v, &pal);
+            let pen = distance::nearest(v, &pal);
             pens[y * TEXTURE_W + x] = pen as u8;
             let err = [v[0] - pal[pen][0], v[1] - pal[pen][1], v[2] - pal[pen][2]];
             if next_c != 0.0 {
@@ -846,7 +846,7 @@ mod tests {
         for (i, c) in colours.iter().enumerate() {
             let d: [i32; 4] =
                 std::array::from_fn(|k| (0..3).map(|ch| (c[ch] as i32 - pens[k][ch] as i32).pow(2)).sum());
-            assert_eq!(t.pens()[i] as usize, colour::closest(d), "{c:?}");
+            assert_eq!(t.pens()[i] as usize, distance::closest(d), "{c:?}");
         }
     }
 
@@ -863,10 +863,10 @@ mod tests {
             pens,
             None,
             with_error(pens, |v| match d {
-                Distance::Srgb => colour::closest(std::array::from_fn(|k| {
+                Distance::Srgb => distance::closest(std::array::from_fn(|k| {
                     (0..3).map(|c| (v[c] - pal_t[c][k]).pow(2)).sum::<i32>()
                 })),
-                d => colour::nearest(
+                d => distance::nearest(
                     d.to_space([v[0], v[1], v[2]].map(|c| c as f64 / ONE as f64)),
                     &in_space,
                 ),

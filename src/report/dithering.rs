@@ -4,10 +4,11 @@
 use super::{Input, median};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
-use crate::dither::colour::srgb_to_oklab;
+use crate::colour::srgb_to_oklab;
 use crate::dither::dbs::Search;
 use crate::dither::{self, Distance, Method, Mode, Settings, Textbook};
-use crate::metrics::{EYE_SIGMA, FarWalls, Grid, ShimmerSpec, blur, lab, psnr_of, shimmer, squared_error};
+use crate::far::{FarWalls, ShimmerSpec, shimmer};
+use crate::metrics::{EYE_SIGMA, Grid, blur, lab, psnr_of, squared_error};
 use palette::Lab;
 use palette::color_difference::Ciede2000;
 use rayon::prelude::*;
@@ -24,7 +25,7 @@ pub struct Quality {
     pub de2000_blur: f64,
     /// Mean ΔE_OK (x100) after the blur.
     pub de_blur: f64,
-    /// Mean far-wall error ([`crate::metrics::far_wall_error`]), ΔE00.
+    /// Mean far-wall error ([`crate::far::far_wall_error`]), ΔE00.
     pub far_wall: f64,
     /// Mean shimmer in excess of the source's (blurred ΔE_OK x100 between
     /// walls of heights h and h+1).

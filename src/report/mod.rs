@@ -5,7 +5,7 @@
 //! * [`dithering`] — every algorithm x colour distance x serpentine on/off,
 //!   over every texture: median time per texture, PSNR against the 80x160
 //!   source, PSNR and mean OKLab ΔE after a σ = 1 multicolor-pixel blur (how
-//!   the eye sees a dither), and shimmer ([`crate::metrics::shimmer`]) in excess of
+//!   the eye sees a dither), and shimmer ([`crate::far::shimmer`]) in excess of
 //!   the source's. Optionally the same pictures through ImageMagick.
 //! * [`engines`] — fixed, fixed16, fixed16-dda and exact: time per frame,
 //!   the error against exact over the hard cases plus a seeded random walk

@@ -9,7 +9,7 @@ use super::{CostPoint, DitherRow, pareto};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::error::{Error, Result};
-use crate::metrics::{far_view, far_width};
+use crate::far::{far_view, far_width};
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;

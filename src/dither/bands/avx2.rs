@@ -206,18 +206,18 @@ pub(in crate::dither) struct Sixteen {
 impl Sixteen {
     /// The OKLab chooser, where this processor has AVX2 and FMA.
     pub(in crate::dither) fn oklab(pens: &[Rgb; 4]) -> Option<Sixteen> {
-        let space = pens.map(|p| super::super::colour::srgb_to_oklab(p.map(f64::from)));
+        let space = pens.map(|p| crate::colour::srgb_to_oklab(p.map(f64::from)));
         // LMS's relative error, and the cube root's (the input's third and
         // its own), with 1% to spare; the largest cube root, of LMS's
         // largest row sum.
         let kappa = (6.0 * U / 3.0 + CUBE_ROOT8) * 1.01;
-        let lms = super::super::colour::LMS;
+        let lms = crate::colour::LMS;
         let x_max = lms
             .iter()
             .map(|r| r.iter().sum::<f64>())
             .fold(0f64, f64::max)
             .cbrt();
-        Sixteen::new(true, pens, space, &super::super::colour::LAB, kappa, x_max)
+        Sixteen::new(true, pens, space, &crate::colour::LAB, kappa, x_max)
     }
 
     /// The linear-light chooser, where this processor has AVX2 and FMA.
@@ -255,7 +255,7 @@ impl Sixteen {
             linear,
             exact,
             pens_exact: space,
-            lms: super::super::colour::LMS.map(|r| r.map(|c| c as f32)),
+            lms: crate::colour::LMS.map(|r| r.map(|c| c as f32)),
             base: pen.base.map(|b| b as f32),
             slope: pen.slope.map(|s| s.map(|c| c as f32)),
             // Rounded up for the f32 rounding of the weights and the sums.
@@ -458,9 +458,9 @@ impl Sixteen {
                     // As the ring loop decides.
                     let linear = rgb.map(|c| self.exact[c as usize]);
                     p[i] = if self.oklab {
-                        super::super::colour::nearest_oklab(linear, &self.pens_exact)
+                        super::super::distance::nearest_oklab(linear, &self.pens_exact)
                     } else {
-                        super::super::colour::nearest(linear, &self.pens_exact)
+                        super::super::distance::nearest(linear, &self.pens_exact)
                     } as i32;
                 }
                 let k = p[i] as usize;
@@ -667,7 +667,7 @@ mod tests {
                 let o = o.expect("AVX2 and FMA");
                 let space = |l: [f64; 3]| {
                     if o.oklab {
-                        crate::dither::colour::linear_to_oklab(l)
+                        crate::colour::linear_to_oklab(l)
                     } else {
                         l
                     }
