@@ -19,21 +19,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The demo arena, compiled from its text map and symbol table.
-fn demo_scene() -> crazy_tools::scene::Scene {
-    let r = root();
-    crazy_tools::scene::Scene::load(
-        &r.join("maps/arena1.txt"),
-        None,
-        Some(&r.join("maps/arena1.sym")),
-        Default::default(),
-    )
-    .unwrap()
-}
+// The tests' harness: the demo scene and the project root, written once.
+#[path = "../tests/util/mod.rs"]
+mod util;
+use util::{demo_scene, root};
 
 fn bench_dither(c: &mut Criterion) {
     let src = read_picture(

@@ -2,9 +2,9 @@
 //! take them (CRAZY write-up §5.2 for the map and key, §4.2 for how a hit's
 //! map value picks its texture, §5.1.2 for texture numbers).
 //!
-//! `preview` and `report` read scenes from here; the map may be a compiled
-//! `.map` file with its `.key`, or a text map compiled in memory with its
-//! symbol table.
+//! `preview`, `walk` and `report` open scenes here ([`Scene::open`] from its
+//! [`Sources`]); the map may be a compiled `.map` file with its `.key`, or a
+//! text map compiled in memory with its symbol table.
 
 use crate::blaster::Bank;
 use crate::c64::bitmap::Texture;
@@ -14,6 +14,7 @@ use crate::error::{Error, Problem, Result};
 use crate::map::symbols::MAX_VALUE;
 use crate::map::{CompileOptions, Key, Map, MapSize, SymbolTable};
 use crate::raycast::Pose;
+use crate::textures::TextureList;
 use crate::{io, map};
 use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -33,9 +34,94 @@ pub struct Scene {
     /// The map came from a text map (positions in messages are `line:col`),
     /// not a `.map` file (byte offsets).
     pub map_is_text: bool,
+    /// Which file gives each texture number, and how a picture is
+    /// dithered: the texture list with [`Sources::overrides`] applied
+    /// (empty for a scene of a map and key alone).
+    pub textures: TextureList,
+    /// The texture list's file, if there is one.
+    pub list_path: Option<PathBuf>,
+    /// The folder of the pipeline's `.bitmap`s ([`Sources::built`]).
+    pub built: Option<PathBuf>,
+}
+
+/// Where a scene comes from: the files `preview` and `walk` take.
+#[derive(Debug, Clone, Default)]
+pub struct Sources {
+    /// The map: a `.map` file, or a text map compiled with `symbols`.
+    pub map: PathBuf,
+    /// The key file (default: the map's name with `.key`); unread with
+    /// `symbols`.
+    pub key: Option<PathBuf>,
+    /// A symbol table: the text map is compiled in memory.
+    pub symbols: Option<PathBuf>,
+    /// The map's size.
+    pub size: MapSize,
+    /// The texture list.
+    pub list: Option<PathBuf>,
+    /// Single textures, each over the list's line for its number (and
+    /// dithered with the default settings when a picture).
+    pub overrides: Vec<(u8, PathBuf)>,
+    /// The folder the pipeline dithers into: a listed PNG whose
+    /// `built/<stem>.bitmap` exists is read from there (what the C64 will
+    /// load).
+    pub built: Option<PathBuf>,
 }
 
 impl Scene {
+    /// Opens a scene from its sources: reads the texture list and applies
+    /// the overrides, then reads the map and key (or compiles the text map)
+    /// and refuses an open border. Textures are loaded later, only those a
+    /// view needs ([`Scene::load_textures`]).
+    pub fn open(s: &Sources) -> Result<Scene> {
+        let mut textures = match &s.list {
+            Some(l) => TextureList::read(l)?,
+            None => TextureList::default(),
+        };
+        for (n, p) in &s.overrides {
+            textures.set(*n, p.clone());
+        }
+        let mut scene = Scene::load(&s.map, s.key.as_deref(), s.symbols.as_deref(), s.size)?;
+        scene.check_border()?;
+        scene.textures = textures;
+        scene.list_path = s.list.clone();
+        scene.built = s.built.clone();
+        Ok(scene)
+    }
+
+    /// Every file the scene reads or may read: the map, the key or symbol
+    /// table, the texture list, each texture's file and the built
+    /// `.bitmap`s that stand in for them (for the output guard).
+    pub fn inputs(&self) -> Vec<PathBuf> {
+        let mut inputs = vec![self.map_path.clone(), self.key_path.clone()];
+        inputs.extend(self.list_path.clone());
+        inputs.extend(self.textures.files.values().cloned());
+        inputs.extend(
+            self.textures
+                .files
+                .values()
+                .filter_map(|f| built_bitmap(self.built.as_deref(), f)),
+        );
+        inputs
+    }
+
+    /// Loads the textures `needed` from the scene's files (see
+    /// [`load_textures`]), pictures dithered onto `pens` with their list
+    /// line's options.
+    pub fn load_textures(&self, needed: &BTreeSet<u8>, pens: [[u8; 3]; 4]) -> Result<Bank> {
+        let settings = Settings {
+            pens,
+            ..Settings::default()
+        };
+        load_textures(
+            needed,
+            &self.textures.files,
+            &self.textures.modes(),
+            self.built.as_deref(),
+            &self.key_path,
+            &settings,
+        )
+    }
+
     /// Compiles a text map with its symbol table, in memory. The border is
     /// not checked here: see [`Scene::check_border`].
     pub fn from_text(
@@ -57,6 +143,9 @@ impl Scene {
             map_path: map_path.to_path_buf(),
             key_path: symbols_path.to_path_buf(),
             map_is_text: true,
+            textures: TextureList::default(),
+            list_path: None,
+            built: None,
         })
     }
 
@@ -89,6 +178,9 @@ impl Scene {
             map_path: map.to_path_buf(),
             key_path: second,
             map_is_text: false,
+            textures: TextureList::default(),
+            list_path: None,
+            built: None,
         })
     }
 

@@ -1,7 +1,7 @@
 //! `crazy-tools preview`.
 
 use super::args::{ColourArgs, pose_of, position, raw_cam, raw_dir, raw_position, theta};
-use super::scene_args::{CameraArgs, SceneArgs};
+use super::scene_args::{CameraArgs, SceneArgs, load_textures};
 use super::{Ctx, Result, usage};
 use clap::Args;
 use crazy_tools::c64::BUFFER_1;
@@ -103,8 +103,8 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
             "preview needs an output: -o PNG, --koala, --prg or --dump-rays",
         ));
     }
-    let tex = a.scene.texture_files()?;
-    let inputs = a.scene.inputs(&tex);
+    let scene = a.scene.open()?;
+    let inputs = scene.inputs();
     let inputs: Vec<&std::path::Path> = inputs.iter().map(PathBuf::as_path).collect();
     let outputs: Vec<&std::path::Path> = [&a.output, &a.koala, &a.prg, &a.dump_rays]
         .into_iter()
@@ -115,7 +115,6 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     let colours = a.colours.colours();
     let rgb = a.colours.rgb();
     let pose = a.pose();
-    let scene = a.scene.load()?;
     scene.check_pose(pose)?;
     let cam = a
         .camera
@@ -124,7 +123,7 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
 
     // Load only what the visible walls need.
     let needed = preview::needed(&rays);
-    let textures = a.scene.load_textures(&needed, &tex, &scene, rgb)?;
+    let textures = load_textures(&scene, &needed, rgb)?;
     let bitmap = preview::render(&rays, &textures);
 
     let mut out = Vec::new();

@@ -1,18 +1,15 @@
-//! The arguments `preview` and `walk` share: the scene (map, key, texture
-//! files) and the camera (engine, caps, field of view), and the loading
-//! both do with them.
+//! The arguments `preview` and `walk` share: the scene's sources (map, key,
+//! texture files) and the camera (engine, caps, field of view).
 
 use super::args::{choice, fov, texture};
 use super::{Result, hint};
 use clap::Args;
 use crazy_tools::blaster::Bank;
-use crazy_tools::dither::{Mode, Settings};
 use crazy_tools::error::Problem;
 use crazy_tools::map::MapSize;
 use crazy_tools::raycast::{Camera, Engine, Fan};
-use crazy_tools::scene::{self, Scene};
-use crazy_tools::textures::TextureList;
-use std::collections::{BTreeMap, BTreeSet};
+use crazy_tools::scene::{Scene, Sources};
+use std::collections::BTreeSet;
 use std::path::PathBuf;
 
 /// Where the scene comes from.
@@ -70,87 +67,31 @@ impl CameraArgs {
     }
 }
 
-/// The texture files of a scene, and what was read to find them.
-#[derive(Debug)]
-pub struct TextureFiles {
-    /// Texture number -> file: the list, then each --texture over it.
-    pub files: BTreeMap<u8, PathBuf>,
-    /// The list's dither options for the numbers it still provides.
-    pub modes: BTreeMap<u8, Mode>,
-    /// The list as read (empty without --textures).
-    pub list: TextureList,
-    /// The pipeline's .bitmaps that stand in for listed PNGs.
-    pub built: Vec<PathBuf>,
+impl SceneArgs {
+    /// The scene's sources, as the flags give them.
+    pub fn sources(&self) -> Sources {
+        Sources {
+            map: self.map.clone(),
+            key: self.key.clone(),
+            symbols: self.symbols.clone(),
+            size: self.size,
+            list: self.textures.clone(),
+            overrides: self.texture.clone(),
+            built: self.built.clone(),
+        }
+    }
+
+    /// Opens the scene the flags name ([`Scene::open`]).
+    pub fn open(&self) -> Result<Scene> {
+        Ok(Scene::open(&self.sources())?)
+    }
 }
 
-impl SceneArgs {
-    /// Reads the texture list (if any) and applies the --texture options.
-    pub fn texture_files(&self) -> Result<TextureFiles> {
-        let list = match &self.textures {
-            Some(l) => TextureList::read(l)?,
-            None => Default::default(),
-        };
-        let mut files = list.files.clone();
-        let mut modes = list.modes();
-        for (n, p) in &self.texture {
-            files.insert(*n, p.clone());
-            modes.remove(n);
-        }
-        let built = files
-            .values()
-            .filter_map(|f| scene::built_bitmap(self.built.as_deref(), f))
-            .collect();
-        Ok(TextureFiles {
-            files,
-            modes,
-            list,
-            built,
-        })
-    }
-
-    /// Every file the scene reads: for the output guard.
-    pub fn inputs(&self, t: &TextureFiles) -> Vec<PathBuf> {
-        let mut inputs: Vec<PathBuf> =
-            Scene::files(&self.map, self.key.as_deref(), self.symbols.as_deref()).into();
-        inputs.extend(self.textures.clone());
-        inputs.extend(t.files.values().cloned());
-        inputs.extend(t.built.iter().cloned());
-        inputs
-    }
-
-    /// The map and key (or symbol table), with the border checked.
-    pub fn load(&self) -> Result<Scene> {
-        let scene = Scene::load(&self.map, self.key.as_deref(), self.symbols.as_deref(), self.size)?;
-        scene.check_border()?;
-        Ok(scene)
-    }
-
-    /// Loads the textures `needed`, the list's PNGs dithered as the list
-    /// says (or read from --built).
-    pub fn load_textures(
-        &self,
-        needed: &BTreeSet<u8>,
-        t: &TextureFiles,
-        scene: &Scene,
-        pens: [[u8; 3]; 4],
-    ) -> Result<Bank> {
-        let settings = Settings {
-            pens,
-            ..Settings::default()
-        };
-        hint(
-            scene::load_textures(
-                needed,
-                &t.files,
-                &t.modes,
-                self.built.as_deref(),
-                &scene.key_path,
-                &settings,
-            ),
-            |p| {
-                matches!(p, Problem::MissingTextures(_))
-                    .then_some("--textures LIST or --texture N=PATH provides them")
-            },
-        )
-    }
+/// Loads the textures `needed` ([`Scene::load_textures`]), naming the
+/// options that provide a missing one.
+pub fn load_textures(scene: &Scene, needed: &BTreeSet<u8>, pens: [[u8; 3]; 4]) -> Result<Bank> {
+    hint(scene.load_textures(needed, pens), |p| {
+        matches!(p, Problem::MissingTextures(_))
+            .then_some("--textures LIST or --texture N=PATH provides them")
+    })
 }

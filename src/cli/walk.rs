@@ -1,7 +1,7 @@
 //! `crazy-tools walk`.
 
 use super::args::{ColourArgs, pose_of, position, theta};
-use super::scene_args::{CameraArgs, SceneArgs, TextureFiles};
+use super::scene_args::{CameraArgs, SceneArgs, load_textures};
 use super::{Ctx, Result, usage};
 use clap::Args;
 use crazy_tools::error::Error;
@@ -117,11 +117,8 @@ fn poses(a: &WalkArgs, scene: &Scene) -> Result<Vec<Pose>> {
 
 /// The animations: the texture list's lines, each --animate over them (by
 /// value); every texture they name must have a file.
-fn animations(
-    a: &WalkArgs,
-    list: &crazy_tools::textures::TextureList,
-    files: &BTreeMap<u8, PathBuf>,
-) -> Result<Vec<Animation>> {
+fn animations(a: &WalkArgs, scene: &Scene) -> Result<Vec<Animation>> {
+    let (list, files) = (&scene.textures, &scene.textures.files);
     // Each animation with the list line it is from (None: --animate).
     let mut by_value: BTreeMap<u8, (Animation, Option<usize>)> = BTreeMap::new();
     for (an, line) in &list.animations {
@@ -133,7 +130,7 @@ fn animations(
     for (an, line) in by_value.values() {
         if let Some(t) = an.textures.iter().find(|t| !files.contains_key(t)) {
             let msg = format!("animation {an} names texture {t}, which no file provides");
-            return Err(match (line, &a.scene.textures) {
+            return Err(match (line, &scene.list_path) {
                 (Some(l), Some(list_path)) => Error::input_at(list_path, l, msg).into(),
                 _ => usage(format!(
                     "--animate {an}: {msg} (--textures LIST or --texture {t}=PATH)"
@@ -146,13 +143,7 @@ fn animations(
 
 /// The animations and frame files the walk's options ask for (none for
 /// `--poses` alone: then no texture is loaded and no frame drawn).
-fn frames(
-    a: &WalkArgs,
-    ctx: &Ctx,
-    scene: &Scene,
-    tex: &TextureFiles,
-    w: &Walk,
-) -> Result<Vec<(PathBuf, Vec<u8>)>> {
+fn frames(a: &WalkArgs, ctx: &Ctx, scene: &Scene, w: &Walk) -> Result<Vec<(PathBuf, Vec<u8>)>> {
     let passes = [a.output.is_some(), a.apng.is_some(), a.frames_dir.is_some()]
         .into_iter()
         .filter(|&p| p)
@@ -168,10 +159,10 @@ fn frames(
     let mut map_textures = BTreeSet::new();
     if a.minimap {
         map_textures = wall_textures(&scene.map, &scene.key);
-        map_textures.retain(|t| tex.files.contains_key(t));
+        map_textures.retain(|t| scene.textures.files.contains_key(t));
         needed.extend(&map_textures);
     }
-    let textures = a.scene.load_textures(&needed, tex, scene, rgb)?;
+    let textures = load_textures(scene, &needed, rgb)?;
     ctx.note(format_args!("{} textures loaded", needed.len()));
     let scale = a.scale as usize;
     let picture = a.minimap.then(|| {
@@ -238,11 +229,10 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
             "walk needs an output: -o GIF, --apng, --frames-dir or --poses",
         ));
     }
-    let tex = a.scene.texture_files()?;
-    let mut inputs = a.scene.inputs(&tex);
+    let scene = a.scene.open()?;
+    let mut inputs = scene.inputs();
     inputs.extend(a.path.clone());
     inputs.extend(a.keys_file.clone());
-    let scene = a.scene.load()?;
     let poses = poses(&a, &scene)?;
     let mut outputs: Vec<PathBuf> = [&a.output, &a.apng, &a.poses]
         .into_iter()
@@ -257,7 +247,7 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
         let o: Vec<&Path> = outputs.iter().map(PathBuf::as_path).collect();
         super::guard::check(&i, &o)?;
     }
-    let anims = animations(&a, &tex.list, &tex.files)?;
+    let anims = animations(&a, &scene)?;
     let w = Walk {
         map: &scene.map,
         key: &scene.key,
@@ -266,7 +256,7 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
         cam: a.camera.camera(None),
         engine: a.camera.engine,
     };
-    let mut out = frames(&a, ctx, &scene, &tex, &w)?;
+    let mut out = frames(&a, ctx, &scene, &w)?;
     if let Some(p) = &a.poses {
         out.push((p.clone(), walk::path_text(&poses).into_bytes()));
     }

@@ -46,6 +46,13 @@ impl TextureList {
             .collect()
     }
 
+    /// Texture `n` from `file` instead of the list's line for it, dithered
+    /// with the default settings when a picture (`--texture N=PATH`).
+    pub fn set(&mut self, n: u8, file: PathBuf) {
+        self.files.insert(n, file);
+        self.options.remove(&n);
+    }
+
     /// Reads and parses the list at `path`.
     pub fn read(path: &Path) -> Result<TextureList> {
         TextureList::parse(path, &crate::io::read_text(path)?)

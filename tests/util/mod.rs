@@ -11,7 +11,9 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The demo arena (`maps/arena1.txt` with its symbol table), loaded.
+/// The demo arena (`maps/arena1.txt` with its symbol table), compiled in
+/// memory: the map and key alone, no textures (the tests' and the
+/// benchmarks').
 pub fn demo_scene() -> crazy_tools::scene::Scene {
     let r = root();
     crazy_tools::scene::Scene::load(
