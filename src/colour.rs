@@ -83,17 +83,15 @@ mod tests {
 
     #[test]
     fn the_close_cube_root_is_within_its_bound() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut rng = crate::rng::Rng::new(0x9e37_79b9_7f4a_7c15);
         let mut worst = 0f64;
         for i in 0..1_000_000 {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
+            let r = rng.next_u48();
             // Every exponent from 2^-60 to 2^4, and uniform in 0..1.
             let x = if i % 2 == 0 {
-                (seed >> 11) as f64 / (1u64 << 53) as f64
+                r as f64 / (1u64 << 48) as f64
             } else {
-                f64::from_bits((seed >> 12) | ((1023 - 60 + (seed % 64)) << 52))
+                f64::from_bits((r << 4) | ((1023 - 60 + (r % 64)) << 52))
             };
             let exact = x.cbrt();
             if exact > 0.0 {

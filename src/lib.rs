@@ -32,6 +32,7 @@ pub mod preview;
 pub mod raycast;
 pub mod report;
 pub mod resample;
+pub mod rng;
 pub mod scene;
 pub mod textures;
 pub mod walk;

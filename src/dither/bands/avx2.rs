@@ -662,7 +662,7 @@ mod tests {
             };
             (h.map(wide::bytemuck::cast), wide::bytemuck::cast(bound))
         }
-        for pens in super::super::tests::BOUND_PENS {
+        for pens in super::super::testing::BOUND_PENS {
             for o in [Sixteen::oklab(&pens), Sixteen::linear(&pens)] {
                 let o = o.expect("AVX2 and FMA");
                 let space = |l: [f64; 3]| {
@@ -673,7 +673,9 @@ mod tests {
                     }
                 };
                 // SAFETY: `here` found AVX2 and FMA.
-                super::super::tests::assert_within_bounds(&o.pens_exact, space, |c| unsafe { scores(&o, c) });
+                super::super::testing::assert_within_bounds(&o.pens_exact, space, |c| unsafe {
+                    scores(&o, c)
+                });
             }
         }
     }

@@ -61,6 +61,8 @@ mod linear;
 mod nearest;
 mod oklab;
 mod srgb;
+#[cfg(test)]
+mod testing;
 mod wavefront;
 
 use cells::*;
@@ -266,6 +268,7 @@ impl<const N: usize> Bands<N> {
 
 #[cfg(test)]
 mod tests {
+    use super::testing::{BOUND_PENS, assert_within_bounds};
     use super::*;
     use crate::dither::{Strength, fixed_taps, kernel};
 
@@ -355,59 +358,6 @@ mod tests {
         let r = inverse_cbrt4(zero);
         assert_eq!((zero * r * r).as_array()[0], 0.0, "a = 0 gives x = 0");
     }
-
-    /// The claim the fast OKLab and linear paths rest on: for any working
-    /// values, a difference of two f32 `h` is within the lane's bound of
-    /// the f64 distances' difference (pens `pens` in the space `to_space`
-    /// takes linear light to). `scores` gives eight lanes' `h` and bounds
-    /// for their values; they are random, and first every grey (black's
-    /// steep cube root among them).
-    pub(super) fn assert_within_bounds(
-        pens: &[[f64; 3]; 4],
-        to_space: impl Fn([f64; 3]) -> [f64; 3],
-        mut scores: impl FnMut(&[[i16; 3]; 8]) -> ([[f32; 8]; 4], [f32; 8]),
-    ) {
-        let exact = crate::dither::linear_table();
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % exact.len() as u64) as i16
-        };
-        let mut worst = 0f64;
-        for round in 0..40_000 {
-            let c: [[i16; 3]; 8] = std::array::from_fn(|j| {
-                let i = round * 8 + j;
-                if i < exact.len() {
-                    [i as i16; 3]
-                } else {
-                    [next(), next(), next()]
-                }
-            });
-            let (h, bound) = scores(&c);
-            for (j, c) in c.iter().enumerate() {
-                let at = to_space(c.map(|x| exact[x as usize]));
-                let d = pens.map(|p| (0..3).map(|k| (at[k] - p[k]).powi(2)).sum::<f64>());
-                let b = bound[j] as f64;
-                for p in 0..4 {
-                    for q in 0..4 {
-                        let err = ((h[p][j] - h[q][j]) as f64 - (d[p] - d[q])).abs();
-                        assert!(err <= b, "{c:?}: pens {p}, {q}: {err:e} > {b:e}");
-                        worst = worst.max(err / b);
-                    }
-                }
-            }
-        }
-        // The bound is not idle: some error comes within a tenth of it.
-        assert!(worst > 0.1, "worst error {worst} of the bound");
-    }
-
-    /// Two pen sets for the bound tests: the default and four near greys.
-    pub(super) const BOUND_PENS: [[Rgb; 4]; 2] = [
-        [[0, 0, 0], [129, 51, 56], [46, 44, 155], [178, 178, 178]],
-        [[0, 0, 0], [10, 10, 10], [20, 20, 20], [30, 30, 30]],
-    ];
 
     #[test]
     fn every_oklab_comparison_is_within_its_lanes_bound() {
