@@ -1,0 +1,66 @@
+//! The dirty-block skip: with the static term alone, a move at (x, y)
+//! changes `c` only within the blur's band around it, so only the pixels of
+//! the 8x8 blocks that band (plus one, for swaps) reaches need a new look.
+//! A pixel is skipped only if nothing near it moved since it was last
+//! looked at and found no improving move, so skipping changes nothing (a
+//! test runs the search both ways).
+
+use crate::c64::{TEXTURE_H, TEXTURE_W};
+
+/// Block side, in texture pixels.
+const BLOCK: usize = 8;
+/// Blocks across.
+const BW: usize = TEXTURE_W / BLOCK;
+/// Blocks down.
+const BH: usize = TEXTURE_H / BLOCK;
+
+/// Which blocks this pass and the next must look at.
+pub(super) struct Dirty {
+    /// This pass's blocks.
+    now: Vec<bool>,
+    /// The next pass's: what moves mark from here on.
+    next: Vec<bool>,
+    /// The objective is the static term alone; otherwise far views and
+    /// steps reach across the texture, and every block is looked at.
+    local: bool,
+    /// How far a move reaches, across and down (the band plus one).
+    reach: (usize, usize),
+}
+
+impl Dirty {
+    /// Every block dirty for the first pass.
+    pub(super) fn new(local: bool, reach: (usize, usize)) -> Dirty {
+        Dirty {
+            now: vec![true; BW * BH],
+            next: vec![!local; BW * BH],
+            local,
+            reach,
+        }
+    }
+
+    /// Pixel (x, y) must be looked at in this pass.
+    pub(super) fn needs_look(&self, x: usize, y: usize) -> bool {
+        self.now[(y / BLOCK) * BW + x / BLOCK]
+    }
+
+    /// Texture pixel `p` changed: the blocks around it are dirty, in this
+    /// pass (those still to come) and the next.
+    pub(super) fn mark(&mut self, p: usize) {
+        let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
+        let (rx, ry) = self.reach;
+        let (bx0, bx1) = (x.saturating_sub(rx) / BLOCK, (x + rx).min(TEXTURE_W - 1) / BLOCK);
+        let (by0, by1) = (y.saturating_sub(ry) / BLOCK, (y + ry).min(TEXTURE_H - 1) / BLOCK);
+        for by in by0..=by1 {
+            for bx in bx0..=bx1 {
+                self.now[by * BW + bx] = true;
+                self.next[by * BW + bx] = true;
+            }
+        }
+    }
+
+    /// The pass is over: the next pass looks at what was marked.
+    pub(super) fn end_pass(&mut self) {
+        std::mem::swap(&mut self.now, &mut self.next);
+        self.next.fill(!self.local);
+    }
+}

@@ -1,0 +1,357 @@
+//! `-a dbs`: direct binary search (Analoui and Allebach 1992; Lieberman and
+//! Allebach 1997), the halftoning quality reference, for four pens.
+//!
+//! Not in the seed: its `dither_test.m` (appendix A.2) has one-pass kernels
+//! only, and it complains that dithered textures shimmer when the blaster
+//! scales them. With 12,800 pixels and four pens a texture can be searched
+//! for instead: start from a one-pass dither, then change pixels (and swap
+//! neighbours) while the error the eye sees goes down.
+//!
+//! # The objective
+//! A sum of quadratic terms, each `w · |B (target − V t)|²`: `t` the texture
+//! in the working space, `V` a linear view of it (a selection of texture
+//! pixels), `B` the eye's blur on the view's grid ([`metrics::gaussian`], σ
+//! texels across and 2σ rows down — the same length on screen, since a
+//! multicolor pixel is twice as wide as a row is tall — with mirrored edges
+//! exactly as the report's scoring blurs).
+//!
+//! * **static**: the texture itself against the source (weight 1);
+//! * **far views** (`--shimmer-weight W` > 0): the texture as the blaster
+//!   shows a face-on wall at each of [`FAR_HEIGHTS`] — its height table's
+//!   rows, the engine's columns — against the source area-averaged to that
+//!   size, so far walls look like the picture;
+//! * **the steps**: neighbouring rows (and columns) of the texture
+//!   differenced, against the source's own differences, blurred only by
+//!   `STEP_BLUR` of σ. Stepping from a wall of height h to h+1 moves some
+//!   screen rows on to the next texture row; over all heights every row
+//!   boundary is crossed about equally, so this one term stands for the
+//!   jump at every height — what the report's shimmer measures. (Penalising
+//!   the jump between walls h and h+1 directly, for ten or sixty chosen
+//!   heights, lowered the shimmer at those heights and raised it at the
+//!   others: the aliasing pattern of each height is its own.)
+//!
+//! Each term's squared error is a mean per grid pixel; the far views share
+//! weight `W` (averaged over the heights) and the steps weight `W · JUMP`
+//! (three quarters to rows, a quarter to columns). The working space is YCbCr (ITU-R BT.601, full range, equal
+//! weights): a fixed linear map of sRGB in which blurred squared error
+//! tracks the report's blurred CIEDE2000 better than sRGB does. Without the
+//! shimmer terms a second search runs in CIELAB linearised at the picture's
+//! mean colour (the sRGB → CIELAB Jacobian there), and the result with the
+//! lower blurred CIEDE2000 is kept: each space wins on about half of the
+//! demo's pictures, and the pair lowers the mean by a further 2.4 points of
+//! the 13% gain over Floyd–Steinberg (README, "Optimising dither").
+//!
+//! # The arithmetic
+//! Each term keeps `e = target − V t` and its correlation `c = Aᵀ… = BᵀB e`
+//! (`BᵀB` is separable and banded: one matrix per axis). Changing pixel p by
+//! `d` (the difference of two pens) changes the term by
+//! `w (−2 d·(Vᵀc)_p + |d|² (VᵀBᵀBV)_pp)`: O(1) per alternative pen.
+//! Swapping p and a neighbour r adds the cross term `(VᵀBᵀBV)_pr`.
+//! Accepting a move updates `e` at the view pixels p appears in and `c`
+//! within the band around them.
+//!
+//! # The search
+//! Raster passes; at each pixel the best of the three other pens and of
+//! swaps with the right and lower neighbour is taken if it lowers the
+//! objective (ties: the first found, pens in order, toggles before swaps).
+//! The objective falls with every accepted move, so the search ends; it
+//! stops when a pass changes nothing or after `max_passes`. Serial and in a
+//! fixed order: the same bytes on every machine and thread count.
+
+mod dirty;
+mod objective;
+mod search;
+mod space;
+mod term;
+
+use super::Method;
+use crate::c64::bitmap::Texture;
+use crate::c64::palette::Rgb;
+use search::search_core;
+use space::{YCBCR, lab_jacobian, mean_colour, prefers};
+
+/// The search's options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Search {
+    /// σ of the eye's blur, in multicolor pixels (σ texels across, 2σ rows
+    /// down).
+    pub blur: f64,
+    /// Upper bound on raster passes.
+    pub max_passes: u32,
+    /// Weight of the far views and the jump (0: the static picture alone).
+    pub shimmer_weight: f64,
+    /// The one-pass algorithm the search starts from.
+    pub start: Method,
+}
+
+impl Search {
+    /// Default σ: the report's eye ([`crate::metrics::EYE_SIGMA`]).
+    pub const BLUR: f64 = 1.0;
+    /// Default pass bound.
+    pub const MAX_PASSES: u32 = 16;
+}
+
+impl Default for Search {
+    fn default() -> Self {
+        Search {
+            blur: Search::BLUR,
+            max_passes: Search::MAX_PASSES,
+            shimmer_weight: 0.0,
+            start: Method::Atkinson,
+        }
+    }
+}
+
+/// The steps' weight relative to the far views'.
+pub const JUMP: f64 = 0.3;
+
+/// The vertical steps' share of the steps' weight (rows drop as walls
+/// shrink; columns only every other height).
+pub const VERTICAL: f64 = 0.75;
+
+/// The steps' blur, as a fraction of `--blur`: a far wall is seen nearly
+/// unblurred (its rows are four times as far apart at 40 rows high).
+pub const STEP_BLUR: f64 = 0.25;
+
+/// What the search did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stats {
+    /// The objective at the start and after each pass.
+    pub objective: Vec<f64>,
+    /// Moves accepted in each pass.
+    pub moves: Vec<usize>,
+}
+
+/// The search from a 80x160 sRGB source; see the module docs.
+pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, Stats) {
+    if s.shimmer_weight > 0.0 {
+        return search_in(src, pens, s, &YCBCR);
+    }
+    // The static picture alone: also search in CIELAB linearised at the
+    // picture's mean colour, and keep whichever the eye's measure prefers.
+    // The two searches are independent: side by side on two cores (which
+    // cannot change either result).
+    let (ycbcr, lab) = rayon::join(
+        || search_in(src, pens, s, &YCBCR),
+        || search_in(src, pens, s, &lab_jacobian(mean_colour(src))),
+    );
+    if prefers(src, pens, &lab.0, &ycbcr.0) {
+        lab
+    } else {
+        ycbcr
+    }
+}
+
+/// [`search`] with squared error measured after the linear map `space`.
+pub fn search_in(
+    src: &image::RgbImage,
+    pens: &[Rgb; 4],
+    s: &Search,
+    space: &[[f64; 3]; 3],
+) -> (Texture, Stats) {
+    search_core(src, pens, s, space, true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::space::apply3;
+    use super::term::Band;
+    use super::*;
+    use crate::dither::Settings;
+    use crate::dither::source::{Alpha, Fit};
+    use crate::metrics::{self, Grid, gaussian, mirror};
+    use image::RgbImage;
+
+    fn demo(name: &str) -> RgbImage {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("assets")
+            .join(name);
+        crate::dither::source::read_picture(&path, Fit::Stretch, Alpha::Over([0; 3])).unwrap()
+    }
+
+    fn pens() -> [Rgb; 4] {
+        Settings::default().pens
+    }
+
+    #[test]
+    fn the_objective_never_rises_and_the_search_stops_within_its_bound() {
+        for (name, w) in [("wood.png", 0.0), ("marble512.png", 0.0), ("smiley.png", 1.0)] {
+            let img = demo(name);
+            for max_passes in [3, Search::MAX_PASSES] {
+                let s = Search {
+                    max_passes,
+                    shimmer_weight: w,
+                    ..Search::default()
+                };
+                let (_, stats) = search_in(&img, &pens(), &s, &YCBCR);
+                assert!(stats.moves.len() <= max_passes as usize, "{name}");
+                assert_eq!(stats.objective.len(), stats.moves.len() + 1);
+                for (pass, o) in stats.objective.windows(2).enumerate() {
+                    assert!(
+                        o[1] <= o[0] * (1.0 + 1e-12),
+                        "{name} pass {pass}: {} -> {}",
+                        o[0],
+                        o[1]
+                    );
+                }
+                assert!(
+                    stats.moves[0] > 0 && stats.objective.last() < stats.objective.first(),
+                    "{name}"
+                );
+                // Stopping early means a pass changed nothing.
+                if stats.moves.len() < max_passes as usize {
+                    assert_eq!(stats.moves.last(), Some(&0), "{name}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn skipping_unchanged_blocks_changes_nothing() {
+        // The same pens and the same moves, pass by pass, with and without
+        // the skip (the static search; with far views nothing is skipped).
+        for name in ["wood.png", "greybrick.png", "smiley.png", "letterK.png"] {
+            let img = demo(name);
+            let s = Search::default();
+            let (a, sa) = search_core(&img, &pens(), &s, &YCBCR, true);
+            let (b, sb) = search_core(&img, &pens(), &s, &YCBCR, false);
+            assert_eq!(a.pens(), b.pens(), "{name}");
+            assert_eq!(sa.moves, sb.moves, "{name}");
+        }
+    }
+
+    #[test]
+    fn the_objective_kept_by_the_fields_is_the_blurred_error() {
+        // The incremental fields agree with the objective computed afresh.
+        let img = demo("greystone.png");
+        let s = Search::default();
+        let (t, stats) = search_in(&img, &pens(), &s, &YCBCR);
+        let work = |c: [f64; 3]| apply3(&YCBCR, c);
+        let src: Grid = img.pixels().map(|p| work(p.0.map(f64::from))).collect();
+        let tex: Grid = t
+            .pens()
+            .iter()
+            .map(|&p| work(pens()[p as usize].map(f64::from)))
+            .collect();
+        let e: Grid = src
+            .iter()
+            .zip(&tex)
+            .map(|(a, b)| [a[0] - b[0], a[1] - b[1], a[2] - b[2]])
+            .collect();
+        let b = metrics::blur(&e, s.blur);
+        let fresh = b
+            .iter()
+            .map(|v| v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            .sum::<f64>()
+            / 12800.0;
+        let kept = *stats.objective.last().unwrap();
+        assert!((fresh - kept).abs() < 1e-9 * fresh, "{fresh} vs {kept}");
+    }
+
+    #[test]
+    fn a_picture_made_of_the_pens_comes_back_unchanged() {
+        let p = pens();
+        let img = RgbImage::from_fn(80, 160, |x, y| {
+            image::Rgb(p[((x / 3 + y / 5 + x * y / 40) % 4) as usize])
+        });
+        // (With the shimmer terms zero static error is no longer the
+        // optimum: far views of it can do better.)
+        let (t, stats) = search(&img, &p, &Search::default());
+        let want: Vec<u8> = (0..12800u32)
+            .map(|i| ((i % 80 / 3 + i / 80 / 5 + (i % 80) * (i / 80) / 40) % 4) as u8)
+            .collect();
+        assert!(t.pens() == want.as_slice(), "the texture changed");
+        assert_eq!(stats.moves, [0], "zero error is optimal: nothing to change");
+    }
+
+    #[test]
+    fn a_flat_colour_halfway_between_two_pens_is_an_even_fine_mix() {
+        let p: [Rgb; 4] = [[0, 0, 0], [254, 254, 254], [255, 0, 0], [0, 0, 255]];
+        let img = RgbImage::from_pixel(80, 160, image::Rgb([127, 127, 127]));
+        let (t, _) = search(&img, &p, &Search::default());
+        let count = |k: u8| t.pens().iter().filter(|&&q| q == k).count();
+        let (black, white) = (count(0), count(1));
+        assert_eq!(black + white, 12800, "only the two pens");
+        assert!(
+            (black as f64 / 6400.0 - 1.0).abs() <= 0.02,
+            "{black} black, {white} white"
+        );
+        for row in t.pens().chunks(80) {
+            let longest = row.chunk_by(|a, b| a == b).map(<[u8]>::len).max().unwrap();
+            assert!(longest <= 3, "a run of {longest}: {row:?}");
+        }
+    }
+
+    #[test]
+    fn the_shimmer_weight_brings_far_walls_closer_to_the_picture() {
+        let p = pens();
+        fn colours(t: &Texture, p: [Rgb; 4]) -> impl Fn(usize, usize) -> [f64; 3] + '_ {
+            move |x, y| p[t.pen(x, y) as usize].map(f64::from)
+        }
+        // Every picture of the demo, as the Makefile dithers it.
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".png"))
+            .collect();
+        names.sort();
+        assert!(names.len() >= 40);
+        use rayon::prelude::*;
+        let rows: Vec<[f64; 4]> = names
+            .par_iter()
+            .map(|name| {
+                let img = demo(name);
+                let (still, _) = search(&img, &p, &Search::default());
+                let moving = search(
+                    &img,
+                    &p,
+                    &Search {
+                        shimmer_weight: 1.0,
+                        ..Search::default()
+                    },
+                )
+                .0;
+                let spec = crate::far::ShimmerSpec::default();
+                [
+                    crate::far::far_wall_error(&img, colours(&still, p)),
+                    crate::far::far_wall_error(&img, colours(&moving, p)),
+                    crate::far::shimmer(colours(&still, p), spec),
+                    crate::far::shimmer(colours(&moving, p), spec),
+                ]
+            })
+            .collect();
+        let sum = |k: usize| rows.iter().map(|r| r[k]).sum::<f64>();
+        let (far_still, far_moving, still_sum, moving_sum) = (sum(0), sum(1), sum(2), sum(3));
+        assert!(
+            far_moving < far_still,
+            "far-wall error {far_moving} with W = 1, {far_still} with 0"
+        );
+        assert!(
+            moving_sum < 0.9 * still_sum,
+            "shimmer {moving_sum} with W = 1, {still_sum} with 0"
+        );
+    }
+
+    #[test]
+    fn the_band_is_the_gram_matrix_of_the_mirrored_blur() {
+        // Dense B from the same rule, BᵀB compared entry by entry.
+        for (n, sigma) in [(80usize, 1.0), (20, 2.0), (160, 2.0)] {
+            let k = gaussian(sigma);
+            let kr = (k.len() / 2) as i64;
+            let mut b = vec![vec![0.0; n]; n];
+            for q in 0..n {
+                for (o, &w) in k.iter().enumerate() {
+                    b[q][mirror(q as i64 + o as i64 - kr, n as i64) as usize] += w;
+                }
+            }
+            let band = Band::gram(n, sigma);
+            for i in 0..n {
+                for j in 0..n {
+                    let want: f64 = (0..n).map(|q| b[q][i] * b[q][j]).sum();
+                    assert!((band.at(i, j) - want).abs() < 1e-12, "n {n} ({i},{j})");
+                }
+            }
+        }
+    }
+}

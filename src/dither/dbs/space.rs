@@ -1,0 +1,82 @@
+//! The working spaces the search measures squared error in: YCbCr, and
+//! CIELAB linearised at the picture's mean colour; and the choice between
+//! the two results by the report's blurred CIEDE2000.
+
+use crate::c64::bitmap::Texture;
+use crate::c64::palette::Rgb;
+use crate::c64::{TEXTURE_H, TEXTURE_W};
+use crate::metrics::{self, Grid};
+use palette::color_difference::Ciede2000;
+
+/// sRGB to YCbCr (ITU-R BT.601, full range), the working space.
+pub(super) const YCBCR: [[f64; 3]; 3] = [
+    [0.299, 0.587, 0.114],
+    [-0.168_736, -0.331_264, 0.5],
+    [0.5, -0.418_688, -0.081_312],
+];
+
+pub(super) fn apply3(m: &[[f64; 3]; 3], c: [f64; 3]) -> [f64; 3] {
+    m.map(|row| row[0] * c[0] + row[1] * c[1] + row[2] * c[2])
+}
+
+/// The Jacobian of sRGB (0..255) → CIELAB at `c`, by central differences of
+/// one level: distances after it are CIELAB distances near `c`.
+pub(super) fn lab_jacobian(c: [f64; 3]) -> [[f64; 3]; 3] {
+    let f = |c: [f64; 3]| {
+        let l = metrics::lab(c);
+        [l.l, l.a, l.b]
+    };
+    let mut j = [[0.0; 3]; 3];
+    for k in 0..3 {
+        let (mut a, mut b) = (c, c);
+        a[k] += 1.0;
+        b[k] -= 1.0;
+        let (fa, fb) = (f(a), f(b));
+        for r in 0..3 {
+            j[r][k] = (fa[r] - fb[r]) / 2.0;
+        }
+    }
+    j
+}
+
+/// The mean colour of `src`, sRGB 0..255.
+pub(super) fn mean_colour(src: &image::RgbImage) -> [f64; 3] {
+    let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
+    let mut mean = [0.0; 3];
+    for p in &source {
+        for k in 0..3 {
+            mean[k] += p[k] / source.len() as f64;
+        }
+    }
+    mean
+}
+
+/// Texture `a` is closer to `src` than texture `b` as the report scores
+/// (blurred CIEDE2000), on every other pixel of every other row of the
+/// blurred pictures: the blur makes that a close estimate at a quarter of
+/// the cost. A tie goes to `b`.
+pub(super) fn prefers(src: &image::RgbImage, pens: &[Rgb; 4], a: &Texture, b: &Texture) -> bool {
+    let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
+    let sample = |g: &Grid| -> Vec<[f64; 3]> {
+        let b = metrics::blur(g, metrics::EYE_SIGMA);
+        (0..TEXTURE_H)
+            .step_by(2)
+            .flat_map(|y| (0..TEXTURE_W).step_by(2).map(move |x| y * TEXTURE_W + x))
+            .map(|i| b[i])
+            .collect()
+    };
+    let reference: Vec<_> = sample(&source).into_iter().map(metrics::lab).collect();
+    let score = |t: &Texture| -> f64 {
+        let g: Grid = t
+            .pens()
+            .iter()
+            .map(|&p| pens[p as usize].map(f64::from))
+            .collect();
+        sample(&g)
+            .into_iter()
+            .zip(&reference)
+            .map(|(c, r)| metrics::lab(c).difference(*r))
+            .sum()
+    };
+    score(a) < score(b)
+}

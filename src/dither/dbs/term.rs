@@ -1,0 +1,296 @@
+//! The objective's quadratic terms, `w · |B (target − V t)|²`: the banded
+//! Gram matrices of the blur, the views (selections of texture pixels) and
+//! the O(1) change of a term when one pixel changes (see `dbs`' module docs,
+//! "The arithmetic").
+
+use crate::c64::{TEXTURE_H, TEXTURE_W};
+use crate::metrics::{gaussian, mirror};
+
+/// `BᵀB` of a mirrored-edge blur along one axis of `n` samples: symmetric
+/// and banded (`r` either side of the diagonal).
+pub(super) struct Band {
+    pub(super) r: usize,
+    pub(super) m: Vec<f64>,
+}
+
+impl Band {
+    pub(super) fn gram(n: usize, sigma: f64) -> Band {
+        let k = gaussian(sigma);
+        let kr = k.len() / 2;
+        let r = (2 * kr).min(n - 1);
+        let width = 2 * r + 1;
+        let mut m = vec![0.0; n * width];
+        let mut row: Vec<(usize, f64)> = Vec::with_capacity(k.len());
+        for q in 0..n {
+            // Row q of B: which samples output q reads, merged.
+            row.clear();
+            for (o, &w) in k.iter().enumerate() {
+                let p = mirror(q as i64 + o as i64 - kr as i64, n as i64) as usize;
+                match row.iter_mut().find(|(i, _)| *i == p) {
+                    Some(e) => e.1 += w,
+                    None => row.push((p, w)),
+                }
+            }
+            for &(i, wi) in &row {
+                for &(j, wj) in &row {
+                    m[i * width + j + r - i] += wi * wj;
+                }
+            }
+        }
+        Band { r, m }
+    }
+
+    #[inline]
+    pub(super) fn at(&self, i: usize, j: usize) -> f64 {
+        if i.abs_diff(j) > self.r {
+            0.0
+        } else {
+            self.m[i * (2 * self.r + 1) + j + self.r - i]
+        }
+    }
+
+    /// The nonzero columns of row i: (first column, values).
+    #[inline]
+    pub(super) fn row(&self, i: usize, n: usize) -> (usize, &[f64]) {
+        let width = 2 * self.r + 1;
+        let lo = i.saturating_sub(self.r);
+        let hi = (i + self.r).min(n - 1);
+        let base = i * width + lo + self.r - i;
+        (lo, &self.m[base..base + hi - lo + 1])
+    }
+}
+
+/// One selection of texture pixels onto a term's grid, with a sign.
+pub(super) struct Part {
+    pub(super) sign: f64,
+    /// Grid column → texture column, grid row → texture row.
+    pub(super) col_map: Vec<usize>,
+    pub(super) row_map: Vec<usize>,
+    /// Texture column → the grid columns showing it; rows likewise.
+    pub(super) cols: Vec<Vec<u16>>,
+    pub(super) rows: Vec<Vec<u16>>,
+}
+
+impl Part {
+    pub(super) fn new(sign: f64, col_map: Vec<usize>, row_map: Vec<usize>) -> Part {
+        let invert = |map: &[usize], n: usize| {
+            let mut v = vec![Vec::new(); n];
+            for (g, &t) in map.iter().enumerate() {
+                v[t].push(g as u16);
+            }
+            v
+        };
+        Part {
+            sign,
+            cols: invert(&col_map, TEXTURE_W),
+            rows: invert(&row_map, TEXTURE_H),
+            col_map,
+            row_map,
+        }
+    }
+}
+
+/// One quadratic term of the objective.
+pub(super) struct Term {
+    pub(super) gw: usize,
+    pub(super) gh: usize,
+    pub(super) ax: Band,
+    pub(super) ay: Band,
+    pub(super) weight: f64,
+    pub(super) parts: Vec<Part>,
+    /// target − V t, on the grid.
+    pub(super) e: Vec<[f64; 3]>,
+    /// BᵀB e.
+    pub(super) c: Vec<[f64; 3]>,
+    /// (VᵀBᵀBV)_pp for every texture pixel p.
+    pub(super) quad: Vec<f64>,
+    /// The view is the texture itself (the static term): `lin` is `c`.
+    pub(super) identity: bool,
+    /// Buffers `apply` reuses.
+    pub(super) scratch: [Vec<f64>; 3],
+}
+
+impl Term {
+    pub(super) fn new(
+        (gw, gh): (usize, usize),
+        sigma: f64,
+        weight: f64,
+        parts: Vec<Part>,
+        target: Vec<[f64; 3]>,
+        t: &[u8],
+        pens: &[[f64; 3]; 4],
+    ) -> Term {
+        let ax = Band::gram(gw, sigma);
+        let ay = Band::gram(gh, 2.0 * sigma);
+        let mut e = target;
+        for part in &parts {
+            for (gy, &ty) in part.row_map.iter().enumerate() {
+                for (gx, &tx) in part.col_map.iter().enumerate() {
+                    let p = pens[t[ty * TEXTURE_W + tx] as usize];
+                    let v = &mut e[gy * gw + gx];
+                    for k in 0..3 {
+                        v[k] -= part.sign * p[k];
+                    }
+                }
+            }
+        }
+        // c = (Ay ⊗ Ax) e, one axis at a time.
+        let mut across = vec![[0.0; 3]; gw * gh];
+        for gy in 0..gh {
+            for gx in 0..gw {
+                let (lo, w) = ax.row(gx, gw);
+                let mut acc = [0.0; 3];
+                for (i, &a) in w.iter().enumerate() {
+                    let v = e[gy * gw + lo + i];
+                    for k in 0..3 {
+                        acc[k] += a * v[k];
+                    }
+                }
+                across[gy * gw + gx] = acc;
+            }
+        }
+        let mut c = vec![[0.0; 3]; gw * gh];
+        for gy in 0..gh {
+            let (lo, w) = ay.row(gy, gh);
+            for gx in 0..gw {
+                let mut acc = [0.0; 3];
+                for (i, &a) in w.iter().enumerate() {
+                    let v = across[(lo + i) * gw + gx];
+                    for k in 0..3 {
+                        acc[k] += a * v[k];
+                    }
+                }
+                c[gy * gw + gx] = acc;
+            }
+        }
+        let mut term = Term {
+            gw,
+            gh,
+            ax,
+            ay,
+            weight,
+            parts,
+            e,
+            c,
+            quad: Vec::new(),
+            identity: false,
+            scratch: Default::default(),
+        };
+        term.identity = term.parts.len() == 1
+            && term.parts[0].sign == 1.0
+            && (gw, gh) == (TEXTURE_W, TEXTURE_H)
+            && term.parts[0].col_map.iter().enumerate().all(|(i, &v)| i == v)
+            && term.parts[0].row_map.iter().enumerate().all(|(i, &v)| i == v);
+        term.quad = (0..TEXTURE_W * TEXTURE_H).map(|p| term.cross(p, p)).collect();
+        term
+    }
+
+    /// (VᵀBᵀBV)_pr.
+    pub(super) fn cross(&self, p: usize, r: usize) -> f64 {
+        let (px, py, rx, ry) = (p % TEXTURE_W, p / TEXTURE_W, r % TEXTURE_W, r / TEXTURE_W);
+        let mut sum = 0.0;
+        for a in &self.parts {
+            for b in &self.parts {
+                let sx: f64 = a.cols[px]
+                    .iter()
+                    .flat_map(|&i| b.cols[rx].iter().map(move |&j| (i, j)))
+                    .map(|(i, j)| self.ax.at(i as usize, j as usize))
+                    .sum();
+                if sx == 0.0 {
+                    continue;
+                }
+                let sy: f64 = a.rows[py]
+                    .iter()
+                    .flat_map(|&i| b.rows[ry].iter().map(move |&j| (i, j)))
+                    .map(|(i, j)| self.ay.at(i as usize, j as usize))
+                    .sum();
+                sum += a.sign * b.sign * sx * sy;
+            }
+        }
+        sum
+    }
+
+    /// (Vᵀc)_p.
+    #[inline]
+    pub(super) fn lin(&self, p: usize) -> [f64; 3] {
+        if self.identity {
+            return self.c[p];
+        }
+        let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
+        let mut acc = [0.0; 3];
+        for part in &self.parts {
+            for &gy in &part.rows[y] {
+                for &gx in &part.cols[x] {
+                    let v = self.c[gy as usize * self.gw + gx as usize];
+                    for k in 0..3 {
+                        acc[k] += part.sign * v[k];
+                    }
+                }
+            }
+        }
+        acc
+    }
+
+    /// Texture pixel p changes by d. A part shows p at a block of grid
+    /// points (rows R x columns C); `BᵀB` is separable, so c changes by the
+    /// outer product of `Σ_{Y∈R} ay(·, Y)` and `Σ_{X∈C} ax(·, X)`.
+    pub(super) fn apply(&mut self, p: usize, d: [f64; 3]) {
+        let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
+        let (gw, gh) = (self.gw, self.gh);
+        let [mut u, mut v, mut profile] = std::mem::take(&mut self.scratch);
+        for part in &self.parts {
+            let (rows, cols) = (&part.rows[y], &part.cols[x]);
+            if rows.is_empty() || cols.is_empty() {
+                continue;
+            }
+            let s = part.sign;
+            for &gy in rows {
+                for &gx in cols {
+                    let v = &mut self.e[gy as usize * gw + gx as usize];
+                    for k in 0..3 {
+                        v[k] -= s * d[k];
+                    }
+                }
+            }
+            let sum = |band: &Band, set: &[u16], n: usize, buf: &mut Vec<f64>| -> usize {
+                let lo = (set[0] as usize).saturating_sub(band.r);
+                let hi = (set[set.len() - 1] as usize + band.r).min(n - 1);
+                buf.clear();
+                buf.resize(hi - lo + 1, 0.0);
+                for &g in set {
+                    let (first, w) = band.row(g as usize, n);
+                    for (i, &a) in w.iter().enumerate() {
+                        buf[first + i - lo] += a;
+                    }
+                }
+                lo
+            };
+            let ylo = sum(&self.ay, rows, gh, &mut u);
+            let xlo = sum(&self.ax, cols, gw, &mut v);
+            // The row profile with the channels interleaved as c stores
+            // them: each grid row is then one contiguous axpy, which
+            // vectorises (a third faster than the per-channel loop).
+            profile.clear();
+            profile.extend(v.iter().flat_map(|&ax| d.map(|dk| s * dk * ax)));
+            let c = self.c.as_flattened_mut();
+            for (j, &ay) in u.iter().enumerate() {
+                let start = 3 * ((ylo + j) * gw + xlo);
+                for (cv, &pv) in c[start..start + profile.len()].iter_mut().zip(&profile) {
+                    *cv -= ay * pv;
+                }
+            }
+        }
+        self.scratch = [u, v, profile];
+    }
+
+    /// eᵀBᵀBe, weighted.
+    pub(super) fn value(&self) -> f64 {
+        self.weight
+            * self
+                .e
+                .iter()
+                .zip(&self.c)
+                .map(|(e, c)| e[0] * c[0] + e[1] * c[1] + e[2] * c[2])
+                .sum::<f64>()
+    }
+}
