@@ -35,14 +35,17 @@
 //!   a wall, and the position never enters a wall.
 
 pub mod encode;
+mod joy;
+mod script;
+
+pub use joy::{Input, STEP_SHIFT, poses_of_inputs, read_joy};
+pub use script::{PathPose, parse_keys, parse_path, path_text};
 
 use crate::blaster::Bank;
 use crate::c64::bitmap::ScreenBitmap;
 use crate::c64::palette::Rgb;
 use crate::c64::{SCREEN_H, SCREEN_W};
 use crate::canvas::{Canvas, pens_palette};
-use crate::error::{Error, Result};
-use crate::fixed::{Fx, cos, sin};
 use crate::map::{Key, Map};
 use crate::minimap::Minimap;
 use crate::preview::{self, Ray};
@@ -50,11 +53,6 @@ use crate::raycast::{Camera, Engine, Pose};
 use crate::textures::Animation;
 use rayon::prelude::*;
 use std::collections::BTreeSet;
-use std::path::Path;
-
-/// `ReadJoy`'s step is `dir >> STEP_SHIFT` with `|dir|` = 64.0 (16384
-/// raw): an eighth of a square (see the module docs for why).
-pub const STEP_SHIFT: u32 = 9;
 
 /// The most frames one walk may have (a `--keys` count, or path lines): a
 /// bound on the work a script can ask for (40 minutes at 25 frames a
@@ -64,215 +62,6 @@ pub const MAX_FRAMES: usize = 60_000;
 /// Frames a second the GIF plays at by default: about Crazy's rate on a
 /// SuperCPU (README, "Walkthroughs", for the estimate).
 pub const DEFAULT_FPS: u32 = 25;
-
-/// One frame's joystick, as `ReadJoy` reads it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Input {
-    /// +1 forward, -1 backward, 0 neither.
-    pub move_by: i8,
-    /// +1 left (theta up: 0 east, 16 north), -1 right, 0 neither.
-    pub turn: i8,
-}
-
-/// `ReadJoy`: from `pose`, a trial step along the look direction (forward
-/// or back) taken only if it lands in an empty square of `map`, then the
-/// turn (theta ± 1, modulo 64).
-pub fn read_joy(map: &Map, pose: Pose, input: Input) -> Pose {
-    let mut p = pose;
-    if input.move_by != 0 {
-        let s = i32::from(input.move_by);
-        let nx = p.x.raw() + s * (cos(p.theta).raw() >> STEP_SHIFT);
-        let ny = p.y.raw() + s * (sin(p.theta).raw() >> STEP_SHIFT);
-        if map.is_free(nx, ny) {
-            p.x = Fx(nx);
-            p.y = Fx(ny);
-        }
-    }
-    p.theta = (i32::from(p.theta) + i32::from(input.turn)).rem_euclid(64) as u8;
-    p
-}
-
-/// The poses a joystick script plays: the start, then one more per input
-/// but the last (see the module docs): as many poses as inputs.
-pub fn poses_of_inputs(map: &Map, start: Pose, inputs: &[Input]) -> Vec<Pose> {
-    let mut out = Vec::with_capacity(inputs.len());
-    let mut p = start;
-    for &i in inputs {
-        out.push(p);
-        p = read_joy(map, p, i);
-    }
-    out
-}
-
-/// Parses a joystick script: words of the letters `F` (forward), `B`
-/// (back), `L` (turn left), `R` (turn right) or `W` (wait: no input), one
-/// of F/B with one of L/R for a diagonal (`FL`), then an optional count of
-/// frames: `F12 L4 FR3 W`. `#` starts a comment. Errors name `path` and the
-/// word's `line:col`.
-pub fn parse_keys(path: &Path, text: &str) -> Result<Vec<Input>> {
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        for (col, word) in words(line) {
-            let at = format!("{}:{col}", i + 1);
-            let (input, count) = parse_key_word(word).map_err(|e| Error::input_at(path, &at, e))?;
-            if out.len() + count > MAX_FRAMES {
-                return Err(Error::input_at(
-                    path,
-                    &at,
-                    format!("the walk is longer than {MAX_FRAMES} frames"),
-                ));
-            }
-            out.extend(std::iter::repeat_n(input, count));
-        }
-    }
-    if out.is_empty() {
-        return Err(Error::input(
-            path,
-            "the script has no input (expected words like F12 L4)",
-        ));
-    }
-    Ok(out)
-}
-
-fn parse_key_word(word: &str) -> std::result::Result<(Input, usize), String> {
-    let digits = word.find(|c: char| c.is_ascii_digit()).unwrap_or(word.len());
-    let (letters, count) = word.split_at(digits);
-    let mut input = Input::default();
-    let mut wait = false;
-    for c in letters.chars() {
-        let (slot, v) = match c.to_ascii_uppercase() {
-            'F' => (&mut input.move_by, 1),
-            'B' => (&mut input.move_by, -1),
-            'L' => (&mut input.turn, 1),
-            'R' => (&mut input.turn, -1),
-            'W' => {
-                wait = true;
-                continue;
-            }
-            _ => {
-                return Err(format!(
-                    "'{word}': unknown key '{c}' (F forward, B back, L left, R right, W wait, then a count)"
-                ));
-            }
-        };
-        if *slot != 0 {
-            return Err(format!("'{word}': two keys on the same axis at once"));
-        }
-        *slot = v;
-    }
-    if letters.is_empty() {
-        return Err(format!("'{word}': a count needs a key before it (F12)"));
-    }
-    if wait && input != Input::default() {
-        return Err(format!("'{word}': W (wait) with another key"));
-    }
-    let count = if count.is_empty() {
-        1
-    } else {
-        match count.parse::<usize>() {
-            Ok(n) if (1..=MAX_FRAMES).contains(&n) => n,
-            _ => {
-                return Err(format!(
-                    "'{word}': the count is not a whole number 1..{MAX_FRAMES}"
-                ));
-            }
-        }
-    };
-    Ok((input, count))
-}
-
-/// The words of `line` before any `#` comment, each with its column
-/// (1-based, in bytes).
-fn words(line: &str) -> impl Iterator<Item = (usize, &str)> {
-    let line = line.split('#').next().unwrap_or("");
-    line.split_inclusive(char::is_whitespace)
-        .scan(0, |col, w| {
-            let start = *col;
-            *col += w.len();
-            Some((start + 1, w.trim_end()))
-        })
-        .filter(|(_, w)| !w.is_empty())
-}
-
-/// One pose of a path file and the line it is on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct PathPose {
-    /// The pose.
-    pub pose: Pose,
-    /// Its line (1-based).
-    pub line: usize,
-}
-
-/// Parses a path file: one pose a line, `X Y THETA` (X, Y in squares as
-/// `preview --pos` reads them, THETA 0..63), `#` comments, blank lines
-/// ignored. Whether a pose is inside a wall is the scene's to check
-/// ([`crate::scene::Scene::check_pose`]).
-pub fn parse_path(path: &Path, text: &str) -> Result<Vec<PathPose>> {
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let fields: Vec<(usize, &str)> = words(line).collect();
-        if fields.is_empty() {
-            continue;
-        }
-        let at = |c: usize| format!("{}:{c}", i + 1);
-        if fields.len() != 3 {
-            return Err(Error::input_at(
-                path,
-                at(fields.first().map_or(1, |f| f.0)),
-                format!(
-                    "expected X Y THETA, found {} field{}",
-                    fields.len(),
-                    if fields.len() == 1 { "" } else { "s" }
-                ),
-            ));
-        }
-        let number = |(c, s): (usize, &str)| -> Result<f64> {
-            s.parse::<f64>()
-                .ok()
-                // The engine's 8.8 range: 0 to 255 + 255/256, after rounding.
-                .filter(|v| v.is_finite() && (0.0..256.0).contains(v) && Fx::from_f64(*v).raw() <= 0xffff)
-                .ok_or_else(|| {
-                    Error::input_at(path, at(c), format!("'{s}' is not a position 0..256 in squares"))
-                })
-        };
-        let (x, y) = (number(fields[0])?, number(fields[1])?);
-        let (tc, ts) = fields[2];
-        let theta = ts.parse::<u8>().ok().filter(|&t| t < 64).ok_or_else(|| {
-            Error::input_at(path, at(tc), format!("theta '{ts}' is not a whole number 0..63"))
-        })?;
-        if out.len() == MAX_FRAMES {
-            return Err(Error::input_at(
-                path,
-                at(1),
-                format!("the path is longer than {MAX_FRAMES} frames"),
-            ));
-        }
-        out.push(PathPose {
-            pose: Pose {
-                x: Fx::from_f64(x),
-                y: Fx::from_f64(y),
-                theta,
-            },
-            line: i + 1,
-        });
-    }
-    if out.is_empty() {
-        return Err(Error::input(
-            path,
-            "the path has no pose (expected lines of X Y THETA)",
-        ));
-    }
-    Ok(out)
-}
-
-/// Poses as a path file reads them back: `X Y THETA` a line, X and Y exact.
-pub fn path_text(poses: &[Pose]) -> String {
-    let mut s = String::from("# X Y THETA: one frame a line (crazy-tools walk --path)\n");
-    for p in poses {
-        s.push_str(&format!("{} {} {}\n", p.x, p.y, p.theta));
-    }
-    s
-}
 
 /// `Animate()` for `frame`: the key with each animation's entries (x and y
 /// side) set to the texture that frame shows.
@@ -400,7 +189,9 @@ impl Look<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fixed::Fx;
     use crate::map::MapSize;
+    use std::path::Path;
 
     /// 8x8, walls on the ring and at (4, 3).
     fn room() -> Map {

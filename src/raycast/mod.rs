@@ -63,6 +63,14 @@ use crate::c64::{MAX_HEIGHT, SCREEN_W as COLUMNS, TEXTURE_W};
 use crate::fixed::{Fx, cos, project, project_rounded, recip, recip16, sin, tex_column};
 use crate::map::{Map, Side};
 
+mod exact;
+mod fixed_point;
+mod robust;
+
+use exact::cast_exact;
+use fixed_point::cast_fixed;
+use robust::cast_robust;
+
 /// The centre column, which looks along `dir` (§3: `xr = 80`).
 pub const CENTRE: i32 = 80;
 /// The seed's step cap (§4.3: "The maximum number of iterations is set at 16").
@@ -306,7 +314,7 @@ fn recip_wide(d: u64) -> u64 {
 }
 
 /// What one engine's ray does at a step and at a hit; the grid walk
-/// ([`walk`]: step, look up, skip empty squares, stop at the cap) is the
+/// ([`trace`]: step, look up, skip empty squares, stop at the cap) is the
 /// same for every engine.
 trait Stepper {
     /// What the hit needs of the state before the last step.
@@ -331,7 +339,7 @@ struct Seen {
 /// step in the ray's x or y direction as `s` says, up to `max_steps`; the
 /// first square with a value is the hit.
 #[inline(always)]
-fn walk<S: Stepper>(
+fn trace<S: Stepper>(
     map: &Map,
     pose: Pose,
     (negx, negy): (bool, bool),
@@ -374,287 +382,6 @@ fn walk<S: Stepper>(
         );
     }
     (max_steps, None)
-}
-
-/// `robust`: the seed's ray with its one weakness repaired. The stepper
-/// compares `t_x = nx/|dx|` with `t_y = ny/|dy|` by cross-multiplying,
-/// `D = nx·|dy| - ny·|dx|` (an x step adds `256·|dy|`, a y step subtracts
-/// `256·|dx|`: adds only, no reciprocal), so a component of 0 never
-/// crosses its axis and a near-axis component is never taken for a large
-/// one (the seed's 1/d saturates at `$ffff` for |d| <= 1.0); ties step y,
-/// as the seed's `deltaXY >= 0`. Heights are the seed's projection rounded
-/// to the nearest row; the texture column comes from D as in
-/// `fixed16-dda` (the distance to the next edge of the other axis is
-/// `|D|/|d|`), with 16 fractional bits. Cost on the real machine: D is 32
-/// bits (two 16-bit adds a step instead of one and a carry), two 9x15-bit
-/// multiplies to start it, one `|D|/|d|` at the hit (a divide, or a
-/// reciprocal table: 256 entries of 4 bytes with the seed's shift trick),
-/// and no 1/dx, 1/dy per ray.
-struct Robust {
-    d_xy: i64,
-    adx: i64,
-    ady: i64,
-    lx: i64,
-    ly: i64,
-    negx: bool,
-    negy: bool,
-    g: u32,
-}
-
-impl Stepper for Robust {
-    type Before = i64;
-    #[inline(always)]
-    fn before(&self) -> i64 {
-        self.d_xy
-    }
-    #[inline(always)]
-    fn step(&mut self) -> Side {
-        // A zero component never crosses its axis: with |dx| = 0, D >= 0
-        // always; with |dy| = 0, D = -ny·|dx| < 0 always (ny >= 1 there,
-        // since it is looking forward).
-        if self.d_xy < 0 {
-            self.d_xy += 256 * self.ady;
-            Side::X
-        } else {
-            self.d_xy -= 256 * self.adx;
-            Side::Y
-        }
-    }
-    #[inline(always)]
-    fn hit(&self, side: Side, before: i64, n: u32) -> Seen {
-        let (l, d, neg_other) = match side {
-            Side::X => (self.lx as u32, self.adx, self.negy),
-            Side::Y => (self.ly as u32, self.ady, self.negx),
-        };
-        let h = project_rounded(d as u32, self.g, n * 256 + l);
-        // Distance from the hit to the next edge of the other axis in the
-        // direction of travel, 1/65536 square: |D|/|d|.
-        let short = ((before.unsigned_abs() as u128 * recip_wide(d as u64) as u128) >> 24) as i64;
-        let f = if neg_other { short } else { 65536 - short };
-        let frac = (f & 0xffff) as u64;
-        let column = |f: u64| ((f * TEX_W as u64) >> 16) as u32;
-        let tex = if flipped(side, self.negx, self.negy) {
-            column(65536 - frac)
-        } else {
-            column(frac)
-        };
-        Seen {
-            height: h as f64,
-            drawn: h.min(MAX_HEIGHT),
-            tex,
-        }
-    }
-}
-
-fn cast_robust(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Option<Hit>) {
-    let (dx, dy) = (ray.0.raw() as i64, ray.1.raw() as i64);
-    let (negx, negy) = (dx < 0, dy < 0);
-    let (adx, ady) = (dx.abs(), dy.abs());
-    let lx = edge_distance(pose.x.frac(), negx) as i64;
-    let ly = edge_distance(pose.y.frac(), negy) as i64;
-    let mut s = Robust {
-        d_xy: lx * ady - ly * adx,
-        adx,
-        ady,
-        lx,
-        ly,
-        negx,
-        negy,
-        g: cam.g,
-    };
-    walk(map, pose, (negx, negy), cam.max_steps, &mut s)
-}
-
-/// The seed's fixed-point ray (see the module docs for each step), with
-/// `engine`'s reciprocal table. `fixed16-dda` takes the texture column from
-/// the stepper's state instead of from the height: at an x-side hit,
-/// deltaXY before the last step is `t_x - t_y`, so the hit lies
-/// `-deltaXY·|dy|` short of the next y edge — no division by the integer
-/// height, whose truncation is what costs the seed's method its texture
-/// accuracy. (When |d_other| <= 1.0 its reciprocal saturates and the seed's
-/// method is used; the offset is tiny there anyway.)
-struct Fixed {
-    delta: i32,
-    invdx: i32,
-    invdy: i32,
-    lx: u32,
-    ly: u32,
-    adx: u32,
-    ady: u32,
-    negx: bool,
-    negy: bool,
-    pose: Pose,
-    g: u32,
-    dda_texture: bool,
-}
-
-impl Stepper for Fixed {
-    type Before = i32;
-    #[inline(always)]
-    fn before(&self) -> i32 {
-        self.delta
-    }
-    #[inline(always)]
-    fn step(&mut self) -> Side {
-        if self.delta < 0 {
-            self.delta += self.invdx;
-            Side::X
-        } else {
-            self.delta -= self.invdy;
-            Side::Y
-        }
-    }
-    #[inline(always)]
-    fn hit(&self, side: Side, before: i32, n: u32) -> Seen {
-        // N + lx in 8.8.
-        let (l, d, d_other) = match side {
-            Side::X => (self.lx, self.adx, self.ady),
-            Side::Y => (self.ly, self.ady, self.adx),
-        };
-        let dist = n * 256 + l;
-        let h = project(d, self.g, dist);
-        let hc = h.min(MAX_HEIGHT);
-        let (p_other, neg_other) = match side {
-            Side::X => (self.pose.y.raw(), self.negy),
-            Side::Y => (self.pose.x.raw(), self.negx),
-        };
-        let frac = if self.dda_texture && d_other > 256 {
-            // Distance (1/256 square) from the hit to the next edge of the
-            // other axis, in the direction of travel: |t_x - t_y|·|d_other|.
-            let short = ((before.unsigned_abs() as u64 * d_other as u64) >> 16) as i32;
-            let f = if neg_other { short } else { 256 - short };
-            (f & 0xff) as u32
-        } else {
-            // Hit coordinate along the wall: p_other ± g·d_other/h.
-            let offset = project(d_other, self.g, hc) as i32;
-            let coord = if neg_other {
-                p_other - offset
-            } else {
-                p_other + offset
-            };
-            (coord & 0xff) as u32
-        };
-        let tex = if flipped(side, self.negx, self.negy) {
-            tex_column(256 - frac, TEX_W)
-        } else {
-            tex_column(frac, TEX_W)
-        };
-        Seen {
-            height: h as f64,
-            drawn: hc,
-            tex,
-        }
-    }
-}
-
-fn cast_fixed(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine) -> (u32, Option<Hit>) {
-    let (dx, dy) = (ray.0.raw(), ray.1.raw());
-    let (negx, negy) = (dx < 0, dy < 0);
-    let (adx, ady) = (dx.unsigned_abs(), dy.unsigned_abs());
-    let lx = edge_distance(pose.x.frac(), negx);
-    let ly = edge_distance(pose.y.frac(), negy);
-    let r = engine.recip();
-    let (invdx, invdy) = (r(adx) as i32, r(ady) as i32);
-    let mut s = Fixed {
-        // lx (9 bits) times 1/dx (16 fractional bits), back to 16 fractional bits.
-        delta: ((lx * invdx as u32) >> 8) as i32 - ((ly * invdy as u32) >> 8) as i32,
-        invdx,
-        invdy,
-        lx,
-        ly,
-        adx,
-        ady,
-        negx,
-        negy,
-        pose,
-        g: cam.g,
-        dda_texture: engine == Engine::Fixed16Dda,
-    };
-    walk(map, pose, (negx, negy), cam.max_steps, &mut s)
-}
-
-/// The exact reference ray (see the module docs): the next edge by
-/// comparing `t_x = nx/|dx|` and `t_y = ny/|dy|` cross-multiplied in
-/// integers, heights in f64, the texture column exactly.
-struct Exact {
-    /// Raw distances (1/256 square) from the position to the next x and y edges.
-    nx: i64,
-    ny: i64,
-    dx: i64,
-    dy: i64,
-    negx: bool,
-    negy: bool,
-    pose: Pose,
-    g: u32,
-}
-
-impl Stepper for Exact {
-    type Before = (i64, i64);
-    #[inline(always)]
-    fn before(&self) -> (i64, i64) {
-        (self.nx, self.ny)
-    }
-    #[inline(always)]
-    fn step(&mut self) -> Side {
-        let (adx, ady) = (self.dx.abs(), self.dy.abs());
-        // t_x = nx/adx < t_y = ny/ady, without dividing (a zero component
-        // never wins: its t is infinite).
-        if adx != 0 && (ady == 0 || self.nx * ady < self.ny * adx) {
-            self.nx += 256;
-            Side::X
-        } else {
-            self.ny += 256;
-            Side::Y
-        }
-    }
-    #[inline(always)]
-    fn hit(&self, side: Side, (nx, ny): (i64, i64), _: u32) -> Seen {
-        // t = n / d (d the component along the side's axis).
-        let (n, d, d_other, p_other) = match side {
-            Side::X => (nx, self.dx.abs(), self.dy, self.pose.y.raw() as i64),
-            Side::Y => (ny, self.dy.abs(), self.dx, self.pose.x.raw() as i64),
-        };
-        let height = if n == 0 {
-            f64::INFINITY
-        } else {
-            self.g as f64 * d as f64 / n as f64
-        };
-        // Hit coordinate (raw) = p_other + n·d_other/d; its fraction exactly.
-        let num = p_other * d + n * d_other;
-        let den = d * 256;
-        let rem = num.rem_euclid(den);
-        let tex = if flipped(side, self.negx, self.negy) {
-            (den - rem) * TEX_W as i64 / den
-        } else {
-            rem * TEX_W as i64 / den
-        };
-        let drawn = if height.is_finite() {
-            (height.round() as u32).min(MAX_HEIGHT)
-        } else {
-            MAX_HEIGHT
-        };
-        Seen {
-            height,
-            drawn,
-            tex: tex as u32,
-        }
-    }
-}
-
-fn cast_exact(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera) -> (u32, Option<Hit>) {
-    let (dx, dy) = (ray.0.raw() as i64, ray.1.raw() as i64);
-    let (negx, negy) = (dx < 0, dy < 0);
-    let mut s = Exact {
-        nx: edge_distance(pose.x.frac(), negx) as i64,
-        ny: edge_distance(pose.y.frac(), negy) as i64,
-        dx,
-        dy,
-        negx,
-        negy,
-        pose,
-        g: cam.g,
-    };
-    walk(map, pose, (negx, negy), cam.max_steps, &mut s)
 }
 
 #[cfg(test)]
