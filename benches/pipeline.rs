@@ -12,7 +12,7 @@
 //!   (target: 10 s).
 
 use crazy_tools::dither::source::read_picture;
-use crazy_tools::dither::{self, Method, Mode, SeedMethod, Settings, Textbook, source};
+use crazy_tools::dither::{self, Method, Mode, OnePass, SeedMethod, Settings, source};
 use crazy_tools::io;
 use crazy_tools::textures::TextureList;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -45,9 +45,9 @@ fn bench_dither(c: &mut Criterion) {
     });
     for d in [dither::Distance::Linear, dither::Distance::Oklab] {
         let s = Settings {
-            mode: Mode::Textbook(Textbook {
+            mode: Mode::OnePass(OnePass {
                 distance: d,
-                ..Textbook::default()
+                ..OnePass::default()
             }),
             ..Settings::default()
         };
@@ -176,7 +176,7 @@ fn bench_dbs(c: &mut Criterion) {
     g.sample_size(10);
     for w in [0.0, 1.0] {
         let s = Settings {
-            mode: Mode::Search(Search {
+            mode: Mode::Dbs(Search {
                 shimmer_weight: w,
                 ..Search::default()
             }),
@@ -198,7 +198,7 @@ fn bench_dbs(c: &mut Criterion) {
         .map(|p| read_picture(p, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap())
         .collect();
     let s = Settings {
-        mode: Mode::Search(Search::default()),
+        mode: Mode::Dbs(Search::default()),
         ..Settings::default()
     };
     let mut g = c.benchmark_group("dbs-batch");

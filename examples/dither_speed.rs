@@ -7,7 +7,7 @@
 //! since on a shared machine a mean carries the other tenants' load. Run
 //! two builds in turn to compare them.
 
-use crazy_tools::dither::{self, Distance, Method, Mode, Settings, Textbook, source};
+use crazy_tools::dither::{self, Distance, Method, Mode, OnePass, Settings, source};
 use std::path::Path;
 use std::time::Instant;
 
@@ -27,9 +27,9 @@ fn main() {
         .unwrap_or(200);
     let mut runs: Vec<(String, Settings)> = Vec::new();
     for d in Distance::ALL {
-        let mode = Mode::Textbook(Textbook {
+        let mode = Mode::OnePass(OnePass {
             distance: d,
-            ..Textbook::default()
+            ..OnePass::default()
         });
         runs.push((
             format!("fs-{d}"),

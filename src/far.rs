@@ -6,7 +6,7 @@
 use crate::blaster::{HeightTables, line_rows, table_height};
 use crate::c64::{TEXTURE_H, TEXTURE_W, VIEW_H};
 use crate::colour::srgb_to_oklab;
-use crate::metrics::{EYE_SIGMA, Grid, blur, blur_sized, lab};
+use crate::metrics::{EYE_SIGMA, Grid, blur, blur_sized, every_other, lab};
 use crate::resample::area_average;
 use palette::Lab;
 use palette::color_difference::Ciede2000;
@@ -172,12 +172,7 @@ pub fn shimmer(colour_at: impl Fn(usize, usize) -> [f64; 3], spec: ShimmerSpec) 
             .flat_map(|&y| cols.iter().map(move |&x| (x, y)))
             .map(|(x, y)| colour_at(x, y))
             .collect();
-        let b = blur(&g, EYE_SIGMA);
-        (0..TEXTURE_H)
-            .step_by(2)
-            .flat_map(|y| (0..TEXTURE_W).step_by(2).map(move |x| y * TEXTURE_W + x))
-            .map(|i| srgb_to_oklab(b[i]))
-            .collect()
+        every_other(&blur(&g, EYE_SIGMA)).map(srgb_to_oklab).collect()
     };
     let (mut sum, mut pairs) = (0.0, 0);
     for h in spec.heights() {

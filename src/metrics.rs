@@ -133,6 +133,17 @@ pub fn blurred_ciede2000(a: &Grid, b: &Grid, (w, h): (usize, usize)) -> f64 {
     mean_ciede2000(&blur_sized(a, w, h, EYE_SIGMA), &blur_sized(b, w, h, EYE_SIGMA))
 }
 
+/// Every other pixel of every other row of an 80x160 grid, row-major: on
+/// a blurred picture, a close estimate of a mean over all of it at a
+/// quarter of the cost (the shimmer measure and `dbs`' choice of working
+/// space sample this way).
+pub fn every_other(g: &Grid) -> impl Iterator<Item = [f64; 3]> + '_ {
+    (0..TEXTURE_H)
+        .step_by(2)
+        .flat_map(|y| (0..TEXTURE_W).step_by(2).map(move |x| y * TEXTURE_W + x))
+        .map(|i| g[i])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

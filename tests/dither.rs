@@ -393,7 +393,7 @@ fn a_failing_input_in_a_batch_is_named_and_the_others_are_complete() {
 
 mod properties {
     use crazy_tools::c64::bitmap::{Texture, texture_file_bytes};
-    use crazy_tools::dither::{Method, Mode, SeedMethod, Settings, Textbook, dither};
+    use crazy_tools::dither::{Method, Mode, OnePass, SeedMethod, Settings, dither};
     use image::RgbImage;
     use proptest::prelude::*;
 
@@ -423,7 +423,7 @@ mod properties {
             let method = Method::ALL[m];
             let mode = match SeedMethod::of(method) {
                 Some(sm) if seed => Mode::Seed(sm),
-                _ => Mode::Textbook(Textbook { method, serpentine: serp, ..Textbook::default() }),
+                _ => Mode::OnePass(OnePass { method, serpentine: serp, ..OnePass::default() }),
             };
             let s = Settings { mode, ..Settings::default() };
             let bytes = texture_file_bytes(&dither(&img, &s));

@@ -20,10 +20,10 @@ use crazy_tools::raycast::{Camera, Engine, Pose, cast, cast_frame};
 fn render_direct(rays: &[Ray], textures: &Bank) -> ScreenBitmap {
     let mut bitmap = ScreenBitmap::default();
     for r in rays {
-        if let Some(w) = r.wall
+        if let Some(w) = r.wall()
             && let Some(tex) = textures.get(w.texture)
         {
-            draw_column_direct(&mut bitmap, r.column, tex, w.hit.tex_x, w.hit.drawn_height);
+            draw_column_direct(&mut bitmap, r.cast.column, tex, w.hit.tex_x, w.hit.drawn_height);
         }
     }
     bitmap
@@ -333,9 +333,9 @@ fn blaster_matches_the_direct_renderer_except_where_the_quirks_apply() {
         let a = preview::render(&rays, &textures);
         let b = render_direct(&rays, &textures);
         for c in &rays {
-            let x = c.column;
+            let x = c.cast.column;
             let differs = (0..200).any(|r| a.pen(x, r) != b.pen(x, r));
-            let quirk = c.wall.is_some_and(|w| {
+            let quirk = c.wall().is_some_and(|w| {
                 let h = w.hit.drawn_height;
                 table_height(h) != h && h > 0
             });
@@ -346,7 +346,7 @@ fn blaster_matches_the_direct_renderer_except_where_the_quirks_apply() {
                 assert!(
                     !differs,
                     "{p:?} column {x}: blaster and direct renderer differ, hit {:?}",
-                    c.wall
+                    c.wall()
                 );
             }
         }
@@ -688,7 +688,7 @@ fn the_demo_maps_words_read_left_to_right() {
             };
             let mut shown: Vec<u8> = preview::cast(&s, p, &cam, Engine::Exact)
                 .iter()
-                .filter_map(|r| r.wall.filter(|w| w.hit.map_y == wall_y).map(|w| w.texture))
+                .filter_map(|r| r.wall().filter(|w| w.hit.map_y == wall_y).map(|w| w.texture))
                 .filter(|t| want.contains(t))
                 .collect();
             shown.dedup();

@@ -157,12 +157,6 @@ impl ScreenBitmap {
         (self.bytes[byte_index(x, y)] >> pen_shift(x)) & 3
     }
 
-    /// ORs `pen` into pixel (`x`, `y`), as the blaster's `ora`/`sta` does.
-    #[inline]
-    pub fn or_pen(&mut self, x: usize, y: usize, pen: u8) {
-        self.bytes[byte_index(x, y)] |= (pen & 3) << pen_shift(x);
-    }
-
     /// The screen as a C64 shows it: 320x200, 2x-wide pixels, scaled by
     /// `scale` in both directions.
     pub fn to_rgb(&self, colours: &[[u8; 3]; 4], scale: u32) -> image::RgbImage {

@@ -1,6 +1,6 @@
 //! `crazy-tools dither`.
 
-use super::args::{ColourArgs, blur_sigma, choice, rgb_list, shimmer_weight, strength};
+use super::args::{ColourArgs, blur_sigma, choice, max_passes, rgb_list, shimmer_weight, strength};
 use super::{Ctx, Result, usage};
 use clap::{Args, ValueEnum};
 use crazy_tools::c64::bitmap::texture_file_bytes;
@@ -62,7 +62,7 @@ pub struct DitherArgs {
     #[arg(long, value_name = "sigma", default_value = "1", allow_negative_numbers = true, value_parser = blur_sigma)]
     pub blur: f64,
     /// dbs: upper bound on search passes
-    #[arg(long, value_name = "n", default_value_t = Search::MAX_PASSES, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    #[arg(long, value_name = "n", default_value_t = Search::MAX_PASSES, allow_negative_numbers = true, value_parser = max_passes)]
     pub max_passes: u32,
     /// dbs: weight of far views and height steps, against shimmer (0 = off)
     #[arg(long, value_name = "w", default_value = "0", allow_negative_numbers = true, value_parser = shimmer_weight, long_help = SHIMMER_HELP)]

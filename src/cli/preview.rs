@@ -140,7 +140,7 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         out.push((p.clone(), csv::to_csv(&rays, pose, &cam).into_bytes()));
     }
     io::write_all(&out)?;
-    let hits = rays.iter().filter(|r| r.wall.is_some()).count();
+    let hits = rays.iter().filter(|r| r.wall().is_some()).count();
     ctx.note(format_args!(
         "pose ({}, {}) theta {} {}: {hits} of 160 columns hit, {} textures loaded",
         pose.x,

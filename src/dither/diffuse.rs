@@ -163,7 +163,7 @@ pub(super) enum Banded {
 /// wherever the kernel fits it: the same bytes, faster.
 pub(super) fn textbook(
     src: &image::RgbImage,
-    t: &Textbook,
+    t: &OnePass,
     pens: &[Rgb; 4],
     bands: Option<Banded>,
     choose: impl Fn([i32; 4]) -> (usize, [i32; 4]),

@@ -3,7 +3,7 @@
 //! Replaces the seed's `dither_test.m` (CRAZY write-up, appendix A.2). Two
 //! [`Mode`]s, each with its own loop:
 //!
-//! * **[`Mode::Textbook`]** (`diffuse`, and `bands` for speed) — every textbook algorithm. The working image is fixed point
+//! * **[`Mode::OnePass`]** (`diffuse`, and `bands` for speed) — every textbook algorithm. The working image is fixed point
 //!   (1/64 of an 8-bit level, in `i32`: integer adds keep the serial chain of
 //!   error diffusion short); before a pixel is quantized its value is clamped
 //!   to 0..255, and the error diffused is that clamped value minus the chosen
@@ -74,8 +74,8 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
             }
             return diffuse_seed(SeedStore(buf), m, &s.pens);
         }
-        Mode::Search(search) => return dbs::search(src, &s.pens, &search).0,
-        Mode::Textbook(t) => t,
+        Mode::Dbs(search) => return dbs::search(src, &s.pens, &search).0,
+        Mode::OnePass(t) => t,
     };
     match t.distance {
         Distance::Srgb => {
@@ -198,9 +198,8 @@ mod tests {
         assert!((white as i64 - 6400).abs() < 200, "{white} white of 12800");
     }
 
-    /// The tables and the pixel-by-pixel loop are only faster ways to the
-    /// same bytes: every algorithm and distance, on demo pictures, against
-    /// the plain `to_space` per pixel through the general loop.
+    /// Nearest eight pixels at a time: a colour equally near two pens takes
+    /// the lower one, as the squared distances taken directly say.
     #[test]
     fn nearest_eight_at_a_time_breaks_ties_to_the_lower_pen() {
         // Pens a colour can be equally near to: every colour of a small
@@ -232,7 +231,7 @@ mod tests {
     /// `t` by the plain loops, a pixel at a time: the full squared distance
     /// in integers for `srgb`, `to_space` of the working value for the
     /// others. The reference the fast paths are held to.
-    fn plain(img: &RgbImage, t: &Textbook, pens: &[Rgb; 4]) -> Texture {
+    fn plain(img: &RgbImage, t: &OnePass, pens: &[Rgb; 4]) -> Texture {
         let pal_t: [[i32; 4]; 3] = std::array::from_fn(|c| std::array::from_fn(|k| pens[k][c] as i32 * ONE));
         let in_space = pens.map(|p| t.distance.to_space(p.map(f64::from)));
         let d = t.distance;
@@ -296,10 +295,10 @@ mod tests {
             (Distance::Linear, Banded::LinearEight),
         ] {
             for method in methods {
-                let t = Textbook {
+                let t = OnePass {
                     method,
                     distance,
-                    ..Textbook::default()
+                    ..OnePass::default()
                 };
                 for img in [&noisy, &edges, &smiley] {
                     for pens in &pens {
@@ -327,15 +326,15 @@ mod tests {
         for (method, distance) in configs {
             for img in [&noisy, &edges, &white] {
                 for pens in &pens {
-                    let t = Textbook {
+                    let t = OnePass {
                         method,
                         distance,
-                        ..Textbook::default()
+                        ..OnePass::default()
                     };
                     let fast = dither(
                         img,
                         &Settings {
-                            mode: Mode::Textbook(t),
+                            mode: Mode::OnePass(t),
                             pens: *pens,
                         },
                     );
@@ -345,6 +344,9 @@ mod tests {
         }
     }
 
+    /// The tables and the pixel-by-pixel loop are only faster ways to the
+    /// same bytes: every algorithm and distance, on demo pictures, against
+    /// the plain `to_space` per pixel through the general loop.
     #[test]
     fn the_fast_paths_give_the_same_bytes_as_the_plain_ones() {
         let s = Settings::default();
@@ -358,7 +360,7 @@ mod tests {
             for method in Method::ALL {
                 for distance in Distance::ALL {
                     for (serpentine, strength) in [(false, 1.0), (false, 0.75), (true, 1.0), (true, 0.3)] {
-                        let t = Textbook {
+                        let t = OnePass {
                             method,
                             distance,
                             serpentine,
@@ -367,7 +369,7 @@ mod tests {
                         let fast = dither(
                             &img,
                             &Settings {
-                                mode: Mode::Textbook(t),
+                                mode: Mode::OnePass(t),
                                 ..s.clone()
                             },
                         );
@@ -386,10 +388,10 @@ mod tests {
     fn strength_zero_is_nearest() {
         let img = RgbImage::from_fn(80, 160, |x, y| image::Rgb([(x * 3) as u8, (y) as u8, 90]));
         let s = Settings {
-            mode: Mode::Textbook(Textbook {
+            mode: Mode::OnePass(OnePass {
                 method: Method::Stucki,
                 strength: Strength::new(0.0).unwrap(),
-                ..Textbook::default()
+                ..OnePass::default()
             }),
             ..Settings::default()
         };

@@ -4,7 +4,7 @@
 //! they accept the same values and refuse the same mixtures.
 
 use super::dbs::Search;
-use super::{Algorithm, Distance, Method, Mode, Strength, Textbook};
+use super::{Algorithm, Distance, Method, Mode, OnePass, Strength};
 
 /// What `-a`, `--distance`, `--serpentine`, `--strength`, `--blur`,
 /// `--max-passes` and `--shimmer-weight` say.
@@ -120,7 +120,7 @@ impl Options {
                         "--blur, --max-passes and --shimmer-weight are options of -a dbs, not of {m}"
                     ));
                 }
-                Ok(Mode::Textbook(Textbook {
+                Ok(Mode::OnePass(OnePass {
                     method: m,
                     distance: self.distance,
                     serpentine: self.serpentine,
@@ -134,7 +134,7 @@ impl Options {
                             .to_string(),
                     );
                 }
-                Ok(Mode::Search(Search {
+                Ok(Mode::Dbs(Search {
                     blur: self.blur,
                     max_passes: self.max_passes,
                     shimmer_weight: self.shimmer_weight,
@@ -161,9 +161,9 @@ mod tests {
     fn list_options_parse_and_refuse_like_the_command_line() {
         let o = Options::parse(&["-a", "dbs", "--shimmer-weight", "1"]).unwrap();
         assert_eq!(o.algorithm, Algorithm::Dbs);
-        assert!(matches!(o.mode(), Ok(Mode::Search(s)) if s.shimmer_weight == 1.0));
+        assert!(matches!(o.mode(), Ok(Mode::Dbs(s)) if s.shimmer_weight == 1.0));
         let o = Options::parse(&["-a", "stucki", "--serpentine", "--distance", "oklab"]).unwrap();
-        assert!(matches!(o.mode(), Ok(Mode::Textbook(t)) if t.serpentine && t.distance == Distance::Oklab));
+        assert!(matches!(o.mode(), Ok(Mode::OnePass(t)) if t.serpentine && t.distance == Distance::Oklab));
         for (tokens, at, needle) in [
             (&["-a", "fancy"][..], 1, "-a fancy: 'fancy' is not one of"),
             (&["--strength", "2"], 1, "--strength 2: out of range 0..1"),

@@ -5,7 +5,7 @@ use super::*;
 
 /// [`pointwise`] with the seed's squared sRGB distance, eight pixels side
 /// by side: the same pens and the same ties as [`nearest_srgb`].
-pub(super) fn pointwise_srgb(src: &image::RgbImage, t: &Textbook, pens: &[Rgb; 4]) -> Texture {
+pub(super) fn pointwise_srgb(src: &image::RgbImage, t: &OnePass, pens: &[Rgb; 4]) -> Texture {
     // Eight pixels at a time ([`bands::nearest`]), with each row's
     // thresholds repeated to eight columns (the sides divide eight).
     let offsets: Vec<[i16; 8]> = match bayer_thresholds(t) {
@@ -20,7 +20,7 @@ pub(super) fn pointwise_srgb(src: &image::RgbImage, t: &Textbook, pens: &[Rgb; 4
 /// Ordered dithering's thresholds: the side n of the Bayer matrix and each
 /// cell's offset in working units (one step of a four-level ramp times the
 /// strength); `None` for the other methods.
-pub(super) fn bayer_thresholds(t: &Textbook) -> Option<(usize, Vec<i32>)> {
+pub(super) fn bayer_thresholds(t: &OnePass) -> Option<(usize, Vec<i32>)> {
     let strength = t.strength.get();
     t.method.bayer_order().map(|o| {
         let (n, m) = bayer_matrix(o);
@@ -36,7 +36,7 @@ pub(super) fn bayer_thresholds(t: &Textbook) -> Option<(usize, Vec<i32>)> {
 /// Nearest and ordered dithering: no error travels, so every pixel is
 /// chosen on its own (no serial chain). The working value and threshold are
 /// those `diffuse` would use with no kernel.
-pub(super) fn pointwise(src: &image::RgbImage, t: &Textbook, choose: impl Fn([i32; 4]) -> usize) -> Texture {
+pub(super) fn pointwise(src: &image::RgbImage, t: &OnePass, choose: impl Fn([i32; 4]) -> usize) -> Texture {
     let bayer = bayer_thresholds(t);
     let out: Vec<u8> = src
         .pixels()

@@ -1,6 +1,14 @@
-//! What decides a texture's pens: the algorithm (`-a`), its options and
-//! the four pens; one name for each ([`Algorithm`] is what `-a` names,
-//! [`Mode`] the loop that runs it, [`Settings`] the mode with its pens).
+//! What decides a texture's pens, one name for each thing that differs:
+//!
+//! * [`Method`] — which one-pass algorithm: a kernel, ordered or nearest;
+//! * [`Algorithm`] — what `-a` names: a one-pass [`Method`], or `dbs`;
+//! * [`OnePass`] — a one-pass method with its options (distance,
+//!   serpentine, strength);
+//! * [`SeedMethod`] — the four methods `dither_test.m` has, replayed bit for
+//!   bit (`--compat seed`), each the seed's version of a [`Method`];
+//! * [`Mode`] — which loop runs: [`Mode::OnePass`], [`Mode::Seed`] or
+//!   [`Mode::Dbs`], each with what it takes;
+//! * [`Settings`] — a mode and the four pens.
 
 use super::*;
 
@@ -179,7 +187,7 @@ impl Default for Strength {
 
 /// The options of the textbook algorithms.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Textbook {
+pub struct OnePass {
     /// The algorithm.
     pub method: Method,
     /// How the nearest pen is chosen.
@@ -195,35 +203,41 @@ pub struct Textbook {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
     /// The textbook algorithms.
-    Textbook(Textbook),
+    OnePass(OnePass),
     /// `dither_test.m` bit for bit (`--compat seed`).
     Seed(SeedMethod),
-    /// The optimising search, `-a dbs` ([`dbs`]).
-    Search(dbs::Search),
+    /// The optimising search, `-a dbs` ([`dbs`]), with its options.
+    Dbs(dbs::Search),
 }
 
 impl Default for Mode {
     fn default() -> Self {
-        Mode::Textbook(Textbook::default())
+        Mode::OnePass(OnePass::default())
     }
 }
 
 impl Mode {
     /// The textbook algorithm `m` with its default options.
     pub fn method(m: Method) -> Mode {
-        Mode::Textbook(Textbook {
+        Mode::OnePass(OnePass {
             method: m,
-            ..Textbook::default()
+            ..OnePass::default()
         })
     }
 
-    /// The algorithm's name.
-    pub fn name(&self) -> &'static str {
+    /// The algorithm this mode runs (the seed's replay of a method is
+    /// that method).
+    pub fn algorithm(&self) -> Algorithm {
         match self {
-            Mode::Textbook(t) => t.method.name(),
-            Mode::Seed(m) => m.name(),
-            Mode::Search(_) => "dbs",
+            Mode::OnePass(t) => Algorithm::OnePass(t.method),
+            Mode::Seed(m) => Algorithm::OnePass(m.method()),
+            Mode::Dbs(_) => Algorithm::Dbs,
         }
+    }
+
+    /// The algorithm's name, as `-a` spells it.
+    pub fn name(&self) -> &'static str {
+        crate::named::Named::name(self.algorithm())
     }
 }
 

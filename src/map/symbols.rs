@@ -78,7 +78,7 @@ impl SymbolTable {
                     path,
                     at(*scol),
                     format!(
-                        "'{}' is not a symbol: one printable character, quoted as 'x' if it is #, ' or ,",
+                        "'{}' is not a symbol: one printable character, quoted as 'x' if it is #, %, ' or ,",
                         sym.escape_default()
                     ),
                 )
@@ -218,6 +218,10 @@ mod tests {
     fn reads_the_seed_form_and_the_bare_form() {
         let t = parse("'r', 48, 4, 5  # crazy1\nr2 1 1 1\n").unwrap_err();
         assert!(t.to_string().contains("s.sym:2:1: 'r2' is not a symbol"), "{t}");
+        assert!(
+            t.to_string().ends_with("quoted as 'x' if it is #, %, ' or ,"),
+            "{t}"
+        );
         let t = parse(
             "# comment\n% octave\n'r', 48, 4, 5  # crazy1\n1 1 1 1\r\n'#' 2 2 2\n''' 3 3 3\n',' 4,4,4\n'%',5,5,5 % seed\n",
         )

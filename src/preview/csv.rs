@@ -18,9 +18,9 @@ pub fn to_csv(rays: &[Ray], pose: Pose, cam: &Camera) -> String {
         let _ = write!(
             s,
             "{},{},{},{},{},{},",
-            r.column, pose.x, pose.y, r.dx, r.dy, cam.g
+            r.cast.column, pose.x, pose.y, r.cast.dx, r.cast.dy, cam.g
         );
-        match r.wall {
+        match r.wall() {
             Some(w) => {
                 let h = w.hit;
                 let side = if h.side == Side::X { "x" } else { "y" };

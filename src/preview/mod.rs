@@ -12,9 +12,8 @@ pub mod csv;
 
 use crate::blaster::{Bank, draw_column};
 use crate::c64::bitmap::ScreenBitmap;
-use crate::fixed::Fx;
 use crate::map::{Key, Map};
-use crate::raycast::{Camera, Engine, Hit, Pose, cast_columns};
+use crate::raycast::{Camera, Column, Engine, Hit, Pose, cast_columns};
 use crate::scene::Scene;
 use std::collections::BTreeSet;
 
@@ -27,19 +26,24 @@ pub struct Wall {
     pub texture: u8,
 }
 
-/// One screen column's ray and the wall it shows.
+/// One screen column's ray as the engine cast it, and the texture its hit
+/// shows.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ray {
-    /// Screen column 0..159.
-    pub column: usize,
-    /// The ray's 8.8 direction.
-    pub dx: Fx,
-    /// The ray's 8.8 direction.
-    pub dy: Fx,
-    /// Steps taken.
-    pub steps: u32,
+    /// The column, the ray and what it hit.
+    pub cast: Column,
+    /// The texture number the key gives the side hit (0: none, or no hit).
+    pub texture: u8,
+}
+
+impl Ray {
     /// The wall, or `None` when nothing was hit within the step cap.
-    pub wall: Option<Wall>,
+    pub fn wall(&self) -> Option<Wall> {
+        self.cast.hit.map(|hit| Wall {
+            hit,
+            texture: self.texture,
+        })
+    }
 }
 
 /// Casts the frame's 160 rays and picks each hit's texture.
@@ -52,14 +56,11 @@ pub fn cast(scene: &Scene, pose: Pose, cam: &Camera, engine: Engine) -> Vec<Ray>
 pub fn cast_keyed(map: &Map, key: &Key, pose: Pose, cam: &Camera, engine: Engine) -> Vec<Ray> {
     cast_columns(map, pose, cam, engine)
         .map(|c| Ray {
-            column: c.column,
-            dx: c.dx,
-            dy: c.dy,
-            steps: c.steps,
-            wall: c.hit.map(|hit| Wall {
-                hit,
-                texture: key.texture_of(hit.value, hit.side).unwrap_or(0),
-            }),
+            cast: c,
+            texture: c
+                .hit
+                .and_then(|hit| key.texture_of(hit.value, hit.side))
+                .unwrap_or(0),
         })
         .collect()
 }
@@ -67,7 +68,7 @@ pub fn cast_keyed(map: &Map, key: &Key, pose: Pose, cam: &Camera, engine: Engine
 /// The texture numbers the visible walls need.
 pub fn needed(rays: &[Ray]) -> BTreeSet<u8> {
     rays.iter()
-        .filter_map(|r| r.wall)
+        .filter_map(|r| r.wall())
         .filter(|w| w.hit.drawn_height > 0)
         .map(|w| w.texture)
         .collect()
@@ -84,10 +85,10 @@ pub fn render(rays: &[Ray], textures: &Bank) -> ScreenBitmap {
 pub fn render_into(bitmap: &mut ScreenBitmap, rays: &[Ray], textures: &Bank) {
     bitmap.bytes.fill(0);
     for r in rays {
-        if let Some(w) = r.wall
+        if let Some(w) = r.wall()
             && let Some(unpacked) = textures.unpacked(w.texture)
         {
-            draw_column(bitmap, r.column, unpacked, w.hit.tex_x, w.hit.drawn_height);
+            draw_column(bitmap, r.cast.column, unpacked, w.hit.tex_x, w.hit.drawn_height);
         }
     }
 }

@@ -6,7 +6,7 @@ use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::colour::srgb_to_oklab;
 use crate::dither::dbs::Search;
-use crate::dither::{self, Distance, Method, Mode, Settings, Textbook};
+use crate::dither::{self, Distance, Method, Mode, OnePass, Settings};
 use crate::far::{FarWalls, ShimmerSpec, shimmer};
 use crate::metrics::{EYE_SIGMA, Grid, blur, lab, psnr_of, squared_error};
 use palette::Lab;
@@ -164,7 +164,7 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
                 pens: input.pens,
             };
             // The search takes milliseconds: one run is a steady time.
-            let runs = if matches!(mode, Mode::Search(_)) { 1 } else { runs };
+            let runs = if matches!(mode, Mode::Dbs(_)) { 1 } else { runs };
             let mut per_texture = Vec::new();
             let mut out = Vec::new();
             for (_, img) in &input.sources {
@@ -189,8 +189,8 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
             let quality = sources.quality(textures, &input.pens);
             progress();
             let (name, distance, serpentine) = match mode {
-                Mode::Textbook(t) => (t.method.name().to_string(), t.distance, t.serpentine),
-                Mode::Search(s) => (format!("dbs W={}", s.shimmer_weight), Distance::Srgb, false),
+                Mode::OnePass(t) => (t.method.name().to_string(), t.distance, t.serpentine),
+                Mode::Dbs(s) => (format!("dbs W={}", s.shimmer_weight), Distance::Srgb, false),
                 Mode::Seed(m) => (format!("seed {m}"), Distance::Srgb, false),
             };
             DitherRow {
@@ -225,17 +225,17 @@ fn configs(quick: bool) -> Vec<Mode> {
     for m in Method::ALL {
         for &distance in distances {
             for serpentine in [false, true] {
-                configs.push(Mode::Textbook(Textbook {
+                configs.push(Mode::OnePass(OnePass {
                     method: m,
                     distance,
                     serpentine,
-                    ..Textbook::default()
+                    ..OnePass::default()
                 }));
             }
         }
     }
     for w in DBS_WEIGHTS {
-        configs.push(Mode::Search(Search {
+        configs.push(Mode::Dbs(Search {
             shimmer_weight: w,
             ..Search::default()
         }));

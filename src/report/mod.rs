@@ -119,10 +119,10 @@ fn compare_rows(input: &Input) -> Vec<plot::CompareRow> {
     let modes = [
         ("floyd-steinberg", Mode::method(Method::FloydSteinberg)),
         ("nearest", Mode::method(Method::Nearest)),
-        ("dbs", Mode::Search(Search::default())),
+        ("dbs", Mode::Dbs(Search::default())),
         (
             "dbs W=1",
-            Mode::Search(Search {
+            Mode::Dbs(Search {
                 shimmer_weight: 1.0,
                 ..Search::default()
             }),

@@ -311,14 +311,14 @@ fn cube_root8(a: __m256) -> __m256 {
 
 /// Eight lanes' tournament: the masks of pen 1 over pen 0, pen 3 over pen
 /// 2, the second pair over the first, and of the lanes that are sure.
-struct Won {
+struct Winners {
     m01: __m256i,
     m23: __m256i,
     last: __m256i,
     sure: __m256i,
 }
 
-impl Won {
+impl Winners {
     /// The winners' entries of a per-pen table of 32-bit values.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
@@ -386,7 +386,7 @@ impl Sixteen {
     /// pen.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn choose<const OKLAB: bool>(&self, at: [__m256i; 3]) -> Won {
+    fn choose<const OKLAB: bool>(&self, at: [__m256i; 3]) -> Winners {
         let (h, bound) = self.scores::<OKLAB>(at);
         // A pair's winner's `h` is its smaller one (no NaN: every `h` is
         // finite).
@@ -395,7 +395,7 @@ impl Sixteen {
         let best = _mm256_min_ps(lo01, lo23);
         let second = _mm256_min_ps(_mm256_max_ps(lo01, lo23), _mm256_min_ps(hi01, hi23));
         let mask = _mm256_castps_si256;
-        Won {
+        Winners {
             m01: mask(_mm256_cmp_ps::<_CMP_LT_OQ>(h[1], h[0])),
             m23: mask(_mm256_cmp_ps::<_CMP_LT_OQ>(h[3], h[2])),
             last: mask(_mm256_cmp_ps::<_CMP_LT_OQ>(lo23, lo01)),

@@ -9,7 +9,7 @@ use super::{Search, Stats};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
-use crate::dither::{Mode, Settings, Textbook};
+use crate::dither::{Mode, OnePass, Settings};
 
 /// [`search_in`], skipping the 8x8 blocks nothing near has changed when
 /// `skip` (the test that skipping changes nothing turns it off).
@@ -24,9 +24,9 @@ pub(super) fn search_core(
     let start = crate::dither::dither(
         src,
         &Settings {
-            mode: Mode::Textbook(Textbook {
+            mode: Mode::OnePass(OnePass {
                 method: s.start,
-                ..Textbook::default()
+                ..OnePass::default()
             }),
             pens: *pens,
         },

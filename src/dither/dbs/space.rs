@@ -4,7 +4,6 @@
 
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
-use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::metrics::{self, Grid};
 use palette::color_difference::Ciede2000;
 
@@ -57,14 +56,8 @@ pub(super) fn mean_colour(src: &image::RgbImage) -> [f64; 3] {
 /// the cost. A tie goes to `b`.
 pub(super) fn prefers(src: &image::RgbImage, pens: &[Rgb; 4], a: &Texture, b: &Texture) -> bool {
     let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
-    let sample = |g: &Grid| -> Vec<[f64; 3]> {
-        let b = metrics::blur(g, metrics::EYE_SIGMA);
-        (0..TEXTURE_H)
-            .step_by(2)
-            .flat_map(|y| (0..TEXTURE_W).step_by(2).map(move |x| y * TEXTURE_W + x))
-            .map(|i| b[i])
-            .collect()
-    };
+    let sample =
+        |g: &Grid| -> Vec<[f64; 3]> { metrics::every_other(&metrics::blur(g, metrics::EYE_SIGMA)).collect() };
     let reference: Vec<_> = sample(&source).into_iter().map(metrics::lab).collect();
     let score = |t: &Texture| -> f64 {
         let g: Grid = t
