@@ -2,7 +2,9 @@
 # previews of it) out/. `make` builds the tool first; `make -j` works.
 CARGO  ?= cargo
 BIN    := target/release/crazy-tools
-SRC    := $(shell find src -name '*.rs') Cargo.toml Cargo.lock
+# Everything under src/, not only the .rs files: include_bytes! reads the
+# report's font from there.
+SRC    := $(shell find src -type f) Cargo.toml Cargo.lock
 
 # The texture list is the one place that says which picture is which
 # texture (and how it is dithered): the pictures to build are read from it.

@@ -68,7 +68,7 @@ pub fn random_walk(map: &Map, n: usize, seed: u64) -> Vec<Pose> {
     let mut out = Vec::with_capacity(n);
     while out.len() < n {
         let r = rng.next_u48();
-        if r % 3 == 0 {
+        if r.is_multiple_of(3) {
             let turn = (r >> 8) % 7;
             pose.theta = ((pose.theta as u64 + 61 + turn) % 64) as u8;
         } else {

@@ -54,7 +54,7 @@ use std::arch::x86_64::*;
 
 /// Rows side by side: one per 16-bit lane of a 256-bit register.
 const LANES: usize = 16;
-const _: () = assert!(TEXTURE_H % LANES == 0, "every lane has as many rows");
+const _: () = assert!(TEXTURE_H.is_multiple_of(LANES), "every lane has as many rows");
 
 /// One step's cell: eighteen lanes' red-green pairs, even lanes from
 /// [`EVEN`] and odd lanes from [`ODD`], then eighteen lanes' blue from
@@ -68,7 +68,7 @@ const BLUE: usize = 36;
 /// Where the even-lane, odd-lane and blue registers of lanes shifted `dy`
 /// down land in a cell (the even lanes' pairs on lanes `dy`, `dy + 2`, …).
 fn landing(dy: usize) -> [usize; 3] {
-    if dy % 2 == 0 {
+    if dy.is_multiple_of(2) {
         [EVEN + dy, ODD + dy, BLUE + dy]
     } else {
         [ODD + dy - 1, EVEN + dy + 1, BLUE + dy]

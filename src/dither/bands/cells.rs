@@ -16,7 +16,7 @@ pub(super) const BLUE: usize = 20;
 
 /// Where lane `lane`'s red, green and blue live in a cell.
 pub(super) fn slots(lane: usize) -> [usize; 3] {
-    let rg = if lane % 2 == 0 { EVEN } else { ODD } + 2 * (lane / 2);
+    let rg = if lane.is_multiple_of(2) { EVEN } else { ODD } + 2 * (lane / 2);
     [rg, rg + 1, BLUE + lane]
 }
 

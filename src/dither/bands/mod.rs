@@ -77,7 +77,7 @@ use wavefront::*;
 
 /// Rows side by side: one per lane of eight 16-bit lanes.
 const LANES: usize = 8;
-const _: () = assert!(TEXTURE_H % LANES == 0, "every lane has as many rows");
+const _: () = assert!(TEXTURE_H.is_multiple_of(LANES), "every lane has as many rows");
 /// Steps from a lane's row to its next: the width and a gap of two
 /// columns, as far as a tap reaches sideways.
 const PERIOD: usize = TEXTURE_W + 2;

@@ -10,7 +10,7 @@ use super::*;
 /// by pixel: the distance's linear part holds for any value, and the
 /// values stay inside `i16` for offsets under 255·64/2.
 pub(in crate::dither) fn nearest(src: &image::RgbImage, pens: &[Rgb; 4], offset: &[[i16; LANES]]) -> Texture {
-    const _: () = assert!(TEXTURE_W % LANES == 0, "eight pixels never cross a row");
+    const _: () = assert!(TEXTURE_W.is_multiple_of(LANES), "eight pixels never cross a row");
     let chooser = Pens::new(pens);
     let raw = src.as_raw();
     let adds: Vec<[i16x8; 3]> = offset.iter().map(|&o| layout(o)).collect();
