@@ -20,7 +20,7 @@ out/preview/start.png:  POSE :=
 out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
 out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 
-.PHONY: all textures map previews walk sheet docs report clean fuzz
+.PHONY: all textures map previews walk sheet docs report clean fuzz asan
 # A rule that fails leaves no half-made target behind for the next make.
 .DELETE_ON_ERROR:
 all: textures map previews walk sheet
@@ -95,6 +95,12 @@ fuzz:
 	    mkdir -p fuzz/corpus/$$t && cp -r fuzz/seeds/$$t/. fuzz/corpus/$$t/ && \
 	    cargo +nightly fuzz run $$t fuzz/corpus/$$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=4096 || exit 1; \
 	done
+
+# The dither tests (the one unsafe module, dither::bands::avx2, among them)
+# under AddressSanitizer: needs a nightly toolchain with rust-src
+# (`rustup toolchain install nightly --component rust-src`).
+asan:
+	RUSTFLAGS=-Zsanitizer=address cargo +nightly test --target x86_64-unknown-linux-gnu --lib dither
 
 clean:
 	rm -rf out/textures out/arena1.* out/arena1-map.png out/preview out/report out/walk.gif out/walk-frames out/sheet.png

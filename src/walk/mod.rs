@@ -197,7 +197,9 @@ mod tests {
     fn room() -> Map {
         let size = MapSize { w: 8, h: 8 };
         let cells = (0..64)
-            .map(|i: usize| u8::from(i.is_multiple_of(8) || i % 8 == 7 || !(8..56).contains(&i) || i == 3 * 8 + 4))
+            .map(|i: usize| {
+                u8::from(i.is_multiple_of(8) || i % 8 == 7 || !(8..56).contains(&i) || i == 3 * 8 + 4)
+            })
             .collect();
         Map { size, cells }
     }

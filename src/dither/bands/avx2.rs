@@ -43,7 +43,14 @@
 //! `unsafe` (allowed in this module only, for the speed above): calling
 //! the functions compiled for AVX2 and FMA, sound where those exist, which
 //! [`Sixteen::new`] checks (so a `Sixteen` is the proof); and the gathers'
-//! reads, each index of which is in bounds by where it is made.
+//! reads, unchecked. A function whose gathers are in bounds only for the
+//! arguments it is given (`Sixteen::scores`, `choose`, `nearest`, and
+//! `pixels`) is an `unsafe fn` whose `# Safety` says what its caller
+//! promises, and each call says why the promise holds (the loop clamps the
+//! working values; the picture is 80x160, padded by four bytes). The one
+//! cold function compiled without AVX2 (`decide_unsure`) takes and gives
+//! arrays, so no vector crosses the feature boundary. `make asan` runs
+//! these tests under AddressSanitizer (nightly Rust).
 #![allow(unsafe_code)]
 
 use super::{Bands, MAX, PERIOD, PenWeights, RING};
@@ -109,9 +116,11 @@ struct Share {
 }
 
 impl Share {
+    /// Panics where `2w` does not fit `i16` (`Bands::new` refuses such a
+    /// kernel before this loop is chosen; checked here all the same).
     fn new(w: i32) -> Share {
         Share {
-            twice: (2 * w) as i16,
+            twice: i16::try_from(2 * w).expect("2w of a 14-bit share weight fits i16"),
         }
     }
 
@@ -343,13 +352,17 @@ impl Winners {
 impl Sixteen {
     /// Eight lanes' `h` for each pen (pen 0's is 0) and how far the
     /// difference of two of them may be from the f64 distances' difference,
-    /// for working values (32-bit red, green, blue, each 0..=MAX).
+    /// for working values (32-bit red, green, blue).
+    ///
+    /// # Safety
+    /// Every 32-bit lane of `at` is a working value, 0..=MAX: the gathers
+    /// read the table of linear light at those indexes unchecked.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn scores<const OKLAB: bool>(&self, at: [__m256i; 3]) -> ([__m256; 4], __m256) {
+    unsafe fn scores<const OKLAB: bool>(&self, at: [__m256i; 3]) -> ([__m256; 4], __m256) {
         let mut lin = [_mm256_setzero_ps(); 3];
         for (l, i) in lin.iter_mut().zip(at) {
-            // SAFETY: every index is a clamped working value (0..=MAX), and
+            // SAFETY: every index is 0..=MAX (the caller's promise), and
             // `new` checked that the table has an entry for each.
             *l = unsafe { _mm256_i32gather_ps::<4>(self.linear.as_ptr(), i) };
         }
@@ -384,10 +397,14 @@ impl Sixteen {
 
     /// The tournament for eight lanes' working values, ties to the lower
     /// pen.
+    ///
+    /// # Safety
+    /// As [`Sixteen::scores`]: every lane of `at` is 0..=MAX.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn choose<const OKLAB: bool>(&self, at: [__m256i; 3]) -> Winners {
-        let (h, bound) = self.scores::<OKLAB>(at);
+    unsafe fn choose<const OKLAB: bool>(&self, at: [__m256i; 3]) -> Winners {
+        // SAFETY: the caller's promise is the one `scores` needs.
+        let (h, bound) = unsafe { self.scores::<OKLAB>(at) };
         // A pair's winner's `h` is its smaller one (no NaN: every `h` is
         // finite).
         let (lo01, hi01) = (_mm256_min_ps(h[0], h[1]), _mm256_max_ps(h[0], h[1]));
@@ -406,20 +423,31 @@ impl Sixteen {
     /// Each lane's pen (even lanes, odd lanes, as 32-bit lanes) and its
     /// colour in the registers' layout, for working values `v` (even lanes'
     /// red-green pairs, odd lanes', blue).
+    ///
+    /// # Safety
+    /// Every 16-bit lane of `v` is a working value, 0..=MAX (the loop
+    /// clamps them): its halves are then the indexes `choose` needs.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn nearest<const OKLAB: bool>(&self, v: &[__m256i; 3]) -> ([__m256i; 2], [__m256i; 3]) {
+    unsafe fn nearest<const OKLAB: bool>(&self, v: &[__m256i; 3]) -> ([__m256i; 2], [__m256i; 3]) {
         let low = _mm256_set1_epi32(0xffff);
-        let even = self.choose::<OKLAB>([
-            _mm256_and_si256(v[0], low),
-            _mm256_srli_epi32::<16>(v[0]),
-            _mm256_and_si256(v[2], low),
-        ]);
-        let odd = self.choose::<OKLAB>([
-            _mm256_and_si256(v[1], low),
-            _mm256_srli_epi32::<16>(v[1]),
-            _mm256_srli_epi32::<16>(v[2]),
-        ]);
+        // SAFETY: each 32-bit lane below is one 16-bit lane of `v` (masked
+        // or shifted down), so 0..=MAX by the caller's promise.
+        let even = unsafe {
+            self.choose::<OKLAB>([
+                _mm256_and_si256(v[0], low),
+                _mm256_srli_epi32::<16>(v[0]),
+                _mm256_and_si256(v[2], low),
+            ])
+        };
+        // SAFETY: as for `even`.
+        let odd = unsafe {
+            self.choose::<OKLAB>([
+                _mm256_and_si256(v[1], low),
+                _mm256_srli_epi32::<16>(v[1]),
+                _mm256_srli_epi32::<16>(v[2]),
+            ])
+        };
         let pens = [even.pens(), odd.pens()];
         let sure = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(even.sure, odd.sure)));
         if sure == 0xff {
@@ -429,28 +457,31 @@ impl Sixteen {
                 [even.pick(&self.colour_rg), odd.pick(&self.colour_rg), blue],
             );
         }
-        self.decide_unsure(pens, [even.sure, odd.sure], v)
+        let cast = wide::bytemuck::cast::<__m256i, [i32; 8]>;
+        let (pens, colour) = self.decide_unsure(
+            pens.map(cast),
+            [cast(even.sure), cast(odd.sure)],
+            v.map(wide::bytemuck::cast::<__m256i, [i16; 16]>),
+        );
+        let back = wide::bytemuck::cast::<[i32; 8], __m256i>;
+        (pens.map(back), colour.map(back))
     }
 
     /// Decides again by the f64 rule the lanes not `sure`, and gives every
-    /// lane's colour for its pen.
+    /// lane's pen and colour. Compiled without AVX2 (it is cold), so it
+    /// takes and gives arrays: no vector crosses the feature boundary.
     #[cold]
     #[inline(never)]
     fn decide_unsure(
         &self,
-        mut pens: [__m256i; 2],
-        sure: [__m256i; 2],
-        v: &[__m256i; 3],
-    ) -> ([__m256i; 2], [__m256i; 3]) {
-        let v: [[i16; 16]; 3] = [
-            wide::bytemuck::cast(v[0]),
-            wide::bytemuck::cast(v[1]),
-            wide::bytemuck::cast(v[2]),
-        ];
+        mut pens: [[i32; 8]; 2],
+        sure: [[i32; 8]; 2],
+        v: [[i16; 16]; 3],
+    ) -> ([[i32; 8]; 2], [[i32; 8]; 3]) {
         let mut colour = [[0i32; 8]; 3];
         for half in 0..2 {
-            let mut p: [i32; 8] = wide::bytemuck::cast(pens[half]);
-            let s: [i32; 8] = wide::bytemuck::cast(sure[half]);
+            let mut p = pens[half];
+            let s = sure[half];
             for i in 0..8 {
                 if s[i] == 0 {
                     // Lane 2i + half: its pair in its register, its blue.
@@ -467,23 +498,25 @@ impl Sixteen {
                 colour[half][i] = self.colour_rg[k];
                 colour[2][i] |= self.colour_b[half][k];
             }
-            pens[half] = wide::bytemuck::cast(p);
+            pens[half] = p;
         }
-        let colour = colour.map(wide::bytemuck::cast::<[i32; 8], __m256i>);
         (pens, colour)
     }
 }
 
 /// Sixteen lanes' source pixels, from their byte offsets (even lanes then
 /// odd lanes), in 1/64 units: even lanes' red-green pairs, odd lanes',
-/// blue. `raw` has four bytes of padding, so every 4-byte read is in it.
+/// blue.
+///
+/// # Safety
+/// Every offset `o` of `at` is non-negative with `o + 4 <= raw.len()`: each
+/// lane reads four bytes from `raw + o`, unchecked.
 #[target_feature(enable = "avx2,fma")]
 #[inline]
-fn pixels(raw: &[u8], at: &[i32; LANES]) -> [__m256i; 3] {
+unsafe fn pixels(raw: &[u8], at: &[i32; LANES]) -> [__m256i; 3] {
     let read = |i: &[i32]| {
         let i: __m256i = wide::bytemuck::cast::<[i32; 8], __m256i>(i.try_into().expect("eight offsets"));
-        // SAFETY: each offset is a pixel's first byte, at most the
-        // picture's length less 3, and `raw` has four bytes more.
+        // SAFETY: every 4-byte read is inside `raw` (the caller's promise).
         unsafe { _mm256_i32gather_epi32::<1>(raw.as_ptr() as *const i32, i) }
     };
     let (even, odd) = (read(&at[..8]), read(&at[8..]));
@@ -545,7 +578,10 @@ fn run<const N: usize, const OKLAB: bool>(
     let mut ring = vec![[0i16; 64]; RING];
     let mut chosen = vec![[[0i32; 8]; 2]; steps];
     let mut carry = [zero; 3];
-    let mut source = pixels(&raw, &at[0]);
+    // SAFETY (here and for the next step's below): each offset is a pixel's
+    // first byte, at most the picture's length less 3 (the assert above),
+    // and `raw` has four bytes more.
+    let mut source = unsafe { pixels(&raw, &at[0]) };
     for s in 0..steps {
         let cell = &mut ring[s % RING];
         let x = [get(cell, EVEN), get(cell, ODD), get(cell, BLUE)];
@@ -577,9 +613,11 @@ fn run<const N: usize, const OKLAB: bool>(
         }
         // The next step's pixels now: their gathers' latency then hides
         // behind this step's chain.
-        source = pixels(&raw, &at[(s + 1).min(steps - 1)]);
+        // SAFETY: as for the first step's.
+        source = unsafe { pixels(&raw, &at[(s + 1).min(steps - 1)]) };
         let mask = masks(bits[s]);
-        let (pens, sel) = chooser.nearest::<OKLAB>(&v);
+        // SAFETY: every lane of `v` was just clamped to 0..=MAX.
+        let (pens, sel) = unsafe { chooser.nearest::<OKLAB>(&v) };
         chosen[s] = [wide::bytemuck::cast(pens[0]), wide::bytemuck::cast(pens[1])];
         // The error; lanes without a pixel have an error of 0, whose every
         // share is 0.
@@ -605,17 +643,24 @@ mod tests {
     use super::*;
 
     /// The AVX2 and FMA paths run only where the processor has them.
-    fn here() -> bool {
+    /// This processor has AVX2 and FMA; where it does not, says so on the
+    /// real standard error (not the harness's captured one), so a green run
+    /// on such a machine shows what it did not test.
+    fn here(test: &str) -> bool {
         let yes = is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma");
         if !yes {
-            eprintln!("no AVX2 and FMA here: the sixteen-lane path is not tested");
+            use std::io::Write;
+            let _ = writeln!(
+                std::io::stderr(),
+                "test {test} ... skipped: no AVX2 and FMA on this processor"
+            );
         }
         yes
     }
 
     #[test]
     fn the_cube_root_is_within_its_bound() {
-        if !here() {
+        if !here("dither::bands::avx2::tests::the_cube_root_is_within_its_bound") {
             return;
         }
         #[target_feature(enable = "avx2,fma")]
@@ -649,16 +694,23 @@ mod tests {
 
     #[test]
     fn every_comparison_is_within_its_lanes_bound() {
-        if !here() {
+        if !here("dither::bands::avx2::tests::every_comparison_is_within_its_lanes_bound") {
             return;
         }
         #[target_feature(enable = "avx2,fma")]
         fn scores(o: &Sixteen, c: &[[i16; 3]; 8]) -> ([[f32; 8]; 4], [f32; 8]) {
+            assert!(
+                c.iter().flatten().all(|v| (0..=MAX).contains(v)),
+                "working values"
+            );
             let at = [0, 1, 2].map(|k| wide::bytemuck::cast::<[i32; 8], __m256i>(c.map(|c| c[k] as i32)));
-            let (h, bound) = if o.oklab {
-                o.scores::<true>(at)
-            } else {
-                o.scores::<false>(at)
+            // SAFETY: every value is 0..=MAX (asserted above).
+            let (h, bound) = unsafe {
+                if o.oklab {
+                    o.scores::<true>(at)
+                } else {
+                    o.scores::<false>(at)
+                }
             };
             (h.map(wide::bytemuck::cast), wide::bytemuck::cast(bound))
         }
@@ -682,7 +734,7 @@ mod tests {
 
     #[test]
     fn pmulhrsw_gives_the_ring_loops_share() {
-        if !here() {
+        if !here("dither::bands::avx2::tests::pmulhrsw_gives_the_ring_loops_share") {
             return;
         }
         #[target_feature(enable = "avx2,fma")]

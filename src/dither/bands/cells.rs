@@ -20,16 +20,17 @@ pub(super) fn slots(lane: usize) -> [usize; 3] {
     [rg, rg + 1, BLUE + lane]
 }
 
-/// Eight values of a cell from `at`: one register.
+/// Eight values of a cell from `at`: one register. An `at` past the cell
+/// (a layout bug) panics rather than read other lanes.
 #[inline(always)]
 pub(super) fn get(c: &Cell, at: usize) -> i16x8 {
-    i16x8::new(c[at.min(22)..][..8].try_into().expect("eight values"))
+    i16x8::new(c[at..at + 8].try_into().expect("eight values"))
 }
 
-/// Adds `v` to eight values of a cell from `at`.
+/// Adds `v` to eight values of a cell from `at` (past the cell: a panic).
 #[inline(always)]
 pub(super) fn add(c: &mut Cell, at: usize, v: i16x8) {
-    let d: &mut [i16; 8] = (&mut c[at.min(22)..][..8]).try_into().expect("eight values");
+    let d: &mut [i16; 8] = (&mut c[at..at + 8]).try_into().expect("eight values");
     *d = (i16x8::new(*d) + v).to_array();
 }
 
