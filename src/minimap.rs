@@ -5,7 +5,7 @@
 //! field of view's two edge rays out to the first wall; for a walk the path
 //! so far. North (high y, the text map's top line) is up.
 //!
-//! Drawn as palette indexes ([`Canvas`](crate::canvas::Canvas)) so a walk's frames and its minimap
+//! Drawn as palette indexes ([`Canvas`]) so a walk's frames and its minimap
 //! share one small palette: the four pens, the GIF's transparent index,
 //! the marks, then one colour per map value.
 

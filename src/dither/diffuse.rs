@@ -161,7 +161,7 @@ pub(super) enum Banded {
 /// array (so the tap loop unrolls). With `bands` (a chooser that gives the
 /// pens `choose` gives, in raster order) diffusion goes through [`bands`]
 /// wherever the kernel fits it: the same bytes, faster.
-pub(super) fn textbook(
+pub(super) fn one_pass(
     src: &image::RgbImage,
     t: &OnePass,
     pens: &[Rgb; 4],

@@ -88,7 +88,7 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
             }
             // Raster order goes eight rows at a time ([`bands`]).
             let bands = (!t.serpentine).then_some(Banded::Srgb);
-            textbook(src, &t, &s.pens, bands, move |v| nearest_srgb(v, &pal_t))
+            one_pass(src, &t, &s.pens, bands, move |v| nearest_srgb(v, &pal_t))
         }
         d @ (Distance::Linear | Distance::Oklab) if t.method.bayer_order().is_none() => {
             // Diffusion keeps the working value in 0..=255*64: one table of
@@ -97,7 +97,7 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
             // then adds its matrices and cube roots.
             let table = linear_table();
             let in_space = s.pens.map(|p| d.to_space(p.map(f64::from)));
-            textbook(
+            one_pass(
                 src,
                 &t,
                 &s.pens,
@@ -121,7 +121,7 @@ pub fn dither(src: &image::RgbImage, s: &Settings) -> Texture {
         }
         d => {
             let in_space = s.pens.map(|p| d.to_space(p.map(f64::from)));
-            textbook(
+            one_pass(
                 src,
                 &t,
                 &s.pens,
@@ -235,7 +235,7 @@ mod tests {
         let pal_t: [[i32; 4]; 3] = std::array::from_fn(|c| std::array::from_fn(|k| pens[k][c] as i32 * ONE));
         let in_space = pens.map(|p| t.distance.to_space(p.map(f64::from)));
         let d = t.distance;
-        textbook(
+        one_pass(
             img,
             t,
             pens,
@@ -302,7 +302,7 @@ mod tests {
                 };
                 for img in [&noisy, &edges, &smiley] {
                     for pens in &pens {
-                        let eight = textbook(img, &t, pens, Some(banded), |_| unreachable!("bands"));
+                        let eight = one_pass(img, &t, pens, Some(banded), |_| unreachable!("bands"));
                         assert!(plain(img, &t, pens) == eight, "{method} {distance} {pens:?}");
                     }
                 }

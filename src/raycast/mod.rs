@@ -31,7 +31,7 @@
 //! 5. Height `h = g·d/(N + lx)` by [`project`] (shift to 8 bits, `g/z`
 //!    table, a multiply: the seed's quarter-square one is exact, see
 //!    [`crate::fixed::mul8`]), an integer number of rows. The seed caps heights
-//!    at 1023 ([`MAX_HEIGHT`](crate::c64::MAX_HEIGHT)).
+//!    at 1023 ([`MAX_HEIGHT`]).
 //! 6. Texture column (§4.4): `offset = g·d_other/h` by the same projection
 //!    with the *capped* h as the denominator, added to or subtracted from
 //!    the position's other coordinate by quadrant; the fraction times 80
@@ -222,7 +222,7 @@ pub struct Hit {
     /// Height as the engine computed it, before any cap (fixed: an integer;
     /// exact: `g/t`, infinite at t = 0).
     pub height: f64,
-    /// The height the blaster draws: capped at [`MAX_HEIGHT`](crate::c64::MAX_HEIGHT) (exact engine:
+    /// The height the blaster draws: capped at [`MAX_HEIGHT`] (exact engine:
     /// rounded to the nearest row first).
     pub drawn_height: u32,
     /// Texture column 0..79, flipped and clamped.

@@ -4,7 +4,7 @@
 use super::*;
 
 /// The nearest pen by squared distance in linear light, decided as
-/// `colour::nearest` decides it on the f64 linear values of the working
+/// `distance::nearest` decides it on the f64 linear values of the working
 /// value, ties to the lower pen.
 ///
 /// Fast and exact at once: the distances are first taken in 16-bit fixed

@@ -4,7 +4,7 @@
 
 use super::*;
 
-/// The nearest pen in OKLab, deciding as `colour::nearest(linear_to_oklab(
+/// The nearest pen in OKLab, deciding as `distance::nearest(linear_to_oklab(
 /// linear))` decides on the f64 values.
 ///
 /// Fast and exact at once, as [`LinearPens`], with two facts about OKLab
@@ -33,7 +33,7 @@ use super::*;
 /// * an `h` difference is then within `Σ wᵢ·δxᵢ` plus the f32 rounding of
 ///   the sums, `wᵢ` the largest difference of two pens' `x` weights.
 ///
-/// Everywhere else `colour::nearest_oklab` decides, as the ring loop does:
+/// Everywhere else `distance::nearest_oklab` decides, as the ring loop does:
 /// in 265 of the smiley's 1,640 steps (callgrind, at commit cd7da4c; a
 /// temporary counter gave 2.4% of its pixels and 0.4% of the demo
 /// textures'). The bound is widest near black,

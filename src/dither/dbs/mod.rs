@@ -10,14 +10,14 @@
 //! # The objective
 //! A sum of quadratic terms, each `w · |B (target − V t)|²`: `t` the texture
 //! in the working space, `V` a linear view of it (a selection of texture
-//! pixels), `B` the eye's blur on the view's grid ([`metrics::gaussian`], σ
+//! pixels), `B` the eye's blur on the view's grid ([`crate::metrics::gaussian`], σ
 //! texels across and 2σ rows down — the same length on screen, since a
 //! multicolor pixel is twice as wide as a row is tall — with mirrored edges
 //! exactly as the report's scoring blurs).
 //!
 //! * **static**: the texture itself against the source (weight 1);
 //! * **far views** (`--shimmer-weight W` > 0): the texture as the blaster
-//!   shows a face-on wall at each of [`FAR_HEIGHTS`] — its height table's
+//!   shows a face-on wall at each of [`FAR_HEIGHTS`](crate::far::FAR_HEIGHTS) — its height table's
 //!   rows, the engine's columns — against the source area-averaged to that
 //!   size, so far walls look like the picture;
 //! * **the steps**: neighbouring rows (and columns) of the texture
