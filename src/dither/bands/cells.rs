@@ -15,28 +15,39 @@ pub(super) const ODD: usize = 10;
 pub(super) const BLUE: usize = 20;
 
 /// Where lane `lane`'s red, green and blue live in a cell.
+#[inline]
 pub(super) fn slots(lane: usize) -> [usize; 3] {
     let rg = if lane.is_multiple_of(2) { EVEN } else { ODD } + 2 * (lane / 2);
     [rg, rg + 1, BLUE + lane]
 }
 
-/// Eight values of a cell from `at`: one register. An `at` past the cell
-/// (a layout bug) panics rather than read other lanes.
+/// The last index a register of eight may start at in a cell.
+pub(super) const LAST_AT: usize = 22;
+
+/// Eight values of a cell from `at`. Every `at` is at most [`LAST_AT`]:
+/// the constant slots by construction, the taps' landings checked once in
+/// `Bands::new` (a layout bug panics there). The clamp only lets the
+/// compiler drop the bounds check (measured: Floyd–Steinberg 62 against
+/// 70 µs with a checked slice); it never changes an index.
 #[inline(always)]
 pub(super) fn get(c: &Cell, at: usize) -> i16x8 {
-    i16x8::new(c[at..at + 8].try_into().expect("eight values"))
+    debug_assert!(at <= LAST_AT);
+    i16x8::new(c[at.min(LAST_AT)..][..8].try_into().expect("eight values"))
 }
 
-/// Adds `v` to eight values of a cell from `at` (past the cell: a panic).
+/// Adds `v` to eight values of a cell from `at` (at most [`LAST_AT`], as
+/// for [`get`]).
 #[inline(always)]
 pub(super) fn add(c: &mut Cell, at: usize, v: i16x8) {
-    let d: &mut [i16; 8] = (&mut c[at..at + 8]).try_into().expect("eight values");
+    debug_assert!(at <= LAST_AT);
+    let d: &mut [i16; 8] = (&mut c[at.min(LAST_AT)..][..8]).try_into().expect("eight values");
     *d = (i16x8::new(*d) + v).to_array();
 }
 
 /// Eight lanes' values in the three registers' layout: the even lanes'
 /// and the odd lanes' each twice (where their red-green pairs are), and
 /// all eight (blue).
+#[inline]
 pub(super) fn layout(v: [i16; LANES]) -> [i16x8; 3] {
     let twice = |j: usize| {
         i16x8::new([
@@ -54,6 +65,7 @@ pub(super) fn layout(v: [i16; LANES]) -> [i16x8; 3] {
 }
 
 /// `[a, b]` in all four pairs of a register.
+#[inline]
 pub(super) fn pairs(a: i32, b: i32) -> i16x8 {
     let (a, b) = (a as i16, b as i16);
     i16x8::new([a, b, a, b, a, b, a, b])
@@ -61,6 +73,7 @@ pub(super) fn pairs(a: i32, b: i32) -> i16x8 {
 
 /// The values of lane `2i + half` in the three registers' layout (given as
 /// arrays): red, green, blue.
+#[inline]
 pub(super) fn lane(v: &[[i16; LANES]; 3], half: usize, i: usize) -> [i16; 3] {
     [v[half][2 * i], v[half][2 * i + 1], v[2][2 * i + half]]
 }
@@ -91,6 +104,7 @@ pub(super) fn schedule(lag: usize) -> &'static Schedule {
 
 /// The masks of every bit pattern of lanes: even lanes' pairs, odd lanes'
 /// pairs, blue.
+#[inline]
 pub(super) fn masks() -> &'static [[i16x8; 3]] {
     static MADE: std::sync::OnceLock<Vec<[i16x8; 3]>> = std::sync::OnceLock::new();
     MADE.get_or_init(|| {

@@ -168,6 +168,12 @@ impl<const N: usize> Bands<N> {
             // The register of even lanes 0, 2, 4, 6 lands on lanes dy,
             // dy + 2, …; the odd one on 1 + dy, …; blue on dy.
             let at = [slots(dy)[0], slots(1 + dy)[0], slots(dy)[2]];
+            // A layout bug fails here, loudly, not as shares in the wrong
+            // lanes (`get` and `add` clamp their index for speed).
+            assert!(
+                at.iter().all(|&a| a <= LAST_AT),
+                "tap ({dy}, {dx}) lands outside a cell: {at:?}"
+            );
             *o = (step, at, Share::new(w)?);
             *r = (step, dy, w);
             ahead = ahead.max(step);

@@ -5,11 +5,13 @@
 use super::*;
 
 /// Steps for every lane's every row, at a lag.
+#[inline]
 pub(super) fn steps(lag: usize) -> usize {
     steps_of(LANES, lag)
 }
 
 /// Steps for every lane's every row, `lanes` rows side by side at a lag.
+#[inline]
 pub(super) fn steps_of(lanes: usize, lag: usize) -> usize {
     (TEXTURE_H / lanes - 1) * PERIOD + lag * (lanes - 1) + TEXTURE_W
 }
@@ -17,6 +19,7 @@ pub(super) fn steps_of(lanes: usize, lag: usize) -> usize {
 /// The pixel (its index in the texture) that lane `j` of `lanes` holds at
 /// step `s`, at a lag: row `j + lanes·q`, column `x`, if `s − lag·j =
 /// q·PERIOD + x`; none in a gap, before its first row or after its last.
+#[inline]
 pub(super) fn pixel_at(lanes: usize, lag: usize, s: usize, j: usize) -> Option<usize> {
     let z = s.checked_sub(lag * j)?;
     let (q, x) = (z / PERIOD, z % PERIOD);

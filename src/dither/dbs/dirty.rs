@@ -39,12 +39,14 @@ impl Dirty {
     }
 
     /// Pixel (x, y) must be looked at in this pass.
+    #[inline]
     pub(super) fn needs_look(&self, x: usize, y: usize) -> bool {
         self.now[(y / BLOCK) * BW + x / BLOCK]
     }
 
     /// Texture pixel `p` changed: the blocks around it are dirty, in this
     /// pass (those still to come) and the next.
+    #[inline]
     pub(super) fn mark(&mut self, p: usize) {
         let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
         let (rx, ry) = self.reach;
@@ -59,6 +61,7 @@ impl Dirty {
     }
 
     /// The pass is over: the next pass looks at what was marked.
+    #[inline]
     pub(super) fn end_pass(&mut self) {
         std::mem::swap(&mut self.now, &mut self.next);
         self.next.fill(!self.local);

@@ -186,6 +186,7 @@ impl Term {
     }
 
     /// (VᵀBᵀBV)_pr.
+    #[inline]
     pub(super) fn cross(&self, p: usize, r: usize) -> f64 {
         let (px, py, rx, ry) = (p % TEXTURE_W, p / TEXTURE_W, r % TEXTURE_W, r / TEXTURE_W);
         let mut sum = 0.0;
@@ -234,6 +235,7 @@ impl Term {
     /// Texture pixel p changes by d. A part shows p at a block of grid
     /// points (rows R x columns C); `BᵀB` is separable, so c changes by the
     /// outer product of `Σ_{Y∈R} ay(·, Y)` and `Σ_{X∈C} ax(·, X)`.
+    #[inline]
     pub(super) fn apply(&mut self, p: usize, d: [f64; 3]) {
         let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
         let (gw, gh) = (self.gw, self.gh);
@@ -284,6 +286,7 @@ impl Term {
     }
 
     /// eᵀBᵀBe, weighted.
+    #[inline]
     pub(super) fn value(&self) -> f64 {
         self.weight
             * self
