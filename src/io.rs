@@ -30,23 +30,34 @@ const PNG_SIGNATURE: &[u8; 8] = b"\x89PNG\r\n\x1a\n";
 /// before it is read, so a mistaken argument cannot exhaust memory.
 pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 
-/// Reads a whole file, refusing ones larger than [`MAX_INPUT_BYTES`].
+/// Reads a whole file, refusing ones larger than [`MAX_INPUT_BYTES`]. The
+/// size is checked before reading where the file system knows it, and the
+/// read itself stops one byte past the limit, so a file that reports no
+/// size (`/dev/zero`, a pipe) is bounded too.
 pub fn read(path: &Path) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let too_big = |what: String| {
+        Error::input(
+            path,
+            format!("{what}, more than the {MAX_INPUT_BYTES} bytes allowed"),
+        )
+    };
     let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
     if meta.is_dir() {
         return Err(Error::input(path, "is a directory, not a file"));
     }
     if meta.len() > MAX_INPUT_BYTES {
-        return Err(Error::input(
-            path,
-            format!(
-                "file is {} bytes, more than the {} allowed",
-                meta.len(),
-                MAX_INPUT_BYTES
-            ),
-        ));
+        return Err(too_big(format!("file is {} bytes", meta.len())));
     }
-    std::fs::read(path).map_err(|e| Error::io(path, e))
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, e))?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(too_big("it goes on".to_string()));
+    }
+    Ok(bytes)
 }
 
 /// Reads a whole text file as UTF-8 (ASCII in practice).
@@ -115,12 +126,88 @@ fn folder_error(path: &Path, dir: &Path, e: std::io::Error) -> Error {
     }
 }
 
+/// The kernel's limit on symbolic links followed in one path (Linux's
+/// `MAXSYMLINKS`): a loop of links ends here.
+const MAX_LINKS: usize = 40;
+
+/// Where writing `path` lands, and whether it is written in place: a
+/// symbolic link is followed to its target (the link stays a link), a
+/// character device or a FIFO (`/dev/null`, a pipe) is written directly,
+/// anything else that exists must be a regular file.
+fn landing(path: &Path) -> Result<(PathBuf, bool)> {
+    if path
+        .as_os_str()
+        .to_string_lossy()
+        .ends_with(std::path::MAIN_SEPARATOR)
+    {
+        return Err(Error::input(
+            path,
+            "names a folder: an output is a file (FOLDER/NAME)",
+        ));
+    }
+    let mut p = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        let meta = match std::fs::symlink_metadata(&p) {
+            Ok(m) => m,
+            // Nothing there (or a file where a folder should be, which
+            // making the folder names): a new file.
+            Err(_) => return Ok((p, false)),
+        };
+        let kind = meta.file_type();
+        if kind.is_symlink() {
+            let to = std::fs::read_link(&p).map_err(|e| Error::io(path, e))?;
+            p = match p.parent() {
+                Some(dir) if to.is_relative() => dir.join(to),
+                _ => to,
+            };
+            continue;
+        }
+        if kind.is_file() {
+            return Ok((p, false));
+        }
+        if kind.is_dir() {
+            return Err(Error::input(
+                path,
+                "is a folder: an output is a file (FOLDER/NAME)",
+            ));
+        }
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::FileTypeExt;
+            if kind.is_char_device() || kind.is_fifo() {
+                return Ok((p, true));
+            }
+        }
+        return Err(Error::input(
+            path,
+            "is not a regular file, a character device or a pipe: not written",
+        ));
+    }
+    Err(Error::input(
+        path,
+        format!("more than {MAX_LINKS} symbolic links: not written"),
+    ))
+}
+
 /// Writes several files so that either all of them are replaced or none is
 /// (short of a failure between two renames). Parent folders are created.
+/// Each output is checked before anything is written. A symbolic link is
+/// written through (the temporary file beside its target, renamed onto the
+/// target); a character device or FIFO is written in place, after the
+/// files.
 pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    let mut landings = Vec::with_capacity(files.len());
+    for (path, _) in files {
+        landings.push(landing(path)?);
+    }
     let mut staged = Vec::with_capacity(files.len());
-    for (path, bytes) in files {
-        let dir = match path.parent() {
+    let mut in_place = Vec::new();
+    for ((path, bytes), (target, direct)) in files.iter().zip(&landings) {
+        if *direct {
+            in_place.push((path, target, bytes));
+            continue;
+        }
+        let dir = match target.parent() {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
@@ -152,7 +239,7 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
             unregister(tmp.path());
             return Err(Error::io(path, e));
         }
-        staged.push((path, tmp));
+        staged.push((path, target, tmp));
     }
     // Whatever happens below, nothing staged stays registered.
     struct Unregister(Vec<PathBuf>);
@@ -161,8 +248,8 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
             registry().retain(|p| !self.0.contains(p));
         }
     }
-    let _guard = Unregister(staged.iter().map(|(_, t)| t.path().to_path_buf()).collect());
-    for (path, tmp) in staged {
+    let _guard = Unregister(staged.iter().map(|(_, _, t)| t.path().to_path_buf()).collect());
+    for (path, target, tmp) in staged {
         // Keep the permissions an ordinary `File::create` would give (tempfile
         // creates 0600), so outputs are readable by the rest of a build.
         #[cfg(unix)]
@@ -174,10 +261,17 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
         }
         let mut list = registry();
         let tmp_path = tmp.path().to_path_buf();
-        let done = tmp.persist(path);
+        let done = tmp.persist(target);
         list.retain(|p| *p != tmp_path);
         drop(list);
         done.map_err(|e| Error::io(path, e.error))?;
+    }
+    for (path, target, bytes) in in_place {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(target)
+            .map_err(|e| Error::io(path, e))?;
+        f.write_all(bytes).map_err(|e| Error::io(path, e))?;
     }
     Ok(())
 }

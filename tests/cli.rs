@@ -4,6 +4,7 @@
 mod util;
 
 mod dither;
+mod edges;
 mod guard;
 mod hard_cases;
 mod help;

@@ -37,7 +37,5 @@ fuzz_target!(|data: &[u8]| {
     for e in [Engine::Fixed, Engine::Fixed16, Engine::Fixed16Dda] {
         let _ = hit(e);
     }
-    if ray != (Fx(0), Fx(0)) {
-        assert_eq!(hit(Engine::Robust), hit(Engine::Exact), "{pose:?} {ray:?}");
-    }
+    assert_eq!(hit(Engine::Robust), hit(Engine::Exact), "{pose:?} {ray:?}");
 });

@@ -77,6 +77,11 @@ Exit status: 0 done, 1 an input or I/O step failed, 2 usage error.
 Silent on success; -v reports what was written. Outputs are written to a
 temporary file and renamed, so a failed run leaves no partial file.";
 
+/// The most worker threads `-j` takes: far more than a batch can use on
+/// any machine this runs on (every thread has a stack; sixteen thousand of
+/// them took a minute of processor time to start for one picture).
+pub const MAX_JOBS: u16 = 256;
+
 /// Asset pipeline for Crazy, the C64 + SuperCPU raycaster.
 #[derive(Debug, Parser)]
 #[command(name = "crazy-tools", version, about, after_help = AFTER_HELP)]
@@ -84,9 +89,9 @@ pub struct Cli {
     /// Report what is done, on stderr
     #[arg(short, long, global = true)]
     pub verbose: bool,
-    /// Worker threads for batches (default: one per core)
-    #[arg(short = 'j', long, global = true, value_name = "n")]
-    pub jobs: Option<usize>,
+    /// Worker threads for batches, 1..=256 (default: one per core)
+    #[arg(short = 'j', long, global = true, value_name = "n", value_parser = clap::value_parser!(u16).range(1..=MAX_JOBS as i64))]
+    pub jobs: Option<u16>,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -177,7 +182,7 @@ pub fn run(cli: Cli) -> Result<()> {
     if let Some(n) = cli.jobs {
         // Only fails when the pool was already built, which cannot happen here.
         let _ = rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
+            .num_threads(usize::from(n))
             .build_global();
     }
     let ctx = Ctx {

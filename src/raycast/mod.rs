@@ -244,8 +244,13 @@ pub struct Column {
     pub hit: Option<Hit>,
 }
 
-/// Casts one ray with `engine`.
+/// Casts one ray with `engine`. A zero ray (`(0, 0)`, which a given
+/// `--raw-dir`/`--raw-cam` fan can make for one column) looks nowhere: no
+/// step, no hit, in every engine (the seed's code would divide by zero).
 pub fn cast(map: &Map, pose: Pose, ray: (Fx, Fx), cam: &Camera, engine: Engine) -> (u32, Option<Hit>) {
+    if ray == (Fx(0), Fx(0)) {
+        return (0, None);
+    }
     match engine {
         Engine::Fixed | Engine::Fixed16 | Engine::Fixed16Dda => cast_fixed(map, pose, ray, cam, engine),
         Engine::Robust => cast_robust(map, pose, ray, cam),
