@@ -3,6 +3,7 @@
 
 mod util;
 
+mod argfuzz;
 mod dither;
 mod edges;
 mod guard;

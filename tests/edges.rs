@@ -158,17 +158,145 @@ fn a_fifo_or_a_device_as_an_output_is_written_in_place() {
     );
 }
 
-/// An output that is a folder, or ends in `/`, is refused before anything
-/// is written, with one line naming it: the other outputs are not written
-/// either.
+/// One rule for an output that names a folder: `dither --png DIR/` (or an
+/// existing DIR) writes DIR/<stem>.png as `-o DIR/` does; `preview`, which
+/// writes one frame, refuses a folder as a usage error; and anywhere else
+/// the write refuses it before any output is written.
 #[test]
-fn a_folder_as_one_output_writes_none() {
+fn a_folder_as_an_output() {
     let s = Scratch::new("edges-folder-output");
     let smiley = fixture("smiley-80x160.png");
     std::fs::create_dir_all(s.path("pngdir")).unwrap();
     for png in ["pngdir", "pngdir/"] {
         s.run(&["dither", smiley.to_str().unwrap(), "-o", "y.bitmap", "--png", png])
-            .fails(1, &[png, "an output is a file"]);
-        assert!(!s.path("y.bitmap").exists(), "--png {png}: y.bitmap was written");
+            .ok();
+        assert!(s.read("pngdir/smiley-80x160.png").starts_with(b"\x89PNG"));
+        std::fs::remove_file(s.path("pngdir/smiley-80x160.png")).unwrap();
     }
+    let map = root().join("maps/arena1.txt");
+    let sym = root().join("maps/arena1.sym");
+    std::fs::create_dir_all(s.path("kdir")).unwrap();
+    for koala in ["kdir", "kdir/"] {
+        s.run(&[
+            "preview",
+            "--map",
+            map.to_str().unwrap(),
+            "--symbols",
+            sym.to_str().unwrap(),
+            "--textures",
+            root().join("maps/arena1.textures").to_str().unwrap(),
+            "-o",
+            "pv.png",
+            "--koala",
+            koala,
+        ])
+        .fails(2, &["--koala", koala, "is a folder"]);
+        assert!(!s.path("pv.png").exists(), "--koala {koala}: pv.png was written");
+    }
+    // mapmake's -o as a folder: refused before the key is written.
+    std::fs::create_dir_all(s.path("mapdir")).unwrap();
+    s.run(&[
+        "mapmake",
+        map.to_str().unwrap(),
+        "--symbols",
+        sym.to_str().unwrap(),
+        "-o",
+        "mapdir",
+        "--key",
+        "k.key",
+    ])
+    .fails(1, &["mapdir", "is a folder"]);
+    assert!(!s.path("k.key").exists());
+}
+
+/// Decompiling never replaces a source: `--symbols` and `--key` are read
+/// (compiling) and never change direction; the decompiled table is
+/// `--symbols-out`, the key read `--key-in`; an existing text map or table
+/// is replaced only with `--force`.
+#[test]
+fn decompiling_never_replaces_a_source() {
+    let s = Scratch::new("edges-decompile");
+    let map = std::fs::read(root().join("maps/arena1.txt")).unwrap();
+    let sym = std::fs::read(root().join("maps/arena1.sym")).unwrap();
+    s.write("arena1.txt", &map);
+    s.write("arena1.sym", &sym);
+    s.run(&["mapmake", "arena1.txt", "--symbols", "arena1.sym", "-o", "a.map"])
+        .ok();
+    // The table named the old way is refused, not written.
+    s.run(&[
+        "mapmake",
+        "--decompile",
+        "a.map",
+        "-o",
+        "d.txt",
+        "-s",
+        "arena1.sym",
+    ])
+    .fails(2, &["--symbols", "--decompile"]);
+    s.run(&["mapmake", "--decompile", "a.map", "--key", "a.key", "-o", "d.txt"])
+        .fails(2, &["--key", "--decompile"]);
+    // An existing map or table is kept.
+    s.run(&["mapmake", "--decompile", "a.map", "-o", "arena1.txt"])
+        .fails(2, &["arena1.txt exists", "--force"]);
+    s.run(&[
+        "mapmake",
+        "--decompile",
+        "a.map",
+        "-o",
+        "d.txt",
+        "--symbols-out",
+        "arena1.sym",
+    ])
+    .fails(2, &["arena1.sym exists", "--force"]);
+    assert_eq!(s.read("arena1.txt"), map);
+    assert_eq!(s.read("arena1.sym"), sym);
+    assert!(!s.path("d.txt").exists());
+    // New names, or --force, write.
+    s.run(&[
+        "mapmake",
+        "--decompile",
+        "a.map",
+        "--key-in",
+        "a.key",
+        "-o",
+        "d.txt",
+    ])
+    .ok();
+    assert!(s.path("d.sym").exists());
+    s.run(&["mapmake", "--decompile", "a.map", "-o", "d.txt", "--force"])
+        .ok();
+}
+
+/// `-o -` writes a command's one output to standard output: a dithered
+/// texture, a preview frame; beside a second output it is a usage error.
+/// No file named `-` is ever made.
+#[test]
+fn a_dash_is_standard_output_for_the_one_output() {
+    let s = Scratch::new("edges-stdout");
+    let smiley = fixture("smiley-80x160.png");
+    let r = s.run(&["dither", smiley.to_str().unwrap(), "-o", "-"]);
+    assert!(r.out.status.success(), "{}", r.stderr());
+    s.run(&["dither", smiley.to_str().unwrap(), "-o", "file.bitmap"])
+        .ok();
+    assert_eq!(r.out.stdout, s.read("file.bitmap"));
+    s.run(&["dither", smiley.to_str().unwrap(), "-o", "-", "--png", "p.png"])
+        .fails(2, &["standard output", "several"]);
+    assert!(!s.path("p.png").exists());
+    let r = s.run(&[
+        "preview",
+        "--map",
+        root().join("maps/arena1.txt").to_str().unwrap(),
+        "--symbols",
+        root().join("maps/arena1.sym").to_str().unwrap(),
+        "--textures",
+        root().join("maps/arena1.textures").to_str().unwrap(),
+        "-o",
+        "-",
+    ]);
+    assert!(
+        r.out.status.success() && r.out.stdout.starts_with(b"\x89PNG"),
+        "{}",
+        r.stderr()
+    );
+    assert!(!s.path("-").exists(), "a file named - was made");
 }

@@ -77,7 +77,7 @@ fn no_output_may_be_an_input_or_another_output() {
         ),
         ("mapmake --decompile a.map -o a.key".into(), "is the input a.key"),
         (
-            "mapmake --decompile a.map -o x.txt --symbols a.map".into(),
+            "mapmake --decompile a.map -o x.txt --symbols-out a.map".into(),
             "is the input a.map",
         ),
         // preview: every output against the map, symbols, list and the files it names.

@@ -80,7 +80,7 @@ fn decompile_gives_text_that_compiles_to_the_same_bytes() {
         "mapmake",
         "--decompile",
         "a.map",
-        "--key",
+        "--key-in",
         "a.key",
         "-o",
         "back.txt",

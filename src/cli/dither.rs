@@ -1,6 +1,8 @@
 //! `crazy-tools dither`.
 
-use super::args::{ColourArgs, blur_sigma, choice, max_passes, rgb_list, shimmer_weight, strength};
+use super::args::{
+    ColourArgs, blur_sigma, choice, ends_with_separator, max_passes, rgb_list, shimmer_weight, strength,
+};
 use super::{Ctx, Result, usage};
 use clap::{Args, ValueEnum};
 use crazy_tools::c64::bitmap::texture_file_bytes;
@@ -38,7 +40,7 @@ pub struct DitherArgs {
     /// PNG files (with --decode: .bitmap files)
     #[arg(required = true, value_name = "input")]
     pub inputs: Vec<PathBuf>,
-    /// Output file, or folder (several inputs: <folder>/<stem>.bitmap)
+    /// Output file, or folder (several inputs: <folder>/<stem>.bitmap); - for standard output (one input, no --png)
     #[arg(short, long, value_name = "path")]
     pub output: PathBuf,
     /// Dithering algorithm
@@ -174,6 +176,9 @@ struct Job {
 
 fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
     let batch = a.inputs.len() > 1 || a.output.is_dir() || ends_with_separator(&a.output);
+    if batch && a.output.as_os_str() == super::STDOUT {
+        return Err(usage("-o - (standard output) takes one input"));
+    }
     let stem = |p: &Path| -> Result<String> {
         p.file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -196,7 +201,15 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
                 a.png.as_ref().map(|d| d.join(format!("{s}.png"))),
             )
         } else {
-            (a.output.clone(), a.png.clone())
+            // `--png DIR/` means DIR/<stem>.png, as `-o DIR/` does for a
+            // batch: one rule for every output that names a folder.
+            let png = match &a.png {
+                Some(d) if d.is_dir() || ends_with_separator(d) => {
+                    Some(d.join(format!("{}.png", stem(input)?)))
+                }
+                p => p.clone(),
+            };
+            (a.output.clone(), png)
         };
         jobs.push(Job {
             input: input.clone(),
@@ -217,13 +230,6 @@ fn check_jobs(jobs: &[Job]) -> Result<()> {
     super::guard::check(&inputs, &outputs)
 }
 
-fn ends_with_separator(p: &Path) -> bool {
-    p.as_os_str()
-        .to_string_lossy()
-        .ends_with(std::path::MAIN_SEPARATOR)
-        || p.as_os_str().to_string_lossy().ends_with('/')
-}
-
 /// Runs `crazy-tools dither`.
 pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
     let s = a.settings()?;
@@ -235,7 +241,7 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
         check_jobs(&jobs)?;
         return for_each(&jobs, ctx, |j| {
             let tex = io::read_texture(&j.input)?;
-            io::write(&j.output, &encode_png(&tex.to_rgb(&s.pens)))?;
+            super::write_outputs(&[(j.output.clone(), encode_png(&tex.to_rgb(&s.pens)))])?;
             ctx.note(format_args!("{} -> {}", j.input.display(), j.output.display()));
             Ok(())
         });
@@ -296,7 +302,7 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
         if let Some(p) = &j.png {
             files.push((p.clone(), encode_png(&tex.to_rgb(&s.pens))));
         }
-        io::write_all(&files)?;
+        super::write_outputs(&files)?;
         ctx.note(format_args!(
             "{} -> {} ({}{})",
             j.input.display(),

@@ -16,6 +16,7 @@ const MAPMAKE_HELP: &str = "\
 Examples:
   crazy-tools mapmake maps/arena1.txt --symbols maps/arena1.sym -o out/arena1.map
   crazy-tools mapmake --decompile out/arena1.map -o arena1.txt   (writes arena1.sym too)
+  crazy-tools mapmake --decompile a.map --key-in a.key -o a.txt --symbols-out a.sym
   crazy-tools mapmake maps/arena1.txt --symbols maps/arena1.sym \\
       --textures maps/arena1.textures --png arena1-map.png   (the map from above)
 Makefile:
@@ -29,15 +30,24 @@ pub struct MapmakeArgs {
     /// Text map (with --decompile: a .map file)
     #[arg(value_name = "map")]
     pub input: PathBuf,
-    /// Symbol table (with --decompile: where to write it) [default: <output>.sym]
-    #[arg(short, long, value_name = "file")]
+    /// Symbol table to read
+    #[arg(short, long, value_name = "file", conflicts_with = "decompile")]
     pub symbols: Option<PathBuf>,
     /// Output .map file (with --decompile: the text map)
     #[arg(short, long, value_name = "file", required_unless_present = "png")]
     pub output: Option<PathBuf>,
-    /// Key file to write (with --decompile: to read) [default: <map>.key]
-    #[arg(short, long, value_name = "file")]
+    /// Key file to write [default: <output>.key]
+    #[arg(short, long, value_name = "file", conflicts_with = "decompile")]
     pub key: Option<PathBuf>,
+    /// With --decompile: the key file to read [default: <map>.key]
+    #[arg(long, value_name = "file", requires = "decompile")]
+    pub key_in: Option<PathBuf>,
+    /// With --decompile: the symbol table to write [default: <output>.sym]
+    #[arg(long, value_name = "file", requires = "decompile")]
+    pub symbols_out: Option<PathBuf>,
+    /// With --decompile: replace outputs that exist (never a source: the guard still refuses inputs)
+    #[arg(long, requires = "decompile")]
+    pub force: bool,
     /// Map size in squares, up to 128x128
     #[arg(long, value_name = "WxH", default_value = "64x64")]
     pub size: MapSize,
@@ -152,7 +162,7 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     if let Some(p) = &a.png {
         out.push((p.clone(), map_picture(&a, &c.map, &c.key, &symbols_path)?));
     }
-    io::write_all(&out)?;
+    super::write_outputs(&out)?;
     ctx.note(format_args!(
         "{} -> {} ({}x{})",
         a.input.display(),
@@ -196,13 +206,26 @@ fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::
 
 fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     let output = a.output.clone().expect("clap requires -o without --png");
-    let key_path = a.key.clone().unwrap_or_else(|| a.input.with_extension("key"));
-    let sym_path = a.symbols.clone().unwrap_or_else(|| output.with_extension("sym"));
+    let key_path = a.key_in.clone().unwrap_or_else(|| a.input.with_extension("key"));
+    let sym_path = a
+        .symbols_out
+        .clone()
+        .unwrap_or_else(|| output.with_extension("sym"));
     super::guard::check(&[&a.input, &key_path], &[&output, &sym_path])?;
+    // A decompiled map and table are new text: they never replace a file a
+    // person may have written by hand, unless asked to.
+    if !a.force
+        && let Some(there) = [&output, &sym_path].into_iter().find(|p| p.exists())
+    {
+        return Err(usage(format!(
+            "{} exists: --decompile does not replace a file (a hand-written map or table) without --force",
+            there.display()
+        )));
+    }
     let map = Map::from_file_bytes(&a.input, &io::read(&a.input)?, a.size)?;
     let key = Key::from_file_bytes(&key_path, &io::read(&key_path)?)?;
     let (text, table) = map::decompile(&a.input, &key_path, &map, &key)?;
-    io::write_all(&[
+    super::write_outputs(&[
         (output.clone(), text.into_bytes()),
         (sym_path.clone(), table.to_text().into_bytes()),
     ])?;

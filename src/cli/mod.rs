@@ -55,6 +55,30 @@ impl Failure {
     }
 }
 
+/// The output path that means standard output.
+pub const STDOUT: &str = "-";
+
+/// Writes a command's outputs ([`crazy_tools::io::write_all`]: all or
+/// none). `-` as the one output writes its bytes to standard output; `-`
+/// beside other outputs is a usage error, since they could not all be
+/// written or none.
+pub fn write_outputs(files: &[(std::path::PathBuf, Vec<u8>)]) -> Result<()> {
+    let to_stdout = |p: &std::path::Path| p.as_os_str() == STDOUT;
+    match files {
+        [(p, bytes)] if to_stdout(p) => {
+            use std::io::Write;
+            let mut out = std::io::stdout().lock();
+            out.write_all(bytes)
+                .and_then(|()| out.flush())
+                .map_err(|e| crazy_tools::Error::io("standard output", e).into())
+        }
+        _ if files.iter().any(|(p, _)| to_stdout(p)) => Err(usage(
+            "- (standard output) takes a command's one output; this run writes several: name them as files",
+        )),
+        _ => Ok(crazy_tools::io::write_all(files)?),
+    }
+}
+
 /// A usage error.
 pub fn usage(msg: impl std::fmt::Display) -> Failure {
     Failure::Usage(msg.to_string())

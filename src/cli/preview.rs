@@ -66,7 +66,7 @@ pub struct PreviewArgs {
     pub colours: ColourArgs,
     #[command(flatten)]
     pub camera: CameraArgs,
-    /// Write the 320x200 screen as a PNG
+    /// Write the 320x200 screen as a PNG (- for standard output, when it is the one output)
     #[arg(short, long, value_name = "file")]
     pub output: Option<PathBuf>,
     /// Scale the PNG by n in both directions
@@ -111,6 +111,21 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         .flatten()
         .map(PathBuf::as_path)
         .collect();
+    for (p, opt) in [
+        (&a.output, "-o"),
+        (&a.koala, "--koala"),
+        (&a.prg, "--prg"),
+        (&a.dump_rays, "--dump-rays"),
+    ] {
+        if let Some(p) = p
+            && (p.is_dir() || super::args::ends_with_separator(p))
+        {
+            return Err(usage(format!(
+                "{opt} {} is a folder: preview writes one frame, so name the file ({opt} FOLDER/NAME)",
+                p.display()
+            )));
+        }
+    }
     super::guard::check(&inputs, &outputs)?;
     let colours = a.colours.colours();
     let rgb = a.colours.rgb();
@@ -139,7 +154,7 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     if let Some(p) = &a.dump_rays {
         out.push((p.clone(), csv::to_csv(&rays, pose, &cam).into_bytes()));
     }
-    io::write_all(&out)?;
+    super::write_outputs(&out)?;
     let hits = rays.iter().filter(|r| r.wall().is_some()).count();
     ctx.note(format_args!(
         "pose ({}, {}) theta {} {}: {hits} of 160 columns hit, {} textures loaded",

@@ -103,7 +103,7 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
     let tiles = 1 + entries.iter().map(|e| e.results.len()).max().unwrap_or(1);
     let columns = a.columns.map_or((8 / tiles).max(1), |c| c as usize);
     let png = sheet::sheet(&entries, &pens, columns)?;
-    io::write_all(&[(a.output.clone(), png)])?;
+    super::write_outputs(&[(a.output.clone(), png)])?;
     ctx.note(format_args!(
         "{} textures, {} blocks a row -> {}",
         entries.len(),

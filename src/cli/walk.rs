@@ -60,7 +60,7 @@ pub struct WalkArgs {
     pub colours: ColourArgs,
     #[command(flatten)]
     pub camera: CameraArgs,
-    /// Write an animated GIF
+    /// Write an animated GIF (- for standard output, when it is the one output)
     #[arg(short, long, value_name = "file")]
     pub output: Option<PathBuf>,
     /// Write an animated PNG (APNG)
@@ -260,7 +260,7 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
     if let Some(p) = &a.poses {
         out.push((p.clone(), walk::path_text(&poses).into_bytes()));
     }
-    io::write_all(&out)?;
+    super::write_outputs(&out)?;
     let last = poses[poses.len() - 1];
     ctx.note(format_args!(
         "{} frames at {} fps; last pose ({}, {}) theta {}",
