@@ -159,9 +159,9 @@ fn a_fifo_or_a_device_as_an_output_is_written_in_place() {
 }
 
 /// One rule for an output that names a folder: `dither --png DIR/` (or an
-/// existing DIR) writes DIR/<stem>.png as `-o DIR/` does; `preview`, which
-/// writes one frame, refuses a folder as a usage error; and anywhere else
-/// the write refuses it before any output is written.
+/// existing DIR) writes DIR/<stem>.png as `-o DIR/` does; every other
+/// command refuses a folder as an output with a usage error, before any
+/// output is written.
 #[test]
 fn a_folder_as_an_output() {
     let s = Scratch::new("edges-folder-output");
@@ -193,7 +193,7 @@ fn a_folder_as_an_output() {
         .fails(2, &["--koala", koala, "is a folder"]);
         assert!(!s.path("pv.png").exists(), "--koala {koala}: pv.png was written");
     }
-    // mapmake's -o as a folder: refused before the key is written.
+    // mapmake's -o as a folder: a usage error too, before the key is written.
     std::fs::create_dir_all(s.path("mapdir")).unwrap();
     s.run(&[
         "mapmake",
@@ -205,7 +205,7 @@ fn a_folder_as_an_output() {
         "--key",
         "k.key",
     ])
-    .fails(1, &["mapdir", "is a folder"]);
+    .fails(2, &["mapdir", "is a folder"]);
     assert!(!s.path("k.key").exists());
 }
 

@@ -59,11 +59,22 @@ impl Failure {
 pub const STDOUT: &str = "-";
 
 /// Writes a command's outputs ([`crazy_tools::io::write_all`]: all or
-/// none). `-` as the one output writes its bytes to standard output; `-`
+/// none). A folder as an output is a usage error. `-` as the one output writes its bytes to standard output; `-`
 /// beside other outputs is a usage error, since they could not all be
 /// written or none.
 pub fn write_outputs(files: &[(std::path::PathBuf, Vec<u8>)]) -> Result<()> {
     let to_stdout = |p: &std::path::Path| p.as_os_str() == STDOUT;
+    // An output that names a folder is a usage error, before anything is
+    // written (`dither` has already turned `--png DIR/` into DIR/<stem>.png).
+    if let Some((p, _)) = files
+        .iter()
+        .find(|(p, _)| p.is_dir() || args::ends_with_separator(p))
+    {
+        return Err(usage(format!(
+            "{} is a folder: an output is a file (FOLDER/NAME)",
+            p.display()
+        )));
+    }
     match files {
         [(p, bytes)] if to_stdout(p) => {
             use std::io::Write;
