@@ -92,6 +92,10 @@ pub enum Problem {
     /// Empty squares on the map's outer ring.
     #[error("{0}")]
     OpenBorder(BorderGaps),
+    /// An output path that names a folder (it is one, or ends in a
+    /// separator): an output is a file.
+    #[error("is a folder: an output is a file (FOLDER/NAME)")]
+    FolderAsOutput,
     /// Texture numbers the walls in view need and no file provides.
     #[error("the walls in view need texture{} {}, which no file provides", if .0.len() == 1 { "" } else { "s" }, .0.iter().map(u8::to_string).collect::<Vec<_>>().join(", "))]
     MissingTextures(Vec<u8>),

@@ -126,6 +126,12 @@ fn folder_error(path: &Path, dir: &Path, e: std::io::Error) -> Error {
     }
 }
 
+/// `p` is written as a folder (`out/`): its last character is a separator.
+pub fn names_folder(p: &Path) -> bool {
+    let s = p.as_os_str().to_string_lossy();
+    s.ends_with(std::path::MAIN_SEPARATOR) || s.ends_with('/')
+}
+
 /// The kernel's limit on symbolic links followed in one path (Linux's
 /// `MAXSYMLINKS`): a loop of links ends here.
 const MAX_LINKS: usize = 40;
@@ -135,15 +141,9 @@ const MAX_LINKS: usize = 40;
 /// character device or a FIFO (`/dev/null`, a pipe) is written directly,
 /// anything else that exists must be a regular file.
 fn landing(path: &Path) -> Result<(PathBuf, bool)> {
-    if path
-        .as_os_str()
-        .to_string_lossy()
-        .ends_with(std::path::MAIN_SEPARATOR)
-    {
-        return Err(Error::input(
-            path,
-            "names a folder: an output is a file (FOLDER/NAME)",
-        ));
+    let folder = || Error::problem(path, None, Problem::FolderAsOutput);
+    if names_folder(path) {
+        return Err(folder());
     }
     let mut p = path.to_path_buf();
     for _ in 0..MAX_LINKS {
@@ -166,10 +166,7 @@ fn landing(path: &Path) -> Result<(PathBuf, bool)> {
             return Ok((p, false));
         }
         if kind.is_dir() {
-            return Err(Error::input(
-                path,
-                "is a folder: an output is a file (FOLDER/NAME)",
-            ));
+            return Err(folder());
         }
         #[cfg(unix)]
         {

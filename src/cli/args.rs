@@ -184,14 +184,6 @@ pub fn texture(s: &str) -> Result<(u8, PathBuf), String> {
     Ok((n, PathBuf::from(p)))
 }
 
-/// `p` is written as a folder (`out/`): its last character is a separator.
-pub fn ends_with_separator(p: &std::path::Path) -> bool {
-    p.as_os_str()
-        .to_string_lossy()
-        .ends_with(std::path::MAIN_SEPARATOR)
-        || p.as_os_str().to_string_lossy().ends_with('/')
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

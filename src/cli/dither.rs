@@ -1,8 +1,6 @@
 //! `crazy-tools dither`.
 
-use super::args::{
-    ColourArgs, blur_sigma, choice, ends_with_separator, max_passes, rgb_list, shimmer_weight, strength,
-};
+use super::args::{ColourArgs, blur_sigma, choice, max_passes, rgb_list, shimmer_weight, strength};
 use super::{Ctx, Result, usage};
 use clap::{Args, ValueEnum};
 use crazy_tools::c64::bitmap::texture_file_bytes;
@@ -175,7 +173,7 @@ struct Job {
 }
 
 fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
-    let batch = a.inputs.len() > 1 || a.output.is_dir() || ends_with_separator(&a.output);
+    let batch = a.inputs.len() > 1 || a.output.is_dir() || io::names_folder(&a.output);
     if batch && a.output.as_os_str() == super::STDOUT {
         return Err(usage("-o - (standard output) takes one input"));
     }
@@ -204,9 +202,7 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
             // `--png DIR/` means DIR/<stem>.png, as `-o DIR/` does for a
             // batch: one rule for every output that names a folder.
             let png = match &a.png {
-                Some(d) if d.is_dir() || ends_with_separator(d) => {
-                    Some(d.join(format!("{}.png", stem(input)?)))
-                }
+                Some(d) if d.is_dir() || io::names_folder(d) => Some(d.join(format!("{}.png", stem(input)?))),
                 p => p.clone(),
             };
             (a.output.clone(), png)

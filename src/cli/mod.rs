@@ -59,22 +59,11 @@ impl Failure {
 pub const STDOUT: &str = "-";
 
 /// Writes a command's outputs ([`crazy_tools::io::write_all`]: all or
-/// none). A folder as an output is a usage error. `-` as the one output writes its bytes to standard output; `-`
-/// beside other outputs is a usage error, since they could not all be
-/// written or none.
+/// none). A folder as an output is a usage error. `-` as the one output
+/// writes its bytes to standard output; `-` beside other outputs is a usage
+/// error, since they could not all be written or none.
 pub fn write_outputs(files: &[(std::path::PathBuf, Vec<u8>)]) -> Result<()> {
     let to_stdout = |p: &std::path::Path| p.as_os_str() == STDOUT;
-    // An output that names a folder is a usage error, before anything is
-    // written (`dither` has already turned `--png DIR/` into DIR/<stem>.png).
-    if let Some((p, _)) = files
-        .iter()
-        .find(|(p, _)| p.is_dir() || args::ends_with_separator(p))
-    {
-        return Err(usage(format!(
-            "{} is a folder: an output is a file (FOLDER/NAME)",
-            p.display()
-        )));
-    }
     match files {
         [(p, bytes)] if to_stdout(p) => {
             use std::io::Write;
@@ -86,7 +75,12 @@ pub fn write_outputs(files: &[(std::path::PathBuf, Vec<u8>)]) -> Result<()> {
         _ if files.iter().any(|(p, _)| to_stdout(p)) => Err(usage(
             "- (standard output) takes a command's one output; this run writes several: name them as files",
         )),
-        _ => Ok(crazy_tools::io::write_all(files)?),
+        // The write checks every output before any is written; one that
+        // names a folder came from the command line: a usage error.
+        _ => crazy_tools::io::write_all(files).map_err(|e| match e.input_problem() {
+            Some(crazy_tools::error::Problem::FolderAsOutput) => usage(e),
+            _ => e.into(),
+        }),
     }
 }
 

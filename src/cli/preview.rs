@@ -118,7 +118,7 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         (&a.dump_rays, "--dump-rays"),
     ] {
         if let Some(p) = p
-            && (p.is_dir() || super::args::ends_with_separator(p))
+            && (p.is_dir() || io::names_folder(p))
         {
             return Err(usage(format!(
                 "{opt} {} is a folder: preview writes one frame, so name the file ({opt} FOLDER/NAME)",
