@@ -67,6 +67,7 @@ mod term;
 use super::Method;
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
+use crate::metrics::Grid;
 use search::search_core;
 use space::{YCBCR, lab_jacobian, mean_colour, prefers};
 
@@ -131,11 +132,12 @@ pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, S
     // picture's mean colour, and keep whichever the eye's measure prefers.
     // The two searches are independent: side by side on two cores (which
     // cannot change either result).
+    let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
     let (ycbcr, lab) = rayon::join(
         || search_in(src, pens, s, &YCBCR),
-        || search_in(src, pens, s, &lab_jacobian(mean_colour(src))),
+        || search_in(src, pens, s, &lab_jacobian(mean_colour(&source))),
     );
-    if prefers(src, pens, &lab.0, &ycbcr.0) {
+    if prefers(&source, pens, &lab.0, &ycbcr.0) {
         lab
     } else {
         ycbcr

@@ -38,11 +38,10 @@ pub(super) fn lab_jacobian(c: [f64; 3]) -> [[f64; 3]; 3] {
     j
 }
 
-/// The mean colour of `src`, sRGB 0..255.
-pub(super) fn mean_colour(src: &image::RgbImage) -> [f64; 3] {
-    let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
+/// The mean colour of a picture (sRGB 0..255, as a grid).
+pub(super) fn mean_colour(source: &Grid) -> [f64; 3] {
     let mut mean = [0.0; 3];
-    for p in &source {
+    for p in source {
         for k in 0..3 {
             mean[k] += p[k] / source.len() as f64;
         }
@@ -50,15 +49,14 @@ pub(super) fn mean_colour(src: &image::RgbImage) -> [f64; 3] {
     mean
 }
 
-/// Texture `a` is closer to `src` than texture `b` as the report scores
+/// Texture `a` is closer to `source` (sRGB 0..255, as a grid) than texture `b` as the report scores
 /// (blurred CIEDE2000), on every other pixel of every other row of the
 /// blurred pictures: the blur makes that a close estimate at a quarter of
 /// the cost. A tie goes to `b`.
-pub(super) fn prefers(src: &image::RgbImage, pens: &[Rgb; 4], a: &Texture, b: &Texture) -> bool {
-    let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
+pub(super) fn prefers(source: &Grid, pens: &[Rgb; 4], a: &Texture, b: &Texture) -> bool {
     let sample =
         |g: &Grid| -> Vec<[f64; 3]> { metrics::every_other(&metrics::blur(g, metrics::EYE_SIGMA)).collect() };
-    let reference: Vec<_> = sample(&source).into_iter().map(metrics::lab).collect();
+    let reference: Vec<_> = sample(source).into_iter().map(metrics::lab).collect();
     let score = |t: &Texture| -> f64 {
         let g: Grid = t
             .pens()
