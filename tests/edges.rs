@@ -3,26 +3,16 @@
 //! made or named inside the scratch folder; nothing writes to the system's
 //! own `/dev/stdout`.
 
-use crate::util::{Scratch, fixture, root};
+use crate::util::{Scratch, fixture, preview_demo, root};
 
 /// A zero ray (column 0 of `--raw-dir 80,0 --raw-cam 1,0`) looks nowhere in
 /// every engine: the frame is drawn, that column is empty.
 #[test]
 fn a_zero_ray_is_no_hit_in_every_engine() {
     let s = Scratch::new("edges-zero-ray");
-    let map = root().join("maps/arena1.txt");
-    let sym = root().join("maps/arena1.sym");
-    let list = root().join("maps/arena1.textures");
     for engine in ["fixed", "fixed16", "fixed16-dda", "robust", "exact"] {
         let csv = format!("{engine}.csv");
-        s.run(&[
-            "preview",
-            "--map",
-            map.to_str().unwrap(),
-            "--symbols",
-            sym.to_str().unwrap(),
-            "--textures",
-            list.to_str().unwrap(),
+        let args = [
             "--raw-dir",
             "80,0",
             "--raw-cam",
@@ -31,8 +21,8 @@ fn a_zero_ray_is_no_hit_in_every_engine() {
             engine,
             "--dump-rays",
             &csv,
-        ])
-        .ok();
+        ];
+        preview_demo(&s, &args).ok();
         let text = String::from_utf8(s.read(&csv)).unwrap();
         let column0 = text.lines().nth(1).unwrap();
         assert!(column0.starts_with("0,"), "{engine}: {column0}");
@@ -173,27 +163,13 @@ fn a_folder_as_an_output() {
         assert!(s.read("pngdir/smiley-80x160.png").starts_with(b"\x89PNG"));
         std::fs::remove_file(s.path("pngdir/smiley-80x160.png")).unwrap();
     }
-    let map = root().join("maps/arena1.txt");
-    let sym = root().join("maps/arena1.sym");
     std::fs::create_dir_all(s.path("kdir")).unwrap();
     for koala in ["kdir", "kdir/"] {
-        s.run(&[
-            "preview",
-            "--map",
-            map.to_str().unwrap(),
-            "--symbols",
-            sym.to_str().unwrap(),
-            "--textures",
-            root().join("maps/arena1.textures").to_str().unwrap(),
-            "-o",
-            "pv.png",
-            "--koala",
-            koala,
-        ])
-        .fails(2, &["--koala", koala, "is a folder"]);
+        preview_demo(&s, &["-o", "pv.png", "--koala", koala]).fails(2, &["--koala", koala, "is a folder"]);
         assert!(!s.path("pv.png").exists(), "--koala {koala}: pv.png was written");
     }
     // mapmake's -o as a folder: a usage error too, before the key is written.
+    let (map, sym) = (root().join("maps/arena1.txt"), root().join("maps/arena1.sym"));
     std::fs::create_dir_all(s.path("mapdir")).unwrap();
     s.run(&[
         "mapmake",
@@ -282,17 +258,7 @@ fn a_dash_is_standard_output_for_the_one_output() {
     s.run(&["dither", smiley.to_str().unwrap(), "-o", "-", "--png", "p.png"])
         .fails(2, &["standard output", "several"]);
     assert!(!s.path("p.png").exists());
-    let r = s.run(&[
-        "preview",
-        "--map",
-        root().join("maps/arena1.txt").to_str().unwrap(),
-        "--symbols",
-        root().join("maps/arena1.sym").to_str().unwrap(),
-        "--textures",
-        root().join("maps/arena1.textures").to_str().unwrap(),
-        "-o",
-        "-",
-    ]);
+    let r = preview_demo(&s, &["-o", "-"]);
     assert!(
         r.out.status.success() && r.out.stdout.starts_with(b"\x89PNG"),
         "{}",

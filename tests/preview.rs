@@ -363,25 +363,7 @@ fn blaster_matches_the_direct_renderer_except_where_the_quirks_apply() {
 
 // ---- the command line ----
 
-fn demo_args() -> Vec<String> {
-    let r = root();
-    vec![
-        "preview".into(),
-        "--map".into(),
-        r.join("maps/arena1.txt").display().to_string(),
-        "--symbols".into(),
-        r.join("maps/arena1.sym").display().to_string(),
-        "--textures".into(),
-        r.join("maps/arena1.textures").display().to_string(),
-    ]
-}
-
-fn run(s: &Scratch, extra: &[&str]) -> crate::util::Run {
-    let mut args = demo_args();
-    args.extend(extra.iter().map(|a| a.to_string()));
-    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-    s.run(&refs)
-}
+use crate::util::preview_demo as run;
 
 #[test]
 fn goldens_for_three_poses() {

@@ -25,6 +25,27 @@ pub fn demo_scene() -> crazy_tools::scene::Scene {
     .unwrap()
 }
 
+/// Runs `crazy-tools preview` of the demo arena (its text map, symbol
+/// table and texture list) with `extra` arguments, in `s`.
+pub fn preview_demo(s: &Scratch, extra: &[&str]) -> Run {
+    let r = root();
+    let (map, sym, list) = (
+        r.join("maps/arena1.txt"),
+        r.join("maps/arena1.sym"),
+        r.join("maps/arena1.textures"),
+    );
+    let mut args = vec![
+        "preview",
+        "--map",
+        map.to_str().unwrap(),
+        "--symbols",
+        sym.to_str().unwrap(),
+    ];
+    args.extend(["--textures", list.to_str().unwrap()]);
+    args.extend_from_slice(extra);
+    s.run(&args)
+}
+
 /// A fixture in `tests/fixtures/`.
 pub fn fixture(name: &str) -> PathBuf {
     root().join("tests/fixtures").join(name)
