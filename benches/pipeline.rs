@@ -8,6 +8,8 @@
 //! * dbs: the search on three demo textures (target: 20 ms each; 200 ms
 //!   with `--shimmer-weight 1`), and the demo's 40 textures as a batch on
 //!   every core (target: 1 s).
+//! * the largest picture accepted (16384x16384) read and fitted to a
+//!   texture (target: 1.5 s).
 //! * walk: 1,000 frames of the demo walk rendered and encoded as a GIF
 //!   (target: 10 s).
 
@@ -67,9 +69,13 @@ fn bench_dither(c: &mut Criterion) {
         b.iter(|| image::imageops::thumbnail(black_box(&big_rgb), 80, 160))
     });
     g.finish();
-    let big_bytes = std::fs::read(&big).unwrap();
-    c.bench_function("decode-png-512x512", |b| {
-        b.iter(|| io::decode_png(&big, black_box(&big_bytes)).unwrap())
+    c.bench_function("decode-png-512x512 (every row)", |b| {
+        b.iter(|| {
+            let mut rows = io::PngRows::open(&big).unwrap();
+            while let Some(row) = rows.next_row().unwrap() {
+                black_box(row);
+            }
+        })
     });
     c.bench_function(
         "dither-file-512x512 (read, decode, resize, dither, encode)",
@@ -81,6 +87,27 @@ fn bench_dither(c: &mut Criterion) {
             })
         },
     );
+}
+
+/// The largest picture accepted, 16384x16384 grey (issue 21: 1.05 GB and
+/// 6.4 s before it was read by rows; target 1.5 s).
+fn bench_largest_picture(c: &mut Criterion) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("big.png");
+    util::big_grey_png(&path, 16384);
+    let mut g = c.benchmark_group("picture-16384x16384");
+    g.sample_size(10);
+    g.bench_function("read, decode, fit to 80x160", |b| {
+        b.iter(|| {
+            read_picture(
+                black_box(&path),
+                source::Fit::Stretch,
+                source::Alpha::Over([0; 3]),
+            )
+            .unwrap()
+        })
+    });
+    g.finish();
 }
 
 fn bench_mapmake(c: &mut Criterion) {
@@ -287,6 +314,6 @@ fn bench_walk(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
-    targets = bench_dither, bench_dbs, bench_mapmake, bench_preview, bench_walk
+    targets = bench_dither, bench_largest_picture, bench_dbs, bench_mapmake, bench_preview, bench_walk
 }
 criterion_main!(benches);

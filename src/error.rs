@@ -106,7 +106,7 @@ pub enum Problem {
         what: &'static str,
         /// The decoder's error.
         #[source]
-        source: image::ImageError,
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// Anything else, lowercase, no trailing period.
     #[error("{0}")]

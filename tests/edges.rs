@@ -61,12 +61,86 @@ fn worker_threads_are_bounded() {
 #[test]
 fn reads_that_never_end_are_bounded() {
     let s = Scratch::new("edges-dev-zero");
+    // Not a PNG from its first byte; a PNG that goes on is below.
     s.run(&["dither", "/dev/zero", "-o", "x.bitmap"])
-        .fails(1, &["/dev/zero", "more than the 67108864 bytes allowed"]);
+        .fails(1, &["/dev/zero", "byte 0", "not a PNG"]);
     assert!(!s.path("x.bitmap").exists());
     s.run(&["mapmake", "/dev/zero", "--symbols", "/dev/zero", "-o", "x.map"])
         .fails(1, &["/dev/zero", "more than the 67108864 bytes allowed"]);
     assert!(!s.path("x.map").exists() && !s.path("x.key").exists());
+}
+
+/// A picture from a pipe that does not end: a 16384x16384 PNG header, then
+/// one chunk that claims 2 GiB of valid, uncompressed deflate blocks that
+/// keep coming. The count stops it at the same limit as a file's size.
+#[cfg(unix)]
+#[test]
+fn a_picture_that_never_ends_is_bounded() {
+    let s = Scratch::new("edges-endless-png");
+    let fifo = s.path("endless.png");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|st| st.success()) {
+        eprintln!("SKIPPED: mkfifo is not available");
+        return;
+    }
+    let writer = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || {
+            use std::io::Write;
+            let mut head = crate::util::png_header_only(16384, 16384);
+            // Keep the signature and IHDR (8 + 25 bytes), then an IDAT that
+            // claims 2^31 - 1 bytes.
+            head.truncate(33);
+            head.extend(0x7fff_ffffu32.to_be_bytes());
+            head.extend(b"IDAT");
+            head.extend([0x78, 0x01]);
+            let Ok(mut f) = std::fs::OpenOptions::new().write(true).open(&fifo) else {
+                return;
+            };
+            // A stored block: not final, 65535 bytes (of zero rows).
+            let mut block = vec![0x00, 0xff, 0xff, 0x00, 0x00];
+            block.resize(5 + 65535, 0);
+            // The reader hangs up at the limit; the write then fails.
+            if f.write_all(&head).is_ok() {
+                while f.write_all(&block).is_ok() {}
+            }
+        })
+    };
+    s.run(&["dither", "endless.png", "-o", "x.bitmap"]).fails(
+        1,
+        &["endless.png", "it goes on, more than the 67108864 bytes allowed"],
+    );
+    writer.join().unwrap();
+    assert!(!s.path("x.bitmap").exists());
+}
+
+/// A 16384x16384 picture, the largest accepted, becomes a texture in
+/// bounded memory: it is decoded a row at a time into the average, so the
+/// process's peak stays under 64 MiB (it was 1.05 GB). Measured with GNU
+/// `time`; skipped, visibly, where it is not installed.
+#[cfg(unix)]
+#[test]
+fn the_largest_picture_takes_bounded_memory() {
+    let s = Scratch::new("edges-big-picture");
+    let time = std::path::Path::new("/usr/bin/time");
+    if !time.exists() {
+        eprintln!("SKIPPED: /usr/bin/time (Debian package time) is not installed");
+        return;
+    }
+    let big = s.path("big.png");
+    crate::util::big_grey_png(&big, 16384);
+    let out = std::process::Command::new(time)
+        .args(["-f", "%M"])
+        .arg(env!("CARGO_BIN_EXE_crazy-tools"))
+        .args(["dither", "big.png", "-o", "big.bitmap"])
+        .current_dir(s.path(""))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let kb: u64 = stderr.trim().lines().last().unwrap().parse().unwrap();
+    assert!(kb <= 64 * 1024, "peak {kb} KiB");
+    assert_eq!(s.read("big.bitmap").len(), 6402);
 }
 
 /// An output that is a symbolic link is written through to its target: the

@@ -83,9 +83,21 @@ proptest! {
     fn pngs_of_any_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
         let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
         png.extend(&bytes);
-        let _ = crazy_tools::io::decode_png(Path::new("x.png"), &png);
-        let _ = crazy_tools::io::decode_png(Path::new("x.png"), &bytes);
+        for b in [png, bytes] {
+            let _ = decode_whole(Path::new("x.png"), b);
+        }
     }
+}
+
+/// Every row of a PNG given as bytes, fitted to a texture when it is small.
+fn decode_whole(p: &Path, bytes: Vec<u8>) -> crazy_tools::error::Result<()> {
+    let rows = crazy_tools::io::PngRows::from_bytes(p, bytes)?;
+    let (w, h) = rows.dimensions();
+    if w <= 512 && h <= 512 {
+        let fit = crazy_tools::dither::source::Fit::Stretch;
+        crazy_tools::dither::source::fit_picture(rows, fit, crazy_tools::dither::source::Alpha::Ignore)?;
+    }
+    Ok(())
 }
 
 #[test]
@@ -272,7 +284,7 @@ fn the_fuzz_seeds_replay_without_a_panic() {
         let _ = Map::from_file_bytes(p, data, MapSize::default());
         let _ = Key::from_file_bytes(p, data);
         let _ = TextureList::parse(p, &String::from_utf8_lossy(data));
-        let _ = crazy_tools::io::decode_png(p, data);
+        let _ = decode_whole(p, data.clone());
     }
     for data in read_dir("text_map") {
         let text = String::from_utf8_lossy(&data);

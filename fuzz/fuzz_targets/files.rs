@@ -25,11 +25,13 @@ fuzz_target!(|data: &[u8]| {
         let back = crazy_tools::walk::parse_path(p, &crazy_tools::walk::path_text(&poses)).unwrap();
         assert!(back.iter().map(|q| q.pose).eq(poses));
     }
-    if let Ok(img) = crazy_tools::io::decode_png(p, data) {
-        let rgb = crazy_tools::dither::source::to_rgb8(&img, crazy_tools::dither::source::Alpha::Ignore);
-        if rgb.width() <= 512 && rgb.height() <= 512 && rgb.width() > 0 && rgb.height() > 0 {
-            let fitted = crazy_tools::dither::source::fit_to_texture(rgb, Default::default(), [0; 3]);
-            let _ = crazy_tools::dither::dither(&fitted, &Default::default());
+    if let Ok(rows) = crazy_tools::io::PngRows::from_bytes(p, data.to_vec()) {
+        let (w, h) = rows.dimensions();
+        if w <= 512 && h <= 512 {
+            use crazy_tools::dither::source::{fit_picture, Alpha, Fit};
+            if let Ok(fitted) = fit_picture(rows, Fit::Stretch, Alpha::Ignore) {
+                let _ = crazy_tools::dither::dither(&fitted, &Default::default());
+            }
         }
     }
 });

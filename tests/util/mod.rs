@@ -280,3 +280,26 @@ pub fn png_header_only(w: u32, h: u32) -> Vec<u8> {
     drop(wr);
     out
 }
+
+/// Writes a `side`x`side` 8-bit grey PNG to `path` a row at a time (never
+/// held whole): soft gradients in steps of 16 pixels with a stripe every
+/// 5 rows, so the average has something to average and the file stays
+/// small (5.8 MB for 16384x16384).
+pub fn big_grey_png(path: &Path, side: u32) {
+    let file = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+    let mut e = png::Encoder::new(file, side, side);
+    e.set_color(png::ColorType::Grayscale);
+    e.set_depth(png::BitDepth::Eight);
+    e.set_compression(png::Compression::Fast);
+    let mut wr = e.write_header().unwrap();
+    let mut stream = wr.stream_writer().unwrap();
+    let mut row = vec![0u8; side as usize];
+    for y in 0..side {
+        for (x, v) in row.iter_mut().enumerate() {
+            let x = x as u32;
+            *v = ((x / 16 * 16 * 255 / side + y * 255 / side) / 2 + y % 5 * 20) as u8;
+        }
+        std::io::Write::write_all(&mut stream, &row).unwrap();
+    }
+    stream.finish().unwrap();
+}

@@ -1,10 +1,10 @@
 //! The I/O edge: every file the library reads or writes goes through here.
 //! The rest of the library computes on values.
 //!
-//! * Reads are bounded ([`MAX_INPUT_BYTES`]); PNG decoding is bounded too:
-//!   the header is read first and anything larger than [`MAX_DIMENSION`] a
-//!   side, or needing more than [`MAX_DECODE_BYTES`] to decode, is refused
-//!   before pixel data is touched, so no decompression bomb gets through.
+//! * Reads are bounded ([`MAX_INPUT_BYTES`]). Pictures are read a row at a
+//!   time ([`picture`]), their header first: anything larger than
+//!   [`MAX_DIMENSION`] a side is refused before pixel data is touched, and
+//!   the memory a picture takes does not grow with its size.
 //! * PNG encoding is [`encode_png`], once.
 //!
 //! Every output is written to a temporary file in the same folder and then
@@ -15,16 +15,13 @@
 
 use crate::c64::bitmap::Texture;
 use crate::error::{Error, Problem, Result};
-use image::{DynamicImage, ImageFormat, RgbImage};
+use image::{ImageFormat, RgbImage};
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
 
-/// Largest accepted width or height of an input PNG.
-pub const MAX_DIMENSION: u32 = 16_384;
-/// Largest amount of memory the decoder may allocate.
-pub const MAX_DECODE_BYTES: u64 = 256 << 20;
+pub mod picture;
 
-const PNG_SIGNATURE: &[u8; 8] = b"\x89PNG\r\n\x1a\n";
+pub use picture::{MAX_DIMENSION, PngRows};
 
 /// Largest input file read into memory (64 MiB): anything larger is refused
 /// before it is read, so a mistaken argument cannot exhaust memory.
@@ -36,18 +33,12 @@ pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 /// size (`/dev/zero`, a pipe) is bounded too.
 pub fn read(path: &Path) -> Result<Vec<u8>> {
     use std::io::Read;
-    let too_big = |what: String| {
-        Error::input(
-            path,
-            format!("{what}, more than the {MAX_INPUT_BYTES} bytes allowed"),
-        )
-    };
     let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
     if meta.is_dir() {
         return Err(Error::input(path, "is a directory, not a file"));
     }
     if meta.len() > MAX_INPUT_BYTES {
-        return Err(too_big(format!("file is {} bytes", meta.len())));
+        return Err(too_big(path, format!("file is {} bytes", meta.len())));
     }
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
     let mut bytes = Vec::with_capacity(meta.len() as usize);
@@ -55,9 +46,30 @@ pub fn read(path: &Path) -> Result<Vec<u8>> {
         .read_to_end(&mut bytes)
         .map_err(|e| Error::io(path, e))?;
     if bytes.len() as u64 > MAX_INPUT_BYTES {
-        return Err(too_big("it goes on".to_string()));
+        return Err(too_big(path, "it goes on".to_string()));
     }
     Ok(bytes)
+}
+
+/// The one line for an input past [`MAX_INPUT_BYTES`].
+fn too_big(path: &Path, what: String) -> Error {
+    Error::input(
+        path,
+        format!("{what}, more than the {MAX_INPUT_BYTES} bytes allowed"),
+    )
+}
+
+/// What a bounded reader returns once it passes [`MAX_INPUT_BYTES`].
+#[derive(Debug, thiserror::Error)]
+#[error("more than {MAX_INPUT_BYTES} bytes")]
+struct GoesOn;
+
+fn goes_on_error() -> std::io::Error {
+    std::io::Error::other(GoesOn)
+}
+
+fn goes_on(e: &std::io::Error) -> bool {
+    e.get_ref().is_some_and(|e| e.is::<GoesOn>())
 }
 
 /// Reads a whole text file as UTF-8 (ASCII in practice).
@@ -273,73 +285,6 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
     Ok(())
 }
 
-/// Decodes `bytes` (read from `path`) as a PNG, within the limits above.
-pub fn decode_png(path: &Path, bytes: &[u8]) -> Result<DynamicImage> {
-    if bytes.is_empty() {
-        return Err(Error::input(path, "empty file, not a PNG image"));
-    }
-    if bytes.len() < 8 || &bytes[..8] != PNG_SIGNATURE {
-        let what = if bytes.starts_with(b"\xff\xd8\xff") {
-            " (it looks like a JPEG)"
-        } else if bytes.starts_with(b"GIF8") {
-            " (it looks like a GIF)"
-        } else {
-            ""
-        };
-        return Err(Error::input_at(path, "byte 0", format!("not a PNG image{what}")));
-    }
-    let reader = |bounded: bool| {
-        let mut r = image::ImageReader::with_format(Cursor::new(bytes), ImageFormat::Png);
-        if !bounded {
-            // Only the header is read with this one, to report the size.
-            r.no_limits();
-            return r;
-        }
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(MAX_DIMENSION);
-        limits.max_image_height = Some(MAX_DIMENSION);
-        limits.max_alloc = Some(MAX_DECODE_BYTES);
-        r.limits(limits);
-        r
-    };
-    let (w, h) = reader(false).into_dimensions().map_err(|source| {
-        Error::problem(
-            path,
-            None,
-            Problem::Png {
-                what: "corrupt PNG header",
-                source,
-            },
-        )
-    })?;
-    if w > MAX_DIMENSION || h > MAX_DIMENSION {
-        return Err(Error::input(
-            path,
-            format!("image is {w}x{h}, larger than the {MAX_DIMENSION}x{MAX_DIMENSION} allowed"),
-        ));
-    }
-    if w == 0 || h == 0 {
-        return Err(Error::input(path, format!("image is {w}x{h}, it has no pixels")));
-    }
-    reader(true).decode().map_err(|e| match e {
-        image::ImageError::Limits(_) => Error::input(
-            path,
-            format!(
-                "image is {w}x{h}: decoding it needs more than the {} MiB allowed",
-                MAX_DECODE_BYTES >> 20
-            ),
-        ),
-        source => Error::problem(
-            path,
-            None,
-            Problem::Png {
-                what: "corrupt or truncated PNG",
-                source,
-            },
-        ),
-    })
-}
-
 /// A picture as PNG bytes.
 pub fn encode_png(img: &RgbImage) -> Vec<u8> {
     let mut out = Vec::new();
@@ -403,16 +348,14 @@ mod tests {
 
     #[test]
     fn not_a_png_is_named() {
-        let p = Path::new("x.png");
-        assert_eq!(
-            decode_png(p, b"").unwrap_err().to_string(),
-            "x.png: empty file, not a PNG image"
-        );
-        assert!(
-            decode_png(p, b"\xff\xd8\xff\xe0 jpeg")
-                .unwrap_err()
-                .to_string()
-                .contains("JPEG")
-        );
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("x.png");
+        let open = |bytes: &[u8]| {
+            std::fs::write(&p, bytes).unwrap();
+            PngRows::open(&p).err().unwrap().to_string()
+        };
+        assert_eq!(open(b""), format!("{}: empty file, not a PNG image", p.display()));
+        assert!(open(b"\xff\xd8\xff\xe0 jpeg").contains("JPEG"));
+        assert!(open(b"\x89PNG\r\n\x1a\n").contains("corrupt PNG header"));
     }
 }
