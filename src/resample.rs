@@ -33,7 +33,16 @@ fn area_weights(from: u32, to: u32) -> Vec<(usize, Vec<f32>)> {
 /// how the picture arrived.
 pub struct AreaAverage<const C: usize> {
     source: (usize, usize),
-    wx: Vec<(usize, Vec<f32>)>,
+    /// Output columns.
+    w: usize,
+    /// The across weights tap-major: tap `t` of column `o` is at
+    /// `t·w + o`, with the byte offset of its source pixel beside it.
+    /// Columns with fewer taps than the most get zero weights on the last
+    /// pixel: `s + 0·p` is `s` exactly, so the sums are those of each
+    /// column's own taps, and every tap is one pass over all columns —
+    /// independent sums the processor can overlap, where a column at a time
+    /// waits on each addition.
+    across_taps: Vec<(usize, f32)>,
     wy: Vec<(usize, Vec<f32>)>,
     /// Output rows, summed so far.
     acc: Vec<[f32; C]>,
@@ -50,9 +59,20 @@ impl<const C: usize> AreaAverage<C> {
     /// the source's, and none zero).
     pub fn new(sw: u32, sh: u32, w: u32, h: u32) -> AreaAverage<C> {
         assert!(w > 0 && h > 0 && w <= sw && h <= sh, "{sw}x{sh} -> {w}x{h}");
+        let wx = area_weights(sw, w);
+        let most = wx.iter().map(|(_, t)| t.len()).max().unwrap_or(0);
+        let across_taps = (0..most)
+            .flat_map(|t| {
+                wx.iter().map(move |(first, taps)| match taps.get(t) {
+                    Some(&wt) => ((first + t) * C, wt),
+                    None => ((sw as usize - 1) * C, 0.0),
+                })
+            })
+            .collect();
         AreaAverage {
             source: (sw as usize, sh as usize),
-            wx: area_weights(sw, w),
+            w: w as usize,
+            across_taps,
             wy: area_weights(sh, h),
             acc: vec![[0.0; C]; w as usize * h as usize],
             across: vec![[0.0; C]; w as usize],
@@ -68,16 +88,16 @@ impl<const C: usize> AreaAverage<C> {
         if self.row >= self.source.1 {
             return;
         }
-        for ((first, taps), o) in self.wx.iter().zip(self.across.iter_mut()) {
-            let mut sum = [0f32; C];
-            for (p, &wt) in row[first * C..].chunks_exact(C).zip(taps) {
+        self.across.fill([0.0; C]);
+        for taps in self.across_taps.chunks_exact(self.w) {
+            for (o, &(at, wt)) in self.across.iter_mut().zip(taps) {
+                let p = &row[at..at + C];
                 for c in 0..C {
-                    sum[c] += wt * p[c] as f32;
+                    o[c] += wt * p[c] as f32;
                 }
             }
-            *o = sum;
         }
-        let w = self.wx.len();
+        let w = self.w;
         let y = self.row;
         // Output rows are in source order: skip those that ended above y,
         // then add into each one that covers y.
@@ -101,7 +121,7 @@ impl<const C: usize> AreaAverage<C> {
     /// The average, once every source row is in (rows never pushed count
     /// as black).
     pub fn finish(self) -> RgbImage {
-        let (w, h) = (self.wx.len() as u32, self.wy.len() as u32);
+        let (w, h) = (self.w as u32, self.wy.len() as u32);
         let mut out = Vec::with_capacity(self.acc.len() * 3);
         for a in &self.acc {
             for c in 0..3 {

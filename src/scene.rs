@@ -54,8 +54,9 @@ pub struct Sources {
     pub key: Option<PathBuf>,
     /// A symbol table: the text map is compiled in memory.
     pub symbols: Option<PathBuf>,
-    /// The map's size.
-    pub size: MapSize,
+    /// The map's size; `None`: the text's (its lines and their length) or a
+    /// square `.map`'s ([`MapSize::of_text`], [`MapSize::of_map_file`]).
+    pub size: Option<MapSize>,
     /// The texture list.
     pub list: Option<PathBuf>,
     /// Single textures, each over the list's line for its number (and
@@ -129,9 +130,13 @@ impl Scene {
         map_text: &str,
         symbols_path: &Path,
         symbols_text: &str,
-        size: MapSize,
+        size: Option<MapSize>,
     ) -> Result<Scene> {
         let table = SymbolTable::parse(symbols_path, symbols_text)?;
+        let size = match size {
+            Some(s) => s,
+            None => MapSize::of_text(map_path, map_text)?,
+        };
         let opt = CompileOptions {
             size,
             allow_open_border: true,
@@ -164,14 +169,21 @@ impl Scene {
     /// Reads a scene: a text map compiled with `symbols` when one is given,
     /// else a `.map` file and its key (see [`Scene::files`]). Values of a
     /// `.map` above 127 are refused: the key has no entry for them.
-    pub fn load(map: &Path, key: Option<&Path>, symbols: Option<&Path>, size: MapSize) -> Result<Scene> {
+    pub fn load(
+        map: &Path,
+        key: Option<&Path>,
+        symbols: Option<&Path>,
+        size: Option<MapSize>,
+    ) -> Result<Scene> {
         let [_, second] = Scene::files(map, key, symbols);
         if symbols.is_some() {
             return Scene::from_text(map, &io::read_text(map)?, &second, &io::read_text(&second)?, size);
         }
         // The map is checked before the key is read, so a bad map is named
         // even when its key is missing too.
-        let map_cells = parse_map(map, &io::read(map)?, size)?;
+        let bytes = io::read(map)?;
+        let size = size.unwrap_or_else(|| MapSize::of_map_file(bytes.len()));
+        let map_cells = parse_map(map, &bytes, size)?;
         Ok(Scene {
             map: map_cells,
             key: Key::from_file_bytes(&second, &io::read(&second)?)?,

@@ -4,6 +4,7 @@
 mod util;
 
 mod argfuzz;
+mod conventions;
 mod dither;
 mod edges;
 mod guard;

@@ -219,10 +219,11 @@ fn every_error_names_the_place_and_writes_nothing() {
         "x.map",
     ])
     .fails(2, &["3..128"]);
-    // The default size is 64x64.
+    // Without --size, the size is the text's: 4x3 here.
     write_case(&s, &good_map, good_sym);
     s.run(&["mapmake", "m.txt", "--symbols", "t.sym", "-o", "x.map"])
-        .fails(1, &["3 lines, expected 64"]);
+        .ok();
+    assert_eq!(s.read("x.map").len(), 2 + 4 * 3);
 }
 
 #[test]

@@ -48,9 +48,9 @@ pub struct MapmakeArgs {
     /// With --decompile: replace outputs that exist (never a source: the guard still refuses inputs)
     #[arg(long, requires = "decompile")]
     pub force: bool,
-    /// Map size in squares, up to 128x128
-    #[arg(long, value_name = "WxH", default_value = "64x64")]
-    pub size: MapSize,
+    /// Map size in squares, 3..128 a side [default: the text's lines and their length; a .map's square]
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<MapSize>,
     /// Accept empty squares on the map's outer ring
     #[arg(long)]
     pub allow_open_border: bool,
@@ -105,12 +105,16 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     super::guard::check(&inputs, &outputs)?;
     let table = SymbolTable::parse(&symbols_path, &io::read_text(&symbols_path)?)?;
     let text = io::read_text(&a.input)?;
+    let size = match a.size {
+        Some(s) => s,
+        None => MapSize::of_text(&a.input, &text)?,
+    };
     let opt = CompileOptions {
-        size: a.size,
+        size,
         allow_open_border: a.allow_open_border,
     };
     let c = hint(map::compile(&a.input, &text, &table, opt), |p| match p {
-        Problem::LineCount { .. } => Some("--size WxH for other sizes"),
+        Problem::LineCount { .. } => Some("the size is --size's; without it, the text's"),
         Problem::OpenBorder(_) => Some("--allow-open-border to accept"),
         _ => None,
     })?;
@@ -170,8 +174,8 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
             .map(|(p, _)| p.display().to_string())
             .collect::<Vec<_>>()
             .join(", "),
-        a.size.w,
-        a.size.h
+        size.w,
+        size.h
     ));
     Ok(())
 }
@@ -222,7 +226,12 @@ fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
             there.display()
         )));
     }
-    let map = Map::from_file_bytes(&a.input, &io::read(&a.input)?, a.size)?;
+    let bytes = io::read(&a.input)?;
+    let size = a.size.unwrap_or_else(|| MapSize::of_map_file(bytes.len()));
+    let map = hint(Map::from_file_bytes(&a.input, &bytes, size), |p| match p {
+        Problem::WrongLength { .. } => Some("--size WxH for a map that is not square"),
+        _ => None,
+    })?;
     let key = Key::from_file_bytes(&key_path, &io::read(&key_path)?)?;
     let (text, table) = map::decompile(&a.input, &key_path, &map, &key)?;
     super::write_outputs(&[

@@ -5,7 +5,6 @@ use super::{Ctx, Result};
 use clap::Args;
 use crazy_tools::dither::source::read_picture;
 use crazy_tools::dither::source::{Alpha, Fit};
-use crazy_tools::map::MapSize;
 use crazy_tools::report::{self, Input, OutsideResult, plot};
 use crazy_tools::scene::Scene;
 use crazy_tools::textures::TextureList;
@@ -145,7 +144,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     if a.quick {
         sources.truncate(4);
     }
-    let scene = Scene::load(&a.map, a.key.as_deref(), symbols, MapSize::default())?;
+    let scene = Scene::load(&a.map, a.key.as_deref(), symbols, None)?;
     scene.check_border()?;
     let mut outside = Vec::new();
     let mut notes = Vec::new();

@@ -24,9 +24,9 @@ pub struct SceneArgs {
     /// Symbol table: compile a text --map in memory
     #[arg(long, value_name = "file", conflicts_with = "key")]
     pub symbols: Option<PathBuf>,
-    /// Map size in squares
-    #[arg(long, value_name = "WxH", default_value = "64x64")]
-    pub size: MapSize,
+    /// Map size in squares [default: a text map's lines and their length; a .map's square (64x64 for 4098 bytes)]
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<MapSize>,
     /// Texture list (NUMBER PATH lines; .bitmap or .png files)
     #[arg(long, value_name = "list")]
     pub textures: Option<PathBuf>,
@@ -83,7 +83,14 @@ impl SceneArgs {
 
     /// Opens the scene the flags name ([`Scene::open`]).
     pub fn open(&self) -> Result<Scene> {
-        Ok(Scene::open(&self.sources())?)
+        use crazy_tools::error::Problem;
+        super::hint(Scene::open(&self.sources()), |p| match p {
+            Problem::WrongLength { load, .. } if *load == crazy_tools::c64::MAP_LOAD => {
+                Some("--size WxH for a map that is not square")
+            }
+            Problem::LineCount { .. } => Some("the size is --size's; without it, the text's"),
+            _ => None,
+        })
     }
 }
 

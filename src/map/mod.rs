@@ -57,6 +57,46 @@ impl Default for MapSize {
     }
 }
 
+impl MapSize {
+    /// The size a text map has: as many squares up as it has lines (a final
+    /// newline ends the last one), as many across as its first line has
+    /// characters. Sides outside 3..[`MAX_SIDE`] are refused here; lines of
+    /// other lengths are [`compile`]'s to name.
+    pub fn of_text(path: &Path, text: &str) -> Result<MapSize> {
+        let mut lines: Vec<&str> = text.split('\n').collect();
+        if lines.last() == Some(&"") {
+            lines.pop();
+        }
+        let first = lines.first().copied().unwrap_or("");
+        let w = first.strip_suffix('\r').unwrap_or(first).chars().count();
+        let h = lines.len();
+        if !(3..=MAX_SIDE).contains(&w) || !(3..=MAX_SIDE).contains(&h) {
+            return Err(Error::input_at(
+                path,
+                "1:1",
+                format!(
+                    "the map is {w}x{h} ({h} lines, the first {w} characters long): \
+                     sides are 3..{MAX_SIDE} squares"
+                ),
+            ));
+        }
+        Ok(MapSize { w, h })
+    }
+
+    /// The size a `.map` file of `len` bytes has when none is given: the
+    /// square its squares make (258 bytes: 16x16), else the seed's 64x64,
+    /// which then names the length it expected.
+    pub fn of_map_file(len: usize) -> MapSize {
+        let n = len.saturating_sub(2);
+        let side = n.isqrt();
+        if side * side == n && (3..=MAX_SIDE).contains(&side) {
+            MapSize { w: side, h: side }
+        } else {
+            MapSize::default()
+        }
+    }
+}
+
 impl std::str::FromStr for MapSize {
     type Err = String;
     fn from_str(s: &str) -> std::result::Result<Self, String> {
