@@ -161,7 +161,15 @@ fn a_signal_mid_batch_leaves_no_partial_output_and_no_temporary_file() {
             .current_dir(&s.dir)
             .spawn()
             .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(wait_ms));
+        // Mid-batch: after the first output is in place (the handler is
+        // installed with the first write), at most 20 s from the start.
+        let first = std::time::Instant::now();
+        while std::fs::read_dir(s.path(&out)).map_or(0, |d| d.count()) == 0
+            && first.elapsed() < std::time::Duration::from_secs(20)
+        {
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(wait_ms / 4));
         let killed = Command::new("kill")
             .args([&format!("-{signal}"), &child.id().to_string()])
             .status()

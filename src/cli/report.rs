@@ -185,7 +185,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         plot::engine_cost(&r.engines.cost)?,
     ];
     let files: Vec<(PathBuf, Vec<u8>)> = outputs.into_iter().zip(contents).collect();
-    io::write_all(&files)?;
+    super::write_outputs(&files)?;
     ctx.note(format_args!("wrote {}", a.output.join("report.md").display()));
     Ok(())
 }
