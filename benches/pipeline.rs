@@ -71,7 +71,7 @@ fn bench_dither(c: &mut Criterion) {
     g.finish();
     c.bench_function("decode-png-512x512 (every row)", |b| {
         b.iter(|| {
-            let mut rows = io::PngRows::open(&big).unwrap();
+            let mut rows = io::PictureRows::open(&big).unwrap();
             while let Some(row) = rows.next_row().unwrap() {
                 black_box(row);
             }

@@ -99,10 +99,10 @@ pub enum Problem {
     /// Texture numbers the walls in view need and no file provides.
     #[error("the walls in view need texture{} {}, which no file provides", if .0.len() == 1 { "" } else { "s" }, .0.iter().map(u8::to_string).collect::<Vec<_>>().join(", "))]
     MissingTextures(Vec<u8>),
-    /// A PNG the decoder refused.
+    /// A picture its decoder refused.
     #[error("{what}: {}", lowercase_first(.source))]
-    Png {
-        /// What part failed ("corrupt PNG header", "corrupt or truncated PNG").
+    Picture {
+        /// What part failed ("corrupt PNG header", "corrupt or truncated JPEG").
         what: &'static str,
         /// The decoder's error.
         #[source]

@@ -244,12 +244,12 @@ fn parse_map(map_path: &Path, bytes: &[u8], size: MapSize) -> Result<Map> {
     Ok(map)
 }
 
-/// Reads texture `n`'s file: a `.bitmap` as it is, a `.png` dithered with
+/// Reads texture `n`'s file: a `.bitmap` as it is, a picture dithered with
 /// `settings` (the list's pictures are stretched to 80x160, transparency
 /// over pen 0).
 pub fn load_texture(path: &Path, settings: &Settings) -> Result<Texture> {
-    let is_png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    if is_png {
+    let picture = crate::textures::is_picture(path);
+    if picture {
         let img = read_picture(path, Fit::Stretch, Alpha::Over(settings.pens[0]))?;
         Ok(dither(&img, settings))
     } else {
@@ -260,9 +260,9 @@ pub fn load_texture(path: &Path, settings: &Settings) -> Result<Texture> {
 /// The pipeline's `.bitmap` for picture `file` in folder `built`, if the
 /// file is a PNG and it is there.
 pub fn built_bitmap(built: Option<&Path>, file: &Path) -> Option<PathBuf> {
-    let is_png = file.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let picture = crate::textures::is_picture(file);
     let b = built?.join(file.file_stem()?).with_extension("bitmap");
-    (is_png && b.is_file()).then_some(b)
+    (picture && b.is_file()).then_some(b)
 }
 
 /// Loads the textures `needed` from `files` (texture number to file), in

@@ -124,3 +124,123 @@ fn the_map_size_comes_from_the_map() {
         .fails(1, &["tiny.txt:1:1", "2x2", "3..128"]);
     assert!(!s.path("x.map").exists() && !s.path("o.png").exists() && !s.path("tiny.map").exists());
 }
+
+/// Pictures in as people have them: JPEG, GIF, BMP, WebP and TIFF are read
+/// by their first bytes (the name does not matter) with the same limits. The
+/// lossless ones give the texture the PNG gives; a JPEG gives a texture.
+#[test]
+fn pictures_in_the_formats_people_have() {
+    use image::ImageFormat as F;
+    let s = Scratch::new("conventions-formats");
+    let png = crate::util::fixture("smiley-80x160.png");
+    let img = image::open(&png).unwrap();
+    s.run(&["dither", png.to_str().unwrap(), "-o", "png.bitmap"]).ok();
+    let want = s.read("png.bitmap");
+    for (name, format, lossless) in [
+        ("s.bmp", F::Bmp, true),
+        ("s.tif", F::Tiff, true),
+        ("s.webp", F::WebP, true),
+        ("s.gif", F::Gif, true),
+        ("s.jpg", F::Jpeg, false),
+    ] {
+        let rgb = image::DynamicImage::ImageRgb8(img.to_rgb8());
+        let rgba = image::DynamicImage::ImageRgba8(img.to_rgba8());
+        let pic = if format == F::Gif || format == F::WebP {
+            rgba
+        } else {
+            rgb
+        };
+        pic.save_with_format(s.path(name), format).unwrap();
+        let out = format!("{name}.bitmap");
+        s.run(&["dither", name, "-o", &out]).ok();
+        let got = s.read(&out);
+        assert_eq!(got.len(), 6402, "{name}");
+        if lossless {
+            assert!(got == want, "{name} gives another texture than the PNG");
+        }
+        // Told by the bytes, not the name.
+        std::fs::copy(s.path(name), s.path("renamed.png")).unwrap();
+        s.run(&["dither", "renamed.png", "-o", "renamed.bitmap"]).ok();
+        assert_eq!(s.read("renamed.bitmap"), got, "{name} renamed");
+        // Cut short: one line naming the format.
+        let bytes = s.read(name);
+        s.write("cut", &bytes[..bytes.len() / 2]);
+        let r = s.run(&["dither", "cut", "-o", "cut.bitmap"]);
+        let kind = match format {
+            F::Bmp => "BMP",
+            F::Tiff => "TIFF",
+            F::WebP => "WebP",
+            F::Gif => "GIF",
+            _ => "JPEG",
+        };
+        assert_eq!(r.out.status.code(), Some(1), "{name} cut: {}", r.stderr());
+        assert!(
+            r.stderr().contains(kind) && r.stderr().lines().count() == 1,
+            "{name} cut: {}",
+            r.stderr()
+        );
+        assert!(!s.path("cut.bitmap").exists());
+    }
+    // A list may name them too.
+    s.write("t.textures", b"1 s.jpg\n2 s.webp\n");
+    s.run(&["sheet", "t.textures", "-o", "sheet.png"]).ok();
+    // Anything else is refused by its first bytes.
+    s.write("x.png", b"%PDF-1.4 not a picture");
+    s.run(&["dither", "x.png", "-o", "x.bitmap"]).fails(
+        1,
+        &[
+            "x.png:byte 0",
+            "not a picture crazy-tools reads (PNG, JPEG, GIF, BMP, WebP or TIFF)",
+        ],
+    );
+}
+
+/// The format follows the name where walk writes an animation: `.gif` a
+/// GIF, `.png`/`.apng` an APNG; another name, an APNG option named `.gif`,
+/// or a rate a GIF cannot hold is a usage error before any work; a file
+/// given to `--keys` says to use `--keys-file`.
+#[test]
+fn walk_writes_the_format_its_name_says() {
+    let s = Scratch::new("conventions-walk-format");
+    small_map(&s);
+    let list = root().join("maps/arena1.textures");
+    let list = list.to_str().unwrap();
+    let walk = |extra: &[&str]| {
+        let mut v = vec![
+            "walk",
+            "--map",
+            "room.txt",
+            "--symbols",
+            "room.sym",
+            "--textures",
+            list,
+        ];
+        v.extend(["--pos", "8.5,8.5", "--keys", "F2 L2"]);
+        v.extend(extra);
+        s.run(&v)
+    };
+    walk(&["-o", "tour.png"]).ok();
+    walk(&["-o", "tour.gif"]).ok();
+    walk(&["-o", "tour.apng"]).ok();
+    assert!(s.read("tour.png").starts_with(b"\x89PNG"), "tour.png is a PNG");
+    assert!(s.read("tour.apng").starts_with(b"\x89PNG"));
+    assert!(s.read("tour.gif").starts_with(b"GIF89a"), "tour.gif is a GIF");
+    walk(&["-o", "tour.mp4"]).fails(2, &["-o tour.mp4", ".gif", ".png or .apng"]);
+    walk(&["-o", "a.gif", "--apng", "b.gif"]).fails(2, &["--apng b.gif", ".png or .apng"]);
+    walk(&["-o", "t30.gif", "--fps", "30"]).fails(2, &["--fps 30", "hundredths", "25", "APNG"]);
+    walk(&["-o", "t30.png", "--fps", "30"]).ok();
+    walk(&["-o", "t20.gif", "--fps", "20"]).ok();
+    assert!(!s.path("tour.mp4").exists() && !s.path("a.gif").exists() && !s.path("t30.gif").exists());
+    s.write("tour.walk", b"F4\n");
+    let mut v = vec![
+        "walk",
+        "--map",
+        "room.txt",
+        "--symbols",
+        "room.sym",
+        "--textures",
+        list,
+    ];
+    v.extend(["--pos", "8.5,8.5", "--keys", "tour.walk", "-o", "k.gif"]);
+    s.run(&v).fails(2, &["--keys tour.walk", "--keys-file tour.walk"]);
+}

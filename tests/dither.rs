@@ -237,7 +237,7 @@ fn bad_inputs_fail_cleanly_and_write_nothing() {
         (
             &["dither", "notpng.png", "-o", "old.bitmap"],
             1,
-            &["notpng.png", "not a PNG", "GIF"],
+            &["notpng.png", "GIF image is 29728x26984, larger than"],
         ),
         (
             &["dither", "empty.png", "-o", "old.bitmap"],

@@ -61,9 +61,9 @@ fn worker_threads_are_bounded() {
 #[test]
 fn reads_that_never_end_are_bounded() {
     let s = Scratch::new("edges-dev-zero");
-    // Not a PNG from its first byte; a PNG that goes on is below.
+    // Not a picture from its first byte; a PNG that goes on is below.
     s.run(&["dither", "/dev/zero", "-o", "x.bitmap"])
-        .fails(1, &["/dev/zero", "byte 0", "not a PNG"]);
+        .fails(1, &["/dev/zero", "byte 0", "not a picture"]);
     assert!(!s.path("x.bitmap").exists());
     s.run(&["mapmake", "/dev/zero", "--symbols", "/dev/zero", "-o", "x.map"])
         .fails(1, &["/dev/zero", "more than the 67108864 bytes allowed"]);

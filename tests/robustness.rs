@@ -91,7 +91,7 @@ proptest! {
 
 /// Every row of a PNG given as bytes, fitted to a texture when it is small.
 fn decode_whole(p: &Path, bytes: Vec<u8>) -> crazy_tools::error::Result<()> {
-    let rows = crazy_tools::io::PngRows::from_bytes(p, bytes)?;
+    let rows = crazy_tools::io::PictureRows::from_bytes(p, bytes)?;
     let (w, h) = rows.dimensions();
     if w <= 512 && h <= 512 {
         let fit = crazy_tools::dither::source::Fit::Stretch;

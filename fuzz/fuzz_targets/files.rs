@@ -25,7 +25,7 @@ fuzz_target!(|data: &[u8]| {
         let back = crazy_tools::walk::parse_path(p, &crazy_tools::walk::path_text(&poses)).unwrap();
         assert!(back.iter().map(|q| q.pose).eq(poses));
     }
-    if let Ok(rows) = crazy_tools::io::PngRows::from_bytes(p, data.to_vec()) {
+    if let Ok(rows) = crazy_tools::io::PictureRows::from_bytes(p, data.to_vec()) {
         let (w, h) = rows.dimensions();
         if w <= 512 && h <= 512 {
             use crazy_tools::dither::source::{fit_picture, Alpha, Fit};

@@ -17,10 +17,11 @@ use std::path::{Path, PathBuf};
 
 const DITHER_HELP: &str = "\
 Examples:
-  crazy-tools dither assets/brick.png -o out/brick.bitmap
-  crazy-tools dither -a stucki --png out/face.png assets/face.png -o out/face.bitmap
+  crazy-tools dither assets/redbrick.png -o out/redbrick.bitmap
+  crazy-tools dither -a stucki --png out/smiley.png assets/smiley.png -o out/smiley.bitmap
+  crazy-tools dither photo.jpg -o photo.bitmap    (JPEG, GIF, BMP, WebP, TIFF too)
   crazy-tools dither assets/*.png -o out/          (batch, in parallel)
-  crazy-tools dither --decode out/brick.bitmap -o brick.png
+  crazy-tools dither --decode out/redbrick.bitmap -o redbrick.png
 Makefile:
   out/%.bitmap: assets/%.png ; crazy-tools dither $< -o $@";
 
@@ -35,7 +36,7 @@ pub enum Compat {
 #[derive(Debug, Args)]
 #[command(after_help = DITHER_HELP)]
 pub struct DitherArgs {
-    /// PNG files (with --decode: .bitmap files)
+    /// Pictures: PNG, JPEG, GIF, BMP, WebP or TIFF (with --decode: .bitmap files)
     #[arg(required = true, value_name = "input")]
     pub inputs: Vec<PathBuf>,
     /// Output file, or folder (several inputs: <folder>/<stem>.bitmap); - for standard output (one input, no --png)

@@ -147,7 +147,7 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// PNG pictures to 80x160 multicolor textures (.bitmap, load $8000)
+    /// Pictures (PNG, JPEG, GIF, BMP, WebP, TIFF) to 80x160 multicolor textures (.bitmap, load $8000)
     Dither(dither::DitherArgs),
     /// Text map + symbol table to the map ($c000) and key ($5000) files
     Mapmake(mapmake::MapmakeArgs),

@@ -129,7 +129,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     super::guard::check(&inputs, &outs)?;
     let mut sources = Vec::new();
     for (n, path) in &list.files {
-        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
+        if crazy_tools::textures::is_picture(path) {
             let img = read_picture(path, Fit::Stretch, Alpha::Over(pens[0]))?;
             let name = path
                 .file_stem()

@@ -68,8 +68,8 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            let is_png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
-            if !is_png {
+            let picture = crazy_tools::textures::is_picture(path);
+            if !picture {
                 let t = io::read_texture(path)?;
                 return Ok(Entry {
                     number: n,

@@ -28,7 +28,7 @@ Path (--path): one pose a line, X Y THETA (X, Y in squares, THETA 0..63).
 Examples:
   crazy-tools walk --map out/arena1.map --textures maps/arena1.textures \\
       --keys 'F20 L16 F40' -o walk.gif --minimap
-  crazy-tools walk ... --path tour.path --apng tour.png --frames-dir frames/
+  crazy-tools walk ... --path tour.path -o tour.png --frames-dir frames/   (.png: an APNG)
   crazy-tools walk ... --keys-file maps/arena1.walk --animate 127=16,17,18/8 -o w.gif";
 
 /// Arguments of `crazy-tools walk`.
@@ -60,10 +60,10 @@ pub struct WalkArgs {
     pub colours: ColourArgs,
     #[command(flatten)]
     pub camera: CameraArgs,
-    /// Write an animated GIF (- for standard output, when it is the one output)
+    /// Write the walk: .gif an animated GIF, .png or .apng an APNG (- for a GIF on standard output)
     #[arg(short, long, value_name = "file")]
     pub output: Option<PathBuf>,
-    /// Write an animated PNG (APNG)
+    /// Write an APNG too (.png or .apng), beside -o
     #[arg(long, value_name = "file")]
     pub apng: Option<PathBuf>,
     /// Write each frame as DIR/frame-NNNNN.png too
@@ -78,9 +78,42 @@ pub struct WalkArgs {
     /// Scale the frames by n in both directions
     #[arg(long, value_name = "n", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
     pub scale: u32,
-    /// Frames a second (25: about Crazy's rate on a SuperCPU)
+    /// Frames a second, 1..=100 (25: about Crazy's rate on a SuperCPU); a GIF holds 1, 2, 4, 5, 10, 20, 25, 50 or 100 exactly
     #[arg(long, value_name = "n", default_value_t = walk::DEFAULT_FPS, value_parser = clap::value_parser!(u32).range(1..=100))]
     pub fps: u32,
+}
+
+/// What an animation output is, from its name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Movie {
+    Gif,
+    Apng,
+}
+
+/// The format `path` names: `.gif` a GIF, `.png` or `.apng` an APNG, `-`
+/// (standard output) a GIF; anything else is a usage error naming `option`.
+fn movie(option: &str, path: &Path) -> Result<Movie> {
+    if path.as_os_str() == super::STDOUT {
+        return Ok(Movie::Gif);
+    }
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("gif") => Ok(Movie::Gif),
+        Some("png" | "apng") => Ok(Movie::Apng),
+        _ => Err(usage(format!(
+            "{option} {}: the format comes from the name: .gif for a GIF, .png or .apng for an APNG",
+            path.display()
+        ))),
+    }
+}
+
+/// The rates a GIF holds exactly: its frame delay counts hundredths of a
+/// second, so the rate must divide 100.
+fn gif_rate_ok(fps: u32) -> bool {
+    fps > 0 && 100 % fps == 0
 }
 
 /// The name of frame `k`'s PNG in --frames-dir.
@@ -106,7 +139,16 @@ fn poses(a: &WalkArgs, scene: &Scene) -> Result<Vec<Pose>> {
         return Ok(poses.into_iter().map(|pp| pp.pose).collect());
     }
     let inputs = match (&a.keys, &a.keys_file) {
-        (Some(k), _) => walk::parse_keys(Path::new("--keys"), k).map_err(|e| usage(e.to_string()))?,
+        (Some(k), _) => walk::parse_keys(Path::new("--keys"), k).map_err(|e| {
+            // A file named where the script goes.
+            if Path::new(k).is_file() {
+                usage(format!(
+                    "--keys {k}: --keys takes the script itself; for a file use --keys-file {k}"
+                ))
+            } else {
+                usage(e.to_string())
+            }
+        })?,
         (None, Some(f)) => walk::parse_keys(f, &io::read_text(f)?)?,
         (None, None) => unreachable!("clap requires one of --keys, --keys-file, --path"),
     };
@@ -192,17 +234,12 @@ fn frames(a: &WalkArgs, ctx: &Ctx, scene: &Scene, w: &Walk) -> Result<Vec<(PathB
     fn fail(what: &Path) -> impl Fn(String) -> super::Failure + '_ {
         move |e| Error::input(what, e).into()
     }
-    if let Some(p) = &a.output {
-        out.push((
-            p.clone(),
-            encode::gif(count, frame, &palette, a.fps, &done).map_err(fail(p))?,
-        ));
-    }
-    if let Some(p) = &a.apng {
-        out.push((
-            p.clone(),
-            encode::apng(count, frame, &palette, a.fps, &done).map_err(fail(p))?,
-        ));
+    for p in [&a.output, &a.apng].into_iter().flatten() {
+        let bytes = match movie("-o", p)? {
+            Movie::Gif => encode::gif(count, frame, &palette, a.fps, &done),
+            Movie::Apng => encode::apng(count, frame, &palette, a.fps, &done),
+        };
+        out.push((p.clone(), bytes.map_err(fail(p))?));
     }
     if let Some(d) = &a.frames_dir {
         use rayon::prelude::*;
@@ -226,8 +263,27 @@ fn frames(a: &WalkArgs, ctx: &Ctx, scene: &Scene, w: &Walk) -> Result<Vec<(PathB
 pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
     if a.output.is_none() && a.apng.is_none() && a.frames_dir.is_none() && a.poses.is_none() {
         return Err(usage(
-            "walk needs an output: -o GIF, --apng, --frames-dir or --poses",
+            "walk needs an output: -o GIF or APNG, --frames-dir or --poses",
         ));
+    }
+    let mut gif = false;
+    if let Some(p) = &a.output {
+        gif |= movie("-o", p)? == Movie::Gif;
+    }
+    if let Some(p) = &a.apng {
+        if movie("--apng", p)? != Movie::Apng {
+            return Err(usage(format!(
+                "--apng {}: an APNG is named .png or .apng (-o {0} writes a GIF)",
+                p.display()
+            )));
+        }
+    }
+    if gif && !gif_rate_ok(a.fps) {
+        return Err(usage(format!(
+            "--fps {}: a GIF counts frame times in hundredths of a second and cannot hold it; \
+             use 1, 2, 4, 5, 10, 20, 25, 50 or 100, or an APNG (-o NAME.png), which holds any rate",
+            a.fps
+        )));
     }
     let scene = a.scene.open()?;
     let mut inputs = scene.inputs();

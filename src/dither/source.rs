@@ -1,6 +1,6 @@
 //! Bringing a picture to 80x160 sRGB, ready to dither: colour types,
 //! transparency and resizing, a row at a time as it is decoded. (Decoding,
-//! with its limits, is at the I/O edge: [`crate::io::PngRows`].)
+//! with its limits, is at the I/O edge: [`crate::io::PictureRows`].)
 
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::error::Result;
@@ -44,11 +44,11 @@ pub enum Alpha {
 ///
 /// With `Crop`, rows below the kept square are not decoded at all.
 pub fn read_picture(path: &Path, fit: Fit, alpha: Alpha) -> Result<RgbImage> {
-    fit_picture(io::PngRows::open(path)?, fit, alpha)
+    fit_picture(io::PictureRows::open(path)?, fit, alpha)
 }
 
 /// [`read_picture`] of a picture already opened (from a file or bytes).
-pub fn fit_picture(mut rows: io::PngRows, fit: Fit, alpha: Alpha) -> Result<RgbImage> {
+pub fn fit_picture(mut rows: io::PictureRows, fit: Fit, alpha: Alpha) -> Result<RgbImage> {
     let (w, h) = rows.dimensions();
     let bg = match alpha {
         Alpha::Over(c) => c,
@@ -88,7 +88,7 @@ pub fn fit_picture(mut rows: io::PngRows, fit: Fit, alpha: Alpha) -> Result<RgbI
 /// The streamed path of [`read_picture`]: rows converted to `C` channels,
 /// placed as `fit` places them on a `square` canvas, into the average.
 fn stream<const C: usize>(
-    rows: &mut io::PngRows,
+    rows: &mut io::PictureRows,
     pixels: &Pixels,
     fit: Fit,
     bg: [u8; 3],

@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 
 pub mod picture;
 
-pub use picture::{MAX_DIMENSION, PngRows};
+pub use picture::{MAX_DIMENSION, PictureRows};
 
 /// Largest input file read into memory (64 MiB): anything larger is refused
 /// before it is read, so a mistaken argument cannot exhaust memory.
@@ -347,15 +347,16 @@ mod tests {
     }
 
     #[test]
-    fn not_a_png_is_named() {
+    fn not_a_picture_is_named() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("x.png");
         let open = |bytes: &[u8]| {
             std::fs::write(&p, bytes).unwrap();
-            PngRows::open(&p).err().unwrap().to_string()
+            PictureRows::open(&p).err().unwrap().to_string()
         };
-        assert_eq!(open(b""), format!("{}: empty file, not a PNG image", p.display()));
+        assert_eq!(open(b""), format!("{}: empty file, not a picture", p.display()));
         assert!(open(b"\xff\xd8\xff\xe0 jpeg").contains("JPEG"));
+        assert!(open(b"%PDF").contains("not a picture crazy-tools reads"));
         assert!(open(b"\x89PNG\r\n\x1a\n").contains("corrupt PNG header"));
     }
 }

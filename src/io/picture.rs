@@ -1,14 +1,17 @@
-//! Reading a PNG a row at a time, so that the memory a picture takes does
-//! not grow with its size: a 16384x16384 source and a 512x512 one both pass
-//! through a few rows of buffers on their way to an 80x160 texture.
+//! Reading a picture a row at a time. A PNG is decoded by rows, so the
+//! memory it takes does not grow with its size: a 16384x16384 source and a
+//! 512x512 one both pass through a few rows of buffers on their way to an
+//! 80x160 texture. JPEG, GIF (its first frame), BMP, WebP and TIFF — told
+//! apart by their first bytes, not by the name — are decoded whole by the
+//! `image` crate's decoders and handed out by rows the same way.
 //!
 //! Limits, all checked before pixel data is touched where they can be: the
 //! file's size ([`MAX_INPUT_BYTES`], counted as it is read, so a pipe or
 //! `/dev/zero` is bounded too), the picture's sides ([`MAX_DIMENSION`]), the
-//! decoder's own allocations ([`MAX_DECODER_BYTES`]) and, for the one kind
-//! of PNG that cannot be read by rows — an interlaced one, whose rows come in
-//! seven passes over the whole picture — the size of the whole frame
-//! ([`MAX_WHOLE_BYTES`]).
+//! PNG decoder's own allocations ([`MAX_DECODER_BYTES`]) and, for a picture
+//! decoded whole — every format but PNG, and an interlaced PNG, whose rows
+//! come in seven passes over the whole picture — the size of the whole
+//! frame ([`MAX_WHOLE_BYTES`]).
 
 use super::{MAX_INPUT_BYTES, goes_on};
 use crate::error::{Error, Problem, Result};
@@ -20,8 +23,8 @@ pub const MAX_DIMENSION: u32 = 16_384;
 /// Largest amount of memory the PNG decoder may allocate for itself (its
 /// row buffers and chunks), whatever the picture.
 pub const MAX_DECODER_BYTES: usize = 16 << 20;
-/// Largest picture decoded whole (an interlaced PNG): 48 MiB, a 4096x4096
-/// RGB picture.
+/// Largest picture decoded whole (an interlaced PNG, every other format):
+/// 48 MiB, a 4096x4096 RGB picture.
 pub const MAX_WHOLE_BYTES: usize = 48 << 20;
 
 const PNG_SIGNATURE: &[u8; 8] = b"\x89PNG\r\n\x1a\n";
@@ -53,24 +56,28 @@ impl Layout {
     }
 }
 
-/// A PNG being decoded, a row at a time from the top.
-pub struct PngRows {
+/// A picture being decoded, a row at a time from the top.
+pub struct PictureRows {
     path: PathBuf,
-    reader: png::Reader<BufReader<Counted>>,
+    /// A PNG's decoder; `None` for a picture decoded whole at once.
+    reader: Option<png::Reader<BufReader<Counted>>>,
     width: u32,
     height: u32,
     layout: Layout,
     sixteen: bool,
-    /// An interlaced picture, decoded whole on the first row asked for.
+    /// Every row: a picture decoded whole (an interlaced PNG on the first
+    /// row asked for).
     whole: Option<Vec<u8>>,
+    /// What the picture is, for messages ("PNG", "JPEG", …).
+    format: &'static str,
     /// Rows handed out so far.
     next: u32,
 }
 
-impl PngRows {
-    /// Opens `path` and reads its header, refusing what is not a PNG or
-    /// passes a limit.
-    pub fn open(path: &Path) -> Result<PngRows> {
+impl PictureRows {
+    /// Opens `path` and reads its header, refusing what is not a picture
+    /// of a known format or passes a limit.
+    pub fn open(path: &Path) -> Result<PictureRows> {
         let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
         if meta.is_dir() {
             return Err(Error::input(path, "is a directory, not a file"));
@@ -79,32 +86,26 @@ impl PngRows {
             return Err(super::too_big(path, format!("file is {} bytes", meta.len())));
         }
         let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-        PngRows::from_reader(path, Box::new(file))
+        PictureRows::from_reader(path, Box::new(file))
     }
 
-    /// A PNG already in memory (a fuzzer's bytes), with `path` for messages.
-    pub fn from_bytes(path: &Path, bytes: Vec<u8>) -> Result<PngRows> {
-        PngRows::from_reader(path, Box::new(Cursor::new(bytes)))
+    /// A picture already in memory (a fuzzer's bytes), with `path` for
+    /// messages.
+    pub fn from_bytes(path: &Path, bytes: Vec<u8>) -> Result<PictureRows> {
+        PictureRows::from_reader(path, Box::new(Cursor::new(bytes)))
     }
 
-    fn from_reader(path: &Path, mut input: Box<dyn Read>) -> Result<PngRows> {
-        let mut start = Vec::with_capacity(8);
+    fn from_reader(path: &Path, mut input: Box<dyn Read>) -> Result<PictureRows> {
+        let mut start = Vec::with_capacity(16);
         (&mut input)
-            .take(8)
+            .take(16)
             .read_to_end(&mut start)
             .map_err(|e| Error::io(path, e))?;
         if start.is_empty() {
-            return Err(Error::input(path, "empty file, not a PNG image"));
+            return Err(Error::input(path, "empty file, not a picture"));
         }
-        if start != PNG_SIGNATURE {
-            let what = if start.starts_with(b"\xff\xd8\xff") {
-                " (it looks like a JPEG)"
-            } else if start.starts_with(b"GIF8") {
-                " (it looks like a GIF)"
-            } else {
-                ""
-            };
-            return Err(Error::input_at(path, "byte 0", format!("not a PNG image{what}")));
+        if !start.starts_with(PNG_SIGNATURE) {
+            return PictureRows::whole(path, start, input);
         }
         let counted = Counted {
             inner: Box::new(Cursor::new(start).chain(input)),
@@ -121,18 +122,7 @@ impl PngRows {
         let header = |e| fail(path, "corrupt PNG header", e);
         let info = decoder.read_header_info().map_err(header)?;
         let (width, height) = (info.width, info.height);
-        if width > MAX_DIMENSION || height > MAX_DIMENSION {
-            return Err(Error::input(
-                path,
-                format!("image is {width}x{height}, larger than the {MAX_DIMENSION}x{MAX_DIMENSION} allowed"),
-            ));
-        }
-        if width == 0 || height == 0 {
-            return Err(Error::input(
-                path,
-                format!("image is {width}x{height}, it has no pixels"),
-            ));
-        }
+        check_sides(path, "PNG", width, height)?;
         // What the `image` crate asks for: palettes, `tRNS` and low depths
         // expanded, 16 bits kept.
         decoder.set_transformations(png::Transformations::EXPAND);
@@ -149,31 +139,152 @@ impl PngRows {
             }
         };
         let sixteen = depth == png::BitDepth::Sixteen;
-        let rows = PngRows {
+        let interlaced = reader.info().interlaced;
+        let need = reader.output_buffer_size().unwrap_or(usize::MAX);
+        let rows = PictureRows {
             path: path.to_path_buf(),
-            reader,
+            reader: Some(reader),
             width,
             height,
             layout,
             sixteen,
             whole: None,
+            format: "PNG",
             next: 0,
         };
-        if rows.reader.info().interlaced {
-            let need = rows.reader.output_buffer_size().unwrap_or(usize::MAX);
-            if need > MAX_WHOLE_BYTES {
-                return Err(Error::input(
-                    path,
-                    format!(
-                        "image is {width}x{height} and interlaced: decoding it whole needs {} MiB, \
-                         more than the {} MiB allowed (save it without interlacing, which is read by rows)",
-                        need.div_ceil(1 << 20),
-                        MAX_WHOLE_BYTES >> 20
-                    ),
-                ));
-            }
+        if interlaced && need > MAX_WHOLE_BYTES {
+            return Err(Error::input(
+                path,
+                format!(
+                    "PNG image is {width}x{height} and interlaced: decoding it whole needs {} MiB, \
+                     more than the {} MiB allowed (save it without interlacing, which is read by rows)",
+                    need.div_ceil(1 << 20),
+                    MAX_WHOLE_BYTES >> 20
+                ),
+            ));
         }
         Ok(rows)
+    }
+
+    /// A picture in a format other than PNG: read to its end (within
+    /// [`MAX_INPUT_BYTES`]) and decoded whole within [`MAX_WHOLE_BYTES`].
+    fn whole(path: &Path, start: Vec<u8>, input: Box<dyn Read>) -> Result<PictureRows> {
+        use image::ImageFormat as F;
+        let known = match image::guess_format(&start) {
+            Ok(f @ (F::Jpeg | F::Gif | F::Bmp | F::WebP | F::Tiff)) => Some(f),
+            _ => None,
+        };
+        let Some(format) = known else {
+            return Err(Error::input_at(
+                path,
+                "byte 0",
+                "not a picture crazy-tools reads (PNG, JPEG, GIF, BMP, WebP or TIFF)",
+            ));
+        };
+        let name = match format {
+            F::Jpeg => "JPEG",
+            F::Gif => "GIF",
+            F::Bmp => "BMP",
+            F::WebP => "WebP",
+            _ => "TIFF",
+        };
+        let mut bytes = Vec::new();
+        Counted {
+            inner: Box::new(Cursor::new(start).chain(input)),
+            read: 0,
+        }
+        .read_to_end(&mut bytes)
+        .map_err(|e| match goes_on(&e) {
+            true => super::too_big(path, "it goes on".into()),
+            false => Error::io(path, e),
+        })?;
+        let corrupt = |what: &'static str, e: image::ImageError| match e {
+            image::ImageError::Limits(_) => Error::input(
+                path,
+                format!(
+                    "decoding this {name} needs more than the {} MiB a picture decoded whole may take",
+                    MAX_WHOLE_BYTES >> 20
+                ),
+            ),
+            e => Error::problem(
+                path,
+                None,
+                Problem::Picture {
+                    what,
+                    source: Box::new(e),
+                },
+            ),
+        };
+        let header: &'static str = match format {
+            F::Jpeg => "corrupt JPEG header",
+            F::Gif => "corrupt GIF header",
+            F::Bmp => "corrupt BMP header",
+            F::WebP => "corrupt WebP header",
+            _ => "corrupt TIFF header",
+        };
+        let body: &'static str = match format {
+            F::Jpeg => "corrupt or truncated JPEG",
+            F::Gif => "corrupt or truncated GIF",
+            F::Bmp => "corrupt or truncated BMP",
+            F::WebP => "corrupt or truncated WebP",
+            _ => "corrupt or truncated TIFF",
+        };
+        let reader = |bounded: bool| {
+            let mut r = image::ImageReader::with_format(Cursor::new(&bytes[..]), format);
+            if bounded {
+                let mut limits = image::Limits::default();
+                limits.max_image_width = Some(MAX_DIMENSION);
+                limits.max_image_height = Some(MAX_DIMENSION);
+                limits.max_alloc = Some(MAX_WHOLE_BYTES as u64);
+                r.limits(limits);
+            } else {
+                // Only the header is read with this one, to name the size.
+                r.no_limits();
+            }
+            r
+        };
+        let (width, height) = reader(false).into_dimensions().map_err(|e| corrupt(header, e))?;
+        check_sides(path, name, width, height)?;
+        if format == F::Jpeg && !jpeg_ends(&bytes) {
+            // The decoder fills a cut-off scan with grey and says nothing.
+            return Err(Error::input(
+                path,
+                "truncated JPEG: its last scan has no end-of-image marker",
+            ));
+        }
+        let img = reader(true).decode().map_err(|e| corrupt(body, e))?;
+        use image::DynamicImage as D;
+        let (layout, sixteen, data) = match img {
+            D::ImageLuma8(i) => (Layout::Grey, false, i.into_raw()),
+            D::ImageLumaA8(i) => (Layout::GreyAlpha, false, i.into_raw()),
+            D::ImageRgb8(i) => (Layout::Rgb, false, i.into_raw()),
+            D::ImageRgba8(i) => (Layout::Rgba, false, i.into_raw()),
+            // 16 bits and floats as 16-bit RGBA, big-endian as a PNG's rows.
+            other => {
+                let raw = other.to_rgba16().into_raw();
+                (
+                    Layout::Rgba,
+                    true,
+                    raw.iter().flat_map(|v| v.to_be_bytes()).collect(),
+                )
+            }
+        };
+        Ok(PictureRows {
+            path: path.to_path_buf(),
+            reader: None,
+            width,
+            height,
+            layout,
+            sixteen,
+            whole: Some(data),
+            format: name,
+            next: 0,
+        })
+    }
+
+    /// What the picture is: "PNG", "JPEG", "GIF", "BMP", "WebP" or "TIFF".
+    pub fn format(&self) -> &'static str {
+        self.format
     }
 
     /// Width and height in pixels.
@@ -206,22 +317,25 @@ impl PngRows {
         let pixels = |e| fail(path, "corrupt or truncated PNG", e);
         let y = self.next as usize;
         self.next += 1;
-        if self.reader.info().interlaced {
+        let n = self.row_bytes();
+        let Some(reader) = self.reader.as_mut() else {
+            return Ok(self.whole.as_deref().and_then(|f| f.get(y * n..(y + 1) * n)));
+        };
+        if reader.info().interlaced {
             if self.whole.is_none() {
-                let mut frame = vec![0; self.reader.output_buffer_size().unwrap_or(0)];
-                self.reader.next_frame(&mut frame).map_err(pixels)?;
+                let mut frame = vec![0; reader.output_buffer_size().unwrap_or(0)];
+                reader.next_frame(&mut frame).map_err(pixels)?;
                 self.whole = Some(frame);
             }
-            let n = self.row_bytes();
             let frame = self.whole.as_deref().unwrap_or_default();
             return Ok(frame.get(y * n..(y + 1) * n));
         }
-        match self.reader.next_row().map_err(pixels)? {
+        match reader.next_row().map_err(pixels)? {
             Some(row) => Ok(Some(row.data())),
             None => Err(Error::problem(
                 &self.path,
                 None,
-                Problem::Png {
+                Problem::Picture {
                     what: "corrupt or truncated PNG",
                     source: format!("{} rows of {}", y, self.height).into(),
                 },
@@ -230,7 +344,37 @@ impl PngRows {
     }
 }
 
-/// One line for a decoder error: the read limit, an I/O error, or what
+/// Whether a JPEG's last scan (after its last start-of-scan marker,
+/// `FF DA`) reaches the end-of-image marker `FF D9`. Inside a scan a data
+/// byte `FF` is always followed by `00` or a restart marker, so the first
+/// `FF D9` after the scan starts is its end.
+fn jpeg_ends(bytes: &[u8]) -> bool {
+    let Some(scan) = bytes.windows(2).rposition(|w| w == [0xff, 0xda]) else {
+        return false;
+    };
+    bytes[scan..].windows(2).any(|w| w == [0xff, 0xd9])
+}
+
+/// Refuses a picture larger than [`MAX_DIMENSION`] a side, or empty.
+fn check_sides(path: &Path, format: &str, width: u32, height: u32) -> Result<()> {
+    if width > MAX_DIMENSION || height > MAX_DIMENSION {
+        return Err(Error::input(
+            path,
+            format!(
+                "{format} image is {width}x{height}, larger than the {MAX_DIMENSION}x{MAX_DIMENSION} allowed"
+            ),
+        ));
+    }
+    if width == 0 || height == 0 {
+        return Err(Error::input(
+            path,
+            format!("{format} image is {width}x{height}, it has no pixels"),
+        ));
+    }
+    Ok(())
+}
+
+/// One line for a PNG decoder error: the read limit, an I/O error, or what
 /// `what` names.
 fn fail(path: &Path, what: &'static str, e: png::DecodingError) -> Error {
     match e {
@@ -246,7 +390,7 @@ fn fail(path: &Path, what: &'static str, e: png::DecodingError) -> Error {
         source => Error::problem(
             path,
             None,
-            Problem::Png {
+            Problem::Picture {
                 what,
                 source: Box::new(source),
             },

@@ -17,6 +17,19 @@
 
 mod animation;
 
+/// The extensions of the pictures a list line may name (dithered as they
+/// are loaded); any other file is a `.bitmap`, used as it is. What a
+/// picture's format is comes from its first bytes ([`crate::io::picture`]).
+pub const PICTURE_EXTENSIONS: [&str; 8] = ["png", "jpg", "jpeg", "gif", "bmp", "webp", "tif", "tiff"];
+
+/// Whether `path` names a picture (by its extension) rather than a texture
+/// file.
+pub fn is_picture(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| PICTURE_EXTENSIONS.iter().any(|p| p.eq_ignore_ascii_case(e)))
+}
+
 use crate::c64::{MAX_TEXTURE, MIN_TEXTURE};
 use crate::dither::options::Options;
 use crate::error::{Error, Result};
