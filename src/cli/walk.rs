@@ -270,13 +270,13 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
     if let Some(p) = &a.output {
         gif |= movie("-o", p)? == Movie::Gif;
     }
-    if let Some(p) = &a.apng {
-        if movie("--apng", p)? != Movie::Apng {
-            return Err(usage(format!(
-                "--apng {}: an APNG is named .png or .apng (-o {0} writes a GIF)",
-                p.display()
-            )));
-        }
+    if let Some(p) = &a.apng
+        && movie("--apng", p)? != Movie::Apng
+    {
+        return Err(usage(format!(
+            "--apng {}: an APNG is named .png or .apng (-o {0} writes a GIF)",
+            p.display()
+        )));
     }
     if gif && !gif_rate_ok(a.fps) {
         return Err(usage(format!(
