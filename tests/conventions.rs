@@ -244,3 +244,50 @@ fn walk_writes_the_format_its_name_says() {
     v.extend(["--pos", "8.5,8.5", "--keys", "tour.walk", "-o", "k.gif"]);
     s.run(&v).fails(2, &["--keys tour.walk", "--keys-file tour.walk"]);
 }
+
+/// Slips get clap's "did you mean", kept in the one-line error.
+#[test]
+fn slips_get_a_hint() {
+    let s = Scratch::new("conventions-slips");
+    s.run(&["prevew"])
+        .fails(2, &["'prevew'", "did you mean 'preview'?"]);
+    s.run(&["dither", "--algoritm", "dbs", "x.png", "-o", "x.bitmap"])
+        .fails(2, &["--algoritm", "did you mean '--algorithm'?"]);
+    let r = s.run(&["walk", "--fsp", "25"]);
+    assert_eq!(r.stderr().lines().count(), 1, "{}", r.stderr());
+}
+
+/// Help fits a terminal: when not one, no line is wider than 100 columns;
+/// the top-level line names every command.
+#[test]
+fn help_fits_in_100_columns() {
+    let s = Scratch::new("conventions-help-width");
+    for args in [
+        &["-h"][..],
+        &["--help"],
+        &["dither", "-h"],
+        &["dither", "--help"],
+        &["mapmake", "-h"],
+        &["preview", "-h"],
+        &["preview", "--help"],
+        &["walk", "-h"],
+        &["walk", "--help"],
+        &["report", "-h"],
+        &["sheet", "-h"],
+    ] {
+        let r = s.run(args);
+        r.ok();
+        for line in r.stdout().lines() {
+            assert!(
+                line.chars().count() <= 100,
+                "crazy-tools {}: {} columns: {line}",
+                args.join(" "),
+                line.chars().count()
+            );
+        }
+    }
+    let top = s.run(&["--help"]).stdout();
+    for cmd in ["dither", "mapmake", "preview", "walk", "sheet", "report"] {
+        assert!(top.contains(cmd), "{cmd}");
+    }
+}

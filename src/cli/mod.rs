@@ -147,7 +147,7 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Pictures (PNG, JPEG, GIF, BMP, WebP, TIFF) to 80x160 multicolor textures (.bitmap, load $8000)
+    /// Pictures to 80x160 multicolor textures (.bitmap, load $8000)
     Dither(dither::DitherArgs),
     /// Text map + symbol table to the map ($c000) and key ($5000) files
     Mapmake(mapmake::MapmakeArgs),
@@ -181,12 +181,26 @@ pub fn parse() -> std::result::Result<Cli, ExitCode> {
                     Err(ExitCode::from(2))
                 }
                 _ => {
-                    eprintln!("crazy-tools: {}", one_line(&e.to_string()));
+                    eprintln!("crazy-tools: {}{}", one_line(&e.to_string()), did_you_mean(&e));
                     Err(ExitCode::from(2))
                 }
             }
         }
     }
+}
+
+/// clap's suggestion for a slip ("prevew", "--algoritm"), kept in the one
+/// line: `; did you mean 'preview'?`.
+fn did_you_mean(e: &clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue};
+    let like = [ContextKind::SuggestedSubcommand, ContextKind::SuggestedArg]
+        .into_iter()
+        .find_map(|k| match e.get(k) {
+            Some(ContextValue::String(s)) => Some(s.clone()),
+            Some(ContextValue::Strings(v)) => v.first().cloned(),
+            _ => None,
+        });
+    like.map(|s| format!("; did you mean '{s}'?")).unwrap_or_default()
 }
 
 /// clap's message up to its first blank line, on one line, without the
