@@ -1,14 +1,27 @@
 # The demo pipeline: assets/ and maps/ in, everything a C64 needs (and
 # previews of it) out/. `make` builds the tool first; `make -j` works.
 CARGO  ?= cargo
+# The tool. Unset, it is built here; `make BIN=/path/to/crazy-tools`, or
+# `make BIN=crazy-tools` for the one `cargo install` put on PATH, uses that
+# one and builds nothing. TOOL is what the rules depend on: the binary
+# built here, nothing otherwise.
+ifeq ($(origin BIN),undefined)
 BIN    := target/release/crazy-tools
+TOOL   := $(BIN)
 # Everything under src/, not only the .rs files: include_bytes! reads the
 # report's font from there.
 SRC    := $(shell find src -type f) Cargo.toml Cargo.lock
+else
+TOOL   :=
+endif
+
+# The world: maps/$(NAME).txt and .sym, its texture list and walk script.
+NAME   := arena1
+START  := --pos 2.5,3.5
 
 # The texture list is the one place that says which picture is which
 # texture (and how it is dithered): the pictures to build are read from it.
-LIST    := maps/arena1.textures
+LIST    := maps/$(NAME).textures
 LISTED  := $(shell awk '$$1 !~ /^(\#|default)/ && NF >= 2 {print $$2}' $(LIST))
 ASSETS  := $(patsubst ../%,%,$(filter ../assets/%.png,$(LISTED)))
 BITMAPS := $(patsubst assets/%.png,out/textures/%.bitmap,$(ASSETS))
@@ -25,44 +38,46 @@ out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 .DELETE_ON_ERROR:
 all: textures map previews walk sheet
 
+ifneq ($(TOOL),)
 $(BIN): $(SRC)
 	$(CARGO) build --release --locked --quiet
 	@touch $@
+endif
 
 textures: $(BITMAPS)
 
 # One texture per picture, and a PNG of what it will look like beside it,
 # dithered with the options of its line in the texture list (the list's
 # default: -a dbs --shimmer-weight 1, see the list for why).
-out/textures/%.bitmap: assets/%.png $(LIST) $(BIN)
+out/textures/%.bitmap: assets/%.png $(LIST) $(TOOL)
 	$(BIN) dither --options-from $(LIST) $< -o $@ --png out/textures/$*.png
 
-map: out/arena1.map
+map: out/$(NAME).map
 
-# The map and its key are written together (the key is out/arena1.key).
-out/arena1.map: maps/arena1.txt maps/arena1.sym maps/arena1.textures $(BIN)
-	$(BIN) mapmake maps/arena1.txt --symbols maps/arena1.sym --textures maps/arena1.textures -o $@
+# The map and its key are written together (the key is out/$(NAME).key).
+out/$(NAME).map: maps/$(NAME).txt maps/$(NAME).sym $(LIST) $(TOOL)
+	$(BIN) mapmake maps/$(NAME).txt --symbols maps/$(NAME).sym --textures $(LIST) -o $@
 
 previews: $(PREVIEWS)
 
 # The frames show the .bitmaps the pipeline built: what the C64 will load.
-out/preview/%.png: out/arena1.map $(LIST) $(BITMAPS) $(BIN)
-	$(BIN) preview --map out/arena1.map --textures $(LIST) --built out/textures $(POSE) \
+out/preview/%.png: out/$(NAME).map $(LIST) $(BITMAPS) $(TOOL)
+	$(BIN) preview --map out/$(NAME).map --textures $(LIST) --built out/textures $(POSE) \
 	    -o $@ --scale 2 --koala out/preview/$*.koa
 
 # The walkthrough: maps/arena1.walk's joystick script played by Crazy's main
 # loop (ReadJoy, Animate) past every word on the walls, down the hall beyond
 # the step cap and to the animated pillar, with the map from above beside
 # each frame; and the map from above alone.
-walk: out/walk.gif out/arena1-map.png
+walk: out/walk.gif out/$(NAME)-map.png
 
-WALK := $(BIN) walk --map out/arena1.map --textures $(LIST) --built out/textures \
-	    --keys-file maps/arena1.walk --pos 2.5,3.5 --minimap
+WALK := $(BIN) walk --map out/$(NAME).map --textures $(LIST) --built out/textures \
+	    --keys-file maps/$(NAME).walk $(START) --minimap
 
-out/walk.gif: out/arena1.map maps/arena1.walk $(LIST) $(BITMAPS) $(BIN)
+out/walk.gif: out/$(NAME).map maps/$(NAME).walk $(LIST) $(BITMAPS) $(TOOL)
 	$(WALK) -o $@
 
-# The README's four frames of the walk (docs/walk/; not part of `all`).
+# The four walk frames docs/ shows (docs/walk/; not part of `all`).
 docs: out/walk.gif
 	rm -rf out/walk-frames
 	$(WALK) --frames-dir out/walk-frames
@@ -71,18 +86,18 @@ docs: out/walk.gif
 	cp out/walk-frames/frame-01710.png docs/walk/pillar.png
 	cp out/walk-frames/frame-02030.png docs/walk/hello-world.png
 
-out/arena1-map.png: maps/arena1.txt maps/arena1.sym $(LIST) $(BITMAPS) $(BIN)
-	$(BIN) mapmake maps/arena1.txt --symbols maps/arena1.sym --textures $(LIST) \
+out/$(NAME)-map.png: maps/$(NAME).txt maps/$(NAME).sym $(LIST) $(BITMAPS) $(TOOL)
+	$(BIN) mapmake maps/$(NAME).txt --symbols maps/$(NAME).sym --textures $(LIST) \
 	    --built out/textures --png $@
 
 # Every texture beside its source, with its error.
 sheet: out/sheet.png
 
-out/sheet.png: $(LIST) $(ASSETS) $(BIN)
+out/sheet.png: $(LIST) $(ASSETS) $(TOOL)
 	$(BIN) sheet $(LIST) -o $@
 
 # Speed against error (about 50 s; `crazy-tools report --quick` is the CI one).
-report: $(BIN)
+report: $(TOOL)
 	$(BIN) report -o out/report
 
 # Coverage-guided fuzzing (needs a nightly toolchain and cargo-fuzz:

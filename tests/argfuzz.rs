@@ -229,7 +229,7 @@ fn the_command_line_never_panics_and_stays_in_its_folder() {
             proptest::collection::vec((0..lens[c], 0..EDGES.len()), 0..4),
         )
     });
-    // ARGFUZZ_CASES=N for a longer run (the README's fuzzing table).
+    // ARGFUZZ_CASES=N for a longer run (docs/testing.md's fuzzing table).
     let cases: u32 = std::env::var("ARGFUZZ_CASES")
         .ok()
         .and_then(|v| v.parse().ok())

@@ -14,6 +14,7 @@ mod layers;
 mod make;
 mod mapmake;
 mod preview;
+mod readme;
 mod report;
 mod robustness;
 mod walk;

@@ -291,3 +291,51 @@ fn help_fits_in_100_columns() {
         assert!(top.contains(cmd), "{cmd}");
     }
 }
+
+/// `-v` names every file a command writes.
+#[test]
+fn verbose_names_every_file_written() {
+    let s = Scratch::new("conventions-verbose");
+    small_map(&s);
+    let smiley = crate::util::fixture("smiley-80x160.png");
+    let r = s.run(&[
+        "dither",
+        smiley.to_str().unwrap(),
+        "-o",
+        "s.bitmap",
+        "--png",
+        "s.png",
+        "-v",
+    ]);
+    assert!(r.stderr().contains("wrote s.bitmap, s.png"), "{}", r.stderr());
+    let list = root().join("maps/arena1.textures");
+    let list = list.to_str().unwrap();
+    let scene = [
+        "--map",
+        "room.txt",
+        "--symbols",
+        "room.sym",
+        "--textures",
+        list,
+        "--pos",
+        "8.5,8.5",
+    ];
+    let r = s.run(
+        &[
+            &["preview"][..],
+            &scene,
+            &["-o", "p.png", "--koala", "p.koa", "--prg", "p.prg", "-v"],
+        ]
+        .concat(),
+    );
+    assert!(r.stderr().contains("wrote p.png, p.koa, p.prg"), "{}", r.stderr());
+    let r = s.run(
+        &[
+            &["walk"][..],
+            &scene,
+            &["--keys", "F2", "-o", "w.gif", "--poses", "w.path", "-v"],
+        ]
+        .concat(),
+    );
+    assert!(r.stderr().contains("wrote w.gif, w.path"), "{}", r.stderr());
+}

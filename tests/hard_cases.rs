@@ -2,7 +2,7 @@
 //! with a theta, or a raw ray fan), what each probes, and the share of
 //! columns in which each engine may hit a different square than `exact`.
 //! `PRINT_HARD=1 cargo test hard_cases -- --nocapture` prints the measured
-//! table the README shows.
+//! table docs/engine.md shows.
 //!
 //! Ties: a ray through an exact grid corner crosses both lines at once;
 //! every engine here (and `exact`) steps y first on a tie (§4.3's

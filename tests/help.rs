@@ -1,10 +1,10 @@
-//! The README shows the current `-h` text of every command.
+//! docs/help.md shows the current `-h` text of every command.
 
 use crate::util::Scratch;
 
 #[test]
-fn readme_contains_the_current_help_of_every_command() {
-    let readme = std::fs::read_to_string(crate::util::root().join("README.md")).unwrap();
+fn docs_help_is_the_current_help_of_every_command() {
+    let readme = std::fs::read_to_string(crate::util::root().join("docs/help.md")).unwrap();
     let s = Scratch::new("help");
     for args in [
         &["-h"][..],
@@ -20,7 +20,7 @@ fn readme_contains_the_current_help_of_every_command() {
         let help = r.stdout();
         assert!(
             readme.contains(help.trim_end()),
-            "README.md lacks the current output of `crazy-tools {}`:\n{help}",
+            "docs/help.md lacks the current output of `crazy-tools {}`:\n{help}",
             args.join(" ")
         );
     }

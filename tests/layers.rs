@@ -321,19 +321,19 @@ fn the_library_has_no_cycle() {
     assert!(result.is_ok(), "top-level modules import each other:\n{text}");
 }
 
-/// The README's Layout lists every library module once, bottom first: each
+/// docs/layout.md lists every library module once, bottom first: each
 /// only after every module it uses.
 #[test]
-fn the_readme_lists_the_layers_in_order() {
+fn docs_layout_lists_the_layers_in_order() {
     let root = crate::util::root();
     let graph = uses(&root.join("src"));
-    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(root.join("docs/layout.md")).unwrap();
     let layout = readme
         .split("\n## Layout\n")
         .nth(1)
         .and_then(|s| s.split("```text\n").nth(1))
         .and_then(|s| s.split("```").next())
-        .expect("README: a ## Layout section with a text block");
+        .expect("docs/layout.md: a ## Layout section with a text block");
     let listed: Vec<String> = layout
         .lines()
         .filter_map(|l| l.strip_prefix("src/"))
@@ -344,15 +344,15 @@ fn the_readme_lists_the_layers_in_order() {
         .collect();
     let mut missing: Vec<&String> = graph.keys().filter(|m| !listed.contains(m)).collect();
     missing.sort();
-    assert!(missing.is_empty(), "README Layout does not list {missing:?}");
+    assert!(missing.is_empty(), "docs/layout.md does not list {missing:?}");
     for (i, m) in listed.iter().enumerate() {
         assert!(
             graph.contains_key(m),
-            "README Layout lists {m}, which is not a library module"
+            "docs/layout.md lists {m}, which is not a library module"
         );
         for u in &graph[m] {
             if let Some(j) = listed.iter().position(|x| x == u) {
-                assert!(j < i, "README Layout lists {m} above {u}, which it uses");
+                assert!(j < i, "docs/layout.md lists {m} above {u}, which it uses");
             }
         }
     }

@@ -1,7 +1,9 @@
-//! The demo pipeline under make, on a copy of the demo in a scratch folder
-//! (with the binary cargo built for the tests: `BIN=... SRC=`): a second
-//! make does nothing; touching one picture remakes that texture and the
-//! frames and nothing else; `make -j2` writes the same bytes as `make`.
+//! The demo pipeline under make, on a copy of the demo (no `src/`) in a
+//! scratch folder, with the binary cargo built for the tests (`BIN=...`, so
+//! nothing is built): a second make does nothing; touching one picture
+//! remakes that texture and what shows every texture (the frames, the walk,
+//! the map from above, the sheet) and not the map; `make -j2` writes the
+//! same bytes as `make`.
 
 use crate::util::{Scratch, root, walk};
 use std::path::Path;
@@ -22,7 +24,6 @@ fn copy_demo(to: &Path) {
 fn make(dir: &Path, args: &[&str]) -> std::process::Output {
     Command::new("make")
         .arg(format!("BIN={}", env!("CARGO_BIN_EXE_crazy-tools")))
-        .arg("SRC=")
         .args(args)
         .current_dir(dir)
         .output()
@@ -53,6 +54,9 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         "make: {}",
         String::from_utf8_lossy(&first.stderr)
     );
+    // With BIN given, nothing is built and nothing is said about src/.
+    let stderr = String::from_utf8_lossy(&first.stderr);
+    assert!(!stderr.contains("src") && !stderr.contains("cargo"), "{stderr}");
     // A second make has nothing to do.
     assert!(
         make(&a, &["-q", "all"]).status.success(),
@@ -109,23 +113,38 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
     }
 }
 
-/// The README's Makefile recipe, as written: copied out of the README into a
-/// scratch folder with two pictures, a tiny bordered map and a texture list,
-/// run with `crazy-tools` on PATH, and its outputs checked.
+/// The README's Makefile block, as written: its rules are the demo's, line
+/// for line (every rule and recipe line of the block is a line of the
+/// demo's Makefile), and it runs on a world of its own in a scratch folder
+/// (two pictures, a 16x16 map, its table, texture list and walk), with
+/// `crazy-tools` on PATH.
 #[test]
-fn the_readmes_makefile_recipe_works_as_written() {
+fn the_readmes_makefile_block_is_the_demos_rules_and_runs() {
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let demo = std::fs::read_to_string(root().join("Makefile")).unwrap();
     let section = &readme[readme
         .find("## In a Makefile")
         .expect("the README's Makefile section")..];
     let start = section.find("```make\n").expect("a make block") + "```make\n".len();
-    let recipe = &section[start..start + section[start..].find("```").unwrap()];
-    assert!(
-        recipe.contains("\tcrazy-tools dither"),
-        "recipe lines start with a tab"
-    );
+    let block = &section[start..start + section[start..].find("```").unwrap()];
+    let demo_lines: Vec<&str> = demo.lines().collect();
+    let mut rules = 0;
+    for line in block.lines() {
+        let is_rule = line.starts_with('\t')
+            || line.starts_with("WALK")
+            || (line.contains(": ") && !line.contains(":=") && !line.starts_with("all:"));
+        if is_rule {
+            assert!(
+                demo_lines.contains(&line),
+                "the demo's Makefile lacks the README's line\n{line}"
+            );
+            rules += 1;
+        }
+    }
+    assert!(rules >= 8, "{rules} rule lines");
+
     let s = Scratch::new("readme-recipe");
-    std::fs::write(s.path("Makefile"), recipe).unwrap();
+    std::fs::write(s.path("Makefile"), block).unwrap();
     for (name, colour) in [("a.png", [200u8, 40, 40]), ("b.png", [40, 40, 200])] {
         let img = image::RgbImage::from_fn(80, 160, |x, y| {
             image::Rgb(if (x / 8 + y / 16) % 2 == 0 {
@@ -137,29 +156,25 @@ fn the_readmes_makefile_recipe_works_as_written() {
         std::fs::create_dir_all(s.path("assets")).unwrap();
         img.save(s.path("assets").join(name)).unwrap();
     }
-    // A 64x64 room bordered by texture 1, with texture 2 on one pillar.
+    // A 16x16 room bordered by texture 1, with texture 2 on one pillar.
     let mut map = String::new();
-    for y in 0..64 {
-        let row: String = (0..64)
-            .map(|x| {
-                if x == 0 || y == 0 || x == 63 || y == 63 {
-                    '1'
-                } else if (x, y) == (2, 50) {
-                    '2'
-                } else {
-                    ' '
-                }
+    for y in 0..16 {
+        let row: String = (0..16)
+            .map(|x| match (x, y) {
+                (0 | 15, _) | (_, 0 | 15) => '1',
+                (4, 4) => '2',
+                _ => ' ',
             })
             .collect();
         map.push_str(&row);
         map.push('\n');
     }
     std::fs::create_dir_all(s.path("maps")).unwrap();
-    std::fs::write(s.path("maps/arena1.txt"), map).unwrap();
-    std::fs::write(s.path("maps/arena1.sym"), "1 1 1 1\n2 2 2 2\n").unwrap();
-    std::fs::write(s.path("maps/arena1.walk"), "F8 L16 F8\n").unwrap();
+    std::fs::write(s.path("maps/world.txt"), map).unwrap();
+    std::fs::write(s.path("maps/world.sym"), "1 1 1 1\n2 2 2 2\n").unwrap();
+    std::fs::write(s.path("maps/world.walk"), "F8 L16 F8\n").unwrap();
     std::fs::write(
-        s.path("maps/arena1.textures"),
+        s.path("maps/world.textures"),
         "1 ../assets/a.png\n2 ../assets/b.png -a nearest\n",
     )
     .unwrap();
@@ -170,12 +185,6 @@ fn the_readmes_makefile_recipe_works_as_written() {
         std::env::var("PATH").unwrap_or_default()
     );
     let out = Command::new("make")
-        .args([
-            "out/textures/a.bitmap",
-            "out/textures/b.bitmap",
-            "out/frame.png",
-            "out/walk.gif",
-        ])
         .env("PATH", path)
         .current_dir(&s.dir)
         .output()
@@ -188,15 +197,13 @@ fn the_readmes_makefile_recipe_works_as_written() {
     for f in ["out/textures/a.bitmap", "out/textures/b.bitmap"] {
         assert_eq!(std::fs::read(s.path(f)).unwrap().len(), 6402, "{f}");
     }
-    assert_eq!(std::fs::read(s.path("out/arena1.map")).unwrap().len(), 4098);
-    assert_eq!(std::fs::read(s.path("out/arena1.key")).unwrap().len(), 258);
-    let frame = image::open(s.path("out/frame.png")).unwrap();
-    assert_eq!((frame.width(), frame.height()), (320, 200));
+    assert_eq!(std::fs::read(s.path("out/world.map")).unwrap().len(), 2 + 16 * 16);
+    assert_eq!(std::fs::read(s.path("out/world.key")).unwrap().len(), 258);
     let mut dec = gif::DecodeOptions::new()
         .read_info(std::fs::File::open(s.path("out/walk.gif")).unwrap())
         .unwrap();
-    // The screen and the map beside it (64 squares of 3 pixels).
-    assert_eq!((dec.width(), dec.height()), (320 + 64 * 3, 200));
+    // The screen and the map beside it (16 squares of 12 pixels).
+    assert_eq!((dec.width(), dec.height()), (320 + 16 * 12, 200));
     let mut frames = 0;
     while dec.read_next_frame().unwrap().is_some() {
         frames += 1;

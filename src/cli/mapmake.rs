@@ -72,7 +72,7 @@ pub struct MapmakeArgs {
     /// The player marked in --png, in squares X,Y [default: the seed's 2,3.94921875]
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = position, requires = "png")]
     pub pos: Option<(f64, f64)>,
-    /// The look direction marked in --png, 0..63 [default: 16]
+    /// The look direction marked in --png, 0..63
     #[arg(long, value_name = "t", default_value_t = 16, allow_negative_numbers = true, value_parser = theta, requires = "png")]
     pub theta: u8,
     /// Folder of the pipeline's .bitmaps for --png: a listed PNG is read from DIR/<stem>.bitmap when there

@@ -64,6 +64,23 @@ pub const STDOUT: &str = "-";
 /// error, since they could not all be written or none.
 pub fn write_outputs(files: &[(std::path::PathBuf, Vec<u8>)]) -> Result<()> {
     let to_stdout = |p: &std::path::Path| p.as_os_str() == STDOUT;
+    write_files(files, to_stdout)?;
+    // -v names every file written, whatever the command.
+    if VERBOSE.load(std::sync::atomic::Ordering::Relaxed) && !files.is_empty() {
+        let names: Vec<String> = files.iter().map(|(p, _)| p.display().to_string()).collect();
+        eprintln!("crazy-tools: wrote {}", names.join(", "));
+    }
+    Ok(())
+}
+
+/// `-v` was given (for [`write_outputs`], which every command's writes go
+/// through).
+static VERBOSE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+fn write_files(
+    files: &[(std::path::PathBuf, Vec<u8>)],
+    to_stdout: impl Fn(&std::path::Path) -> bool,
+) -> Result<()> {
     match files {
         [(p, bytes)] if to_stdout(p) => {
             use std::io::Write;
@@ -137,7 +154,7 @@ pub struct Cli {
     /// Report what is done, on stderr
     #[arg(short, long, global = true)]
     pub verbose: bool,
-    /// Worker threads for batches, 1..=256 (default: one per core)
+    /// Worker threads for batches, 1..=256 [default: one per core]
     #[arg(short = 'j', long, global = true, value_name = "n", value_parser = clap::value_parser!(u16).range(1..=MAX_JOBS as i64))]
     pub jobs: Option<u16>,
     #[command(subcommand)]
@@ -240,6 +257,7 @@ pub fn run(cli: Cli) -> Result<()> {
             .num_threads(usize::from(n))
             .build_global();
     }
+    VERBOSE.store(cli.verbose, std::sync::atomic::Ordering::Relaxed);
     let ctx = Ctx {
         verbose: cli.verbose,
         progress: std::io::stderr().is_terminal(),

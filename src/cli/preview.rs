@@ -24,7 +24,7 @@ pub const PREVIEW_ABOUT: &str = "\
 A frame as the seed's engine computes it: raycaster + emulated blaster
 
 As the seed's engine computes it, with these choices where the seed is
-silent (README, \"How the engine computes\"), each beside what it changes:
+silent (docs/engine.md, \"How the engine computes\"), each beside what it changes:
   g = 4                      every wall height, in proportion
   |dir| = 64, cam = dir/128  the field of view (64 degrees), the edge columns
   1/d: 16 fractional bits from an 8-bit table, $ffff for |d| <= 1.0

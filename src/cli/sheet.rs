@@ -32,7 +32,7 @@ pub struct SheetArgs {
     /// Write the sheet as a PNG
     #[arg(short, long, value_name = "file")]
     pub output: PathBuf,
-    /// Show each texture through these algorithms, side by side (default: the list's options)
+    /// Show each texture through these algorithms, side by side [default: the list's options]
     #[arg(long, value_name = "a,b,..", value_delimiter = ',')]
     pub algorithms: Vec<Algorithm>,
     /// Blocks per row [default: as many as make 8 tiles]

@@ -1,5 +1,5 @@
 //! The rays of a frame as CSV, one row per screen column: the
-//! `--dump-rays` contract (the README's "Ray dump" section).
+//! `--dump-rays` contract (docs/engine.md, "--dump-rays CSV").
 
 use super::Ray;
 use crate::map::Side;

@@ -111,7 +111,7 @@ crate::named::named_enum! {
         Fixed => "fixed", "The seed's 8.8 fixed-point arithmetic, tables and caps";
         Fixed16 => "fixed16", "The fixed engine with the seed's proposed 16-bit reciprocal table";
         Fixed16Dda => "fixed16-dda", "Fixed16, with texture columns from the stepper's state (a proposal)";
-        Robust => "robust", "Fixed16-dda with 24-bit reciprocals where |d| <= 1.0, so near-axis rays hit right (a proposal)";
+        Robust => "robust", "The seed's ray stepped by cross-multiplying (no reciprocal), so near-axis rays hit right (a proposal)";
         Exact => "exact", "Exact DDA and f64 heights: the reference";
     }
 }

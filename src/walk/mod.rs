@@ -60,7 +60,7 @@ use std::collections::BTreeSet;
 pub const MAX_FRAMES: usize = 60_000;
 
 /// Frames a second the GIF plays at by default: about Crazy's rate on a
-/// SuperCPU (README, "Walkthroughs", for the estimate).
+/// SuperCPU (docs/walk.md, for the estimate).
 pub const DEFAULT_FPS: u32 = 25;
 
 /// `Animate()` for `frame`: the key with each animation's entries (x and y

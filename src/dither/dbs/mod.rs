@@ -39,7 +39,7 @@
 //! mean colour (the sRGB → CIELAB Jacobian there), and the result with the
 //! lower blurred CIEDE2000 is kept: each space wins on about half of the
 //! demo's pictures, and the pair lowers the mean by a further 2.4 points of
-//! the 13% gain over Floyd–Steinberg (README, "Optimising dither").
+//! the 13% gain over Floyd–Steinberg (docs/dither.md).
 //!
 //! # The arithmetic
 //! Each term keeps `e = target − V t` and its correlation `c = Aᵀ… = BᵀB e`

@@ -1,0 +1,77 @@
+//! The README as a newcomer reads it: at most 400 lines, the quick start
+//! in its first 100, and the quick start's commands run as written.
+
+use crate::util::{Scratch, root};
+use std::process::Command;
+
+fn readme() -> String {
+    std::fs::read_to_string(root().join("README.md")).unwrap()
+}
+
+#[test]
+fn the_readme_is_short_and_starts_with_the_quick_start() {
+    let text = readme();
+    let lines = text.lines().count();
+    assert!(lines <= 400, "README.md is {lines} lines");
+    let quick = text
+        .lines()
+        .position(|l| l.starts_with("## Quick start"))
+        .expect("a Quick start section");
+    assert!(quick < 100, "the quick start begins on line {}", quick + 1);
+    // Every page it links to is there.
+    for link in text.split("](").skip(1) {
+        let target = link.split([')', '#']).next().unwrap();
+        if !target.starts_with("http") {
+            assert!(
+                root().join(target).exists(),
+                "README links to {target}, which is missing"
+            );
+        }
+    }
+}
+
+/// The quick start's shell block, run with bash in a scratch folder that
+/// holds a `photo.jpg`, with `crazy-tools` on PATH: every command succeeds
+/// and leaves the files the README says.
+#[test]
+fn the_quick_start_runs_as_written() {
+    let text = readme();
+    let section = &text[text.find("## Quick start").unwrap()..];
+    let start = section.find("```sh\n").unwrap() + "```sh\n".len();
+    let script = &section[start..start + section[start..].find("```").unwrap()];
+    let s = Scratch::new("readme-quick-start");
+    // A picture of one's own: the smiley, as a JPEG.
+    let img = image::open(crate::util::fixture("smiley-80x160.png"))
+        .unwrap()
+        .to_rgb8();
+    img.save_with_format(s.path("photo.jpg"), image::ImageFormat::Jpeg)
+        .unwrap();
+    std::fs::write(s.path("quick-start.sh"), format!("set -eu\n{script}")).unwrap();
+    let bin_dir = std::path::Path::new(env!("CARGO_BIN_EXE_crazy-tools"))
+        .parent()
+        .unwrap();
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let out = Command::new("bash")
+        .arg("quick-start.sh")
+        .env("PATH", path)
+        .current_dir(&s.dir)
+        .output()
+        .expect("run bash");
+    assert!(
+        out.status.success(),
+        "the quick start failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(s.read("photo.bitmap").len(), 6402);
+    assert_eq!(s.read("room.map").len(), 258);
+    assert_eq!(s.read("room.key").len(), 258);
+    for f in ["photo-look.png", "frame.png"] {
+        image::open(s.path(f)).unwrap();
+    }
+    assert!(s.read("walk.gif").starts_with(b"GIF89a"));
+}
