@@ -142,17 +142,23 @@ impl Sources {
 /// The shimmer weights of the report's `dbs` rows.
 pub const DBS_WEIGHTS: [f64; 4] = [0.0, 0.5, 1.0, 2.0];
 
+/// The heights the shimmer is measured at: four pairs with `--quick`, ten
+/// otherwise.
+pub fn shimmer_spec(quick: bool) -> ShimmerSpec {
+    if quick {
+        ShimmerSpec::QUICK
+    } else {
+        ShimmerSpec::default()
+    }
+}
+
 /// Runs the experiment: timings first and one at a time (the other core
 /// idle), then the metrics in parallel; outside tools' results last.
 /// `progress` is told of each configuration timed and each one measured
 /// (`total` is [`steps`]).
 pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
     let q = input.quick;
-    let spec = if q {
-        ShimmerSpec::QUICK
-    } else {
-        ShimmerSpec::default()
-    };
+    let spec = shimmer_spec(q);
     let sources = Sources::new(input, spec);
     let runs = if q { 3 } else { 7 };
     let configs = configs(q);

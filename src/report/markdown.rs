@@ -58,7 +58,7 @@ const DITHER_INTRO: &str = "## Dithering
 * **PSNR** — of the pooled squared sRGB error against the 80x160 source, dB;
 * **ΔE00 blur** — the headline: the mean CIEDE2000 between source and texture after a Gaussian blur of σ = 1 multicolor pixel (1 texel across, 2 rows down) applied to both in sRGB values, roughly how the eye sees a dither; **PSNR blur** and **ΔE_OK blur** (OKLab x100) are the same comparison in other units;
 * **far wall** — the texture as the blaster shows a face-on wall 40, 56, 80 and 112 rows high (its height tables' rows, the engine's columns) against the source area-averaged to that size, both blurred: the mean ΔE00 (`far::far_wall_error`);
-* **shimmer** — for ten heights h = 46, 58, …, 154 rows (four with `--quick`), between the heights `dbs` optimises: the wall at h and at h+1 brought back to 80x160 (nearest) and blurred: the mean OKLab ΔE (x100) between the two, minus the same for the undithered source (`far::shimmer`). 0 means no more flicker than the picture itself.
+* **shimmer** — for the heights h = {heights} rows, odd, between the heights `dbs` optimises: the wall at h and at h+1 brought back to 80x160 (nearest) and blurred: the mean OKLab ΔE (x100) between the two, minus the same for the undithered source (`far::shimmer`). 0 means no more flicker than the picture itself.
 
 **Pareto-best** (srgb distance, raster order): for time against blurred error (in process only): {best_time}; for shimmer against blurred error: {best_shimmer}.
 
@@ -144,6 +144,7 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
                 ("textures", &r.textures.to_string()),
                 ("best_time", &best_time.join(", ")),
                 ("best_shimmer", &best_shimmer.join(", ")),
+                ("heights", &r.shimmer.heights().map(|h| h.to_string()).collect::<Vec<_>>().join(", ")),
             ],
         )
     );

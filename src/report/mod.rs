@@ -69,6 +69,8 @@ pub struct Report {
     pub textures: usize,
     /// Notes (skipped tools, ...).
     pub notes: Vec<String>,
+    /// The heights the shimmer was measured at.
+    pub shimmer: crate::far::ShimmerSpec,
 }
 
 /// Runs both experiments; `progress` is called [`steps`] times as the work
@@ -84,6 +86,7 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Report {
         engines,
         textures: input.sources.len(),
         notes: input.notes.clone(),
+        shimmer: dithering::shimmer_spec(input.quick),
     }
 }
 
