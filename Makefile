@@ -72,7 +72,7 @@ out/preview/%.png: out/$(NAME).map $(LIST) $(BITMAPS) $(TOOL)
 walk: out/walk.gif out/$(NAME)-map.png
 
 WALK := $(BIN) walk --map out/$(NAME).map --textures $(LIST) --built out/textures \
-	    --keys-file maps/$(NAME).walk $(START) --minimap
+	    --script-file maps/$(NAME).walk $(START) --minimap
 
 out/walk.gif: out/$(NAME).map maps/$(NAME).walk $(LIST) $(BITMAPS) $(TOOL)
 	$(WALK) -o $@

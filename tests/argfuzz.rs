@@ -94,7 +94,7 @@ fn commands() -> Vec<(&'static str, Vec<&'static str>, Vec<&'static str>)> {
     walk.extend([
         "--pos",
         "--theta",
-        "--keys",
+        "--script",
         "--animate",
         "-o",
         "--apng",
@@ -168,7 +168,7 @@ fn commands() -> Vec<(&'static str, Vec<&'static str>, Vec<&'static str>)> {
                 "arena.sym",
                 "--textures",
                 "small.textures",
-                "--keys",
+                "--script",
                 "F2 L1",
                 "-o",
                 "walk.gif",

@@ -57,7 +57,7 @@ fn the_map_size_comes_from_the_map() {
         list,
         "--pos",
         "8.5,8.5",
-        "--keys",
+        "--script",
         "F4 L4",
         "-o",
         "w.gif",
@@ -198,7 +198,7 @@ fn pictures_in_the_formats_people_have() {
 /// The format follows the name where walk writes an animation: `.gif` a
 /// GIF, `.png`/`.apng` an APNG; another name, an APNG option named `.gif`,
 /// or a rate a GIF cannot hold is a usage error before any work; a file
-/// given to `--keys` says to use `--keys-file`.
+/// given to `--script` says to use `--script-file`.
 #[test]
 fn walk_writes_the_format_its_name_says() {
     let s = Scratch::new("conventions-walk-format");
@@ -215,7 +215,7 @@ fn walk_writes_the_format_its_name_says() {
             "--textures",
             list,
         ];
-        v.extend(["--pos", "8.5,8.5", "--keys", "F2 L2"]);
+        v.extend(["--pos", "8.5,8.5", "--script", "F2 L2"]);
         v.extend(extra);
         s.run(&v)
     };
@@ -241,8 +241,9 @@ fn walk_writes_the_format_its_name_says() {
         "--textures",
         list,
     ];
-    v.extend(["--pos", "8.5,8.5", "--keys", "tour.walk", "-o", "k.gif"]);
-    s.run(&v).fails(2, &["--keys tour.walk", "--keys-file tour.walk"]);
+    v.extend(["--pos", "8.5,8.5", "--script", "tour.walk", "-o", "k.gif"]);
+    s.run(&v)
+        .fails(2, &["--script tour.walk", "--script-file tour.walk"]);
 }
 
 /// Slips get clap's "did you mean", kept in the one-line error.
@@ -333,9 +334,78 @@ fn verbose_names_every_file_written() {
         &[
             &["walk"][..],
             &scene,
-            &["--keys", "F2", "-o", "w.gif", "--poses", "w.path", "-v"],
+            &["--script", "F2", "-o", "w.gif", "--poses", "w.path", "-v"],
         ]
         .concat(),
     );
     assert!(r.stderr().contains("wrote w.gif, w.path"), "{}", r.stderr());
+}
+
+/// Options named alike mean alike: `-s`/`-k` are `--symbols`/`--key` in
+/// every command that reads a map; walk's moves are `--script` (the old
+/// `--keys`, beside the `--key` file, is kept as a hidden alias).
+#[test]
+fn options_named_alike_mean_alike() {
+    let s = Scratch::new("conventions-names");
+    small_map(&s);
+    let list = root().join("maps/arena1.textures");
+    let list = list.to_str().unwrap();
+    s.run(&[
+        "mapmake", "room.txt", "-s", "room.sym", "-o", "room.map", "-k", "room.key",
+    ])
+    .ok();
+    let pose = ["--pos", "8.5,8.5"];
+    s.run(
+        &[
+            &[
+                "preview",
+                "--map",
+                "room.txt",
+                "-s",
+                "room.sym",
+                "--textures",
+                list,
+            ][..],
+            &pose,
+            &["-o", "a.png"],
+        ]
+        .concat(),
+    )
+    .ok();
+    s.run(
+        &[
+            &[
+                "preview",
+                "--map",
+                "room.map",
+                "-k",
+                "room.key",
+                "--textures",
+                list,
+            ][..],
+            &pose,
+            &["-o", "b.png"],
+        ]
+        .concat(),
+    )
+    .ok();
+    assert_eq!(s.read("a.png"), s.read("b.png"));
+    let walk = [
+        "walk",
+        "--map",
+        "room.map",
+        "-k",
+        "room.key",
+        "--textures",
+        list,
+        "--pos",
+        "8.5,8.5",
+    ];
+    s.run(&[&walk[..], &["--script", "F2", "-o", "a.gif"]].concat())
+        .ok();
+    s.run(&[&walk[..], &["--keys", "F2", "-o", "b.gif"]].concat())
+        .ok();
+    assert_eq!(s.read("a.gif"), s.read("b.gif"));
+    let help = s.run(&["walk", "--help"]).stdout();
+    assert!(help.contains("--script") && !help.contains("--keys"), "{help}");
 }

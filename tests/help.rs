@@ -4,26 +4,39 @@ use crate::util::Scratch;
 
 #[test]
 fn docs_help_is_the_current_help_of_every_command() {
-    let readme = std::fs::read_to_string(crate::util::root().join("docs/help.md")).unwrap();
+    let path = crate::util::root().join("docs/help.md");
     let s = Scratch::new("help");
+    let mut page = String::from(
+        "# Every command's `--help`\n\nThe short help (`-h`) of each command, as the binary prints it (`tests/help.rs`\n\
+         keeps this page equal to it). `crazy-tools COMMAND --help` says more.\n",
+    );
     for args in [
         &["-h"][..],
         &["dither", "-h"],
         &["mapmake", "-h"],
         &["preview", "-h"],
-        &["report", "-h"],
         &["walk", "-h"],
         &["sheet", "-h"],
+        &["report", "-h"],
     ] {
         let r = s.run(args);
         r.ok();
         let help = r.stdout();
-        assert!(
-            readme.contains(help.trim_end()),
-            "docs/help.md lacks the current output of `crazy-tools {}`:\n{help}",
-            args.join(" ")
+        page += &format!(
+            "\n## `crazy-tools {}`\n\n```text\n{}\n```\n",
+            args.join(" "),
+            help.trim_end()
         );
     }
+    // UPDATE_GOLDEN=1 rewrites the page from the binary.
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::write(&path, &page).unwrap();
+    }
+    let docs = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        docs == page,
+        "docs/help.md is not the binary's current help (UPDATE_GOLDEN=1 cargo test help:: rewrites it)"
+    );
 }
 
 #[test]

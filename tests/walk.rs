@@ -114,7 +114,7 @@ fn every_frame_is_preview_at_its_pose_pixel_for_pixel() {
         "walk",
         &scene,
         &[
-            "--keys", keys, "--pos", "2.5,3.5", "-o", "w.gif", "--apng", "w.png", "--poses", "w.path",
+            "--script", keys, "--pos", "2.5,3.5", "-o", "w.gif", "--apng", "w.png", "--poses", "w.path",
         ],
     )
     .ok();
@@ -145,7 +145,7 @@ fn every_frame_is_preview_at_its_pose_pixel_for_pixel() {
     assert!(apng == frames, "the APNG's frames differ from the GIF's");
     // The same bytes on one thread.
     let one = [
-        "-j1", "--keys", keys, "--pos", "2.5,3.5", "-o", "w1.gif", "--apng", "w1.png",
+        "-j1", "--script", keys, "--pos", "2.5,3.5", "-o", "w1.gif", "--apng", "w1.png",
     ];
     run(&s, "walk", &scene, &one).ok();
     assert!(s.read("w1.gif") == s.read("w.gif") && s.read("w1.png") == s.read("w.png"));
@@ -154,7 +154,7 @@ fn every_frame_is_preview_at_its_pose_pixel_for_pixel() {
         &s,
         "walk",
         &scene,
-        &["--keys", "F3", "--scale", "2", "--minimap", "-o", "m.gif"],
+        &["--script", "F3", "--scale", "2", "--minimap", "-o", "m.gif"],
     )
     .ok();
     let m = gif_frames(&s.path("m.gif"));
@@ -162,7 +162,7 @@ fn every_frame_is_preview_at_its_pose_pixel_for_pixel() {
     // The map beside: 64 squares of 400/64 = 6 pixels.
     assert_eq!(m[0].dimensions(), (640 + 64 * 6, 400));
     // --frames-dir writes the same frames as PNGs.
-    run(&s, "walk", &scene, &["--keys", "F3", "--frames-dir", "frames"]).ok();
+    run(&s, "walk", &scene, &["--script", "F3", "--frames-dir", "frames"]).ok();
     for k in 0..3 {
         let mut one = gif_frames(&s.path("m.gif"))[k].clone();
         one = image::imageops::crop_imm(&one, 0, 0, 640, 400).to_image();
@@ -184,7 +184,7 @@ fn walking_into_walls_stops_at_them_and_64_turns_come_back() {
     // North into CRAZY's wall, then about, across the room into the east
     // wall, diagonals into corners, backwards into the south wall.
     let keys = "F120 L16 F200 R40 FL30 B150 L64 W";
-    run(&s, "walk", &scene, &["--keys", keys, "--poses", "p.path"]).ok();
+    run(&s, "walk", &scene, &["--script", keys, "--poses", "p.path"]).ok();
     let text = std::fs::read_to_string(root().join("maps/arena1.txt")).unwrap();
     let map: Vec<&str> = text.lines().collect();
     let poses = read_poses(&s.path("p.path"));
@@ -227,7 +227,7 @@ fn the_animated_texture_steps_through_its_cycle() {
     }
     // In front of the pillar '?' (value 127) in the room of pillars.
     let pose = ["--pos", "20.5,19.5", "--theta", "16"];
-    let mut args = vec!["--keys", "W36", "--animate", "127=16,17,18/12", "-o", "a.gif"];
+    let mut args = vec!["--script", "W36", "--animate", "127=16,17,18/12", "-o", "a.gif"];
     args.extend(pose);
     run(&s, "walk", &scene, &args).ok();
     let frames = gif_frames(&s.path("a.gif"));
@@ -368,24 +368,32 @@ fn bad_walks_name_the_file_and_line_and_write_nothing() {
             vec!["theta.path:1:9", "theta '64'"],
         ),
         (
-            vec!["--keys-file", "bad.keys"],
+            vec!["--script-file", "bad.keys"],
             1,
             vec!["bad.keys:2:6", "unknown key 'X'"],
         ),
-        (vec!["--keys", "F2 Q1"], 2, vec!["--keys:1:4", "unknown key 'Q'"]),
         (
-            vec!["--keys", "F2", "--theta", "64"],
+            vec!["--script", "F2 Q1"],
+            2,
+            vec!["--script:1:4", "unknown key 'Q'"],
+        ),
+        (
+            vec!["--script", "F2", "--theta", "64"],
             2,
             vec!["--theta 64", "0..63"],
         ),
         (
-            vec!["--keys", "F2", "--animate", "127=16,99/4"],
+            vec!["--script", "F2", "--animate", "127=16,99/4"],
             2,
             vec!["--animate 127=16,99/4", "texture 99", "no file"],
         ),
-        (vec!["--keys", "F2", "--pos", "0.5,0.5"], 1, vec!["inside a wall"]),
         (
-            vec!["--keys", "F2", "--animate", "127=16/0"],
+            vec!["--script", "F2", "--pos", "0.5,0.5"],
+            1,
+            vec!["inside a wall"],
+        ),
+        (
+            vec!["--script", "F2", "--animate", "127=16/0"],
             2,
             vec!["--animate", "frames per step '0'"],
         ),
@@ -406,14 +414,14 @@ fn bad_walks_name_the_file_and_line_and_write_nothing() {
         &r.join("maps/arena1.sym").display().to_string(),
         "--textures",
         "nolist.textures",
-        "--keys",
+        "--script",
         "F1",
         "-o",
         "w.gif",
     ])
     .fails(1, &["nolist.textures:2", "texture 200", "no file provides"]);
     // No script, no output: usage errors.
-    run(&s, "walk", &scene, &["-o", "w.gif"]).fails(2, &["--keys"]);
-    run(&s, "walk", &scene, &["--keys", "F1"]).fails(2, &["needs an output"]);
+    run(&s, "walk", &scene, &["-o", "w.gif"]).fails(2, &["--script"]);
+    run(&s, "walk", &scene, &["--script", "F1"]).fails(2, &["needs an output"]);
     assert!(!s.path("w.gif").exists());
 }

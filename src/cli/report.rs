@@ -25,17 +25,17 @@ pub struct ReportArgs {
     /// A smaller run (4 textures, fewer configurations and poses; about 4 s), as CI uses
     #[arg(long)]
     pub quick: bool,
-    /// Texture list whose PNGs are the pictures to dither
+    /// Texture list whose pictures are the ones to dither
     #[arg(long, value_name = "list", default_value = "maps/arena1.textures")]
     pub textures: PathBuf,
     /// The map for the engine part: .map, or a text map with --symbols
     #[arg(long, value_name = "file", default_value = "maps/arena1.txt")]
     pub map: PathBuf,
     /// Symbol table of a text --map
-    #[arg(long, value_name = "file", default_value = "maps/arena1.sym")]
+    #[arg(short, long, value_name = "file", default_value = "maps/arena1.sym")]
     pub symbols: PathBuf,
     /// Key file when --map is a .map file [default: the map's name with .key]
-    #[arg(long, value_name = "file")]
+    #[arg(short, long, value_name = "file")]
     pub key: Option<PathBuf>,
     #[command(flatten)]
     pub colours: ColourArgs,

@@ -19,10 +19,10 @@ pub struct SceneArgs {
     #[arg(long, value_name = "file")]
     pub map: PathBuf,
     /// The key file [default: the map's name with .key]
-    #[arg(long, value_name = "file")]
+    #[arg(short, long, value_name = "file")]
     pub key: Option<PathBuf>,
     /// Symbol table: compile a text --map in memory
-    #[arg(long, value_name = "file", conflicts_with = "key")]
+    #[arg(short, long, value_name = "file", conflicts_with = "key")]
     pub symbols: Option<PathBuf>,
     /// Map size in squares [default: a text map's lines and their length; a .map's square (64x64 for 4098 bytes)]
     #[arg(long, value_name = "WxH")]

@@ -16,7 +16,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 const WALK_HELP: &str = "\
-Keys (--keys, --keys-file): F forward, B back, L turn left, R turn right,
+Joystick script (--script, --script-file): F forward, B back, L turn left, R turn right,
 FL/FR/BL/BR both, W wait; each followed by a count of frames (default 1).
 One frame per input; frame k shows the pose after the first k inputs, as
 Crazy's main loop draws before it reads the joystick. A step is 1/8 square
@@ -27,30 +27,30 @@ Path (--path): one pose a line, X Y THETA (X, Y in squares, THETA 0..63).
 
 Examples:
   crazy-tools walk --map out/arena1.map --textures maps/arena1.textures \\
-      --keys 'F20 L16 F40' -o walk.gif --minimap
+      --script 'F20 L16 F40' -o walk.gif --minimap
   crazy-tools walk ... --path tour.path -o tour.png --frames-dir frames/   (.png: an APNG)
-  crazy-tools walk ... --keys-file maps/arena1.walk --animate 127=16,17,18/8 -o w.gif";
+  crazy-tools walk ... --script-file maps/arena1.walk --animate 127=16,17,18/8 -o w.gif";
 
 /// Arguments of `crazy-tools walk`.
 #[derive(Debug, Args)]
 #[command(after_help = WALK_HELP)]
-#[command(group(clap::ArgGroup::new("script").required(true).args(["keys", "keys_file", "path"])))]
+#[command(group(clap::ArgGroup::new("moves").required(true).args(["script", "script_file", "path"])))]
 pub struct WalkArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Joystick script, one frame per input: 'F12 L4 F30 R16 B3'
-    #[arg(long, value_name = "script")]
-    pub keys: Option<String>,
+    #[arg(long, value_name = "moves", alias = "keys")]
+    pub script: Option<String>,
     /// Joystick script from a file (# comments)
-    #[arg(long, value_name = "file")]
-    pub keys_file: Option<PathBuf>,
+    #[arg(long, value_name = "file", alias = "keys-file")]
+    pub script_file: Option<PathBuf>,
     /// Poses from a file, one frame a line: X Y THETA
     #[arg(long, value_name = "file", conflicts_with_all = ["pos", "theta"])]
     pub path: Option<PathBuf>,
-    /// Start of a --keys walk, in squares X,Y [default: the seed's 2,3.94921875]
+    /// Start of a --script walk, in squares X,Y [default: the seed's 2,3.94921875]
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = position)]
     pub pos: Option<(f64, f64)>,
-    /// Start direction of a --keys walk, 0..63 [default: the seed's 16, north]
+    /// Start direction of a --script walk, 0..63 [default: the seed's 16, north]
     #[arg(long, value_name = "t", allow_negative_numbers = true, value_parser = theta)]
     pub theta: Option<u8>,
     /// Animate(): map VALUE cycles through textures, one step every N frames (repeatable; over the list's)
@@ -138,19 +138,19 @@ fn poses(a: &WalkArgs, scene: &Scene) -> Result<Vec<Pose>> {
         }
         return Ok(poses.into_iter().map(|pp| pp.pose).collect());
     }
-    let inputs = match (&a.keys, &a.keys_file) {
-        (Some(k), _) => walk::parse_keys(Path::new("--keys"), k).map_err(|e| {
+    let inputs = match (&a.script, &a.script_file) {
+        (Some(k), _) => walk::parse_keys(Path::new("--script"), k).map_err(|e| {
             // A file named where the script goes.
             if Path::new(k).is_file() {
                 usage(format!(
-                    "--keys {k}: --keys takes the script itself; for a file use --keys-file {k}"
+                    "--script {k}: --script takes the moves themselves; for a file use --script-file {k}"
                 ))
             } else {
                 usage(e.to_string())
             }
         })?,
         (None, Some(f)) => walk::parse_keys(f, &io::read_text(f)?)?,
-        (None, None) => unreachable!("clap requires one of --keys, --keys-file, --path"),
+        (None, None) => unreachable!("clap requires one of --script, --script-file, --path"),
     };
     let start = pose_of(a.pos, a.theta);
     scene.check_pose(start)?;
@@ -288,7 +288,7 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
     let scene = a.scene.open()?;
     let mut inputs = scene.inputs();
     inputs.extend(a.path.clone());
-    inputs.extend(a.keys_file.clone());
+    inputs.extend(a.script_file.clone());
     let poses = poses(&a, &scene)?;
     let mut outputs: Vec<PathBuf> = [&a.output, &a.apng, &a.poses]
         .into_iter()

@@ -144,7 +144,14 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
                 ("textures", &r.textures.to_string()),
                 ("best_time", &best_time.join(", ")),
                 ("best_shimmer", &best_shimmer.join(", ")),
-                ("heights", &r.shimmer.heights().map(|h| h.to_string()).collect::<Vec<_>>().join(", ")),
+                (
+                    "heights",
+                    &r.shimmer
+                        .heights()
+                        .map(|h| h.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
             ],
         )
     );

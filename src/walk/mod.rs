@@ -54,7 +54,7 @@ use crate::textures::Animation;
 use rayon::prelude::*;
 use std::collections::BTreeSet;
 
-/// The most frames one walk may have (a `--keys` count, or path lines): a
+/// The most frames one walk may have (a `--script` count, or path lines): a
 /// bound on the work a script can ask for (40 minutes at 25 frames a
 /// second).
 pub const MAX_FRAMES: usize = 60_000;

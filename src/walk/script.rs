@@ -1,5 +1,5 @@
-//! The two ways a walk is written down: a joystick script (`--keys`,
-//! `--keys-file`: `F8 L3 ...`) and a path file (`--path`: one pose a line).
+//! The two ways a walk is written down: a joystick script (`--script`,
+//! `--script-file`: `F8 L3 ...`) and a path file (`--path`: one pose a line).
 
 use super::{Input, MAX_FRAMES};
 use crate::error::{Error, Result};
