@@ -290,7 +290,7 @@ fn main() {
     save("gradient.png", t(&|u, v| mix(mix(BLUE, RED, u), GREY, v)));
     save("smiley.png", t(&face(true, RED, BLUE)));
     save("frowny.png", t(&face(false, BLUE, RED)));
-    save("blackbrick.png", t(&bricks(6, [40.0; 3], BLUE, 6.0, 2.0)));
+    save("darkbrick.png", t(&bricks(6, [40.0; 3], BLUE, 6.0, 2.0)));
     save(
         "wood.png",
         t(&|u, v| {

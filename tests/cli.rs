@@ -5,6 +5,7 @@ mod util;
 
 mod argfuzz;
 mod conventions;
+mod disk;
 mod dither;
 mod edges;
 mod guard;

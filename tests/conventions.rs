@@ -275,6 +275,8 @@ fn help_fits_in_100_columns() {
         &["walk", "--help"],
         &["report", "-h"],
         &["sheet", "-h"],
+        &["disk", "-h"],
+        &["disk", "--help"],
     ] {
         let r = s.run(args);
         r.ok();
@@ -288,7 +290,7 @@ fn help_fits_in_100_columns() {
         }
     }
     let top = s.run(&["--help"]).stdout();
-    for cmd in ["dither", "mapmake", "preview", "walk", "sheet", "report"] {
+    for cmd in ["dither", "mapmake", "preview", "walk", "sheet", "report", "disk"] {
         assert!(top.contains(cmd), "{cmd}");
     }
 }

@@ -18,6 +18,7 @@ fn docs_help_is_the_current_help_of_every_command() {
         &["walk", "-h"],
         &["sheet", "-h"],
         &["report", "-h"],
+        &["disk", "-h"],
     ] {
         let r = s.run(args);
         r.ok();

@@ -74,4 +74,11 @@ fn the_quick_start_runs_as_written() {
         image::open(s.path(f)).unwrap();
     }
     assert!(s.read("walk.gif").starts_with(b"GIF89a"));
+    let disk = crazy_tools::c64::d64::read(&s.read("room.d64")).unwrap();
+    assert_eq!(disk.files.len(), 4);
+    assert!(
+        String::from_utf8(s.read("loadgfx.s"))
+            .unwrap()
+            .contains("AddTexture(2)")
+    );
 }

@@ -3,6 +3,7 @@
 //! `main`) prints.
 
 mod args;
+mod disk;
 mod dither;
 mod guard;
 mod mapmake;
@@ -177,6 +178,8 @@ pub enum Command {
     Walk(Box<walk::WalkArgs>),
     /// Every texture of a list beside its source, labelled, with its error
     Sheet(sheet::SheetArgs),
+    /// A 1541 disk image (.d64) of the map, key and textures Crazy loads, and the Slang that loads them
+    Disk(Box<disk::DiskArgs>),
 }
 
 /// Parses the command line. Help and version go to stdout with exit 0; a
@@ -269,6 +272,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Report(a) => report::run(*a, &ctx),
         Command::Walk(a) => walk::run(*a, &ctx),
         Command::Sheet(a) => sheet::run(a, &ctx),
+        Command::Disk(a) => disk::run(*a, &ctx),
     }
 }
 

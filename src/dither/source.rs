@@ -40,7 +40,7 @@ pub enum Alpha {
 /// ([`AreaAverage`]), so its memory is a few rows whatever its size; a
 /// smaller one (under 160 pixels on a side, so small by definition) is read
 /// whole and resampled. Either way the bytes are those of decoding the whole
-/// picture, [`to_rgb8`] and [`fit_to_texture`].
+/// picture, converting it (`to_rgb8`, the tests' reference) and [`fit_to_texture`].
 ///
 /// With `Crop`, rows below the kept square are not decoded at all.
 pub fn read_picture(path: &Path, fit: Fit, alpha: Alpha) -> Result<RgbImage> {
@@ -138,7 +138,7 @@ fn stream<const C: usize>(
     Ok(avg.finish())
 }
 
-/// How a decoded row becomes 8-bit sRGB: exactly what [`to_rgb8`] does to
+/// How a decoded row becomes 8-bit sRGB: exactly what `to_rgb8` does to
 /// a whole picture, a row at a time.
 struct Pixels {
     layout: Layout,

@@ -47,6 +47,8 @@ pub struct TextureList {
     pub options: BTreeMap<u8, (Options, usize)>,
     /// The `animate` lines, each with its line number.
     pub animations: Vec<(Animation, usize)>,
+    /// Texture number to the line that names its file.
+    pub lines: BTreeMap<u8, usize>,
 }
 
 impl TextureList {
@@ -64,6 +66,7 @@ impl TextureList {
     pub fn set(&mut self, n: u8, file: PathBuf) {
         self.files.insert(n, file);
         self.options.remove(&n);
+        self.lines.remove(&n);
     }
 
     /// Reads and parses the list at `path`.
@@ -191,6 +194,7 @@ impl TextureList {
             files,
             options,
             animations,
+            lines: lines_of,
         })
     }
 }

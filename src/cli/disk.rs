@@ -1,0 +1,122 @@
+//! `crazy-tools disk`.
+
+use super::args::ColourArgs;
+use super::{Ctx, Result};
+use clap::Args;
+use crazy_tools::dither::Settings;
+use crazy_tools::map::MapSize;
+use crazy_tools::scene::{Scene, Sources};
+use crazy_tools::{disk, io};
+use std::path::{Path, PathBuf};
+
+const DISK_HELP: &str = "\
+The disk holds, in this order: <map>.map and <map>.key (the bytes mapmake
+writes), each texture of the list in number order as <picture>.bitmap (from
+--built DIR when the pipeline made it, else dithered with the list line's
+options), then each --add file under its own stem. Names are PETSCII as a
+cross-assembler stores lowercase text, at most 16 characters.
+
+Examples:
+  crazy-tools disk maps/arena1.textures --map maps/arena1.txt -s maps/arena1.sym \\
+      --built out/textures -o out/arena1.d64 --slang out/loadgfx.s
+  crazy-tools disk maps/arena1.textures --map out/arena1.map -k out/arena1.key \\
+      --add out/frame.prg -o arena1.d64";
+
+/// Arguments of `crazy-tools disk`.
+#[derive(Debug, Args)]
+#[command(after_help = DISK_HELP)]
+#[command(
+    override_usage = "crazy-tools disk [OPTIONS] <list> --map <file> (-s <file> | -k <file>) -o <file>"
+)]
+#[command(group(clap::ArgGroup::new("table").required(true).args(["symbols", "key"])))]
+pub struct DiskArgs {
+    /// Texture list (NUMBER PATH [OPTIONS] lines): the textures, in number order
+    #[arg(value_name = "list")]
+    pub list: PathBuf,
+    /// The map: a .map file (with --key), or a text map (with --symbols)
+    #[arg(long, value_name = "file")]
+    pub map: PathBuf,
+    /// Symbol table: compile the text --map as mapmake does
+    #[arg(short, long, value_name = "file")]
+    pub symbols: Option<PathBuf>,
+    /// The key file of a .map --map
+    #[arg(short, long, value_name = "file")]
+    pub key: Option<PathBuf>,
+    /// Map size in squares [default: the text's, or a square .map's]
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<MapSize>,
+    /// Folder of the pipeline's .bitmaps: a listed picture is taken from DIR/<stem>.bitmap when there
+    #[arg(long, value_name = "dir")]
+    pub built: Option<PathBuf>,
+    /// A program file to put on the disk too, under its stem (repeatable)
+    #[arg(long, value_name = "file.prg")]
+    pub add: Vec<PathBuf>,
+    /// Write the disk image (.d64)
+    #[arg(short, long, value_name = "file")]
+    pub output: PathBuf,
+    /// Write the Slang that loads this disk: InitMap() and LoadGfx()
+    #[arg(long, value_name = "file")]
+    pub slang: Option<PathBuf>,
+    /// The disk's name, at most 16 characters [default: the map's stem]
+    #[arg(long, value_name = "text")]
+    pub name: Option<String>,
+    /// The disk's two-character ID
+    #[arg(long, value_name = "xy", default_value = "ct")]
+    pub id: String,
+    #[command(flatten)]
+    pub colours: ColourArgs,
+}
+
+/// Runs `crazy-tools disk`.
+pub fn run(a: DiskArgs, ctx: &Ctx) -> Result<()> {
+    let sources = Sources {
+        map: a.map.clone(),
+        key: a.key.clone(),
+        symbols: a.symbols.clone(),
+        size: a.size,
+        list: Some(a.list.clone()),
+        overrides: Vec::new(),
+        built: a.built.clone(),
+    };
+    let scene = Scene::open(&sources)?;
+    let mut inputs = scene.inputs();
+    inputs.extend(a.add.iter().cloned());
+    let outputs: Vec<PathBuf> = std::iter::once(a.output.clone()).chain(a.slang.clone()).collect();
+    {
+        let i: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+        let o: Vec<&Path> = outputs.iter().map(PathBuf::as_path).collect();
+        super::guard::check(&i, &o)?;
+    }
+    let added: Vec<(PathBuf, Vec<u8>)> = a
+        .add
+        .iter()
+        .map(|p| io::read(p).map(|b| (p.clone(), b)))
+        .collect::<std::result::Result<_, _>>()?;
+    let settings = Settings {
+        pens: a.colours.rgb(),
+        ..Settings::default()
+    };
+    let entries = disk::entries(&scene, &added, &settings)?;
+    let name = a.name.clone().unwrap_or_else(|| {
+        a.map
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    });
+    let image = disk::image(&scene, &entries, &name, &a.id)?;
+    let mut files = vec![(a.output.clone(), image)];
+    if let Some(s) = &a.slang {
+        files.push((s.clone(), disk::slang(&entries).into_bytes()));
+    }
+    super::write_outputs(&files)?;
+    let blocks: usize = entries
+        .iter()
+        .map(|e| crazy_tools::c64::d64::blocks(e.bytes.len()))
+        .sum();
+    ctx.note(format_args!(
+        "{} files, {blocks} blocks, {} blocks free",
+        entries.len(),
+        crazy_tools::c64::d64::FREE_ON_EMPTY - blocks
+    ));
+    Ok(())
+}

@@ -1,0 +1,250 @@
+//! `crazy-tools disk`: a D64 Crazy loads, read back by the project's own
+//! reader (every file, byte for byte what mapmake and dither write) and by
+//! cc1541's listing where it is installed; the Slang that loads it; every
+//! error case with nothing written.
+
+use crate::util::{Scratch, fixture};
+use crazy_tools::c64::d64;
+
+/// A 16x16 world in the scratch folder: two pictures, a map, its table and
+/// a texture list whose second line has options.
+fn world(s: &Scratch) {
+    std::fs::copy(fixture("smiley-80x160.png"), s.path("smiley.png")).unwrap();
+    std::fs::copy(fixture("redbrick-80x160.png"), s.path("brick.png")).unwrap();
+    let mut rows = vec!["W".repeat(16)];
+    rows.extend((1..15).map(|y| {
+        if y == 7 {
+            format!("W{}P{}W", " ".repeat(6), " ".repeat(7))
+        } else {
+            format!("W{}W", " ".repeat(14))
+        }
+    }));
+    rows.push("W".repeat(16));
+    s.write("room.txt", (rows.join("\n") + "\n").as_bytes());
+    s.write("room.sym", b"W 1 1 1\nP 2 2 2\n");
+    s.write(
+        "room.textures",
+        b"# the room's textures\n1 brick.png\n2 smiley.png -a atkinson\n",
+    );
+}
+
+#[test]
+fn a_disk_holds_what_mapmake_and_dither_write_under_the_seeds_names() {
+    let s = Scratch::new("disk");
+    world(&s);
+    s.run(&[
+        "disk",
+        "room.textures",
+        "--map",
+        "room.txt",
+        "-s",
+        "room.sym",
+        "-o",
+        "room.d64",
+        "--slang",
+        "room.s",
+    ])
+    .ok();
+    // What the other commands write for the same sources.
+    s.run(&["mapmake", "room.txt", "-s", "room.sym", "-o", "m/room.map"])
+        .ok();
+    s.run(&[
+        "dither",
+        "--options-from",
+        "room.textures",
+        "brick.png",
+        "smiley.png",
+        "-o",
+        "t/",
+    ])
+    .ok();
+    let img = s.read("room.d64");
+    assert_eq!(img.len(), 174_848);
+    let disk = d64::read(&img).unwrap();
+    let names: Vec<String> = disk.files.iter().map(|f| d64::name_text(&f.name)).collect();
+    assert_eq!(names, ["room.map", "room.key", "brick.bitmap", "smiley.bitmap"]);
+    assert!(disk.files.iter().all(|f| f.kind == d64::TYPE_PRG));
+    let want = [
+        s.read("m/room.map"),
+        s.read("m/room.key"),
+        s.read("t/brick.bitmap"),
+        s.read("t/smiley.bitmap"),
+    ];
+    for (f, w) in disk.files.iter().zip(&want) {
+        assert!(
+            &f.data == w,
+            "{} differs from what mapmake/dither write",
+            d64::name_text(&f.name)
+        );
+    }
+    assert_eq!(disk.free, 664 - 2 - 2 - 26 - 26);
+    assert_eq!(d64::name_text(&disk.name), "room");
+    // Names are PETSCII as a cross-assembler stores lowercase text.
+    assert_eq!(disk.files[0].name, b"ROOM.MAP");
+    // The Slang that loads it, numbers as in the list.
+    let slang = String::from_utf8(s.read("room.s")).unwrap();
+    for line in [
+        "sub InitMap()",
+        "  load \"room.map\",dev,$c000 ;map",
+        "  load \"room.key\",dev,$5000 ;symbol-texture map",
+        "sub LoadGfx()",
+        "  CountTex(1)\n  load \"brick.bitmap\",dev,$8000\n  AddTexture(1)\n",
+        "  CountTex(2)\n  load \"smiley.bitmap\",dev,$8000\n  AddTexture(2)\n",
+        "endsub",
+    ] {
+        assert!(slang.contains(line), "the Slang lacks {line:?}:\n{slang}");
+    }
+    // From the built .bitmaps and a compiled .map, with a PRG added: the same
+    // textures, and the added file last under its stem.
+    s.write("viewer.prg", &[0x01, 0x08, 0x0b, 0x08, 0x0a, 0x00, 0x9e]);
+    s.run(&[
+        "disk",
+        "room.textures",
+        "--map",
+        "m/room.map",
+        "-k",
+        "m/room.key",
+        "--built",
+        "t",
+        "--add",
+        "viewer.prg",
+        "-o",
+        "b.d64",
+        "--name",
+        "my world",
+        "--id",
+        "w1",
+    ])
+    .ok();
+    let b = d64::read(&s.read("b.d64")).unwrap();
+    assert_eq!(b.files.len(), 5);
+    assert_eq!(d64::name_text(&b.files[4].name), "viewer");
+    assert_eq!(b.files[4].data, s.read("viewer.prg"));
+    for (x, y) in disk.files.iter().zip(&b.files[..4]) {
+        assert_eq!(x.data, y.data);
+    }
+    assert_eq!((d64::name_text(&b.name).as_str(), b.id), ("my world", *b"w1"));
+    // The same bytes again: deterministic.
+    s.run(&[
+        "disk",
+        "room.textures",
+        "--map",
+        "room.txt",
+        "-s",
+        "room.sym",
+        "-o",
+        "again.d64",
+        "-j",
+        "1",
+    ])
+    .ok();
+    assert_eq!(s.read("again.d64"), img);
+}
+
+/// cc1541 (Debian's package) lists the disk as the project's reader reads
+/// it: the names, the blocks of each, the blocks free.
+#[test]
+fn cc1541_lists_the_disk() {
+    let s = Scratch::new("disk-cc1541");
+    if std::process::Command::new("cc1541").arg("-h").output().is_err() {
+        eprintln!("SKIPPED: cc1541 is not installed (apt-get install cc1541)");
+        return;
+    }
+    world(&s);
+    s.run(&[
+        "disk",
+        "room.textures",
+        "--map",
+        "room.txt",
+        "-s",
+        "room.sym",
+        "-o",
+        "room.d64",
+    ])
+    .ok();
+    std::fs::copy(s.path("room.d64"), s.path("copy.d64")).unwrap();
+    // -V: touch nothing unless the image is valid CBM DOS; no files added.
+    let out = std::process::Command::new("cc1541")
+        .args(["-V", "copy.d64"])
+        .current_dir(&s.dir)
+        .output()
+        .unwrap();
+    let listing = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{listing}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for line in [
+        "\"room.map\"",
+        "\"room.key\"",
+        "\"brick.bitmap\"",
+        "\"smiley.bitmap\"",
+        "608 blocks free",
+    ] {
+        assert!(
+            listing.contains(line),
+            "cc1541's listing lacks {line}:\n{listing}"
+        );
+    }
+    assert!(listing.contains("26   \"brick.bitmap\""), "{listing}");
+}
+
+#[test]
+fn bad_disks_are_one_line_and_write_nothing() {
+    let s = Scratch::new("disk-errors");
+    world(&s);
+    let disk = |list: &str, extra: &[&str]| {
+        let mut v = vec![
+            "disk", list, "--map", "room.txt", "-s", "room.sym", "-o", "x.d64", "--slang", "x.s",
+        ];
+        v.extend(extra);
+        s.run(&v)
+    };
+    // A name over 16 characters: the list line.
+    std::fs::copy(fixture("smiley-80x160.png"), s.path("averyveryverylong.png")).unwrap();
+    s.write("long.textures", b"1 brick.png\n2 averyveryverylong.png\n");
+    disk("long.textures", &[]).fails(
+        1,
+        &[
+            "long.textures:2:1",
+            "averyveryverylong.bitmap",
+            "24 characters",
+            "16",
+        ],
+    );
+    // Two files with one name: both lines.
+    std::fs::create_dir_all(s.path("other")).unwrap();
+    std::fs::copy(fixture("smiley-80x160.png"), s.path("other/brick.png")).unwrap();
+    s.write("dup.textures", b"1 brick.png\n2 other/brick.png\n");
+    disk("dup.textures", &[]).fails(
+        1,
+        &[
+            "dup.textures:2:1",
+            "second file named brick.bitmap",
+            "dup.textures:1",
+        ],
+    );
+    // A picture that is not there.
+    s.write("missing.textures", b"1 brick.png\n2 gone.png\n");
+    disk("missing.textures", &[]).fails(1, &["gone.png", "no such file"]);
+    // More than 664 blocks: 26 textures of 26 blocks and the map.
+    let mut list = String::new();
+    for i in 0..26 {
+        std::fs::copy(fixture("smiley-80x160.png"), s.path(&format!("p{i}.png"))).unwrap();
+        list += &format!("{} p{i}.png -a nearest\n", i + 1);
+    }
+    s.write("full.textures", list.as_bytes());
+    disk("full.textures", &[]).fails(1, &["need 680 blocks", "more than the 664"]);
+    // --map without --symbols or --key: a usage error.
+    s.run(&["disk", "room.textures", "--map", "room.txt", "-o", "x.d64"])
+        .fails(2, &["--symbols", "--key"]);
+    // An --add file too short to be a PRG.
+    s.write("one.prg", b"\x01");
+    disk("room.textures", &["--add", "one.prg"]).fails(1, &["one.prg", "byte 1", "not a PRG"]);
+    assert!(
+        !s.path("x.d64").exists() && !s.path("x.s").exists(),
+        "{}",
+        s.listing()
+    );
+}
