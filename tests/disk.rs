@@ -248,3 +248,77 @@ fn bad_disks_are_one_line_and_write_nothing() {
         s.listing()
     );
 }
+
+/// `preview --viewer`: the program runs in a 6502 (the `mos6502` crate)
+/// over 64 KiB of RAM from `SYS 2061` until its first call into ROM; then
+/// the VIC's registers, its screen and colour RAM and the 8,000 bitmap bytes
+/// where the VIC reads them show exactly the frame `--prg` writes, in the
+/// colours `--colors` names.
+#[test]
+fn the_viewer_shows_the_frame_preview_writes() {
+    use mos6502::cpu::CPU;
+    use mos6502::instruction::Nmos6502;
+    use mos6502::memory::{Bus, Memory};
+    let s = Scratch::new("disk-viewer");
+    world(&s);
+    s.run(&[
+        "preview",
+        "--map",
+        "room.txt",
+        "-s",
+        "room.sym",
+        "--textures",
+        "room.textures",
+        "--pos",
+        "8.5,3.5",
+        "--theta",
+        "16",
+        "--prg",
+        "frame.prg",
+        "--viewer",
+        "view.prg",
+        "--colors",
+        "black,white,brown,yellow",
+    ])
+    .ok();
+    let prg = s.read("view.prg");
+    assert_eq!(&prg[..2], &[0x01, 0x08], "loads at $0801");
+    let mut cpu = CPU::new(Memory::new(), Nmos6502);
+    cpu.memory.set_bytes(0x0801, &prg[2..]);
+    // BASIC's SYS: a JSR from the interpreter; the RTS returns there.
+    cpu.registers.program_counter = 0x080d;
+    let mut steps = 0;
+    while cpu.registers.program_counter < 0xa000 {
+        assert!(
+            cpu.single_step(),
+            "a bad instruction at ${:04x}",
+            cpu.registers.program_counter
+        );
+        steps += 1;
+        assert!(steps < 100_000, "no call into ROM after {steps} instructions");
+    }
+    assert_eq!(
+        cpu.registers.program_counter, 0xffe4,
+        "the first call into ROM is GETIN"
+    );
+    let mut m = cpu.memory;
+    assert_eq!(m.get_byte(0xdd00) & 3, 3, "VIC bank 0");
+    let d018 = m.get_byte(0xd018);
+    assert_eq!(m.get_byte(0xd011), 0x3b, "bitmap mode, display on, 25 rows");
+    assert_eq!(m.get_byte(0xd016) & 0x18, 0x18, "multicolor, 40 columns");
+    let bitmap_at = (d018 as u16 & 0x08) * 0x400;
+    let screen_at = (d018 as u16 >> 4) * 0x400;
+    let frame = s.read("frame.prg");
+    let bitmap: Vec<u8> = (0..8000).map(|i| m.get_byte(bitmap_at + i)).collect();
+    assert!(bitmap == frame[2..], "the bitmap the VIC reads is --prg's");
+    // black, white, brown, yellow: 0, 1, 9, 7.
+    assert_eq!(m.get_byte(0xd021) & 15, 0);
+    assert!(
+        (0..1000).all(|i| m.get_byte(screen_at + i) == 0x19),
+        "screen RAM: 01 white, 10 brown"
+    );
+    assert!(
+        (0..1000).all(|i| m.get_byte(0xd800 + i) & 15 == 7),
+        "colour RAM: 11 yellow"
+    );
+}

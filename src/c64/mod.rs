@@ -8,6 +8,7 @@ pub mod d64;
 pub mod koala;
 pub mod palette;
 pub mod prg;
+pub mod viewer;
 
 /// A texture is loaded here before `AddTexture` unpacks it (§5.1.2), and
 /// `dither_test.m` writes this "fake load address" (appendix A.2).

@@ -81,6 +81,9 @@ pub struct PreviewArgs {
     /// Write one CSV row per screen column with the ray and its hit
     #[arg(long, value_name = "file")]
     pub dump_rays: Option<PathBuf>,
+    /// Write a program that shows the frame on a C64: LOAD"NAME",8 and RUN, a key returns to BASIC
+    #[arg(long, value_name = "file.prg")]
+    pub viewer: Option<PathBuf>,
 }
 
 impl PreviewArgs {
@@ -98,15 +101,20 @@ impl PreviewArgs {
 
 /// Runs `crazy-tools preview`.
 pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
-    if a.output.is_none() && a.koala.is_none() && a.prg.is_none() && a.dump_rays.is_none() {
+    if a.output.is_none()
+        && a.koala.is_none()
+        && a.prg.is_none()
+        && a.dump_rays.is_none()
+        && a.viewer.is_none()
+    {
         return Err(usage(
-            "preview needs an output: -o PNG, --koala, --prg or --dump-rays",
+            "preview needs an output: -o PNG, --koala, --prg, --viewer or --dump-rays",
         ));
     }
     let scene = a.scene.open()?;
     let inputs = scene.inputs();
     let inputs: Vec<&std::path::Path> = inputs.iter().map(PathBuf::as_path).collect();
-    let outputs: Vec<&std::path::Path> = [&a.output, &a.koala, &a.prg, &a.dump_rays]
+    let outputs: Vec<&std::path::Path> = [&a.output, &a.koala, &a.prg, &a.dump_rays, &a.viewer]
         .into_iter()
         .flatten()
         .map(PathBuf::as_path)
@@ -115,6 +123,7 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         (&a.output, "-o"),
         (&a.koala, "--koala"),
         (&a.prg, "--prg"),
+        (&a.viewer, "--viewer"),
         (&a.dump_rays, "--dump-rays"),
     ] {
         if let Some(p) = p
@@ -153,6 +162,12 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     }
     if let Some(p) = &a.dump_rays {
         out.push((p.clone(), csv::to_csv(&rays, pose, &cam).into_bytes()));
+    }
+    if let Some(p) = &a.viewer {
+        out.push((
+            p.clone(),
+            crazy_tools::c64::viewer::program(&bitmap, colours).to_bytes(),
+        ));
     }
     super::write_outputs(&out)?;
     let hits = rays.iter().filter(|r| r.wall().is_some()).count();
