@@ -18,6 +18,7 @@
 
 pub mod dithering;
 pub mod engines;
+pub mod labels;
 pub mod markdown;
 pub mod plot;
 pub mod sheet;

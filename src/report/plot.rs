@@ -5,7 +5,7 @@
 //! `font/LICENSE-DejaVu.txt` beside it) is embedded in the binary and
 //! registered once: the report draws the same on every machine.
 
-use super::{CostPoint, DitherRow, pareto};
+use super::{CostPoint, DitherRow, labels, pareto};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::error::{Error, Result};
@@ -81,12 +81,40 @@ fn scatter(
                 .map(|&p| Circle::new(p, 2, RGBColor(190, 190, 190).filled())),
         )
         .map_err(plot_err)?;
-        for (i, (&p, r)) in pts.iter().zip(rows).enumerate() {
+        for (i, &p) in pts.iter().enumerate() {
             let col = if front.contains(&i) { RED } else { BLUE };
             c.draw_series([Circle::new(p, 5, col.filled())])
                 .map_err(plot_err)?;
-            c.draw_series([Text::new(r.name.clone(), p, ("sans-serif", 14))])
-                .map_err(plot_err)?;
+        }
+        // Labels beside their markers, over no other label or marker.
+        let style = ("sans-serif", 14).into_font().color(&BLACK);
+        let at: Vec<(i32, i32)> = pts.iter().map(|p| c.backend_coord(p)).collect();
+        let sizes: Vec<(i32, i32)> = rows
+            .iter()
+            .map(|r| {
+                let (w, h) = root.estimate_text_size(&r.name, &style).unwrap_or((60, 14));
+                (w as i32, h as i32)
+            })
+            .collect();
+        let mut markers: Vec<labels::Rect> = at.iter().map(|&p| labels::marker(p, 5)).collect();
+        markers.extend(all.iter().map(|p| labels::marker(c.backend_coord(p), 2)));
+        let (xr, yr) = c.plotting_area().get_pixel_range();
+        let area = labels::Rect {
+            x0: xr.start,
+            y0: yr.start,
+            x1: xr.end,
+            y1: yr.end,
+        };
+        let boxes = labels::place(&at, &sizes, 5, &markers, &area);
+        for ((r, b), &(px, py)) in rows.iter().zip(&boxes).zip(&at) {
+            // A label set off from its marker gets a line to it.
+            let (cx, cy) = ((b.x0 + b.x1) / 2, (b.y0 + b.y1) / 2);
+            if (cx - px).abs() > (b.x1 - b.x0) / 2 + 10 || (cy - py).abs() > (b.y1 - b.y0) / 2 + 10 {
+                let to = (cx.clamp(b.x0, b.x1 - 1), if cy > py { b.y0 } else { b.y1 - 1 });
+                root.draw(&PathElement::new(vec![(px, py), to], RGBColor(150, 150, 150)))
+                    .map_err(plot_err)?;
+            }
+            root.draw_text(&r.name, &style, (b.x0, b.y0)).map_err(plot_err)?;
         }
         root.present().map_err(plot_err)?;
     }
@@ -106,7 +134,7 @@ pub fn error_vs_time(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> 
         .collect();
     // dbs takes a hundred times longer than one pass: a log axis.
     scatter(
-        "Dithering: blurred error against time (red: Pareto-best)",
+        "Blurred error against time (red: Pareto-best; grey: every other configuration)",
         "log10 µs per 80x160 texture",
         "mean CIEDE2000 after σ=1 blur",
         rows,
@@ -123,7 +151,7 @@ pub fn shimmer_vs_error(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8
         .map(|r| (r.quality.shimmer, r.quality.de2000_blur))
         .collect();
     scatter(
-        "Dithering: shimmer against blurred error (red: Pareto-best)",
+        "Shimmer against blurred error (red: Pareto-best; grey: every other configuration)",
         "shimmer: blurred ΔE_OK x100 per height step, beyond the source's",
         "mean CIEDE2000 after σ=1 blur",
         rows,
@@ -170,7 +198,9 @@ pub fn engine_cost(points: &[CostPoint]) -> Result<Vec<u8>> {
             c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled())))
                 .map_err(plot_err)?;
         }
+        // Upper left: the lines rise to the right, so it is empty there.
         c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
             .background_style(WHITE)
             .border_style(BLACK)
             .draw()
