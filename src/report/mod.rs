@@ -22,6 +22,7 @@ pub mod labels;
 pub mod markdown;
 pub mod plot;
 pub mod sheet;
+pub mod text;
 
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;

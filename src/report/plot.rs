@@ -39,6 +39,9 @@ pub(crate) fn plot_err(e: impl std::fmt::Display) -> Error {
     Error::input(Path::new("plot"), format!("drawing the plot failed: {e}"))
 }
 
+/// The size of a scatter plot's point labels, pixels.
+const LABEL_PX: f32 = 14.0;
+
 /// A scatter of `rows` at (x(r), y(r)), labelled, Pareto front in red.
 fn scatter(
     title: &str,
@@ -51,6 +54,7 @@ fn scatter(
 ) -> Result<Vec<u8>> {
     font()?;
     let mut buf = vec![0u8; (W * H * 3) as usize];
+    let mut placed = Vec::with_capacity(rows.len());
     {
         let root = BitMapBackend::with_buffer(&mut buf, (W, H)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
@@ -87,12 +91,11 @@ fn scatter(
                 .map_err(plot_err)?;
         }
         // Labels beside their markers, over no other label or marker.
-        let style = ("sans-serif", 14).into_font().color(&BLACK);
         let at: Vec<(i32, i32)> = pts.iter().map(|p| c.backend_coord(p)).collect();
         let sizes: Vec<(i32, i32)> = rows
             .iter()
             .map(|r| {
-                let (w, h) = root.estimate_text_size(&r.name, &style).unwrap_or((60, 14));
+                let (w, h) = super::text::size(&r.name, LABEL_PX);
                 (w as i32, h as i32)
             })
             .collect();
@@ -114,11 +117,15 @@ fn scatter(
                 root.draw(&PathElement::new(vec![(px, py), to], RGBColor(150, 150, 150)))
                     .map_err(plot_err)?;
             }
-            root.draw_text(&r.name, &style, (b.x0, b.y0)).map_err(plot_err)?;
+            placed.push((r.name.clone(), (b.x0, b.y0)));
         }
         root.present().map_err(plot_err)?;
     }
-    Ok(png(buf))
+    let mut img = image::RgbImage::from_raw(W, H, buf).expect("plot buffer size");
+    for (name, at) in &placed {
+        super::text::draw(&mut img, name, LABEL_PX, *at, [0; 3]);
+    }
+    Ok(crate::io::encode_png(&img))
 }
 
 /// Blurred error against time per texture, one point per algorithm (grey:
@@ -267,18 +274,14 @@ pub fn compare(rows: &[CompareRow], pens: &[Rgb; 4]) -> Result<Vec<u8>> {
             }
         }
     }
-    let (cw, ch) = canvas.dimensions();
-    let mut buf = canvas.into_raw();
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (cw, ch)).into_drawing_area();
-        let style = ("sans-serif", 15).into_font().color(&BLACK);
-        for (text, x, y) in &labels {
-            root.draw_text(text, &style, (*x as i32, *y as i32 - LABEL as i32 + 3))
-                .map_err(plot_err)?;
-        }
-        root.present().map_err(plot_err)?;
+    for (text, x, y) in &labels {
+        super::text::draw(
+            &mut canvas,
+            text,
+            15.0,
+            (*x as i32, (*y + 3) as i32 - LABEL as i32),
+            [0; 3],
+        );
     }
-    Ok(crate::io::encode_png(
-        &image::RgbImage::from_raw(cw, ch, buf).expect("canvas size"),
-    ))
+    Ok(crate::io::encode_png(&canvas))
 }

@@ -6,13 +6,11 @@
 //! source (the report's headline error, [`crate::metrics::blurred_ciede2000`]).
 //! The font is the one the report embeds.
 
-use super::plot::{font, plot_err};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::error::Result;
 use crate::metrics::blurred_ciede2000;
-use plotters::prelude::*;
 
 /// A tile's width: 80 multicolor pixels, two screen pixels each.
 pub const TILE_W: u32 = 2 * TEXTURE_W as u32;
@@ -89,7 +87,6 @@ impl Layout {
 
 /// The sheet as a PNG: `entries` in `columns` blocks a row.
 pub fn sheet(entries: &[Entry], pens: &[Rgb; 4], columns: usize) -> Result<Vec<u8>> {
-    font()?;
     let tiles = 1 + entries.iter().map(|e| e.results.len()).max().unwrap_or(0);
     let layout = Layout {
         columns: columns.max(1),
@@ -128,16 +125,10 @@ pub fn sheet(entries: &[Entry], pens: &[Rgb; 4], columns: usize) -> Result<Vec<u
             labels.push((caption, x1, y1 + TILE_H + 2, 13));
         }
     }
-    let mut buf = canvas.into_raw();
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        for (text, x, y, size) in &labels {
-            let style = ("sans-serif", *size).into_font().color(&BLACK);
-            root.draw_text(text, &style, (*x as i32, *y as i32))
-                .map_err(plot_err)?;
-        }
-        root.present().map_err(plot_err)?;
+    for (text, x, y, size) in &labels {
+        super::text::draw(&mut canvas, text, *size as f32, (*x as i32, *y as i32), [0; 3]);
     }
+    let buf = canvas.into_raw();
     Ok(crate::io::encode_png(
         &image::RgbImage::from_raw(w, h, buf).expect("canvas size"),
     ))
