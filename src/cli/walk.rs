@@ -234,8 +234,9 @@ fn frames(a: &WalkArgs, ctx: &Ctx, scene: &Scene, w: &Walk) -> Result<Vec<(PathB
     fn fail(what: &Path) -> impl Fn(String) -> super::Failure + '_ {
         move |e| Error::input(what, e).into()
     }
-    for p in [&a.output, &a.apng].into_iter().flatten() {
-        let bytes = match movie("-o", p)? {
+    for (option, p) in [("-o", &a.output), ("--apng", &a.apng)] {
+        let Some(p) = p else { continue };
+        let bytes = match movie(option, p)? {
             Movie::Gif => encode::gif(count, frame, &palette, a.fps, &done),
             Movie::Apng => encode::apng(count, frame, &palette, a.fps, &done),
         };

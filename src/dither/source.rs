@@ -121,7 +121,7 @@ fn stream<const C: usize>(
             // The picture centred on a background canvas, as
             // `imageops::replace` puts it.
             let (x0, y0) = ((sw - w) / 2, (sh - h) / 2);
-            let blank: Vec<u8> = (0..sw).flat_map(|_| bg[..C].to_vec()).collect();
+            let blank = bg[..C].repeat(sw);
             let mut canvas = blank.clone();
             for _ in 0..y0 {
                 avg.push(&blank);

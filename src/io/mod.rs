@@ -19,57 +19,23 @@ use image::{ImageFormat, RgbImage};
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
 
+mod bounded;
 pub mod picture;
 
+pub use bounded::MAX_INPUT_BYTES;
 pub use picture::{MAX_DIMENSION, PictureRows};
 
-/// Largest input file read into memory (64 MiB): anything larger is refused
-/// before it is read, so a mistaken argument cannot exhaust memory.
-pub const MAX_INPUT_BYTES: u64 = 64 << 20;
-
-/// Reads a whole file, refusing ones larger than [`MAX_INPUT_BYTES`]. The
-/// size is checked before reading where the file system knows it, and the
-/// read itself stops one byte past the limit, so a file that reports no
-/// size (`/dev/zero`, a pipe) is bounded too.
+/// Reads a whole file, within [`MAX_INPUT_BYTES`]: a folder is refused,
+/// a size the file system knows is checked first, and the read stops one
+/// byte past the limit, so `/dev/zero` or a pipe ends too.
 pub fn read(path: &Path) -> Result<Vec<u8>> {
     use std::io::Read;
-    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
-    if meta.is_dir() {
-        return Err(Error::input(path, "is a directory, not a file"));
-    }
-    if meta.len() > MAX_INPUT_BYTES {
-        return Err(too_big(path, format!("file is {} bytes", meta.len())));
-    }
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    file.take(MAX_INPUT_BYTES + 1)
+    let file = bounded::open(path)?;
+    let mut bytes = Vec::new();
+    bounded::Counted::new(Box::new(file))
         .read_to_end(&mut bytes)
-        .map_err(|e| Error::io(path, e))?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
-        return Err(too_big(path, "it goes on".to_string()));
-    }
+        .map_err(|e| bounded::read_error(path, e))?;
     Ok(bytes)
-}
-
-/// The one line for an input past [`MAX_INPUT_BYTES`].
-fn too_big(path: &Path, what: String) -> Error {
-    Error::input(
-        path,
-        format!("{what}, more than the {MAX_INPUT_BYTES} bytes allowed"),
-    )
-}
-
-/// What a bounded reader returns once it passes [`MAX_INPUT_BYTES`].
-#[derive(Debug, thiserror::Error)]
-#[error("more than {MAX_INPUT_BYTES} bytes")]
-struct GoesOn;
-
-fn goes_on_error() -> std::io::Error {
-    std::io::Error::other(GoesOn)
-}
-
-fn goes_on(e: &std::io::Error) -> bool {
-    e.get_ref().is_some_and(|e| e.is::<GoesOn>())
 }
 
 /// Reads a whole text file as UTF-8 (ASCII in practice).

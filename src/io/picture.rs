@@ -6,16 +6,16 @@
 //! `image` crate's decoders and handed out by rows the same way.
 //!
 //! Limits, all checked before pixel data is touched where they can be: the
-//! file's size ([`MAX_INPUT_BYTES`], counted as it is read, so a pipe or
+//! file's size ([`MAX_INPUT_BYTES`](super::MAX_INPUT_BYTES), counted as it is read, so a pipe or
 //! `/dev/zero` is bounded too), the picture's sides ([`MAX_DIMENSION`]), the
 //! PNG decoder's own allocations ([`MAX_DECODER_BYTES`]) and, for a picture
 //! decoded whole — every format but PNG, and an interlaced PNG, whose rows
 //! come in seven passes over the whole picture — the size of the whole
 //! frame ([`MAX_WHOLE_BYTES`]).
 
-use super::{MAX_INPUT_BYTES, goes_on};
+use super::bounded::{self, Counted};
 use crate::error::{Error, Problem, Result};
-use std::io::{BufReader, Cursor, Read, Seek};
+use std::io::{BufReader, Cursor, Read};
 use std::path::{Path, PathBuf};
 
 /// Largest accepted width or height of an input picture.
@@ -78,15 +78,7 @@ impl PictureRows {
     /// Opens `path` and reads its header, refusing what is not a picture
     /// of a known format or passes a limit.
     pub fn open(path: &Path) -> Result<PictureRows> {
-        let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
-        if meta.is_dir() {
-            return Err(Error::input(path, "is a directory, not a file"));
-        }
-        if meta.len() > MAX_INPUT_BYTES {
-            return Err(super::too_big(path, format!("file is {} bytes", meta.len())));
-        }
-        let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-        PictureRows::from_reader(path, Box::new(file))
+        PictureRows::from_reader(path, Box::new(bounded::open(path)?))
     }
 
     /// A picture already in memory (a fuzzer's bytes), with `path` for
@@ -107,10 +99,7 @@ impl PictureRows {
         if !start.starts_with(PNG_SIGNATURE) {
             return PictureRows::whole(path, start, input);
         }
-        let counted = Counted {
-            inner: Box::new(Cursor::new(start).chain(input)),
-            read: 0,
-        };
+        let counted = Counted::new(Box::new(Cursor::new(start).chain(input)));
         let mut decoder = png::Decoder::new_with_limits(
             BufReader::new(counted),
             png::Limits {
@@ -167,37 +156,44 @@ impl PictureRows {
     }
 
     /// A picture in a format other than PNG: read to its end (within
-    /// [`MAX_INPUT_BYTES`]) and decoded whole within [`MAX_WHOLE_BYTES`].
+    /// [`MAX_INPUT_BYTES`](super::MAX_INPUT_BYTES)) and decoded whole within [`MAX_WHOLE_BYTES`].
     fn whole(path: &Path, start: Vec<u8>, input: Box<dyn Read>) -> Result<PictureRows> {
         use image::ImageFormat as F;
-        let known = match image::guess_format(&start) {
-            Ok(f @ (F::Jpeg | F::Gif | F::Bmp | F::WebP | F::Tiff)) => Some(f),
-            _ => None,
-        };
-        let Some(format) = known else {
-            return Err(Error::input_at(
-                path,
-                "byte 0",
-                "not a picture crazy-tools reads (PNG, JPEG, GIF, BMP, WebP or TIFF)",
-            ));
-        };
-        let name = match format {
-            F::Jpeg => "JPEG",
-            F::Gif => "GIF",
-            F::Bmp => "BMP",
-            F::WebP => "WebP",
-            _ => "TIFF",
+        // The format, its name, and what a header and a body it refuses
+        // are called.
+        let (format, name, header, body) = match image::guess_format(&start) {
+            Ok(F::Jpeg) => (
+                F::Jpeg,
+                "JPEG",
+                "corrupt JPEG header",
+                "corrupt or truncated JPEG",
+            ),
+            Ok(F::Gif) => (F::Gif, "GIF", "corrupt GIF header", "corrupt or truncated GIF"),
+            Ok(F::Bmp) => (F::Bmp, "BMP", "corrupt BMP header", "corrupt or truncated BMP"),
+            Ok(F::WebP) => (
+                F::WebP,
+                "WebP",
+                "corrupt WebP header",
+                "corrupt or truncated WebP",
+            ),
+            Ok(F::Tiff) => (
+                F::Tiff,
+                "TIFF",
+                "corrupt TIFF header",
+                "corrupt or truncated TIFF",
+            ),
+            _ => {
+                return Err(Error::input_at(
+                    path,
+                    "byte 0",
+                    "not a picture crazy-tools reads (PNG, JPEG, GIF, BMP, WebP or TIFF)",
+                ));
+            }
         };
         let mut bytes = Vec::new();
-        Counted {
-            inner: Box::new(Cursor::new(start).chain(input)),
-            read: 0,
-        }
-        .read_to_end(&mut bytes)
-        .map_err(|e| match goes_on(&e) {
-            true => super::too_big(path, "it goes on".into()),
-            false => Error::io(path, e),
-        })?;
+        Counted::new(Box::new(Cursor::new(start).chain(input)))
+            .read_to_end(&mut bytes)
+            .map_err(|e| bounded::read_error(path, e))?;
         let corrupt = |what: &'static str, e: image::ImageError| match e {
             image::ImageError::Limits(_) => Error::input(
                 path,
@@ -214,20 +210,6 @@ impl PictureRows {
                     source: Box::new(e),
                 },
             ),
-        };
-        let header: &'static str = match format {
-            F::Jpeg => "corrupt JPEG header",
-            F::Gif => "corrupt GIF header",
-            F::Bmp => "corrupt BMP header",
-            F::WebP => "corrupt WebP header",
-            _ => "corrupt TIFF header",
-        };
-        let body: &'static str = match format {
-            F::Jpeg => "corrupt or truncated JPEG",
-            F::Gif => "corrupt or truncated GIF",
-            F::Bmp => "corrupt or truncated BMP",
-            F::WebP => "corrupt or truncated WebP",
-            _ => "corrupt or truncated TIFF",
         };
         let reader = |bounded: bool| {
             let mut r = image::ImageReader::with_format(Cursor::new(&bytes[..]), format);
@@ -318,18 +300,20 @@ impl PictureRows {
         let y = self.next as usize;
         self.next += 1;
         let n = self.row_bytes();
-        let Some(reader) = self.reader.as_mut() else {
-            return Ok(self.whole.as_deref().and_then(|f| f.get(y * n..(y + 1) * n)));
-        };
-        if reader.info().interlaced {
-            if self.whole.is_none() {
-                let mut frame = vec![0; reader.output_buffer_size().unwrap_or(0)];
-                reader.next_frame(&mut frame).map_err(pixels)?;
-                self.whole = Some(frame);
-            }
-            let frame = self.whole.as_deref().unwrap_or_default();
+        // An interlaced PNG is decoded whole on the first row asked for.
+        if let Some(reader) = self.reader.as_mut().filter(|r| r.info().interlaced)
+            && self.whole.is_none()
+        {
+            let mut frame = vec![0; reader.output_buffer_size().unwrap_or(0)];
+            reader.next_frame(&mut frame).map_err(pixels)?;
+            self.whole = Some(frame);
+        }
+        if let Some(frame) = &self.whole {
             return Ok(frame.get(y * n..(y + 1) * n));
         }
+        let Some(reader) = self.reader.as_mut() else {
+            return Ok(None);
+        };
         match reader.next_row().map_err(pixels)? {
             Some(row) => Ok(Some(row.data())),
             None => Err(Error::problem(
@@ -378,8 +362,9 @@ fn check_sides(path: &Path, format: &str, width: u32, height: u32) -> Result<()>
 /// `what` names.
 fn fail(path: &Path, what: &'static str, e: png::DecodingError) -> Error {
     match e {
-        png::DecodingError::IoError(e) if goes_on(&e) => super::too_big(path, "it goes on".into()),
-        png::DecodingError::IoError(e) if e.kind() != std::io::ErrorKind::UnexpectedEof => Error::io(path, e),
+        png::DecodingError::IoError(e) if e.kind() != std::io::ErrorKind::UnexpectedEof => {
+            bounded::read_error(path, e)
+        }
         png::DecodingError::LimitsExceeded => Error::input(
             path,
             format!(
@@ -395,35 +380,5 @@ fn fail(path: &Path, what: &'static str, e: png::DecodingError) -> Error {
                 source: Box::new(source),
             },
         ),
-    }
-}
-
-/// A file read through a count that stops one byte past
-/// [`MAX_INPUT_BYTES`], for a file whose size the file system does not
-/// know. The decoder never seeks (it asks for `Seek` for animations), so
-/// seeking is refused rather than made to work on a pipe.
-struct Counted {
-    inner: Box<dyn Read>,
-    read: u64,
-}
-
-impl Read for Counted {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let room = (MAX_INPUT_BYTES + 1 - self.read).min(buf.len() as u64) as usize;
-        let n = self.inner.read(&mut buf[..room])?;
-        self.read += n as u64;
-        if self.read > MAX_INPUT_BYTES {
-            return Err(super::goes_on_error());
-        }
-        Ok(n)
-    }
-}
-
-impl Seek for Counted {
-    fn seek(&mut self, _: std::io::SeekFrom) -> std::io::Result<u64> {
-        Err(std::io::Error::new(
-            std::io::ErrorKind::Unsupported,
-            "a picture is read from the start to the end",
-        ))
     }
 }

@@ -14,8 +14,7 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
 
-/// DejaVu Sans 2.37, as Debian's `fonts-dejavu-core` ships it.
-pub const FONT: &[u8] = include_bytes!("font/DejaVuSans.ttf");
+use super::text::FONT;
 
 const W: u32 = 900;
 const H: u32 = 560;

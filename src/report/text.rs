@@ -6,10 +6,14 @@
 //! the labels of the sheet, `dither-compare.png` and the scatter plots are
 //! drawn here instead.)
 
-use super::plot::FONT;
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
 use image::RgbImage;
 use std::sync::OnceLock;
+
+/// DejaVu Sans 2.37, as Debian's `fonts-dejavu-core` ships it (Bitstream
+/// Vera licence, `font/LICENSE-DejaVu.txt`): the report's one font, for
+/// these labels and for `plotters`' axes.
+pub const FONT: &[u8] = include_bytes!("font/DejaVuSans.ttf");
 
 fn font() -> &'static FontRef<'static> {
     static F: OnceLock<FontRef<'static>> = OnceLock::new();
