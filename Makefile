@@ -33,10 +33,10 @@ out/preview/start.png:  POSE :=
 out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
 out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 
-.PHONY: all textures map previews walk sheet docs report clean fuzz asan
+.PHONY: all textures map previews walk sheet disk docs report clean fuzz asan
 # A rule that fails leaves no half-made target behind for the next make.
 .DELETE_ON_ERROR:
-all: textures map previews walk sheet
+all: textures map previews walk sheet disk
 
 ifneq ($(TOOL),)
 $(BIN): $(SRC)
@@ -60,10 +60,11 @@ out/$(NAME).map: maps/$(NAME).txt maps/$(NAME).sym $(LIST) $(TOOL)
 
 previews: $(PREVIEWS)
 
-# The frames show the .bitmaps the pipeline built: what the C64 will load.
+# The frames show the .bitmaps the pipeline built: what the C64 will load;
+# each also as a Koala file and as a program that shows it on a C64.
 out/preview/%.png: out/$(NAME).map $(LIST) $(BITMAPS) $(TOOL)
 	$(BIN) preview --map out/$(NAME).map --textures $(LIST) --built out/textures $(POSE) \
-	    -o $@ --scale 2 --koala out/preview/$*.koa
+	    -o $@ --scale 2 --koala out/preview/$*.koa --viewer out/preview/$*.prg
 
 # The walkthrough: maps/arena1.walk's joystick script played by Crazy's main
 # loop (ReadJoy, Animate) past every word on the walls, down the hall beyond
@@ -76,6 +77,15 @@ WALK := $(BIN) walk --map out/$(NAME).map --textures $(LIST) --built out/texture
 
 out/walk.gif: out/$(NAME).map maps/$(NAME).walk $(LIST) $(BITMAPS) $(TOOL)
 	$(WALK) -o $@
+
+# The demo on a disk: the map, the key, every texture and the start frame's
+# viewer (LOAD"START",8 and RUN), with the Slang that loads them. A 1581's
+# .d81: the 40 textures take 1,059 blocks, more than a 1541's 664.
+disk: out/$(NAME).d81
+
+out/$(NAME).d81: out/$(NAME).map $(LIST) $(BITMAPS) out/preview/start.png $(TOOL)
+	$(BIN) disk $(LIST) --map out/$(NAME).map -k out/$(NAME).key --built out/textures \
+	    --add out/preview/start.prg -o $@ --slang out/$(NAME)-loadgfx.s
 
 # The four walk frames docs/ shows (docs/walk/; not part of `all`).
 docs: out/walk.gif
@@ -118,4 +128,4 @@ asan:
 	RUSTFLAGS=-Zsanitizer=address cargo +nightly test --target x86_64-unknown-linux-gnu --lib dither
 
 clean:
-	rm -rf out/textures out/arena1.* out/arena1-map.png out/preview out/report out/walk.gif out/walk-frames out/sheet.png
+	rm -rf out/textures out/$(NAME).* out/$(NAME)-map.png out/$(NAME)-loadgfx.s out/preview out/report out/walk.gif out/walk-frames out/sheet.png

@@ -1,5 +1,5 @@
 //! A disk Crazy loads: the map, the key and every texture of the list on a
-//! 1541 image ([`crate::c64::d64`]), under the names the seed's Slang loads
+//! 1541 or 1581 image ([`crate::c64::disk_image`]), under the names the seed's Slang loads
 //! them by (§5.3.1: `load "redbrick.bitmap",dev,$8000`), and that Slang.
 //!
 //! The files, in this order: `<map stem>.map` and `<map stem>.key` (the
@@ -10,7 +10,7 @@
 //! the list as it is), then each added PRG under its own stem.
 
 use crate::c64::bitmap::{Texture, texture_file_bytes};
-use crate::c64::d64;
+use crate::c64::disk_image::{self as d64, Format};
 use crate::dither::Settings;
 use crate::error::{Error, Result};
 use crate::scene::{Scene, built_bitmap, load_texture};
@@ -143,10 +143,10 @@ fn blame(scene: &Scene, e: &Entry) -> (PathBuf, Option<String>) {
     }
 }
 
-/// The disk image of `entries`, named `name` with ID `id`. A name too long
-/// or unfit for PETSCII, two files with one name, or more than the disk
-/// holds is an error naming what is involved (the list's lines).
-pub fn image(scene: &Scene, entries: &[Entry], name: &str, id: &str) -> Result<Vec<u8>> {
+/// The `format` disk image of `entries`, named `name` with ID `id`. A name
+/// too long or unfit for PETSCII, two files with one name, or more than the
+/// disk holds is an error naming what is involved (the list's lines).
+pub fn image(scene: &Scene, entries: &[Entry], format: Format, name: &str, id: &str) -> Result<Vec<u8>> {
     let at = |e: &Entry, msg: String| {
         let (path, place) = blame(scene, e);
         match place {
@@ -188,23 +188,36 @@ pub fn image(scene: &Scene, entries: &[Entry], name: &str, id: &str) -> Result<V
     };
     let disk =
         d64::petscii_name(name).map_err(|why| Error::input(&scene.map_path, format!("disk name: {why}")))?;
-    d64::write(&disk, disk_id, &files).map_err(|full| {
+    d64::write(format, &disk, disk_id, &files).map_err(|full| {
         let blocks: usize = entries.iter().map(|e| d64::blocks(e.bytes.len())).sum();
+        // Where the files would fit, when a bigger disk holds them.
+        let bigger = match format {
+            Format::D64 if blocks <= Format::D81.free_on_empty() => format!(
+                "; a {} holds {}",
+                Format::D81.describe(),
+                Format::D81.free_on_empty()
+            ),
+            _ => String::new(),
+        };
         let what = match full {
             d64::Full::Blocks { .. } => format!(
-                "the {} files need {blocks} blocks, more than the {} a disk holds",
+                "the {} files need {blocks} blocks, more than the {} a {} holds{bigger}",
                 entries.len(),
-                d64::FREE_ON_EMPTY
+                format.free_on_empty(),
+                format.describe()
             ),
             d64::Full::Entries { files } => {
                 format!(
-                    "{files} files, more than the {} a disk's directory holds",
-                    d64::MAX_FILES
+                    "{files} files, more than the {} a {} directory holds",
+                    format.max_files(),
+                    format.describe()
                 )
             }
         };
+        // The first of the largest (max_by_key keeps the last).
         let biggest = entries
             .iter()
+            .rev()
             .max_by_key(|e| e.bytes.len())
             .map(|e| {
                 format!(

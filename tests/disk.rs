@@ -4,7 +4,7 @@
 //! error case with nothing written.
 
 use crate::util::{Scratch, fixture};
-use crazy_tools::c64::d64;
+use crazy_tools::c64::disk_image as d64;
 
 /// A 16x16 world in the scratch folder: two pictures, a map, its table and
 /// a texture list whose second line has options.
@@ -235,7 +235,22 @@ fn bad_disks_are_one_line_and_write_nothing() {
         list += &format!("{} p{i}.png -a nearest\n", i + 1);
     }
     s.write("full.textures", list.as_bytes());
-    disk("full.textures", &[]).fails(1, &["need 680 blocks", "more than the 664"]);
+    disk("full.textures", &[]).fails(
+        1,
+        &["need 680 blocks", "more than the 664", "a .d81 (1581) holds 3160"],
+    );
+    // An image whose extension names no format: a usage error.
+    s.run(&[
+        "disk",
+        "room.textures",
+        "--map",
+        "room.txt",
+        "-s",
+        "room.sym",
+        "-o",
+        "x.img",
+    ])
+    .fails(2, &["x.img", ".d64", ".d81"]);
     // --map without --symbols or --key: a usage error.
     s.run(&["disk", "room.textures", "--map", "room.txt", "-o", "x.d64"])
         .fails(2, &["--symbols", "--key"]);
@@ -243,7 +258,7 @@ fn bad_disks_are_one_line_and_write_nothing() {
     s.write("one.prg", b"\x01");
     disk("room.textures", &["--add", "one.prg"]).fails(1, &["one.prg", "byte 1", "not a PRG"]);
     assert!(
-        !s.path("x.d64").exists() && !s.path("x.s").exists(),
+        !s.path("x.d64").exists() && !s.path("x.s").exists() && !s.path("x.img").exists(),
         "{}",
         s.listing()
     );
@@ -320,5 +335,60 @@ fn the_viewer_shows_the_frame_preview_writes() {
     assert!(
         (0..1000).all(|i| m.get_byte(0xd800 + i) & 15 == 7),
         "colour RAM: 11 yellow"
+    );
+}
+
+/// What a D64 cannot hold, a D81 does: 26 textures, read back by the
+/// project's reader and listed by cc1541 where it is installed.
+#[test]
+fn a_d81_holds_what_a_d64_cannot() {
+    let s = Scratch::new("disk-d81");
+    world(&s);
+    let mut list = String::new();
+    for i in 0..26 {
+        std::fs::copy(fixture("smiley-80x160.png"), s.path(&format!("p{i}.png"))).unwrap();
+        list += &format!("{} p{i}.png -a nearest\n", i + 1);
+    }
+    s.write("full.textures", list.as_bytes());
+    s.run(&[
+        "disk",
+        "full.textures",
+        "--map",
+        "room.txt",
+        "-s",
+        "room.sym",
+        "-o",
+        "full.D81",
+    ])
+    .ok();
+    let disk = d64::read(&s.read("full.D81")).unwrap();
+    assert_eq!(disk.format, d64::Format::D81);
+    assert_eq!(disk.files.len(), 28);
+    assert_eq!(disk.free, 3160 - 2 - 2 - 26 * 26);
+    assert_eq!(d64::name_text(&disk.files[27].name), "p25.bitmap");
+    if std::process::Command::new("cc1541").arg("-h").output().is_err() {
+        eprintln!("SKIPPED: cc1541 is not installed (apt-get install cc1541)");
+        return;
+    }
+    // cc1541 4.0 validates (-V) only 1541 disks; without files to add it
+    // rewrites the image as it read it, so it lists a copy.
+    std::fs::copy(s.path("full.D81"), s.path("copy.d81")).unwrap();
+    let out = std::process::Command::new("cc1541")
+        .arg("copy.d81")
+        .current_dir(&s.dir)
+        .output()
+        .unwrap();
+    let listing = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{listing}");
+    for line in ["\"room.map\"", "26   \"p25.bitmap\"", "2480 blocks free"] {
+        assert!(
+            listing.contains(line),
+            "cc1541's listing lacks {line}:\n{listing}"
+        );
+    }
+    assert_eq!(
+        s.read("copy.d81"),
+        s.read("full.D81"),
+        "cc1541 read it as written"
     );
 }

@@ -2,7 +2,7 @@
 //! scratch folder, with the binary cargo built for the tests (`BIN=...`, so
 //! nothing is built): a second make does nothing; touching one picture
 //! remakes that texture and what shows every texture (the frames, the walk,
-//! the map from above, the sheet) and not the map; `make -j2` writes the
+//! the map from above, the sheet, the disk) and not the map; `make -j2` writes the
 //! same bytes as `make`.
 
 use crate::util::{Scratch, root, walk};
@@ -64,7 +64,8 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
     );
     // Touch one picture (a second ahead, so its time is surely newer): what
     // make would do now is that texture, the three frames, the walk, the map
-    // picture (wall colours are texture averages) and the sheet; not the map.
+    // picture (wall colours are texture averages), the sheet and the disk;
+    // not the map.
     let later = std::time::SystemTime::now() + std::time::Duration::from_secs(5);
     std::fs::File::options()
         .write(true)
@@ -92,7 +93,7 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
             && !plan.contains("-o out/arena1.map"),
         "{plan}"
     );
-    for cmd in [" walk ", " sheet "] {
+    for cmd in [" walk ", " sheet ", " disk "] {
         assert_eq!(lines.iter().filter(|l| l.contains(cmd)).count(), 1, "{plan}");
     }
     // make -j2 from scratch: the same files, the same bytes.
@@ -102,6 +103,10 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         "make -j2: {}",
         String::from_utf8_lossy(&par.stderr)
     );
+    // The disk holds the map, the key, the 40 textures and the viewer.
+    let disk = crazy_tools::c64::disk_image::read(&std::fs::read(b.join("out/arena1.d81")).unwrap()).unwrap();
+    assert_eq!(disk.files.len(), 2 + 40 + 1);
+    assert_eq!(disk.free, 3160 - 17 - 2 - 40 * 26 - 56);
     let (oa, ob) = (outputs(&a), outputs(&b));
     assert!(oa.len() >= 40 + 2 + 6 + 3, "{} outputs", oa.len());
     assert_eq!(

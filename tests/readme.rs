@@ -74,9 +74,12 @@ fn the_quick_start_runs_as_written() {
         image::open(s.path(f)).unwrap();
     }
     assert!(s.read("walk.gif").starts_with(b"GIF89a"));
-    let disk = crazy_tools::c64::d64::read(&s.read("room.d64")).unwrap();
+    let disk = crazy_tools::c64::disk_image::read(&s.read("room.d64")).unwrap();
     assert_eq!(disk.files.len(), 5);
-    assert_eq!(crazy_tools::c64::d64::name_text(&disk.files[4].name), "frame");
+    assert_eq!(
+        crazy_tools::c64::disk_image::name_text(&disk.files[4].name),
+        "frame"
+    );
     assert_eq!(disk.files[4].data, s.read("frame.prg"));
     assert!(
         String::from_utf8(s.read("loadgfx.s"))

@@ -4,7 +4,7 @@
 //! map, §5.1.2 `AddTexture`, §5.2 the map and key, §4.5 the screen buffers.
 
 pub mod bitmap;
-pub mod d64;
+pub mod disk_image;
 pub mod koala;
 pub mod palette;
 pub mod prg;

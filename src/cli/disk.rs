@@ -3,6 +3,7 @@
 use super::args::ColourArgs;
 use super::{Ctx, Result};
 use clap::Args;
+use crazy_tools::c64::disk_image::{self, Format};
 use crazy_tools::dither::Settings;
 use crazy_tools::map::MapSize;
 use crazy_tools::scene::{Scene, Sources};
@@ -16,11 +17,15 @@ writes), each texture of the list in number order as <picture>.bitmap (from
 options), then each --add file under its own stem. Names are PETSCII as a
 cross-assembler stores lowercase text, at most 16 characters.
 
+The format follows -o's extension. A .d64 (1541) holds 664 blocks: a texture
+takes 26, a map 17 and its key 2, so 24 textures; a .d81 (1581, as CMD FD and
+SD2IEC drives read it) holds 3,160, the demo's 40 textures and more.
+
 Examples:
   crazy-tools disk maps/arena1.textures --map maps/arena1.txt -s maps/arena1.sym \\
-      --built out/textures -o out/arena1.d64 --slang out/loadgfx.s
+      --built out/textures -o out/arena1.d81 --slang out/loadgfx.s
   crazy-tools disk maps/arena1.textures --map out/arena1.map -k out/arena1.key \\
-      --add out/frame.prg -o arena1.d64";
+      --add out/frame.prg -o arena1.d81";
 
 /// Arguments of `crazy-tools disk`.
 #[derive(Debug, Args)]
@@ -51,7 +56,7 @@ pub struct DiskArgs {
     /// A program file to put on the disk too, under its stem (repeatable)
     #[arg(long, value_name = "file.prg")]
     pub add: Vec<PathBuf>,
-    /// Write the disk image (.d64)
+    /// Write the disk image: a 1541 .d64 (664 blocks) or a 1581 .d81 (3,160), by its extension
     #[arg(short, long, value_name = "file")]
     pub output: PathBuf,
     /// Write the Slang that loads this disk: InitMap() and LoadGfx()
@@ -78,6 +83,12 @@ pub fn run(a: DiskArgs, ctx: &Ctx) -> Result<()> {
         overrides: Vec::new(),
         built: a.built.clone(),
     };
+    let Some(format) = Format::of_name(&a.output) else {
+        return Err(super::usage(format!(
+            "-o {}: the format comes from the name: .d64 for a 1541 disk, .d81 for a 1581",
+            a.output.display()
+        )));
+    };
     let scene = Scene::open(&sources)?;
     let mut inputs = scene.inputs();
     inputs.extend(a.add.iter().cloned());
@@ -103,20 +114,17 @@ pub fn run(a: DiskArgs, ctx: &Ctx) -> Result<()> {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default()
     });
-    let image = disk::image(&scene, &entries, &name, &a.id)?;
+    let image = disk::image(&scene, &entries, format, &name, &a.id)?;
     let mut files = vec![(a.output.clone(), image)];
     if let Some(s) = &a.slang {
         files.push((s.clone(), disk::slang(&entries).into_bytes()));
     }
     super::write_outputs(&files)?;
-    let blocks: usize = entries
-        .iter()
-        .map(|e| crazy_tools::c64::d64::blocks(e.bytes.len()))
-        .sum();
+    let blocks: usize = entries.iter().map(|e| disk_image::blocks(e.bytes.len())).sum();
     ctx.note(format_args!(
         "{} files, {blocks} blocks, {} blocks free",
         entries.len(),
-        crazy_tools::c64::d64::FREE_ON_EMPTY - blocks
+        format.free_on_empty() - blocks
     ));
     Ok(())
 }

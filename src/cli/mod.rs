@@ -178,7 +178,7 @@ pub enum Command {
     Walk(Box<walk::WalkArgs>),
     /// Every texture of a list beside its source, labelled, with its error
     Sheet(sheet::SheetArgs),
-    /// A 1541 disk image (.d64) of the map, key and textures Crazy loads, and the Slang that loads them
+    /// A disk image (1541 .d64, 1581 .d81) of the map, key and textures Crazy loads, and the Slang that loads them
     Disk(Box<disk::DiskArgs>),
 }
 
