@@ -91,10 +91,10 @@ out/$(NAME).d81: out/$(NAME).map $(LIST) $(BITMAPS) out/preview/start.png $(TOOL
 docs: out/walk.gif
 	rm -rf out/walk-frames
 	$(WALK) --frames-dir out/walk-frames
-	cp out/walk-frames/frame-00450.png docs/walk/raycaster.png
-	cp out/walk-frames/frame-01540.png docs/walk/hall.png
-	cp out/walk-frames/frame-01710.png docs/walk/pillar.png
-	cp out/walk-frames/frame-02030.png docs/walk/hello-world.png
+	cp out/walk-frames/frame-00520.png docs/walk/raycaster.png
+	cp out/walk-frames/frame-01636.png docs/walk/hall.png
+	cp out/walk-frames/frame-01806.png docs/walk/pillar.png
+	cp out/walk-frames/frame-02080.png docs/walk/hello-world.png
 
 out/$(NAME)-map.png: maps/$(NAME).txt maps/$(NAME).sym $(LIST) $(BITMAPS) $(TOOL)
 	$(BIN) mapmake maps/$(NAME).txt --symbols maps/$(NAME).sym --textures $(LIST) \

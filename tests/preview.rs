@@ -484,7 +484,7 @@ fn errors_are_one_line_exit_1_and_write_nothing() {
         "-o",
         "f.png",
     ])
-    .fails(1, &["need textures 3, 4, 64, 66, 81, 89", "--texture N=PATH"]);
+    .fails(1, &["need textures 4, 64, 66, 81, 88, 89", "--texture N=PATH"]);
     // A .bitmap of the wrong size and one with the wrong load address.
     s.write("short.bitmap", &[0x00, 0x80, 1, 2, 3]);
     let mut bad = vec![0u8; 6402];
@@ -494,7 +494,7 @@ fn errors_are_one_line_exit_1_and_write_nothing() {
         ("short.bitmap", "byte 5: file is 5 bytes, expected 6402"),
         ("badload.bitmap", "byte 1: load address is $6000, expected $8000"),
     ] {
-        let t = format!("3={f}");
+        let t = format!("4={f}");
         run(&s, &["--texture", &t, "-o", "f.png"]).fails(1, &[f, needle]);
     }
     // Unreadable files.

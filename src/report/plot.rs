@@ -1,9 +1,11 @@
 //! The report's plots, drawn with `plotters` into PNG bytes.
 //!
-//! Labels need a TrueType font; `plotters` is built without system font
-//! lookup (no C libraries), so DejaVu Sans (Bitstream Vera licence, in
-//! `font/LICENSE-DejaVu.txt` beside it) is embedded in the binary and
-//! registered once: the report draws the same on every machine.
+//! `plotters` draws the lines, markers and grids; every word (titles, axis
+//! names, tick labels, point labels, the legend) is drawn afterwards by
+//! [`super::text`] with the embedded DejaVu Sans, by the font's own
+//! metrics. `plotters` is built without system font lookup (no C
+//! libraries) and is given the same font, registered once: the report
+//! draws the same on every machine.
 
 use super::{CostPoint, DitherRow, labels, pareto};
 use crate::c64::bitmap::Texture;
@@ -30,16 +32,98 @@ pub(crate) fn font() -> Result<()> {
     }
 }
 
-fn png(buf: Vec<u8>) -> Vec<u8> {
-    crate::io::encode_png(&image::RgbImage::from_raw(W, H, buf).expect("plot buffer size"))
-}
-
 pub(crate) fn plot_err(e: impl std::fmt::Display) -> Error {
     Error::input(Path::new("plot"), format!("drawing the plot failed: {e}"))
 }
 
 /// The size of a scatter plot's point labels, pixels.
 const LABEL_PX: f32 = 14.0;
+
+/// The size of titles, axis names and tick labels, pixels.
+const TITLE_PX: f32 = 21.0;
+const AXIS_PX: f32 = 13.0;
+const TICK_PX: f32 = 12.0;
+/// Room above the plot for its title.
+const TITLE_ROOM: u32 = 45;
+
+/// The text of a chart, drawn by [`super::text`] once `plotters` has drawn
+/// the lines: its title, the axes' names and the tick labels. (`plotters`
+/// is given empty labels: its glyph drawing spaces letters unevenly.)
+struct ChartText {
+    title: String,
+    x_name: String,
+    y_name: String,
+    /// The plot's pixel area, x and y ranges.
+    area: (std::ops::Range<i32>, std::ops::Range<i32>),
+    /// Tick labels: the pixel on the axis and the text.
+    x_ticks: Vec<(i32, String)>,
+    y_ticks: Vec<(i32, String)>,
+}
+
+/// The values `plotters` put ticks at, recorded by a label formatter
+/// (it may ask more than once): sorted, each once.
+#[derive(Default)]
+struct Ticks(std::cell::RefCell<Vec<f64>>);
+
+impl Ticks {
+    fn record(&self, v: &f64) -> String {
+        self.0.borrow_mut().push(*v);
+        String::new()
+    }
+
+    /// Each value at its pixel, all with the fewest decimals (at most 6)
+    /// that write every one of them exactly (ticks are round numbers).
+    fn labels(&self, pixel: impl Fn(f64) -> i32) -> Vec<(i32, String)> {
+        let mut v = self.0.borrow().clone();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        let exact = |d: i32| {
+            let k = 10f64.powi(d);
+            v.iter()
+                .all(|&x| ((x * k).round() / k - x).abs() <= 1e-9 * x.abs().max(1.0))
+        };
+        let decimals = (0..=6).find(|&d| exact(d)).unwrap_or(6) as usize;
+        v.into_iter()
+            .map(|x| (pixel(x), format!("{x:.decimals$}")))
+            .collect()
+    }
+}
+
+impl ChartText {
+    fn draw(&self, img: &mut image::RgbImage) {
+        use super::text::{draw, size};
+        let ink = [0u8; 3];
+        let (xr, yr) = &self.area;
+        let (tw, _) = size(&self.title, TITLE_PX);
+        draw(img, &self.title, TITLE_PX, ((W as i32 - tw as i32) / 2, 12), ink);
+        for (x, t) in &self.x_ticks {
+            let (w, _) = size(t, TICK_PX);
+            draw(img, t, TICK_PX, (x - w as i32 / 2, yr.end + 6), ink);
+        }
+        for (y, t) in &self.y_ticks {
+            let (w, h) = size(t, TICK_PX);
+            draw(img, t, TICK_PX, (xr.start - 6 - w as i32, y - h as i32 / 2), ink);
+        }
+        let (w, _) = size(&self.x_name, AXIS_PX);
+        let mid = (xr.start + xr.end) / 2;
+        draw(img, &self.x_name, AXIS_PX, (mid - w as i32 / 2, yr.end + 26), ink);
+        // The y axis's name reads upwards: drawn level, then turned.
+        let (w, h) = size(&self.y_name, AXIS_PX);
+        let mut level = image::RgbImage::from_pixel(w.max(1), h.max(1), image::Rgb([255; 3]));
+        draw(&mut level, &self.y_name, AXIS_PX, (0, 0), ink);
+        let turned = image::imageops::rotate270(&level);
+        let (x0, y0) = (xr.start - 58, (yr.start + yr.end) / 2 - w as i32 / 2);
+        for (x, y, p) in turned.enumerate_pixels() {
+            let (px, py) = (x0 + x as i32, y0 + y as i32);
+            if px >= 0 && py >= 0 && (px as u32) < img.width() && (py as u32) < img.height() {
+                let q = img.get_pixel_mut(px as u32, py as u32);
+                for (a, b) in q.0.iter_mut().zip(p.0) {
+                    *a = (*a).min(b);
+                }
+            }
+        }
+    }
+}
 
 /// A scatter of `rows` at (x(r), y(r)), labelled, Pareto front in red.
 fn scatter(
@@ -54,6 +138,7 @@ fn scatter(
     font()?;
     let mut buf = vec![0u8; (W * H * 3) as usize];
     let mut placed = Vec::with_capacity(rows.len());
+    let text;
     {
         let root = BitMapBackend::with_buffer(&mut buf, (W, H)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
@@ -66,19 +151,29 @@ fn scatter(
         let front = pareto(&pts);
         let mut chart = ChartBuilder::on(&root);
         chart
-            .caption(title, ("sans-serif", 22))
             .margin(15)
+            .margin_top(TITLE_ROOM)
             .x_label_area_size(45)
             .y_label_area_size(60);
         let pad_x = ((x1 - x0) * 0.08).max(1e-3);
         let mut c = chart
             .build_cartesian_2d(x0 - pad_x..x1 + pad_x * 3.0, y0 - pad_y..y1 + pad_y)
             .map_err(plot_err)?;
+        let (xt, yt) = (Ticks::default(), Ticks::default());
         c.configure_mesh()
-            .x_desc(xlabel)
-            .y_desc(ylabel)
+            .x_label_formatter(&|v| xt.record(v))
+            .y_label_formatter(&|v| yt.record(v))
             .draw()
             .map_err(plot_err)?;
+        let (y_lo, x_lo) = (y0 - pad_y, x0 - pad_x);
+        text = ChartText {
+            title: title.to_string(),
+            x_name: xlabel.to_string(),
+            y_name: ylabel.to_string(),
+            area: c.plotting_area().get_pixel_range(),
+            x_ticks: xt.labels(|v| c.backend_coord(&(v, y_lo)).0),
+            y_ticks: yt.labels(|v| c.backend_coord(&(x_lo, v)).1),
+        };
         c.draw_series(
             all.iter()
                 .map(|&p| Circle::new(p, 2, RGBColor(190, 190, 190).filled())),
@@ -121,6 +216,7 @@ fn scatter(
         root.present().map_err(plot_err)?;
     }
     let mut img = image::RgbImage::from_raw(W, H, buf).expect("plot buffer size");
+    text.draw(&mut img);
     for (name, at) in &placed {
         super::text::draw(&mut img, name, LABEL_PX, *at, [0; 3]);
     }
@@ -171,26 +267,35 @@ pub fn shimmer_vs_error(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8
 pub fn engine_cost(points: &[CostPoint]) -> Result<Vec<u8>> {
     font()?;
     let mut buf = vec![0u8; (W * H * 3) as usize];
+    let text;
+    let legend_at;
+    let mut legend = Vec::new();
     {
         let root = BitMapBackend::with_buffer(&mut buf, (W, H)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
         let xmax = points.iter().map(|p| p.steps_per_frame).fold(1.0, f64::max);
         let ymax = points.iter().map(|p| p.frame_us).fold(1.0, f64::max);
         let mut c = ChartBuilder::on(&root)
-            .caption(
-                "Engine: time per frame against ray steps (rays only)",
-                ("sans-serif", 22),
-            )
             .margin(15)
+            .margin_top(TITLE_ROOM)
             .x_label_area_size(45)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..xmax * 1.05, 0.0..ymax * 1.1)
             .map_err(plot_err)?;
+        let (xt, yt) = (Ticks::default(), Ticks::default());
         c.configure_mesh()
-            .x_desc("ray steps per frame (sum over 160 columns)")
-            .y_desc("µs per frame")
+            .x_label_formatter(&|v| xt.record(v))
+            .y_label_formatter(&|v| yt.record(v))
             .draw()
             .map_err(plot_err)?;
+        text = ChartText {
+            title: "Engine: time per frame against ray steps (rays only)".into(),
+            x_name: "ray steps per frame (sum over 160 columns)".into(),
+            y_name: "µs per frame".into(),
+            area: c.plotting_area().get_pixel_range(),
+            x_ticks: xt.labels(|v| c.backend_coord(&(v, 0.0)).0),
+            y_ticks: yt.labels(|v| c.backend_coord(&(0.0, v)).1),
+        };
         for (side, col) in [(64usize, BLUE), (128, RED)] {
             let pts: Vec<(f64, f64)> = points
                 .iter()
@@ -198,22 +303,44 @@ pub fn engine_cost(points: &[CostPoint]) -> Result<Vec<u8>> {
                 .map(|p| (p.steps_per_frame, p.frame_us))
                 .collect();
             c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
-                .map_err(plot_err)?
-                .label(format!("{side}x{side} map"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
+                .map_err(plot_err)?;
             c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled())))
                 .map_err(plot_err)?;
+            legend.push((format!("{side}x{side} map"), col));
         }
-        // Upper left: the lines rise to the right, so it is empty there.
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()
+        // The legend in the upper left: the lines rise to the right, so it
+        // is empty there.
+        let (xr, yr) = c.plotting_area().get_pixel_range();
+        let (lx, ly) = (xr.start + 12, yr.start + 12);
+        let rows = legend.len() as i32;
+        root.draw(&Rectangle::new(
+            [(lx, ly), (lx + 130, ly + 10 + 20 * rows)],
+            WHITE.filled(),
+        ))
+        .map_err(plot_err)?;
+        root.draw(&Rectangle::new(
+            [(lx, ly), (lx + 130, ly + 10 + 20 * rows)],
+            BLACK,
+        ))
+        .map_err(plot_err)?;
+        for (k, (_, col)) in legend.iter().enumerate() {
+            let y = ly + 15 + 20 * k as i32;
+            root.draw(&PathElement::new(
+                vec![(lx + 8, y), (lx + 32, y)],
+                col.stroke_width(2),
+            ))
             .map_err(plot_err)?;
+        }
         root.present().map_err(plot_err)?;
+        legend_at = (lx + 40, ly + 7);
     }
-    Ok(png(buf))
+    let mut img = image::RgbImage::from_raw(W, H, buf).expect("plot buffer size");
+    text.draw(&mut img);
+    for (k, (label, _)) in legend.iter().enumerate() {
+        let (x, y) = legend_at;
+        super::text::draw(&mut img, label, AXIS_PX, (x, y + 20 * k as i32), [0; 3]);
+    }
+    Ok(crate::io::encode_png(&img))
 }
 
 /// One row of `dither-compare.png`: a source and its textures, labelled.
@@ -283,4 +410,66 @@ pub fn compare(rows: &[CompareRow], pens: &[Rgb; 4]) -> Result<Vec<u8>> {
         );
     }
     Ok(crate::io::encode_png(&canvas))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn labels(values: &[f64]) -> Vec<String> {
+        let t = Ticks::default();
+        for v in values.iter().chain(values) {
+            t.record(v);
+        }
+        t.labels(|_| 0).into_iter().map(|(_, s)| s).collect()
+    }
+
+    #[test]
+    fn tick_labels_have_the_decimals_they_need_and_each_appears_once() {
+        assert_eq!(labels(&[2.0, 1.5, 2.5]), ["1.5", "2.0", "2.5"]);
+        assert_eq!(labels(&[0.0, 200.0, 400.0]), ["0", "200", "400"]);
+        assert_eq!(labels(&[0.25, 0.5, 0.75]), ["0.25", "0.50", "0.75"]);
+        assert_eq!(labels(&[7.0]), ["7"]);
+    }
+
+    /// Every chart's title, axis names and tick labels are drawn by
+    /// report::text: the engine plot's x-axis name has no gap inside
+    /// "160" (plotters' drawing left one as wide as a space there).
+    #[test]
+    fn chart_text_is_drawn_by_the_fonts_metrics() {
+        let points: Vec<CostPoint> = [
+            (64usize, 300.0, 3.0),
+            (64, 1000.0, 6.0),
+            (128, 310.0, 3.1),
+            (128, 1010.0, 6.2),
+        ]
+        .iter()
+        .map(|&(map_side, steps_per_frame, frame_us)| CostPoint {
+            map_side,
+            max_steps: 16,
+            steps_per_frame,
+            frame_us,
+        })
+        .collect();
+        let png = engine_cost(&points).unwrap();
+        let img = image::load_from_memory(&png).unwrap().to_rgb8();
+        // The title is centred: as much ink left of the middle as right.
+        let inked = |x: u32, y0: u32, y1: u32| (y0..y1).any(|y| img.get_pixel(x, y).0[0] < 128);
+        let cols: Vec<u32> = (0..W).filter(|&x| inked(x, 8, 40)).collect();
+        let (l, r) = (cols[0], *cols.last().unwrap());
+        assert!(((l + r) / 2).abs_diff(W / 2) <= 2, "title spans {l}..{r}");
+        // The x axis's name inks the columns report::text inks for it.
+        let relative = |cols: Vec<u32>| cols.iter().map(|&c| c - cols[0]).collect::<Vec<u32>>();
+        let plot = relative((0..W).filter(|&x| inked(x, H - 36, H)).collect());
+        let name = "ray steps per frame (sum over 160 columns)";
+        let (w, h) = crate::report::text::size(name, AXIS_PX);
+        let mut alone = image::RgbImage::from_pixel(w + 4, h + 4, image::Rgb([255; 3]));
+        crate::report::text::draw(&mut alone, name, AXIS_PX, (2, 2), [0; 3]);
+        let own = relative(
+            (0..alone.width())
+                .filter(|&x| (0..alone.height()).any(|y| alone.get_pixel(x, y).0[0] < 128))
+                .collect(),
+        );
+        assert_eq!(plot, own, "the x-axis name is not report::text's");
+    }
 }

@@ -3,16 +3,17 @@
 //! font. (`plotters`' glyph drawing puts every glyph at the left of its
 //! advance, ignoring the bearing, and rounds each advance down, which
 //! spaced "bitm ap" unevenly and left a period beside the digit before it;
-//! the labels of the sheet, `dither-compare.png` and the scatter plots are
-//! drawn here instead.)
+//! every word the report draws is drawn here instead: the sheet's and
+//! `dither-compare.png`'s labels, and the plots' titles, axis names, tick
+//! labels, point labels and legend.)
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
 use image::RgbImage;
 use std::sync::OnceLock;
 
 /// DejaVu Sans 2.37, as Debian's `fonts-dejavu-core` ships it (Bitstream
-/// Vera licence, `font/LICENSE-DejaVu.txt`): the report's one font, for
-/// these labels and for `plotters`' axes.
+/// Vera licence, `font/LICENSE-DejaVu.txt`): the report's one font
+/// (`plotters` is given it too, to lay out its empty label areas).
 pub const FONT: &[u8] = include_bytes!("font/DejaVuSans.ttf");
 
 fn font() -> &'static FontRef<'static> {
