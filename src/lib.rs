@@ -36,6 +36,7 @@ pub mod resample;
 pub mod rng;
 pub mod scene;
 pub mod textures;
+pub mod view;
 pub mod walk;
 
 pub use error::{Error, Result};

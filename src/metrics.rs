@@ -144,6 +144,38 @@ pub fn every_other(g: &Grid) -> impl Iterator<Item = [f64; 3]> + '_ {
         .map(|i| g[i])
 }
 
+/// FLIP (Andersson et al., "FLIP: A Difference Evaluator for Alternating
+/// Images", HPG 2020), NVIDIA's reference code through the `nv-flip`
+/// crate: the mean per-pixel error in [0, 1] between `reference` and
+/// `test`, pictures of `w`x`h` texels, each texel shown two hires pixels
+/// wide (as the C64 shows a multicolor pixel), seen at `view`. `None` when
+/// the crate is left out (the `flip` feature).
+pub fn flip(reference: &Grid, test: &Grid, (w, h): (usize, usize), view: crate::view::View) -> Option<f64> {
+    #[cfg(feature = "flip")]
+    {
+        assert!(reference.len() == w * h && test.len() == w * h);
+        let doubled = |g: &Grid| -> Vec<u8> {
+            let mut out = Vec::with_capacity(g.len() * 6);
+            for p in g {
+                let rgb = p.map(|v| v.round().clamp(0.0, 255.0) as u8);
+                out.extend_from_slice(&rgb);
+                out.extend_from_slice(&rgb);
+            }
+            out
+        };
+        let (iw, ih) = (2 * w as u32, h as u32);
+        let r = nv_flip::FlipImageRgb8::with_data(iw, ih, &doubled(reference));
+        let t = nv_flip::FlipImageRgb8::with_data(iw, ih, &doubled(test));
+        let map = nv_flip::flip(r, t, view.ppd as f32).to_vec();
+        Some(map.iter().map(|&v| f64::from(v)).sum::<f64>() / map.len() as f64)
+    }
+    #[cfg(not(feature = "flip"))]
+    {
+        let _ = (reference, test, w, h, view);
+        None
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -160,23 +160,31 @@ fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
         row("dbs W=1"),
         row("dbs W=2"),
     );
-    // Cells: time, PSNR, ΔE00 blur, PSNR blur, ΔE_OK blur, far wall, shimmer.
+    // Cells: time, FLIP 28, FLIP 56, PSNR, ΔE00 blur, PSNR blur, ΔE_OK
+    // blur, far wall, shimmer.
+    let (flip28, flip56, de00, far, shimmer) = (1, 2, 4, 7, 8);
     assert!(
-        w0[2] < 0.88 * fs[2],
+        w0[de00] < 0.88 * fs[de00],
         "dbs {} against floyd-steinberg {}",
-        w0[2],
-        fs[2]
+        w0[de00],
+        fs[de00]
+    );
+    // The independent judge: the still search beats floyd-steinberg at
+    // both distances.
+    assert!(
+        w0[flip28] < fs[flip28] && w0[flip56] < fs[flip56],
+        "FLIP: dbs {w0:?} against floyd-steinberg {fs:?}"
     );
     assert!(
-        w1[2] < fs[2] && w1[5] < fs[5] && w1[6] < fs[6],
+        w1[de00] < fs[de00] && w1[far] < fs[far] && w1[shimmer] < fs[shimmer],
         "dbs W=1 {w1:?} against floyd-steinberg {fs:?}"
     );
     assert!(
-        w2[6] < w1[6] && w1[6] < w0[6],
+        w2[shimmer] < w1[shimmer] && w1[shimmer] < w0[shimmer],
         "shimmer falls as W rises: {} {} {}",
-        w0[6],
-        w1[6],
-        w2[6]
+        w0[shimmer],
+        w1[shimmer],
+        w2[shimmer]
     );
     let md_b = String::from_utf8(s.read("b/report.md")).unwrap();
     assert_eq!(without_timings(&md), without_timings(&md_b));

@@ -12,6 +12,7 @@ use crazy_tools::dither::source::{Alpha, Fit};
 use crazy_tools::dither::{self as dith, Algorithm, Distance, Mode, SeedMethod, Settings, Strength};
 use crazy_tools::io::{self, encode_png};
 use crazy_tools::textures::TextureList;
+use crazy_tools::view::View;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -59,9 +60,12 @@ pub struct DitherArgs {
     /// Fraction of the error diffused, 0..1
     #[arg(long, value_name = "f", default_value = "1", allow_negative_numbers = true, value_parser = strength)]
     pub strength: Strength,
-    /// dbs: σ of the eye's blur in multicolor pixels (σ across, 2σ rows down)
-    #[arg(long, value_name = "sigma", default_value = "1", allow_negative_numbers = true, value_parser = blur_sigma)]
-    pub blur: f64,
+    /// dbs: the distance its eye sees from: tv (28 pixels per degree), far (56), near (13) or a number
+    #[arg(long, value_name = "view", default_value = "tv", long_help = VIEW_HELP)]
+    pub view: View,
+    /// dbs: one blur for every channel instead, σ in multicolor pixels (σ across, 2σ rows down)
+    #[arg(long, value_name = "sigma", allow_negative_numbers = true, value_parser = blur_sigma, conflicts_with = "view")]
+    pub blur: Option<f64>,
     /// dbs: upper bound on search passes
     #[arg(long, value_name = "n", default_value_t = Search::MAX_PASSES, allow_negative_numbers = true, value_parser = max_passes)]
     pub max_passes: u32,
@@ -72,7 +76,7 @@ pub struct DitherArgs {
     #[arg(
         long,
         value_name = "list",
-        conflicts_with_all = ["algorithm", "distance", "serpentine", "strength", "blur", "max_passes", "shimmer_weight", "compat", "decode"]
+        conflicts_with_all = ["algorithm", "distance", "serpentine", "strength", "blur", "view", "max_passes", "shimmer_weight", "compat", "decode"]
     )]
     pub options_from: Option<PathBuf>,
     /// How a picture that is not 80x160 is resized
@@ -104,6 +108,17 @@ steps: shimmer). 0 searches for the still picture alone (about 20 ms a
 texture); 1 is the balance docs/dither.md measures (lower far-wall error and
 shimmer than floyd-steinberg, still a lower static error; about 80 ms).";
 
+const VIEW_HELP: &str = "\
+dbs: the distance its eye sees the texture from, in hires pixels per degree
+of visual angle: tv (28, a PAL TV at about 2 m, the default), far (56, the
+same TV at about 4 m), near (13, an emulator window at 3x on a monitor at
+arm's length), or a number 4..200. The eye blurs luminance, red-green and
+blue-yellow by S-CIELAB's narrowest lobes (0.05, 0.0685 and 0.092 degrees):
+at TV distance it sees the dither's luminance pattern and averages its
+colours. --blur replaces it by one Gaussian for every channel. With
+--shimmer-weight above 0 the still picture is seen through --blur's one
+Gaussian (σ 1), the blur the far-wall and step weights were set against.";
+
 const COMPAT_HELP: &str = "\
 seed: reproduce dither_test.m (appendix A.2) bit for bit: 8-bit working image
 rounded and saturated at every step, its kernel tables as printed (its
@@ -130,6 +145,7 @@ impl DitherArgs {
             serpentine: self.serpentine,
             strength: self.strength,
             blur: self.blur,
+            view: self.view,
             max_passes: self.max_passes,
             shimmer_weight: self.shimmer_weight,
         }

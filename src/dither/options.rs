@@ -5,6 +5,7 @@
 
 use super::dbs::Search;
 use super::{Algorithm, Distance, Method, Mode, OnePass, Strength};
+use crate::view::View;
 
 /// What `-a`, `--distance`, `--serpentine`, `--strength`, `--blur`,
 /// `--max-passes` and `--shimmer-weight` say.
@@ -18,8 +19,11 @@ pub struct Options {
     pub serpentine: bool,
     /// `--strength`.
     pub strength: Strength,
-    /// `--blur`.
-    pub blur: f64,
+    /// `--blur`: one Gaussian for every channel instead of the eye of
+    /// `view`.
+    pub blur: Option<f64>,
+    /// `--view`: the distance the search's eye sees the texture from.
+    pub view: View,
     /// `--max-passes`.
     pub max_passes: u32,
     /// `--shimmer-weight`.
@@ -33,7 +37,8 @@ impl Default for Options {
             distance: Distance::default(),
             serpentine: false,
             strength: Strength::FULL,
-            blur: Search::BLUR,
+            blur: None,
+            view: View::TV,
             max_passes: Search::MAX_PASSES,
             shimmer_weight: 0.0,
         }
@@ -76,7 +81,7 @@ pub fn max_passes(s: &str) -> Result<u32, String> {
 
 impl Options {
     /// The options of a texture-list line: `-a NAME`, `--distance NAME`,
-    /// `--serpentine`, `--strength F`, `--blur S`, `--max-passes N`,
+    /// `--serpentine`, `--strength F`, `--blur S`, `--view V`, `--max-passes N`,
     /// `--shimmer-weight W`. A mistake is described with the token's index.
     pub fn parse(tokens: &[&str]) -> Result<Options, (usize, String)> {
         let mut o = Options::default();
@@ -98,7 +103,8 @@ impl Options {
                 }
                 "--distance" => o.distance = crate::named::parse(value).map_err(|e| bad(e.to_string()))?,
                 "--strength" => o.strength = strength(value).map_err(bad)?,
-                "--blur" => o.blur = blur(value).map_err(bad)?,
+                "--blur" => o.blur = Some(blur(value).map_err(bad)?),
+                "--view" => o.view = value.parse().map_err(bad)?,
                 "--max-passes" => o.max_passes = max_passes(value).map_err(bad)?,
                 "--shimmer-weight" => o.shimmer_weight = shimmer_weight(value).map_err(bad)?,
                 _ => return Err((i, format!("'{flag}' is not a dither option a texture list takes"))),
@@ -111,13 +117,15 @@ impl Options {
 
     /// The mode these options choose, or why they do not fit together.
     pub fn mode(&self) -> Result<Mode, String> {
-        let search_options =
-            self.blur != Search::BLUR || self.max_passes != Search::MAX_PASSES || self.shimmer_weight != 0.0;
+        let search_options = self.blur.is_some()
+            || self.view != View::TV
+            || self.max_passes != Search::MAX_PASSES
+            || self.shimmer_weight != 0.0;
         match self.algorithm {
             Algorithm::OnePass(m) => {
                 if search_options {
                     return Err(format!(
-                        "--blur, --max-passes and --shimmer-weight are options of -a dbs, not of {m}"
+                        "--blur, --view, --max-passes and --shimmer-weight are options of -a dbs, not of {m}"
                     ));
                 }
                 Ok(Mode::OnePass(OnePass {
@@ -134,8 +142,15 @@ impl Options {
                             .to_string(),
                     );
                 }
+                if self.blur.is_some() && self.view != View::TV {
+                    return Err("--blur (one blur for every channel) and --view (the eye at a distance) exclude each other".into());
+                }
                 Ok(Mode::Dbs(Search {
-                    blur: self.blur,
+                    blur: self.blur.unwrap_or(Search::BLUR),
+                    channel_blur: match self.blur {
+                        Some(_) => None,
+                        None => Some(self.view.opponent_sigmas()),
+                    },
                     max_passes: self.max_passes,
                     shimmer_weight: self.shimmer_weight,
                     ..Search::default()
@@ -162,6 +177,17 @@ mod tests {
         let o = Options::parse(&["-a", "dbs", "--shimmer-weight", "1"]).unwrap();
         assert_eq!(o.algorithm, Algorithm::Dbs);
         assert!(matches!(o.mode(), Ok(Mode::Dbs(s)) if s.shimmer_weight == 1.0));
+        // The eye of the view, or one blur for all channels.
+        let eye = |t: &[&str]| match Options::parse(t).unwrap().mode() {
+            Ok(Mode::Dbs(s)) => s.channel_blur,
+            _ => panic!("{t:?}"),
+        };
+        assert_eq!(eye(&["-a", "dbs"]), Some(View::TV.opponent_sigmas()));
+        assert_eq!(
+            eye(&["-a", "dbs", "--view", "far"]),
+            Some(View::FAR.opponent_sigmas())
+        );
+        assert_eq!(eye(&["-a", "dbs", "--blur", "0.5"]), None);
         let o = Options::parse(&["-a", "stucki", "--serpentine", "--distance", "oklab"]).unwrap();
         assert!(matches!(o.mode(), Ok(Mode::OnePass(t)) if t.serpentine && t.distance == Distance::Oklab));
         for (tokens, at, needle) in [
@@ -171,6 +197,17 @@ mod tests {
             (&["--frobnicate", "1"], 0, "'--frobnicate' is not a dither option"),
             (&["-a", "dbs", "--serpentine"], 0, "not of dbs"),
             (&["--shimmer-weight", "1"], 0, "options of -a dbs"),
+            (&["--view", "far"], 0, "options of -a dbs"),
+            (
+                &["-a", "dbs", "--view", "tele"],
+                3,
+                "--view tele: 'tele' is not a view",
+            ),
+            (
+                &["-a", "dbs", "--view", "far", "--blur", "1"],
+                0,
+                "exclude each other",
+            ),
         ] {
             let (i, e) = Options::parse(tokens).unwrap_err();
             assert_eq!(i, at, "{tokens:?}");

@@ -4,11 +4,13 @@
 use super::{Input, median};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
+use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::colour::srgb_to_oklab;
 use crate::dither::dbs::Search;
 use crate::dither::{self, Distance, Method, Mode, OnePass, Settings};
 use crate::far::{FarWalls, ShimmerSpec, shimmer};
-use crate::metrics::{EYE_SIGMA, Grid, blur, lab, psnr_of, squared_error};
+use crate::metrics::{EYE_SIGMA, Grid, blur, flip, lab, psnr_of, squared_error};
+use crate::view::View;
 use palette::Lab;
 use palette::color_difference::Ciede2000;
 use rayon::prelude::*;
@@ -30,7 +32,14 @@ pub struct Quality {
     /// Mean shimmer in excess of the source's (blurred ΔE_OK x100 between
     /// walls of heights h and h+1).
     pub shimmer: f64,
+    /// Mean FLIP ([`crate::metrics::flip`]) at the TV's 28 and at 56 pixels
+    /// per degree: the independent judge (`None` without the `flip`
+    /// feature).
+    pub flip: [Option<f64>; 2],
 }
+
+/// The views FLIP judges at: [`View::TV`] (the headline) and [`View::FAR`].
+pub const FLIP_VIEWS: [View; 2] = [View::TV, View::FAR];
 
 /// One dithering configuration's results, averaged over the textures.
 #[derive(Debug, Clone)]
@@ -101,6 +110,7 @@ impl Sources {
     /// The error metrics of `textures` against the sources.
     fn quality(&self, textures: &[Texture], pens: &[Rgb; 4]) -> Quality {
         let (mut se, mut se_b, mut n, mut de, mut de00, mut far, mut sh) = (0.0, 0.0, 0, 0.0, 0.0, 0.0, 0.0);
+        let mut flips = [Some(0.0); 2];
         for (i, (src, tex)) in self.grids.iter().zip(textures).enumerate() {
             let g = grid_of_texture(tex, pens);
             let colour = |x: usize, y: usize| pens[tex.pen(x, y) as usize].map(f64::from);
@@ -126,6 +136,10 @@ impl Sources {
             far += self.far[i].error(colour);
             n += src.len() * 3;
             sh += shimmer(colour, self.spec) - self.shimmer[i];
+            for (sum, view) in flips.iter_mut().zip(FLIP_VIEWS) {
+                let f = flip(src, &g, (TEXTURE_W, TEXTURE_H), view);
+                *sum = sum.zip(f).map(|(a, b)| a + b);
+            }
         }
         let k = self.grids.len().max(1) as f64;
         Quality {
@@ -135,6 +149,7 @@ impl Sources {
             de_blur: de / k,
             far_wall: far / k,
             shimmer: sh / k,
+            flip: flips.map(|f| f.map(|v| v / k)),
         }
     }
 }

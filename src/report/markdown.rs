@@ -56,7 +56,8 @@ const DITHER_INTRO: &str = "## Dithering
 
 * **time** — median µs per texture, in process (median over textures of the median of repeated runs; `dbs` runs once per texture);
 * **PSNR** — of the pooled squared sRGB error against the 80x160 source, dB;
-* **ΔE00 blur** — the headline: the mean CIEDE2000 between source and texture after a Gaussian blur of σ = 1 multicolor pixel (1 texel across, 2 rows down) applied to both in sRGB values, roughly how the eye sees a dither; **PSNR blur** and **ΔE_OK blur** (OKLab x100) are the same comparison in other units;
+* **FLIP 28** and **FLIP 56** — the headline, an independent judge: FLIP (Andersson et al., HPG 2020; NVIDIA's reference code through the `nv-flip` crate), the mean per-pixel error in [0, 1] of source against texture, each texel shown two pixels wide (160x160), seen at 28 pixels per degree (a PAL TV at about 2 m, `--view tv`) and at 56 (the same TV at about 4 m, `--view far`); lower is better;
+* **ΔE00 blur** — the search's own measure: the mean CIEDE2000 between source and texture after a Gaussian blur of σ = 1 multicolor pixel (1 texel across, 2 rows down) applied to both in sRGB values, roughly how the eye sees a dither; **PSNR blur** and **ΔE_OK blur** (OKLab x100) are the same comparison in other units;
 * **far wall** — the texture as the blaster shows a face-on wall 40, 56, 80 and 112 rows high (its height tables' rows, the engine's columns) against the source area-averaged to that size, both blurred: the mean ΔE00 (`far::far_wall_error`);
 * **shimmer** — for the heights h = {heights} rows, odd, between the heights `dbs` optimises: the wall at h and at h+1 brought back to 80x160 (nearest) and blurred: the mean OKLab ΔE (x100) between the two, minus the same for the undithered source (`far::shimmer`). 0 means no more flicker than the picture itself.
 
@@ -104,6 +105,11 @@ fn db(v: f64) -> String {
     } else {
         "inf".into()
     }
+}
+
+/// A FLIP mean, or "-" where the judge was not built in.
+fn judge(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".into(), |v| format!("{v:.4}"))
 }
 
 fn worst(w: &Option<Worst>) -> String {
@@ -160,6 +166,8 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
         "distance",
         "serpentine",
         "time µs>",
+        "FLIP 28>",
+        "FLIP 56>",
         "PSNR dB>",
         "ΔE00 blur>",
         "PSNR blur dB>",
@@ -174,6 +182,8 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
             d.distance.name().into(),
             if d.serpentine { "yes" } else { "no" }.into(),
             format!("{:.1}", d.time_us),
+            judge(q.flip[0]),
+            judge(q.flip[1]),
             db(q.psnr),
             format!("{:.3}", q.de2000_blur),
             db(q.psnr_blur),
@@ -193,6 +203,8 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
         let mut t = Table::new(&[
             "algorithm",
             "time ms>",
+            "FLIP 28>",
+            "vs floyd-steinberg>",
             "ΔE00 blur>",
             "vs floyd-steinberg>",
             "far wall>",
@@ -203,6 +215,11 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
             t.row(vec![
                 d.name.clone(),
                 format!("{:.2}", d.time_us / 1000.0),
+                judge(q.flip[0]),
+                match (q.flip[0], fs.quality.flip[0]) {
+                    (Some(a), Some(b)) => format!("{:+.1}%", 100.0 * (a / b - 1.0)),
+                    _ => "-".into(),
+                },
                 format!("{:.3}", q.de2000_blur),
                 format!("{:+.1}%", 100.0 * (q.de2000_blur / fs.quality.de2000_blur - 1.0)),
                 format!("{:.3}", q.far_wall),

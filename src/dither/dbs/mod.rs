@@ -83,6 +83,12 @@ pub struct Search {
     pub shimmer_weight: f64,
     /// The one-pass algorithm the search starts from.
     pub start: Method,
+    /// σ of the eye's blur of luminance, red–green and blue–yellow, in
+    /// multicolor pixels as `blur` is ([`crate::view::View::opponent_sigmas`]);
+    /// `None`: `blur` for all three. Each working space applies them to its
+    /// own channels (Y, Cr, Cb; L*, a*, b*). The still search only: with
+    /// a shimmer weight the still term is blurred by `blur`.
+    pub channel_blur: Option<[f64; 3]>,
 }
 
 impl Search {
@@ -99,6 +105,7 @@ impl Default for Search {
             max_passes: Search::MAX_PASSES,
             shimmer_weight: 0.0,
             start: Method::Atkinson,
+            channel_blur: Some(crate::view::View::TV.opponent_sigmas()),
         }
     }
 }
@@ -126,15 +133,27 @@ pub struct Stats {
 /// The search from a 80x160 sRGB source; see the module docs.
 pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, Stats) {
     if s.shimmer_weight > 0.0 {
-        return search_in(src, pens, s, &YCBCR);
+        // The far views' and steps' weights were set against the one-blur
+        // still term: with them, the still term keeps that blur (the
+        // opponent eye's narrow luminance band would outweigh them).
+        let one_blur = Search {
+            channel_blur: None,
+            ..*s
+        };
+        return search_in(src, pens, &one_blur, &YCBCR);
     }
+    // YCbCr holds blue–yellow (Cb) before red–green (Cr).
+    let ycbcr = Search {
+        channel_blur: s.channel_blur.map(|[l, rg, by]| [l, by, rg]),
+        ..*s
+    };
     // The static picture alone: also search in CIELAB linearised at the
     // picture's mean colour, and keep whichever the eye's measure prefers.
     // The two searches are independent: side by side on two cores (which
     // cannot change either result).
     let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
     let (ycbcr, lab) = rayon::join(
-        || search_in(src, pens, s, &YCBCR),
+        || search_in(src, pens, &ycbcr, &YCBCR),
         || search_in(src, pens, s, &lab_jacobian(mean_colour(&source))),
     );
     if prefers(&source, pens, &lab.0, &ycbcr.0) {
@@ -224,9 +243,13 @@ mod tests {
 
     #[test]
     fn the_objective_kept_by_the_fields_is_the_blurred_error() {
-        // The incremental fields agree with the objective computed afresh.
+        // The incremental fields agree with the objective computed afresh:
+        // one blur for every channel, and one for each.
         let img = demo("greystone.png");
-        let s = Search::default();
+        let s = Search {
+            channel_blur: None,
+            ..Search::default()
+        };
         let (t, stats) = search_in(&img, &pens(), &s, &YCBCR);
         let work = |c: [f64; 3]| apply3(&YCBCR, c);
         let src: Grid = img.pixels().map(|p| work(p.0.map(f64::from))).collect();
@@ -304,7 +327,13 @@ mod tests {
             .par_iter()
             .map(|name| {
                 let img = demo(name);
-                let (still, _) = search(&img, &p, &Search::default());
+                // The still search with the one blur the weights were
+                // set against.
+                let one_blur = Search {
+                    channel_blur: None,
+                    ..Search::default()
+                };
+                let (still, _) = search(&img, &p, &one_blur);
                 let moving = search(
                     &img,
                     &p,

@@ -20,15 +20,37 @@ pub(super) fn objective(
     let source = work(src);
     let identity = |n: usize| (0..n).collect::<Vec<_>>();
     let n_static = (TEXTURE_W * TEXTURE_H) as f64;
-    let mut terms = vec![Term::new(
-        (TEXTURE_W, TEXTURE_H),
-        s.blur,
-        1.0 / n_static,
-        vec![Part::new(1.0, identity(TEXTURE_W), identity(TEXTURE_H))],
-        source.clone(),
-        t,
-        pw,
-    )];
+    const ALL: [f64; 3] = [1.0; 3];
+    // The still picture: one term for an eye that blurs every channel
+    // alike, one per channel for the opponent eye.
+    let mut terms: Vec<Term> = match s.channel_blur {
+        None => vec![Term::new(
+            (TEXTURE_W, TEXTURE_H),
+            s.blur,
+            1.0 / n_static,
+            vec![Part::new(1.0, identity(TEXTURE_W), identity(TEXTURE_H))],
+            source.clone(),
+            t,
+            pw,
+            ALL,
+        )],
+        Some(sigmas) => (0..3)
+            .map(|k| {
+                let mut mask = [0.0; 3];
+                mask[k] = 1.0;
+                Term::new(
+                    (TEXTURE_W, TEXTURE_H),
+                    sigmas[k],
+                    1.0 / n_static,
+                    vec![Part::new(1.0, identity(TEXTURE_W), identity(TEXTURE_H))],
+                    source.clone(),
+                    t,
+                    pw,
+                    mask,
+                )
+            })
+            .collect(),
+    };
     if s.shimmer_weight > 0.0 {
         for h in FAR_HEIGHTS {
             let w = far_width(h);
@@ -42,6 +64,7 @@ pub(super) fn objective(
                 target,
                 t,
                 pw,
+                ALL,
             ));
         }
         // The steps: neighbouring rows (and columns) differenced. Stepping
@@ -77,6 +100,7 @@ pub(super) fn objective(
                 target,
                 t,
                 pw,
+                ALL,
             ));
         }
     }

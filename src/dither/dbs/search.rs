@@ -38,8 +38,19 @@ pub(super) fn search_core(
     };
     let terms = objective(src, s, &work, &t, &pw);
     let mut terms = terms;
-    let quad: Vec<f64> = (0..TEXTURE_W * TEXTURE_H)
-        .map(|p| terms.iter().map(|term| term.weight * term.quad[p]).sum())
+    // Per channel: a term measures only the channels of its mask.
+    let per_channel = |terms: &[Term], f: &dyn Fn(&Term) -> f64| -> [f64; 3] {
+        let mut acc = [0.0; 3];
+        for term in terms {
+            let v = term.weight * f(term);
+            for (a, m) in acc.iter_mut().zip(term.mask) {
+                *a += v * m;
+            }
+        }
+        acc
+    };
+    let quad: Vec<[f64; 3]> = (0..TEXTURE_W * TEXTURE_H)
+        .map(|p| per_channel(&terms, &|term| term.quad[p]))
         .collect();
     let lin = |terms: &[Term], p: usize| -> [f64; 3] {
         let mut acc = [0.0; 3];
@@ -52,15 +63,15 @@ pub(super) fn search_core(
         acc
     };
     // The cross terms of the two swaps a pixel can make, once.
-    let pair = |dx: usize, dy: usize| -> Vec<f64> {
+    let pair = |dx: usize, dy: usize| -> Vec<[f64; 3]> {
         (0..TEXTURE_W * TEXTURE_H)
             .map(|p| {
                 let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
                 if x + dx >= TEXTURE_W || y + dy >= TEXTURE_H {
-                    return 0.0;
+                    return [0.0; 3];
                 }
                 let r = p + dy * TEXTURE_W + dx;
-                terms.iter().map(|term| term.weight * term.cross(p, r)).sum()
+                per_channel(&terms, &|term| term.cross(p, r))
             })
             .collect()
     };
@@ -70,6 +81,8 @@ pub(super) fn search_core(
         [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
     };
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    // |d|² weighted by each channel's Gram entry.
+    let dd_of = |d: [f64; 3], q: [f64; 3]| d[0] * d[0] * q[0] + d[1] * d[1] * q[1] + d[2] * d[2] * q[2];
     let objective = |terms: &[Term]| terms.iter().map(Term::value).sum::<f64>();
 
     let mut stats = Stats {
@@ -82,7 +95,11 @@ pub(super) fn search_core(
     }
     // Skipping what cannot have changed (the static term alone): a move
     // changes c within the band around it ([`Dirty`]).
-    let mut dirty = Dirty::new(terms.len() == 1, (terms[0].ax.r + 1, terms[0].ay.r + 1));
+    let local = terms.iter().all(|term| term.identity);
+    let reach = terms.iter().fold((0, 0), |(rx, ry), term| {
+        (rx.max(term.ax.r + 1), ry.max(term.ay.r + 1))
+    });
+    let mut dirty = Dirty::new(local, reach);
     for _ in 0..s.max_passes {
         let mut moves = 0;
         for p in 0..TEXTURE_W * TEXTURE_H {
@@ -98,7 +115,7 @@ pub(super) fn search_core(
                     continue;
                 }
                 let d = diff(j, i);
-                let dd = dot(d, d) * quad[p];
+                let dd = dd_of(d, quad[p]);
                 let de = -2.0 * dot(d, l) + dd;
                 // Relative to the change's own size: rounding in the fields
                 // cannot make a non-improving move look like one.
@@ -121,7 +138,8 @@ pub(super) fn search_core(
                 }
                 let d = diff(j, i);
                 let lr = lin(&terms, r);
-                let dd = dot(d, d) * (quad[p] + quad[r] - 2.0 * cross);
+                let q: [f64; 3] = std::array::from_fn(|k| quad[p][k] + quad[r][k] - 2.0 * cross[k]);
+                let dd = dd_of(d, q);
                 let de = -2.0 * dot(d, [l[0] - lr[0], l[1] - lr[1], l[2] - lr[2]]) + dd;
                 if de < -1e-9 * dd && best.as_ref().is_none_or(|b| de < b.0) {
                     best = Some((de, Move::Swap(r)));

@@ -106,11 +106,16 @@ pub(super) struct Term {
     pub(super) quad: Vec<f64>,
     /// The view is the texture itself (the static term): `lin` is `c`.
     pub(super) identity: bool,
+    /// The working-space channels this term measures (1) and ignores (0):
+    /// an eye that blurs each channel by its own amount is one term per
+    /// channel.
+    pub(super) mask: [f64; 3],
     /// Buffers `apply` reuses.
     pub(super) scratch: [Vec<f64>; 3],
 }
 
 impl Term {
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn new(
         (gw, gh): (usize, usize),
         sigma: f64,
@@ -119,17 +124,21 @@ impl Term {
         target: Vec<[f64; 3]>,
         t: &[u8],
         pens: &[[f64; 3]; 4],
+        mask: [f64; 3],
     ) -> Term {
         let ax = Band::gram(gw, sigma);
         let ay = Band::gram(gh, 2.0 * sigma);
-        let mut e = target;
+        let mut e: Vec<[f64; 3]> = target
+            .into_iter()
+            .map(|v| [v[0] * mask[0], v[1] * mask[1], v[2] * mask[2]])
+            .collect();
         for part in &parts {
             for (gy, &ty) in part.row_map.iter().enumerate() {
                 for (gx, &tx) in part.col_map.iter().enumerate() {
                     let p = pens[t[ty * TEXTURE_W + tx] as usize];
                     let v = &mut e[gy * gw + gx];
                     for k in 0..3 {
-                        v[k] -= part.sign * p[k];
+                        v[k] -= part.sign * p[k] * mask[k];
                     }
                 }
             }
@@ -174,6 +183,7 @@ impl Term {
             c,
             quad: Vec::new(),
             identity: false,
+            mask,
             scratch: Default::default(),
         };
         term.identity = term.parts.len() == 1
@@ -237,6 +247,8 @@ impl Term {
     /// outer product of `Σ_{Y∈R} ay(·, Y)` and `Σ_{X∈C} ax(·, X)`.
     #[inline]
     pub(super) fn apply(&mut self, p: usize, d: [f64; 3]) {
+        let m = self.mask;
+        let d = [d[0] * m[0], d[1] * m[1], d[2] * m[2]];
         let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
         let (gw, gh) = (self.gw, self.gh);
         let [mut u, mut v, mut profile] = std::mem::take(&mut self.scratch);

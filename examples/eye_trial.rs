@@ -1,0 +1,99 @@
+//! The search's eye against the judges, on the 40 demo pictures: for each
+//! setting the mean FLIP at 28 and 56 pixels per degree and the blurred
+//! CIEDE2000, beside Floyd–Steinberg's. Settings: `fs`; `viewNAME` (the
+//! opponent eye at `--view NAME`, `viewtv`, `view56`); `S` (one blur σ S);
+//! `L,RG,BY` (each channel's σ, multicolor pixels).
+//!
+//! `cargo run --release --example eye_trial -- fs viewtv 1 0.25`
+use crazy_tools::dither::dbs::{Search, search};
+use crazy_tools::dither::source::{Alpha, Fit, read_picture};
+use crazy_tools::dither::{self, Method, Mode, OnePass, Settings};
+use crazy_tools::metrics::{Grid, blurred_ciede2000, flip};
+use crazy_tools::view::View;
+use rayon::prelude::*;
+
+fn main() {
+    let dir = std::path::Path::new("assets");
+    let mut names: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .collect();
+    names.sort();
+    let pens = Settings::default().pens;
+    let configs: Vec<(String, Option<Search>)> = std::env::args()
+        .skip(1)
+        .map(|a| {
+            if a == "fs" {
+                return (a, None);
+            }
+            if let Ok(v) = a
+                .strip_prefix("view")
+                .unwrap_or("x")
+                .parse::<crazy_tools::view::View>()
+            {
+                return (
+                    a,
+                    Some(Search {
+                        channel_blur: Some(v.opponent_sigmas()),
+                        ..Search::default()
+                    }),
+                );
+            }
+            let v: Vec<f64> = a.split(',').map(|x| x.parse().unwrap()).collect();
+            let s = if v.len() == 1 {
+                Search {
+                    blur: v[0],
+                    ..Search::default()
+                }
+            } else {
+                Search {
+                    channel_blur: Some([v[0], v[1], v[2]]),
+                    ..Search::default()
+                }
+            };
+            (a, Some(s))
+        })
+        .collect();
+    for (name, cfg) in &configs {
+        let t0 = std::time::Instant::now();
+        let rows: Vec<[f64; 3]> = names
+            .par_iter()
+            .map(|p| {
+                let img = read_picture(p, Fit::Stretch, Alpha::Over([0; 3])).unwrap();
+                let tex = match cfg {
+                    None => dither::dither(
+                        &img,
+                        &Settings {
+                            mode: Mode::OnePass(OnePass {
+                                method: Method::FloydSteinberg,
+                                ..OnePass::default()
+                            }),
+                            pens,
+                        },
+                    ),
+                    Some(s) => search(&img, &pens, s).0,
+                };
+                let src: Grid = img.pixels().map(|p| p.0.map(f64::from)).collect();
+                let g: Grid = tex
+                    .pens()
+                    .iter()
+                    .map(|&k| pens[k as usize].map(f64::from))
+                    .collect();
+                [
+                    flip(&src, &g, (80, 160), View::TV).unwrap(),
+                    flip(&src, &g, (80, 160), View::FAR).unwrap(),
+                    blurred_ciede2000(&src, &g, (80, 160)),
+                ]
+            })
+            .collect();
+        let m = |k: usize| rows.iter().map(|r| r[k]).sum::<f64>() / rows.len() as f64;
+        println!(
+            "{name:24} flip28 {:.4} flip56 {:.4} de00 {:.3}  ({:.1}s)",
+            m(0),
+            m(1),
+            m(2),
+            t0.elapsed().as_secs_f64()
+        );
+    }
+}
