@@ -272,7 +272,7 @@ fn the_sheet_lays_out_tiles_and_the_map_picture_has_average_colours() {
     // blocks, side by side; tile (b, t) at x = 10 + b*520 + t*170, y = 30.
     assert_eq!(
         img.dimensions(),
-        (10 + 2 * (3 * 170 - 10 + 20), 10 + 20 + 160 + 18 + 10)
+        (10 + 2 * (3 * 170 - 10 + 20), 10 + 20 + 160 + 34 + 10)
     );
     let colodore_red = [0x81, 0x33, 0x38];
     let colodore_blue = [0x2e, 0x2c, 0x9b];

@@ -10,6 +10,7 @@ use crazy_tools::dither::{Algorithm, Settings, dither};
 use crazy_tools::io;
 use crazy_tools::report::sheet::{self, Entry};
 use crazy_tools::textures::TextureList;
+use crazy_tools::view::View;
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -38,6 +39,9 @@ pub struct SheetArgs {
     /// Blocks per row [default: as many as make 8 tiles]
     #[arg(long, value_name = "n", value_parser = clap::value_parser!(u32).range(1..=64))]
     pub columns: Option<u32>,
+    /// The distance the textures are judged (FLIP) and, for dbs, searched at: tv (28 pixels per degree), far (56), near (13) or a number
+    #[arg(long, value_name = "view", default_value = "tv")]
+    pub view: View,
     #[command(flatten)]
     pub colours: ColourArgs,
 }
@@ -56,6 +60,8 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
     for alg in &a.algorithms {
         let o = Options {
             algorithm: *alg,
+            // The eye is the search's: the one-pass methods have none.
+            view: if *alg == Algorithm::Dbs { a.view } else { View::TV },
             ..Options::default()
         };
         algorithms.push((alg.to_string(), o.mode().map_err(usage)?));
@@ -102,7 +108,7 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
     let entries: Vec<Entry> = entries.into_iter().collect::<Result<_>>()?;
     let tiles = 1 + entries.iter().map(|e| e.results.len()).max().unwrap_or(1);
     let columns = a.columns.map_or((8 / tiles).max(1), |c| c as usize);
-    let png = sheet::sheet(&entries, &pens, columns)?;
+    let png = sheet::sheet(&entries, &pens, columns, a.view)?;
     super::write_outputs(&[(a.output.clone(), png)])?;
     ctx.note(format_args!(
         "{} textures, {} blocks a row -> {}",

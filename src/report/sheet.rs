@@ -2,15 +2,18 @@
 //! source (as the dither reads it: stretched to 80x160) beside each
 //! dithered result, with multicolor pixels two screen pixels wide as the
 //! C64 shows them. Each block is labelled with the texture's number and
-//! name; under each result, its algorithm and its blurred ΔE00 against the
-//! source (the report's headline error, [`crate::metrics::blurred_ciede2000`]).
+//! name; under each result, its algorithm, and its FLIP at the sheet's
+//! view and blurred ΔE00 against the source (the report's judge,
+//! [`crate::metrics::flip`], and the search's own measure,
+//! [`crate::metrics::blurred_ciede2000`]).
 //! The font is the one the report embeds.
 
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::error::Result;
-use crate::metrics::blurred_ciede2000;
+use crate::metrics::{blurred_ciede2000, flip};
+use crate::view::View;
 
 /// A tile's width: 80 multicolor pixels, two screen pixels each.
 pub const TILE_W: u32 = 2 * TEXTURE_W as u32;
@@ -20,8 +23,8 @@ pub const TILE_H: u32 = TEXTURE_H as u32;
 pub const PAD: u32 = 10;
 /// The band above a block for its label.
 pub const LABEL: u32 = 20;
-/// The band under a tile for its caption.
-pub const CAPTION: u32 = 18;
+/// The band under a tile for its caption: two lines.
+pub const CAPTION: u32 = 34;
 
 /// One texture of the sheet.
 #[derive(Debug, Clone)]
@@ -36,15 +39,17 @@ pub struct Entry {
     pub results: Vec<(String, Texture)>,
 }
 
-/// The blurred ΔE00 of `t` against `source`.
-pub fn error(source: &image::RgbImage, t: &Texture, pens: &[Rgb; 4]) -> f64 {
+/// The FLIP at `view` (`None` without the judge) and the blurred ΔE00 of
+/// `t` against `source`.
+pub fn error(source: &image::RgbImage, t: &Texture, pens: &[Rgb; 4], view: View) -> (Option<f64>, f64) {
     let a: Vec<[f64; 3]> = source.pixels().map(|p| p.0.map(f64::from)).collect();
     let b: Vec<[f64; 3]> = t
         .pens()
         .iter()
         .map(|&p| pens[p as usize].map(f64::from))
         .collect();
-    blurred_ciede2000(&a, &b, (TEXTURE_W, TEXTURE_H))
+    let size = (TEXTURE_W, TEXTURE_H);
+    (flip(&a, &b, size, view), blurred_ciede2000(&a, &b, size))
 }
 
 /// Where the tiles go: `columns` blocks a row, each of `tiles` tiles (the
@@ -85,8 +90,9 @@ impl Layout {
     }
 }
 
-/// The sheet as a PNG: `entries` in `columns` blocks a row.
-pub fn sheet(entries: &[Entry], pens: &[Rgb; 4], columns: usize) -> Result<Vec<u8>> {
+/// The sheet as a PNG: `entries` in `columns` blocks a row, judged at
+/// `view`.
+pub fn sheet(entries: &[Entry], pens: &[Rgb; 4], columns: usize, view: View) -> Result<Vec<u8>> {
     let tiles = 1 + entries.iter().map(|e| e.results.len()).max().unwrap_or(0);
     let layout = Layout {
         columns: columns.max(1),
@@ -118,11 +124,15 @@ pub fn sheet(entries: &[Entry], pens: &[Rgb; 4], columns: usize) -> Result<Vec<u
                     canvas.put_pixel(x1 + x, y1 + y, image::Rgb(p));
                 }
             }
-            let caption = match &e.source {
-                Some(src) => format!("{name}  ΔE00 {:.2}", error(src, tex, pens)),
-                None => name.clone(),
-            };
-            labels.push((caption, x1, y1 + TILE_H + 2, 13));
+            labels.push((name.clone(), x1, y1 + TILE_H + 2, 13));
+            if let Some(src) = &e.source {
+                let (f, de) = error(src, tex, pens, view);
+                let judged = match f {
+                    Some(f) => format!("FLIP {f:.3}  ΔE00 {de:.2}"),
+                    None => format!("ΔE00 {de:.2}"),
+                };
+                labels.push((judged, x1, y1 + TILE_H + 18, 13));
+            }
         }
     }
     for (text, x, y, size) in &labels {
@@ -149,7 +159,7 @@ mod tests {
         assert_eq!(l.tile(0, 0), (10, 30));
         assert_eq!(l.tile(0, 1), (180, 30));
         assert_eq!(l.tile(1, 0), (360, 30));
-        assert_eq!(l.tile(3, 0), (10, 30 + 208));
-        assert_eq!(l.size(), (10 + 3 * 350, 10 + 3 * 208));
+        assert_eq!(l.tile(3, 0), (10, 30 + 224));
+        assert_eq!(l.size(), (10 + 3 * 350, 10 + 3 * 224));
     }
 }
