@@ -110,6 +110,15 @@ impl Default for Search {
     }
 }
 
+/// The opponent eye's colour channels' weight against luminance's. At 1
+/// the narrow luminance band makes the search match a grey's luminance with
+/// red and blue (greybrick's blurred chroma 1.67); at 1.5 greys stay black
+/// and grey (1.5 at most, `greys_stay_neutral_at_every_weight`) and on the
+/// 40 demo pictures FLIP and blurred CIEDE2000 both fall a little (28 ppd
+/// 0.3243 → 0.3241, 56 ppd 0.3099 → 0.3097, ΔE00 7.350 → 7.293; `cargo run
+/// --release --example eye_trial -- viewtv`); at 2 and 3 FLIP rises.
+pub const CHROMA_WEIGHT: f64 = 1.5;
+
 /// The steps' weight relative to the far views'.
 pub const JUMP: f64 = 0.3;
 
@@ -132,29 +141,33 @@ pub struct Stats {
 
 /// The search from a 80x160 sRGB source; see the module docs.
 pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, Stats) {
-    if s.shimmer_weight > 0.0 {
-        // The far views' and steps' weights were set against the one-blur
-        // still term: with them, the still term keeps that blur (the
-        // opponent eye's narrow luminance band would outweigh them).
-        let one_blur = Search {
+    // The far views' and steps' weights were set against the one-blur
+    // still term: with them, the still term keeps that blur (the opponent
+    // eye's narrow luminance band would outweigh them).
+    let s = if s.shimmer_weight > 0.0 {
+        Search {
             channel_blur: None,
             ..*s
-        };
-        return search_in(src, pens, &one_blur, &YCBCR);
-    }
+        }
+    } else {
+        *s
+    };
     // YCbCr holds blue–yellow (Cb) before red–green (Cr).
     let ycbcr = Search {
         channel_blur: s.channel_blur.map(|[l, rg, by]| [l, by, rg]),
-        ..*s
+        ..s
     };
-    // The static picture alone: also search in CIELAB linearised at the
-    // picture's mean colour, and keep whichever the eye's measure prefers.
-    // The two searches are independent: side by side on two cores (which
-    // cannot change either result).
+    // Search in YCbCr and in CIELAB linearised at the picture's mean
+    // colour, and keep whichever the eye's measure prefers: each wins on
+    // about half the pictures, and with a shimmer weight YCbCr alone turns
+    // greys red and blue (its steps term prefers two pens close in
+    // luminance to black and grey far apart; CIELAB weighs the chroma that
+    // costs). The two searches are independent: side by side on two cores
+    // (which cannot change either result).
     let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
     let (ycbcr, lab) = rayon::join(
         || search_in(src, pens, &ycbcr, &YCBCR),
-        || search_in(src, pens, s, &lab_jacobian(mean_colour(&source))),
+        || search_in(src, pens, &s, &lab_jacobian(mean_colour(&source))),
     );
     if prefers(&source, pens, &lab.0, &ycbcr.0) {
         lab
@@ -362,6 +375,45 @@ mod tests {
             moving_sum < 0.9 * still_sum,
             "shimmer {moving_sum} with W = 1, {still_sum} with 0"
         );
+    }
+
+    /// Neutral stays neutral: a grey ramp, and the demo's grey brick, with
+    /// the default pens (black, red, blue, light grey) at every shimmer
+    /// weight: the mean blurred CIELAB chroma of the texture stays within
+    /// 1.5 of the picture's own (red and blue are not mixed into greys).
+    #[test]
+    fn greys_stay_neutral_at_every_weight() {
+        let p = pens();
+        let chroma = |g: &Grid| -> f64 {
+            let b = metrics::blur(g, 1.0);
+            b.iter()
+                .map(|&c| {
+                    let l = metrics::lab(c);
+                    (l.a * l.a + l.b * l.b).sqrt()
+                })
+                .sum::<f64>()
+                / b.len() as f64
+        };
+        let ramp = RgbImage::from_fn(80, 160, |_, y| {
+            let v = (y * 187 / 159) as u8;
+            image::Rgb([v, v, v])
+        });
+        for (name, img) in [("a grey ramp", ramp), ("greybrick.png", demo("greybrick.png"))] {
+            let own = chroma(&img.pixels().map(|q| q.0.map(f64::from)).collect());
+            for w in [0.0, 0.5, 1.0, 2.0] {
+                let s = Search {
+                    shimmer_weight: w,
+                    ..Search::default()
+                };
+                let t = search(&img, &p, &s).0;
+                let g: Grid = t.pens().iter().map(|&k| p[k as usize].map(f64::from)).collect();
+                let c = chroma(&g);
+                assert!(
+                    c <= own + 1.5,
+                    "{name} at W = {w}: chroma {c:.2}, the picture's {own:.2}"
+                );
+            }
+        }
     }
 
     #[test]

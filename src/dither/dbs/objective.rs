@@ -2,7 +2,7 @@
 //! and targets.
 
 use super::term::{Part, Term};
-use super::{JUMP, STEP_BLUR, Search, VERTICAL};
+use super::{CHROMA_WEIGHT, JUMP, STEP_BLUR, Search, VERTICAL};
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::far::{FAR_HEIGHTS, far_cols, far_rows, far_width};
 
@@ -38,10 +38,11 @@ pub(super) fn objective(
             .map(|k| {
                 let mut mask = [0.0; 3];
                 mask[k] = 1.0;
+                let weight = if k == 0 { 1.0 } else { CHROMA_WEIGHT };
                 Term::new(
                     (TEXTURE_W, TEXTURE_H),
                     sigmas[k],
-                    1.0 / n_static,
+                    weight / n_static,
                     vec![Part::new(1.0, identity(TEXTURE_W), identity(TEXTURE_H))],
                     source.clone(),
                     t,
