@@ -44,6 +44,7 @@ fn main() {
             let s = if v.len() == 1 {
                 Search {
                     blur: v[0],
+                    channel_blur: None,
                     ..Search::default()
                 }
             } else {

@@ -105,8 +105,9 @@ dbs: weight of the textures as the blaster shows them on far walls (40, 56,
 80 and 112 rows high: they should look like the picture) and of the change
 between a wall at height h and h+1 (it should not jump when the player
 steps: shimmer). 0 searches for the still picture alone (about 20 ms a
-texture); 1 is the balance docs/dither.md measures (lower far-wall error and
-shimmer than floyd-steinberg, still a lower static error; about 80 ms).";
+texture). Every weight above 0 brings far walls about 15% closer to the
+picture than floyd-steinberg; 2, the demo's, also shimmers a little less
+than it (about 50 ms a texture; docs/report.md has the trade-off).";
 
 const VIEW_HELP: &str = "\
 dbs: the distance its eye sees the texture from, in hires pixels per degree
