@@ -33,7 +33,7 @@ out/preview/start.png:  POSE :=
 out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
 out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 
-.PHONY: all textures map previews walk sheet disk docs report clean fuzz asan
+.PHONY: all textures map previews walk sheet disk docs report report-photos clean fuzz asan
 # A rule that fails leaves no half-made target behind for the next make.
 .DELETE_ON_ERROR:
 all: textures map previews walk sheet disk
@@ -106,9 +106,16 @@ sheet: out/sheet.png
 out/sheet.png: $(LIST) $(ASSETS) $(TOOL)
 	$(BIN) sheet $(LIST) -o $@
 
-# Speed against error (about 50 s; `crazy-tools report --quick` is the CI one).
+# Speed against error (about 2 min; `crazy-tools report --quick` is the CI one).
 report: $(TOOL)
 	$(BIN) report -o out/report
+
+# The same measures on photographs (assets/photos/, scikit-image's sample
+# data with their licences), with the demo's colours and with Pepto's 2001
+# palette.
+report-photos: $(TOOL)
+	$(BIN) report --textures assets/photos/photos.textures -o out/report-photos
+	$(BIN) report --textures assets/photos/photos.textures --c64-palette pepto -o out/report-photos-pepto
 
 # Coverage-guided fuzzing (needs a nightly toolchain and cargo-fuzz:
 # `cargo install cargo-fuzz`): each target FUZZ_SECONDS long, from the
@@ -128,4 +135,4 @@ asan:
 	RUSTFLAGS=-Zsanitizer=address cargo +nightly test --target x86_64-unknown-linux-gnu --lib dither
 
 clean:
-	rm -rf out/textures out/$(NAME).* out/$(NAME)-map.png out/$(NAME)-loadgfx.s out/preview out/report out/walk.gif out/walk-frames out/sheet.png
+	rm -rf out/textures out/$(NAME).* out/$(NAME)-map.png out/$(NAME)-loadgfx.s out/preview out/report out/report-photos out/report-photos-pepto out/walk.gif out/walk-frames out/sheet.png

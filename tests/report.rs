@@ -205,7 +205,7 @@ fn report_input_errors_exit_1() {
         "-o",
         "r",
     ])
-    .fails(1, &["none.textures", "names no PNG pictures"]);
+    .fails(1, &["none.textures", "names no pictures"]);
     let list = root().join("maps/arena1.textures").display().to_string();
     s.run(&[
         "report",

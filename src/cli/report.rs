@@ -139,7 +139,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         }
     }
     if sources.is_empty() {
-        return Err(Error::input(&a.textures, "the list names no PNG pictures to dither").into());
+        return Err(Error::input(&a.textures, "the list names no pictures to dither").into());
     }
     if a.quick {
         sources.truncate(4);

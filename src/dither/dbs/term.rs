@@ -110,6 +110,8 @@ pub(super) struct Term {
     /// an eye that blurs each channel by its own amount is one term per
     /// channel.
     pub(super) mask: [f64; 3],
+    /// The one channel of the mask, when it has one.
+    channel: Option<usize>,
     /// Buffers `apply` reuses.
     pub(super) scratch: [Vec<f64>; 3],
 }
@@ -184,6 +186,10 @@ impl Term {
             quad: Vec::new(),
             identity: false,
             mask,
+            channel: match mask.iter().filter(|&&m| m != 0.0).count() {
+                1 => mask.iter().position(|&m| m != 0.0),
+                _ => None,
+            },
             scratch: Default::default(),
         };
         term.identity = term.parts.len() == 1
@@ -281,12 +287,25 @@ impl Term {
             };
             let ylo = sum(&self.ay, rows, gh, &mut u);
             let xlo = sum(&self.ax, cols, gw, &mut v);
+            let c = self.c.as_flattened_mut();
+            if let Some(k) = self.channel {
+                // One channel: a third of the work, strided; the same
+                // products in the same order as the interleaved loop, so
+                // the same bytes.
+                let dk = s * d[k];
+                for (j, &ay) in u.iter().enumerate() {
+                    let start = 3 * ((ylo + j) * gw + xlo) + k;
+                    for (i, &ax) in v.iter().enumerate() {
+                        c[start + 3 * i] -= ay * (dk * ax);
+                    }
+                }
+                continue;
+            }
             // The row profile with the channels interleaved as c stores
             // them: each grid row is then one contiguous axpy, which
             // vectorises (a third faster than the per-channel loop).
             profile.clear();
             profile.extend(v.iter().flat_map(|&ax| d.map(|dk| s * dk * ax)));
-            let c = self.c.as_flattened_mut();
             for (j, &ay) in u.iter().enumerate() {
                 let start = 3 * ((ylo + j) * gw + xlo);
                 for (cv, &pv) in c[start..start + profile.len()].iter_mut().zip(&profile) {
