@@ -186,6 +186,10 @@ fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
         w1[shimmer],
         w2[shimmer]
     );
+    assert!(
+        md.contains("`dbs` searches for the eye at 28 ppd"),
+        "the view is stated"
+    );
     let md_b = String::from_utf8(s.read("b/report.md")).unwrap();
     assert_eq!(without_timings(&md), without_timings(&md_b));
 }
@@ -219,5 +223,8 @@ fn report_input_errors_exit_1() {
         "r",
     ])
     .fails(1, &["missing.map", "no such file"]);
+    // A view that is not one: a usage error.
+    s.run(&["report", "--quick", "--view", "tele", "-o", "r"])
+        .fails(2, &["tele", "not a view"]);
     assert!(!s.path("r").exists());
 }

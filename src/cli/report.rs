@@ -22,9 +22,12 @@ pub struct ReportArgs {
     /// Output folder: report.md and the plots
     #[arg(short, long, value_name = "dir", default_value = "out/report")]
     pub output: PathBuf,
-    /// A smaller run (4 textures, fewer configurations and poses; about 4 s), as CI uses
+    /// A smaller run (4 textures, fewer configurations and poses; about 7 s), as CI uses
     #[arg(long)]
     pub quick: bool,
+    /// The distance dbs searches for: tv (28 pixels per degree), far (56), near (13) or a number; FLIP judges at 28 and 56 whatever it is
+    #[arg(long, value_name = "view", default_value = "tv")]
+    pub view: crazy_tools::view::View,
     /// Texture list whose pictures are the ones to dither
     #[arg(long, value_name = "list", default_value = "maps/arena1.textures")]
     pub textures: PathBuf,
@@ -162,6 +165,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         pens,
         scene,
         quick: a.quick,
+        view: a.view,
         outside,
         notes,
     };

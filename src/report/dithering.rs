@@ -176,7 +176,7 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
     let spec = shimmer_spec(q);
     let sources = Sources::new(input, spec);
     let runs = if q { 3 } else { 7 };
-    let configs = configs(q);
+    let configs = configs(q, input.view);
     let timed: Vec<(f64, Vec<Texture>)> = configs
         .iter()
         .map(|&mode| {
@@ -240,7 +240,7 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
 
 /// The configurations: every one-pass algorithm x distance x serpentine
 /// (srgb only when `quick`), then `dbs` at each of [`DBS_WEIGHTS`].
-fn configs(quick: bool) -> Vec<Mode> {
+fn configs(quick: bool, view: View) -> Vec<Mode> {
     let distances: &[Distance] = if quick { &[Distance::Srgb] } else { &Distance::ALL };
     let mut configs = Vec::new();
     for m in Method::ALL {
@@ -258,6 +258,7 @@ fn configs(quick: bool) -> Vec<Mode> {
     for w in DBS_WEIGHTS {
         configs.push(Mode::Dbs(Search {
             shimmer_weight: w,
+            channel_blur: Some(view.opponent_sigmas()),
             ..Search::default()
         }));
     }
@@ -266,5 +267,5 @@ fn configs(quick: bool) -> Vec<Mode> {
 
 /// How many times [`run`] calls `progress`.
 pub fn steps(input: &Input) -> u64 {
-    2 * configs(input.quick).len() as u64 + input.outside.len() as u64
+    2 * configs(input.quick, input.view).len() as u64 + input.outside.len() as u64
 }

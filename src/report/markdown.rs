@@ -52,7 +52,7 @@ Made by `{command}` on {machine}. Times are medians and vary from run to run; ev
 
 const DITHER_INTRO: &str = "## Dithering
 
-{textures} textures (80x160), each dithered by every configuration. Columns:
+{textures} textures (80x160), each dithered by every configuration; `dbs` searches for the eye at {view}. Columns:
 
 * **time** — median µs per texture, in process (median over textures of the median of repeated runs; `dbs` runs once per texture);
 * **PSNR** — of the pooled squared sRGB error against the 80x160 source, dB;
@@ -148,6 +148,7 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
             DITHER_INTRO,
             &[
                 ("textures", &r.textures.to_string()),
+                ("view", &r.view.to_string()),
                 ("best_time", &best_time.join(", ")),
                 ("best_shimmer", &best_shimmer.join(", ")),
                 (

@@ -43,6 +43,9 @@ pub struct Input {
     pub scene: Scene,
     /// The smaller run CI uses.
     pub quick: bool,
+    /// The distance `dbs` searches for (the judges' are fixed: FLIP at 28
+    /// and 56 pixels per degree).
+    pub view: crate::view::View,
     /// Results of an outside tool, when one ran (the CLI runs it).
     pub outside: Vec<OutsideResult>,
     /// Notes for the report (an outside tool skipped, and why).
@@ -73,6 +76,8 @@ pub struct Report {
     pub notes: Vec<String>,
     /// The heights the shimmer was measured at.
     pub shimmer: crate::far::ShimmerSpec,
+    /// The distance `dbs` searched for.
+    pub view: crate::view::View,
 }
 
 /// Runs both experiments; `progress` is called [`steps`] times as the work
@@ -89,6 +94,7 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Report {
         textures: input.sources.len(),
         notes: input.notes.clone(),
         shimmer: dithering::shimmer_spec(input.quick),
+        view: input.view,
     }
 }
 
@@ -124,7 +130,13 @@ fn compare_rows(input: &Input) -> Vec<plot::CompareRow> {
     let modes = [
         ("floyd-steinberg", Mode::method(Method::FloydSteinberg)),
         ("nearest", Mode::method(Method::Nearest)),
-        ("dbs", Mode::Dbs(Search::default())),
+        (
+            "dbs",
+            Mode::Dbs(Search {
+                channel_blur: Some(input.view.opponent_sigmas()),
+                ..Search::default()
+            }),
+        ),
         (
             "dbs W=1",
             Mode::Dbs(Search {
