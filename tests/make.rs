@@ -15,7 +15,11 @@ fn copy_demo(to: &Path) {
         std::fs::create_dir_all(to.join(dir)).unwrap();
         for e in std::fs::read_dir(&from).unwrap() {
             let p = e.unwrap().path();
-            std::fs::copy(&p, to.join(dir).join(p.file_name().unwrap())).unwrap();
+            // The files only: the demo needs no subfolder (assets/photos
+            // is the report's photo corpus).
+            if p.is_file() {
+                std::fs::copy(&p, to.join(dir).join(p.file_name().unwrap())).unwrap();
+            }
         }
     }
     std::fs::copy(root().join("Makefile"), to.join("Makefile")).unwrap();
