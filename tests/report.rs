@@ -135,6 +135,7 @@ fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
         "dither-error-vs-time.png",
         "dither-shimmer-vs-error.png",
         "engine-cost.png",
+        "dither-weight-front.png",
     ] {
         let img = image::open(s.path(&format!("a/{png}"))).unwrap();
         assert_eq!((img.width(), img.height()), (900, 560), "{png}");

@@ -120,6 +120,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         "dither-shimmer-vs-error.png",
         "dither-compare.png",
         "engine-cost.png",
+        "dither-weight-front.png",
     ];
     let outputs: Vec<PathBuf> = names.iter().map(|n| a.output.join(n)).collect();
     let is_text = a.map.extension().is_some_and(|e| e == "txt");
@@ -187,6 +188,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         plot::shimmer_vs_error(&head, &r.dither)?,
         plot::compare(&r.compare, &pens)?,
         plot::engine_cost(&r.engines.cost)?,
+        plot::weight_front(&head)?,
     ];
     let files: Vec<(PathBuf, Vec<u8>)> = outputs.into_iter().zip(contents).collect();
     super::write_outputs(&files)?;

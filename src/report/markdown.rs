@@ -73,6 +73,10 @@ const DBS_INTRO: &str = "### The search against its shimmer weight
 `-a dbs --shimmer-weight W`: the static error, the far-wall error and the shimmer as W rises (W = 0 is the still picture alone), beside Floyd–Steinberg. `dither-compare.png` shows three demo textures by each, full size and as far walls of 56 and 40 rows.
 
 ![comparison](dither-compare.png)
+
+The weight as a front: FLIP at 28 pixels per degree against shimmer, every weight beside the one-pass methods a wall setting competes with.
+
+![the weight's front](dither-weight-front.png)
 ";
 
 const ENGINE_INTRO: &str = "## The engine

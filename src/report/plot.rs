@@ -263,6 +263,46 @@ pub fn shimmer_vs_error(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8
     )
 }
 
+/// The search's shimmer weight as a front: FLIP at TV distance (blurred
+/// CIEDE2000 without the judge) against shimmer, for every `dbs` weight
+/// and the one-pass methods a wall setting competes with.
+pub fn weight_front(rows: &[&DitherRow]) -> Result<Vec<u8>> {
+    let picked: Vec<&DitherRow> = rows
+        .iter()
+        .copied()
+        .filter(|r| {
+            !r.outside
+                && (r.name.starts_with("dbs")
+                    || ["floyd-steinberg", "atkinson", "nearest"].contains(&r.name.as_str()))
+        })
+        .collect();
+    let judged = picked.iter().all(|r| r.quality.flip[0].is_some());
+    let y = move |r: &DitherRow| {
+        if judged {
+            r.quality.flip[0].unwrap_or(f64::NAN)
+        } else {
+            r.quality.de2000_blur
+        }
+    };
+    scatter(
+        if judged {
+            "The shimmer weight: FLIP at 28 ppd against shimmer (red: Pareto-best)"
+        } else {
+            "The shimmer weight: blurred CIEDE2000 against shimmer (red: Pareto-best)"
+        },
+        "shimmer: blurred ΔE_OK x100 per height step, beyond the source's",
+        if judged {
+            "mean FLIP at 28 pixels per degree"
+        } else {
+            "mean CIEDE2000 after σ=1 blur"
+        },
+        &picked,
+        &[],
+        |r| r.quality.shimmer,
+        y,
+    )
+}
+
 /// Frame time against ray steps per frame, one line per map size.
 pub fn engine_cost(points: &[CostPoint]) -> Result<Vec<u8>> {
     font()?;
