@@ -28,23 +28,57 @@ fn world(s: &Scratch) {
     );
 }
 
+/// `crazy-tools disk LIST` of the room's text map and table, with `extra`.
+fn room_disk(s: &Scratch, list: &str, extra: &[&str]) -> crate::util::Run {
+    let mut args = vec!["disk", list, "--map", "room.txt", "-s", "room.sym"];
+    args.extend(extra);
+    s.run(&args)
+}
+
+/// `full.textures`: 26 pictures, more than a D64 holds with the map.
+fn full_list(s: &Scratch) {
+    let mut list = String::new();
+    for i in 0..26 {
+        std::fs::copy(fixture("smiley-80x160.png"), s.path(&format!("p{i}.png"))).unwrap();
+        list += &format!("{} p{i}.png -a nearest\n", i + 1);
+    }
+    s.write("full.textures", list.as_bytes());
+}
+
+/// cc1541's listing of a copy of `image` (with `flags`), checked to have
+/// succeeded and to have left the copy as it was; `None`, said visibly,
+/// where cc1541 is not installed.
+fn cc1541_listing(s: &Scratch, image: &str, flags: &[&str]) -> Option<String> {
+    if std::process::Command::new("cc1541").arg("-h").output().is_err() {
+        eprintln!("SKIPPED: cc1541 is not installed (apt-get install cc1541)");
+        return None;
+    }
+    // Without files to add cc1541 rewrites the image as it read it: it
+    // lists a copy, which must come back unchanged. It tells the format by
+    // the extension, in lowercase only.
+    let copy = format!("copy-{}", image.to_ascii_lowercase());
+    std::fs::copy(s.path(image), s.path(&copy)).unwrap();
+    let out = std::process::Command::new("cc1541")
+        .args(flags)
+        .arg(&copy)
+        .current_dir(&s.dir)
+        .output()
+        .unwrap();
+    let listing = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{listing}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(s.read(&copy), s.read(image), "cc1541 read {image} as written");
+    Some(listing)
+}
+
 #[test]
 fn a_disk_holds_what_mapmake_and_dither_write_under_the_seeds_names() {
     let s = Scratch::new("disk");
     world(&s);
-    s.run(&[
-        "disk",
-        "room.textures",
-        "--map",
-        "room.txt",
-        "-s",
-        "room.sym",
-        "-o",
-        "room.d64",
-        "--slang",
-        "room.s",
-    ])
-    .ok();
+    room_disk(&s, "room.textures", &["-o", "room.d64", "--slang", "room.s"]).ok();
     // What the other commands write for the same sources.
     s.run(&["mapmake", "room.txt", "-s", "room.sym", "-o", "m/room.map"])
         .ok();
@@ -125,19 +159,7 @@ fn a_disk_holds_what_mapmake_and_dither_write_under_the_seeds_names() {
     }
     assert_eq!((d64::name_text(&b.name).as_str(), b.id), ("my world", *b"w1"));
     // The same bytes again: deterministic.
-    s.run(&[
-        "disk",
-        "room.textures",
-        "--map",
-        "room.txt",
-        "-s",
-        "room.sym",
-        "-o",
-        "again.d64",
-        "-j",
-        "1",
-    ])
-    .ok();
+    room_disk(&s, "room.textures", &["-o", "again.d64", "-j", "1"]).ok();
     assert_eq!(s.read("again.d64"), img);
 }
 
@@ -146,35 +168,12 @@ fn a_disk_holds_what_mapmake_and_dither_write_under_the_seeds_names() {
 #[test]
 fn cc1541_lists_the_disk() {
     let s = Scratch::new("disk-cc1541");
-    if std::process::Command::new("cc1541").arg("-h").output().is_err() {
-        eprintln!("SKIPPED: cc1541 is not installed (apt-get install cc1541)");
-        return;
-    }
     world(&s);
-    s.run(&[
-        "disk",
-        "room.textures",
-        "--map",
-        "room.txt",
-        "-s",
-        "room.sym",
-        "-o",
-        "room.d64",
-    ])
-    .ok();
-    std::fs::copy(s.path("room.d64"), s.path("copy.d64")).unwrap();
-    // -V: touch nothing unless the image is valid CBM DOS; no files added.
-    let out = std::process::Command::new("cc1541")
-        .args(["-V", "copy.d64"])
-        .current_dir(&s.dir)
-        .output()
-        .unwrap();
-    let listing = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{listing}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    room_disk(&s, "room.textures", &["-o", "room.d64"]).ok();
+    // -V: touch nothing unless the image is valid CBM DOS.
+    let Some(listing) = cc1541_listing(&s, "room.d64", &["-V"]) else {
+        return;
+    };
     for line in [
         "\"room.map\"",
         "\"room.key\"",
@@ -195,11 +194,9 @@ fn bad_disks_are_one_line_and_write_nothing() {
     let s = Scratch::new("disk-errors");
     world(&s);
     let disk = |list: &str, extra: &[&str]| {
-        let mut v = vec![
-            "disk", list, "--map", "room.txt", "-s", "room.sym", "-o", "x.d64", "--slang", "x.s",
-        ];
+        let mut v = vec!["-o", "x.d64", "--slang", "x.s"];
         v.extend(extra);
-        s.run(&v)
+        room_disk(&s, list, &v)
     };
     // A name over 16 characters: the list line.
     std::fs::copy(fixture("smiley-80x160.png"), s.path("averyveryverylong.png")).unwrap();
@@ -229,12 +226,7 @@ fn bad_disks_are_one_line_and_write_nothing() {
     s.write("missing.textures", b"1 brick.png\n2 gone.png\n");
     disk("missing.textures", &[]).fails(1, &["gone.png", "no such file"]);
     // More than 664 blocks: 26 textures of 26 blocks and the map.
-    let mut list = String::new();
-    for i in 0..26 {
-        std::fs::copy(fixture("smiley-80x160.png"), s.path(&format!("p{i}.png"))).unwrap();
-        list += &format!("{} p{i}.png -a nearest\n", i + 1);
-    }
-    s.write("full.textures", list.as_bytes());
+    full_list(&s);
     disk("full.textures", &[]).fails(
         1,
         &["need 680 blocks", "more than the 664", "a .d81 (1581) holds 3160"],
@@ -344,51 +336,21 @@ fn the_viewer_shows_the_frame_preview_writes() {
 fn a_d81_holds_what_a_d64_cannot() {
     let s = Scratch::new("disk-d81");
     world(&s);
-    let mut list = String::new();
-    for i in 0..26 {
-        std::fs::copy(fixture("smiley-80x160.png"), s.path(&format!("p{i}.png"))).unwrap();
-        list += &format!("{} p{i}.png -a nearest\n", i + 1);
-    }
-    s.write("full.textures", list.as_bytes());
-    s.run(&[
-        "disk",
-        "full.textures",
-        "--map",
-        "room.txt",
-        "-s",
-        "room.sym",
-        "-o",
-        "full.D81",
-    ])
-    .ok();
+    full_list(&s);
+    room_disk(&s, "full.textures", &["-o", "full.D81"]).ok();
     let disk = d64::read(&s.read("full.D81")).unwrap();
     assert_eq!(disk.format, d64::Format::D81);
     assert_eq!(disk.files.len(), 28);
     assert_eq!(disk.free, 3160 - 2 - 2 - 26 * 26);
     assert_eq!(d64::name_text(&disk.files[27].name), "p25.bitmap");
-    if std::process::Command::new("cc1541").arg("-h").output().is_err() {
-        eprintln!("SKIPPED: cc1541 is not installed (apt-get install cc1541)");
+    // cc1541 4.0 validates (-V) only 1541 disks: a plain listing.
+    let Some(listing) = cc1541_listing(&s, "full.D81", &[]) else {
         return;
-    }
-    // cc1541 4.0 validates (-V) only 1541 disks; without files to add it
-    // rewrites the image as it read it, so it lists a copy.
-    std::fs::copy(s.path("full.D81"), s.path("copy.d81")).unwrap();
-    let out = std::process::Command::new("cc1541")
-        .arg("copy.d81")
-        .current_dir(&s.dir)
-        .output()
-        .unwrap();
-    let listing = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{listing}");
+    };
     for line in ["\"room.map\"", "26   \"p25.bitmap\"", "2480 blocks free"] {
         assert!(
             listing.contains(line),
             "cc1541's listing lacks {line}:\n{listing}"
         );
     }
-    assert_eq!(
-        s.read("copy.d81"),
-        s.read("full.D81"),
-        "cc1541 read it as written"
-    );
 }

@@ -605,8 +605,10 @@ mod tests {
         }
     }
 
-    /// The D81's system sectors byte for byte as `cc1541` writes them for
-    /// the same name and ID (its files go elsewhere: it fills from track 1).
+    /// The D81's system sectors byte for byte as `cc1541 -n hello -i ct`
+    /// writes them (its files go elsewhere: it fills from track 1), but for
+    /// the BAM's copy of the ID: cc1541 leaves it in ASCII ($63 $74) where
+    /// the header has PETSCII ($43 $54); here both hold the ID given.
     #[test]
     fn a_d81s_header_and_bam_are_the_1581s() {
         let img = write(Format::D81, b"HELLO", *b"CT", &[]).unwrap();
