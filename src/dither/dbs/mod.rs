@@ -141,21 +141,10 @@ pub struct Stats {
 
 /// The search from a 80x160 sRGB source; see the module docs.
 pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, Stats) {
-    // The far views' and steps' weights were set against the one-blur
-    // still term: with them, the still term keeps that blur (the opponent
-    // eye's narrow luminance band would outweigh them).
-    let s = if s.shimmer_weight > 0.0 {
-        Search {
-            channel_blur: None,
-            ..*s
-        }
-    } else {
-        *s
-    };
     // YCbCr holds blue–yellow (Cb) before red–green (Cr).
     let ycbcr = Search {
         channel_blur: s.channel_blur.map(|[l, rg, by]| [l, by, rg]),
-        ..s
+        ..*s
     };
     // Search in YCbCr and in CIELAB linearised at the picture's mean
     // colour, and keep whichever the eye's measure prefers: each wins on
@@ -167,7 +156,7 @@ pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, S
     let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
     let (ycbcr, lab) = rayon::join(
         || search_in(src, pens, &ycbcr, &YCBCR),
-        || search_in(src, pens, &s, &lab_jacobian(mean_colour(&source))),
+        || search_in(src, pens, s, &lab_jacobian(mean_colour(&source))),
     );
     if prefers(&source, pens, &lab.0, &ycbcr.0) {
         lab

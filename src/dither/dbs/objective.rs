@@ -22,8 +22,12 @@ pub(super) fn objective(
     let n_static = (TEXTURE_W * TEXTURE_H) as f64;
     const ALL: [f64; 3] = [1.0; 3];
     // The still picture: one term for an eye that blurs every channel
-    // alike, one per channel for the opponent eye.
-    let mut terms: Vec<Term> = match s.channel_blur {
+    // alike, one per channel for the opponent eye. The far views' and
+    // steps' weights were set against the one-blur still term: with them,
+    // the still term keeps that blur (the opponent eye's narrow luminance
+    // band would outweigh them).
+    let eye = s.channel_blur.filter(|_| s.shimmer_weight == 0.0);
+    let mut terms: Vec<Term> = match eye {
         None => vec![Term::new(
             (TEXTURE_W, TEXTURE_H),
             s.blur,
