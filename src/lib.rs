@@ -31,10 +31,12 @@ pub mod named;
 pub mod poses;
 pub mod preview;
 pub mod raycast;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod resample;
 pub mod rng;
 pub mod scene;
+pub mod site;
 pub mod textures;
 pub mod view;
 pub mod walk;

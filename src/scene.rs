@@ -183,12 +183,18 @@ impl Scene {
         // even when its key is missing too.
         let bytes = io::read(map)?;
         let size = size.unwrap_or_else(|| MapSize::of_map_file(bytes.len()));
-        let map_cells = parse_map(map, &bytes, size)?;
+        parse_map(map, &bytes, size)?;
+        Scene::from_bytes((map, &bytes), (&second, &io::read(&second)?), size)
+    }
+
+    /// A scene from a `.map` file's bytes and its key's, each with the
+    /// name messages give it (the map's values above 127 are refused).
+    pub fn from_bytes(map: (&Path, &[u8]), key: (&Path, &[u8]), size: MapSize) -> Result<Scene> {
         Ok(Scene {
-            map: map_cells,
-            key: Key::from_file_bytes(&second, &io::read(&second)?)?,
-            map_path: map.to_path_buf(),
-            key_path: second,
+            map: parse_map(map.0, map.1, size)?,
+            key: Key::from_file_bytes(key.0, key.1)?,
+            map_path: map.0.to_path_buf(),
+            key_path: key.0.to_path_buf(),
             map_is_text: false,
             textures: TextureList::default(),
             list_path: None,

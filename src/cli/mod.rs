@@ -10,7 +10,9 @@ mod mapmake;
 mod preview;
 mod report;
 mod scene_args;
+mod serve;
 mod sheet;
+mod site;
 mod walk;
 
 use clap::{Parser, Subcommand};
@@ -180,6 +182,10 @@ pub enum Command {
     Sheet(sheet::SheetArgs),
     /// A disk image (1541 .d64, 1581 .d81) of the map, key and textures Crazy loads, and the Slang that loads them
     Disk(Box<disk::DiskArgs>),
+    /// The world as a web page: the engine in WebAssembly, walked with the keys
+    Site(Box<site::SiteArgs>),
+    /// Serve a folder (a site) on 127.0.0.1; --watch rebuilds it and reloads the page
+    Serve(serve::ServeArgs),
 }
 
 /// Parses the command line. Help and version go to stdout with exit 0; a
@@ -273,6 +279,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Walk(a) => walk::run(*a, &ctx),
         Command::Sheet(a) => sheet::run(a, &ctx),
         Command::Disk(a) => disk::run(*a, &ctx),
+        Command::Site(a) => site::run(*a, &ctx),
+        Command::Serve(a) => serve::run(a),
     }
 }
 

@@ -17,15 +17,21 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use super::axes::{AXIS_PX, ChartText, TITLE_ROOM, Ticks};
-use super::text::FONT;
 
 const W: u32 = 900;
 const H: u32 = 560;
 
+/// Registers the embedded font with `plotters`, once. In WebAssembly
+/// `plotters` has no font registry (it would ask the browser's canvas), so
+/// there the report's plots are refused: the site draws no plots.
 pub(crate) fn font() -> Result<()> {
     static DONE: OnceLock<bool> = OnceLock::new();
-    let ok =
-        *DONE.get_or_init(|| plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
+    #[cfg(not(target_arch = "wasm32"))]
+    let ok = *DONE.get_or_init(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, super::text::FONT).is_ok()
+    });
+    #[cfg(target_arch = "wasm32")]
+    let ok = *DONE.get_or_init(|| false);
     if ok {
         Ok(())
     } else {

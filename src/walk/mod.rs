@@ -39,7 +39,7 @@ mod joy;
 mod script;
 
 pub use joy::{Input, STEP_SHIFT, poses_of_inputs, read_joy};
-pub use script::{PathPose, parse_keys, parse_path, path_text};
+pub use script::{PathPose, keys_text, parse_keys, parse_path, path_text};
 
 use crate::blaster::Bank;
 use crate::c64::bitmap::ScreenBitmap;
@@ -160,9 +160,16 @@ impl Look<'_> {
 
     /// Frame `k` of `walk`.
     pub fn frame(&self, walk: &Walk, textures: &Bank, k: usize) -> Canvas {
+        let bitmap = walk.bitmap(k, textures);
+        self.compose(&bitmap, walk.poses[k], &walk.cam, &walk.poses[..k])
+    }
+
+    /// A frame from the blaster's `bitmap`: the screen scaled, and the map
+    /// from above marked with `pose`, its field of view under `cam` and the
+    /// `path` walked before it.
+    pub fn compose(&self, bitmap: &ScreenBitmap, pose: Pose, cam: &Camera, path: &[Pose]) -> Canvas {
         let (w, h) = self.size();
         let mut c = Canvas::new(w, h, 0);
-        let bitmap = walk.bitmap(k, textures);
         let s = self.scale;
         for y in 0..SCREEN_H {
             let row = y * s * w;
@@ -180,7 +187,7 @@ impl Look<'_> {
                 let src = &m.canvas.pixels[y * m.canvas.width..(y + 1) * m.canvas.width];
                 c.pixels[y * w + ox..y * w + ox + src.len()].copy_from_slice(src);
             }
-            m.mark(&mut c, (ox, 0), walk.poses[k], &walk.cam, &walk.poses[..k]);
+            m.mark(&mut c, (ox, 0), pose, cam, path);
         }
         c
     }
@@ -250,6 +257,8 @@ mod tests {
     fn key_scripts_and_their_errors() {
         let p = Path::new("walk.keys");
         let k = parse_keys(p, "F2 l # comment\n FR w3\n").unwrap();
+        assert_eq!(keys_text(&k), "F2 L FR W3");
+        assert_eq!(parse_keys(p, &keys_text(&k)).unwrap(), k);
         let f = Input { move_by: 1, turn: 0 };
         let l = Input { move_by: 0, turn: 1 };
         let fr = Input { move_by: 1, turn: -1 };

@@ -168,6 +168,36 @@ pub fn parse_path(path: &Path, text: &str) -> Result<Vec<PathPose>> {
     Ok(out)
 }
 
+/// A joystick script for `inputs`, runs of one input as one word (`F3 L2
+/// W10`): what [`parse_keys`] reads back as the same inputs.
+pub fn keys_text(inputs: &[Input]) -> String {
+    let mut words: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < inputs.len() {
+        let run = inputs[i..].iter().take_while(|&&x| x == inputs[i]).count();
+        let mut w = String::new();
+        match inputs[i].move_by {
+            1 => w.push('F'),
+            -1 => w.push('B'),
+            _ => {}
+        }
+        match inputs[i].turn {
+            1 => w.push('L'),
+            -1 => w.push('R'),
+            _ => {}
+        }
+        if w.is_empty() {
+            w.push('W');
+        }
+        if run > 1 {
+            w.push_str(&run.to_string());
+        }
+        words.push(w);
+        i += run;
+    }
+    words.join(" ")
+}
+
 /// Poses as a path file reads them back: `X Y THETA` a line, X and Y exact.
 pub fn path_text(poses: &[Pose]) -> String {
     let mut s = String::from("# X Y THETA: one frame a line (crazy-tools walk --path)\n");

@@ -70,6 +70,8 @@ pub(super) use linear::LinearPens;
 use linear::*;
 pub(super) use nearest::nearest;
 pub(super) use oklab::OklabPens;
+// The AVX2 path's OKLab pieces (unused where there is no AVX2 path).
+#[cfg_attr(not(target_arch = "x86_64"), allow(unused_imports))]
 use oklab::*;
 use srgb::*;
 pub(super) use srgb::{Choose, Pens};

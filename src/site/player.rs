@@ -1,0 +1,216 @@
+//! The page's player: Crazy's main loop (§5.3.3) over a world loaded from
+//! the C64's files, one tick at a time, drawn as `preview` and `walk` draw.
+//!
+//! The WebAssembly (`web/`) is a thin layer over this: the page feeds it
+//! the files and the keys held, and puts the pixels it returns on a canvas.
+//! Each tick is one pass of the loop: `ReadJoy` with the keys held (the
+//! step, turn and collision of [`read_joy`]), then `Animate` for the next
+//! frame; the frame drawn is the one `walk` draws for the same inputs
+//! ([`Look::compose`], through [`preview::render`]).
+
+use super::fragment::{self, Fragment};
+use super::world::World;
+use crate::blaster::Bank;
+use crate::c64::bitmap::Texture;
+use crate::c64::palette::Rgb;
+use crate::error::{Error, Result};
+use crate::minimap::{Minimap, averages, wall_textures};
+use crate::preview;
+use crate::raycast::{Camera, Engine, Pose};
+use crate::scene::Scene;
+use crate::textures::Animation;
+use crate::walk::{Input, Look, MAX_FRAMES, animate, keys_text, read_joy};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The most poses the map from above draws as the path walked: the last
+/// minute or so at 25 frames a second (older ones are dropped).
+pub const MAX_TRAIL: usize = 2048;
+
+/// A world being walked.
+#[derive(Debug)]
+pub struct Player {
+    scene: Scene,
+    bank: Bank,
+    animations: Vec<Animation>,
+    pens: [Rgb; 4],
+    averages: BTreeMap<u8, Rgb>,
+    start: Pose,
+    /// The pose the next frame shows.
+    pub pose: Pose,
+    /// The frame number `Animate` is at.
+    pub frame: usize,
+    /// The engine that casts the rays.
+    pub engine: Engine,
+    /// Pixels per C64 pixel row.
+    pub scale: usize,
+    /// The map from above beside the frame.
+    pub show_map: bool,
+    cam: Camera,
+    trail: Vec<Pose>,
+    /// Where the inputs since the last fragment started, and the inputs
+    /// (`None` once there are more than a walk may have).
+    origin: Pose,
+    log: Option<Vec<Input>>,
+    minimap: Option<(usize, Minimap)>,
+}
+
+impl Player {
+    /// Opens the world: `files` holds the bytes of each file
+    /// [`World::files`] names; each is read as `preview` reads it (a bad
+    /// file is an error naming it).
+    pub fn open(world: &World, files: &BTreeMap<String, Vec<u8>>) -> Result<Player> {
+        let get = |name: &str| -> Result<&[u8]> {
+            files
+                .get(name)
+                .map(Vec::as_slice)
+                .ok_or_else(|| Error::input(Path::new(name), "the page did not load this file"))
+        };
+        let (map_name, size) = &world.map;
+        let scene = Scene::from_bytes(
+            (Path::new(map_name), get(map_name)?),
+            (Path::new(&world.key), get(&world.key)?),
+            *size,
+        )?;
+        scene.check_border()?;
+        scene.check_pose(world.start)?;
+        let mut bank = Bank::default();
+        for (&n, name) in &world.textures {
+            bank.add(n, Texture::from_file_bytes(Path::new(name), get(name)?)?);
+        }
+        let mut walls = wall_textures(&scene.map, &scene.key);
+        walls.retain(|t| bank.get(*t).is_some());
+        let averages = averages(&bank, &walls, &world.pens);
+        Ok(Player {
+            scene,
+            bank,
+            animations: world.animations.clone(),
+            pens: world.pens,
+            averages,
+            start: world.start,
+            pose: world.start,
+            frame: 0,
+            engine: Engine::default(),
+            scale: 2,
+            show_map: false,
+            cam: Camera::default(),
+            trail: Vec::new(),
+            origin: world.start,
+            log: Some(Vec::new()),
+            minimap: None,
+        })
+    }
+
+    /// One pass of the main loop with the joystick `input`: `ReadJoy`, then
+    /// the next frame's `Animate`.
+    pub fn tick(&mut self, input: Input) {
+        if self.trail.len() >= MAX_TRAIL {
+            self.trail.drain(..MAX_TRAIL / 2);
+        }
+        self.trail.push(self.pose);
+        self.pose = read_joy(&self.scene.map, self.pose, input);
+        self.frame = self.frame.wrapping_add(1);
+        if let Some(log) = &mut self.log {
+            if log.len() < MAX_FRAMES {
+                log.push(input);
+            } else {
+                self.log = None;
+            }
+        }
+    }
+
+    /// Shows what `f` asks for: the pose (`pos`, `theta`, else the start's)
+    /// and the keys played from it, the scale, the engine and the map. A
+    /// pose outside the map or in a wall is refused (nothing changes).
+    pub fn show(&mut self, f: &Fragment) -> std::result::Result<(), String> {
+        let (x, y) = f.pos.unwrap_or((self.start.x, self.start.y));
+        let from = Pose {
+            x,
+            y,
+            theta: f.theta.unwrap_or(self.start.theta),
+        };
+        self.scene.check_pose(from).map_err(|e| {
+            e.input_problem()
+                .map(ToString::to_string)
+                .unwrap_or_else(|| e.to_string())
+        })?;
+        self.pose = from;
+        self.origin = from;
+        self.frame = 0;
+        self.trail.clear();
+        self.log = Some(Vec::new());
+        for &input in f.keys.iter().flatten() {
+            self.tick(input);
+        }
+        if let Some(s) = f.scale {
+            self.scale = s as usize;
+        }
+        if let Some(e) = f.engine {
+            self.engine = e;
+        }
+        self.show_map = f.map;
+        Ok(())
+    }
+
+    /// The inputs since the last [`Player::show`] as a joystick script
+    /// (`None`: none, or more than a walk may have).
+    pub fn keys(&self) -> Option<String> {
+        self.log.as_ref().filter(|l| !l.is_empty()).map(|l| keys_text(l))
+    }
+
+    /// The fragment that shows this view again: the pose the inputs started
+    /// from and the inputs, or the pose alone.
+    pub fn link(&self) -> String {
+        let keys = self.keys();
+        let p = if keys.is_some() { self.origin } else { self.pose };
+        let mut l = fragment::link((p.x, p.y, p.theta), keys.as_deref(), self.scale as u32, self.engine);
+        if self.show_map {
+            l.push_str("&map");
+        }
+        l
+    }
+
+    /// The frame's size in pixels: the screen, and the map beside it when
+    /// shown.
+    pub fn size(&mut self) -> (usize, usize) {
+        self.look_map();
+        self.look().size()
+    }
+
+    /// The map from above at this scale, drawn once a scale.
+    fn look_map(&mut self) {
+        if !self.show_map || self.minimap.as_ref().is_some_and(|(s, _)| *s == self.scale) {
+            return;
+        }
+        let square = (200 * self.scale / self.scene.map.size.h).max(1);
+        let m = Minimap::new(&self.scene.map, &self.scene.key, &self.averages, &self.pens, square);
+        self.minimap = Some((self.scale, m));
+    }
+
+    fn look(&self) -> Look<'_> {
+        Look {
+            pens: self.pens,
+            scale: self.scale,
+            minimap: self.minimap.as_ref().filter(|_| self.show_map).map(|(_, m)| m),
+        }
+    }
+
+    /// The frame as RGBA pixels, row by row: the blaster's bitmap of the
+    /// pose with the key `Animate` gives this frame, scaled as `walk`
+    /// scales it, with the map from above when shown.
+    pub fn render_rgba(&mut self, out: &mut Vec<u8>) {
+        self.look_map();
+        let key = animate(&self.scene.key, &self.animations, self.frame);
+        let rays = preview::cast_keyed(&self.scene.map, &key, self.pose, &self.cam, self.engine);
+        let bitmap = preview::render(&rays, &self.bank);
+        let look = self.look();
+        let canvas = look.compose(&bitmap, self.pose, &self.cam, &self.trail);
+        let palette = look.palette();
+        out.clear();
+        out.reserve(canvas.pixels.len() * 4);
+        for &i in &canvas.pixels {
+            let [r, g, b] = palette[i as usize];
+            out.extend_from_slice(&[r, g, b, 255]);
+        }
+    }
+}

@@ -1,0 +1,208 @@
+//! The WebAssembly exports: numbers in, numbers out; state in one
+//! thread-local (the page has one thread).
+//!
+//! `unsafe` here is only `#[unsafe(no_mangle)]`, which is how a Rust
+//! function keeps its name as a WebAssembly export. The attribute is unsafe
+//! because two items of one name would clash at link time; every name here
+//! starts with `crazy_` and is defined once, and the linker refuses a
+//! duplicate. No block of unsafe code is run: pointers go out as numbers
+//! for the page to read and write the module's memory through
+//! (`WebAssembly.Memory`), never come back in.
+#![allow(unsafe_code)]
+
+use super::{State, input};
+use std::cell::RefCell;
+
+thread_local! {
+    static STATE: RefCell<State> = RefCell::new(State::default());
+}
+
+fn with<T>(f: impl FnOnce(&mut State) -> T) -> T {
+    STATE.with_borrow_mut(f)
+}
+
+/// 0, or -1 with the message in the text.
+fn status(s: &mut State, r: Result<(), String>) -> i32 {
+    match r {
+        Ok(()) => 0,
+        Err(e) => {
+            s.text = e;
+            -1
+        }
+    }
+}
+
+/// The interface's version: the page refuses a module it does not know.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_abi() -> u32 {
+    1
+}
+
+/// A fresh buffer of `len` bytes (zeros) for the page to write into: its
+/// address, or 0 when `len` is more than a buffer may hold.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_buffer(len: u32) -> usize {
+    with(|s| s.buffer(len as usize).map_or(0, |b| b.as_mut_ptr() as usize))
+}
+
+/// The text's address (UTF-8; see [`crazy_text_len`]).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_text() -> usize {
+    with(|s| s.text.as_ptr() as usize)
+}
+
+/// The text's length in bytes.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_text_len() -> u32 {
+    with(|s| s.text.len() as u32)
+}
+
+/// Reads the buffer as `world.txt`; the text names its files.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_world() -> i32 {
+    with(|s| {
+        let r = s.world();
+        status(s, r)
+    })
+}
+
+/// Takes the buffer as file `i` of the world's list.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_file(i: u32) -> i32 {
+    with(|s| {
+        let r = s.file(i as usize);
+        status(s, r)
+    })
+}
+
+/// Opens the world from its files; the text names the engines.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_start() -> i32 {
+    with(|s| {
+        let r = s.start();
+        status(s, r)
+    })
+}
+
+/// Shows the fragment in the buffer (see `crazy_tools::site::fragment`).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_fragment() -> i32 {
+    with(|s| {
+        let r = s.fragment();
+        status(s, r)
+    })
+}
+
+/// One pass of the main loop with the joystick: `move_by` 1 forward, -1
+/// back; `turn` 1 left, -1 right.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_tick(move_by: i32, turn: i32) {
+    with(|s| {
+        if let Some(p) = &mut s.player {
+            p.tick(input(move_by, turn));
+        }
+    })
+}
+
+/// Draws the frame: the RGBA pixels' address ([`crazy_width`] x
+/// [`crazy_height`]), or 0 before the world is loaded.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_render() -> usize {
+    with(|s| {
+        let State { player, pixels, .. } = s;
+        match player {
+            Some(p) => {
+                p.render_rgba(pixels);
+                pixels.as_ptr() as usize
+            }
+            None => 0,
+        }
+    })
+}
+
+/// The frame's width in pixels.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_width() -> u32 {
+    with(|s| s.player.as_mut().map_or(0, |p| p.size().0 as u32))
+}
+
+/// The frame's height in pixels.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_height() -> u32 {
+    with(|s| s.player.as_mut().map_or(0, |p| p.size().1 as u32))
+}
+
+/// The text becomes `x y theta frame engine` (x and y raw 8.8).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_status() -> i32 {
+    with(|s| {
+        let r = s.status();
+        status(s, r)
+    })
+}
+
+/// The text becomes the fragment that shows this view again.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_link() -> i32 {
+    with(|s| {
+        let r = s.player().map(|p| p.link());
+        match r {
+            Ok(l) => {
+                s.text = l;
+                0
+            }
+            Err(e) => status(s, Err(e)),
+        }
+    })
+}
+
+/// The text becomes the inputs since the last fragment, as `walk`'s
+/// joystick script (empty: none).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_keys() -> i32 {
+    with(|s| {
+        let r = s.player().map(|p| p.keys().unwrap_or_default());
+        match r {
+            Ok(k) => {
+                s.text = k;
+                0
+            }
+            Err(e) => status(s, Err(e)),
+        }
+    })
+}
+
+/// The last fragment had `bare` (1) or not (0).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_bare() -> i32 {
+    with(|s| i32::from(s.bare))
+}
+
+/// The last fragment had `still` (1) or not (0).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_still() -> i32 {
+    with(|s| i32::from(s.still))
+}
+
+/// Shows or hides the map from above.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_toggle_map() {
+    with(|s| {
+        if let Some(p) = &mut s.player {
+            p.show_map = !p.show_map;
+        }
+    })
+}
+
+/// The engine is engine `i` of the list `crazy_start` gave (modulo its
+/// length).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_set_engine(i: u32) {
+    use crazy_tools::named::Named;
+    let all = crazy_tools::raycast::Engine::all();
+    with(|s| {
+        if let Some(p) = &mut s.player {
+            p.engine = all[i as usize % all.len()];
+        }
+    })
+}

@@ -1,0 +1,124 @@
+//! The page's engine: `crazy_tools::site::Player` (Crazy's main loop,
+//! raycaster and blaster, the code `preview` and `walk` run) behind plain
+//! WebAssembly exports, for `crazy.js` (`src/site/crazy.js`) to drive.
+//!
+//! The page and this module share one byte buffer and one text: the page
+//! asks for a buffer of n bytes ([`exports`]' `crazy_buffer`), writes into
+//! it and calls the function that reads it; answers and messages come back
+//! as UTF-8 in the text (`crazy_text`, `crazy_text_len`). Calls return 0
+//! when they worked and -1 with the message in the text when not.
+//!
+//! No glue generator: the exports take and return numbers only, and the
+//! page's script is hand-written (docs/site.md says why, and the sizes).
+
+mod exports;
+
+use crazy_tools::site::fragment;
+use crazy_tools::site::player::Player;
+use crazy_tools::site::world::World;
+use crazy_tools::walk::Input;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// What the page has loaded so far, and the player once it has all.
+#[derive(Default)]
+struct State {
+    buffer: Vec<u8>,
+    text: String,
+    world: Option<World>,
+    files: BTreeMap<String, Vec<u8>>,
+    player: Option<Player>,
+    pixels: Vec<u8>,
+    bare: bool,
+    still: bool,
+}
+
+/// The most bytes one buffer may hold: a texture is 6,402 and a map at most
+/// 65,538, so this is room to spare, and a bound on what the page can ask
+/// for.
+const MAX_BUFFER: usize = 1 << 20;
+
+impl State {
+    fn buffer(&mut self, len: usize) -> Option<&mut Vec<u8>> {
+        if len > MAX_BUFFER {
+            return None;
+        }
+        self.buffer = vec![0; len];
+        Some(&mut self.buffer)
+    }
+
+    fn buffer_text(&self) -> Result<&str, String> {
+        std::str::from_utf8(&self.buffer).map_err(|e| format!("the text is not UTF-8: {e}"))
+    }
+
+    /// `world.txt` from the buffer; the text lists the files it names, one
+    /// a line, for the page to fetch.
+    fn world(&mut self) -> Result<(), String> {
+        let w = World::parse(Path::new("world.txt"), self.buffer_text()?).map_err(|e| e.to_string())?;
+        self.text = w.files().join("\n");
+        self.files.clear();
+        self.player = None;
+        self.world = Some(w);
+        Ok(())
+    }
+
+    /// The buffer is file `i` of the world's list.
+    fn file(&mut self, i: usize) -> Result<(), String> {
+        let w = self.world.as_ref().ok_or("no world loaded")?;
+        let name = w.files().get(i).map(|s| s.to_string()).ok_or("no such file")?;
+        self.files.insert(name, std::mem::take(&mut self.buffer));
+        Ok(())
+    }
+
+    /// The player, from the world and its files; the text lists the
+    /// engines' names, one a line.
+    fn start(&mut self) -> Result<(), String> {
+        let w = self.world.as_ref().ok_or("no world loaded")?;
+        self.player = Some(Player::open(w, &self.files).map_err(|e| e.to_string())?);
+        self.files.clear();
+        self.text = engines().join("\n");
+        Ok(())
+    }
+
+    fn player(&mut self) -> Result<&mut Player, String> {
+        self.player.as_mut().ok_or_else(|| "the world is not loaded".to_string())
+    }
+
+    /// The buffer is a fragment (escapes decoded): shown, or refused with
+    /// nothing changed.
+    fn fragment(&mut self) -> Result<(), String> {
+        let f = fragment::parse(self.buffer_text()?)?;
+        self.player()?.show(&f)?;
+        self.bare = f.bare;
+        self.still = f.still;
+        Ok(())
+    }
+
+    /// The status line's parts: x and y (8.8 raw), theta, frame, engine.
+    fn status(&mut self) -> Result<(), String> {
+        let p = self.player()?;
+        let s = format!(
+            "{} {} {} {} {}",
+            p.pose.x.raw(),
+            p.pose.y.raw(),
+            p.pose.theta,
+            p.frame,
+            p.engine
+        );
+        self.text = s;
+        Ok(())
+    }
+}
+
+fn engines() -> Vec<&'static str> {
+    use crazy_tools::named::Named;
+    crazy_tools::raycast::Engine::all().iter().map(|e| e.name()).collect()
+}
+
+/// One tick's joystick from the page's numbers (-1, 0, 1 each).
+fn input(move_by: i32, turn: i32) -> Input {
+    Input {
+        move_by: move_by.clamp(-1, 1) as i8,
+        turn: turn.clamp(-1, 1) as i8,
+    }
+}
