@@ -18,4 +18,5 @@ mod preview;
 mod readme;
 mod report;
 mod robustness;
+mod site;
 mod walk;

@@ -122,6 +122,6 @@ mod tests {
     fn only_a_webassembly_module_is_taken() {
         assert!(check_wasm(Path::new("m.wasm"), &WASM_MAGIC).is_ok());
         let e = check_wasm(Path::new("m.wasm"), b"\x7fELF\x02\x01\x01\x00").unwrap_err();
-        assert!(e.to_string().starts_with("m.wasm: byte 0: not a WebAssembly module"), "{e}");
+        assert!(e.to_string().starts_with("m.wasm:byte 0: not a WebAssembly module"), "{e}");
     }
 }

@@ -266,7 +266,7 @@ mod tests {
             ("map arena1.map", "map ../x.map", "w:2:5: '../x.map' is not a plain file name"),
             ("64x64", "64", "w:2:16: '64':"),
             ("texture 1 ", "texture 0 ", "w:4:9: '0' is not a texture number"),
-            ("start 512", "start 512 3 99 2", "w:7:1: 'start' takes 3 values, found 4"),
+            ("start 512", "start 512 3 99 2", "w:7:1: 'start' takes 3 values, found 6"),
             ("start 512 1011 16", "start 512 1011 64", "w:7:16: theta '64'"),
             ("#000000", "#00000g", "w:8:6: '#00000g' is not a colour"),
             ("key arena1.key", "door x", "w:3:1: 'door': expected map"),

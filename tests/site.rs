@@ -1,0 +1,530 @@
+//! `crazy-tools site` and `serve`: the folder written, its errors, the
+//! server's bounds; and the page in headless Chromium (Debian's `chromium`,
+//! which `.ci/run` installs; skipped, visibly, where it is absent), driven
+//! over the DevTools protocol: its frames equal `preview`'s and `walk`'s
+//! pixel for pixel, keys move it as `walk` moves, a bad fragment says so.
+
+use crate::util::{Scratch, page_engine, root};
+use base64::Engine as _;
+use serde_json::{Value, json};
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// `crazy-tools site` of the demo (its text map, table and list) into
+/// `s/site`, with `extra` arguments.
+fn demo_site(s: &Scratch, wasm: &Path, extra: &[&str]) -> crate::util::Run {
+    let r = root();
+    let (map, sym, list) = (
+        r.join("maps/arena1.txt"),
+        r.join("maps/arena1.sym"),
+        r.join("maps/arena1.textures"),
+    );
+    let mut args = vec![
+        "site",
+        list.to_str().unwrap(),
+        "--map",
+        map.to_str().unwrap(),
+        "-s",
+        sym.to_str().unwrap(),
+        "--wasm",
+        wasm.to_str().unwrap(),
+        "-o",
+        "site",
+    ];
+    args.extend(extra);
+    s.run(&args)
+}
+
+#[test]
+fn site_writes_the_page_the_engine_and_the_c64_files() {
+    let Some(wasm) = page_engine() else { return };
+    let s = Scratch::new("site-files");
+    demo_site(&s, &wasm, &["--pos", "2.5,3.5"]).ok();
+    for f in ["index.html", "crazy.js", "crazy.wasm", "world/world.txt", ".crazy-site"] {
+        assert!(s.path("site").join(f).is_file(), "{f}\n{}", s.listing());
+    }
+    assert_eq!(s.read("site/crazy.wasm"), std::fs::read(&wasm).unwrap());
+    let world = String::from_utf8(s.read("site/world/world.txt")).unwrap();
+    let w = crazy_tools::site::world::World::parse(Path::new("world.txt"), &world).unwrap();
+    assert_eq!(w.start.x.raw(), 640);
+    assert_eq!(w.map.1.w, 64);
+    assert_eq!(w.textures.len(), 40);
+    assert_eq!(w.animations.len(), 1);
+    // The files are the C64's: the map and key as mapmake writes them, each
+    // texture 6,402 bytes at $8000.
+    let m = s.run(&[
+        "mapmake",
+        root().join("maps/arena1.txt").to_str().unwrap(),
+        "--symbols",
+        root().join("maps/arena1.sym").to_str().unwrap(),
+        "-o",
+        "arena1.map",
+    ]);
+    m.ok();
+    assert_eq!(s.read("site/world/arena1.map"), s.read("arena1.map"));
+    assert_eq!(s.read("site/world/arena1.key"), s.read("arena1.key"));
+    for name in w.textures.values() {
+        let b = s.read(&format!("site/world/{name}"));
+        assert_eq!((b.len(), b[0], b[1]), (6402, 0x00, 0x80), "{name}");
+    }
+    // Same inputs, same bytes.
+    let first: Vec<Vec<u8>> = w.files().iter().map(|f| s.read(&format!("site/world/{f}"))).collect();
+    demo_site(&s, &wasm, &["--pos", "2.5,3.5"]).ok();
+    let again: Vec<Vec<u8>> = w.files().iter().map(|f| s.read(&format!("site/world/{f}"))).collect();
+    assert!(first == again, "a second site wrote other bytes");
+}
+
+#[test]
+fn site_errors_name_the_cause_and_write_nothing() {
+    let Some(wasm) = page_engine() else { return };
+    let s = Scratch::new("site-errors");
+    s.write("not.wasm", b"\x7fELF\x02\x01\x01\x00 not a module");
+    demo_site(&s, &s.path("not.wasm"), &[]).fails(1, &["not.wasm:byte 0: not a WebAssembly module"]);
+    demo_site(&s, &s.path("missing.wasm"), &[]).fails(1, &["missing.wasm"]);
+    demo_site(&s, &wasm, &["--pos", "0.5,0.5"]).fails(1, &["inside a wall"]);
+    s.write("file", b"x");
+    let r = root();
+    s.run(&[
+        "site",
+        r.join("maps/arena1.textures").to_str().unwrap(),
+        "--map",
+        r.join("maps/arena1.txt").to_str().unwrap(),
+        "-s",
+        r.join("maps/arena1.sym").to_str().unwrap(),
+        "--wasm",
+        wasm.to_str().unwrap(),
+        "-o",
+        "file",
+    ])
+    .fails(2, &["-o file is a file"]);
+    s.write("bad.textures", b"1 nowhere.png\n");
+    s.run(&[
+        "site",
+        "bad.textures",
+        "--map",
+        r.join("maps/arena1.txt").to_str().unwrap(),
+        "-s",
+        r.join("maps/arena1.sym").to_str().unwrap(),
+        "--wasm",
+        wasm.to_str().unwrap(),
+        "-o",
+        "out",
+    ])
+    .fails(1, &["nowhere.png"]);
+    assert!(!s.path("site").exists() && !s.path("out").exists(), "{}", s.listing());
+}
+
+/// A running `crazy-tools serve`, stopped when dropped.
+struct Server {
+    child: Child,
+    url: String,
+}
+
+impl Server {
+    fn start(dir: &Path, extra: &[&str]) -> Server {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+            .arg("serve")
+            .arg(dir)
+            .args(["--port", "0"])
+            .args(extra)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("run crazy-tools serve");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let url = line
+            .split_whitespace()
+            .last()
+            .unwrap_or_else(|| panic!("serve printed {line:?}"))
+            .to_string();
+        Server { child, url }
+    }
+
+    fn port(&self) -> u16 {
+        self.url.trim_end_matches('/').rsplit(':').next().unwrap().parse().unwrap()
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A raw request to 127.0.0.1:`port`: the status code and the body.
+fn request(port: u16, raw: &[u8]) -> (u16, Vec<u8>) {
+    let mut c = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    c.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
+    c.write_all(raw).unwrap();
+    let mut answer = Vec::new();
+    let _ = c.read_to_end(&mut answer);
+    let text = String::from_utf8_lossy(&answer);
+    let code = text.split_whitespace().nth(1).and_then(|c| c.parse().ok()).unwrap_or(0);
+    let body = match answer.windows(4).position(|w| w == b"\r\n\r\n") {
+        Some(i) => answer[i + 4..].to_vec(),
+        None => Vec::new(),
+    };
+    (code, body)
+}
+
+fn get(port: u16, path: &str) -> (u16, Vec<u8>) {
+    request(port, format!("GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n").as_bytes())
+}
+
+#[test]
+fn serve_answers_inside_the_folder_only() {
+    let s = Scratch::new("serve");
+    s.write("site/index.html", b"<p>hi</p>");
+    s.write("site/world/a.bitmap", b"\x00\x80");
+    s.write("site/.crazy-site", b"secret");
+    s.write("outside.txt", b"outside");
+    let srv = Server::start(&s.path("site"), &[]);
+    let p = srv.port();
+    assert_eq!(get(p, "/"), (200, b"<p>hi</p>".to_vec()));
+    assert_eq!(get(p, "/world/a.bitmap").1, b"\x00\x80");
+    for bad in ["/.crazy-site", "/../outside.txt", "/%2e%2e/outside.txt", "/nope", "/_watch"] {
+        assert_eq!(get(p, bad).0, 404, "{bad}");
+    }
+    assert_eq!(request(p, b"POST / HTTP/1.1\r\n\r\n").0, 405);
+    let (code, body) = request(p, b"HEAD / HTTP/1.1\r\n\r\n");
+    assert_eq!((code, body.len()), (200, 0));
+    // A head longer than the bound is cut there: no answer but a refusal.
+    let mut huge = b"GET /".to_vec();
+    huge.extend(std::iter::repeat_n(b'a', 20_000));
+    huge.extend(b" HTTP/1.1\r\n\r\n");
+    assert_eq!(request(p, &huge).0, 404);
+    // Still serving.
+    assert_eq!(get(p, "/").0, 200);
+    s.run(&["serve", "nowhere"]).fails(2, &["nowhere is not a folder"]);
+    s.run(&["serve", "site", "--watch"]).fails(1, &[".crazy-site"]);
+}
+
+#[test]
+fn serve_watch_rebuilds_when_the_list_changes() {
+    let Some(wasm) = page_engine() else { return };
+    let s = Scratch::new("serve-watch");
+    for f in ["arena1.txt", "arena1.sym", "arena1.textures"] {
+        std::fs::copy(root().join("maps").join(f), s.path(f)).unwrap();
+    }
+    // The list's pictures are ../assets/: the copy's list names them where
+    // they are.
+    let list = std::fs::read_to_string(s.path("arena1.textures")).unwrap();
+    let assets = root().join("assets");
+    s.write("arena1.textures", list.replace("../assets", assets.to_str().unwrap()).as_bytes());
+    s.run(&[
+        "site",
+        "arena1.textures",
+        "--map",
+        "arena1.txt",
+        "-s",
+        "arena1.sym",
+        "--wasm",
+        wasm.to_str().unwrap(),
+        "-o",
+        "site",
+    ])
+    .ok();
+    let srv = Server::start(&s.path("site"), &["--watch"]);
+    assert_eq!(get(srv.port(), "/_watch"), (200, b"1".to_vec()));
+    let before = s.read("site/world/world.txt");
+    // The start pose is the command's; a new animation line is the list's.
+    let list = std::fs::read_to_string(s.path("arena1.textures")).unwrap();
+    s.write("arena1.textures", list.replace("animate 127=16,17,18/12", "animate 127=16,17/6").as_bytes());
+    // Bounded: the watch looks every 0.4 s; a rebuild takes seconds.
+    let until = Instant::now() + Duration::from_secs(120);
+    while get(srv.port(), "/_watch").1 != b"2" {
+        assert!(Instant::now() < until, "no rebuild after the list changed");
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    let after = String::from_utf8(s.read("site/world/world.txt")).unwrap();
+    assert_ne!(before, after.as_bytes());
+    assert!(after.contains("animate 127=16,17/6"), "{after}");
+}
+
+// ---- the page in Chromium ----
+
+/// Headless Chromium with a DevTools connection to its one page; killed
+/// when dropped.
+struct Browser {
+    child: Child,
+    ws: tungstenite::WebSocket<TcpStream>,
+    next: u64,
+    _profile: PathBuf,
+}
+
+impl Browser {
+    /// `None`, said visibly, where Chromium is not installed.
+    fn start(s: &Scratch) -> Option<Browser> {
+        let exe = ["chromium", "chromium-browser", "google-chrome"]
+            .into_iter()
+            .find(|c| Command::new(c).arg("--version").output().is_ok_and(|o| o.status.success()));
+        let Some(exe) = exe else {
+            eprintln!("SKIPPED: the page's browser tests need Chromium (apt-get install chromium)");
+            return None;
+        };
+        let profile = s.path("chromium-profile");
+        let child = Command::new(exe)
+            .args([
+                "--headless=new",
+                "--force-color-profile=srgb",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                "--disable-quic",
+                "--hide-scrollbars",
+                "--remote-debugging-port=0",
+                "--window-size=1400,1000",
+            ])
+            .arg(format!("--user-data-dir={}", profile.display()))
+            .arg("about:blank")
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("run chromium");
+        // Chromium writes its port here once it listens (bounded wait).
+        let port_file = profile.join("DevToolsActivePort");
+        let until = Instant::now() + Duration::from_secs(60);
+        let port: u16 = loop {
+            if let Some(p) = std::fs::read_to_string(&port_file)
+                .ok()
+                .and_then(|t| t.lines().next().and_then(|l| l.parse().ok()))
+            {
+                break p;
+            }
+            assert!(Instant::now() < until, "Chromium did not start");
+            std::thread::sleep(Duration::from_millis(100));
+        };
+        let list = http_get(port, "/json/list");
+        let targets: Value = serde_json::from_str(&list).unwrap();
+        let page = targets
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|t| t["type"] == "page")
+            .expect("a page target");
+        let url = page["webSocketDebuggerUrl"].as_str().unwrap().to_string();
+        let stream = TcpStream::connect(("127.0.0.1", port)).unwrap();
+        stream.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
+        let (ws, _) = tungstenite::client(url.as_str(), stream).expect("DevTools connection");
+        let mut b = Browser {
+            child,
+            ws,
+            next: 1,
+            _profile: profile,
+        };
+        b.call("Page.enable", json!({}));
+        b.call(
+            "Emulation.setDeviceMetricsOverride",
+            json!({"width": 1400, "height": 1000, "deviceScaleFactor": 1, "mobile": false}),
+        );
+        Some(b)
+    }
+
+    /// One DevTools call; its result (events meanwhile are dropped).
+    fn call(&mut self, method: &str, params: Value) -> Value {
+        let id = self.next;
+        self.next += 1;
+        let msg = json!({"id": id, "method": method, "params": params});
+        self.ws.send(tungstenite::Message::text(msg.to_string())).unwrap();
+        loop {
+            let m = self.ws.read().expect("DevTools answer");
+            let Ok(t) = m.to_text() else { continue };
+            let v: Value = serde_json::from_str(t).unwrap();
+            if v["id"] == id {
+                assert!(v.get("error").is_none(), "{method}: {v}");
+                return v["result"].clone();
+            }
+        }
+    }
+
+    /// Evaluates `js` in the page, awaiting a promise; its value.
+    fn eval(&mut self, js: &str) -> Value {
+        let r = self.call(
+            "Runtime.evaluate",
+            json!({"expression": js, "awaitPromise": true, "returnByValue": true}),
+        );
+        assert!(r.get("exceptionDetails").is_none(), "{js}: {r}");
+        r["result"]["value"].clone()
+    }
+
+    /// Opens `url` and waits for the world to load (bounded).
+    fn open(&mut self, url: &str) {
+        // From a blank page, so a URL that differs only in its fragment
+        // loads anew rather than changing the fragment.
+        self.call("Page.navigate", json!({"url": "about:blank"}));
+        self.call("Page.navigate", json!({"url": url}));
+        let v = self.eval(
+            "new Promise((ok) => { const t0 = Date.now(); const t = () => { \
+               if (window.crazy) crazy.ready.then(() => ok('ready'), (e) => ok('failed: ' + e.message)); \
+               else if (Date.now() - t0 > 30000) ok('no page'); else setTimeout(t, 20); }; t(); })",
+        );
+        assert_eq!(v, "ready", "{url}");
+    }
+
+    /// Waits two animation frames, so what was asked for is on the screen.
+    fn settle(&mut self) {
+        self.eval("new Promise((ok) => requestAnimationFrame(() => requestAnimationFrame(() => ok(1))))");
+    }
+
+    /// A screenshot of the page's top-left `w` x `h` pixels.
+    fn shot(&mut self, w: u32, h: u32) -> image::RgbImage {
+        let r = self.call(
+            "Page.captureScreenshot",
+            json!({"format": "png", "clip": {"x": 0, "y": 0, "width": w, "height": h, "scale": 1}}),
+        );
+        let png = base64::engine::general_purpose::STANDARD
+            .decode(r["data"].as_str().unwrap())
+            .unwrap();
+        image::load_from_memory(&png).unwrap().to_rgb8()
+    }
+
+    fn key(&mut self, kind: &str, key: &str, code: u32) {
+        self.call(
+            "Input.dispatchKeyEvent",
+            json!({"type": kind, "key": key, "code": key, "windowsVirtualKeyCode": code}),
+        );
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn http_get(port: u16, path: &str) -> String {
+    String::from_utf8(get(port, path).1).unwrap()
+}
+
+fn png(path: &Path) -> image::RgbImage {
+    image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgb8()
+}
+
+fn same_pixels(what: &str, page: &image::RgbImage, tool: &image::RgbImage) {
+    assert_eq!(page.dimensions(), tool.dimensions(), "{what}");
+    let differ = page.pixels().zip(tool.pixels()).filter(|(a, b)| a != b).count();
+    if differ > 0 {
+        let dir = root().join("target/site-actual");
+        let _ = std::fs::create_dir_all(&dir);
+        let name = what.replace(|c: char| !c.is_ascii_alphanumeric(), "_");
+        let _ = page.save(dir.join(format!("{name}-page.png")));
+        let _ = tool.save(dir.join(format!("{name}-tool.png")));
+        panic!("{what}: {differ} pixels differ (target/site-actual/{name}-*.png)");
+    }
+}
+
+/// The demo's scene arguments for preview and walk, reading the textures
+/// the site wrote (`--built site/world`: the bytes the page loads).
+fn scene_args(s: &Scratch) -> Vec<String> {
+    let r = root();
+    [
+        "--map",
+        r.join("maps/arena1.txt").to_str().unwrap(),
+        "--symbols",
+        r.join("maps/arena1.sym").to_str().unwrap(),
+        "--textures",
+        r.join("maps/arena1.textures").to_str().unwrap(),
+        "--built",
+        s.path("site/world").to_str().unwrap(),
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+#[test]
+fn the_page_draws_what_preview_and_walk_draw_and_moves_as_walk_moves() {
+    let Some(wasm) = page_engine() else { return };
+    let s = Scratch::new("site-browser");
+    let Some(mut b) = Browser::start(&s) else { return };
+    demo_site(&s, &wasm, &["--pos", "2.5,3.5"]).ok();
+    let srv = Server::start(&s.path("site"), &[]);
+    let scene = scene_args(&s);
+    let run = |args: &[&str]| {
+        let mut a: Vec<&str> = args.to_vec();
+        a.extend(scene.iter().map(String::as_str));
+        s.run(&a).ok();
+    };
+
+    // Opened with a fragment: the frame preview draws at that pose.
+    b.open(&format!("{}#pos=9.5,11.5&theta=40&scale=2&bare", srv.url));
+    b.settle();
+    run(&["preview", "--pos", "9.5,11.5", "--theta", "40", "--scale", "2", "-o", "p.png"]);
+    same_pixels("opened at 9.5,11.5 theta 40", &b.shot(640, 400), &png(&s.path("p.png")));
+
+    // Several poses, every engine (the clock stood: Animate's frame 0 is the
+    // key as loaded, what preview shows).
+    use crazy_tools::named::Named;
+    let poses = [("2.5,3.5", "16"), ("3.5,16.5", "0"), ("20.5,16.5", "52"), ("13.5,30.5", "20")];
+    for engine in crazy_tools::raycast::Engine::all() {
+        let e = engine.name();
+        for (pos, theta) in poses {
+            let m = b.eval(&format!("crazy.show('#pos={pos}&theta={theta}&scale=2&engine={e}&bare&still')"));
+            assert_eq!(m, "", "{pos} {theta} {e}");
+            b.settle();
+            run(&["preview", "--pos", pos, "--theta", theta, "--engine", e, "--scale", "2", "-o", "p.png"]);
+            same_pixels(&format!("{pos} theta {theta} {e}"), &b.shot(640, 400), &png(&s.path("p.png")));
+        }
+    }
+
+    // #keys: the pose after the script, as walk's last frame of the script
+    // and one more frame shows it (the animated pillar in view).
+    let keys = "F8 L10 F30 R6 F12 W7";
+    b.open(&format!("{}#keys={}&scale=2&bare&still", srv.url, keys.replace(' ', "%20")));
+    b.settle();
+    run(&["walk", "--script", &format!("{keys} W"), "--pos", "2.5,3.5", "--scale", "2", "--frames-dir", "frames"]);
+    let mut frames: Vec<PathBuf> = crate::util::walk(&s.path("frames"));
+    frames.sort();
+    same_pixels("#keys", &b.shot(640, 400), &png(frames.last().unwrap()));
+
+    // Keys pressed: the page's inputs, played by walk, reach the same pose
+    // and the same frame.
+    b.open(&format!("{}#scale=2&bare", srv.url));
+    for (key, code, ms) in [("ArrowUp", 38, 700), ("ArrowLeft", 37, 300), ("w", 87, 400), ("d", 68, 200)] {
+        b.key("keyDown", key, code);
+        std::thread::sleep(Duration::from_millis(ms));
+        b.key("keyUp", key, code);
+    }
+    b.eval("crazy.pause()");
+    b.settle();
+    let log = b.eval("crazy.keys()").as_str().unwrap().to_string();
+    let status = b.eval("crazy.status()");
+    assert!(log.contains('F') && log.contains('L') && log.contains('R'), "{log}");
+    run(&["walk", "--script", &format!("{log} W"), "--pos", "2.5,3.5", "--scale", "2", "--frames-dir", "keys", "--poses", "keys.path"]);
+    let path = String::from_utf8(s.read("keys.path")).unwrap();
+    let last = path.lines().last().unwrap().to_string();
+    let pose = crazy_tools::walk::parse_path(Path::new("keys.path"), &path).unwrap().last().unwrap().pose;
+    assert_eq!(
+        (pose.x.raw(), pose.y.raw(), u64::from(pose.theta)),
+        (status["x"].as_i64().unwrap() as i32, status["y"].as_i64().unwrap() as i32, status["theta"].as_u64().unwrap()),
+        "walk's last pose {last} is not the page's {status}"
+    );
+    let mut frames: Vec<PathBuf> = crate::util::walk(&s.path("keys"));
+    frames.sort();
+    same_pixels("keys pressed", &b.shot(640, 400), &png(frames.last().unwrap()));
+
+    // A bad fragment: one line on the page, and the frame still drawn.
+    b.open(&format!("{}#theta=99&scale=2", srv.url));
+    let msg = b.eval("document.getElementById('message').textContent");
+    assert_eq!(msg, "#theta=99&scale=2: 'theta=99': theta is not a whole number 0..63");
+    let shot = b.shot(640, 400);
+    assert!(shot.pixels().any(|p| p.0 != [0, 0, 0] && p.0 != [0x1b, 0x1b, 0x1b]), "blank canvas");
+
+    // The frame rate at scale 3, as requestAnimationFrame paces it.
+    let bench = b.eval("crazy.bench(150, '#scale=3&still')");
+    if std::env::var_os("PRINT_SITE").is_some() {
+        let size = std::fs::metadata(&wasm).unwrap().len();
+        eprintln!("site: {bench} (crazy.wasm {size} bytes)");
+    }
+    assert!(bench["fps"].as_f64().unwrap() > 0.0, "{bench}");
+}
