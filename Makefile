@@ -15,6 +15,17 @@ else
 TOOL   :=
 endif
 
+# The page's engine (crazy-tools site): the web/ crate built for
+# wasm32-unknown-unknown, whose target the rule adds with rustup (the
+# set-up step: nothing else to install). With BIN given, site finds the
+# module beside that program unless WASM=/path/to/crazy_web.wasm says.
+WASM_TARGET := wasm32-unknown-unknown
+ifneq ($(TOOL),)
+WASM   := target/$(WASM_TARGET)/wasm/crazy_web.wasm
+else
+WASM   ?=
+endif
+
 # The world: maps/$(NAME).txt and .sym, its texture list and walk script.
 NAME   := arena1
 START  := --pos 2.5,3.5
@@ -33,14 +44,23 @@ out/preview/start.png:  POSE :=
 out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
 out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 
-.PHONY: all textures map previews walk sheet disk docs report report-photos clean fuzz asan
+.PHONY: all textures map previews walk sheet disk site wasm docs report report-photos clean fuzz asan
 # A rule that fails leaves no half-made target behind for the next make.
 .DELETE_ON_ERROR:
-all: textures map previews walk sheet disk
+all: textures map previews walk sheet disk site
 
 ifneq ($(TOOL),)
 $(BIN): $(SRC)
 	$(CARGO) build --release --locked --quiet
+	@touch $@
+endif
+
+ifneq ($(TOOL),)
+wasm: $(WASM)
+
+$(WASM): $(SRC) $(shell find web -type f)
+	rustup target add $(WASM_TARGET) >/dev/null 2>&1 || rustup target list --installed | grep -qx $(WASM_TARGET)
+	$(CARGO) build -p crazy-web --target $(WASM_TARGET) --profile wasm --locked --quiet
 	@touch $@
 endif
 
@@ -86,6 +106,15 @@ disk: out/$(NAME).d81
 out/$(NAME).d81: out/$(NAME).map $(LIST) $(BITMAPS) out/preview/start.png $(TOOL)
 	$(BIN) disk $(LIST) --map out/$(NAME).map -k out/$(NAME).key --built out/textures \
 	    --add out/preview/start.prg -o $@ --slang out/$(NAME)-loadgfx.s
+
+# The world as a web page (out/site/; `crazy-tools serve out/site` serves
+# it): the engine in WebAssembly, the map, key and textures as the disk has
+# them, starting where the walk starts.
+site: out/site/index.html
+
+out/site/index.html: out/$(NAME).map $(LIST) $(BITMAPS) $(WASM) $(TOOL)
+	$(BIN) site $(LIST) --map out/$(NAME).map -k out/$(NAME).key --built out/textures $(START) \
+	    $(if $(WASM),--wasm $(WASM)) -o out/site
 
 # The four walk frames docs/ shows (docs/walk/; not part of `all`).
 docs: out/walk.gif
@@ -135,4 +164,4 @@ asan:
 	RUSTFLAGS=-Zsanitizer=address cargo +nightly test --target x86_64-unknown-linux-gnu --lib dither
 
 clean:
-	rm -rf out/textures out/$(NAME).* out/$(NAME)-map.png out/$(NAME)-loadgfx.s out/preview out/report out/report-photos out/report-photos-pepto out/walk.gif out/walk-frames out/sheet.png
+	rm -rf out/textures out/site out/$(NAME).* out/$(NAME)-map.png out/$(NAME)-loadgfx.s out/preview out/report out/report-photos out/report-photos-pepto out/walk.gif out/walk-frames out/sheet.png

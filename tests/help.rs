@@ -19,6 +19,8 @@ fn docs_help_is_the_current_help_of_every_command() {
         &["sheet", "-h"],
         &["report", "-h"],
         &["disk", "-h"],
+        &["site", "-h"],
+        &["serve", "-h"],
     ] {
         let r = s.run(args);
         r.ok();

@@ -2,10 +2,10 @@
 //! scratch folder, with the binary cargo built for the tests (`BIN=...`, so
 //! nothing is built): a second make does nothing; touching one picture
 //! remakes that texture and what shows every texture (the frames, the walk,
-//! the map from above, the sheet, the disk) and not the map; `make -j2` writes the
+//! the map from above, the sheet, the disk, the site) and not the map; `make -j2` writes the
 //! same bytes as `make`.
 
-use crate::util::{Scratch, root, walk};
+use crate::util::{Scratch, page_engine, root, walk};
 use std::path::Path;
 use std::process::Command;
 
@@ -26,12 +26,12 @@ fn copy_demo(to: &Path) {
 }
 
 fn make(dir: &Path, args: &[&str]) -> std::process::Output {
-    Command::new("make")
-        .arg(format!("BIN={}", env!("CARGO_BIN_EXE_crazy-tools")))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run make")
+    let mut c = Command::new("make");
+    c.arg(format!("BIN={}", env!("CARGO_BIN_EXE_crazy-tools")));
+    if let Some(w) = page_engine() {
+        c.arg(format!("WASM={}", w.display()));
+    }
+    c.args(args).current_dir(dir).output().expect("run make")
 }
 
 fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
@@ -41,6 +41,8 @@ fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
             let name = p.strip_prefix(dir).unwrap().display().to_string();
             (name, std::fs::read(&p).unwrap())
         })
+        // The site's note of how it was made names the folder make ran in.
+        .filter(|(name, _)| !name.ends_with(".crazy-site"))
         .collect();
     v.sort();
     v
@@ -48,11 +50,18 @@ fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
 
 #[test]
 fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
+    // Without the page's engine, everything but the site (said visibly).
+    let all: &[&str] = if page_engine().is_some() {
+        &["all"]
+    } else {
+        eprintln!("SKIPPED: make site (no page engine): the rest of make all runs");
+        &["textures", "map", "previews", "walk", "sheet", "disk"]
+    };
     let s = Scratch::new("make");
     let (a, b) = (s.path("a"), s.path("b"));
     copy_demo(&a);
     copy_demo(&b);
-    let first = make(&a, &["all"]);
+    let first = make(&a, all);
     assert!(
         first.status.success(),
         "make: {}",
@@ -63,12 +72,12 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
     assert!(!stderr.contains("src") && !stderr.contains("cargo"), "{stderr}");
     // A second make has nothing to do.
     assert!(
-        make(&a, &["-q", "all"]).status.success(),
+        make(&a, &[&["-q"], all].concat()).status.success(),
         "make is not up to date after a build"
     );
     // Touch one picture (a second ahead, so its time is surely newer): what
     // make would do now is that texture, the three frames, the walk, the map
-    // picture (wall colours are texture averages), the sheet and the disk;
+    // picture (wall colours are texture averages), the sheet, the disk and the site;
     // not the map.
     let later = std::time::SystemTime::now() + std::time::Duration::from_secs(5);
     std::fs::File::options()
@@ -77,7 +86,7 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         .unwrap()
         .set_modified(later)
         .unwrap();
-    let plan = String::from_utf8(make(&a, &["-n", "all"]).stdout).unwrap();
+    let plan = String::from_utf8(make(&a, &[&["-n"], all].concat()).stdout).unwrap();
     let lines: Vec<&str> = plan
         .lines()
         .filter(|l| l.contains(env!("CARGO_BIN_EXE_crazy-tools")))
@@ -97,11 +106,16 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
             && !plan.contains("-o out/arena1.map"),
         "{plan}"
     );
-    for cmd in [" walk ", " sheet ", " disk "] {
-        assert_eq!(lines.iter().filter(|l| l.contains(cmd)).count(), 1, "{plan}");
+    let site = usize::from(page_engine().is_some());
+    for (cmd, n) in [(" walk ", 1), (" sheet ", 1), (" disk ", 1), (" site ", site)] {
+        assert_eq!(
+            lines.iter().filter(|l| l.contains(cmd)).count(),
+            n,
+            "{cmd}\n{plan}"
+        );
     }
     // make -j2 from scratch: the same files, the same bytes.
-    let par = make(&b, &["-j2", "all"]);
+    let par = make(&b, &[&["-j2"], all].concat());
     assert!(
         par.status.success(),
         "make -j2: {}",

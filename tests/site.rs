@@ -43,7 +43,13 @@ fn site_writes_the_page_the_engine_and_the_c64_files() {
     let Some(wasm) = page_engine() else { return };
     let s = Scratch::new("site-files");
     demo_site(&s, &wasm, &["--pos", "2.5,3.5"]).ok();
-    for f in ["index.html", "crazy.js", "crazy.wasm", "world/world.txt", ".crazy-site"] {
+    for f in [
+        "index.html",
+        "crazy.js",
+        "crazy.wasm",
+        "world/world.txt",
+        ".crazy-site",
+    ] {
         assert!(s.path("site").join(f).is_file(), "{f}\n{}", s.listing());
     }
     assert_eq!(s.read("site/crazy.wasm"), std::fs::read(&wasm).unwrap());
@@ -71,9 +77,17 @@ fn site_writes_the_page_the_engine_and_the_c64_files() {
         assert_eq!((b.len(), b[0], b[1]), (6402, 0x00, 0x80), "{name}");
     }
     // Same inputs, same bytes.
-    let first: Vec<Vec<u8>> = w.files().iter().map(|f| s.read(&format!("site/world/{f}"))).collect();
+    let first: Vec<Vec<u8>> = w
+        .files()
+        .iter()
+        .map(|f| s.read(&format!("site/world/{f}")))
+        .collect();
     demo_site(&s, &wasm, &["--pos", "2.5,3.5"]).ok();
-    let again: Vec<Vec<u8>> = w.files().iter().map(|f| s.read(&format!("site/world/{f}"))).collect();
+    let again: Vec<Vec<u8>> = w
+        .files()
+        .iter()
+        .map(|f| s.read(&format!("site/world/{f}")))
+        .collect();
     assert!(first == again, "a second site wrote other bytes");
 }
 
@@ -114,7 +128,11 @@ fn site_errors_name_the_cause_and_write_nothing() {
         "out",
     ])
     .fails(1, &["nowhere.png"]);
-    assert!(!s.path("site").exists() && !s.path("out").exists(), "{}", s.listing());
+    assert!(
+        !s.path("site").exists() && !s.path("out").exists(),
+        "{}",
+        s.listing()
+    );
 }
 
 /// A running `crazy-tools serve`, stopped when dropped.
@@ -147,7 +165,13 @@ impl Server {
     }
 
     fn port(&self) -> u16 {
-        self.url.trim_end_matches('/').rsplit(':').next().unwrap().parse().unwrap()
+        self.url
+            .trim_end_matches('/')
+            .rsplit(':')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
     }
 }
 
@@ -166,7 +190,11 @@ fn request(port: u16, raw: &[u8]) -> (u16, Vec<u8>) {
     let mut answer = Vec::new();
     let _ = c.read_to_end(&mut answer);
     let text = String::from_utf8_lossy(&answer);
-    let code = text.split_whitespace().nth(1).and_then(|c| c.parse().ok()).unwrap_or(0);
+    let code = text
+        .split_whitespace()
+        .nth(1)
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(0);
     let body = match answer.windows(4).position(|w| w == b"\r\n\r\n") {
         Some(i) => answer[i + 4..].to_vec(),
         None => Vec::new(),
@@ -175,7 +203,10 @@ fn request(port: u16, raw: &[u8]) -> (u16, Vec<u8>) {
 }
 
 fn get(port: u16, path: &str) -> (u16, Vec<u8>) {
-    request(port, format!("GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n").as_bytes())
+    request(
+        port,
+        format!("GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n").as_bytes(),
+    )
 }
 
 #[test]
@@ -189,7 +220,13 @@ fn serve_answers_inside_the_folder_only() {
     let p = srv.port();
     assert_eq!(get(p, "/"), (200, b"<p>hi</p>".to_vec()));
     assert_eq!(get(p, "/world/a.bitmap").1, b"\x00\x80");
-    for bad in ["/.crazy-site", "/../outside.txt", "/%2e%2e/outside.txt", "/nope", "/_watch"] {
+    for bad in [
+        "/.crazy-site",
+        "/../outside.txt",
+        "/%2e%2e/outside.txt",
+        "/nope",
+        "/_watch",
+    ] {
         assert_eq!(get(p, bad).0, 404, "{bad}");
     }
     assert_eq!(request(p, b"POST / HTTP/1.1\r\n\r\n").0, 405);
@@ -202,7 +239,8 @@ fn serve_answers_inside_the_folder_only() {
     assert_eq!(request(p, &huge).0, 404);
     // Still serving.
     assert_eq!(get(p, "/").0, 200);
-    s.run(&["serve", "nowhere"]).fails(2, &["nowhere is not a folder"]);
+    s.run(&["serve", "nowhere"])
+        .fails(2, &["nowhere is not a folder"]);
     s.run(&["serve", "site", "--watch"]).fails(1, &[".crazy-site"]);
 }
 
@@ -217,7 +255,10 @@ fn serve_watch_rebuilds_when_the_list_changes() {
     // they are.
     let list = std::fs::read_to_string(s.path("arena1.textures")).unwrap();
     let assets = root().join("assets");
-    s.write("arena1.textures", list.replace("../assets", assets.to_str().unwrap()).as_bytes());
+    s.write(
+        "arena1.textures",
+        list.replace("../assets", assets.to_str().unwrap()).as_bytes(),
+    );
     s.run(&[
         "site",
         "arena1.textures",
@@ -236,7 +277,11 @@ fn serve_watch_rebuilds_when_the_list_changes() {
     let before = s.read("site/world/world.txt");
     // The start pose is the command's; a new animation line is the list's.
     let list = std::fs::read_to_string(s.path("arena1.textures")).unwrap();
-    s.write("arena1.textures", list.replace("animate 127=16,17,18/12", "animate 127=16,17/6").as_bytes());
+    s.write(
+        "arena1.textures",
+        list.replace("animate 127=16,17,18/12", "animate 127=16,17/6")
+            .as_bytes(),
+    );
     // Bounded: the watch looks every 0.4 s; a rebuild takes seconds.
     let until = Instant::now() + Duration::from_secs(120);
     while get(srv.port(), "/_watch").1 != b"2" {
@@ -264,7 +309,12 @@ impl Browser {
     fn start(s: &Scratch) -> Option<Browser> {
         let exe = ["chromium", "chromium-browser", "google-chrome"]
             .into_iter()
-            .find(|c| Command::new(c).arg("--version").output().is_ok_and(|o| o.status.success()));
+            .find(|c| {
+                Command::new(c)
+                    .arg("--version")
+                    .output()
+                    .is_ok_and(|o| o.status.success())
+            });
         let Some(exe) = exe else {
             eprintln!("SKIPPED: the page's browser tests need Chromium (apt-get install chromium)");
             return None;
@@ -408,7 +458,9 @@ fn http_get(port: u16, path: &str) -> String {
 }
 
 fn png(path: &Path) -> image::RgbImage {
-    image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgb8()
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgb8()
 }
 
 fn same_pixels(what: &str, page: &image::RgbImage, tool: &image::RgbImage) {
@@ -459,30 +511,63 @@ fn the_page_draws_what_preview_and_walk_draw_and_moves_as_walk_moves() {
     // Opened with a fragment: the frame preview draws at that pose.
     b.open(&format!("{}#pos=9.5,11.5&theta=40&scale=2&bare", srv.url));
     b.settle();
-    run(&["preview", "--pos", "9.5,11.5", "--theta", "40", "--scale", "2", "-o", "p.png"]);
-    same_pixels("opened at 9.5,11.5 theta 40", &b.shot(640, 400), &png(&s.path("p.png")));
+    run(&[
+        "preview", "--pos", "9.5,11.5", "--theta", "40", "--scale", "2", "-o", "p.png",
+    ]);
+    same_pixels(
+        "opened at 9.5,11.5 theta 40",
+        &b.shot(640, 400),
+        &png(&s.path("p.png")),
+    );
 
     // Several poses, every engine (the clock stood: Animate's frame 0 is the
     // key as loaded, what preview shows).
     use crazy_tools::named::Named;
-    let poses = [("2.5,3.5", "16"), ("3.5,16.5", "0"), ("20.5,16.5", "52"), ("13.5,30.5", "20")];
+    let poses = [
+        ("2.5,3.5", "16"),
+        ("3.5,16.5", "0"),
+        ("20.5,16.5", "52"),
+        ("13.5,30.5", "20"),
+    ];
     for engine in crazy_tools::raycast::Engine::all() {
         let e = engine.name();
         for (pos, theta) in poses {
-            let m = b.eval(&format!("crazy.show('#pos={pos}&theta={theta}&scale=2&engine={e}&bare&still')"));
+            let m = b.eval(&format!(
+                "crazy.show('#pos={pos}&theta={theta}&scale=2&engine={e}&bare&still')"
+            ));
             assert_eq!(m, "", "{pos} {theta} {e}");
             b.settle();
-            run(&["preview", "--pos", pos, "--theta", theta, "--engine", e, "--scale", "2", "-o", "p.png"]);
-            same_pixels(&format!("{pos} theta {theta} {e}"), &b.shot(640, 400), &png(&s.path("p.png")));
+            run(&[
+                "preview", "--pos", pos, "--theta", theta, "--engine", e, "--scale", "2", "-o", "p.png",
+            ]);
+            same_pixels(
+                &format!("{pos} theta {theta} {e}"),
+                &b.shot(640, 400),
+                &png(&s.path("p.png")),
+            );
         }
     }
 
     // #keys: the pose after the script, as walk's last frame of the script
     // and one more frame shows it (the animated pillar in view).
     let keys = "F8 L10 F30 R6 F12 W7";
-    b.open(&format!("{}#keys={}&scale=2&bare&still", srv.url, keys.replace(' ', "%20")));
+    b.open(&format!(
+        "{}#keys={}&scale=2&bare&still",
+        srv.url,
+        keys.replace(' ', "%20")
+    ));
     b.settle();
-    run(&["walk", "--script", &format!("{keys} W"), "--pos", "2.5,3.5", "--scale", "2", "--frames-dir", "frames"]);
+    run(&[
+        "walk",
+        "--script",
+        &format!("{keys} W"),
+        "--pos",
+        "2.5,3.5",
+        "--scale",
+        "2",
+        "--frames-dir",
+        "frames",
+    ]);
     let mut frames: Vec<PathBuf> = crate::util::walk(&s.path("frames"));
     frames.sort();
     same_pixels("#keys", &b.shot(640, 400), &png(frames.last().unwrap()));
@@ -490,7 +575,12 @@ fn the_page_draws_what_preview_and_walk_draw_and_moves_as_walk_moves() {
     // Keys pressed: the page's inputs, played by walk, reach the same pose
     // and the same frame.
     b.open(&format!("{}#scale=2&bare", srv.url));
-    for (key, code, ms) in [("ArrowUp", 38, 700), ("ArrowLeft", 37, 300), ("w", 87, 400), ("d", 68, 200)] {
+    for (key, code, ms) in [
+        ("ArrowUp", 38, 700),
+        ("ArrowLeft", 37, 300),
+        ("w", 87, 400),
+        ("d", 68, 200),
+    ] {
         b.key("keyDown", key, code);
         std::thread::sleep(Duration::from_millis(ms));
         b.key("keyUp", key, code);
@@ -499,14 +589,37 @@ fn the_page_draws_what_preview_and_walk_draw_and_moves_as_walk_moves() {
     b.settle();
     let log = b.eval("crazy.keys()").as_str().unwrap().to_string();
     let status = b.eval("crazy.status()");
-    assert!(log.contains('F') && log.contains('L') && log.contains('R'), "{log}");
-    run(&["walk", "--script", &format!("{log} W"), "--pos", "2.5,3.5", "--scale", "2", "--frames-dir", "keys", "--poses", "keys.path"]);
+    assert!(
+        log.contains('F') && log.contains('L') && log.contains('R'),
+        "{log}"
+    );
+    run(&[
+        "walk",
+        "--script",
+        &format!("{log} W"),
+        "--pos",
+        "2.5,3.5",
+        "--scale",
+        "2",
+        "--frames-dir",
+        "keys",
+        "--poses",
+        "keys.path",
+    ]);
     let path = String::from_utf8(s.read("keys.path")).unwrap();
     let last = path.lines().last().unwrap().to_string();
-    let pose = crazy_tools::walk::parse_path(Path::new("keys.path"), &path).unwrap().last().unwrap().pose;
+    let pose = crazy_tools::walk::parse_path(Path::new("keys.path"), &path)
+        .unwrap()
+        .last()
+        .unwrap()
+        .pose;
     assert_eq!(
         (pose.x.raw(), pose.y.raw(), u64::from(pose.theta)),
-        (status["x"].as_i64().unwrap() as i32, status["y"].as_i64().unwrap() as i32, status["theta"].as_u64().unwrap()),
+        (
+            status["x"].as_i64().unwrap() as i32,
+            status["y"].as_i64().unwrap() as i32,
+            status["theta"].as_u64().unwrap()
+        ),
         "walk's last pose {last} is not the page's {status}"
     );
     let mut frames: Vec<PathBuf> = crate::util::walk(&s.path("keys"));
@@ -516,9 +629,16 @@ fn the_page_draws_what_preview_and_walk_draw_and_moves_as_walk_moves() {
     // A bad fragment: one line on the page, and the frame still drawn.
     b.open(&format!("{}#theta=99&scale=2", srv.url));
     let msg = b.eval("document.getElementById('message').textContent");
-    assert_eq!(msg, "#theta=99&scale=2: 'theta=99': theta is not a whole number 0..63");
+    assert_eq!(
+        msg,
+        "#theta=99&scale=2: 'theta=99': theta is not a whole number 0..63"
+    );
     let shot = b.shot(640, 400);
-    assert!(shot.pixels().any(|p| p.0 != [0, 0, 0] && p.0 != [0x1b, 0x1b, 0x1b]), "blank canvas");
+    assert!(
+        shot.pixels()
+            .any(|p| p.0 != [0, 0, 0] && p.0 != [0x1b, 0x1b, 0x1b]),
+        "blank canvas"
+    );
 
     // The frame rate at scale 3, as requestAnimationFrame paces it.
     let bench = b.eval("crazy.bench(150, '#scale=3&still')");

@@ -223,7 +223,8 @@ fn did_you_mean(e: &clap::Error) -> String {
         .into_iter()
         .find_map(|k| match e.get(k) {
             Some(ContextValue::String(s)) => Some(s.clone()),
-            Some(ContextValue::Strings(v)) => v.first().cloned(),
+            // clap lists its guesses from the least likely to the most.
+            Some(ContextValue::Strings(v)) => v.last().cloned(),
             _ => None,
         });
     like.map(|s| format!("; did you mean '{s}'?")).unwrap_or_default()

@@ -66,13 +66,10 @@ pub fn run(a: ServeArgs) -> Result<()> {
         .dir
         .canonicalize()
         .map_err(|e| crazy_tools::Error::io(&a.dir, e))?;
-    let made = if a.watch {
-        Some(read_made(&a.dir)?)
-    } else {
-        None
-    };
-    let listener = TcpListener::bind((Ipv4Addr::LOCALHOST, a.port))
-        .map_err(|e| crazy_tools::Error::input(format!("127.0.0.1:{}", a.port), format!("cannot listen: {e}")))?;
+    let made = if a.watch { Some(read_made(&a.dir)?) } else { None };
+    let listener = TcpListener::bind((Ipv4Addr::LOCALHOST, a.port)).map_err(|e| {
+        crazy_tools::Error::input(format!("127.0.0.1:{}", a.port), format!("cannot listen: {e}"))
+    })?;
     let port = listener
         .local_addr()
         .map_err(|e| crazy_tools::Error::io("the socket", e))?
@@ -278,8 +275,19 @@ mod tests {
         std::fs::create_dir(root.join("world")).unwrap();
         std::fs::write(root.join("world/a b.txt"), "x").unwrap();
         assert_eq!(file_of(&root, "/"), Some(root.join("index.html")));
-        assert_eq!(file_of(&root, "/world/a%20b.txt"), Some(root.join("world/a b.txt")));
-        for bad in ["/../etc/passwd", "/.crazy-site", "/world/../../x", "/%2e%2e/x", "/%zz", "x", "/nope"] {
+        assert_eq!(
+            file_of(&root, "/world/a%20b.txt"),
+            Some(root.join("world/a b.txt"))
+        );
+        for bad in [
+            "/../etc/passwd",
+            "/.crazy-site",
+            "/world/../../x",
+            "/%2e%2e/x",
+            "/%zz",
+            "x",
+            "/nope",
+        ] {
             assert_eq!(file_of(&root, bad), None, "{bad}");
         }
     }

@@ -33,9 +33,7 @@ pub const SOURCES_FILE: &str = ".crazy-site";
 /// Arguments of `crazy-tools site`.
 #[derive(Debug, Args)]
 #[command(after_help = SITE_HELP)]
-#[command(
-    override_usage = "crazy-tools site [OPTIONS] <list> --map <file> (-s <file> | -k <file>) -o <dir>"
-)]
+#[command(override_usage = "crazy-tools site [OPTIONS] <list> --map <file> (-s <file> | -k <file>) -o <dir>")]
 #[command(group(clap::ArgGroup::new("table").required(true).args(["symbols", "key"])))]
 pub struct SiteArgs {
     /// Texture list (NUMBER PATH [OPTIONS] lines, animate lines)
@@ -156,12 +154,18 @@ fn sources_text(inputs: &[PathBuf]) -> Result<String> {
     };
     let cwd = std::env::current_dir().map_err(|e| crazy_tools::Error::io(".", e))?;
     let mut s = String::from("# How crazy-tools site made this folder (read by crazy-tools serve --watch)\n");
-    s.push_str(&format!("cwd {}\n", line("the current folder", cwd.into_os_string())?));
+    s.push_str(&format!(
+        "cwd {}\n",
+        line("the current folder", cwd.into_os_string())?
+    ));
     for arg in std::env::args_os().skip(1) {
         s.push_str(&format!("arg {}\n", line("an argument", arg)?));
     }
     for i in inputs {
-        s.push_str(&format!("input {}\n", line("an input's name", i.clone().into_os_string())?));
+        s.push_str(&format!(
+            "input {}\n",
+            line("an input's name", i.clone().into_os_string())?
+        ));
     }
     Ok(s)
 }
@@ -200,7 +204,10 @@ pub fn read_made(dir: &Path) -> crazy_tools::Result<Made> {
         }
     }
     if m.cwd.as_os_str().is_empty() || m.args.is_empty() {
-        return Err(crazy_tools::Error::input(&path, "no cwd or no arg line: not written by crazy-tools site"));
+        return Err(crazy_tools::Error::input(
+            &path,
+            "no cwd or no arg line: not written by crazy-tools site",
+        ));
     }
     Ok(m)
 }

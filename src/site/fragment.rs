@@ -110,7 +110,10 @@ fn position(s: &str) -> Result<(Fx, Fx), String> {
         .split_once(',')
         .ok_or_else(|| "the position is not X,Y".to_string())?;
     let one = |v: &str| -> Result<Fx, String> {
-        let v: f64 = v.trim().parse().map_err(|_| format!("'{}' is not a number", v.trim()))?;
+        let v: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{}' is not a number", v.trim()))?;
         if !(0.0..256.0).contains(&v) {
             return Err(format!("{v} is outside the map's 0..256 squares"));
         }
@@ -145,7 +148,7 @@ mod tests {
         assert_eq!((f.scale, f.engine), (Some(2), Some(Engine::Robust)));
         assert!(f.map && f.still && f.bare);
         assert_eq!(parse("").unwrap(), Fragment::default());
-        assert_eq!(parse("&&bare&").unwrap().bare, true);
+        assert!(parse("&&bare&").unwrap().bare);
     }
 
     #[test]
@@ -173,7 +176,10 @@ mod tests {
     fn a_link_reads_back() {
         let l = link((Fx(640), Fx(1011), 7), Some("F3 L2"), 3, Engine::Exact);
         let f = parse(&l).unwrap();
-        assert_eq!((f.pos, f.theta, f.scale, f.engine), (Some((Fx(640), Fx(1011))), Some(7), Some(3), Some(Engine::Exact)));
+        assert_eq!(
+            (f.pos, f.theta, f.scale, f.engine),
+            (Some((Fx(640), Fx(1011))), Some(7), Some(3), Some(Engine::Exact))
+        );
         assert_eq!(f.keys.map(|k| k.len()), Some(5));
     }
 }

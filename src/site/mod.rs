@@ -51,7 +51,13 @@ pub fn check_wasm(path: &Path, bytes: &[u8]) -> Result<()> {
 /// folder), relative to the site's folder: the page starts at `start` and
 /// shows the pens as `pens` (textures not yet built are dithered with
 /// `settings`), running `wasm`.
-pub fn files(scene: &Scene, start: Pose, pens: [Rgb; 4], settings: &Settings, wasm: &[u8]) -> Result<Vec<(PathBuf, Vec<u8>)>> {
+pub fn files(
+    scene: &Scene,
+    start: Pose,
+    pens: [Rgb; 4],
+    settings: &Settings,
+    wasm: &[u8],
+) -> Result<Vec<(PathBuf, Vec<u8>)>> {
     scene.check_pose(start)?;
     for (an, line) in &scene.textures.animations {
         if let Some(t) = an.textures.iter().find(|t| !scene.textures.files.contains_key(t)) {
@@ -122,6 +128,10 @@ mod tests {
     fn only_a_webassembly_module_is_taken() {
         assert!(check_wasm(Path::new("m.wasm"), &WASM_MAGIC).is_ok());
         let e = check_wasm(Path::new("m.wasm"), b"\x7fELF\x02\x01\x01\x00").unwrap_err();
-        assert!(e.to_string().starts_with("m.wasm:byte 0: not a WebAssembly module"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("m.wasm:byte 0: not a WebAssembly module"),
+            "{e}"
+        );
     }
 }

@@ -163,7 +163,12 @@ impl Player {
     pub fn link(&self) -> String {
         let keys = self.keys();
         let p = if keys.is_some() { self.origin } else { self.pose };
-        let mut l = fragment::link((p.x, p.y, p.theta), keys.as_deref(), self.scale as u32, self.engine);
+        let mut l = fragment::link(
+            (p.x, p.y, p.theta),
+            keys.as_deref(),
+            self.scale as u32,
+            self.engine,
+        );
         if self.show_map {
             l.push_str("&map");
         }
@@ -183,7 +188,13 @@ impl Player {
             return;
         }
         let square = (200 * self.scale / self.scene.map.size.h).max(1);
-        let m = Minimap::new(&self.scene.map, &self.scene.key, &self.averages, &self.pens, square);
+        let m = Minimap::new(
+            &self.scene.map,
+            &self.scene.key,
+            &self.averages,
+            &self.pens,
+            square,
+        );
         self.minimap = Some((self.scale, m));
     }
 

@@ -86,7 +86,10 @@ impl World {
         if text.len() > MAX_WORLD_BYTES {
             return Err(Error::input(
                 path,
-                format!("{} bytes is more than a world file's {MAX_WORLD_BYTES}", text.len()),
+                format!(
+                    "{} bytes is more than a world file's {MAX_WORLD_BYTES}",
+                    text.len()
+                ),
             ));
         }
         let mut map = None;
@@ -99,9 +102,15 @@ impl World {
             let body = line.split('#').next().unwrap_or("");
             // `pens` values start with '#': only a '#' at a word's start
             // after the first word's is a colour.
-            let body = if line.trim_start().starts_with("pens ") { line } else { body };
+            let body = if line.trim_start().starts_with("pens ") {
+                line
+            } else {
+                body
+            };
             let words: Vec<(usize, &str)> = words(body).collect();
-            let Some(&(col, word)) = words.first() else { continue };
+            let Some(&(col, word)) = words.first() else {
+                continue;
+            };
             let at = |col: usize| format!("{}:{}", i + 1, col);
             let args: Vec<&str> = words[1..].iter().map(|w| w.1).collect();
             let want = |n: usize| -> Result<()> {
@@ -154,11 +163,10 @@ impl World {
                             .map_err(|_| bad(k, format!("'{}' is not an 8.8 position 0..65535", args[k])))?
                             .into();
                     }
-                    let theta = args[2]
-                        .parse::<u8>()
-                        .ok()
-                        .filter(|&t| t < 64)
-                        .ok_or_else(|| bad(2, format!("theta '{}' is not a whole number 0..63", args[2])))?;
+                    let theta =
+                        args[2].parse::<u8>().ok().filter(|&t| t < 64).ok_or_else(|| {
+                            bad(2, format!("theta '{}' is not a whole number 0..63", args[2]))
+                        })?;
                     start = Some(Pose {
                         x: Fx(raw[0]),
                         y: Fx(raw[1]),
@@ -169,9 +177,8 @@ impl World {
                     want(4)?;
                     let mut p = [[0u8; 3]; 4];
                     for (k, pen) in p.iter_mut().enumerate() {
-                        *pen = hex_colour(args[k]).ok_or_else(|| {
-                            bad(k, format!("'{}' is not a colour #rrggbb", args[k]))
-                        })?;
+                        *pen = hex_colour(args[k])
+                            .ok_or_else(|| bad(k, format!("'{}' is not a colour #rrggbb", args[k])))?;
                     }
                     pens = Some(p);
                 }
@@ -247,7 +254,12 @@ mod tests {
             textures: BTreeMap::from([(1, "t001.bitmap".into()), (48, "t048.bitmap".into())]),
             animations: vec![Animation::parse("127=48,1/4").unwrap()],
             start: Pose::SEED_START,
-            pens: [[0, 0, 0], [0x62, 0x62, 0x62], [0x89, 0x89, 0x89], [0xad, 0xad, 0xad]],
+            pens: [
+                [0, 0, 0],
+                [0x62, 0x62, 0x62],
+                [0x89, 0x89, 0x89],
+                [0xad, 0xad, 0xad],
+            ],
         }
     }
 
@@ -256,17 +268,28 @@ mod tests {
         let w = world();
         let text = w.to_text();
         assert_eq!(World::parse(Path::new("world.txt"), &text).unwrap(), w);
-        assert_eq!(w.files(), ["arena1.map", "arena1.key", "t001.bitmap", "t048.bitmap"]);
+        assert_eq!(
+            w.files(),
+            ["arena1.map", "arena1.key", "t001.bitmap", "t048.bitmap"]
+        );
     }
 
     #[test]
     fn bad_worlds_name_the_line_and_column() {
         let good = world().to_text();
         for (from, to, needle) in [
-            ("map arena1.map", "map ../x.map", "w:2:5: '../x.map' is not a plain file name"),
+            (
+                "map arena1.map",
+                "map ../x.map",
+                "w:2:5: '../x.map' is not a plain file name",
+            ),
             ("64x64", "64", "w:2:16: '64':"),
             ("texture 1 ", "texture 0 ", "w:4:9: '0' is not a texture number"),
-            ("start 512", "start 512 3 99 2", "w:7:1: 'start' takes 3 values, found 6"),
+            (
+                "start 512",
+                "start 512 3 99 2",
+                "w:7:1: 'start' takes 3 values, found 6",
+            ),
             ("start 512 1011 16", "start 512 1011 64", "w:7:16: theta '64'"),
             ("#000000", "#00000g", "w:8:6: '#00000g' is not a colour"),
             ("key arena1.key", "door x", "w:3:1: 'door': expected map"),

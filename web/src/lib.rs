@@ -81,7 +81,9 @@ impl State {
     }
 
     fn player(&mut self) -> Result<&mut Player, String> {
-        self.player.as_mut().ok_or_else(|| "the world is not loaded".to_string())
+        self.player
+            .as_mut()
+            .ok_or_else(|| "the world is not loaded".to_string())
     }
 
     /// The buffer is a fragment (escapes decoded): shown, or refused with
@@ -112,7 +114,10 @@ impl State {
 
 fn engines() -> Vec<&'static str> {
     use crazy_tools::named::Named;
-    crazy_tools::raycast::Engine::all().iter().map(|e| e.name()).collect()
+    crazy_tools::raycast::Engine::all()
+        .iter()
+        .map(|e| e.name())
+        .collect()
 }
 
 /// One tick's joystick from the page's numbers (-1, 0, 1 each).
