@@ -12,6 +12,8 @@
 //!   texture (target: 1.5 s).
 //! * walk: 1,000 frames of the demo walk rendered and encoded as a GIF
 //!   (target: 10 s).
+//! * site: the page's frame at scale 3, natively (the browser's target:
+//!   50 frames a second, docs/site.md).
 
 use crazy_tools::dither::source::read_picture;
 use crazy_tools::dither::{self, Method, Mode, OnePass, SeedMethod, Settings, source};
@@ -311,9 +313,63 @@ fn bench_walk(c: &mut Criterion) {
     g.finish();
 }
 
+/// The page's frame (`site::player`, what `crazy.wasm` runs for each
+/// frame): one pass of the main loop and the RGBA pixels at scale 3, with
+/// and without the map from above. Natively; the browser's figure is
+/// docs/site.md's (target there: 50 frames a second at scale 3).
+fn bench_site(c: &mut Criterion) {
+    use crazy_tools::c64::bitmap::texture_file_bytes;
+    use crazy_tools::raycast::Pose;
+    use crazy_tools::site::{fragment, player::Player, world::World};
+    use std::collections::BTreeMap;
+    let r = root();
+    let scene = demo_scene();
+    let list = TextureList::read(&r.join("maps/arena1.textures")).unwrap();
+    let pens = Settings::default().pens;
+    let mut files = BTreeMap::new();
+    let mut textures = BTreeMap::new();
+    files.insert("m.map".to_string(), scene.map.to_prg().to_bytes());
+    files.insert("m.key".to_string(), scene.key.to_prg().to_bytes());
+    for (&n, path) in &list.files {
+        let t = dither::dither(
+            &read_picture(path, source::Fit::Stretch, source::Alpha::Over(pens[0])).unwrap(),
+            &Settings::method(Method::Nearest),
+        );
+        let name = format!("t{n}.bitmap");
+        files.insert(name.clone(), texture_file_bytes(&t));
+        textures.insert(n, name);
+    }
+    let world = World {
+        map: ("m.map".into(), scene.map.size),
+        key: "m.key".into(),
+        textures,
+        animations: list.animations.iter().map(|(a, _)| a.clone()).collect(),
+        start: Pose {
+            x: crazy_tools::fixed::Fx(2 * 256 + 128),
+            y: crazy_tools::fixed::Fx(3 * 256 + 128),
+            theta: 16,
+        },
+        pens,
+    };
+    let mut g = c.benchmark_group("site-frame-scale-3");
+    for (name, f) in [("frame", "scale=3"), ("frame-and-map", "scale=3&map")] {
+        let mut p = Player::open(&world, &files).unwrap();
+        p.show(&fragment::parse(f).unwrap()).unwrap();
+        let mut out = Vec::new();
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                p.tick(crazy_tools::walk::Input { move_by: 0, turn: 1 });
+                p.render_rgba(&mut out);
+                black_box(out.len())
+            })
+        });
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
-    targets = bench_dither, bench_largest_picture, bench_dbs, bench_mapmake, bench_preview, bench_walk
+    targets = bench_dither, bench_largest_picture, bench_dbs, bench_mapmake, bench_preview, bench_walk, bench_site
 }
 criterion_main!(benches);

@@ -77,7 +77,11 @@
   }
 
   function draw() {
-    const p = w.crazy_render();
+    paint(w.crazy_render());
+  }
+
+  // Puts the module's pixels at `p` on the canvas and updates the status.
+  function paint(p) {
     const width = w.crazy_width();
     const height = w.crazy_height();
     if (canvas.width !== width || canvas.height !== height) {
@@ -219,21 +223,25 @@
       return text();
     },
     // Draws `frames` frames, turning a step each, one per animation frame:
-    // frames a second as requestAnimationFrame paces them, and the mean
-    // milliseconds the module and the canvas take for one.
+    // frames a second as requestAnimationFrame paces them, the mean
+    // milliseconds the module and the canvas take for one, and of those
+    // the module's alone (cast, blaster, scaling, colours).
     bench: (frames, hash) =>
       new Promise((ok) => {
         show(hash || "");
         let n = 0;
         let busy = 0;
+        let module = 0;
         const t0 = performance.now();
         const step = () => {
           const a = performance.now();
           w.crazy_tick(0, 1);
-          draw();
+          const p = w.crazy_render();
+          module += performance.now() - a;
+          paint(p);
           busy += performance.now() - a;
           if (++n < frames) requestAnimationFrame(step);
-          else ok({ fps: (n * 1000) / (performance.now() - t0), ms: busy / n });
+          else ok({ fps: (n * 1000) / (performance.now() - t0), ms: busy / n, module_ms: module / n });
         };
         requestAnimationFrame(step);
       }),

@@ -216,12 +216,13 @@ impl Player {
         let bitmap = preview::render(&rays, &self.bank);
         let look = self.look();
         let canvas = look.compose(&bitmap, self.pose, &self.cam, &self.trail);
-        let palette = look.palette();
-        out.clear();
-        out.reserve(canvas.pixels.len() * 4);
-        for &i in &canvas.pixels {
-            let [r, g, b] = palette[i as usize];
-            out.extend_from_slice(&[r, g, b, 255]);
+        let mut rgba = [[0, 0, 0, 255]; 256];
+        for (o, [r, g, b]) in rgba.iter_mut().zip(look.palette()) {
+            *o = [r, g, b, 255];
+        }
+        out.resize(canvas.pixels.len() * 4, 0);
+        for (o, &i) in out.chunks_exact_mut(4).zip(&canvas.pixels) {
+            o.copy_from_slice(&rgba[i as usize]);
         }
     }
 }
