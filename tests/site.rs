@@ -626,6 +626,19 @@ fn the_page_draws_what_preview_and_walk_draw_and_moves_as_walk_moves() {
     frames.sort();
     same_pixels("keys pressed", &b.shot(640, 400), &png(frames.last().unwrap()));
 
+    // M shows the map from above beside the frame (walk --minimap's: 200
+    // rows at scale 2 is 400 pixels, 6 a square of the 64x64 map); E takes
+    // the next engine.
+    b.key("keyDown", "m", 77);
+    b.key("keyUp", "m", 77);
+    b.key("keyDown", "e", 69);
+    b.key("keyUp", "e", 69);
+    b.settle();
+    let canvas = b.eval(
+        "(() => { const c = document.getElementById('screen'); return [c.width, c.height, crazy.status().engine]; })()",
+    );
+    assert_eq!(canvas, json!([640 + 64 * 6, 400, "fixed16"]));
+
     // A bad fragment: one line on the page, and the frame still drawn.
     b.open(&format!("{}#theta=99&scale=2", srv.url));
     let msg = b.eval("document.getElementById('message').textContent");

@@ -127,18 +127,13 @@
       w.crazy_toggle_map();
       dirty = true;
     } else if (k === "e" && !e.repeat) {
-      const now = engines.indexOf(text_status_engine());
-      w.crazy_set_engine(now + 1);
+      w.crazy_set_engine(engines.indexOf(window.crazy.status().engine) + 1);
       dirty = true;
     } else if (k === "p" && !e.repeat) {
       paused = !paused;
       resetClock();
       dirty = true;
     }
-  }
-  function text_status_engine() {
-    check(w.crazy_status(), "status");
-    return text().split(" ")[4];
   }
 
   // serve --watch answers /_watch with the build's number: a new one
