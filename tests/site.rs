@@ -293,6 +293,72 @@ fn serve_watch_rebuilds_when_the_list_changes() {
     assert!(after.contains("animate 127=16,17/6"), "{after}");
 }
 
+/// The page's player, run natively on the files `site` wrote: its frames
+/// are preview's and walk's (the browser test checks the same through the
+/// WebAssembly and the canvas; this one needs neither).
+#[test]
+fn the_player_draws_what_preview_and_walk_draw() {
+    use crazy_tools::site::{fragment, player::Player, world::World};
+    let s = Scratch::new("site-player");
+    // Only the first eight bytes of a module are checked.
+    s.write("magic.wasm", b"\0asm\x01\0\0\0");
+    demo_site(&s, &s.path("magic.wasm"), &["--pos", "2.5,3.5"]).ok();
+    let text = String::from_utf8(s.read("site/world/world.txt")).unwrap();
+    let world = World::parse(Path::new("world.txt"), &text).unwrap();
+    let files = world
+        .files()
+        .iter()
+        .map(|f| (f.to_string(), s.read(&format!("site/world/{f}"))))
+        .collect();
+    let mut player = Player::open(&world, &files).unwrap();
+    let scene = scene_args(&s);
+    let run = |args: &[&str]| {
+        let mut a: Vec<&str> = args.to_vec();
+        a.extend(scene.iter().map(String::as_str));
+        s.run(&a).ok();
+    };
+    let mut frame = |fragment: &str| -> image::RgbImage {
+        player.show(&fragment::parse(fragment).unwrap()).unwrap();
+        let mut rgba = Vec::new();
+        player.render_rgba(&mut rgba);
+        let (w, h) = player.size();
+        image::RgbImage::from_fn(w as u32, h as u32, |x, y| {
+            let i = 4 * (y as usize * w + x as usize);
+            image::Rgb([rgba[i], rgba[i + 1], rgba[i + 2]])
+        })
+    };
+    for (pos, theta, engine) in [
+        ("2.5,3.5", "16", "fixed"),
+        ("3.5,16.5", "0", "robust"),
+        ("9.5,11.5", "40", "exact"),
+    ] {
+        let f = frame(&format!("pos={pos}&theta={theta}&scale=2&engine={engine}"));
+        run(&[
+            "preview", "--pos", pos, "--theta", theta, "--engine", engine, "--scale", "2", "-o", "p.png",
+        ]);
+        same_pixels(
+            &format!("player {pos} {theta} {engine}"),
+            &f,
+            &png(&s.path("p.png")),
+        );
+    }
+    let keys = "F8 L10 F30 R6 F12 W7";
+    let f = frame(&format!("keys={keys}&scale=1&engine=fixed&map"));
+    run(&[
+        "walk",
+        "--script",
+        &format!("{keys} W"),
+        "--pos",
+        "2.5,3.5",
+        "--minimap",
+        "--frames-dir",
+        "frames",
+    ]);
+    let mut frames: Vec<PathBuf> = crate::util::walk(&s.path("frames"));
+    frames.sort();
+    same_pixels("player #keys with the map", &f, &png(frames.last().unwrap()));
+}
+
 // ---- the page in Chromium ----
 
 /// Headless Chromium with a DevTools connection to its one page; killed

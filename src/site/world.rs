@@ -99,15 +99,7 @@ impl World {
         let mut start = None;
         let mut pens = None;
         for (i, line) in text.lines().enumerate() {
-            let body = line.split('#').next().unwrap_or("");
-            // `pens` values start with '#': only a '#' at a word's start
-            // after the first word's is a colour.
-            let body = if line.trim_start().starts_with("pens ") {
-                line
-            } else {
-                body
-            };
-            let words: Vec<(usize, &str)> = words(body).collect();
+            let words: Vec<(usize, &str)> = words(uncommented(line)).collect();
             let Some(&(col, word)) = words.first() else {
                 continue;
             };
@@ -212,6 +204,21 @@ impl World {
     }
 }
 
+/// `line` up to its comment: a `#` at the line's start, or a word `#` (a
+/// `#` between spaces or before the line's end). A colour (`#813338`) is
+/// not one.
+fn uncommented(line: &str) -> &str {
+    let b = line.as_bytes();
+    let end = (0..b.len())
+        .find(|&i| {
+            let starts_word = i == 0 || b[i - 1].is_ascii_whitespace();
+            let alone = b.get(i + 1).is_none_or(u8::is_ascii_whitespace);
+            b[i] == b'#' && starts_word && (i == 0 || alone)
+        })
+        .unwrap_or(b.len());
+    &line[..end]
+}
+
 /// The words of a line with their 1-based columns.
 fn words(line: &str) -> impl Iterator<Item = (usize, &str)> {
     line.split_ascii_whitespace()
@@ -268,6 +275,9 @@ mod tests {
         let w = world();
         let text = w.to_text();
         assert_eq!(World::parse(Path::new("world.txt"), &text).unwrap(), w);
+        // Comments at the ends of lines, after colours too.
+        let commented = text.replace('\n', " # a comment\n");
+        assert_eq!(World::parse(Path::new("world.txt"), &commented).unwrap(), w);
         assert_eq!(
             w.files(),
             ["arena1.map", "arena1.key", "t001.bitmap", "t048.bitmap"]
