@@ -183,17 +183,22 @@ impl Scene {
         // even when its key is missing too.
         let bytes = io::read(map)?;
         let size = size.unwrap_or_else(|| MapSize::of_map_file(bytes.len()));
-        parse_map(map, &bytes, size)?;
-        Scene::from_bytes((map, &bytes), (&second, &io::read(&second)?), size)
+        let cells = parse_map(map, &bytes, size)?;
+        Scene::compiled(cells, map, (&second, &io::read(&second)?))
     }
 
     /// A scene from a `.map` file's bytes and its key's, each with the
     /// name messages give it (the map's values above 127 are refused).
     pub fn from_bytes(map: (&Path, &[u8]), key: (&Path, &[u8]), size: MapSize) -> Result<Scene> {
+        Scene::compiled(parse_map(map.0, map.1, size)?, map.0, key)
+    }
+
+    /// A scene of a parsed `.map` (from `map_path`) and its key's bytes.
+    fn compiled(cells: Map, map_path: &Path, key: (&Path, &[u8])) -> Result<Scene> {
         Ok(Scene {
-            map: parse_map(map.0, map.1, size)?,
+            map: cells,
             key: Key::from_file_bytes(key.0, key.1)?,
-            map_path: map.0.to_path_buf(),
+            map_path: map_path.to_path_buf(),
             key_path: key.0.to_path_buf(),
             map_is_text: false,
             textures: TextureList::default(),

@@ -90,14 +90,20 @@
     }
     const pixels = new Uint8ClampedArray(w.memory.buffer, p, width * height * 4);
     ctx.putImageData(new ImageData(pixels, width, height), 0, 0);
-    check(w.crazy_status(), "status");
-    const [x, y, theta, frame, engine] = text().split(" ");
+    const { x, y, theta, frame, engine } = status();
     $("status").textContent =
       `x ${(x / 256).toFixed(3)}, y ${(y / 256).toFixed(3)}, theta ${theta} of 64 · frame ${frame} · engine ${engine}` +
       (still || paused ? " · clock stopped" : "");
     check(w.crazy_link(), "link");
     $("link").href = `#${text()}`;
     dirty = false;
+  }
+
+  // The pose (8.8 raw), the frame and the engine.
+  function status() {
+    check(w.crazy_status(), "status");
+    const [x, y, theta, frame, engine] = text().split(" ");
+    return { x: +x, y: +y, theta: +theta, frame: +frame, engine };
   }
 
   function loop(now) {
@@ -127,7 +133,7 @@
       w.crazy_toggle_map();
       dirty = true;
     } else if (k === "e" && !e.repeat) {
-      w.crazy_set_engine(engines.indexOf(window.crazy.status().engine) + 1);
+      w.crazy_set_engine(engines.indexOf(status().engine) + 1);
       dirty = true;
     } else if (k === "p" && !e.repeat) {
       paused = !paused;
@@ -204,11 +210,7 @@
       paused = false;
       resetClock();
     },
-    status: () => {
-      check(w.crazy_status(), "status");
-      const [x, y, theta, frame, engine] = text().split(" ");
-      return { x: +x, y: +y, theta: +theta, frame: +frame, engine };
-    },
+    status,
     keys: () => {
       check(w.crazy_keys(), "keys");
       return text();

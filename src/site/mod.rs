@@ -73,11 +73,10 @@ pub fn files(
     // Each file under its disk name where that is a plain name and no other
     // file has it; else under a name of its number.
     let mut name = |disk_name: &str, fallback: String| -> String {
-        let plain = !disk_name.starts_with('.')
-            && disk_name
-                .bytes()
-                .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'.' | b'-' | b'_'));
-        let n = if plain && !names.contains(&disk_name.to_ascii_lowercase()) && disk_name != WORLD_TXT {
+        let n = if world::is_plain_name(disk_name)
+            && !names.contains(&disk_name.to_ascii_lowercase())
+            && disk_name != WORLD_TXT
+        {
             disk_name.to_string()
         } else {
             fallback

@@ -225,14 +225,19 @@ fn words(line: &str) -> impl Iterator<Item = (usize, &str)> {
         .map(move |w| (w.as_ptr() as usize - line.as_ptr() as usize + 1, w))
 }
 
-/// A file beside `world.txt`: a plain name, so the page fetches only from
-/// its own folder.
-fn file_name(s: &str) -> std::result::Result<String, String> {
-    let ok = !s.is_empty()
+/// A plain file name (letters, digits, `.`, `-`, `_`; not starting with
+/// `.`): what `world.txt` may name, so the page fetches only from its own
+/// folder.
+pub fn is_plain_name(s: &str) -> bool {
+    !s.is_empty()
         && !s.starts_with('.')
         && s.bytes()
-            .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'.' | b'-' | b'_'));
-    if ok {
+            .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'.' | b'-' | b'_'))
+}
+
+/// A file beside `world.txt` ([`is_plain_name`]).
+fn file_name(s: &str) -> std::result::Result<String, String> {
+    if is_plain_name(s) {
         Ok(s.to_string())
     } else {
         Err(format!(

@@ -23,8 +23,18 @@ fn with<T>(f: impl FnOnce(&mut State) -> T) -> T {
 
 /// 0, or -1 with the message in the text.
 fn status(s: &mut State, r: Result<(), String>) -> i32 {
+    answer(s, r.map(|()| None))
+}
+
+/// 0 with the answer (if any) in the text, or -1 with the message there.
+fn answer(s: &mut State, r: Result<Option<String>, String>) -> i32 {
     match r {
-        Ok(()) => 0,
+        Ok(text) => {
+            if let Some(t) = text {
+                s.text = t;
+            }
+            0
+        }
         Err(e) => {
             s.text = e;
             -1
@@ -136,8 +146,8 @@ pub extern "C" fn crazy_height() -> u32 {
 #[unsafe(no_mangle)]
 pub extern "C" fn crazy_status() -> i32 {
     with(|s| {
-        let r = s.status();
-        status(s, r)
+        let r = s.status().map(Some);
+        answer(s, r)
     })
 }
 
@@ -145,14 +155,8 @@ pub extern "C" fn crazy_status() -> i32 {
 #[unsafe(no_mangle)]
 pub extern "C" fn crazy_link() -> i32 {
     with(|s| {
-        let r = s.player().map(|p| p.link());
-        match r {
-            Ok(l) => {
-                s.text = l;
-                0
-            }
-            Err(e) => status(s, Err(e)),
-        }
+        let r = s.player().map(|p| Some(p.link()));
+        answer(s, r)
     })
 }
 
@@ -161,14 +165,8 @@ pub extern "C" fn crazy_link() -> i32 {
 #[unsafe(no_mangle)]
 pub extern "C" fn crazy_keys() -> i32 {
     with(|s| {
-        let r = s.player().map(|p| p.keys().unwrap_or_default());
-        match r {
-            Ok(k) => {
-                s.text = k;
-                0
-            }
-            Err(e) => status(s, Err(e)),
-        }
+        let r = s.player().map(|p| Some(p.keys().unwrap_or_default()));
+        answer(s, r)
     })
 }
 

@@ -97,18 +97,16 @@ impl State {
     }
 
     /// The status line's parts: x and y (8.8 raw), theta, frame, engine.
-    fn status(&mut self) -> Result<(), String> {
+    fn status(&mut self) -> Result<String, String> {
         let p = self.player()?;
-        let s = format!(
+        Ok(format!(
             "{} {} {} {} {}",
             p.pose.x.raw(),
             p.pose.y.raw(),
             p.pose.theta,
             p.frame,
             p.engine
-        );
-        self.text = s;
-        Ok(())
+        ))
     }
 }
 
