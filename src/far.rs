@@ -15,6 +15,11 @@ use palette::color_difference::Ciede2000;
 /// a wall 4, 2.9, 2 and 1.4 squares away with the engine's default camera.
 pub const FAR_HEIGHTS: [u32; 4] = [40, 56, 80, 112];
 
+/// The heights `dbs` sees a wall at (far views at h, jumps from h to
+/// h+1): every wall from 16 rows (ten squares away with the default
+/// camera) to the full 160.
+pub const WALL_HEIGHTS: std::ops::RangeInclusive<u32> = 16..=159;
+
 /// Screen columns a face-on wall of height `h` rows spans: a wall square is
 /// square, and a screen column (a multicolor pixel) is two rows wide.
 pub fn far_width(h: u32) -> usize {

@@ -59,6 +59,7 @@
 //! fixed order: the same bytes on every machine and thread count.
 
 mod dirty;
+mod heights;
 mod objective;
 mod search;
 mod space;
@@ -119,16 +120,23 @@ impl Default for Search {
 /// --release --example eye_trial -- viewtv`); at 2 and 3 FLIP rises.
 pub const CHROMA_WEIGHT: f64 = 1.5;
 
-/// The steps' weight relative to the far views'.
-pub const JUMP: f64 = 0.3;
+/// The far views' weight per unit of `--shimmer-weight`.
+pub const FAR_VIEWS: f64 = 3.0;
 
-/// The vertical steps' share of the steps' weight (rows drop as walls
-/// shrink; columns only every other height).
-pub const VERTICAL: f64 = 0.75;
+/// The jump's weight per unit of `--shimmer-weight`.
+pub const JUMP: f64 = 2.5;
 
-/// The steps' blur, as a fraction of `--blur`: a far wall is seen nearly
-/// unblurred (its rows are four times as far apart at 40 rows high).
-pub const STEP_BLUR: f64 = 0.25;
+/// With a shimmer weight, the share of the still term seen through the
+/// one `blur` rather than the opponent eye.
+///
+/// These three were set on the 40 demo pictures against Floyd–Steinberg
+/// (`cargo run --release --example wall_trial -- fs 1`), FLIP 28 / still
+/// blurred CIEDE2000 / far walls / shimmer, as ratios: far views 0.5 and
+/// jump 1.5 with half the still term blurred once, 0.99 / 0.95 / 0.95 /
+/// 0.61; far 1.5, jump 1.5, 1.00 / 0.93 / 0.92 / 0.75; far 4, jump 3.5,
+/// 1.01 / 0.94 / 0.91 / 0.68; these (far 3, jump 2.5, a quarter), 1.00 /
+/// 0.93 / 0.92 / 0.73.
+pub const STILL_MIX: f64 = 0.25;
 
 /// What the search did.
 #[derive(Debug, Clone, PartialEq)]
@@ -329,13 +337,7 @@ mod tests {
             .par_iter()
             .map(|name| {
                 let img = demo(name);
-                // The still search with the one blur the weights were
-                // set against.
-                let one_blur = Search {
-                    channel_blur: None,
-                    ..Search::default()
-                };
-                let (still, _) = search(&img, &p, &one_blur);
+                let (still, _) = search(&img, &p, &Search::default());
                 let moving = search(
                     &img,
                     &p,

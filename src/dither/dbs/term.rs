@@ -8,6 +8,7 @@ use crate::metrics::{gaussian, mirror};
 
 /// `BᵀB` of a mirrored-edge blur along one axis of `n` samples: symmetric
 /// and banded (`r` either side of the diagonal).
+#[derive(Clone)]
 pub(super) struct Band {
     pub(super) r: usize,
     pub(super) m: Vec<f64>,
@@ -40,6 +41,24 @@ impl Band {
         Band { r, m }
     }
 
+    /// A symmetric `n` x `n` matrix (row-major), stored by its band: the
+    /// radius is the farthest nonzero entry from the diagonal.
+    pub(super) fn from_dense(n: usize, dense: &[f64]) -> Band {
+        let r = (0..n * n)
+            .filter(|&k| dense[k] != 0.0)
+            .map(|k| (k / n).abs_diff(k % n))
+            .max()
+            .unwrap_or(0);
+        let width = 2 * r + 1;
+        let mut m = vec![0.0; n * width];
+        for i in 0..n {
+            for j in i.saturating_sub(r)..(i + r + 1).min(n) {
+                m[i * width + j + r - i] = dense[i * n + j];
+            }
+        }
+        Band { r, m }
+    }
+
     #[inline]
     pub(super) fn at(&self, i: usize, j: usize) -> f64 {
         if i.abs_diff(j) > self.r {
@@ -58,6 +77,39 @@ impl Band {
         let base = i * width + lo + self.r - i;
         (lo, &self.m[base..base + hi - lo + 1])
     }
+}
+
+/// `(ay ⊗ ax) e` on a `gw` x `gh` grid, one axis at a time.
+pub(super) fn gram_apply(ax: &Band, ay: &Band, (gw, gh): (usize, usize), e: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    let mut across = vec![[0.0; 3]; gw * gh];
+    for gy in 0..gh {
+        for gx in 0..gw {
+            let (lo, w) = ax.row(gx, gw);
+            let mut acc = [0.0; 3];
+            for (i, &a) in w.iter().enumerate() {
+                let v = e[gy * gw + lo + i];
+                for k in 0..3 {
+                    acc[k] += a * v[k];
+                }
+            }
+            across[gy * gw + gx] = acc;
+        }
+    }
+    let mut c = vec![[0.0; 3]; gw * gh];
+    for gy in 0..gh {
+        let (lo, w) = ay.row(gy, gh);
+        for gx in 0..gw {
+            let mut acc = [0.0; 3];
+            for (i, &a) in w.iter().enumerate() {
+                let v = across[(lo + i) * gw + gx];
+                for k in 0..3 {
+                    acc[k] += a * v[k];
+                }
+            }
+            c[gy * gw + gx] = acc;
+        }
+    }
+    c
 }
 
 /// One selection of texture pixels onto a term's grid, with a sign.
@@ -128,8 +180,22 @@ impl Term {
         pens: &[[f64; 3]; 4],
         mask: [f64; 3],
     ) -> Term {
-        let ax = Band::gram(gw, sigma);
-        let ay = Band::gram(gh, 2.0 * sigma);
+        let bands = (Band::gram(gw, sigma), Band::gram(gh, 2.0 * sigma));
+        Term::with_bands((gw, gh), bands, weight, parts, target, t, pens, mask)
+    }
+
+    /// A term whose `BᵀB` is `ax ⊗ ay`, any two symmetric banded matrices.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn with_bands(
+        (gw, gh): (usize, usize),
+        (ax, ay): (Band, Band),
+        weight: f64,
+        parts: Vec<Part>,
+        target: Vec<[f64; 3]>,
+        t: &[u8],
+        pens: &[[f64; 3]; 4],
+        mask: [f64; 3],
+    ) -> Term {
         let mut e: Vec<[f64; 3]> = target
             .into_iter()
             .map(|v| [v[0] * mask[0], v[1] * mask[1], v[2] * mask[2]])
@@ -145,35 +211,7 @@ impl Term {
                 }
             }
         }
-        // c = (Ay ⊗ Ax) e, one axis at a time.
-        let mut across = vec![[0.0; 3]; gw * gh];
-        for gy in 0..gh {
-            for gx in 0..gw {
-                let (lo, w) = ax.row(gx, gw);
-                let mut acc = [0.0; 3];
-                for (i, &a) in w.iter().enumerate() {
-                    let v = e[gy * gw + lo + i];
-                    for k in 0..3 {
-                        acc[k] += a * v[k];
-                    }
-                }
-                across[gy * gw + gx] = acc;
-            }
-        }
-        let mut c = vec![[0.0; 3]; gw * gh];
-        for gy in 0..gh {
-            let (lo, w) = ay.row(gy, gh);
-            for gx in 0..gw {
-                let mut acc = [0.0; 3];
-                for (i, &a) in w.iter().enumerate() {
-                    let v = across[(lo + i) * gw + gx];
-                    for k in 0..3 {
-                        acc[k] += a * v[k];
-                    }
-                }
-                c[gy * gw + gx] = acc;
-            }
-        }
+        let c = gram_apply(&ax, &ay, (gw, gh), &e);
         let mut term = Term {
             gw,
             gh,

@@ -1,0 +1,64 @@
+//! scratch
+use crazy_tools::dither::dbs::{Search, search};
+use crazy_tools::dither::source::{Alpha, Fit, read_picture};
+use crazy_tools::dither::{self, Method, Mode, OnePass, Settings};
+use crazy_tools::far::{ShimmerSpec, far_wall_error, shimmer};
+use crazy_tools::metrics::{Grid, blurred_ciede2000, flip};
+use crazy_tools::view::View;
+use rayon::prelude::*;
+
+fn main() {
+    let dir = std::env::var("DIR").unwrap_or("assets".into());
+    let mut names: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .collect();
+    names.sort();
+    let pens = Settings::default().pens;
+    for a in std::env::args().skip(1) {
+        let t0 = std::time::Instant::now();
+        let rows: Vec<[f64; 5]> = names
+            .par_iter()
+            .map(|p| {
+                let img = read_picture(p, Fit::Stretch, Alpha::Over([0; 3])).unwrap();
+                let tex = if a == "fs" || a == "atk" || a == "nearest" {
+                    dither::dither(
+                        &img,
+                        &Settings {
+                            mode: Mode::OnePass(OnePass {
+                                method: match a.as_str() {
+                                    "fs" => Method::FloydSteinberg,
+                                    "atk" => Method::Atkinson,
+                                    _ => Method::Nearest,
+                                },
+                                ..OnePass::default()
+                            }),
+                            pens,
+                        },
+                    )
+                } else {
+                    let w: f64 = a.parse().unwrap();
+                    search(&img, &pens, &Search { shimmer_weight: w, start: match std::env::var("X_START").as_deref() { Ok("nearest") => Method::Nearest, Ok("fs") => Method::FloydSteinberg, Ok("bayer4") => Method::Bayer4, _ => Method::Atkinson }, ..Search::default() }).0
+                };
+                let src: Grid = img.pixels().map(|p| p.0.map(f64::from)).collect();
+                let g: Grid = tex.pens().iter().map(|&k| pens[k as usize].map(f64::from)).collect();
+                let colour = |x: usize, y: usize| pens[tex.pen(x, y) as usize].map(f64::from);
+                let sc = |x: usize, y: usize| img.get_pixel(x as u32, y as u32).0.map(f64::from);
+                [
+                    flip(&src, &g, (80, 160), View::TV).unwrap(),
+                    flip(&src, &g, (80, 160), View::FAR).unwrap(),
+                    blurred_ciede2000(&src, &g, (80, 160)),
+                    far_wall_error(&img, colour),
+                    shimmer(colour, ShimmerSpec::default()) - shimmer(sc, ShimmerSpec::default()),
+                ]
+            })
+            .collect();
+        let m = |k: usize| rows.iter().map(|r| r[k]).sum::<f64>() / rows.len() as f64;
+        println!(
+            "{a:10} flip28 {:.4} flip56 {:.4} de00 {:.3} far {:.3} shim {:.3} ({:.1}s)",
+            m(0), m(1), m(2), m(3), m(4),
+            t0.elapsed().as_secs_f64()
+        );
+    }
+}
