@@ -68,7 +68,7 @@ textures: $(BITMAPS)
 
 # One texture per picture, and a PNG of what it will look like beside it,
 # dithered with the options of its line in the texture list (the list's
-# default: -a dbs --shimmer-weight 2, see the list for why).
+# default: -a dbs --shimmer-weight 1, see the list for why).
 out/textures/%.bitmap: assets/%.png $(LIST) $(TOOL)
 	$(BIN) dither --options-from $(LIST) $< -o $@ --png out/textures/$*.png
 

@@ -1,4 +1,10 @@
-//! scratch
+//! The wall setting against the judges, on the 40 demo pictures (or the
+//! PNGs of `DIR=folder`): for each argument the mean FLIP at 28 and 56
+//! pixels per degree, the blurred CIEDE2000, the far-wall error and the
+//! shimmer (beyond the source's own), as the report measures them.
+//! Arguments: `fs`, `atk`, `nearest`, or a shimmer weight for `-a dbs`.
+//!
+//! `cargo run --release --example wall_trial -- fs 0.5 1 2`
 use crazy_tools::dither::dbs::{Search, search};
 use crazy_tools::dither::source::{Alpha, Fit, read_picture};
 use crazy_tools::dither::{self, Method, Mode, OnePass, Settings};
@@ -38,11 +44,23 @@ fn main() {
                         },
                     )
                 } else {
-                    let w: f64 = a.parse().unwrap();
-                    search(&img, &pens, &Search { shimmer_weight: w, start: match std::env::var("X_START").as_deref() { Ok("nearest") => Method::Nearest, Ok("fs") => Method::FloydSteinberg, Ok("bayer4") => Method::Bayer4, _ => Method::Atkinson }, ..Search::default() }).0
+                    let w: f64 = a.parse().expect("fs, atk, nearest or a weight");
+                    search(
+                        &img,
+                        &pens,
+                        &Search {
+                            shimmer_weight: w,
+                            ..Search::default()
+                        },
+                    )
+                    .0
                 };
                 let src: Grid = img.pixels().map(|p| p.0.map(f64::from)).collect();
-                let g: Grid = tex.pens().iter().map(|&k| pens[k as usize].map(f64::from)).collect();
+                let g: Grid = tex
+                    .pens()
+                    .iter()
+                    .map(|&k| pens[k as usize].map(f64::from))
+                    .collect();
                 let colour = |x: usize, y: usize| pens[tex.pen(x, y) as usize].map(f64::from);
                 let sc = |x: usize, y: usize| img.get_pixel(x as u32, y as u32).0.map(f64::from);
                 [
@@ -57,7 +75,11 @@ fn main() {
         let m = |k: usize| rows.iter().map(|r| r[k]).sum::<f64>() / rows.len() as f64;
         println!(
             "{a:10} flip28 {:.4} flip56 {:.4} de00 {:.3} far {:.3} shim {:.3} ({:.1}s)",
-            m(0), m(1), m(2), m(3), m(4),
+            m(0),
+            m(1),
+            m(2),
+            m(3),
+            m(4),
             t0.elapsed().as_secs_f64()
         );
     }

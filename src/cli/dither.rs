@@ -101,13 +101,13 @@ with four widely spaced pens it seldom differs from the perceptual spaces
 oklab in OKLab. The diffused error is the sRGB difference in every case.";
 
 const SHIMMER_HELP: &str = "\
-dbs: weight of the textures as the blaster shows them on far walls (40, 56,
-80 and 112 rows high: they should look like the picture) and of the change
-between a wall at height h and h+1 (it should not jump when the player
-steps: shimmer). 0 searches for the still picture alone (about 20 ms a
-texture). Every weight above 0 brings far walls about 15% closer to the
-picture than floyd-steinberg; 2, the demo's, also shimmers a little less
-than it (about 50 ms a texture; docs/report.md has the trade-off).";
+dbs: weight of the texture as the blaster shows it on walls of every height
+from 16 to 159 rows: far walls should look like the picture, and a wall
+should not jump as it grows by a row when the player steps (shimmer). 0
+searches for the still picture alone (about 20 ms a texture). At 1, the
+demo's, on its 40 pictures against floyd-steinberg: shimmer 0.72x, far
+walls 0.91x, the still picture's blurred error 0.94x, FLIP at TV distance
+1.00x (0.15-0.3 s a texture; docs/report.md has the trade-off).";
 
 const VIEW_HELP: &str = "\
 dbs: the distance its eye sees the texture from, in hires pixels per degree
@@ -117,8 +117,9 @@ arm's length), or a number 4..200. The eye blurs luminance, red-green and
 blue-yellow by S-CIELAB's narrowest lobes (0.05, 0.0685 and 0.092 degrees):
 at TV distance it sees the dither's luminance pattern and averages its
 colours. --blur replaces it by one Gaussian for every channel. With
---shimmer-weight above 0 the still picture is seen through --blur's one
-Gaussian (σ 1), the blur the far-wall and step weights were set against.";
+--shimmer-weight above 0 a quarter of the still picture is seen through
+--blur's one Gaussian (σ 1), which the far walls and the jump are seen
+through too.";
 
 const COMPAT_HELP: &str = "\
 seed: reproduce dither_test.m (appendix A.2) bit for bit: 8-bit working image

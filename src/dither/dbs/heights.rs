@@ -4,10 +4,12 @@
 //!
 //! A far view and a jump are both selections of texture pixels seen through
 //! a separable blur, so for one height h each is a Kronecker product
-//! `X_h ⊗ Y_h` (columns ⊗ rows) plus a linear part. Summing a group of
-//! heights, `Σ X_h ⊗ Y_h` is taken as `(Σ X_h) ⊗ (Σ Y_h) / n` (exact when
-//! the heights' column matrices agree): one term per group as cheap as the
-//! still one, where a term per height would cost a hundred times as much.
+//! `X_h ⊗ Y_h` (columns ⊗ rows). Summing a group of heights, `Σ X_h ⊗ Y_h`
+//! is taken as `(Σ X_h) ⊗ (Σ Y_h) / n` (exact when the heights' column
+//! matrices agree): one term per group on the texture's grid, where a term
+//! per height would cost a hundred times as much. Far views of walls below
+//! [`EXACT_BELOW`] rows are the exception, a term each: few texture pixels
+//! show in them, so they are cheap exactly and dear grouped.
 //! The aliasing pattern of each height is its own — terms for four or ten
 //! chosen heights lowered the error at those and left it at the others
 //! (far walls 0.955x Floyd–Steinberg's at heights not chosen, against
@@ -34,10 +36,18 @@ use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::far::{WALL_HEIGHTS, far_cols, far_rows, far_width, wall_on_texture_grid};
 use std::sync::{Arc, Mutex};
 
-/// The groups of heights that share one term (each `lo..hi`), narrower
-/// where walls are small: there a row of height changes the picture most.
-pub(super) const GROUPS: [(u32, u32); 4] = [(16, 32), (32, 64), (64, 112), (112, 160)];
+/// The groups of heights whose jumps share one term (each `lo..hi`). Four
+/// groups instead of two changed the demo's figures by under 1% and took a
+/// tenth longer.
+pub(super) const GROUPS: [(u32, u32); 2] = [(16, 64), (64, 160)];
 
+/// Far views below this height are a term each, exactly: a small wall
+/// shows few texture pixels (a move touches it rarely), but its blur spans
+/// many (a group's band would be 121 x 255 pixels at 16 rows).
+pub(super) const EXACT_BELOW: u32 = 64;
+
+/// The groups of far views at and above [`EXACT_BELOW`].
+pub(super) const FAR_GROUPS: [(u32, u32); 2] = [(64, 112), (112, 160)];
 
 /// One separable quadratic: `ax ⊗ ay` on the texture grid, with the weight
 /// it carries in the mean over [`WALL_HEIGHTS`].
@@ -83,7 +93,13 @@ fn select(map: &[usize]) -> Sparse {
 fn difference(m0: &[usize], m1: &[usize]) -> Sparse {
     m0.iter()
         .zip(m1)
-        .map(|(&a, &b)| if a == b { Vec::new() } else { vec![(a, 1.0), (b, -1.0)] })
+        .map(|(&a, &b)| {
+            if a == b {
+                Vec::new()
+            } else {
+                vec![(a, 1.0), (b, -1.0)]
+            }
+        })
         .collect()
 }
 
@@ -97,10 +113,6 @@ impl Shapes {
         let gx = Band::gram(w, sigma);
         let gy = Band::gram(h, 2.0 * sigma);
         let total = WALL_HEIGHTS.clone().count() as f64;
-        let blurs: Vec<(Band, Band)> = WALL_HEIGHTS
-            .clone()
-            .map(|k| (Band::gram(far_width(k), sigma), Band::gram(k as usize, 2.0 * sigma)))
-            .collect();
         let mut jump = Vec::new();
         let mut far = Vec::new();
         for group in GROUPS {
@@ -144,11 +156,15 @@ impl Shapes {
                     share: m / total,
                 });
             }
+        }
+        for group in FAR_GROUPS {
+            let heights = heights_of(group);
+            let n = heights.len() as f64;
             let (mut xf, mut yf) = (vec![0.0; w * w], vec![0.0; h * h]);
             for &k in &heights {
                 // The far view at k, each axis divided by its grid's size.
                 let fw = far_width(k);
-                let (bx, by) = &blurs[(k - WALL_HEIGHTS.start()) as usize];
+                let (bx, by) = (&Band::gram(fw, sigma), &Band::gram(k as usize, 2.0 * sigma));
                 let (sc, sr) = (select(&far_cols(fw)), select(&far_rows(k)));
                 add_quad(bx, &sc, &sc, 1.0 / (n * fw as f64), &mut xf, w);
                 add_quad(by, &sr, &sr, 1.0 / k as f64, &mut yf, h);
@@ -236,18 +252,23 @@ mod tests {
 
     fn quad_form(ax: &Band, ay: &Band, (w, h): (usize, usize), e: &[[f64; 3]]) -> f64 {
         let g = gram_apply(ax, ay, (w, h), e);
-        e.iter().zip(&g).map(|(a, b)| a[0] * b[0] + a[1] * b[1] + a[2] * b[2]).sum()
+        e.iter()
+            .zip(&g)
+            .map(|(a, b)| a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
+            .sum()
     }
 
     /// The far views' and the jump's mean over every height, computed per
     /// height, and as the grouped terms give it.
     fn exact_and_grouped(src: &image::RgbImage, t: &[[f64; 3]]) -> ([f64; 2], [f64; 2]) {
         let shapes = Shapes::get(1.0);
-        let work = |img: &image::RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| p.0.map(f64::from)).collect() };
+        let work =
+            |img: &image::RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| p.0.map(f64::from)).collect() };
         let s = work(src);
         let total = WALL_HEIGHTS.clone().count() as f64;
         let (gx, gy) = (Band::gram(TEXTURE_W, 1.0), Band::gram(TEXTURE_H, 2.0));
         let (mut far, mut jump) = (0.0, 0.0);
+        let mut grouped = [0.0; 2];
         for h in WALL_HEIGHTS {
             let w = far_width(h);
             let r = work(&crate::resample::area_average(src, w as u32, h));
@@ -262,7 +283,12 @@ mod tests {
                 })
                 .collect();
             let (bx, by) = (Band::gram(w, 1.0), Band::gram(h as usize, 2.0));
-            far += quad_form(&bx, &by, (w, h as usize), &e) / (w * h as usize) as f64 / total;
+            let view = quad_form(&bx, &by, (w, h as usize), &e) / (w * h as usize) as f64 / total;
+            far += view;
+            // Below EXACT_BELOW the search's terms are these.
+            if h < EXACT_BELOW {
+                grouped[0] += view;
+            }
             let (c0, r0) = wall_on_texture_grid(h);
             let (c1, r1) = wall_on_texture_grid(h + 1);
             let d: Vec<[f64; 3]> = (0..TEXTURE_H)
@@ -278,14 +304,22 @@ mod tests {
                 .collect();
             jump += quad_form(&gx, &gy, (TEXTURE_W, TEXTURE_H), &d) / (TEXTURE_W * TEXTURE_H) as f64 / total;
         }
-        let mut grouped = [0.0; 2];
         for ((kron, _), target) in shapes.far.iter().zip(shapes.far_targets(&s)) {
-            let e: Vec<[f64; 3]> = target.iter().zip(t).map(|(a, b)| [a[0] - b[0], a[1] - b[1], a[2] - b[2]]).collect();
+            let e: Vec<[f64; 3]> = target
+                .iter()
+                .zip(t)
+                .map(|(a, b)| [a[0] - b[0], a[1] - b[1], a[2] - b[2]])
+                .collect();
             grouped[0] += kron.share * quad_form(&kron.ax, &kron.ay, (TEXTURE_W, TEXTURE_H), &e);
         }
-        let e: Vec<[f64; 3]> = s.iter().zip(t).map(|(a, b)| [a[0] - b[0], a[1] - b[1], a[2] - b[2]]).collect();
+        let e: Vec<[f64; 3]> = s
+            .iter()
+            .zip(t)
+            .map(|(a, b)| [a[0] - b[0], a[1] - b[1], a[2] - b[2]])
+            .collect();
         for kron in &shapes.jump {
-            grouped[1] += kron.share * quad_form(&kron.ax, &kron.ay, (TEXTURE_W, TEXTURE_H), &e) / (TEXTURE_W * TEXTURE_H) as f64;
+            grouped[1] += kron.share * quad_form(&kron.ax, &kron.ay, (TEXTURE_W, TEXTURE_H), &e)
+                / (TEXTURE_W * TEXTURE_H) as f64;
         }
         ([far, jump], grouped)
     }
@@ -293,8 +327,8 @@ mod tests {
     /// The approximation's error bound: on one-pass dithers, and on the
     /// search's own result (which could exploit it), the grouped far views
     /// are within 15% of the per-height sum and the grouped jump within
-    /// 35% (on greybrick: far views 4.6–14% low, jump 12–33% high), and
-    /// they order the textures as the exact sums do.
+    /// 30% (on greybrick: far views 4–13% low, jump 0–26% high), and they
+    /// order the textures as the exact sums do.
     #[test]
     fn the_grouped_terms_are_close_to_the_sum_over_heights() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/greybrick.png");
@@ -304,7 +338,10 @@ mod tests {
             dither::dither(
                 &src,
                 &Settings {
-                    mode: Mode::OnePass(OnePass { method, ..OnePass::default() }),
+                    mode: Mode::OnePass(OnePass {
+                        method,
+                        ..OnePass::default()
+                    }),
                     pens,
                 },
             )
@@ -326,11 +363,21 @@ mod tests {
         ];
         let mut sums = Vec::new();
         for (name, tex) in &textures {
-            let t: Vec<[f64; 3]> = tex.pens().iter().map(|&p| pens[p as usize].map(f64::from)).collect();
+            let t: Vec<[f64; 3]> = tex
+                .pens()
+                .iter()
+                .map(|&p| pens[p as usize].map(f64::from))
+                .collect();
             let (exact, grouped) = exact_and_grouped(&src, &t);
-            for (k, bound) in [(0, 0.15), (1, 0.35)] {
+            for (k, bound) in [(0, 0.15), (1, 0.30)] {
                 let rel = (grouped[k] - exact[k]).abs() / exact[k];
-                assert!(rel <= bound, "{name}: {} exact {:.1}, grouped {:.1}", ["far", "jump"][k], exact[k], grouped[k]);
+                assert!(
+                    rel <= bound,
+                    "{name}: {} exact {:.1}, grouped {:.1}",
+                    ["far", "jump"][k],
+                    exact[k],
+                    grouped[k]
+                );
             }
             sums.push((exact, grouped));
         }

@@ -15,27 +15,26 @@
 //! multicolor pixel is twice as wide as a row is tall — with mirrored edges
 //! exactly as the report's scoring blurs).
 //!
-//! * **static**: the texture itself against the source (weight 1);
-//! * **far views** (`--shimmer-weight W` > 0): the texture as the blaster
-//!   shows a face-on wall at each of [`FAR_HEIGHTS`](crate::far::FAR_HEIGHTS) — its height table's
-//!   rows, the engine's columns — against the source area-averaged to that
-//!   size, so far walls look like the picture;
-//! * **the steps**: neighbouring rows (and columns) of the texture
-//!   differenced, against the source's own differences, blurred only by
-//!   `STEP_BLUR` of σ. Stepping from a wall of height h to h+1 moves some
-//!   screen rows on to the next texture row; over all heights every row
-//!   boundary is crossed about equally, so this one term stands for the
-//!   jump at every height — what the report's shimmer measures. (Penalising
-//!   the jump between walls h and h+1 directly, for ten or sixty chosen
-//!   heights, lowered the shimmer at those heights and raised it at the
-//!   others: the aliasing pattern of each height is its own.)
+//! * **static**: the texture itself against the source (weight 1): the
+//!   opponent eye, one term per channel; with a shimmer weight a quarter
+//!   of it ([`STILL_MIX`]) through the one σ blur instead;
+//! * **far views** (`--shimmer-weight W` > 0, weight `FAR_VIEWS · W`): the
+//!   texture as the blaster shows a face-on wall of every height of
+//!   [`WALL_HEIGHTS`](crate::far::WALL_HEIGHTS) (16..159 rows) — its
+//!   height table's rows, the engine's columns — against the source
+//!   area-averaged to that size, so far walls look like the picture;
+//! * **the jump** (weight `JUMP · W`): the wall at every height h and at
+//!   h+1, each brought back to the 80x160 grid, differenced, against the
+//!   source's own jump — what the report's shimmer measures, at every
+//!   height instead of ten.
 //!
-//! Each term's squared error is a mean per grid pixel; the far views share
-//! weight `W` (averaged over the heights) and the steps weight `W · JUMP`
-//! (three quarters to rows, a quarter to columns). The working space is YCbCr (ITU-R BT.601, full range, equal
+//! Far views and jumps over 144 heights are grouped into a few separable
+//! terms on the texture's grid (module `heights`, with the approximation's
+//! bound). Each term's squared error is a mean per grid pixel, averaged
+//! over the heights. The working space is YCbCr (ITU-R BT.601, full range, equal
 //! weights): a fixed linear map of sRGB in which blurred squared error
-//! tracks the report's blurred CIEDE2000 better than sRGB does. Without the
-//! shimmer terms a second search runs in CIELAB linearised at the picture's
+//! tracks the report's blurred CIEDE2000 better than sRGB does. At every
+//! weight a second search runs in CIELAB linearised at the picture's
 //! mean colour (the sRGB → CIELAB Jacobian there), and the result with the
 //! lower blurred CIEDE2000 is kept: each space wins on about half of the
 //! demo's pictures, and the pair lowers the mean by a further 2.4 points of

@@ -1,10 +1,11 @@
 //! Building the objective: which terms, on which grids, with which weights
 //! and targets.
 
+use super::heights::{EXACT_BELOW, Shapes};
 use super::term::{Part, Term};
-use super::heights::Shapes;
 use super::{CHROMA_WEIGHT, FAR_VIEWS, JUMP, STILL_MIX, Search};
 use crate::c64::{TEXTURE_H, TEXTURE_W};
+use crate::far::{WALL_HEIGHTS, far_cols, far_rows, far_width};
 
 /// The objective's terms for source `src` (see `dbs`' module docs): the
 /// static term, and with a shimmer weight the far views and the steps;
@@ -41,7 +42,11 @@ pub(super) fn objective(
     let mut terms: Vec<Term> = match s.channel_blur {
         None => vec![one_blur(1.0)],
         Some(sigmas) => {
-            let share = if s.shimmer_weight > 0.0 { 1.0 - STILL_MIX } else { 1.0 };
+            let share = if s.shimmer_weight > 0.0 {
+                1.0 - STILL_MIX
+            } else {
+                1.0
+            };
             let mut eye: Vec<Term> = (0..3)
                 .map(|k| {
                     let mut mask = [0.0; 3];
@@ -68,6 +73,22 @@ pub(super) fn objective(
     if s.shimmer_weight > 0.0 {
         // Far views and the jump over every wall height (`heights`).
         let shapes = Shapes::get(s.blur);
+        let total = WALL_HEIGHTS.clone().count() as f64;
+        for h in WALL_HEIGHTS.clone().filter(|&h| h < EXACT_BELOW) {
+            let w = far_width(h);
+            let target = work(&crate::resample::area_average(src, w as u32, h));
+            let n = (w * h as usize) as f64;
+            terms.push(Term::new(
+                (w, h as usize),
+                s.blur,
+                s.shimmer_weight * FAR_VIEWS / (total * n),
+                vec![Part::new(1.0, far_cols(w), far_rows(h))],
+                target,
+                t,
+                pw,
+                ALL,
+            ));
+        }
         for ((kron, _), target) in shapes.far.iter().zip(shapes.far_targets(&source)) {
             terms.push(Term::with_bands(
                 (TEXTURE_W, TEXTURE_H),
