@@ -329,6 +329,9 @@ mod tests {
     /// are within 15% of the per-height sum and the grouped jump within
     /// 30% (on greybrick: far views 4–13% low, jump 0–26% high), and they
     /// order the textures as the exact sums do.
+    /// Exact and grouped sums of a texture: far views, jump.
+    type Sums = ([f64; 2], [f64; 2]);
+
     #[test]
     fn the_grouped_terms_are_close_to_the_sum_over_heights() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/greybrick.png");
@@ -382,7 +385,7 @@ mod tests {
             sums.push((exact, grouped));
         }
         for k in 0..2 {
-            let order = |f: &dyn Fn(&([f64; 2], [f64; 2])) -> f64| {
+            let order = |f: &dyn Fn(&Sums) -> f64| {
                 let mut idx: Vec<usize> = (0..sums.len()).collect();
                 idx.sort_by(|&a, &b| f(&sums[a]).total_cmp(&f(&sums[b])));
                 idx
