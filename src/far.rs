@@ -132,9 +132,9 @@ impl ShimmerSpec {
 }
 
 impl Default for ShimmerSpec {
-    /// Ten pairs, h = 41, 53, …, 149: odd heights, which `dbs` does not
-    /// optimise (it takes the even ones), so the measure sees more than
-    /// what was optimised.
+    /// Ten pairs, h = 41, 53, …, 149: a sample of the heights a wall
+    /// takes (`dbs` sees every one of [`WALL_HEIGHTS`], so the sample
+    /// favours none).
     fn default() -> Self {
         ShimmerSpec {
             from: 41,

@@ -107,7 +107,7 @@ should not jump as it grows by a row when the player steps (shimmer). 0
 searches for the still picture alone (about 20 ms a texture). At 1, the
 demo's, on its 40 pictures against floyd-steinberg: shimmer 0.72x, far
 walls 0.91x, the still picture's blurred error 0.94x, FLIP at TV distance
-1.00x (0.15-0.3 s a texture; docs/report.md has the trade-off).";
+1.005x (0.15-0.3 s a texture; docs/report.md has the trade-off).";
 
 const VIEW_HELP: &str = "\
 dbs: the distance its eye sees the texture from, in hires pixels per degree
