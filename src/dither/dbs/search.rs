@@ -36,12 +36,23 @@ pub(super) fn search_core(
     let work = |img: &image::RgbImage| -> Vec<[f64; 3]> {
         img.pixels().map(|p| to_work(p.0.map(f64::from))).collect()
     };
-    let terms = objective(src, s, &work, &t, &pw);
-    let mut terms = terms;
+    let mut terms = objective(src, s, &work, &t, &pw);
+    // The terms that see each pixel: every one whose view is the texture,
+    // and the far views that show it (a few of the dozens). A term that
+    // does not show p has no part in a change at p.
+    let whole: Vec<usize> = (0..terms.len()).filter(|&i| terms[i].identity).collect();
+    let partial: Vec<usize> = (0..terms.len()).filter(|&i| !terms[i].identity).collect();
+    let seeing: Vec<Vec<usize>> = (0..TEXTURE_W * TEXTURE_H)
+        .map(|p| {
+            let mut v = whole.clone();
+            v.extend(partial.iter().copied().filter(|&i| terms[i].shows(p)));
+            v
+        })
+        .collect();
     // Per channel: a term measures only the channels of its mask.
-    let per_channel = |terms: &[Term], f: &dyn Fn(&Term) -> f64| -> [f64; 3] {
+    let per_channel = |of: &mut dyn Iterator<Item = &Term>, f: &dyn Fn(&Term) -> f64| -> [f64; 3] {
         let mut acc = [0.0; 3];
-        for term in terms {
+        for term in of {
             let v = term.weight * f(term);
             for (a, m) in acc.iter_mut().zip(term.mask) {
                 *a += v * m;
@@ -50,11 +61,12 @@ pub(super) fn search_core(
         acc
     };
     let quad: Vec<[f64; 3]> = (0..TEXTURE_W * TEXTURE_H)
-        .map(|p| per_channel(&terms, &|term| term.quad[p]))
+        .map(|p| per_channel(&mut seeing[p].iter().map(|&i| &terms[i]), &|term| term.quad[p]))
         .collect();
     let lin = |terms: &[Term], p: usize| -> [f64; 3] {
         let mut acc = [0.0; 3];
-        for term in terms {
+        for &i in &seeing[p] {
+            let term = &terms[i];
             let l = term.lin(p);
             for k in 0..3 {
                 acc[k] += term.weight * l[k];
@@ -71,7 +83,10 @@ pub(super) fn search_core(
                     return [0.0; 3];
                 }
                 let r = p + dy * TEXTURE_W + dx;
-                per_channel(&terms, &|term| term.cross(p, r))
+                let both = seeing[p]
+                    .iter()
+                    .filter(|&&i| terms[i].identity || terms[i].shows(r));
+                per_channel(&mut both.map(|&i| &terms[i]), &|term| term.cross(p, r))
             })
             .collect()
     };
@@ -150,7 +165,9 @@ pub(super) fn search_core(
                 Some((_, Move::Toggle(j))) => {
                     let d = diff(j, i);
                     t[p] = j;
-                    terms.iter_mut().for_each(|term| term.apply(p, d));
+                    for &i in &seeing[p] {
+                        terms[i].apply(p, d);
+                    }
                     dirty.mark(p);
                     moves += 1;
                 }
@@ -158,9 +175,11 @@ pub(super) fn search_core(
                     let j = t[r];
                     let d = diff(j, i);
                     t.swap(p, r);
-                    for term in terms.iter_mut() {
-                        term.apply(p, d);
-                        term.apply(r, d.map(|v| -v));
+                    for &i in &seeing[p] {
+                        terms[i].apply(p, d);
+                    }
+                    for &i in &seeing[r] {
+                        terms[i].apply(r, d.map(|v| -v));
                     }
                     dirty.mark(p);
                     dirty.mark(r);

@@ -42,10 +42,12 @@ impl Band {
     }
 
     /// A symmetric `n` x `n` matrix (row-major), stored by its band: the
-    /// radius is the farthest nonzero entry from the diagonal.
-    pub(super) fn from_dense(n: usize, dense: &[f64]) -> Band {
+    /// radius is the farthest entry from the diagonal above `cut` times the
+    /// largest (beyond it the band is taken as zero).
+    pub(super) fn from_dense(n: usize, dense: &[f64], cut: f64) -> Band {
+        let top = dense.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let r = (0..n * n)
-            .filter(|&k| dense[k] != 0.0)
+            .filter(|&k| dense[k].abs() > cut * top)
             .map(|k| (k / n).abs_diff(k % n))
             .max()
             .unwrap_or(0);
@@ -235,8 +237,22 @@ impl Term {
             && (gw, gh) == (TEXTURE_W, TEXTURE_H)
             && term.parts[0].col_map.iter().enumerate().all(|(i, &v)| i == v)
             && term.parts[0].row_map.iter().enumerate().all(|(i, &v)| i == v);
-        term.quad = (0..TEXTURE_W * TEXTURE_H).map(|p| term.cross(p, p)).collect();
+        term.quad = (0..TEXTURE_W * TEXTURE_H)
+            .map(|p| if term.shows(p) { term.cross(p, p) } else { 0.0 })
+            .collect();
         term
+    }
+
+    /// Whether texture pixel p is in the view at all (a far view shows a
+    /// few of them): if not, the term neither sees nor feels a change at p.
+    #[inline]
+    pub(super) fn shows(&self, p: usize) -> bool {
+        let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
+        self.identity
+            || self
+                .parts
+                .iter()
+                .any(|part| !part.rows[y].is_empty() && !part.cols[x].is_empty())
     }
 
     /// (VᵀBᵀBV)_pr.
