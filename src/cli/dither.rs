@@ -69,7 +69,7 @@ pub struct DitherArgs {
     /// dbs: upper bound on search passes
     #[arg(long, value_name = "n", default_value_t = Search::MAX_PASSES, allow_negative_numbers = true, value_parser = max_passes)]
     pub max_passes: u32,
-    /// dbs: weight of far views and height steps, against shimmer (0 = off)
+    /// dbs: weight of walls at every height, far and jumping (0 = off)
     #[arg(long, value_name = "w", default_value = "0", allow_negative_numbers = true, value_parser = shimmer_weight, long_help = SHIMMER_HELP)]
     pub shimmer_weight: f64,
     /// Each input's dither options from its line in this texture list
@@ -107,7 +107,7 @@ should not jump as it grows by a row when the player steps (shimmer). 0
 searches for the still picture alone (about 20 ms a texture). At 1, the
 demo's, on its 40 pictures against floyd-steinberg: shimmer 0.72x, far
 walls 0.91x, the still picture's blurred error 0.94x, FLIP at TV distance
-1.005x (0.15-0.3 s a texture; docs/report.md has the trade-off).";
+1.005x (75-150 ms a texture; docs/report.md has the trade-off).";
 
 const VIEW_HELP: &str = "\
 dbs: the distance its eye sees the texture from, in hires pixels per degree
