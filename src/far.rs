@@ -11,8 +11,9 @@ use crate::resample::area_average;
 use palette::Lab;
 use palette::color_difference::Ciede2000;
 
-/// The wall heights (rows) of the far-wall error and of `dbs`'s far views:
-/// a wall 4, 2.9, 2 and 1.4 squares away with the engine's default camera.
+/// The wall heights (rows) of the far-wall error: a wall 4, 2.9, 2 and 1.4
+/// squares away with the engine's default camera (`dbs` sees every height
+/// of [`WALL_HEIGHTS`]).
 pub const FAR_HEIGHTS: [u32; 4] = [40, 56, 80, 112];
 
 /// The heights `dbs` sees a wall at (far views at h, jumps from h to

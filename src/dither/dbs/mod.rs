@@ -155,8 +155,8 @@ pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, S
     };
     // Search in YCbCr and in CIELAB linearised at the picture's mean
     // colour, and keep whichever the eye's measure prefers: each wins on
-    // about half the pictures, and with a shimmer weight YCbCr alone turns
-    // greys red and blue (its steps term prefers two pens close in
+    // about half the pictures, and with a shimmer weight YCbCr alone can
+    // turn greys red and blue (a wall term may prefer two pens close in
     // luminance to black and grey far apart; CIELAB weighs the chroma that
     // costs). The two searches are independent: side by side on two cores
     // (which cannot change either result).

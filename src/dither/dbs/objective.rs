@@ -8,7 +8,7 @@ use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::far::{WALL_HEIGHTS, far_cols, far_rows, far_width};
 
 /// The objective's terms for source `src` (see `dbs`' module docs): the
-/// static term, and with a shimmer weight the far views and the steps;
+/// static term, and with a shimmer weight the far views and the jump;
 /// `work` takes a picture to the working space, `t` is the start texture
 /// and `pw` the pens in the working space.
 pub(super) fn objective(
