@@ -17,7 +17,10 @@
 //!
 //! * **static**: the texture itself against the source (weight 1): the
 //!   opponent eye, one term per channel; with a shimmer weight a quarter
-//!   of it ([`STILL_MIX`]) through the one σ blur instead;
+//!   of it ([`STILL_MIX`]) through the one σ blur instead, and a
+//!   **structure** term ([`STRUCTURE`]): luminance band-passed (the eye's
+//!   blur minus one twice as wide) against the source's, so the lines the
+//!   jump would smooth away stay;
 //! * **far views** (`--shimmer-weight W` > 0, weight `FAR_VIEWS · W`): the
 //!   texture as the blaster shows a face-on wall of every height of
 //!   [`WALL_HEIGHTS`](crate::far::WALL_HEIGHTS) (16..159 rows) — its
@@ -128,6 +131,16 @@ pub const JUMP: f64 = 2.5;
 /// With a shimmer weight, the share of the still term seen through the
 /// one `blur` rather than the opponent eye.
 ///
+/// With a shimmer weight, the weight of the structure term: the picture
+/// band-passed by the eye's luminance blur minus one twice as wide. At
+/// W = 1 on the 40 demo pictures (`wall_trial`; FLIP 28 / still / far
+/// walls / shimmer against Floyd–Steinberg): without it 1.005 / 0.936 /
+/// 0.906 / 0.72; at 2, 0.985 / 0.946 / 0.920 / 0.69; at 4, 0.977 / 0.951 /
+/// 0.932 / 0.68. The photos' structure (`structure_trial`, the mean SSIM
+/// of the seen luminance; Floyd–Steinberg 0.513): 0.385 without, 0.450 at
+/// 2, 0.495 at 4.
+pub const STRUCTURE: f64 = 2.0;
+
 /// These three were set on the 40 demo pictures against Floyd–Steinberg
 /// (`cargo run --release --example wall_trial -- fs 1`), FLIP 28 / still
 /// blurred CIEDE2000 / far walls / shimmer, as ratios: far views 0.5 and
@@ -402,6 +415,38 @@ mod tests {
                     c <= own + 1.5,
                     "{name} at W = {w}: chroma {c:.2}, the picture's {own:.2}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn the_cross_band_is_the_symmetric_part_of_two_blurs_product() {
+        // Dense B1 and B2 from the mirrored rule; (B1ᵀB2 + B2ᵀB1)/2 entry
+        // by entry. In the interior B1ᵀB2 is symmetric already, so the
+        // structure term's `sym(X) ⊗ sym(Y)` equals `sym(X ⊗ Y)` there.
+        let dense = |n: usize, sigma: f64| {
+            let k = gaussian(sigma);
+            let kr = (k.len() / 2) as i64;
+            let mut b = vec![vec![0.0; n]; n];
+            for q in 0..n {
+                for (o, &w) in k.iter().enumerate() {
+                    b[q][mirror(q as i64 + o as i64 - kr, n as i64) as usize] += w;
+                }
+            }
+            b
+        };
+        for (n, s1, s2) in [(80usize, 0.5, 1.0), (160, 1.0, 2.0)] {
+            let (b1, b2) = (dense(n, s1), dense(n, s2));
+            let band = Band::cross_gram(n, s1, s2);
+            for i in 0..n {
+                for j in 0..n {
+                    let ij: f64 = (0..n).map(|q| b1[q][i] * b2[q][j]).sum();
+                    let ji: f64 = (0..n).map(|q| b1[q][j] * b2[q][i]).sum();
+                    assert!((band.at(i, j) - (ij + ji) / 2.0).abs() < 1e-12, "n {n} ({i},{j})");
+                    if i.min(j) > 12 && i.max(j) + 12 < n {
+                        assert!((ij - ji).abs() < 1e-12, "interior ({i},{j})");
+                    }
+                }
             }
         }
     }

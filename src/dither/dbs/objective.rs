@@ -2,8 +2,8 @@
 //! and targets.
 
 use super::heights::{EXACT_BELOW, Shapes};
-use super::term::{Part, Term};
-use super::{CHROMA_WEIGHT, FAR_VIEWS, JUMP, STILL_MIX, Search};
+use super::term::{Band, Part, Term};
+use super::{CHROMA_WEIGHT, FAR_VIEWS, JUMP, STILL_MIX, STRUCTURE, Search};
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::far::{WALL_HEIGHTS, far_cols, far_rows, far_width};
 
@@ -70,6 +70,39 @@ pub(super) fn objective(
             eye
         }
     };
+    if s.shimmer_weight > 0.0 {
+        // Structure: the picture band-passed (the eye's luminance blur
+        // minus one twice as wide) against the source's, a quadratic
+        // stand-in for SSIM's structure term (Pang et al. 2008): the lines
+        // the jump would smooth away. `|(B1 − B2) e|²` is three separable
+        // terms. Every channel: on luminance alone it matched a grey's
+        // lines with red and blue (a grey ramp's chroma 1.57).
+        let s1 = s.channel_blur.map_or(s.blur, |c| c[0]);
+        let s2 = 2.0 * s1;
+        let (w, h) = (TEXTURE_W, TEXTURE_H);
+        for (bands, k) in [
+            ((Band::gram(w, s1), Band::gram(h, 2.0 * s1)), 1.0),
+            (
+                (
+                    Band::cross_gram(w, s1, s2),
+                    Band::cross_gram(h, 2.0 * s1, 2.0 * s2),
+                ),
+                -2.0,
+            ),
+            ((Band::gram(w, s2), Band::gram(h, 2.0 * s2)), 1.0),
+        ] {
+            terms.push(Term::with_bands(
+                (w, h),
+                bands,
+                STRUCTURE * k / n_static,
+                vec![Part::new(1.0, identity(w), identity(h))],
+                source.clone(),
+                t,
+                pw,
+                ALL,
+            ));
+        }
+    }
     if s.shimmer_weight > 0.0 {
         // Far views and the jump over every wall height (`heights`).
         let shapes = Shapes::get(s.blur);

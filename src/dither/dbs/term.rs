@@ -15,6 +15,37 @@ pub(super) struct Band {
 }
 
 impl Band {
+    /// The symmetric part of `B1ᵀB2` for two mirrored-edge blurs of `n`
+    /// samples (σ `s1` and `s2`).
+    pub(super) fn cross_gram(n: usize, s1: f64, s2: f64) -> Band {
+        let dense_blur = |sigma: f64| {
+            let k = gaussian(sigma);
+            let kr = (k.len() / 2) as i64;
+            let mut b = vec![0.0; n * n];
+            for q in 0..n {
+                for (o, &w) in k.iter().enumerate() {
+                    b[q * n + mirror(q as i64 + o as i64 - kr, n as i64) as usize] += w;
+                }
+            }
+            b
+        };
+        let (b1, b2) = (dense_blur(s1), dense_blur(s2));
+        let mut m = vec![0.0; n * n];
+        for q in 0..n {
+            for i in 0..n {
+                let a = b1[q * n + i];
+                if a == 0.0 {
+                    continue;
+                }
+                for j in 0..n {
+                    m[i * n + j] += 0.5 * a * b2[q * n + j];
+                    m[j * n + i] += 0.5 * a * b2[q * n + j];
+                }
+            }
+        }
+        Band::from_dense(n, &m, 0.0)
+    }
+
     pub(super) fn gram(n: usize, sigma: f64) -> Band {
         let k = gaussian(sigma);
         let kr = k.len() / 2;
