@@ -6,20 +6,15 @@
 //!
 //! `cargo run --release --example eye_trial -- fs viewtv 1 0.25`
 use crazy_tools::dither::dbs::{Search, search};
-use crazy_tools::dither::source::{Alpha, Fit, read_picture};
-use crazy_tools::dither::{self, Method, Mode, OnePass, Settings};
-use crazy_tools::metrics::{Grid, blurred_ciede2000, flip};
+use crazy_tools::dither::{Method, Settings};
+use crazy_tools::metrics::{blurred_ciede2000, flip};
 use crazy_tools::view::View;
 use rayon::prelude::*;
 
+mod trial;
+
 fn main() {
-    let dir = std::path::Path::new("assets");
-    let mut names: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "png"))
-        .collect();
-    names.sort();
+    let names = trial::pictures(std::path::Path::new("assets"));
     let pens = Settings::default().pens;
     let configs: Vec<(String, Option<Search>)> = std::env::args()
         .skip(1)
@@ -61,26 +56,12 @@ fn main() {
         let rows: Vec<[f64; 3]> = names
             .par_iter()
             .map(|p| {
-                let img = read_picture(p, Fit::Stretch, Alpha::Over([0; 3])).unwrap();
+                let img = trial::read(p);
                 let tex = match cfg {
-                    None => dither::dither(
-                        &img,
-                        &Settings {
-                            mode: Mode::OnePass(OnePass {
-                                method: Method::FloydSteinberg,
-                                ..OnePass::default()
-                            }),
-                            pens,
-                        },
-                    ),
+                    None => trial::one_pass(&img, Method::FloydSteinberg, pens),
                     Some(s) => search(&img, &pens, s).0,
                 };
-                let src: Grid = img.pixels().map(|p| p.0.map(f64::from)).collect();
-                let g: Grid = tex
-                    .pens()
-                    .iter()
-                    .map(|&k| pens[k as usize].map(f64::from))
-                    .collect();
+                let (src, g) = (trial::grid(&img), trial::colours(&tex, &pens));
                 [
                     flip(&src, &g, (80, 160), View::TV).unwrap(),
                     flip(&src, &g, (80, 160), View::FAR).unwrap(),

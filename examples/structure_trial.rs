@@ -7,10 +7,11 @@
 //!
 //! `cargo run --release --example structure_trial -- assets/photos`
 use crazy_tools::dither::dbs::{Search, search};
-use crazy_tools::dither::source::{Alpha, Fit, read_picture};
-use crazy_tools::dither::{self, Method, Mode, OnePass, Settings};
+use crazy_tools::dither::{Method, Settings};
 use crazy_tools::metrics::{Grid, blur};
 use crazy_tools::view::View;
+
+mod trial;
 
 /// BT.601 luma of a 80x160 grid blurred by σ, shown 160x160.
 fn seen(g: &Grid, sigma: f64) -> image::GrayImage {
@@ -25,31 +26,15 @@ fn seen(g: &Grid, sigma: f64) -> image::GrayImage {
 
 fn main() {
     let dir = std::env::args().nth(1).unwrap_or_else(|| "assets/photos".into());
-    let mut names: Vec<_> = std::fs::read_dir(&dir)
-        .expect("a folder of pictures")
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "png" || e == "jpg"))
-        .collect();
-    names.sort();
+    let names = trial::pictures(std::path::Path::new(&dir));
     let sigma = View::TV.opponent_sigmas()[0];
     let pens = Settings::default().pens;
     let labels = ["floyd-steinberg", "atkinson", "nearest", "dbs", "dbs W=1"];
     let mut sums = [0.0f64; 5];
     println!("{:24} {}", "picture", labels.join(" / "));
     for p in &names {
-        let img = read_picture(p, Fit::Stretch, Alpha::Over([0; 3])).unwrap();
-        let one = |method| {
-            dither::dither(
-                &img,
-                &Settings {
-                    mode: Mode::OnePass(OnePass {
-                        method,
-                        ..OnePass::default()
-                    }),
-                    pens,
-                },
-            )
-        };
+        let img = trial::read(p);
+        let one = |method| trial::one_pass(&img, method, pens);
         let textures = [
             one(Method::FloydSteinberg),
             one(Method::Atkinson),
@@ -65,8 +50,7 @@ fn main() {
             )
             .0,
         ];
-        let src: Grid = img.pixels().map(|q| q.0.map(f64::from)).collect();
-        let a = seen(&src, sigma);
+        let a = seen(&trial::grid(&img), sigma);
         let mut row = Vec::new();
         for (k, t) in textures.iter().enumerate() {
             let g: Grid = t

@@ -6,61 +6,42 @@
 //!
 //! `cargo run --release --example wall_trial -- fs 0.5 1 2`
 use crazy_tools::dither::dbs::{Search, search};
-use crazy_tools::dither::source::{Alpha, Fit, read_picture};
-use crazy_tools::dither::{self, Method, Mode, OnePass, Settings};
+use crazy_tools::dither::{Method, Settings};
 use crazy_tools::far::{ShimmerSpec, far_wall_error, shimmer};
-use crazy_tools::metrics::{Grid, blurred_ciede2000, flip};
+use crazy_tools::metrics::{blurred_ciede2000, flip};
 use crazy_tools::view::View;
 use rayon::prelude::*;
 
+mod trial;
+
 fn main() {
     let dir = std::env::var("DIR").unwrap_or("assets".into());
-    let mut names: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "png"))
-        .collect();
-    names.sort();
+    let names = trial::pictures(std::path::Path::new(&dir));
     let pens = Settings::default().pens;
     for a in std::env::args().skip(1) {
         let t0 = std::time::Instant::now();
         let rows: Vec<[f64; 5]> = names
             .par_iter()
             .map(|p| {
-                let img = read_picture(p, Fit::Stretch, Alpha::Over([0; 3])).unwrap();
-                let tex = if a == "fs" || a == "atk" || a == "nearest" {
-                    dither::dither(
-                        &img,
-                        &Settings {
-                            mode: Mode::OnePass(OnePass {
-                                method: match a.as_str() {
-                                    "fs" => Method::FloydSteinberg,
-                                    "atk" => Method::Atkinson,
-                                    _ => Method::Nearest,
-                                },
-                                ..OnePass::default()
-                            }),
-                            pens,
-                        },
-                    )
-                } else {
-                    let w: f64 = a.parse().expect("fs, atk, nearest or a weight");
-                    search(
-                        &img,
-                        &pens,
-                        &Search {
+                let img = trial::read(p);
+                let method = match a.as_str() {
+                    "fs" => Some(Method::FloydSteinberg),
+                    "atk" => Some(Method::Atkinson),
+                    "nearest" => Some(Method::Nearest),
+                    _ => None,
+                };
+                let tex = match method {
+                    Some(m) => trial::one_pass(&img, m, pens),
+                    None => {
+                        let w: f64 = a.parse().expect("fs, atk, nearest or a weight");
+                        let s = Search {
                             shimmer_weight: w,
                             ..Search::default()
-                        },
-                    )
-                    .0
+                        };
+                        search(&img, &pens, &s).0
+                    }
                 };
-                let src: Grid = img.pixels().map(|p| p.0.map(f64::from)).collect();
-                let g: Grid = tex
-                    .pens()
-                    .iter()
-                    .map(|&k| pens[k as usize].map(f64::from))
-                    .collect();
+                let (src, g) = (trial::grid(&img), trial::colours(&tex, &pens));
                 let colour = |x: usize, y: usize| pens[tex.pen(x, y) as usize].map(f64::from);
                 let sc = |x: usize, y: usize| img.get_pixel(x as u32, y as u32).0.map(f64::from);
                 [

@@ -202,7 +202,7 @@ mod tests {
     use super::*;
     use crate::dither::Settings;
     use crate::dither::source::{Alpha, Fit};
-    use crate::metrics::{self, Grid, gaussian, mirror};
+    use crate::metrics::{self, Grid};
     use image::RgbImage;
 
     fn demo(name: &str) -> RgbImage {
@@ -421,27 +421,16 @@ mod tests {
 
     #[test]
     fn the_cross_band_is_the_symmetric_part_of_two_blurs_product() {
-        // Dense B1 and B2 from the mirrored rule; (B1ᵀB2 + B2ᵀB1)/2 entry
+        // Dense B1 and B2 (the mirrored rule); (B1ᵀB2 + B2ᵀB1)/2 entry
         // by entry. In the interior B1ᵀB2 is symmetric already, so the
         // structure term's `sym(X) ⊗ sym(Y)` equals `sym(X ⊗ Y)` there.
-        let dense = |n: usize, sigma: f64| {
-            let k = gaussian(sigma);
-            let kr = (k.len() / 2) as i64;
-            let mut b = vec![vec![0.0; n]; n];
-            for q in 0..n {
-                for (o, &w) in k.iter().enumerate() {
-                    b[q][mirror(q as i64 + o as i64 - kr, n as i64) as usize] += w;
-                }
-            }
-            b
-        };
         for (n, s1, s2) in [(80usize, 0.5, 1.0), (160, 1.0, 2.0)] {
-            let (b1, b2) = (dense(n, s1), dense(n, s2));
+            let (b1, b2) = (Band::blur_matrix(n, s1), Band::blur_matrix(n, s2));
             let band = Band::cross_gram(n, s1, s2);
             for i in 0..n {
                 for j in 0..n {
-                    let ij: f64 = (0..n).map(|q| b1[q][i] * b2[q][j]).sum();
-                    let ji: f64 = (0..n).map(|q| b1[q][j] * b2[q][i]).sum();
+                    let ij: f64 = (0..n).map(|q| b1[q * n + i] * b2[q * n + j]).sum();
+                    let ji: f64 = (0..n).map(|q| b1[q * n + j] * b2[q * n + i]).sum();
                     assert!((band.at(i, j) - (ij + ji) / 2.0).abs() < 1e-12, "n {n} ({i},{j})");
                     if i.min(j) > 12 && i.max(j) + 12 < n {
                         assert!((ij - ji).abs() < 1e-12, "interior ({i},{j})");
@@ -455,18 +444,15 @@ mod tests {
     fn the_band_is_the_gram_matrix_of_the_mirrored_blur() {
         // Dense B from the same rule, BᵀB compared entry by entry.
         for (n, sigma) in [(80usize, 1.0), (20, 2.0), (160, 2.0)] {
-            let k = gaussian(sigma);
-            let kr = (k.len() / 2) as i64;
-            let mut b = vec![vec![0.0; n]; n];
+            let b = Band::blur_matrix(n, sigma);
+            // A blur keeps a flat line flat: each output's weights sum to 1.
             for q in 0..n {
-                for (o, &w) in k.iter().enumerate() {
-                    b[q][mirror(q as i64 + o as i64 - kr, n as i64) as usize] += w;
-                }
+                assert!((b[q * n..(q + 1) * n].iter().sum::<f64>() - 1.0).abs() < 1e-12);
             }
             let band = Band::gram(n, sigma);
             for i in 0..n {
                 for j in 0..n {
-                    let want: f64 = (0..n).map(|q| b[q][i] * b[q][j]).sum();
+                    let want: f64 = (0..n).map(|q| b[q * n + i] * b[q * n + j]).sum();
                     assert!((band.at(i, j) - want).abs() < 1e-12, "n {n} ({i},{j})");
                 }
             }

@@ -22,23 +22,19 @@ pub(super) fn objective(
     let identity = |n: usize| (0..n).collect::<Vec<_>>();
     let n_static = (TEXTURE_W * TEXTURE_H) as f64;
     const ALL: [f64; 3] = [1.0; 3];
+    // A term whose view is the texture itself, with `BᵀB = ax ⊗ ay`.
+    let whole = |bands: (Band, Band), weight: f64, target: Vec<[f64; 3]>, mask: [f64; 3]| {
+        let view = vec![Part::new(1.0, identity(TEXTURE_W), identity(TEXTURE_H))];
+        Term::with_bands((TEXTURE_W, TEXTURE_H), bands, weight, view, target, t, pw, mask)
+    };
+    // The eye's blur of σ texels across, 2σ rows down.
+    let blur = |sigma: f64| (Band::gram(TEXTURE_W, sigma), Band::gram(TEXTURE_H, 2.0 * sigma));
     // The still picture: one term for an eye that blurs every channel
     // alike, one per channel for the opponent eye. With a shimmer weight,
     // a quarter of it through the one blur: FLIP prefers the eye, and the
     // blurred CIEDE2000 (which the far views and the jump pull against)
     // the one blur.
-    let one_blur = |weight: f64| {
-        Term::new(
-            (TEXTURE_W, TEXTURE_H),
-            s.blur,
-            weight / n_static,
-            vec![Part::new(1.0, identity(TEXTURE_W), identity(TEXTURE_H))],
-            source.clone(),
-            t,
-            pw,
-            ALL,
-        )
-    };
+    let one_blur = |weight: f64| whole(blur(s.blur), weight / n_static, source.clone(), ALL);
     let mut terms: Vec<Term> = match s.channel_blur {
         None => vec![one_blur(1.0)],
         Some(sigmas) => {
@@ -52,16 +48,7 @@ pub(super) fn objective(
                     let mut mask = [0.0; 3];
                     mask[k] = 1.0;
                     let weight = if k == 0 { 1.0 } else { CHROMA_WEIGHT };
-                    Term::new(
-                        (TEXTURE_W, TEXTURE_H),
-                        sigmas[k],
-                        share * weight / n_static,
-                        vec![Part::new(1.0, identity(TEXTURE_W), identity(TEXTURE_H))],
-                        source.clone(),
-                        t,
-                        pw,
-                        mask,
-                    )
+                    whole(blur(sigmas[k]), share * weight / n_static, source.clone(), mask)
                 })
                 .collect();
             if share < 1.0 {
@@ -70,82 +57,57 @@ pub(super) fn objective(
             eye
         }
     };
-    if s.shimmer_weight > 0.0 {
-        // Structure: the picture band-passed (the eye's luminance blur
-        // minus one twice as wide) against the source's, a quadratic
-        // stand-in for SSIM's structure term (Pang et al. 2008): the lines
-        // the jump would smooth away. `|(B1 − B2) e|²` is three separable
-        // terms. Every channel: on luminance alone it matched a grey's
-        // lines with red and blue (a grey ramp's chroma 1.57).
-        let s1 = s.channel_blur.map_or(s.blur, |c| c[0]);
-        let s2 = 2.0 * s1;
-        let (w, h) = (TEXTURE_W, TEXTURE_H);
-        for (bands, k) in [
-            ((Band::gram(w, s1), Band::gram(h, 2.0 * s1)), 1.0),
-            (
-                (
-                    Band::cross_gram(w, s1, s2),
-                    Band::cross_gram(h, 2.0 * s1, 2.0 * s2),
-                ),
-                -2.0,
-            ),
-            ((Band::gram(w, s2), Band::gram(h, 2.0 * s2)), 1.0),
-        ] {
-            terms.push(Term::with_bands(
-                (w, h),
-                bands,
-                STRUCTURE * k / n_static,
-                vec![Part::new(1.0, identity(w), identity(h))],
-                source.clone(),
-                t,
-                pw,
-                ALL,
-            ));
-        }
+    if s.shimmer_weight == 0.0 {
+        return terms;
     }
-    if s.shimmer_weight > 0.0 {
-        // Far views and the jump over every wall height (`heights`).
-        let shapes = Shapes::get(s.blur);
-        let total = WALL_HEIGHTS.clone().count() as f64;
-        for h in WALL_HEIGHTS.clone().filter(|&h| h < EXACT_BELOW) {
-            let w = far_width(h);
-            let target = work(&crate::resample::area_average(src, w as u32, h));
-            let n = (w * h as usize) as f64;
-            terms.push(Term::new(
-                (w, h as usize),
-                s.blur,
-                s.shimmer_weight * FAR_VIEWS / (total * n),
-                vec![Part::new(1.0, far_cols(w), far_rows(h))],
-                target,
-                t,
-                pw,
-                ALL,
-            ));
-        }
-        for ((kron, _), target) in shapes.far.iter().zip(shapes.far_targets(&source)) {
-            terms.push(Term::with_bands(
-                (TEXTURE_W, TEXTURE_H),
-                (kron.ax.clone(), kron.ay.clone()),
-                s.shimmer_weight * FAR_VIEWS * kron.share,
-                vec![Part::new(1.0, identity(TEXTURE_W), identity(TEXTURE_H))],
-                target,
-                t,
-                pw,
-                ALL,
-            ));
-        }
-        for kron in &shapes.jump {
-            terms.push(Term::with_bands(
-                (TEXTURE_W, TEXTURE_H),
-                (kron.ax.clone(), kron.ay.clone()),
-                s.shimmer_weight * JUMP * kron.share / n_static,
-                vec![Part::new(1.0, identity(TEXTURE_W), identity(TEXTURE_H))],
-                source.clone(),
-                t,
-                pw,
-                ALL,
-            ));
-        }
+    // Structure: the picture band-passed (the eye's luminance blur minus
+    // one twice as wide) against the source's, a quadratic stand-in for
+    // SSIM's structure term (Pang et al. 2008): the lines the jump would
+    // smooth away. `|(B1 − B2) e|²` is three separable terms. Every
+    // channel: on luminance alone it matched a grey's lines with red and
+    // blue (a grey ramp's chroma 1.57).
+    let s1 = s.channel_blur.map_or(s.blur, |c| c[0]);
+    let s2 = 2.0 * s1;
+    let cross = (
+        Band::cross_gram(TEXTURE_W, s1, s2),
+        Band::cross_gram(TEXTURE_H, 2.0 * s1, 2.0 * s2),
+    );
+    for (bands, k) in [(blur(s1), 1.0), (cross, -2.0), (blur(s2), 1.0)] {
+        terms.push(whole(bands, STRUCTURE * k / n_static, source.clone(), ALL));
+    }
+    // Far views and the jump over every wall height (`heights`): walls
+    // below EXACT_BELOW rows a term each on their own grid, the rest
+    // grouped on the texture's.
+    let shapes = Shapes::get(s.blur);
+    let total = WALL_HEIGHTS.clone().count() as f64;
+    for h in WALL_HEIGHTS.clone().filter(|&h| h < EXACT_BELOW) {
+        let w = far_width(h);
+        let target = work(&crate::resample::area_average(src, w as u32, h));
+        let n = (w * h as usize) as f64;
+        terms.push(Term::new(
+            (w, h as usize),
+            s.blur,
+            s.shimmer_weight * FAR_VIEWS / (total * n),
+            vec![Part::new(1.0, far_cols(w), far_rows(h))],
+            target,
+            t,
+            pw,
+            ALL,
+        ));
+    }
+    for ((kron, _), target) in shapes.far.iter().zip(shapes.far_targets(&source)) {
+        let bands = (kron.ax.clone(), kron.ay.clone());
+        terms.push(whole(
+            bands,
+            s.shimmer_weight * FAR_VIEWS * kron.share,
+            target,
+            ALL,
+        ));
+    }
+    for kron in &shapes.jump {
+        let bands = (kron.ax.clone(), kron.ay.clone());
+        let weight = s.shimmer_weight * JUMP * kron.share / n_static;
+        terms.push(whole(bands, weight, source.clone(), ALL));
     }
     terms
 }

@@ -6,8 +6,9 @@
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::metrics::{gaussian, mirror};
 
-/// `BᵀB` of a mirrored-edge blur along one axis of `n` samples: symmetric
-/// and banded (`r` either side of the diagonal).
+/// A symmetric banded `n` x `n` matrix along one axis (`r` either side of
+/// the diagonal): `BᵀB` of a mirrored-edge blur ([`Band::gram`]), or any
+/// other ([`Band::from_dense`]).
 #[derive(Clone)]
 pub(super) struct Band {
     pub(super) r: usize,
@@ -15,21 +16,24 @@ pub(super) struct Band {
 }
 
 impl Band {
+    /// The mirrored-edge blur of σ `sigma` over `n` samples as a dense
+    /// matrix (row q: the weights output q reads), row-major.
+    pub(super) fn blur_matrix(n: usize, sigma: f64) -> Vec<f64> {
+        let k = gaussian(sigma);
+        let kr = (k.len() / 2) as i64;
+        let mut b = vec![0.0; n * n];
+        for q in 0..n {
+            for (o, &w) in k.iter().enumerate() {
+                b[q * n + mirror(q as i64 + o as i64 - kr, n as i64) as usize] += w;
+            }
+        }
+        b
+    }
+
     /// The symmetric part of `B1ᵀB2` for two mirrored-edge blurs of `n`
     /// samples (σ `s1` and `s2`).
     pub(super) fn cross_gram(n: usize, s1: f64, s2: f64) -> Band {
-        let dense_blur = |sigma: f64| {
-            let k = gaussian(sigma);
-            let kr = (k.len() / 2) as i64;
-            let mut b = vec![0.0; n * n];
-            for q in 0..n {
-                for (o, &w) in k.iter().enumerate() {
-                    b[q * n + mirror(q as i64 + o as i64 - kr, n as i64) as usize] += w;
-                }
-            }
-            b
-        };
-        let (b1, b2) = (dense_blur(s1), dense_blur(s2));
+        let (b1, b2) = (Band::blur_matrix(n, s1), Band::blur_matrix(n, s2));
         let mut m = vec![0.0; n * n];
         for q in 0..n {
             for i in 0..n {

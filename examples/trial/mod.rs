@@ -1,0 +1,53 @@
+//! What the trial examples share: the pictures of a folder, read as the
+//! dither reads them, one-pass textures, and grids of colours.
+#![allow(dead_code)] // each trial uses its part
+
+use crazy_tools::c64::bitmap::Texture;
+use crazy_tools::c64::palette::Rgb;
+use crazy_tools::dither::source::{Alpha, Fit, read_picture};
+use crazy_tools::dither::{self, Method, Mode, OnePass};
+use crazy_tools::metrics::Grid;
+use std::path::{Path, PathBuf};
+
+/// The PNG and JPEG files of `dir`, sorted.
+pub fn pictures(dir: &Path) -> Vec<PathBuf> {
+    let mut names: Vec<_> = std::fs::read_dir(dir)
+        .expect("a folder of pictures")
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "png" || e == "jpg"))
+        .collect();
+    names.sort();
+    names
+}
+
+/// A picture stretched to 80x160, alpha over black: the dither's default.
+pub fn read(path: &Path) -> image::RgbImage {
+    read_picture(path, Fit::Stretch, Alpha::Over([0; 3])).unwrap()
+}
+
+/// The one-pass dither `method` of `img` with `pens`.
+pub fn one_pass(img: &image::RgbImage, method: Method, pens: [Rgb; 4]) -> Texture {
+    dither::dither(
+        img,
+        &dither::Settings {
+            mode: Mode::OnePass(OnePass {
+                method,
+                ..OnePass::default()
+            }),
+            pens,
+        },
+    )
+}
+
+/// A picture's colours as a grid.
+pub fn grid(img: &image::RgbImage) -> Grid {
+    img.pixels().map(|p| p.0.map(f64::from)).collect()
+}
+
+/// A texture's colours as a grid.
+pub fn colours(t: &Texture, pens: &[Rgb; 4]) -> Grid {
+    t.pens()
+        .iter()
+        .map(|&k| pens[k as usize].map(f64::from))
+        .collect()
+}
