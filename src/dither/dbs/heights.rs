@@ -37,18 +37,21 @@ use crate::far::{WALL_HEIGHTS, far_cols, far_rows, far_width, wall_on_texture_gr
 use std::sync::{Arc, Mutex};
 
 /// The groups of heights whose jumps share one term (each `lo..hi`). Four
-/// groups instead of two changed the demo's figures by under 1% and took a
-/// tenth longer.
+/// groups instead of two, on the 40 demo pictures at W = 1
+/// (`examples/wall_trial`): shimmer 3% higher (0.526 against 0.511), the
+/// other figures within 0.2%, and greybrick 173 ms against 150–166
+/// (`cargo bench -- dbs-80x160/greybrick/W=1`).
 pub(super) const GROUPS: [(u32, u32); 2] = [(16, 64), (64, 160)];
 
 /// Far views below this height are a term each, exactly: a small wall
 /// shows few texture pixels (a move touches it rarely), but its blur spans
-/// many (a group's band would be 121 x 255 pixels at 16 rows).
+/// many (a group's band, uncut, would be 121 x 255 pixels at 16 rows).
 pub(super) const EXACT_BELOW: u32 = 64;
 
 /// Where a group's band is cut: entries below 1% of its largest. The
-/// bands' area falls 3.4 times (the speed of a move is in proportion), and
-/// on the 40 demo pictures no figure changes by more than 0.1%.
+/// bands' area falls 3.4 times; on the 40 demo pictures at W = 1 shimmer
+/// moves 0.8% (0.515 uncut, 0.511 cut) and every other figure 0.1% or
+/// less, and greybrick takes 150–166 ms against 188 uncut (same commands).
 const BAND_CUT: f64 = 0.01;
 
 /// The groups of far views at and above [`EXACT_BELOW`].

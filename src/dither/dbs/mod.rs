@@ -128,9 +128,6 @@ pub const FAR_VIEWS: f64 = 3.0;
 /// The jump's weight per unit of `--shimmer-weight`.
 pub const JUMP: f64 = 2.5;
 
-/// With a shimmer weight, the share of the still term seen through the
-/// one `blur` rather than the opponent eye.
-///
 /// With a shimmer weight, the weight of the structure term: the picture
 /// band-passed by the eye's luminance blur minus one twice as wide. At
 /// W = 1 on the 40 demo pictures (`wall_trial`; FLIP 28 / still / far
@@ -141,13 +138,18 @@ pub const JUMP: f64 = 2.5;
 /// 2, 0.495 at 4.
 pub const STRUCTURE: f64 = 2.0;
 
-/// These three were set on the 40 demo pictures against Floyd–Steinberg
-/// (`cargo run --release --example wall_trial -- fs 1`), FLIP 28 / still
-/// blurred CIEDE2000 / far walls / shimmer, as ratios: far views 0.5 and
-/// jump 1.5 with half the still term blurred once, 0.99 / 0.95 / 0.95 /
-/// 0.61; far 1.5, jump 1.5, 1.00 / 0.93 / 0.92 / 0.75; far 4, jump 3.5,
-/// 1.01 / 0.94 / 0.91 / 0.68; these (far 3, jump 2.5, a quarter), 1.00 /
-/// 0.93 / 0.92 / 0.73.
+/// With a shimmer weight, the share of the still term seen through the
+/// one `blur` rather than the opponent eye.
+///
+/// This, [`FAR_VIEWS`] and [`JUMP`] were set on the 40 demo pictures with
+/// the structure term on (`cargo run --release --example wall_trial -- fs
+/// 1`; FLIP 28 / still blurred CIEDE2000 / far walls / shimmer against
+/// Floyd–Steinberg at W = 1): far views 0.5, jump 1.5, half the still
+/// term blurred once: 0.983 / 0.975 / 0.942 / 0.511; far 1.5, jump 1.5,
+/// half: 0.977 / 0.943 / 0.931 / 0.736; far 4, jump 3.5, half: 0.994 /
+/// 0.955 / 0.918 / 0.631; far 3, jump 2.5 with none: 0.983 / 0.945 /
+/// 0.922 / 0.696; a quarter (these): 0.985 / 0.946 / 0.920 / 0.691; all
+/// of it: 0.995 / 0.951 / 0.915 / 0.667.
 pub const STILL_MIX: f64 = 0.25;
 
 /// What the search did.
