@@ -272,25 +272,38 @@ fn serve_watch_rebuilds_when_the_list_changes() {
         "site",
     ])
     .ok();
-    let srv = Server::start(&s.path("site"), &["--watch"]);
-    assert_eq!(get(srv.port(), "/_watch"), (200, b"1".to_vec()));
     let before = s.read("site/world/world.txt");
     // The start pose is the command's; a new animation line is the list's.
-    let list = std::fs::read_to_string(s.path("arena1.textures")).unwrap();
-    s.write(
-        "arena1.textures",
-        list.replace("animate 127=16,17,18/12", "animate 127=16,17/6")
-            .as_bytes(),
-    );
-    // Bounded: the watch looks every 0.4 s; a rebuild takes seconds.
-    let until = Instant::now() + Duration::from_secs(120);
-    while get(srv.port(), "/_watch").1 != b"2" {
-        assert!(Instant::now() < until, "no rebuild after the list changed");
-        std::thread::sleep(Duration::from_millis(200));
-    }
+    let animate = |from: &str, to: &str| {
+        let list = std::fs::read_to_string(s.path("arena1.textures")).unwrap();
+        assert!(list.contains(from), "{list}");
+        s.write("arena1.textures", list.replace(from, to).as_bytes());
+    };
+    // Bounded: the watch looks every 0.4 s; a rebuild takes seconds (more
+    // while the other tests run).
+    let wait_for = |port: u16, build: &[u8], why: &str| {
+        let until = Instant::now() + Duration::from_secs(300);
+        while get(port, "/_watch").1 != build {
+            assert!(Instant::now() < until, "no rebuild {why}");
+            std::thread::sleep(Duration::from_millis(200));
+        }
+    };
+    // Changed before serve starts: the folder is stale, built again at once.
+    // (The folder's own times are older than the change's, whatever the
+    // file system's clock step.)
+    std::thread::sleep(Duration::from_millis(1100));
+    animate("animate 127=16,17,18/12", "animate 127=16,17/6");
+    let srv = Server::start(&s.path("site"), &["--watch"]);
+    wait_for(srv.port(), b"2", "of a folder stale at the start");
     let after = String::from_utf8(s.read("site/world/world.txt")).unwrap();
     assert_ne!(before, after.as_bytes());
     assert!(after.contains("animate 127=16,17/6"), "{after}");
+    // Changed as soon as the server answers: never missed (the watch's
+    // stamps are read before the address is printed).
+    animate("animate 127=16,17/6", "animate 127=17,18/5");
+    wait_for(srv.port(), b"3", "after the list changed");
+    let again = String::from_utf8(s.read("site/world/world.txt")).unwrap();
+    assert!(again.contains("animate 127=17,18/5"), "{again}");
 }
 
 /// The page's player, run natively on the files `site` wrote: its frames

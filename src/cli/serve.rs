@@ -9,7 +9,7 @@
 //! outside the folder, never a dot-file. The server runs until it is
 //! stopped (Ctrl-C).
 
-use super::site::{Made, read_made};
+use super::site::{Made, SOURCES_FILE, read_made};
 use super::{Result, usage};
 use clap::Args;
 use std::io::{BufRead, BufReader, Read, Write};
@@ -35,7 +35,8 @@ Serves DIR on 127.0.0.1 only (no other machine can connect): / is
 DIR/index.html. With --watch, DIR must be a folder `crazy-tools site` wrote:
 when the map, the key or symbol table, the texture list or a picture
 changes, site runs again as it ran then, and the page reloads itself (it
-asks /_watch for the build's number). A failed build is reported here and
+asks /_watch for the build's number). A folder whose inputs changed after
+site wrote it is built again at once. A failed build is reported here and
 the page keeps the last good one.
 
 Examples:
@@ -67,6 +68,9 @@ pub fn run(a: ServeArgs) -> Result<()> {
         .canonicalize()
         .map_err(|e| crazy_tools::Error::io(&a.dir, e))?;
     let made = if a.watch { Some(read_made(&a.dir)?) } else { None };
+    // What the watch compares against, taken before the port is announced:
+    // a change made once a client can know the server is up is a change.
+    let seen = made.as_ref().map(|m| first_stamps(m, &a.dir));
     let listener = TcpListener::bind((Ipv4Addr::LOCALHOST, a.port)).map_err(|e| {
         crazy_tools::Error::input(format!("127.0.0.1:{}", a.port), format!("cannot listen: {e}"))
     })?;
@@ -79,9 +83,9 @@ pub fn run(a: ServeArgs) -> Result<()> {
     let _ = std::io::stdout().flush();
     // 0: not watching; else the build's number, from 1.
     let build = Arc::new(AtomicU64::new(u64::from(made.is_some())));
-    if let Some(m) = made {
+    if let (Some(m), Some(seen)) = (made, seen) {
         let (b, dir) = (Arc::clone(&build), a.dir.clone());
-        std::thread::spawn(move || watch(m, &dir, &b));
+        std::thread::spawn(move || watch(m, seen, &dir, &b));
     }
     let busy = Arc::new(AtomicUsize::new(0));
     for stream in listener.incoming() {
@@ -111,11 +115,20 @@ fn stamps(m: &Made) -> Vec<Option<(SystemTime, u64)>> {
         .collect()
 }
 
-/// Looks at the inputs every [`WATCH_EVERY`]; on a change runs `site` as it
-/// ran before, and on success takes the next build number.
-fn watch(mut m: Made, dir: &Path, build: &AtomicU64) {
+/// The stamps the watch starts from: the inputs' as they are now, or, when
+/// one changed after `site` wrote the folder (it is stale already), none,
+/// so that the first look rebuilds it.
+fn first_stamps(m: &Made, dir: &Path) -> Vec<Option<(SystemTime, u64)>> {
+    let now = stamps(m);
+    let made = std::fs::metadata(dir.join(SOURCES_FILE)).and_then(|md| md.modified());
+    let stale = made.is_ok_and(|made| now.iter().flatten().any(|&(t, _)| t > made));
+    if stale { Vec::new() } else { now }
+}
+
+/// Looks at the inputs every [`WATCH_EVERY`], from `seen`; on a change runs
+/// `site` as it ran before, and on success takes the next build number.
+fn watch(mut m: Made, mut seen: Vec<Option<(SystemTime, u64)>>, dir: &Path, build: &AtomicU64) {
     let exe = std::env::current_exe();
-    let mut seen = stamps(&m);
     loop {
         std::thread::sleep(WATCH_EVERY);
         let now = stamps(&m);
@@ -124,6 +137,9 @@ fn watch(mut m: Made, dir: &Path, build: &AtomicU64) {
         }
         // A file still being written settles first.
         std::thread::sleep(WATCH_EVERY);
+        // What this build reads: a change from here on, even during the
+        // build or just after it, is the next build's.
+        let read = stamps(&m);
         let Ok(exe) = &exe else { return };
         let out = std::process::Command::new(exe)
             .args(&m.args)
@@ -138,10 +154,19 @@ fn watch(mut m: Made, dir: &Path, build: &AtomicU64) {
             Ok(o) => eprint!("{}", String::from_utf8_lossy(&o.stderr)),
             Err(e) => eprintln!("crazy-tools: cannot run {}: {e}", exe.display()),
         }
-        if let Ok(again) = read_made(dir) {
+        // The build may name other files (a picture added to the list):
+        // those start from how they are now.
+        let again = read_made(dir).ok();
+        let known: Vec<_> = m.inputs.iter().cloned().zip(read).collect();
+        if let Some(again) = again {
             m = again;
         }
-        seen = stamps(&m);
+        seen = m
+            .inputs
+            .iter()
+            .zip(stamps(&m))
+            .map(|(p, now)| known.iter().find(|(q, _)| q == p).map_or(now, |(_, was)| *was))
+            .collect();
     }
 }
 
