@@ -1,9 +1,18 @@
-//! The dirty-block skip: with the static term alone, a move at (x, y)
-//! changes `c` only within the blur's band around it, so only the pixels of
-//! the 8x8 blocks that band (plus one, for swaps) reaches need a new look.
-//! A pixel is skipped only if nothing near it moved since it was last
-//! looked at and found no improving move, so skipping changes nothing (a
-//! test runs the search both ways).
+//! The dirty-block skip: through a term whose view is the texture, a move
+//! at (x, y) changes `c` only within the term's band around it, so only the
+//! pixels of the 8x8 blocks that band (plus one, for swaps) reaches need a
+//! new look. A pixel is skipped only if nothing near it moved since it was
+//! last looked at and found no improving move, so with the static term
+//! alone skipping changes nothing (a test runs the search both ways).
+//!
+//! A far view of a short wall reaches further: one of its rows is ten
+//! texture rows at 16 rows high, so a move there changes what distant
+//! pixels would gain. Those views weigh little each, and the skip leaves
+//! their reach out: on the 40 demo pictures at `--shimmer-weight 1` two
+//! textures of 40 come out different and every mean the wall trial
+//! measures is the same to its four digits (FLIP 28 0.3281, blurred
+//! CIEDE2000 7.767, far walls 8.355, shimmer 0.511), for a fifth less time
+//! (`cargo bench -- dbs-80x160`: letterK 73 → 55 ms, wood 97 → 81 ms).
 
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 
@@ -20,20 +29,16 @@ pub(super) struct Dirty {
     now: Vec<bool>,
     /// The next pass's: what moves mark from here on.
     next: Vec<bool>,
-    /// The objective is the static term alone; otherwise far views and
-    /// steps reach across the texture, and every block is looked at.
-    local: bool,
     /// How far a move reaches, across and down (the band plus one).
     reach: (usize, usize),
 }
 
 impl Dirty {
     /// Every block dirty for the first pass.
-    pub(super) fn new(local: bool, reach: (usize, usize)) -> Dirty {
+    pub(super) fn new(reach: (usize, usize)) -> Dirty {
         Dirty {
             now: vec![true; BW * BH],
-            next: vec![!local; BW * BH],
-            local,
+            next: vec![false; BW * BH],
             reach,
         }
     }
@@ -64,6 +69,6 @@ impl Dirty {
     #[inline]
     pub(super) fn end_pass(&mut self) {
         std::mem::swap(&mut self.now, &mut self.next);
-        self.next.fill(!self.local);
+        self.next.fill(false);
     }
 }

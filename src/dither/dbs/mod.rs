@@ -50,7 +50,13 @@
 //! `w (−2 d·(Vᵀc)_p + |d|² (VᵀBᵀBV)_pp)`: O(1) per alternative pen.
 //! Swapping p and a neighbour r adds the cross term `(VᵀBᵀBV)_pr`.
 //! Accepting a move updates `e` at the view pixels p appears in and `c`
-//! within the band around them.
+//! within the band around them. The terms whose view is the texture itself
+//! (the still picture, the structure, the grouped far views and jumps) keep
+//! one field between them, `Σ w c`: a pixel's linear part is one read, and
+//! a move spreads into one array. The Gram entries and which far views show
+//! which pixel do not depend on the picture: they are built once per
+//! setting (module `geometry`). Blocks nothing near has changed are
+//! skipped (module `dirty`).
 //!
 //! # The search
 //! Raster passes; at each pixel the best of the three other pens and of
@@ -61,6 +67,7 @@
 //! fixed order: the same bytes on every machine and thread count.
 
 mod dirty;
+mod geometry;
 mod heights;
 mod objective;
 mod search;
@@ -254,7 +261,7 @@ mod tests {
     #[test]
     fn skipping_unchanged_blocks_changes_nothing() {
         // The same pens and the same moves, pass by pass, with and without
-        // the skip (the static search; with far views nothing is skipped).
+        // the skip (the static search; far views reach beyond it, `dirty`).
         for name in ["wood.png", "greybrick.png", "smiley.png", "letterK.png"] {
             let img = demo(name);
             let s = Search::default();

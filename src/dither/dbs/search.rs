@@ -2,6 +2,7 @@
 //! lowers the objective, until a pass changes nothing.
 
 use super::dirty::Dirty;
+use super::geometry::Geometry;
 use super::objective::objective;
 use super::space::apply3;
 use super::term::Term;
@@ -37,34 +38,24 @@ pub(super) fn search_core(
         img.pixels().map(|p| to_work(p.0.map(f64::from))).collect()
     };
     let mut terms = objective(src, s, &work, &t, &pw);
-    // The terms that see each pixel: every one whose view is the texture,
-    // and the far views that show it (a few of the dozens). A term that
-    // does not show p has no part in a change at p.
-    let whole: Vec<usize> = (0..terms.len()).filter(|&i| terms[i].identity).collect();
-    let partial: Vec<usize> = (0..terms.len()).filter(|&i| !terms[i].identity).collect();
-    let seeing: Vec<Vec<usize>> = (0..TEXTURE_W * TEXTURE_H)
-        .map(|p| {
-            let mut v = whole.clone();
-            v.extend(partial.iter().copied().filter(|&i| terms[i].shows(p)));
-            v
-        })
-        .collect();
-    // Per channel: a term measures only the channels of its mask.
-    let per_channel = |of: &mut dyn Iterator<Item = &Term>, f: &dyn Fn(&Term) -> f64| -> [f64; 3] {
-        let mut acc = [0.0; 3];
-        for term in of {
-            let v = term.weight * f(term);
-            for (a, m) in acc.iter_mut().zip(term.mask) {
-                *a += v * m;
+    // The terms whose view is the texture share one field, `whole`: the
+    // sum of their weighted correlations, so that a pixel's linear part
+    // is one read, and a change spreads into one array. The others (far
+    // views, each showing a few texture pixels) keep their own, and each
+    // pixel lists those that show it (a few of the dozens, [`Geometry`]):
+    // a term that does not show p has no part in a change at p.
+    let mut whole = vec![[0.0; 3]; TEXTURE_W * TEXTURE_H];
+    for term in terms.iter().filter(|term| term.identity) {
+        for (w, c) in whole.iter_mut().zip(&term.c) {
+            for k in 0..3 {
+                w[k] += term.weight * c[k];
             }
         }
-        acc
-    };
-    let quad: Vec<[f64; 3]> = (0..TEXTURE_W * TEXTURE_H)
-        .map(|p| per_channel(&mut seeing[p].iter().map(|&i| &terms[i]), &|term| term.quad[p]))
-        .collect();
-    let lin = |terms: &[Term], p: usize| -> [f64; 3] {
-        let mut acc = [0.0; 3];
+    }
+    let g = Geometry::get(s, &terms);
+    let (identity, seeing, quad, cross) = (&g.identity, &g.seeing, &g.quad, &g.cross);
+    let lin = |terms: &[Term], whole: &[[f64; 3]], p: usize| -> [f64; 3] {
+        let mut acc = whole[p];
         for &i in &seeing[p] {
             let term = &terms[i];
             let l = term.lin(p);
@@ -74,23 +65,6 @@ pub(super) fn search_core(
         }
         acc
     };
-    // The cross terms of the two swaps a pixel can make, once.
-    let pair = |dx: usize, dy: usize| -> Vec<[f64; 3]> {
-        (0..TEXTURE_W * TEXTURE_H)
-            .map(|p| {
-                let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
-                if x + dx >= TEXTURE_W || y + dy >= TEXTURE_H {
-                    return [0.0; 3];
-                }
-                let r = p + dy * TEXTURE_W + dx;
-                let both = seeing[p]
-                    .iter()
-                    .filter(|&&i| terms[i].identity || terms[i].shows(r));
-                per_channel(&mut both.map(|&i| &terms[i]), &|term| term.cross(p, r))
-            })
-            .collect()
-    };
-    let cross = [pair(1, 0), pair(0, 1)];
     let diff = |j: u8, i: u8| -> [f64; 3] {
         let (a, b) = (pw[j as usize], pw[i as usize]);
         [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
@@ -98,23 +72,29 @@ pub(super) fn search_core(
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     // |d|² weighted by each channel's Gram entry.
     let dd_of = |d: [f64; 3], q: [f64; 3]| d[0] * d[0] * q[0] + d[1] * d[1] * q[1] + d[2] * d[2] * q[2];
-    let objective = |terms: &[Term]| terms.iter().map(Term::value).sum::<f64>();
-
+    // The objective at the start, from the terms' own fields; after it,
+    // the sum of the accepted moves' changes (the whole field does not
+    // keep each term's `e` and `c`; a test checks the sum against the
+    // objective computed afresh).
+    let mut objective = terms.iter().map(Term::value).sum::<f64>();
     let mut stats = Stats {
-        objective: vec![objective(&terms)],
+        objective: vec![objective],
         moves: Vec::new(),
     };
     enum Move {
         Toggle(u8),
         Swap(usize),
     }
-    // Skipping what cannot have changed (the static term alone): a move
-    // changes c within the band around it ([`Dirty`]).
-    let local = terms.iter().all(|term| term.identity);
-    let reach = terms.iter().fold((0, 0), |(rx, ry), term| {
-        (rx.max(term.ax.r + 1), ry.max(term.ay.r + 1))
-    });
-    let mut dirty = Dirty::new(local, reach);
+    // Skipping what cannot have changed: a move changes the whole field
+    // within the identity terms' bands around it ([`Dirty`]; the far
+    // views' longer reach is left out).
+    let reach = identity
+        .iter()
+        .map(|&i| &terms[i])
+        .fold((0, 0), |(rx, ry), term| {
+            (rx.max(term.ax.r + 1), ry.max(term.ay.r + 1))
+        });
+    let mut dirty = Dirty::new(reach);
     for _ in 0..s.max_passes {
         let mut moves = 0;
         for p in 0..TEXTURE_W * TEXTURE_H {
@@ -123,7 +103,7 @@ pub(super) fn search_core(
                 continue;
             }
             let i = t[p];
-            let l = lin(&terms, p);
+            let l = lin(&terms, &whole, p);
             let mut best: Option<(f64, Move)> = None;
             for j in 0..4u8 {
                 if j == i {
@@ -144,7 +124,7 @@ pub(super) fn search_core(
             ];
             for (r, cross) in neighbours
                 .into_iter()
-                .zip(&cross)
+                .zip(cross)
                 .filter_map(|(r, c)| Some((r?, c[p])))
             {
                 let j = t[r];
@@ -152,7 +132,7 @@ pub(super) fn search_core(
                     continue;
                 }
                 let d = diff(j, i);
-                let lr = lin(&terms, r);
+                let lr = lin(&terms, &whole, r);
                 let q: [f64; 3] = std::array::from_fn(|k| quad[p][k] + quad[r][k] - 2.0 * cross[k]);
                 let dd = dd_of(d, q);
                 let de = -2.0 * dot(d, [l[0] - lr[0], l[1] - lr[1], l[2] - lr[2]]) + dd;
@@ -160,36 +140,43 @@ pub(super) fn search_core(
                     best = Some((de, Move::Swap(r)));
                 }
             }
+            // A change at p spreads into the whole field through each
+            // identity term, and into the far views that show p.
+            let mut change = |terms: &mut [Term], p: usize, d: [f64; 3]| {
+                for &i in identity {
+                    let term = &mut terms[i];
+                    let (dm, w) = (term.masked(d), term.weight);
+                    term.spread(&mut whole, p, dm, w);
+                }
+                for &i in &seeing[p] {
+                    terms[i].apply(p, d);
+                }
+            };
             match best {
                 None => {}
-                Some((_, Move::Toggle(j))) => {
-                    let d = diff(j, i);
+                Some((de, Move::Toggle(j))) => {
                     t[p] = j;
-                    for &i in &seeing[p] {
-                        terms[i].apply(p, d);
-                    }
+                    change(&mut terms, p, diff(j, i));
                     dirty.mark(p);
+                    objective += de;
                     moves += 1;
                 }
-                Some((_, Move::Swap(r))) => {
+                Some((de, Move::Swap(r))) => {
                     let j = t[r];
                     let d = diff(j, i);
                     t.swap(p, r);
-                    for &i in &seeing[p] {
-                        terms[i].apply(p, d);
-                    }
-                    for &i in &seeing[r] {
-                        terms[i].apply(r, d.map(|v| -v));
-                    }
+                    change(&mut terms, p, d);
+                    change(&mut terms, r, d.map(|v| -v));
                     dirty.mark(p);
                     dirty.mark(r);
+                    objective += de;
                     moves += 1;
                 }
             }
         }
         dirty.end_pass();
         stats.moves.push(moves);
-        stats.objective.push(objective(&terms));
+        stats.objective.push(objective);
         if moves == 0 {
             break;
         }

@@ -191,8 +191,6 @@ pub(super) struct Term {
     pub(super) e: Vec<[f64; 3]>,
     /// BᵀB e.
     pub(super) c: Vec<[f64; 3]>,
-    /// (VᵀBᵀBV)_pp for every texture pixel p.
-    pub(super) quad: Vec<f64>,
     /// The view is the texture itself (the static term): `lin` is `c`.
     pub(super) identity: bool,
     /// The working-space channels this term measures (1) and ignores (0):
@@ -258,7 +256,6 @@ impl Term {
             parts,
             e,
             c,
-            quad: Vec::new(),
             identity: false,
             mask,
             channel: match mask.iter().filter(|&&m| m != 0.0).count() {
@@ -272,9 +269,6 @@ impl Term {
             && (gw, gh) == (TEXTURE_W, TEXTURE_H)
             && term.parts[0].col_map.iter().enumerate().all(|(i, &v)| i == v)
             && term.parts[0].row_map.iter().enumerate().all(|(i, &v)| i == v);
-        term.quad = (0..TEXTURE_W * TEXTURE_H)
-            .map(|p| if term.shows(p) { term.cross(p, p) } else { 0.0 })
-            .collect();
         term
     }
 
@@ -337,30 +331,53 @@ impl Term {
         acc
     }
 
-    /// Texture pixel p changes by d. A part shows p at a block of grid
-    /// points (rows R x columns C); `BᵀB` is separable, so c changes by the
-    /// outer product of `Σ_{Y∈R} ay(·, Y)` and `Σ_{X∈C} ax(·, X)`.
+    /// Texture pixel p changes by d: `e` at the grid points showing p, and
+    /// `c` ([`Term::spread`]).
     #[inline]
     pub(super) fn apply(&mut self, p: usize, d: [f64; 3]) {
-        let m = self.mask;
-        let d = [d[0] * m[0], d[1] * m[1], d[2] * m[2]];
+        let d = self.masked(d);
         let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
-        let (gw, gh) = (self.gw, self.gh);
-        let [mut u, mut v, mut profile] = std::mem::take(&mut self.scratch);
+        let gw = self.gw;
         for part in &self.parts {
-            let (rows, cols) = (&part.rows[y], &part.cols[x]);
-            if rows.is_empty() || cols.is_empty() {
-                continue;
-            }
             let s = part.sign;
-            for &gy in rows {
-                for &gx in cols {
+            for &gy in &part.rows[y] {
+                for &gx in &part.cols[x] {
                     let v = &mut self.e[gy as usize * gw + gx as usize];
                     for k in 0..3 {
                         v[k] -= s * d[k];
                     }
                 }
             }
+        }
+        let mut c = std::mem::take(&mut self.c);
+        self.spread(&mut c, p, d, 1.0);
+        self.c = c;
+    }
+
+    /// `d` with the channels outside the mask zeroed.
+    #[inline]
+    pub(super) fn masked(&self, d: [f64; 3]) -> [f64; 3] {
+        let m = self.mask;
+        [d[0] * m[0], d[1] * m[1], d[2] * m[2]]
+    }
+
+    /// Subtracts `scale · BᵀB V d_p` from `c`, a field on this term's grid:
+    /// the change of its `c` when texture pixel p changes by `d` (masked
+    /// already), times `scale`. A part shows p at a block of grid points
+    /// (rows R x columns C); `BᵀB` is separable, so c changes by the outer
+    /// product of `Σ_{Y∈R} ay(·, Y)` and `Σ_{X∈C} ax(·, X)`.
+    #[inline]
+    pub(super) fn spread(&mut self, c: &mut [[f64; 3]], p: usize, d: [f64; 3], scale: f64) {
+        let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
+        let (gw, gh) = (self.gw, self.gh);
+        let [mut u, mut v, mut profile] = std::mem::take(&mut self.scratch);
+        let c = c.as_flattened_mut();
+        for part in &self.parts {
+            let (rows, cols) = (&part.rows[y], &part.cols[x]);
+            if rows.is_empty() || cols.is_empty() {
+                continue;
+            }
+            let s = part.sign * scale;
             let sum = |band: &Band, set: &[u16], n: usize, buf: &mut Vec<f64>| -> usize {
                 let lo = (set[0] as usize).saturating_sub(band.r);
                 let hi = (set[set.len() - 1] as usize + band.r).min(n - 1);
@@ -376,11 +393,8 @@ impl Term {
             };
             let ylo = sum(&self.ay, rows, gh, &mut u);
             let xlo = sum(&self.ax, cols, gw, &mut v);
-            let c = self.c.as_flattened_mut();
             if let Some(k) = self.channel {
-                // One channel: a third of the work, strided; the same
-                // products in the same order as the interleaved loop, so
-                // the same bytes.
+                // One channel: a third of the work, strided.
                 let dk = s * d[k];
                 for (j, &ay) in u.iter().enumerate() {
                     let start = 3 * ((ylo + j) * gw + xlo) + k;
