@@ -37,10 +37,11 @@ use crate::far::{WALL_HEIGHTS, far_cols, far_rows, far_width, wall_on_texture_gr
 use std::sync::{Arc, Mutex};
 
 /// The groups of heights whose jumps share one term (each `lo..hi`). Four
-/// groups instead of two, on the 40 demo pictures at W = 1
-/// (`examples/wall_trial`): shimmer 3% higher (0.526 against 0.511), the
-/// other figures within 0.2%, and greybrick 173 ms against 150–166
-/// (`cargo bench -- dbs-80x160/greybrick/W=1`).
+/// groups (16..32, 32..64, 64..100, 100..160) instead of two, on the 40
+/// demo pictures at W = 1 (`examples/wall_trial`): shimmer 1% higher (0.516
+/// against 0.510), the other figures within 0.1%, and more time (`cargo
+/// bench -- dbs-80x160`: greybrick, wood, letterK 182, 105, 87 ms against
+/// 143, 74, 51).
 pub(super) const GROUPS: [(u32, u32); 2] = [(16, 64), (64, 160)];
 
 /// Far views below this height are a term each, exactly: a small wall
@@ -48,11 +49,14 @@ pub(super) const GROUPS: [(u32, u32); 2] = [(16, 64), (64, 160)];
 /// many (a group's band, uncut, would be 121 x 255 pixels at 16 rows).
 pub(super) const EXACT_BELOW: u32 = 64;
 
-/// Where a group's band is cut: entries below 1% of its largest. The
-/// bands' area falls 3.4 times; on the 40 demo pictures at W = 1 shimmer
-/// moves 0.8% (0.515 uncut, 0.511 cut) and every other figure 0.1% or
-/// less, and greybrick takes 150–166 ms against 188 uncut (same commands).
-const BAND_CUT: f64 = 0.01;
+/// Where a group's band is cut: entries below 5% of its largest. Against
+/// a cut at 1%, on the 40 demo pictures at W = 1 (`examples/wall_trial`):
+/// FLIP 28 0.3280 against 0.3281, blurred CIEDE2000 7.775 against 7.767,
+/// far walls 8.364 against 8.355, shimmer 0.510 against 0.511; greybrick,
+/// wood and letterK take 143, 74 and 51 ms against 191, 89 and 55 (`cargo
+/// bench -- dbs-80x160`, one run after the other). At 10% the still picture
+/// and far walls lose 0.5% (7.816, 8.400) for no more speed.
+const BAND_CUT: f64 = 0.05;
 
 /// The groups of far views at and above [`EXACT_BELOW`].
 pub(super) const FAR_GROUPS: [(u32, u32); 2] = [(64, 112), (112, 160)];

@@ -97,13 +97,19 @@ pub(super) fn search_core(
     let mut dirty = Dirty::new(reach);
     for _ in 0..s.max_passes {
         let mut moves = 0;
+        // The right neighbour's linear part, as the last swap looked at it:
+        // the next pixel's own while nothing has moved since.
+        let mut ahead: Option<(usize, [f64; 3])> = None;
         for p in 0..TEXTURE_W * TEXTURE_H {
             let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
             if skip && !dirty.needs_look(x, y) {
                 continue;
             }
             let i = t[p];
-            let l = lin(&terms, &whole, p);
+            let l = match ahead.take() {
+                Some((q, l)) if q == p => l,
+                _ => lin(&terms, &whole, p),
+            };
             let mut best: Option<(f64, Move)> = None;
             for j in 0..4u8 {
                 if j == i {
@@ -133,6 +139,9 @@ pub(super) fn search_core(
                 }
                 let d = diff(j, i);
                 let lr = lin(&terms, &whole, r);
+                if r == p + 1 {
+                    ahead = Some((r, lr));
+                }
                 let q: [f64; 3] = std::array::from_fn(|k| quad[p][k] + quad[r][k] - 2.0 * cross[k]);
                 let dd = dd_of(d, q);
                 let de = -2.0 * dot(d, [l[0] - lr[0], l[1] - lr[1], l[2] - lr[2]]) + dd;
@@ -152,6 +161,9 @@ pub(super) fn search_core(
                     terms[i].apply(p, d);
                 }
             };
+            if best.is_some() {
+                ahead = None;
+            }
             match best {
                 None => {}
                 Some((de, Move::Toggle(j))) => {

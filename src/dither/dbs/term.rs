@@ -149,6 +149,27 @@ pub(super) fn gram_apply(ax: &Band, ay: &Band, (gw, gh): (usize, usize), e: &[[f
     c
 }
 
+/// `Σ_{g∈set} band(·, g)` over `n` samples, as (first index, values): the
+/// band's own row when the set is one point (a view of the texture
+/// itself), else summed into `buf`.
+#[inline]
+fn band_sum<'a>(band: &'a Band, set: &[u16], n: usize, buf: &'a mut Vec<f64>) -> (usize, &'a [f64]) {
+    if let [g] = set {
+        return band.row(*g as usize, n);
+    }
+    let lo = (set[0] as usize).saturating_sub(band.r);
+    let hi = (set[set.len() - 1] as usize + band.r).min(n - 1);
+    buf.clear();
+    buf.resize(hi - lo + 1, 0.0);
+    for &g in set {
+        let (first, w) = band.row(g as usize, n);
+        for (i, &a) in w.iter().enumerate() {
+            buf[first + i - lo] += a;
+        }
+    }
+    (lo, buf)
+}
+
 /// One selection of texture pixels onto a term's grid, with a sign.
 pub(super) struct Part {
     pub(super) sign: f64,
@@ -378,21 +399,8 @@ impl Term {
                 continue;
             }
             let s = part.sign * scale;
-            let sum = |band: &Band, set: &[u16], n: usize, buf: &mut Vec<f64>| -> usize {
-                let lo = (set[0] as usize).saturating_sub(band.r);
-                let hi = (set[set.len() - 1] as usize + band.r).min(n - 1);
-                buf.clear();
-                buf.resize(hi - lo + 1, 0.0);
-                for &g in set {
-                    let (first, w) = band.row(g as usize, n);
-                    for (i, &a) in w.iter().enumerate() {
-                        buf[first + i - lo] += a;
-                    }
-                }
-                lo
-            };
-            let ylo = sum(&self.ay, rows, gh, &mut u);
-            let xlo = sum(&self.ax, cols, gw, &mut v);
+            let (ylo, u) = band_sum(&self.ay, rows, gh, &mut u);
+            let (xlo, v) = band_sum(&self.ax, cols, gw, &mut v);
             if let Some(k) = self.channel {
                 // One channel: a third of the work, strided.
                 let dk = s * d[k];
