@@ -226,20 +226,29 @@ fn bench_dbs(c: &mut Criterion) {
         .filter(|p| p.extension().is_some_and(|e| e == "png"))
         .map(|p| read_picture(p, source::Fit::Stretch, source::Alpha::Over([0; 3])).unwrap())
         .collect();
-    let s = Settings {
-        mode: Mode::Dbs(Search::default()),
-        ..Settings::default()
-    };
     let mut g = c.benchmark_group("dbs-batch");
     g.sample_size(10);
-    g.bench_function(format!("{} demo textures, every core", sources.len()), |b| {
-        b.iter(|| {
-            sources
-                .par_iter()
-                .map(|src| dither::dither(src, &s))
-                .collect::<Vec<_>>()
-        })
-    });
+    // Plain, and the demo list's setting (its `default` line: W = 1).
+    for (what, w) in [("", 0.0), (", W=1", 1.0)] {
+        let s = Settings {
+            mode: Mode::Dbs(Search {
+                shimmer_weight: w,
+                ..Search::default()
+            }),
+            ..Settings::default()
+        };
+        g.bench_function(
+            format!("{} demo textures{what}, every core", sources.len()),
+            |b| {
+                b.iter(|| {
+                    sources
+                        .par_iter()
+                        .map(|src| dither::dither(src, &s))
+                        .collect::<Vec<_>>()
+                })
+            },
+        );
+    }
     g.finish();
 }
 

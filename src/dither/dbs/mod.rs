@@ -156,7 +156,9 @@ pub const STRUCTURE: f64 = 2.0;
 /// half: 0.977 / 0.943 / 0.931 / 0.736; far 4, jump 3.5, half: 0.994 /
 /// 0.955 / 0.918 / 0.631; far 3, jump 2.5 with none: 0.983 / 0.945 /
 /// 0.922 / 0.696; a quarter (these): 0.985 / 0.946 / 0.920 / 0.691; all
-/// of it: 0.995 / 0.951 / 0.915 / 0.667.
+/// of it: 0.995 / 0.951 / 0.915 / 0.667. (Measured with the grouped bands
+/// cut at 1%; at today's 5% these weights give 0.985 / 0.947 / 0.921 /
+/// 0.690.)
 pub const STILL_MIX: f64 = 0.25;
 
 /// What the search did.
