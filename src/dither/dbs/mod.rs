@@ -307,6 +307,29 @@ mod tests {
     }
 
     #[test]
+    fn the_kept_objective_is_the_results_own_with_the_wall_terms() {
+        // The search keeps the objective as the sum of its moves' changes,
+        // through the shared field and the far views' own: it equals the
+        // objective of the finished texture built afresh, far views, jump
+        // and structure included.
+        let img = demo("smiley.png");
+        let s = Search {
+            shimmer_weight: 1.0,
+            ..Search::default()
+        };
+        let (t, stats) = search_in(&img, &pens(), &s, &YCBCR);
+        let work = |c: [f64; 3]| apply3(&YCBCR, c);
+        let pw = pens().map(|p| work(p.map(f64::from)));
+        let to_work =
+            |img: &RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| work(p.0.map(f64::from))).collect() };
+        let terms = objective::objective(&img, &s, &to_work, t.pens(), &pw);
+        let fresh: f64 = terms.iter().map(term::Term::value).sum();
+        let kept = *stats.objective.last().unwrap();
+        assert!(stats.moves.iter().sum::<usize>() > 0);
+        assert!((fresh - kept).abs() < 1e-9 * fresh, "{fresh} vs {kept}");
+    }
+
+    #[test]
     fn a_picture_made_of_the_pens_comes_back_unchanged() {
         let p = pens();
         let img = RgbImage::from_fn(80, 160, |x, y| {
