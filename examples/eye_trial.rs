@@ -4,7 +4,11 @@
 //! opponent eye at `--view NAME`, `viewtv`, `view56`); `S` (one blur σ S);
 //! `L,RG,BY` (each channel's σ, multicolor pixels).
 //!
+//! `pal` (the default eye through a PAL decoder). `EYE_TRIAL_DISPLAY=pal`
+//! judges both pictures through the decoder.
+//!
 //! `cargo run --release --example eye_trial -- fs viewtv 1 0.25`
+use crazy_tools::display::Display;
 use crazy_tools::dither::dbs::{Search, search};
 use crazy_tools::dither::{Method, Settings};
 use crazy_tools::metrics::{blurred_ciede2000, flip};
@@ -14,13 +18,27 @@ use rayon::prelude::*;
 mod trial;
 
 fn main() {
-    let names = trial::pictures(std::path::Path::new("assets"));
+    // `EYE_TRIAL_DIR=assets/photos` for the photos.
+    let dir = std::env::var("EYE_TRIAL_DIR").unwrap_or_else(|_| "assets".into());
+    let names = trial::pictures(std::path::Path::new(&dir));
+    // The judges' display: `EYE_TRIAL_DISPLAY=pal` judges both pictures
+    // through a PAL decoder.
+    let judge: Display = std::env::var("EYE_TRIAL_DISPLAY")
+        .map(|d| d.parse().unwrap())
+        .unwrap_or_default();
     let pens = Settings::default().pens;
     let configs: Vec<(String, Option<Search>)> = std::env::args()
         .skip(1)
         .map(|a| {
             if a == "fs" {
                 return (a, None);
+            }
+            if a == "pal" {
+                let s = Search {
+                    display: Display::Pal,
+                    ..Search::default()
+                };
+                return (a, Some(s));
             }
             if let Ok(v) = a
                 .strip_prefix("view")
@@ -62,6 +80,7 @@ fn main() {
                     Some(s) => search(&img, &pens, s).0,
                 };
                 let (src, g) = (trial::grid(&img), trial::colours(&tex, &pens));
+                let (src, g) = (judge.show(&src, (80, 160)), judge.show(&g, (80, 160)));
                 [
                     flip(&src, &g, (80, 160), View::TV).unwrap(),
                     flip(&src, &g, (80, 160), View::FAR).unwrap(),

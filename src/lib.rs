@@ -18,6 +18,7 @@ pub mod c64;
 pub mod canvas;
 pub mod colour;
 pub mod disk;
+pub mod display;
 pub mod dither;
 pub mod error;
 pub mod far;

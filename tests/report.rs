@@ -229,3 +229,40 @@ fn report_input_errors_exit_1() {
         .fails(2, &["tele", "not a view"]);
     assert!(!s.path("r").exists());
 }
+
+#[test]
+fn a_report_through_pal_says_so_and_judges_otherwise() {
+    let s = Scratch::new("report-pal");
+    let r = root();
+    let run = |out: &str, extra: &[&str]| {
+        let mut a = vec![
+            "report".to_string(),
+            "--quick".into(),
+            "--no-outside".into(),
+            "-o".into(),
+            out.into(),
+            "--textures".into(),
+            r.join("maps/arena1.textures").display().to_string(),
+            "--map".into(),
+            r.join("maps/arena1.txt").display().to_string(),
+            "--symbols".into(),
+            r.join("maps/arena1.sym").display().to_string(),
+        ];
+        a.extend(extra.iter().map(|e| e.to_string()));
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        s.run(&refs).ok();
+        String::from_utf8(s.read(&format!("{out}/report.md"))).unwrap()
+    };
+    let (rgb, pal) = (run("rgb", &[]), run("pal", &["--display", "pal"]));
+    assert!(pal.contains("crazy-tools report --quick --display pal"));
+    assert!(pal.contains("through a PAL decoder") && !rgb.contains("through a PAL decoder"));
+    let row = |md: &str| {
+        without_timings(md)
+            .lines()
+            .find(|l| l.starts_with("| floyd-steinberg | srgb | no |"))
+            .unwrap()
+            .to_string()
+    };
+    // The same textures, judged on another screen.
+    assert_ne!(row(&rgb), row(&pal));
+}

@@ -425,3 +425,32 @@ fn bad_walks_name_the_file_and_line_and_write_nothing() {
     run(&s, "walk", &scene, &["--script", "F1"]).fails(2, &["needs an output"]);
     assert!(!s.path("w.gif").exists());
 }
+
+#[test]
+fn the_sheet_through_pal_mixes_neighbouring_colours_and_keeps_brightness() {
+    let s = Scratch::new("sheet-pal");
+    // Red and blue columns a texel wide: nearest keeps them apart.
+    let stripes = image::RgbImage::from_fn(80, 160, |x, _| {
+        image::Rgb(if x % 2 == 0 { [181, 40, 40] } else { [20, 20, 160] })
+    });
+    stripes.save(s.path("stripes.png")).unwrap();
+    s.write("t.textures", b"default -a nearest\n1 stripes.png\n");
+    s.run(&["sheet", "t.textures", "-o", "rgb.png"]).ok();
+    s.run(&["sheet", "t.textures", "-o", "pal.png", "--display", "pal"])
+        .ok();
+    let (rgb, pal) = (decode(&s.path("rgb.png")), decode(&s.path("pal.png")));
+    assert_eq!(rgb.dimensions(), pal.dimensions());
+    let luma = |p: [u8; 3]| 0.299 * p[0] as f64 + 0.587 * p[1] as f64 + 0.114 * p[2] as f64;
+    // The result tile (x from 10 + 170, y from 30), a red texel (even).
+    let at = |img: &image::RgbImage| img.get_pixel(10 + 170 + 2 * 40, 30 + 80).0;
+    let (a, b) = (at(&rgb), at(&pal));
+    assert_eq!(a, [0x81, 0x33, 0x38], "nearest's red as it is");
+    assert!(
+        b != a && b[2] > a[2] && b[0] < a[0],
+        "red mixed toward blue: {b:?}"
+    );
+    assert!((luma(a) - luma(b)).abs() < 1.5, "brightness kept: {a:?} {b:?}");
+    s.run(&["sheet", "t.textures", "-o", "x.png", "--display", "ntsc"])
+        .fails(2, &["ntsc", "rgb or pal"]);
+    assert!(!s.path("x.png").exists());
+}

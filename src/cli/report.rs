@@ -28,6 +28,9 @@ pub struct ReportArgs {
     /// The distance dbs searches for: tv (28 pixels per degree), far (56), near (13) or a number; FLIP judges at 28 and 56 whatever it is
     #[arg(long, value_name = "view", default_value = "tv")]
     pub view: crazy_tools::view::View,
+    /// The screen the judges see source and texture on: rgb (as they are) or pal (through a PAL decoder's chroma filters; docs/dither.md)
+    #[arg(long, value_name = "display", default_value = "rgb")]
+    pub display: crazy_tools::display::Display,
     /// Texture list whose pictures are the ones to dither
     #[arg(long, value_name = "list", default_value = "maps/arena1.textures")]
     pub textures: PathBuf,
@@ -167,6 +170,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         scene,
         quick: a.quick,
         view: a.view,
+        display: a.display,
         outside,
         notes,
     };
@@ -180,7 +184,10 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         b.finish_and_clear();
     }
     ctx.note(format_args!("measured in {:.1} s", t.elapsed().as_secs_f64()));
-    let command = format!("crazy-tools report{}", if a.quick { " --quick" } else { "" });
+    let mut command = format!("crazy-tools report{}", if a.quick { " --quick" } else { "" });
+    if a.display != crazy_tools::display::Display::Rgb {
+        command += &format!(" --display {}", a.display);
+    }
     let head = r.headline();
     let contents = [
         r.markdown(&machine(), &command).into_bytes(),

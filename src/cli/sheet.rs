@@ -42,6 +42,9 @@ pub struct SheetArgs {
     /// The distance the textures are judged (FLIP) and, for dbs, searched at: tv (28 pixels per degree), far (56), near (13) or a number
     #[arg(long, value_name = "view", default_value = "tv")]
     pub view: View,
+    /// The screen the tiles are drawn and judged on: rgb (as they are) or pal (through a PAL decoder's chroma filters)
+    #[arg(long, value_name = "display", default_value = "rgb")]
+    pub display: crazy_tools::display::Display,
     #[command(flatten)]
     pub colours: ColourArgs,
 }
@@ -108,7 +111,7 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
     let entries: Vec<Entry> = entries.into_iter().collect::<Result<_>>()?;
     let tiles = 1 + entries.iter().map(|e| e.results.len()).max().unwrap_or(1);
     let columns = a.columns.map_or((8 / tiles).max(1), |c| c as usize);
-    let png = sheet::sheet(&entries, &pens, columns, a.view)?;
+    let png = sheet::sheet(&entries, &pens, columns, a.view, a.display)?;
     super::write_outputs(&[(a.output.clone(), png)])?;
     ctx.note(format_args!(
         "{} textures, {} blocks a row -> {}",

@@ -6,6 +6,7 @@ use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::colour::srgb_to_oklab;
+use crate::display::Display;
 use crate::dither::dbs::Search;
 use crate::dither::{self, Distance, Method, Mode, OnePass, Settings};
 use crate::far::{FarWalls, ShimmerSpec, shimmer};
@@ -69,6 +70,9 @@ struct Sources {
     far: Vec<FarWalls>,
     shimmer: Vec<f64>,
     spec: ShimmerSpec,
+    /// The screen the judges see through (the far walls and the shimmer
+    /// are the blaster's own).
+    display: Display,
 }
 
 fn grid_of_image(img: &image::RgbImage) -> Grid {
@@ -84,7 +88,12 @@ fn grid_of_texture(t: &Texture, pens: &[Rgb; 4]) -> Grid {
 
 impl Sources {
     fn new(input: &Input, spec: ShimmerSpec) -> Sources {
-        let grids: Vec<Grid> = input.sources.iter().map(|(_, i)| grid_of_image(i)).collect();
+        let size = (TEXTURE_W, TEXTURE_H);
+        let grids: Vec<Grid> = input
+            .sources
+            .iter()
+            .map(|(_, i)| input.display.show(&grid_of_image(i), size))
+            .collect();
         let blurred: Vec<Grid> = grids.par_iter().map(|g| blur(g, EYE_SIGMA)).collect();
         Sources {
             oklab: blurred
@@ -104,6 +113,7 @@ impl Sources {
                 .map(|(_, img)| shimmer(|x, y| img.get_pixel(x as u32, y as u32).0.map(f64::from), spec))
                 .collect(),
             spec,
+            display: input.display,
         }
     }
 
@@ -112,7 +122,9 @@ impl Sources {
         let (mut se, mut se_b, mut n, mut de, mut de00, mut far, mut sh) = (0.0, 0.0, 0, 0.0, 0.0, 0.0, 0.0);
         let mut flips = [Some(0.0); 2];
         for (i, (src, tex)) in self.grids.iter().zip(textures).enumerate() {
-            let g = grid_of_texture(tex, pens);
+            let g = self
+                .display
+                .show(&grid_of_texture(tex, pens), (TEXTURE_W, TEXTURE_H));
             let colour = |x: usize, y: usize| pens[tex.pen(x, y) as usize].map(f64::from);
             se += squared_error(src, &g);
             let bg = blur(&g, EYE_SIGMA);

@@ -50,9 +50,11 @@ const INTRO: &str = "# crazy-tools report
 Made by `{command}` on {machine}. Times are medians and vary from run to run; everything else is deterministic.
 ";
 
+const PAL_NOTE: &str = " The judges (PSNR, FLIP and the blurred errors) see source and texture alike through a PAL decoder (`--display pal`: U and V low-passed to 1.3 MHz against the 7.88 MHz dot clock, and the delay line's average of each line's chroma with the line before's); the far walls and the shimmer are the blaster's own.";
+
 const DITHER_INTRO: &str = "## Dithering
 
-{textures} textures (80x160), each dithered by every configuration; `dbs` searches for the eye at {view}. Columns:
+{textures} textures (80x160), each dithered by every configuration; `dbs` searches for the eye at {view}.{display} Columns:
 
 * **time** — median µs per texture, in process (median over textures of the median of repeated runs; `dbs` runs once per texture);
 * **PSNR** — of the pooled squared sRGB error against the 80x160 source, dB;
@@ -153,6 +155,13 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
             &[
                 ("textures", &r.textures.to_string()),
                 ("view", &r.view.to_string()),
+                (
+                    "display",
+                    match r.display {
+                        crate::display::Display::Rgb => "",
+                        crate::display::Display::Pal => PAL_NOTE,
+                    },
+                ),
                 ("best_time", &best_time.join(", ")),
                 ("best_shimmer", &best_shimmer.join(", ")),
                 (

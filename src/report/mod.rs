@@ -47,6 +47,10 @@ pub struct Input {
     /// The distance `dbs` searches for (the judges' are fixed: FLIP at 28
     /// and 56 pixels per degree).
     pub view: crate::view::View,
+    /// The screen the judges see both pictures on (`dbs` searches for the
+    /// eye alone: seeing through PAL made no measurable difference,
+    /// docs/dither.md).
+    pub display: crate::display::Display,
     /// Results of an outside tool, when one ran (the CLI runs it).
     pub outside: Vec<OutsideResult>,
     /// Notes for the report (an outside tool skipped, and why).
@@ -79,6 +83,8 @@ pub struct Report {
     pub shimmer: crate::far::ShimmerSpec,
     /// The distance `dbs` searched for.
     pub view: crate::view::View,
+    /// The screen the judges saw through.
+    pub display: crate::display::Display,
 }
 
 /// Runs both experiments; `progress` is called [`steps`] times as the work
@@ -96,6 +102,7 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Report {
         notes: input.notes.clone(),
         shimmer: dithering::shimmer_spec(input.quick),
         view: input.view,
+        display: input.display,
     }
 }
 

@@ -6,13 +6,15 @@
 //! view and blurred ΔE00 against the source (the report's judge,
 //! [`crate::metrics::flip`], and the search's own measure,
 //! [`crate::metrics::blurred_ciede2000`]).
-//! The font is the one the report embeds.
+//! With `--display pal` every tile is drawn, and judged, as a PAL decoder
+//! shows it ([`crate::display`]). The font is the one the report embeds.
 
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
+use crate::display::Display;
 use crate::error::Result;
-use crate::metrics::{blurred_ciede2000, flip};
+use crate::metrics::{Grid, blurred_ciede2000, flip};
 use crate::view::View;
 
 /// A tile's width: 80 multicolor pixels, two screen pixels each.
@@ -40,16 +42,45 @@ pub struct Entry {
 }
 
 /// The FLIP at `view` (`None` without the judge) and the blurred ΔE00 of
-/// `t` against `source`.
-pub fn error(source: &image::RgbImage, t: &Texture, pens: &[Rgb; 4], view: View) -> (Option<f64>, f64) {
-    let a: Vec<[f64; 3]> = source.pixels().map(|p| p.0.map(f64::from)).collect();
-    let b: Vec<[f64; 3]> = t
+/// `t` against `source`, both seen on `display`.
+pub fn error(
+    source: &image::RgbImage,
+    t: &Texture,
+    pens: &[Rgb; 4],
+    view: View,
+    display: Display,
+) -> (Option<f64>, f64) {
+    let (a, b) = (shown_source(source, display), shown_texture(t, pens, display));
+    let size = (TEXTURE_W, TEXTURE_H);
+    (flip(&a, &b, size, view), blurred_ciede2000(&a, &b, size))
+}
+
+/// An 80x160 source as `display` shows it.
+fn shown_source(source: &image::RgbImage, display: Display) -> Grid {
+    let g: Grid = source.pixels().map(|p| p.0.map(f64::from)).collect();
+    display.show(&g, (TEXTURE_W, TEXTURE_H))
+}
+
+/// A texture's colours as `display` shows them.
+fn shown_texture(t: &Texture, pens: &[Rgb; 4], display: Display) -> Grid {
+    let g: Grid = t
         .pens()
         .iter()
         .map(|&p| pens[p as usize].map(f64::from))
         .collect();
-    let size = (TEXTURE_W, TEXTURE_H);
-    (flip(&a, &b, size, view), blurred_ciede2000(&a, &b, size))
+    display.show(&g, (TEXTURE_W, TEXTURE_H))
+}
+
+/// Draws an 80x160 grid with its top left at `(x0, y0)`, each texel two
+/// pixels wide.
+fn draw(canvas: &mut image::RgbImage, g: &Grid, (x0, y0): (u32, u32)) {
+    for (i, c) in g.iter().enumerate() {
+        let (x, y) = ((i % TEXTURE_W) as u32, (i / TEXTURE_W) as u32);
+        let p = image::Rgb(c.map(|v| v.round().clamp(0.0, 255.0) as u8));
+        for dx in 0..2 {
+            canvas.put_pixel(x0 + 2 * x + dx, y0 + y, p);
+        }
+    }
 }
 
 /// Where the tiles go: `columns` blocks a row, each of `tiles` tiles (the
@@ -91,8 +122,14 @@ impl Layout {
 }
 
 /// The sheet as a PNG: `entries` in `columns` blocks a row, judged at
-/// `view`.
-pub fn sheet(entries: &[Entry], pens: &[Rgb; 4], columns: usize, view: View) -> Result<Vec<u8>> {
+/// `view`, every tile as `display` shows it.
+pub fn sheet(
+    entries: &[Entry],
+    pens: &[Rgb; 4],
+    columns: usize,
+    view: View,
+    display: Display,
+) -> Result<Vec<u8>> {
     let tiles = 1 + entries.iter().map(|e| e.results.len()).max().unwrap_or(0);
     let layout = Layout {
         columns: columns.max(1),
@@ -107,26 +144,17 @@ pub fn sheet(entries: &[Entry], pens: &[Rgb; 4], columns: usize, view: View) -> 
         labels.push((format!("{} {}", e.number, e.name), x0, y0 - LABEL + 2, 15));
         match &e.source {
             Some(src) => {
-                for (x, y, p) in src.enumerate_pixels() {
-                    for dx in 0..2 {
-                        canvas.put_pixel(x0 + 2 * x + dx, y0 + y, *p);
-                    }
-                }
+                draw(&mut canvas, &shown_source(src, display), (x0, y0));
                 labels.push(("source".into(), x0, y0 + TILE_H + 2, 13));
             }
             None => labels.push(("(a .bitmap: no source)".into(), x0, y0 + TILE_H / 2, 13)),
         }
         for (t, (name, tex)) in e.results.iter().enumerate() {
             let (x1, y1) = layout.tile(b, t + 1);
-            for y in 0..TILE_H {
-                for x in 0..TILE_W {
-                    let p = pens[tex.pen(x as usize / 2, y as usize) as usize];
-                    canvas.put_pixel(x1 + x, y1 + y, image::Rgb(p));
-                }
-            }
+            draw(&mut canvas, &shown_texture(tex, pens, display), (x1, y1));
             labels.push((name.clone(), x1, y1 + TILE_H + 2, 13));
             if let Some(src) = &e.source {
-                let (f, de) = error(src, tex, pens, view);
+                let (f, de) = error(src, tex, pens, view, display);
                 let judged = match f {
                     Some(f) => format!("FLIP {f:.3}  ΔE00 {de:.2}"),
                     None => format!("ΔE00 {de:.2}"),

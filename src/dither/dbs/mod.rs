@@ -99,6 +99,11 @@ pub struct Search {
     /// own channels (Y, Cr, Cb; L*, a*, b*). The still search only: with
     /// a shimmer weight the still term is blurred by `blur`.
     pub channel_blur: Option<[f64; 3]>,
+    /// The screen between the texture and the eye: the opponent eye's
+    /// colour channels see through its chroma filters (YCbCr's Cb and Cr
+    /// exactly, CIELAB's a* and b* as close stand-ins). Only with
+    /// `channel_blur`.
+    pub display: crate::display::Display,
 }
 
 impl Search {
@@ -116,6 +121,7 @@ impl Default for Search {
             shimmer_weight: 0.0,
             start: Method::Atkinson,
             channel_blur: Some(crate::view::View::TV.opponent_sigmas()),
+            display: crate::display::Display::Rgb,
         }
     }
 }

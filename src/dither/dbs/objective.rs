@@ -5,7 +5,21 @@ use super::heights::{EXACT_BELOW, Shapes};
 use super::term::{Band, Part, Term};
 use super::{CHROMA_WEIGHT, FAR_VIEWS, JUMP, STILL_MIX, STRUCTURE, Search};
 use crate::c64::{TEXTURE_H, TEXTURE_W};
+use crate::display::Display;
 use crate::far::{WALL_HEIGHTS, far_cols, far_rows, far_width};
+use crate::metrics::gaussian;
+
+/// The eye's blur of a colour channel (σ `sigma` texels across, 2σ rows
+/// down) after `display`'s chroma filters.
+fn seen_through(display: Display, sigma: f64) -> (Band, Band) {
+    if display == Display::Rgb {
+        return (Band::gram(TEXTURE_W, sigma), Band::gram(TEXTURE_H, 2.0 * sigma));
+    }
+    (
+        Band::gram_after(TEXTURE_W, &gaussian(sigma), &display.chroma_across()),
+        Band::gram_after(TEXTURE_H, &gaussian(2.0 * sigma), &display.chroma_down()),
+    )
+}
 
 /// The objective's terms for source `src` (see `dbs`' module docs): the
 /// static term, and with a shimmer weight the far views and the jump;
@@ -48,7 +62,12 @@ pub(super) fn objective(
                     let mut mask = [0.0; 3];
                     mask[k] = 1.0;
                     let weight = if k == 0 { 1.0 } else { CHROMA_WEIGHT };
-                    whole(blur(sigmas[k]), share * weight / n_static, source.clone(), mask)
+                    let bands = if k == 0 {
+                        blur(sigmas[k])
+                    } else {
+                        seen_through(s.display, sigmas[k])
+                    };
+                    whole(bands, share * weight / n_static, source.clone(), mask)
                 })
                 .collect();
             if share < 1.0 {
@@ -110,4 +129,70 @@ pub(super) fn objective(
         terms.push(whole(bands, weight, source.clone(), ALL));
     }
     terms
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::metrics::mirror;
+
+    /// The mirrored-edge filter with kernel `k` over `n` samples, dense.
+    fn dense(n: usize, k: &[f64]) -> Vec<f64> {
+        let kr = (k.len() / 2) as i64;
+        let mut b = vec![0.0; n * n];
+        for q in 0..n {
+            for (o, &w) in k.iter().enumerate() {
+                b[q * n + mirror(q as i64 + o as i64 - kr, n as i64) as usize] += w;
+            }
+        }
+        b
+    }
+
+    fn product(n: usize, a: &[f64], b: &[f64]) -> Vec<f64> {
+        let mut m = vec![0.0; n * n];
+        for i in 0..n {
+            for k in 0..n {
+                for j in 0..n {
+                    m[i * n + j] += a[i * n + k] * b[k * n + j];
+                }
+            }
+        }
+        m
+    }
+
+    #[test]
+    fn the_eye_through_the_display_is_the_eye_after_the_display() {
+        let sigma = crate::view::View::TV.opponent_sigmas()[2];
+        // Without a display the bands are the eye's own.
+        let (ax, ay) = seen_through(Display::Rgb, sigma);
+        let (bx, by) = (Band::gram(TEXTURE_W, sigma), Band::gram(TEXTURE_H, 2.0 * sigma));
+        assert_eq!((ax.r, ay.r), (bx.r, by.r));
+        assert!(ax.m == bx.m && ay.m == by.m);
+        // With PAL: BᵀB for B = (eye) · (display), each stage mirrored at
+        // the edges, built densely.
+        let (px, py) = seen_through(Display::Pal, sigma);
+        for (n, band, eye, display) in [
+            (TEXTURE_W, &px, gaussian(sigma), Display::Pal.chroma_across()),
+            (
+                TEXTURE_H,
+                &py,
+                gaussian(2.0 * sigma),
+                Display::Pal.chroma_down().to_vec(),
+            ),
+        ] {
+            let b = product(n, &dense(n, &eye), &dense(n, &display));
+            let mut bt = vec![0.0; n * n];
+            for i in 0..n {
+                for j in 0..n {
+                    bt[i * n + j] = b[j * n + i];
+                }
+            }
+            let m = product(n, &bt, &b);
+            for i in 0..n {
+                for j in 0..n {
+                    assert!((band.at(i, j) - m[i * n + j]).abs() < 1e-12, "{n}: ({i}, {j})");
+                }
+            }
+        }
+    }
 }

@@ -52,6 +52,16 @@ pub(super) fn search_core(
             }
         }
     }
+    // The objective at the start, from the terms' own fields; after it,
+    // the sum of the accepted moves' changes (the whole field does not
+    // keep each term's `e` and `c`; a test checks the sum against the
+    // objective computed afresh). So the identity terms' own `e` and `c`
+    // are dropped here: from now on they would be stale.
+    let mut objective = terms.iter().map(Term::value).sum::<f64>();
+    for term in terms.iter_mut().filter(|term| term.identity) {
+        term.e = Vec::new();
+        term.c = Vec::new();
+    }
     let g = Geometry::get(s, &terms);
     let (identity, seeing, quad, cross) = (&g.identity, &g.seeing, &g.quad, &g.cross);
     let lin = |terms: &[Term], whole: &[[f64; 3]], p: usize| -> [f64; 3] {
@@ -72,11 +82,6 @@ pub(super) fn search_core(
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     // |d|² weighted by each channel's Gram entry.
     let dd_of = |d: [f64; 3], q: [f64; 3]| d[0] * d[0] * q[0] + d[1] * d[1] * q[1] + d[2] * d[2] * q[2];
-    // The objective at the start, from the terms' own fields; after it,
-    // the sum of the accepted moves' changes (the whole field does not
-    // keep each term's `e` and `c`; a test checks the sum against the
-    // objective computed afresh).
-    let mut objective = terms.iter().map(Term::value).sum::<f64>();
     let mut stats = Stats {
         objective: vec![objective],
         moves: Vec::new(),

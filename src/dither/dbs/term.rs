@@ -51,21 +51,35 @@ impl Band {
     }
 
     pub(super) fn gram(n: usize, sigma: f64) -> Band {
-        let k = gaussian(sigma);
-        let kr = k.len() / 2;
-        let r = (2 * kr).min(n - 1);
+        Band::gram_after(n, &gaussian(sigma), &[1.0])
+    }
+
+    /// `BᵀB` for `B = K·D`: the mirrored-edge filter with kernel `d`, then
+    /// the one with kernel `k` (each centred, odd length) over `n` samples.
+    pub(super) fn gram_after(n: usize, k: &[f64], d: &[f64]) -> Band {
+        let (kr, dr) = (k.len() / 2, d.len() / 2);
+        let r = (2 * (kr + dr)).min(n - 1);
         let width = 2 * r + 1;
         let mut m = vec![0.0; n * width];
-        let mut row: Vec<(usize, f64)> = Vec::with_capacity(k.len());
-        for q in 0..n {
-            // Row q of B: which samples output q reads, merged.
-            row.clear();
-            for (o, &w) in k.iter().enumerate() {
+        // Which samples output q of a filter reads, merged into `row`.
+        let add = |row: &mut Vec<(usize, f64)>, kernel: &[f64], q: usize, scale: f64| {
+            let kr = kernel.len() / 2;
+            for (o, &w) in kernel.iter().enumerate() {
                 let p = mirror(q as i64 + o as i64 - kr as i64, n as i64) as usize;
                 match row.iter_mut().find(|(i, _)| *i == p) {
-                    Some(e) => e.1 += w,
-                    None => row.push((p, w)),
+                    Some(e) => e.1 += scale * w,
+                    None => row.push((p, scale * w)),
                 }
+            }
+        };
+        let (mut mid, mut row) = (Vec::new(), Vec::new());
+        for q in 0..n {
+            // Row q of B: row q of K, each sample it reads through D.
+            mid.clear();
+            add(&mut mid, k, q, 1.0);
+            row.clear();
+            for &(p, w) in &mid {
+                add(&mut row, d, p, w);
             }
             for &(i, wi) in &row {
                 for &(j, wj) in &row {
@@ -212,7 +226,8 @@ pub(super) struct Term {
     pub(super) e: Vec<[f64; 3]>,
     /// BᵀB e.
     pub(super) c: Vec<[f64; 3]>,
-    /// The view is the texture itself (the static term): `lin` is `c`.
+    /// The view is the texture itself: the search adds its `c` into one
+    /// shared field at the start and drops its `e` and `c`.
     pub(super) identity: bool,
     /// The working-space channels this term measures (1) and ignores (0):
     /// an eye that blurs each channel by its own amount is one term per
@@ -331,12 +346,11 @@ impl Term {
         sum
     }
 
-    /// (Vᵀc)_p.
+    /// (Vᵀc)_p, for a term whose view is not the texture itself (those
+    /// share the search's one field).
     #[inline]
     pub(super) fn lin(&self, p: usize) -> [f64; 3] {
-        if self.identity {
-            return self.c[p];
-        }
+        debug_assert!(!self.identity, "an identity term's field is the search's shared one");
         let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
         let mut acc = [0.0; 3];
         for part in &self.parts {
