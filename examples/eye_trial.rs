@@ -30,6 +30,15 @@ fn main() {
     let configs: Vec<(String, Option<Search>)> = std::env::args()
         .skip(1)
         .map(|a| {
+            // `SETTING@METHOD`: the search starting from METHOD.
+            if let Some((a, m)) = a.split_once('@') {
+                let start: Method = crazy_tools::named::parse(m).unwrap();
+                let s = Search {
+                    start,
+                    ..Search::default()
+                };
+                return (format!("{a}@{m}"), Some(s));
+            }
             if a == "fs" {
                 return (a, None);
             }

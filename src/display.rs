@@ -7,8 +7,8 @@
 //! - **Chroma across**: U and V are low-passed to [`CHROMA_MHZ`] (the
 //!   -3 dB point of a Gaussian) against the VIC-II's PAL dot clock
 //!   [`DOT_CLOCK_MHZ`]: σ 0.80 dots. A multicolor texel is two dots; each
-//!   texel's chroma is the mean of its two dots' (weights 0.136, 0.727,
-//!   0.136 over the texel and its neighbours, [`Display::chroma_across`]).
+//!   texel's chroma is the mean of its two dots' (weights 0.137, 0.725,
+//!   0.137 over the texel and its neighbours, [`Display::chroma_across`]).
 //! - **Chroma down**: the decoder's delay line averages each line's chroma
 //!   with the line before's (it cancels phase errors; C64 artists use it
 //!   as "PAL colour mixing"). A texture row is one line here, as in the
@@ -133,7 +133,8 @@ impl Display {
                 out[y * w + x][2] = c[1];
             }
         }
-        out.into_iter().map(|c| apply(&RGB, c)).collect()
+        let rgb = inverse(&YCBCR);
+        out.into_iter().map(|c| apply(&rgb, c)).collect()
     }
 }
 
@@ -144,12 +145,23 @@ const YCBCR: [[f64; 3]; 3] = [
     [0.5, -0.418_688, -0.081_312],
 ];
 
-/// Its inverse (BT.601: R = Y + 1.402 Cr, B = Y + 1.772 Cb).
-const RGB: [[f64; 3]; 3] = [
-    [1.0, 0.0, 1.402],
-    [1.0, -0.344_136, -0.714_136],
-    [1.0, 1.772, 0.0],
-];
+/// The inverse of a 3x3 matrix by cofactors (BT.601's rounded inverse,
+/// R = Y + 1.402 Cr and so on, is off by 1e-6: enough to move luma).
+fn inverse(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let c = |i: usize, j: usize| {
+        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+        m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]
+    };
+    let det = m[0][0] * c(0, 0) + m[0][1] * c(0, 1) + m[0][2] * c(0, 2);
+    let mut out = [[0.0; 3]; 3];
+    for (i, row) in out.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = c(j, i) / det;
+        }
+    }
+    out
+}
 
 fn apply(m: &[[f64; 3]; 3], c: [f64; 3]) -> [f64; 3] {
     m.map(|row| row[0] * c[0] + row[1] * c[1] + row[2] * c[2])
@@ -186,7 +198,7 @@ mod tests {
         assert_eq!(k.len(), 5);
         assert!((k.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         assert!(
-            (k[2] - 0.727).abs() < 1e-3 && (k[1] - 0.136).abs() < 1e-3,
+            (k[2] - 0.725).abs() < 1e-3 && (k[1] - 0.137).abs() < 1e-3,
             "{k:?}"
         );
         assert!(k[0] < 1e-3 && k[0] == k[4] && k[1] == k[3]);
@@ -211,7 +223,14 @@ mod tests {
         let out = Display::Pal.show(&g, (w, h));
         let luma = |c: [f64; 3]| apply(&YCBCR, c)[0];
         for (a, b) in g.iter().zip(&out) {
-            assert!((luma(*a) - luma(*b)).abs() < 1e-9);
+            assert!((luma(*a) - luma(*b)).abs() < 1e-9, "{a:?} {b:?}");
+        }
+        let (m, i) = (YCBCR, inverse(&YCBCR));
+        for (r, row) in m.iter().enumerate() {
+            for c in 0..3 {
+                let v: f64 = (0..3).map(|k| row[k] * i[k][c]).sum();
+                assert!((v - f64::from(u8::from(r == c))).abs() < 1e-12);
+            }
         }
         // A grey line below a grey line stays grey (row 2 reads row 1,
         // coloured: not grey; but a grey picture stays grey).

@@ -78,6 +78,7 @@ use super::Method;
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::metrics::Grid;
+use objective::FarSources;
 use search::search_core;
 use space::{YCBCR, lab_jacobian, mean_colour, prefers};
 
@@ -191,9 +192,10 @@ pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, S
     // costs). The two searches are independent: side by side on two cores
     // (which cannot change either result).
     let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
+    let far = FarSources::new(src, s);
     let (ycbcr, lab) = rayon::join(
-        || search_in(src, pens, &ycbcr, &YCBCR),
-        || search_in(src, pens, s, &lab_jacobian(mean_colour(&source))),
+        || search_core(src, &far, pens, &ycbcr, &YCBCR, true),
+        || search_core(src, &far, pens, s, &lab_jacobian(mean_colour(&source)), true),
     );
     if prefers(&source, pens, &lab.0, &ycbcr.0) {
         lab
@@ -209,7 +211,7 @@ pub fn search_in(
     s: &Search,
     space: &[[f64; 3]; 3],
 ) -> (Texture, Stats) {
-    search_core(src, pens, s, space, true)
+    search_core(src, &FarSources::new(src, s), pens, s, space, true)
 }
 
 #[cfg(test)]
@@ -273,8 +275,9 @@ mod tests {
         for name in ["wood.png", "greybrick.png", "smiley.png", "letterK.png"] {
             let img = demo(name);
             let s = Search::default();
-            let (a, sa) = search_core(&img, &pens(), &s, &YCBCR, true);
-            let (b, sb) = search_core(&img, &pens(), &s, &YCBCR, false);
+            let far = objective::FarSources::new(&img, &s);
+            let (a, sa) = search_core(&img, &far, &pens(), &s, &YCBCR, true);
+            let (b, sb) = search_core(&img, &far, &pens(), &s, &YCBCR, false);
             assert_eq!(a.pens(), b.pens(), "{name}");
             assert_eq!(sa.moves, sb.moves, "{name}");
         }
@@ -328,7 +331,8 @@ mod tests {
         let pw = pens().map(|p| work(p.map(f64::from)));
         let to_work =
             |img: &RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| work(p.0.map(f64::from))).collect() };
-        let terms = objective::objective(&img, &s, &to_work, t.pens(), &pw);
+        let far = objective::FarSources::new(&img, &s);
+        let terms = objective::objective(&img, &far, &s, &to_work, t.pens(), &pw);
         let fresh: f64 = terms.iter().map(term::Term::value).sum();
         let kept = *stats.objective.last().unwrap();
         assert!(stats.moves.iter().sum::<usize>() > 0);

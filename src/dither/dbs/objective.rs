@@ -21,12 +21,33 @@ fn seen_through(display: Display, sigma: f64) -> (Band, Band) {
     )
 }
 
+/// The source area-averaged to each exact far view's size (walls below
+/// [`EXACT_BELOW`] rows), none without a shimmer weight: the same in every
+/// working space, so the two searches of a picture share them.
+pub(super) struct FarSources(Vec<image::RgbImage>);
+
+impl FarSources {
+    pub(super) fn new(src: &image::RgbImage, s: &Search) -> FarSources {
+        if s.shimmer_weight == 0.0 {
+            return FarSources(Vec::new());
+        }
+        let exact = WALL_HEIGHTS.clone().filter(|&h| h < EXACT_BELOW);
+        FarSources(
+            exact
+                .map(|h| crate::resample::area_average(src, far_width(h) as u32, h))
+                .collect(),
+        )
+    }
+}
+
 /// The objective's terms for source `src` (see `dbs`' module docs): the
 /// static term, and with a shimmer weight the far views and the jump;
-/// `work` takes a picture to the working space, `t` is the start texture
-/// and `pw` the pens in the working space.
+/// `far` is `src` at the exact far views' sizes, `work` takes a picture
+/// to the working space, `t` is the start texture and `pw` the pens in the
+/// working space.
 pub(super) fn objective(
     src: &image::RgbImage,
+    far: &FarSources,
     s: &Search,
     work: &dyn Fn(&image::RgbImage) -> Vec<[f64; 3]>,
     t: &[u8],
@@ -99,9 +120,10 @@ pub(super) fn objective(
     // grouped on the texture's.
     let shapes = Shapes::get(s.blur);
     let total = WALL_HEIGHTS.clone().count() as f64;
-    for h in WALL_HEIGHTS.clone().filter(|&h| h < EXACT_BELOW) {
+    let exact = WALL_HEIGHTS.clone().filter(|&h| h < EXACT_BELOW);
+    for (h, picture) in exact.zip(&far.0) {
         let w = far_width(h);
-        let target = work(&crate::resample::area_average(src, w as u32, h));
+        let target = work(picture);
         let n = (w * h as usize) as f64;
         terms.push(Term::new(
             (w, h as usize),

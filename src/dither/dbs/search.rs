@@ -3,7 +3,7 @@
 
 use super::dirty::Dirty;
 use super::geometry::Geometry;
-use super::objective::objective;
+use super::objective::{FarSources, objective};
 use super::space::apply3;
 use super::term::Term;
 use super::{Search, Stats};
@@ -16,6 +16,7 @@ use crate::dither::{Mode, OnePass, Settings};
 /// `skip` (the test that skipping changes nothing turns it off).
 pub(super) fn search_core(
     src: &image::RgbImage,
+    far: &FarSources,
     pens: &[Rgb; 4],
     s: &Search,
     space: &[[f64; 3]; 3],
@@ -37,7 +38,7 @@ pub(super) fn search_core(
     let work = |img: &image::RgbImage| -> Vec<[f64; 3]> {
         img.pixels().map(|p| to_work(p.0.map(f64::from))).collect()
     };
-    let mut terms = objective(src, s, &work, &t, &pw);
+    let mut terms = objective(src, far, s, &work, &t, &pw);
     // The terms whose view is the texture share one field, `whole`: the
     // sum of their weighted correlations, so that a pixel's linear part
     // is one read, and a change spreads into one array. The others (far

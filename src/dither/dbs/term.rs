@@ -5,6 +5,12 @@
 
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::metrics::{gaussian, mirror};
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+/// The most bands [`Band::kept`] holds: a setting with far views uses
+/// about 120 (two axes of 48 exact far views, the eye's, the structure's).
+const BANDS_KEPT: usize = 1024;
 
 /// A symmetric banded `n` x `n` matrix along one axis (`r` either side of
 /// the diagonal): `BᵀB` of a mirrored-edge blur ([`Band::gram`]), or any
@@ -33,6 +39,11 @@ impl Band {
     /// The symmetric part of `B1ᵀB2` for two mirrored-edge blurs of `n`
     /// samples (σ `s1` and `s2`).
     pub(super) fn cross_gram(n: usize, s1: f64, s2: f64) -> Band {
+        let key = vec![1, n as u64, s1.to_bits(), s2.to_bits()];
+        Band::kept(key, || Band::build_cross_gram(n, s1, s2))
+    }
+
+    fn build_cross_gram(n: usize, s1: f64, s2: f64) -> Band {
         let (b1, b2) = (Band::blur_matrix(n, s1), Band::blur_matrix(n, s2));
         let mut m = vec![0.0; n * n];
         for q in 0..n {
@@ -57,6 +68,33 @@ impl Band {
     /// `BᵀB` for `B = K·D`: the mirrored-edge filter with kernel `d`, then
     /// the one with kernel `k` (each centred, odd length) over `n` samples.
     pub(super) fn gram_after(n: usize, k: &[f64], d: &[f64]) -> Band {
+        let mut key = vec![0, n as u64, k.len() as u64];
+        key.extend(k.iter().chain(d).map(|v| v.to_bits()));
+        Band::kept(key, || Band::build_gram_after(n, k, d))
+    }
+
+    /// The band `build` makes, built once for each `key` (the kind, the
+    /// size and the kernels' bits): a search builds the same few dozen for
+    /// every picture. Past [`BANDS_KEPT`] the list starts again.
+    fn kept(key: Vec<u64>, build: impl FnOnce() -> Band) -> Band {
+        static KEPT: Mutex<Option<HashMap<Vec<u64>, Band>>> = Mutex::new(None);
+        // A poisoned lock only means another search panicked; each entry
+        // is inserted whole.
+        let lock = || KEPT.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(b) = lock().as_ref().and_then(|kept| kept.get(&key)) {
+            return b.clone();
+        }
+        let band = build();
+        let mut kept = lock();
+        let kept = kept.get_or_insert_with(HashMap::new);
+        if kept.len() >= BANDS_KEPT {
+            kept.clear();
+        }
+        kept.insert(key, band.clone());
+        band
+    }
+
+    fn build_gram_after(n: usize, k: &[f64], d: &[f64]) -> Band {
         let (kr, dr) = (k.len() / 2, d.len() / 2);
         let r = (2 * (kr + dr)).min(n - 1);
         let width = 2 * r + 1;
@@ -131,29 +169,52 @@ impl Band {
 }
 
 /// `(ay ⊗ ax) e` on a `gw` x `gh` grid, one axis at a time.
-pub(super) fn gram_apply(ax: &Band, ay: &Band, (gw, gh): (usize, usize), e: &[[f64; 3]]) -> Vec<[f64; 3]> {
-    let mut across = vec![[0.0; 3]; gw * gh];
+pub(super) fn gram_apply(ax: &Band, ay: &Band, dims: (usize, usize), e: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    gram_apply_n(ax, ay, dims, e)
+}
+
+/// [`gram_apply`] on one channel `k` of `e` (the others taken as zero and
+/// left zero): a third of the work, the same sums.
+fn gram_apply_channel(ax: &Band, ay: &Band, dims: (usize, usize), e: &[[f64; 3]], k: usize) -> Vec<[f64; 3]> {
+    let one: Vec<[f64; 1]> = e.iter().map(|v| [v[k]]).collect();
+    gram_apply_n(ax, ay, dims, &one)
+        .into_iter()
+        .map(|[v]| {
+            let mut out = [0.0; 3];
+            out[k] = v;
+            out
+        })
+        .collect()
+}
+
+fn gram_apply_n<const C: usize>(
+    ax: &Band,
+    ay: &Band,
+    (gw, gh): (usize, usize),
+    e: &[[f64; C]],
+) -> Vec<[f64; C]> {
+    let mut across = vec![[0.0; C]; gw * gh];
+    let rows: Vec<(usize, &[f64])> = (0..gw).map(|gx| ax.row(gx, gw)).collect();
     for gy in 0..gh {
-        for gx in 0..gw {
-            let (lo, w) = ax.row(gx, gw);
-            let mut acc = [0.0; 3];
+        for (gx, &(lo, w)) in rows.iter().enumerate() {
+            let mut acc = [0.0; C];
             for (i, &a) in w.iter().enumerate() {
                 let v = e[gy * gw + lo + i];
-                for k in 0..3 {
+                for k in 0..C {
                     acc[k] += a * v[k];
                 }
             }
             across[gy * gw + gx] = acc;
         }
     }
-    let mut c = vec![[0.0; 3]; gw * gh];
+    let mut c = vec![[0.0; C]; gw * gh];
     for gy in 0..gh {
         let (lo, w) = ay.row(gy, gh);
         for gx in 0..gw {
-            let mut acc = [0.0; 3];
+            let mut acc = [0.0; C];
             for (i, &a) in w.iter().enumerate() {
                 let v = across[(lo + i) * gw + gx];
-                for k in 0..3 {
+                for k in 0..C {
                     acc[k] += a * v[k];
                 }
             }
@@ -282,7 +343,14 @@ impl Term {
                 }
             }
         }
-        let c = gram_apply(&ax, &ay, (gw, gh), &e);
+        let channel = match mask.iter().filter(|&&m| m != 0.0).count() {
+            1 => mask.iter().position(|&m| m != 0.0),
+            _ => None,
+        };
+        let c = match channel {
+            Some(k) => gram_apply_channel(&ax, &ay, (gw, gh), &e, k),
+            None => gram_apply(&ax, &ay, (gw, gh), &e),
+        };
         let mut term = Term {
             gw,
             gh,
@@ -294,10 +362,7 @@ impl Term {
             c,
             identity: false,
             mask,
-            channel: match mask.iter().filter(|&&m| m != 0.0).count() {
-                1 => mask.iter().position(|&m| m != 0.0),
-                _ => None,
-            },
+            channel,
             scratch: Default::default(),
         };
         term.identity = term.parts.len() == 1
@@ -350,7 +415,10 @@ impl Term {
     /// share the search's one field).
     #[inline]
     pub(super) fn lin(&self, p: usize) -> [f64; 3] {
-        debug_assert!(!self.identity, "an identity term's field is the search's shared one");
+        debug_assert!(
+            !self.identity,
+            "an identity term's field is the search's shared one"
+        );
         let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
         let mut acc = [0.0; 3];
         for part in &self.parts {
