@@ -228,12 +228,11 @@ mod tests {
         let (m, i) = (YCBCR, inverse(&YCBCR));
         for (r, row) in m.iter().enumerate() {
             for c in 0..3 {
-                let v: f64 = (0..3).map(|k| row[k] * i[k][c]).sum();
+                let v: f64 = row.iter().zip(&i).map(|(a, col)| a * col[c]).sum();
                 assert!((v - f64::from(u8::from(r == c))).abs() < 1e-12);
             }
         }
-        // A grey line below a grey line stays grey (row 2 reads row 1,
-        // coloured: not grey; but a grey picture stays grey).
+        // A grey picture stays grey.
         let grey: Grid = vec![[90.0; 3]; w * h];
         for c in Display::Pal.show(&grey, (w, h)) {
             assert!(c.iter().all(|v| (v - 90.0).abs() < 1e-9), "{c:?}");
