@@ -6,6 +6,7 @@
 //! pictures with the same few).
 
 use super::Search;
+use super::stencil::Stencil;
 use super::term::Term;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use std::sync::{Arc, Mutex};
@@ -22,6 +23,10 @@ pub(super) struct Geometry {
     pub(super) quad: Vec<[f64; 3]>,
     /// `(VᵀBᵀBV)_pr` likewise, for r the right and the lower neighbour.
     pub(super) cross: [Vec<[f64; 3]>; 2],
+    /// The identity terms that are the same away from the edges, as one
+    /// stencil, and the others.
+    pub(super) stencil: Option<Stencil>,
+    pub(super) unstenciled: Vec<usize>,
 }
 
 impl Geometry {
@@ -81,11 +86,20 @@ impl Geometry {
                 .collect()
         };
         let cross = [pair(1, 0), pair(0, 1)];
+        let stencil = Stencil::build(terms, &identity);
+        let covered = stencil.as_ref().map_or(&[][..], |s| &s.terms[..]);
+        let unstenciled = identity
+            .iter()
+            .copied()
+            .filter(|i| !covered.contains(i))
+            .collect();
         Geometry {
             identity,
             seeing,
             quad,
             cross,
+            stencil,
+            unstenciled,
         }
     }
 }

@@ -72,6 +72,7 @@ mod heights;
 mod objective;
 mod search;
 mod space;
+mod stencil;
 mod term;
 
 use super::Method;
@@ -337,6 +338,47 @@ mod tests {
         let kept = *stats.objective.last().unwrap();
         assert!(stats.moves.iter().sum::<usize>() > 0);
         assert!((fresh - kept).abs() < 1e-9 * fresh, "{fresh} vs {kept}");
+    }
+
+    #[test]
+    fn the_stencil_spreads_what_its_terms_spread_one_by_one() {
+        let img = demo("greybrick.png");
+        let s = Search {
+            shimmer_weight: 1.0,
+            ..Search::default()
+        };
+        let work = |c: [f64; 3]| apply3(&YCBCR, c);
+        let pw = pens().map(|p| work(p.map(f64::from)));
+        let to_work =
+            |img: &RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| work(p.0.map(f64::from))).collect() };
+        let far = objective::FarSources::new(&img, &s);
+        let t = vec![0u8; 12800];
+        let mut terms = objective::objective(&img, &far, &s, &to_work, &t, &pw);
+        let identity: Vec<usize> = (0..terms.len()).filter(|&i| terms[i].identity).collect();
+        let st = stencil::Stencil::build(&terms, &identity).expect("a stencil at W = 1");
+        // The eye's three, the one blur, the structure's three.
+        assert_eq!((identity.len(), st.terms.len()), (13, 7));
+        // Not the still eye alone: three one-channel terms are cheaper apart.
+        let still: Vec<usize> = identity.iter().copied().take(3).collect();
+        assert!(stencil::Stencil::build(&terms, &still).is_none());
+        let d = [0.7, -0.3, 0.2];
+        for p in [40 * 80 + 40, 12 * 80 + 6, 147 * 80 + 73] {
+            assert!(st.reaches(p));
+            let (mut a, mut b) = (vec![[0.0; 3]; 12800], vec![[0.0; 3]; 12800]);
+            st.spread(&mut a, p, d);
+            for &i in &st.terms {
+                let (dm, w) = (terms[i].masked(d), terms[i].weight);
+                terms[i].spread(&mut b, p, dm, w);
+            }
+            let top = b.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+            let worst = a
+                .iter()
+                .flatten()
+                .zip(b.iter().flatten())
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(top > 0.0 && worst <= 1e-12 * top, "{p}: {worst} of {top}");
+        }
+        assert!(!st.reaches(5 * 80 + 40) && !st.reaches(40 * 80 + 2));
     }
 
     #[test]

@@ -65,6 +65,7 @@ pub(super) fn search_core(
     }
     let g = Geometry::get(s, &terms);
     let (identity, seeing, quad, cross) = (&g.identity, &g.seeing, &g.quad, &g.cross);
+    let (stencil, unstenciled) = (&g.stencil, &g.unstenciled);
     let lin = |terms: &[Term], whole: &[[f64; 3]], p: usize| -> [f64; 3] {
         let mut acc = whole[p];
         for &i in &seeing[p] {
@@ -156,9 +157,18 @@ pub(super) fn search_core(
                 }
             }
             // A change at p spreads into the whole field through each
-            // identity term, and into the far views that show p.
+            // identity term (those the same away from the edges at once,
+            // where p is that far in: [`Stencil`]), and into the far views
+            // that show p.
             let mut change = |terms: &mut [Term], p: usize, d: [f64; 3]| {
-                for &i in identity {
+                let each = match stencil {
+                    Some(st) if st.reaches(p) => {
+                        st.spread(&mut whole, p, d);
+                        unstenciled
+                    }
+                    _ => identity,
+                };
+                for &i in each {
                     let term = &mut terms[i];
                     let (dm, w) = (term.masked(d), term.weight);
                     term.spread(&mut whole, p, dm, w);
