@@ -1,6 +1,7 @@
-//! Colour conversions: sRGB to linear light and to OKLab (Ottosson 2020),
-//! in f64, with a cube root close enough to skip the library call. Pen
-//! choice ([`crate::dither::Distance`]) and the metrics build on them.
+//! Colour conversions: sRGB to linear light, to OKLab (Ottosson 2020) and
+//! to Y'CbCr (BT.601), in f64, with a cube root close enough to skip the
+//! library call. Pen choice ([`crate::dither::Distance`]), the metrics,
+//! the search's working space and the PAL decoder build on them.
 
 /// sRGB 0..255 to linear 0..1 (IEC 61966-2-1).
 pub fn srgb_to_linear(v: f64) -> f64 {
@@ -26,6 +27,21 @@ pub const LAB: [[f64; 3]; 3] = [
     [1.977_998_495_1, -2.428_592_205_0, 0.450_593_709_9],
     [0.025_904_037_1, 0.782_771_766_2, -0.808_675_766_0],
 ];
+
+/// sRGB (gamma-encoded, 0..255) to Y'CbCr, ITU-R BT.601 full range: the
+/// search's working space, and the PAL decoder's Y'UV (U and V are Cb and
+/// Cr scaled).
+pub const YCBCR: [[f64; 3]; 3] = [
+    [0.299, 0.587, 0.114],
+    [-0.168_736, -0.331_264, 0.5],
+    [0.5, -0.418_688, -0.081_312],
+];
+
+/// A matrix times a vector.
+#[inline]
+pub fn apply(m: &[[f64; 3]; 3], c: [f64; 3]) -> [f64; 3] {
+    m.map(|r| row(&r, c))
+}
 
 /// One row of a matrix times a vector, left to right.
 #[inline(always)]

@@ -21,6 +21,7 @@
 //! crawl and hanover bars (phase errors the delay line cancels), the CRT's
 //! spot.
 
+use crate::colour::{YCBCR, apply};
 use crate::metrics::{Grid, gaussian, mirror};
 use std::fmt;
 use std::str::FromStr;
@@ -138,13 +139,6 @@ impl Display {
     }
 }
 
-/// sRGB to Y'CbCr, BT.601 full range.
-const YCBCR: [[f64; 3]; 3] = [
-    [0.299, 0.587, 0.114],
-    [-0.168_736, -0.331_264, 0.5],
-    [0.5, -0.418_688, -0.081_312],
-];
-
 /// The inverse of a 3x3 matrix by cofactors (BT.601's rounded inverse,
 /// R = Y + 1.402 Cr and so on, is off by 1e-6: enough to move luma).
 fn inverse(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
@@ -161,10 +155,6 @@ fn inverse(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
         }
     }
     out
-}
-
-fn apply(m: &[[f64; 3]; 3], c: [f64; 3]) -> [f64; 3] {
-    m.map(|row| row[0] * c[0] + row[1] * c[1] + row[2] * c[2])
 }
 
 impl FromStr for Display {

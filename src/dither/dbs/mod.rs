@@ -217,7 +217,7 @@ pub fn search_in(
 
 #[cfg(test)]
 mod tests {
-    use super::space::apply3;
+    use super::space::apply;
     use super::term::Band;
     use super::*;
     use crate::dither::Settings;
@@ -294,7 +294,7 @@ mod tests {
             ..Search::default()
         };
         let (t, stats) = search_in(&img, &pens(), &s, &YCBCR);
-        let work = |c: [f64; 3]| apply3(&YCBCR, c);
+        let work = |c: [f64; 3]| apply(&YCBCR, c);
         let src: Grid = img.pixels().map(|p| work(p.0.map(f64::from))).collect();
         let tex: Grid = t
             .pens()
@@ -328,7 +328,7 @@ mod tests {
             ..Search::default()
         };
         let (t, stats) = search_in(&img, &pens(), &s, &YCBCR);
-        let work = |c: [f64; 3]| apply3(&YCBCR, c);
+        let work = |c: [f64; 3]| apply(&YCBCR, c);
         let pw = pens().map(|p| work(p.map(f64::from)));
         let to_work =
             |img: &RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| work(p.0.map(f64::from))).collect() };
@@ -347,7 +347,7 @@ mod tests {
             shimmer_weight: 1.0,
             ..Search::default()
         };
-        let work = |c: [f64; 3]| apply3(&YCBCR, c);
+        let work = |c: [f64; 3]| apply(&YCBCR, c);
         let pw = pens().map(|p| work(p.map(f64::from)));
         let to_work =
             |img: &RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| work(p.0.map(f64::from))).collect() };

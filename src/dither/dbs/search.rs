@@ -4,7 +4,7 @@
 use super::dirty::Dirty;
 use super::geometry::Geometry;
 use super::objective::{FarSources, objective};
-use super::space::apply3;
+use super::space::apply;
 use super::term::Term;
 use super::{Search, Stats};
 use crate::c64::bitmap::Texture;
@@ -22,7 +22,7 @@ pub(super) fn search_core(
     space: &[[f64; 3]; 3],
     skip: bool,
 ) -> (Texture, Stats) {
-    let to_work = |c: [f64; 3]| apply3(space, c);
+    let to_work = |c: [f64; 3]| apply(space, c);
     let start = crate::dither::dither(
         src,
         &Settings {

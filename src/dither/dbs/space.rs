@@ -7,16 +7,7 @@ use crate::c64::palette::Rgb;
 use crate::metrics::{self, Grid};
 use palette::color_difference::Ciede2000;
 
-/// sRGB to YCbCr (ITU-R BT.601, full range), the working space.
-pub(super) const YCBCR: [[f64; 3]; 3] = [
-    [0.299, 0.587, 0.114],
-    [-0.168_736, -0.331_264, 0.5],
-    [0.5, -0.418_688, -0.081_312],
-];
-
-pub(super) fn apply3(m: &[[f64; 3]; 3], c: [f64; 3]) -> [f64; 3] {
-    m.map(|row| row[0] * c[0] + row[1] * c[1] + row[2] * c[2])
-}
+pub(super) use crate::colour::{YCBCR, apply};
 
 /// The Jacobian of sRGB (0..255) → CIELAB at `c`, by central differences of
 /// one level: distances after it are CIELAB distances near `c`.
