@@ -4,7 +4,8 @@
 //! opponent eye at `--view NAME`, `viewtv`, `view56`); `S` (one blur σ S);
 //! `L,RG,BY` (each channel's σ, multicolor pixels).
 //!
-//! `pal` (the default eye through a PAL decoder). `EYE_TRIAL_DISPLAY=pal`
+//! `pal` (the default eye through a PAL decoder); `SETTING@METHOD` (that
+//! setting starting from METHOD, `viewtv@bayer4`). `EYE_TRIAL_DISPLAY=pal`
 //! judges both pictures through the decoder.
 //!
 //! `cargo run --release --example eye_trial -- fs viewtv 1 0.25`
@@ -29,54 +30,7 @@ fn main() {
     let pens = Settings::default().pens;
     let configs: Vec<(String, Option<Search>)> = std::env::args()
         .skip(1)
-        .map(|a| {
-            // `SETTING@METHOD`: the search starting from METHOD.
-            if let Some((a, m)) = a.split_once('@') {
-                let start: Method = crazy_tools::named::parse(m).unwrap();
-                let s = Search {
-                    start,
-                    ..Search::default()
-                };
-                return (format!("{a}@{m}"), Some(s));
-            }
-            if a == "fs" {
-                return (a, None);
-            }
-            if a == "pal" {
-                let s = Search {
-                    display: Display::Pal,
-                    ..Search::default()
-                };
-                return (a, Some(s));
-            }
-            if let Ok(v) = a
-                .strip_prefix("view")
-                .unwrap_or("x")
-                .parse::<crazy_tools::view::View>()
-            {
-                return (
-                    a,
-                    Some(Search {
-                        channel_blur: Some(v.opponent_sigmas()),
-                        ..Search::default()
-                    }),
-                );
-            }
-            let v: Vec<f64> = a.split(',').map(|x| x.parse().unwrap()).collect();
-            let s = if v.len() == 1 {
-                Search {
-                    blur: v[0],
-                    channel_blur: None,
-                    ..Search::default()
-                }
-            } else {
-                Search {
-                    channel_blur: Some([v[0], v[1], v[2]]),
-                    ..Search::default()
-                }
-            };
-            (a, Some(s))
-        })
+        .map(|a| (a.clone(), setting(&a)))
         .collect();
     for (name, cfg) in &configs {
         let t0 = std::time::Instant::now();
@@ -106,4 +60,44 @@ fn main() {
             t0.elapsed().as_secs_f64()
         );
     }
+}
+
+/// A setting's search (`None`: Floyd–Steinberg). `SETTING@METHOD`: that
+/// setting's search starting from METHOD.
+fn setting(a: &str) -> Option<Search> {
+    if let Some((a, m)) = a.split_once('@') {
+        let start: Method = crazy_tools::named::parse(m).unwrap();
+        return Some(Search {
+            start,
+            ..setting(a).expect("a search to start")
+        });
+    }
+    if a == "fs" {
+        return None;
+    }
+    if a == "pal" {
+        return Some(Search {
+            display: Display::Pal,
+            ..Search::default()
+        });
+    }
+    if let Ok(v) = a.strip_prefix("view").unwrap_or("x").parse::<View>() {
+        return Some(Search {
+            channel_blur: Some(v.opponent_sigmas()),
+            ..Search::default()
+        });
+    }
+    let v: Vec<f64> = a.split(',').map(|x| x.parse().unwrap()).collect();
+    Some(if v.len() == 1 {
+        Search {
+            blur: v[0],
+            channel_blur: None,
+            ..Search::default()
+        }
+    } else {
+        Search {
+            channel_blur: Some([v[0], v[1], v[2]]),
+            ..Search::default()
+        }
+    })
 }

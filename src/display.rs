@@ -22,7 +22,7 @@
 //! spot.
 
 use crate::colour::{YCBCR, apply};
-use crate::metrics::{Grid, gaussian, mirror};
+use crate::metrics::{Grid, blur_pass, gaussian};
 use std::fmt;
 use std::str::FromStr;
 
@@ -102,37 +102,12 @@ impl Display {
             return g.clone();
         }
         assert_eq!(g.len(), w * h);
-        let ycc: Vec<[f64; 3]> = g.iter().map(|&c| apply(&YCBCR, c)).collect();
-        let across = self.chroma_across();
-        let ar = (across.len() / 2) as i64;
-        let mut mid = ycc.clone();
-        for y in 0..h {
-            for x in 0..w {
-                let mut c = [0.0; 2];
-                for (o, &k) in across.iter().enumerate() {
-                    let sx = mirror(x as i64 + o as i64 - ar, w as i64) as usize;
-                    let p = ycc[y * w + sx];
-                    c[0] += k * p[1];
-                    c[1] += k * p[2];
-                }
-                mid[y * w + x][1] = c[0];
-                mid[y * w + x][2] = c[1];
-            }
-        }
-        let down = self.chroma_down();
-        let mut out = mid.clone();
-        for y in 0..h {
-            for x in 0..w {
-                let mut c = [0.0; 2];
-                for (o, &k) in down.iter().enumerate() {
-                    let sy = mirror(y as i64 + o as i64 - 1, h as i64) as usize;
-                    let p = mid[sy * w + x];
-                    c[0] += k * p[1];
-                    c[1] += k * p[2];
-                }
-                out[y * w + x][1] = c[0];
-                out[y * w + x][2] = c[1];
-            }
+        let ycc: Grid = g.iter().map(|&c| apply(&YCBCR, c)).collect();
+        let across = blur_pass(&ycc, (w, h), &self.chroma_across(), (1, 0));
+        let mut out = blur_pass(&across, (w, h), &self.chroma_down(), (0, 1));
+        // The passes filter every channel; luma is the source's own.
+        for (o, c) in out.iter_mut().zip(&ycc) {
+            o[0] = c[0];
         }
         let rgb = inverse(&YCBCR);
         out.into_iter().map(|c| apply(&rgb, c)).collect()

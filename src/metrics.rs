@@ -8,12 +8,27 @@
 //! σ = 1 texel across and σ = 2 rows down (the same length on screen); a far
 //! view's pixels are screen pixels of the same shape.
 
+use crate::c64::bitmap::Texture;
+use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use palette::color_difference::Ciede2000;
 use palette::{IntoColor, Lab, Srgb};
 
 /// An 80x160 picture of sRGB triples (0..255), row-major.
 pub type Grid = Vec<[f64; 3]>;
+
+/// A picture's colours as a grid (sRGB 0..255), row-major.
+pub fn grid_of_image(img: &image::RgbImage) -> Grid {
+    img.pixels().map(|p| p.0.map(f64::from)).collect()
+}
+
+/// A texture's colours with `pens` as a grid.
+pub fn grid_of_texture(t: &Texture, pens: &[Rgb; 4]) -> Grid {
+    t.pens()
+        .iter()
+        .map(|&p| pens[p as usize].map(f64::from))
+        .collect()
+}
 
 /// Sum of squared channel differences of two pictures of the same size.
 pub fn squared_error(a: &Grid, b: &Grid) -> f64 {
@@ -72,11 +87,12 @@ pub fn blur_sized(g: &Grid, w: usize, h: usize, sigma_px: f64) -> Grid {
     blur_pass(&across, (w, h), &gaussian(2.0 * sigma_px), (0, 1))
 }
 
-/// One separable pass of `k` along direction `(dx, dy)`, edges mirrored.
+/// One separable pass of kernel `k` (centred, odd length) over a `w`x`h`
+/// grid, across when `dx` is not 0, else down; edges mirrored.
 /// Written as one axpy of a whole row per tap (the rows mirror-extended
 /// first), which vectorises; each output still sums its taps in kernel
 /// order, so the result is the same to the bit as tap by tap.
-fn blur_pass(g: &Grid, (w, h): (usize, usize), k: &[f64], (dx, _dy): (i64, i64)) -> Grid {
+pub fn blur_pass(g: &Grid, (w, h): (usize, usize), k: &[f64], (dx, _dy): (i64, i64)) -> Grid {
     let r = (k.len() / 2) as i64;
     let mut out = vec![[0.0; 3]; g.len()];
     if dx != 0 {

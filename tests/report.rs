@@ -89,27 +89,29 @@ fn without_timings(md: &str) -> String {
     out
 }
 
+/// `report --quick` of the demo's list and map into `out`, no outside tools.
+fn quick_report(out: &str) -> Vec<String> {
+    let r = root();
+    vec![
+        "report".to_string(),
+        "--quick".into(),
+        "--no-outside".into(),
+        "-o".into(),
+        out.into(),
+        "--textures".into(),
+        r.join("maps/arena1.textures").display().to_string(),
+        "--map".into(),
+        r.join("maps/arena1.txt").display().to_string(),
+        "--symbols".into(),
+        r.join("maps/arena1.sym").display().to_string(),
+    ]
+}
+
 #[test]
 fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
     let s = Scratch::new("report-quick");
-    let r = root();
-    let args = |out: &str| {
-        vec![
-            "report".to_string(),
-            "--quick".into(),
-            "--no-outside".into(),
-            "-o".into(),
-            out.into(),
-            "--textures".into(),
-            r.join("maps/arena1.textures").display().to_string(),
-            "--map".into(),
-            r.join("maps/arena1.txt").display().to_string(),
-            "--symbols".into(),
-            r.join("maps/arena1.sym").display().to_string(),
-        ]
-    };
     for out in ["a", "b"] {
-        let a = args(out);
+        let a = quick_report(out);
         let refs: Vec<&str> = a.iter().map(String::as_str).collect();
         s.run(&refs).ok();
     }
@@ -233,21 +235,8 @@ fn report_input_errors_exit_1() {
 #[test]
 fn a_report_through_pal_says_so_and_judges_otherwise() {
     let s = Scratch::new("report-pal");
-    let r = root();
     let run = |out: &str, extra: &[&str]| {
-        let mut a = vec![
-            "report".to_string(),
-            "--quick".into(),
-            "--no-outside".into(),
-            "-o".into(),
-            out.into(),
-            "--textures".into(),
-            r.join("maps/arena1.textures").display().to_string(),
-            "--map".into(),
-            r.join("maps/arena1.txt").display().to_string(),
-            "--symbols".into(),
-            r.join("maps/arena1.sym").display().to_string(),
-        ];
+        let mut a = quick_report(out);
         a.extend(extra.iter().map(|e| e.to_string()));
         let refs: Vec<&str> = a.iter().map(String::as_str).collect();
         s.run(&refs).ok();

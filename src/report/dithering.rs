@@ -10,7 +10,9 @@ use crate::display::Display;
 use crate::dither::dbs::Search;
 use crate::dither::{self, Distance, Method, Mode, OnePass, Settings};
 use crate::far::{FarWalls, ShimmerSpec, shimmer};
-use crate::metrics::{EYE_SIGMA, Grid, blur, flip, lab, psnr_of, squared_error};
+use crate::metrics::{
+    EYE_SIGMA, Grid, blur, flip, grid_of_image, grid_of_texture, lab, psnr_of, squared_error,
+};
 use crate::view::View;
 use palette::Lab;
 use palette::color_difference::Ciede2000;
@@ -73,17 +75,6 @@ struct Sources {
     /// The screen the judges see through (the far walls and the shimmer
     /// are the blaster's own).
     display: Display,
-}
-
-fn grid_of_image(img: &image::RgbImage) -> Grid {
-    img.pixels().map(|p| p.0.map(f64::from)).collect()
-}
-
-fn grid_of_texture(t: &Texture, pens: &[Rgb; 4]) -> Grid {
-    t.pens()
-        .iter()
-        .map(|&p| pens[p as usize].map(f64::from))
-        .collect()
 }
 
 impl Sources {

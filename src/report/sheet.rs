@@ -14,7 +14,7 @@ use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::display::Display;
 use crate::error::Result;
-use crate::metrics::{Grid, blurred_ciede2000, flip};
+use crate::metrics::{Grid, blurred_ciede2000, flip, grid_of_image, grid_of_texture};
 use crate::view::View;
 
 /// A tile's width: 80 multicolor pixels, two screen pixels each.
@@ -57,18 +57,12 @@ pub fn error(
 
 /// An 80x160 source as `display` shows it.
 fn shown_source(source: &image::RgbImage, display: Display) -> Grid {
-    let g: Grid = source.pixels().map(|p| p.0.map(f64::from)).collect();
-    display.show(&g, (TEXTURE_W, TEXTURE_H))
+    display.show(&grid_of_image(source), (TEXTURE_W, TEXTURE_H))
 }
 
 /// A texture's colours as `display` shows them.
 fn shown_texture(t: &Texture, pens: &[Rgb; 4], display: Display) -> Grid {
-    let g: Grid = t
-        .pens()
-        .iter()
-        .map(|&p| pens[p as usize].map(f64::from))
-        .collect();
-    display.show(&g, (TEXTURE_W, TEXTURE_H))
+    display.show(&grid_of_texture(t, pens), (TEXTURE_W, TEXTURE_H))
 }
 
 /// Draws an 80x160 grid with its top left at `(x0, y0)`, each texel two

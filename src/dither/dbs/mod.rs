@@ -78,7 +78,6 @@ mod term;
 use super::Method;
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
-use crate::metrics::Grid;
 use objective::FarSources;
 use search::search_core;
 use space::{YCBCR, lab_jacobian, mean_colour, prefers};
@@ -192,7 +191,7 @@ pub fn search(src: &image::RgbImage, pens: &[Rgb; 4], s: &Search) -> (Texture, S
     // luminance to black and grey far apart; CIELAB weighs the chroma that
     // costs). The two searches are independent: side by side on two cores
     // (which cannot change either result).
-    let source: Grid = src.pixels().map(|p| p.0.map(f64::from)).collect();
+    let source = crate::metrics::grid_of_image(src);
     let far = FarSources::new(src, s);
     let (ycbcr, lab) = rayon::join(
         || search_core(src, &far, pens, &ycbcr, &YCBCR, true),
@@ -316,6 +315,17 @@ mod tests {
         assert!((fresh - kept).abs() < 1e-9 * fresh, "{fresh} vs {kept}");
     }
 
+    /// The objective's terms for `img` with setting `s` in YCbCr, at
+    /// texture `t`.
+    fn ycbcr_objective(img: &RgbImage, s: &Search, t: &[u8]) -> Vec<term::Term> {
+        let work = |c: [f64; 3]| apply(&YCBCR, c);
+        let pw = pens().map(|p| work(p.map(f64::from)));
+        let to_work =
+            |img: &RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| work(p.0.map(f64::from))).collect() };
+        let far = objective::FarSources::new(img, s);
+        objective::objective(img, &far, s, &to_work, t, &pw)
+    }
+
     #[test]
     fn the_kept_objective_is_the_results_own_with_the_wall_terms() {
         // The search keeps the objective as the sum of its moves' changes,
@@ -328,12 +338,7 @@ mod tests {
             ..Search::default()
         };
         let (t, stats) = search_in(&img, &pens(), &s, &YCBCR);
-        let work = |c: [f64; 3]| apply(&YCBCR, c);
-        let pw = pens().map(|p| work(p.map(f64::from)));
-        let to_work =
-            |img: &RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| work(p.0.map(f64::from))).collect() };
-        let far = objective::FarSources::new(&img, &s);
-        let terms = objective::objective(&img, &far, &s, &to_work, t.pens(), &pw);
+        let terms = ycbcr_objective(&img, &s, t.pens());
         let fresh: f64 = terms.iter().map(term::Term::value).sum();
         let kept = *stats.objective.last().unwrap();
         assert!(stats.moves.iter().sum::<usize>() > 0);
@@ -347,13 +352,7 @@ mod tests {
             shimmer_weight: 1.0,
             ..Search::default()
         };
-        let work = |c: [f64; 3]| apply(&YCBCR, c);
-        let pw = pens().map(|p| work(p.map(f64::from)));
-        let to_work =
-            |img: &RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| work(p.0.map(f64::from))).collect() };
-        let far = objective::FarSources::new(&img, &s);
-        let t = vec![0u8; 12800];
-        let mut terms = objective::objective(&img, &far, &s, &to_work, &t, &pw);
+        let mut terms = ycbcr_objective(&img, &s, &[0; 12800]);
         let identity: Vec<usize> = (0..terms.len()).filter(|&i| terms[i].identity).collect();
         let st = stencil::Stencil::build(&terms, &identity).expect("a stencil at W = 1");
         // The eye's three, the one blur, the structure's three.

@@ -49,12 +49,7 @@ pub(super) fn prefers(source: &Grid, pens: &[Rgb; 4], a: &Texture, b: &Texture) 
         |g: &Grid| -> Vec<[f64; 3]> { metrics::every_other(&metrics::blur(g, metrics::EYE_SIGMA)).collect() };
     let reference: Vec<_> = sample(source).into_iter().map(metrics::lab).collect();
     let score = |t: &Texture| -> f64 {
-        let g: Grid = t
-            .pens()
-            .iter()
-            .map(|&p| pens[p as usize].map(f64::from))
-            .collect();
-        sample(&g)
+        sample(&metrics::grid_of_texture(t, pens))
             .into_iter()
             .zip(&reference)
             .map(|(c, r)| metrics::lab(c).difference(*r))

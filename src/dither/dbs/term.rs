@@ -8,8 +8,9 @@ use crate::metrics::{gaussian, mirror};
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-/// The most bands [`Band::kept`] holds: a setting with far views uses
-/// about 120 (two axes of 48 exact far views, the eye's, the structure's).
+/// The most bands [`Band::kept`] holds: the demo's wall setting uses 228
+/// (both working spaces, the far views' grids, the heights' groups), the
+/// still eye 6.
 const BANDS_KEPT: usize = 1024;
 
 /// A symmetric banded `n` x `n` matrix along one axis (`r` either side of
