@@ -6,12 +6,15 @@
 //!
 //! `pal` (the default eye through a PAL decoder); `SETTING@METHOD` (that
 //! setting starting from METHOD, `viewtv@bayer4`). `EYE_TRIAL_DISPLAY=pal`
-//! judges both pictures through the decoder.
+//! judges both pictures through the decoder; `EYE_TRIAL_DIR=assets/photos`
+//! the photos; `EYE_TRIAL_PALETTE=pepto` Pepto 2001's pens; `EYE_TRIAL_EACH=1`
+//! every picture's figures.
 //!
 //! `cargo run --release --example eye_trial -- fs viewtv 1 0.25`
+use crazy_tools::c64::palette::C64Palette;
 use crazy_tools::display::Display;
+use crazy_tools::dither::Method;
 use crazy_tools::dither::dbs::{Search, search};
-use crazy_tools::dither::{Method, Settings};
 use crazy_tools::metrics::{blurred_ciede2000, flip};
 use crazy_tools::view::View;
 use rayon::prelude::*;
@@ -27,8 +30,12 @@ fn main() {
     let judge: Display = std::env::var("EYE_TRIAL_DISPLAY")
         .map(|d| d.parse().unwrap())
         .unwrap_or_default();
-    let pens = Settings::default().pens;
-    let configs: Vec<(String, Option<Search>)> = std::env::args()
+    // `EYE_TRIAL_PALETTE=pepto`: the default pens in Pepto 2001's RGB.
+    let palette: C64Palette = std::env::var("EYE_TRIAL_PALETTE")
+        .map(|p| crazy_tools::named::parse(&p).unwrap())
+        .unwrap_or_default();
+    let pens = crazy_tools::c64::palette::CRAZY_COLOURS.map(|c| palette.rgb(c));
+    let configs: Vec<(String, Result<Search, Method>)> = std::env::args()
         .skip(1)
         .map(|a| (a.clone(), setting(&a)))
         .collect();
@@ -39,8 +46,8 @@ fn main() {
             .map(|p| {
                 let img = trial::read(p);
                 let tex = match cfg {
-                    None => trial::one_pass(&img, Method::FloydSteinberg, pens),
-                    Some(s) => search(&img, &pens, s).0,
+                    Err(m) => trial::one_pass(&img, *m, pens),
+                    Ok(s) => search(&img, &pens, s).0,
                 };
                 let (src, g) = (trial::grid(&img), trial::colours(&tex, &pens));
                 let (src, g) = (judge.show(&src, (80, 160)), judge.show(&g, (80, 160)));
@@ -51,6 +58,13 @@ fn main() {
                 ]
             })
             .collect();
+        // `EYE_TRIAL_EACH=1`: every picture's figures too.
+        if std::env::var_os("EYE_TRIAL_EACH").is_some() {
+            for (p, r) in names.iter().zip(&rows) {
+                let n = p.file_stem().unwrap().to_string_lossy();
+                println!("  {n:22} {:.4} {:.4} {:.3}", r[0], r[1], r[2]);
+            }
+        }
         let m = |k: usize| rows.iter().map(|r| r[k]).sum::<f64>() / rows.len() as f64;
         println!(
             "{name:24} flip28 {:.4} flip56 {:.4} de00 {:.3}  ({:.1}s)",
@@ -62,33 +76,37 @@ fn main() {
     }
 }
 
-/// A setting's search (`None`: Floyd–Steinberg). `SETTING@METHOD`: that
+/// A setting's search, or the one-pass method it names (`fs`:
+/// Floyd–Steinberg; `nearest`, `bayer4`, ...). `SETTING@METHOD`: that
 /// setting's search starting from METHOD.
-fn setting(a: &str) -> Option<Search> {
+fn setting(a: &str) -> Result<Search, Method> {
     if let Some((a, m)) = a.split_once('@') {
         let start: Method = crazy_tools::named::parse(m).unwrap();
-        return Some(Search {
+        return Ok(Search {
             start,
             ..setting(a).expect("a search to start")
         });
     }
     if a == "fs" {
-        return None;
+        return Err(Method::FloydSteinberg);
+    }
+    if let Ok(m) = crazy_tools::named::parse::<Method>(a) {
+        return Err(m);
     }
     if a == "pal" {
-        return Some(Search {
+        return Ok(Search {
             display: Display::Pal,
             ..Search::default()
         });
     }
     if let Ok(v) = a.strip_prefix("view").unwrap_or("x").parse::<View>() {
-        return Some(Search {
+        return Ok(Search {
             channel_blur: Some(v.opponent_sigmas()),
             ..Search::default()
         });
     }
     let v: Vec<f64> = a.split(',').map(|x| x.parse().unwrap()).collect();
-    Some(if v.len() == 1 {
+    Ok(if v.len() == 1 {
         Search {
             blur: v[0],
             channel_blur: None,

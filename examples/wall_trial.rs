@@ -2,7 +2,8 @@
 //! PNGs of `DIR=folder`): for each argument the mean FLIP at 28 and 56
 //! pixels per degree, the blurred CIEDE2000, the far-wall error and the
 //! shimmer (beyond the source's own), as the report measures them.
-//! Arguments: `fs`, `atk`, `nearest`, or a shimmer weight for `-a dbs`.
+//! Arguments: `fs`, `atk`, `nearest`, or a shimmer weight for `-a dbs`
+//! (`W:L,RG,BY`: with the eye's σ per channel, texels).
 //!
 //! `cargo run --release --example wall_trial -- fs 0.5 1 2`
 use crazy_tools::dither::dbs::{Search, search};
@@ -33,9 +34,16 @@ fn main() {
                 let tex = match method {
                     Some(m) => trial::one_pass(&img, m, pens),
                     None => {
-                        let w: f64 = a.parse().expect("fs, atk, nearest or a weight");
+                        // `W:L,RG,BY`: weight W with the eye's σ per channel.
+                        let (w, eye) = a.split_once(':').unwrap_or((&a, ""));
+                        let w: f64 = w.parse().expect("fs, atk, nearest or a weight");
+                        let v: Vec<f64> = eye.split(',').filter_map(|x| x.parse().ok()).collect();
                         let s = Search {
                             shimmer_weight: w,
+                            channel_blur: match v[..] {
+                                [l, rg, by] => Some([l, rg, by]),
+                                _ => Search::default().channel_blur,
+                            },
                             ..Search::default()
                         };
                         search(&img, &pens, &s).0

@@ -124,7 +124,12 @@ fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
         "far wall",
         "| dbs W=0 | srgb | no |",
         "| dbs W=1 | srgb | no |",
-        "### The search against its shimmer weight",
+        "### The search against its shimmer weight and its eye",
+        "| dbs view=13 |",
+        "| dbs blur=0.25 |",
+        "### Against the targets",
+        "| dbs W=0 | FLIP 28 | ≤ 0.95x |",
+        "| dbs W=1 | far wall | ≤ 0.9x |",
         "## The engine",
         "| fixed16 |",
         "| fixed16-dda |",
@@ -138,6 +143,8 @@ fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
         "dither-shimmer-vs-error.png",
         "engine-cost.png",
         "dither-weight-front.png",
+        "dither-far-front.png",
+        "dither-eye-front.png",
     ] {
         let img = image::open(s.path(&format!("a/{png}"))).unwrap();
         assert_eq!((img.width(), img.height()), (900, 560), "{png}");
@@ -254,4 +261,25 @@ fn a_report_through_pal_says_so_and_judges_otherwise() {
     };
     // The same textures, judged on another screen.
     assert_ne!(row(&rgb), row(&pal));
+}
+
+/// The report's targets name the demo list's wall setting: the weight the
+/// list's default line gives is the one `report::targets` holds to the
+/// wall targets.
+#[test]
+fn the_wall_targets_are_held_by_the_demo_lists_weight() {
+    use crazy_tools::report::targets::{WALL, WALL_WEIGHT};
+    let list = std::fs::read_to_string(root().join("maps/arena1.textures")).unwrap();
+    let default = list
+        .lines()
+        .find(|l| l.starts_with("default "))
+        .expect("the demo list has a default line");
+    let words: Vec<&str> = default.split_whitespace().collect();
+    let at = words
+        .iter()
+        .position(|&w| w == "--shimmer-weight")
+        .expect("the default line sets a shimmer weight");
+    let weight: f64 = words[at + 1].parse().unwrap();
+    assert_eq!(weight, WALL_WEIGHT, "{default}");
+    assert_eq!(WALL, format!("dbs W={weight}"));
 }

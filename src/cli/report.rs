@@ -124,6 +124,8 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         "dither-compare.png",
         "engine-cost.png",
         "dither-weight-front.png",
+        "dither-far-front.png",
+        "dither-eye-front.png",
     ];
     let outputs: Vec<PathBuf> = names.iter().map(|n| a.output.join(n)).collect();
     let is_text = a.map.extension().is_some_and(|e| e == "txt");
@@ -196,6 +198,8 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         plot::compare(&r.compare, &pens)?,
         plot::engine_cost(&r.engines.cost)?,
         plot::weight_front(&head)?,
+        plot::far_front(&head)?,
+        plot::eye_front(&head)?,
     ];
     let files: Vec<(PathBuf, Vec<u8>)> = outputs.into_iter().zip(contents).collect();
     super::write_outputs(&files)?;

@@ -182,7 +182,7 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
     let configs = configs(q, input.view);
     let timed: Vec<(f64, Vec<Texture>)> = configs
         .iter()
-        .map(|&mode| {
+        .map(|&(mode, _)| {
             let s = Settings {
                 mode,
                 pens: input.pens,
@@ -209,14 +209,14 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
     let mut rows: Vec<DitherRow> = configs
         .par_iter()
         .zip(&timed)
-        .map(|(mode, (time, textures))| {
+        .map(|((mode, name), (time, textures))| {
             let quality = sources.quality(textures, &input.pens);
             progress();
-            let (name, distance, serpentine) = match mode {
-                Mode::OnePass(t) => (t.method.name().to_string(), t.distance, t.serpentine),
-                Mode::Dbs(s) => (format!("dbs W={}", s.shimmer_weight), Distance::Srgb, false),
-                Mode::Seed(m) => (format!("seed {m}"), Distance::Srgb, false),
+            let (distance, serpentine) = match mode {
+                Mode::OnePass(t) => (t.distance, t.serpentine),
+                Mode::Dbs(_) | Mode::Seed(_) => (Distance::Srgb, false),
             };
+            let name = name.clone();
             DitherRow {
                 name,
                 distance,
@@ -241,29 +241,56 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
     rows
 }
 
-/// The configurations: every one-pass algorithm x distance x serpentine
-/// (srgb only when `quick`), then `dbs` at each of [`DBS_WEIGHTS`].
-fn configs(quick: bool, view: View) -> Vec<Mode> {
+/// The eyes of the report's other still `dbs` rows: the opponent eye at
+/// these distances (pixels per degree: `near`, two between, `far`)...
+pub const EYE_VIEWS: [f64; 4] = [13.0, 20.0, 40.0, 56.0];
+
+/// ... and one blur for every channel at these σ (texels; `--blur`).
+pub const EYE_BLURS: [f64; 3] = [0.25, 0.5, 1.0];
+
+/// The configurations with their rows' names: every one-pass algorithm x
+/// distance x serpentine (srgb only when `quick`), `dbs` at each of
+/// [`DBS_WEIGHTS`] ("dbs W=1"), then still `dbs` with the eyes of
+/// [`EYE_VIEWS`] ("dbs view=13") and [`EYE_BLURS`] ("dbs blur=0.5"): the
+/// still search's front of FLIP against blurred CIEDE2000.
+fn configs(quick: bool, view: View) -> Vec<(Mode, String)> {
     let distances: &[Distance] = if quick { &[Distance::Srgb] } else { &Distance::ALL };
     let mut configs = Vec::new();
     for m in Method::ALL {
         for &distance in distances {
             for serpentine in [false, true] {
-                configs.push(Mode::OnePass(OnePass {
+                let mode = Mode::OnePass(OnePass {
                     method: m,
                     distance,
                     serpentine,
                     ..OnePass::default()
-                }));
+                });
+                configs.push((mode, m.name().to_string()));
             }
         }
     }
     for w in DBS_WEIGHTS {
-        configs.push(Mode::Dbs(Search {
+        let s = Search {
             shimmer_weight: w,
             channel_blur: Some(view.opponent_sigmas()),
             ..Search::default()
-        }));
+        };
+        configs.push((Mode::Dbs(s), format!("dbs W={w}")));
+    }
+    for ppd in EYE_VIEWS {
+        let s = Search {
+            channel_blur: Some(View { ppd }.opponent_sigmas()),
+            ..Search::default()
+        };
+        configs.push((Mode::Dbs(s), format!("dbs view={ppd}")));
+    }
+    for blur in EYE_BLURS {
+        let s = Search {
+            blur,
+            channel_blur: None,
+            ..Search::default()
+        };
+        configs.push((Mode::Dbs(s), format!("dbs blur={blur}")));
     }
     configs
 }

@@ -1,6 +1,6 @@
 //! The report as Markdown: prose blocks as templates, tables as [`Table`]s.
 
-use super::{Report, pareto};
+use super::{Report, pareto, targets};
 use crate::measure::Worst;
 use std::fmt::{self, Write as _};
 
@@ -70,15 +70,26 @@ const DITHER_INTRO: &str = "## Dithering
 ![shimmer against error](dither-shimmer-vs-error.png)
 ";
 
-const DBS_INTRO: &str = "### The search against its shimmer weight
+const DBS_INTRO: &str = "### The search against its shimmer weight and its eye
 
-`-a dbs --shimmer-weight W`: the static error, the far-wall error and the shimmer as W rises (W = 0 is the still picture alone), beside Floyd–Steinberg. `dither-compare.png` shows three demo textures by each, full size and as far walls of 56 and 40 rows.
+`-a dbs --shimmer-weight W`: the static error, the far-wall error and the shimmer as W rises (W = 0 is the still picture alone), and the still search with other eyes, beside Floyd–Steinberg (FS) and as ratios to its figures. `dither-compare.png` shows three demo textures by each, full size and as far walls of 56 and 40 rows.
 
 ![comparison](dither-compare.png)
 
-The weight as a front: FLIP at 28 pixels per degree against shimmer, every weight beside the one-pass methods a wall setting competes with.
+The weight as two fronts: FLIP at 28 pixels per degree, and the far-wall error, against shimmer, every weight beside the one-pass methods a wall setting competes with; the green lines are the wall setting's targets (below).
 
 ![the weight's front](dither-weight-front.png)
+
+![far walls against shimmer](dither-far-front.png)
+
+The still search's eye as a front: FLIP at 28 pixels per degree against blurred CIEDE2000 for plain `dbs` with the opponent eye at several distances (`dbs view=PPD`, `--view PPD`) and with one blur of several σ (`dbs blur=S`, `--blur S`), beside the one-pass methods; the green lines are plain `dbs`'s targets. A narrow eye wins FLIP at 28 ppd, a wide one the blurred error.
+
+![the eye's front](dither-eye-front.png)
+";
+
+const TARGETS_INTRO: &str = "### Against the targets
+
+Each target is a ratio to Floyd–Steinberg's figure on the same pictures: plain `dbs` ({plain}) and the demo list's wall setting ({wall}).
 ";
 
 const ENGINE_INTRO: &str = "## The engine
@@ -207,10 +218,8 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
         ]);
     }
     s += &t.to_string();
-    let fs = r
-        .dither
-        .iter()
-        .find(|d| d.name == "floyd-steinberg" && !d.serpentine && !d.outside);
+    let refs: Vec<&super::DitherRow> = r.dither.iter().collect();
+    let fs = targets::reference(&refs);
     let dbs: Vec<_> = r.dither.iter().filter(|d| d.name.starts_with("dbs")).collect();
     if let (Some(fs), false) = (fs, dbs.is_empty()) {
         let _ = writeln!(s, "\n{DBS_INTRO}");
@@ -218,26 +227,64 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
             "algorithm",
             "time ms>",
             "FLIP 28>",
-            "vs floyd-steinberg>",
+            "vs FS>",
+            "FLIP 56>",
+            "vs FS>",
             "ΔE00 blur>",
-            "vs floyd-steinberg>",
+            "vs FS>",
             "far wall>",
+            "vs FS>",
             "shimmer>",
+            "vs FS>",
         ]);
+        // A figure and its ratio to Floyd–Steinberg's.
+        let both = |m: targets::Measure, d: &super::DitherRow| match (m.of(d), m.of(fs)) {
+            (Some(a), Some(b)) => [format!("{a:.4}"), format!("{:.3}x", a / b)],
+            (a, _) => [a.map_or_else(|| "-".into(), |a| format!("{a:.4}")), "-".into()],
+        };
         for d in std::iter::once(fs).chain(dbs) {
-            let q = &d.quality;
+            let mut cells = vec![d.name.clone(), format!("{:.2}", d.time_us / 1000.0)];
+            for m in [
+                targets::Measure::Flip28,
+                targets::Measure::Flip56,
+                targets::Measure::De2000,
+                targets::Measure::FarWall,
+                targets::Measure::Shimmer,
+            ] {
+                cells.extend(both(m, d));
+            }
+            t.row(cells);
+        }
+        s += &t.to_string();
+    }
+    let standings = targets::standings(&refs);
+    if !standings.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n{}",
+            fill(
+                TARGETS_INTRO,
+                &[("plain", targets::PLAIN), ("wall", targets::WALL)]
+            )
+        );
+        let mut t = Table::new(&[
+            "row",
+            "measure",
+            "target",
+            "measured>",
+            "floyd-steinberg>",
+            "ratio>",
+            "met",
+        ]);
+        for st in &standings {
             t.row(vec![
-                d.name.clone(),
-                format!("{:.2}", d.time_us / 1000.0),
-                judge(q.flip[0]),
-                match (q.flip[0], fs.quality.flip[0]) {
-                    (Some(a), Some(b)) => format!("{:+.1}%", 100.0 * (a / b - 1.0)),
-                    _ => "-".into(),
-                },
-                format!("{:.3}", q.de2000_blur),
-                format!("{:+.1}%", 100.0 * (q.de2000_blur / fs.quality.de2000_blur - 1.0)),
-                format!("{:.3}", q.far_wall),
-                format!("{:.3}", q.shimmer),
+                st.target.row.into(),
+                st.target.measure.name().into(),
+                format!("≤ {}x", st.target.ratio),
+                format!("{:.4}", st.value),
+                format!("{:.4}", st.reference),
+                format!("{:.3}x", st.ratio()),
+                if st.met() { "yes" } else { "**no**" }.into(),
             ]);
         }
         s += &t.to_string();

@@ -23,6 +23,7 @@ pub mod labels;
 pub mod markdown;
 pub mod plot;
 pub mod sheet;
+pub mod targets;
 pub mod text;
 
 use crate::c64::bitmap::Texture;

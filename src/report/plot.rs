@@ -7,6 +7,7 @@
 //! libraries) and is given the same font, registered once: the report
 //! draws the same on every machine.
 
+use super::targets::{Measure, PLAIN, TARGETS, WALL, bound};
 use super::{CostPoint, DitherRow, labels, pareto};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
@@ -46,26 +47,52 @@ pub(crate) fn plot_err(e: impl std::fmt::Display) -> Error {
 /// The size of a scatter plot's point labels, pixels.
 const LABEL_PX: f32 = 14.0;
 
-/// A scatter of `rows` at (x(r), y(r)), labelled, Pareto front in red.
+/// A target drawn on a front: a green line at `x` (upright) or at `y`
+/// (across), labelled.
+#[derive(Debug, Clone)]
+pub struct Guide {
+    /// Where an upright line stands.
+    pub x: Option<f64>,
+    /// Where a line across lies.
+    pub y: Option<f64>,
+    /// Its label ("target: ≤ 0.95x floyd-steinberg").
+    pub label: String,
+}
+
+const GUIDE: RGBColor = RGBColor(0, 150, 0);
+
+/// A scatter of `rows` at (x(r), y(r)), labelled, Pareto front in red,
+/// with `guides` (the targets' bounds: the axes reach them).
+#[allow(clippy::too_many_arguments)]
 fn scatter(
     title: &str,
     xlabel: &str,
     ylabel: &str,
     rows: &[&DitherRow],
     all: &[(f64, f64)],
+    guides: &[Guide],
     x: impl Fn(&DitherRow) -> f64,
     y: impl Fn(&DitherRow) -> f64,
 ) -> Result<Vec<u8>> {
     font()?;
     let mut buf = vec![0u8; (W * H * 3) as usize];
     let mut placed = Vec::with_capacity(rows.len());
+    let mut guide_labels = Vec::new();
     let text;
     {
         let root = BitMapBackend::with_buffer(&mut buf, (W, H)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
         let pts: Vec<(f64, f64)> = rows.iter().map(|r| (x(r), y(r))).collect();
-        let xs = all.iter().chain(&pts).map(|p| p.0);
-        let ys = all.iter().chain(&pts).map(|p| p.1);
+        let xs = all
+            .iter()
+            .chain(&pts)
+            .map(|p| p.0)
+            .chain(guides.iter().filter_map(|g| g.x));
+        let ys = all
+            .iter()
+            .chain(&pts)
+            .map(|p| p.1)
+            .chain(guides.iter().filter_map(|g| g.y));
         let (x0, x1) = xs.fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
         let (y0, y1) = ys.fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
         let pad_y = ((y1 - y0) * 0.08).max(1e-3);
@@ -100,6 +127,16 @@ fn scatter(
                 .map(|&p| Circle::new(p, 2, RGBColor(190, 190, 190).filled())),
         )
         .map_err(plot_err)?;
+        let (x_hi, y_hi) = (x1 + pad_x * 3.0, y1 + pad_y);
+        for g in guides {
+            let line = match (g.x, g.y) {
+                (Some(gx), _) => vec![(gx, y_lo), (gx, y_hi)],
+                (None, Some(gy)) => vec![(x_lo, gy), (x_hi, gy)],
+                (None, None) => continue,
+            };
+            c.draw_series([PathElement::new(line, GUIDE.stroke_width(2))])
+                .map_err(plot_err)?;
+        }
         for (i, &p) in pts.iter().enumerate() {
             let col = if front.contains(&i) { RED } else { BLUE };
             c.draw_series([Circle::new(p, 5, col.filled())])
@@ -123,6 +160,24 @@ fn scatter(
             x1: xr.end,
             y1: yr.end,
         };
+        // A guide's label: an upright line's at its top, to the right; a
+        // line across's at its right end, above it.
+        for g in guides {
+            let (w, h) = super::text::size(&g.label, LABEL_PX);
+            let (w, h) = (w as i32, h as i32);
+            let (lx, ly) = match (g.x, g.y) {
+                (Some(gx), _) => (c.backend_coord(&(gx, y_hi)).0 + 4, area.y0 + 4),
+                (None, Some(gy)) => (area.x1 - w - 4, c.backend_coord(&(x_lo, gy)).1 - h - 3),
+                (None, None) => continue,
+            };
+            markers.push(labels::Rect {
+                x0: lx,
+                y0: ly,
+                x1: lx + w,
+                y1: ly + h,
+            });
+            guide_labels.push((g.label.clone(), (lx, ly)));
+        }
         let boxes = labels::place(&at, &sizes, 5, &markers, &area);
         for ((r, b), &(px, py)) in rows.iter().zip(&boxes).zip(&at) {
             // A label set off from its marker gets a line to it.
@@ -140,6 +195,9 @@ fn scatter(
     text.draw(&mut img);
     for (name, at) in &placed {
         super::text::draw(&mut img, name, LABEL_PX, *at, [0; 3]);
+    }
+    for (name, at) in &guide_labels {
+        super::text::draw(&mut img, name, LABEL_PX, *at, [0, 120, 0]);
     }
     Ok(crate::io::encode_png(&img))
 }
@@ -162,6 +220,7 @@ pub fn error_vs_time(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> 
         "mean CIEDE2000 after σ=1 blur",
         rows,
         &all,
+        &[],
         |r| r.time_us.log10(),
         |r| r.quality.de2000_blur,
     )
@@ -175,28 +234,45 @@ pub fn shimmer_vs_error(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8
         .collect();
     scatter(
         "Shimmer against blurred error (red: Pareto-best; grey: every other configuration)",
-        "shimmer: blurred ΔE_OK x100 per height step, beyond the source's",
+        SHIMMER_AXIS,
         "mean CIEDE2000 after σ=1 blur",
         rows,
         &all,
+        &[],
         |r| r.quality.shimmer,
         |r| r.quality.de2000_blur,
     )
 }
 
+/// A guide at `target`'s bound of `measure` for `row` (none where the rows
+/// lack Floyd–Steinberg or the measure), upright or across.
+fn guide(rows: &[&DitherRow], row: &str, measure: Measure, upright: bool) -> Option<Guide> {
+    let v = bound(rows, row, measure)?;
+    let t = TARGETS.iter().find(|t| t.row == row && t.measure == measure)?;
+    Some(Guide {
+        x: upright.then_some(v),
+        y: (!upright).then_some(v),
+        label: format!("target: {} ≤ {}x floyd-steinberg", measure.name(), t.ratio),
+    })
+}
+
+/// The one-pass methods the fronts show beside the search.
+const RIVALS: [&str; 4] = ["floyd-steinberg", "atkinson", "bayer4", "nearest"];
+
+/// `rows`' rivals and those of its `dbs` rows `keep` keeps.
+fn front_rows<'a>(rows: &[&'a DitherRow], keep: impl Fn(&str) -> bool) -> Vec<&'a DitherRow> {
+    rows.iter()
+        .copied()
+        .filter(|r| !r.outside && (RIVALS.contains(&r.name.as_str()) || keep(&r.name)))
+        .collect()
+}
+
 /// The search's shimmer weight as a front: FLIP at TV distance (blurred
 /// CIEDE2000 without the judge) against shimmer, for every `dbs` weight
-/// and the one-pass methods a wall setting competes with.
+/// and the one-pass methods a wall setting competes with; green lines at
+/// the wall setting's targets.
 pub fn weight_front(rows: &[&DitherRow]) -> Result<Vec<u8>> {
-    let picked: Vec<&DitherRow> = rows
-        .iter()
-        .copied()
-        .filter(|r| {
-            !r.outside
-                && (r.name.starts_with("dbs")
-                    || ["floyd-steinberg", "atkinson", "nearest"].contains(&r.name.as_str()))
-        })
-        .collect();
+    let picked = front_rows(rows, |n| n.starts_with("dbs W="));
     let judged = picked.iter().all(|r| r.quality.flip[0].is_some());
     let y = move |r: &DitherRow| {
         if judged {
@@ -205,13 +281,21 @@ pub fn weight_front(rows: &[&DitherRow]) -> Result<Vec<u8>> {
             r.quality.de2000_blur
         }
     };
+    let measure = if judged { Measure::Flip28 } else { Measure::De2000 };
+    let guides: Vec<Guide> = [
+        guide(rows, WALL, Measure::Shimmer, true),
+        guide(rows, WALL, measure, false),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
     scatter(
         if judged {
             "The shimmer weight: FLIP at 28 ppd against shimmer (red: Pareto-best)"
         } else {
             "The shimmer weight: blurred CIEDE2000 against shimmer (red: Pareto-best)"
         },
-        "shimmer: blurred ΔE_OK x100 per height step, beyond the source's",
+        SHIMMER_AXIS,
         if judged {
             "mean FLIP at 28 pixels per degree"
         } else {
@@ -219,8 +303,80 @@ pub fn weight_front(rows: &[&DitherRow]) -> Result<Vec<u8>> {
         },
         &picked,
         &[],
+        &guides,
         |r| r.quality.shimmer,
         y,
+    )
+}
+
+const SHIMMER_AXIS: &str = "shimmer: blurred ΔE_OK x100 per height step, beyond the source's";
+
+/// The wall setting's other front: far-wall error against shimmer, for
+/// every `dbs` weight and the one-pass rivals, green lines at the wall
+/// setting's targets.
+pub fn far_front(rows: &[&DitherRow]) -> Result<Vec<u8>> {
+    let picked = front_rows(rows, |n| n.starts_with("dbs W="));
+    let guides: Vec<Guide> = [
+        guide(rows, WALL, Measure::Shimmer, true),
+        guide(rows, WALL, Measure::FarWall, false),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    scatter(
+        "The shimmer weight: far-wall error against shimmer (red: Pareto-best)",
+        SHIMMER_AXIS,
+        "far walls: mean CIEDE2000, 40 to 112 rows",
+        &picked,
+        &[],
+        &guides,
+        |r| r.quality.shimmer,
+        |r| r.quality.far_wall,
+    )
+}
+
+/// The still search's eye as a front: FLIP at TV distance against blurred
+/// CIEDE2000 for plain `dbs` at every eye the report tried (the opponent
+/// eye at several distances, one blur of several σ) beside the one-pass
+/// rivals; green lines at plain `dbs`'s targets. Without FLIP built in,
+/// blurred OKLab ΔE stands for it.
+pub fn eye_front(rows: &[&DitherRow]) -> Result<Vec<u8>> {
+    let picked = front_rows(rows, |n| {
+        n == PLAIN || n.starts_with("dbs view=") || n.starts_with("dbs blur=")
+    });
+    let judged = picked.iter().all(|r| r.quality.flip[0].is_some());
+    let guides: Vec<Guide> = [
+        guide(rows, PLAIN, Measure::De2000, true),
+        judged
+            .then(|| guide(rows, PLAIN, Measure::Flip28, false))
+            .flatten(),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    scatter(
+        if judged {
+            "The still search's eye: FLIP at 28 ppd against blurred CIEDE2000 (red: Pareto-best)"
+        } else {
+            "The still search's eye: blurred OKLab ΔE against blurred CIEDE2000 (red: Pareto-best)"
+        },
+        "mean CIEDE2000 after σ=1 blur",
+        if judged {
+            "mean FLIP at 28 pixels per degree"
+        } else {
+            "mean ΔE_OK x100 after σ=1 blur"
+        },
+        &picked,
+        &[],
+        &guides,
+        |r| r.quality.de2000_blur,
+        move |r| {
+            if judged {
+                r.quality.flip[0].unwrap_or(f64::NAN)
+            } else {
+                r.quality.de_blur
+            }
+        },
     )
 }
 
