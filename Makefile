@@ -129,11 +129,17 @@ out/$(NAME)-map.png: maps/$(NAME).txt maps/$(NAME).sym $(LIST) $(BITMAPS) $(TOOL
 	$(BIN) mapmake maps/$(NAME).txt --symbols maps/$(NAME).sym --textures $(LIST) \
 	    --built out/textures --png $@
 
-# Every texture beside its source, with its error.
-sheet: out/sheet.png
+# Every texture beside its source, with its error; and fine patterns
+# (assets/photos/fine.textures) by Floyd-Steinberg, the still search and
+# the wall setting: whether their lines are kept.
+sheet: out/sheet.png out/sheet-fine.png
 
 out/sheet.png: $(LIST) $(ASSETS) $(TOOL)
 	$(BIN) sheet $(LIST) -o $@
+
+FINE := assets/photos/fine.textures
+out/sheet-fine.png: $(FINE) assets/photos/brick.png assets/photos/gravel.png assets/greybrick.png assets/wood.png $(TOOL)
+	$(BIN) sheet $(FINE) --algorithms floyd-steinberg,dbs --shimmer-weights 0,1 -o $@
 
 # Speed against error (about 2 min; `crazy-tools report --quick` is the CI one).
 report: $(TOOL)
@@ -164,4 +170,4 @@ asan:
 	RUSTFLAGS=-Zsanitizer=address cargo +nightly test --target x86_64-unknown-linux-gnu --lib dither
 
 clean:
-	rm -rf out/textures out/site out/$(NAME).* out/$(NAME)-map.png out/$(NAME)-loadgfx.s out/preview out/report out/report-photos out/report-photos-pepto out/walk.gif out/walk-frames out/sheet.png
+	rm -rf out/textures out/site out/$(NAME).* out/$(NAME)-map.png out/$(NAME)-loadgfx.s out/preview out/report out/report-photos out/report-photos-pepto out/walk.gif out/walk-frames out/sheet.png out/sheet-fine.png

@@ -15,12 +15,21 @@ fn copy_demo(to: &Path) {
         std::fs::create_dir_all(to.join(dir)).unwrap();
         for e in std::fs::read_dir(&from).unwrap() {
             let p = e.unwrap().path();
-            // The files only: the demo needs no subfolder (assets/photos
-            // is the report's photo corpus).
+            // The files only: of the subfolder assets/photos (the
+            // report's photo corpus) the demo needs three files, below.
             if p.is_file() {
                 std::fs::copy(&p, to.join(dir).join(p.file_name().unwrap())).unwrap();
             }
         }
+    }
+    // Of the photo corpus, what the fine-pattern sheet reads.
+    std::fs::create_dir_all(to.join("assets/photos")).unwrap();
+    for f in ["fine.textures", "brick.png", "gravel.png"] {
+        std::fs::copy(
+            root().join("assets/photos").join(f),
+            to.join("assets/photos").join(f),
+        )
+        .unwrap();
     }
     std::fs::copy(root().join("Makefile"), to.join("Makefile")).unwrap();
 }
@@ -77,8 +86,8 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
     );
     // Touch one picture (a second ahead, so its time is surely newer): what
     // make would do now is that texture, the three frames, the walk, the map
-    // picture (wall colours are texture averages), the sheet, the disk and the site;
-    // not the map.
+    // picture (wall colours are texture averages), both sheets (wood is
+    // among the fine patterns too), the disk and the site; not the map.
     let later = std::time::SystemTime::now() + std::time::Duration::from_secs(5);
     std::fs::File::options()
         .write(true)
@@ -107,7 +116,7 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         "{plan}"
     );
     let site = usize::from(page_engine().is_some());
-    for (cmd, n) in [(" walk ", 1), (" sheet ", 1), (" disk ", 1), (" site ", site)] {
+    for (cmd, n) in [(" walk ", 1), (" sheet ", 2), (" disk ", 1), (" site ", site)] {
         assert_eq!(
             lines.iter().filter(|l| l.contains(cmd)).count(),
             n,

@@ -454,3 +454,82 @@ fn the_sheet_through_pal_mixes_neighbouring_colours_and_keeps_brightness() {
         .fails(2, &["ntsc", "rgb or pal"]);
     assert!(!s.path("x.png").exists());
 }
+
+#[test]
+fn the_sheet_shows_dbs_once_per_shimmer_weight() {
+    let s = Scratch::new("sheet-weights");
+    let ramp = image::RgbImage::from_fn(80, 160, |x, y| {
+        image::Rgb([(x * 3) as u8, (y + 40) as u8, ((x * y) % 200) as u8])
+    });
+    ramp.save(s.path("ramp.png")).unwrap();
+    s.write("t.textures", b"1 ramp.png\n");
+    s.run(&[
+        "sheet",
+        "t.textures",
+        "-o",
+        "two.png",
+        "--algorithms",
+        "nearest,dbs",
+    ])
+    .ok();
+    s.run(&[
+        "sheet",
+        "t.textures",
+        "-o",
+        "three.png",
+        "--algorithms",
+        "nearest,dbs",
+        "--shimmer-weights",
+        "0,1",
+    ])
+    .ok();
+    let (two, three) = (decode(&s.path("two.png")), decode(&s.path("three.png")));
+    // One tile more, as wide as the others (a tile and its gap: the
+    // distance from the first result tile to the second).
+    let tile = 170;
+    assert_eq!(
+        three.width(),
+        two.width() + tile,
+        "{:?} {:?}",
+        two.dimensions(),
+        three.dimensions()
+    );
+    assert_eq!(three.height(), two.height());
+    // The first three tiles are the same; the wall setting's differs.
+    let tile_px = |img: &image::RgbImage, k: u32| -> Vec<[u8; 3]> {
+        (0..160)
+            .flat_map(|y| (0..160).map(move |x| (x, y)))
+            .map(|(x, y)| img.get_pixel(10 + k * tile + x, 30 + y).0)
+            .collect()
+    };
+    for k in 0..3 {
+        assert_eq!(tile_px(&two, k), tile_px(&three, k), "tile {k}");
+    }
+    assert_ne!(tile_px(&three, 2), tile_px(&three, 3), "W=1 searches otherwise");
+    // A weight needs dbs among the algorithms, and is a weight.
+    s.run(&["sheet", "t.textures", "-o", "x.png", "--shimmer-weights", "1"])
+        .fails(2, &["--algorithms"]);
+    s.run(&[
+        "sheet",
+        "t.textures",
+        "-o",
+        "x.png",
+        "--algorithms",
+        "nearest",
+        "--shimmer-weights",
+        "1",
+    ])
+    .fails(2, &["needs dbs"]);
+    s.run(&[
+        "sheet",
+        "t.textures",
+        "-o",
+        "x.png",
+        "--algorithms",
+        "dbs",
+        "--shimmer-weights",
+        "-1",
+    ])
+    .fails(2, &["-1"]);
+    assert!(!s.path("x.png").exists());
+}

@@ -1,6 +1,6 @@
 //! `crazy-tools sheet`.
 
-use super::args::ColourArgs;
+use super::args::{ColourArgs, shimmer_weight};
 use super::{Ctx, Result, usage};
 use clap::Args;
 use crazy_tools::dither::options::Options;
@@ -17,11 +17,14 @@ use std::path::PathBuf;
 const SHEET_HELP: &str = "\
 Each texture is a block: its number and name, the source as the dither reads
 it, then each result with its blurred CIEDE2000 error under it. Without
---algorithms each picture is dithered with its list line's options.
+--algorithms each picture is dithered with its list line's options. With
+--shimmer-weights, dbs among --algorithms is one tile per weight (\"dbs W=1\"):
+a wall setting beside the still search.
 
 Examples:
   crazy-tools sheet maps/arena1.textures -o out/sheet.png
-  crazy-tools sheet maps/arena1.textures --algorithms nearest,floyd-steinberg,dbs -o compare.png";
+  crazy-tools sheet maps/arena1.textures --algorithms nearest,floyd-steinberg,dbs -o compare.png
+  crazy-tools sheet assets/photos/fine.textures --algorithms floyd-steinberg,dbs --shimmer-weights 0,1 -o fine.png";
 
 /// Arguments of `crazy-tools sheet`.
 #[derive(Debug, Args)]
@@ -36,6 +39,9 @@ pub struct SheetArgs {
     /// Show each texture through these algorithms, side by side [default: the list's options]
     #[arg(long, value_name = "a,b,..", value_delimiter = ',')]
     pub algorithms: Vec<Algorithm>,
+    /// With dbs among --algorithms, one dbs tile per shimmer weight [default: 0]
+    #[arg(long, value_name = "w,w,..", value_delimiter = ',', value_parser = shimmer_weight, requires = "algorithms")]
+    pub shimmer_weights: Vec<f64>,
     /// Blocks per row [default: as many as make 8 tiles]
     #[arg(long, value_name = "n", value_parser = clap::value_parser!(u32).range(1..=64))]
     pub columns: Option<u32>,
@@ -59,15 +65,27 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
     inputs.extend(list.files.values().map(PathBuf::as_path));
     super::guard::check(&inputs, &[&a.output])?;
     let pens = a.colours.rgb();
+    if !a.shimmer_weights.is_empty() && !a.algorithms.contains(&Algorithm::Dbs) {
+        return Err(usage("--shimmer-weights needs dbs among --algorithms"));
+    }
+    let weights = if a.shimmer_weights.is_empty() {
+        vec![0.0]
+    } else {
+        a.shimmer_weights.clone()
+    };
     let mut algorithms = Vec::new();
     for alg in &a.algorithms {
-        let o = Options {
-            algorithm: *alg,
-            // The eye is the search's: the one-pass methods have none.
-            view: if *alg == Algorithm::Dbs { a.view } else { View::TV },
-            ..Options::default()
-        };
-        algorithms.push((alg.to_string(), o.mode().map_err(usage)?));
+        let dbs = *alg == Algorithm::Dbs;
+        for &w in if dbs { &weights[..] } else { &[0.0] } {
+            let o = Options {
+                algorithm: *alg,
+                // The eye is the search's: the one-pass methods have none.
+                view: if dbs { a.view } else { View::TV },
+                shimmer_weight: w,
+                ..Options::default()
+            };
+            algorithms.push((label(&o), o.mode().map_err(usage)?));
+        }
     }
     let entries: Vec<Result<Entry>> = list
         .files
@@ -92,7 +110,7 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
                 let o = list.options.get(&n).map(|(o, _)| *o).unwrap_or_default();
                 // The list's parser checked that its options fit together.
                 let m = o.mode().map_err(|e| crazy_tools::Error::input(&a.list, e))?;
-                vec![(o.algorithm.to_string(), m)]
+                vec![(label(&o), m)]
             } else {
                 algorithms.clone()
             };
@@ -120,4 +138,13 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
         a.output.display()
     ));
     Ok(())
+}
+
+/// A tile's label: the algorithm, and a shimmer weight when it has one.
+fn label(o: &Options) -> String {
+    if o.shimmer_weight == 0.0 {
+        o.algorithm.to_string()
+    } else {
+        format!("{} W={}", o.algorithm, o.shimmer_weight)
+    }
 }
