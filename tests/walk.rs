@@ -463,25 +463,16 @@ fn the_sheet_shows_dbs_once_per_shimmer_weight() {
     });
     ramp.save(s.path("ramp.png")).unwrap();
     s.write("t.textures", b"1 ramp.png\n");
-    s.run(&[
-        "sheet",
-        "t.textures",
-        "-o",
-        "two.png",
-        "--algorithms",
-        "nearest,dbs",
-    ])
-    .ok();
-    s.run(&[
-        "sheet",
-        "t.textures",
-        "-o",
+    let sheet = |out: &str, more: &[&str]| {
+        let mut args = vec!["sheet", "t.textures", "-o", out];
+        args.extend(more);
+        s.run(&args)
+    };
+    sheet("two.png", &["--algorithms", "nearest,dbs"]).ok();
+    sheet(
         "three.png",
-        "--algorithms",
-        "nearest,dbs",
-        "--shimmer-weights",
-        "0,1",
-    ])
+        &["--algorithms", "nearest,dbs", "--shimmer-weights", "0,1"],
+    )
     .ok();
     let (two, three) = (decode(&s.path("two.png")), decode(&s.path("three.png")));
     // One tile more, as wide as the others (a tile and its gap: the
@@ -507,29 +498,8 @@ fn the_sheet_shows_dbs_once_per_shimmer_weight() {
     }
     assert_ne!(tile_px(&three, 2), tile_px(&three, 3), "W=1 searches otherwise");
     // A weight needs dbs among the algorithms, and is a weight.
-    s.run(&["sheet", "t.textures", "-o", "x.png", "--shimmer-weights", "1"])
-        .fails(2, &["--algorithms"]);
-    s.run(&[
-        "sheet",
-        "t.textures",
-        "-o",
-        "x.png",
-        "--algorithms",
-        "nearest",
-        "--shimmer-weights",
-        "1",
-    ])
-    .fails(2, &["needs dbs"]);
-    s.run(&[
-        "sheet",
-        "t.textures",
-        "-o",
-        "x.png",
-        "--algorithms",
-        "dbs",
-        "--shimmer-weights",
-        "-1",
-    ])
-    .fails(2, &["-1"]);
+    sheet("x.png", &["--shimmer-weights", "1"]).fails(2, &["--algorithms"]);
+    sheet("x.png", &["--algorithms", "nearest", "--shimmer-weights", "1"]).fails(2, &["needs dbs"]);
+    sheet("x.png", &["--algorithms", "dbs", "--shimmer-weights", "-1"]).fails(2, &["-1"]);
     assert!(!s.path("x.png").exists());
 }
