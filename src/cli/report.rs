@@ -5,7 +5,7 @@ use super::{Ctx, Result};
 use clap::Args;
 use crazy_tools::dither::source::read_picture;
 use crazy_tools::dither::source::{Alpha, Fit};
-use crazy_tools::report::{self, Input, OutsideResult, plot};
+use crazy_tools::report::{self, Input, OutsideResult, fronts, plot};
 use crazy_tools::scene::Scene;
 use crazy_tools::textures::TextureList;
 use crazy_tools::{Error, io};
@@ -197,9 +197,9 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         plot::shimmer_vs_error(&head, &r.dither)?,
         plot::compare(&r.compare, &pens)?,
         plot::engine_cost(&r.engines.cost)?,
-        plot::weight_front(&head)?,
-        plot::far_front(&head)?,
-        plot::eye_front(&head)?,
+        fronts::weight_front(&head)?,
+        fronts::far_front(&head)?,
+        fronts::eye_front(&head)?,
     ];
     let files: Vec<(PathBuf, Vec<u8>)> = outputs.into_iter().zip(contents).collect();
     super::write_outputs(&files)?;

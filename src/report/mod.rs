@@ -19,6 +19,7 @@
 mod axes;
 pub mod dithering;
 pub mod engines;
+pub mod fronts;
 pub mod labels;
 pub mod markdown;
 pub mod plot;

@@ -7,7 +7,6 @@
 //! libraries) and is given the same font, registered once: the report
 //! draws the same on every machine.
 
-use super::targets::{Measure, PLAIN, TARGETS, WALL, bound};
 use super::{CostPoint, DitherRow, labels, pareto};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
@@ -64,7 +63,7 @@ const GUIDE: RGBColor = RGBColor(0, 150, 0);
 /// A scatter of `rows` at (x(r), y(r)), labelled, Pareto front in red,
 /// with `guides` (the targets' bounds: the axes reach them).
 #[allow(clippy::too_many_arguments)]
-fn scatter(
+pub(super) fn scatter(
     title: &str,
     xlabel: &str,
     ylabel: &str,
@@ -226,6 +225,9 @@ pub fn error_vs_time(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> 
     )
 }
 
+/// The shimmer axis's name.
+pub(super) const SHIMMER_AXIS: &str = "shimmer: blurred ΔE_OK x100 per height step, beyond the source's";
+
 /// Shimmer against blurred error, one point per algorithm.
 pub fn shimmer_vs_error(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8>> {
     let all: Vec<(f64, f64)> = all
@@ -241,142 +243,6 @@ pub fn shimmer_vs_error(rows: &[&DitherRow], all: &[DitherRow]) -> Result<Vec<u8
         &[],
         |r| r.quality.shimmer,
         |r| r.quality.de2000_blur,
-    )
-}
-
-/// A guide at `target`'s bound of `measure` for `row` (none where the rows
-/// lack Floyd–Steinberg or the measure), upright or across.
-fn guide(rows: &[&DitherRow], row: &str, measure: Measure, upright: bool) -> Option<Guide> {
-    let v = bound(rows, row, measure)?;
-    let t = TARGETS.iter().find(|t| t.row == row && t.measure == measure)?;
-    Some(Guide {
-        x: upright.then_some(v),
-        y: (!upright).then_some(v),
-        label: format!("target: {} ≤ {}x floyd-steinberg", measure.name(), t.ratio),
-    })
-}
-
-/// The one-pass methods the fronts show beside the search.
-const RIVALS: [&str; 4] = ["floyd-steinberg", "atkinson", "bayer4", "nearest"];
-
-/// `rows`' rivals and those of its `dbs` rows `keep` keeps.
-fn front_rows<'a>(rows: &[&'a DitherRow], keep: impl Fn(&str) -> bool) -> Vec<&'a DitherRow> {
-    rows.iter()
-        .copied()
-        .filter(|r| !r.outside && (RIVALS.contains(&r.name.as_str()) || keep(&r.name)))
-        .collect()
-}
-
-/// The search's shimmer weight as a front: FLIP at TV distance (blurred
-/// CIEDE2000 without the judge) against shimmer, for every `dbs` weight
-/// and the one-pass methods a wall setting competes with; green lines at
-/// the wall setting's targets.
-pub fn weight_front(rows: &[&DitherRow]) -> Result<Vec<u8>> {
-    let picked = front_rows(rows, |n| n.starts_with("dbs W="));
-    let judged = picked.iter().all(|r| r.quality.flip[0].is_some());
-    let y = move |r: &DitherRow| {
-        if judged {
-            r.quality.flip[0].unwrap_or(f64::NAN)
-        } else {
-            r.quality.de2000_blur
-        }
-    };
-    let measure = if judged { Measure::Flip28 } else { Measure::De2000 };
-    let guides: Vec<Guide> = [
-        guide(rows, WALL, Measure::Shimmer, true),
-        guide(rows, WALL, measure, false),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
-    scatter(
-        if judged {
-            "The shimmer weight: FLIP at 28 ppd against shimmer (red: Pareto-best)"
-        } else {
-            "The shimmer weight: blurred CIEDE2000 against shimmer (red: Pareto-best)"
-        },
-        SHIMMER_AXIS,
-        if judged {
-            "mean FLIP at 28 pixels per degree"
-        } else {
-            "mean CIEDE2000 after σ=1 blur"
-        },
-        &picked,
-        &[],
-        &guides,
-        |r| r.quality.shimmer,
-        y,
-    )
-}
-
-const SHIMMER_AXIS: &str = "shimmer: blurred ΔE_OK x100 per height step, beyond the source's";
-
-/// The wall setting's other front: far-wall error against shimmer, for
-/// every `dbs` weight and the one-pass rivals, green lines at the wall
-/// setting's targets.
-pub fn far_front(rows: &[&DitherRow]) -> Result<Vec<u8>> {
-    let picked = front_rows(rows, |n| n.starts_with("dbs W="));
-    let guides: Vec<Guide> = [
-        guide(rows, WALL, Measure::Shimmer, true),
-        guide(rows, WALL, Measure::FarWall, false),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
-    scatter(
-        "The shimmer weight: far-wall error against shimmer (red: Pareto-best)",
-        SHIMMER_AXIS,
-        "far walls: mean CIEDE2000, 40 to 112 rows",
-        &picked,
-        &[],
-        &guides,
-        |r| r.quality.shimmer,
-        |r| r.quality.far_wall,
-    )
-}
-
-/// The still search's eye as a front: FLIP at TV distance against blurred
-/// CIEDE2000 for plain `dbs` at every eye the report tried (the opponent
-/// eye at several distances, one blur of several σ) beside the one-pass
-/// rivals; green lines at plain `dbs`'s targets. Without FLIP built in,
-/// blurred OKLab ΔE stands for it.
-pub fn eye_front(rows: &[&DitherRow]) -> Result<Vec<u8>> {
-    let picked = front_rows(rows, |n| {
-        n == PLAIN || n.starts_with("dbs view=") || n.starts_with("dbs blur=")
-    });
-    let judged = picked.iter().all(|r| r.quality.flip[0].is_some());
-    let guides: Vec<Guide> = [
-        guide(rows, PLAIN, Measure::De2000, true),
-        judged
-            .then(|| guide(rows, PLAIN, Measure::Flip28, false))
-            .flatten(),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
-    scatter(
-        if judged {
-            "The still search's eye: FLIP at 28 ppd against blurred CIEDE2000 (red: Pareto-best)"
-        } else {
-            "The still search's eye: blurred OKLab ΔE against blurred CIEDE2000 (red: Pareto-best)"
-        },
-        "mean CIEDE2000 after σ=1 blur",
-        if judged {
-            "mean FLIP at 28 pixels per degree"
-        } else {
-            "mean ΔE_OK x100 after σ=1 blur"
-        },
-        &picked,
-        &[],
-        &guides,
-        |r| r.quality.de2000_blur,
-        move |r| {
-            if judged {
-                r.quality.flip[0].unwrap_or(f64::NAN)
-            } else {
-                r.quality.de_blur
-            }
-        },
     )
 }
 
