@@ -49,7 +49,10 @@ fn main() {
                     Err(m) => trial::one_pass(&img, *m, pens),
                     Ok(s) => search(&img, &pens, s).0,
                 };
-                let (src, g) = (trial::grid(&img), trial::colours(&tex, &pens));
+                let (src, g) = (
+                    crazy_tools::metrics::grid_of_image(&img),
+                    crazy_tools::metrics::grid_of_texture(&tex, &pens),
+                );
                 let (src, g) = (judge.show(&src, (80, 160)), judge.show(&g, (80, 160)));
                 [
                     flip(&src, &g, (80, 160), View::TV).unwrap(),

@@ -202,13 +202,13 @@ fn main() {
             .map(|path| {
                 let img = trial::read(path);
                 let (tex, _) = search(&img, &pens_rgb, &Search::default());
-                let g = trial::grid(&img);
+                let g = crazy_tools::metrics::grid_of_image(&img);
                 let src: Vec<[f64; 3]> = g.iter().map(|&c| apply(&YCBCR, c)).collect();
                 let mut t = tex.pens().to_vec();
                 refine(&src, &pens, &mut t, &kn, p, 16);
                 let tex2 = Texture::from_pens(t);
                 let judge = |tx: &Texture| {
-                    let c = trial::colours(tx, &pens_rgb);
+                    let c = crazy_tools::metrics::grid_of_texture(tx, &pens_rgb);
                     [
                         flip(&g, &c, (80, 160), View::TV).unwrap(),
                         flip(&g, &c, (80, 160), View::FAR).unwrap(),

@@ -50,7 +50,7 @@ fn main() {
             )
             .0,
         ];
-        let a = seen(&trial::grid(&img), sigma);
+        let a = seen(&crazy_tools::metrics::grid_of_image(&img), sigma);
         let mut row = Vec::new();
         for (k, t) in textures.iter().enumerate() {
             let g: Grid = t

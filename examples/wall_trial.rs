@@ -49,7 +49,10 @@ fn main() {
                         search(&img, &pens, &s).0
                     }
                 };
-                let (src, g) = (trial::grid(&img), trial::colours(&tex, &pens));
+                let (src, g) = (
+                    crazy_tools::metrics::grid_of_image(&img),
+                    crazy_tools::metrics::grid_of_texture(&tex, &pens),
+                );
                 let colour = |x: usize, y: usize| pens[tex.pen(x, y) as usize].map(f64::from);
                 let sc = |x: usize, y: usize| img.get_pixel(x as u32, y as u32).0.map(f64::from);
                 [

@@ -1,12 +1,12 @@
 //! What the trial examples share: the pictures of a folder, read as the
-//! dither reads them, one-pass textures, and grids of colours.
+//! dither reads them, and one-pass textures (grids of colours are
+//! `metrics::grid_of_image` and `grid_of_texture`).
 #![allow(dead_code)] // each trial uses its part
 
 use crazy_tools::c64::bitmap::Texture;
 use crazy_tools::c64::palette::Rgb;
 use crazy_tools::dither::source::{Alpha, Fit, read_picture};
 use crazy_tools::dither::{self, Method, Mode, OnePass};
-use crazy_tools::metrics::Grid;
 use std::path::{Path, PathBuf};
 
 /// The PNG and JPEG files of `dir`, sorted.
@@ -37,17 +37,4 @@ pub fn one_pass(img: &image::RgbImage, method: Method, pens: [Rgb; 4]) -> Textur
             pens,
         },
     )
-}
-
-/// A picture's colours as a grid.
-pub fn grid(img: &image::RgbImage) -> Grid {
-    img.pixels().map(|p| p.0.map(f64::from)).collect()
-}
-
-/// A texture's colours as a grid.
-pub fn colours(t: &Texture, pens: &[Rgb; 4]) -> Grid {
-    t.pens()
-        .iter()
-        .map(|&k| pens[k as usize].map(f64::from))
-        .collect()
 }
