@@ -6,14 +6,14 @@
 
 use super::DitherRow;
 use super::plot::{Guide, SHIMMER_AXIS, scatter};
-use super::targets::{Measure, PLAIN, TARGETS, WALL, bound};
+use super::targets::{Measure, PLAIN, WALL, bound, target};
 use crate::error::Result;
 
 /// A guide at `target`'s bound of `measure` for `row` (none where the rows
 /// lack Floyd–Steinberg or the measure), upright or across.
 fn guide(rows: &[&DitherRow], row: &str, measure: Measure, upright: bool) -> Option<Guide> {
-    let v = bound(rows, row, measure)?;
-    let t = TARGETS.iter().find(|t| t.row == row && t.measure == measure)?;
+    let t = target(row, measure)?;
+    let v = bound(rows, t)?;
     Some(Guide {
         x: upright.then_some(v),
         y: (!upright).then_some(v),

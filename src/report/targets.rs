@@ -155,14 +155,15 @@ pub fn standings(rows: &[&DitherRow]) -> Vec<Standing> {
         .collect()
 }
 
-/// The bound `measure` of `row` is held to, in the measure's units
-/// (Floyd–Steinberg's figure times the ratio), if there is one.
-pub fn bound(rows: &[&DitherRow], row: &str, measure: Measure) -> Option<f64> {
-    let fs = reference(rows)?;
-    TARGETS
-        .iter()
-        .find(|t| t.row == row && t.measure == measure)
-        .and_then(|t| Some(t.ratio * measure.of(fs)?))
+/// The target `measure` of `row` is held to, if there is one.
+pub fn target(row: &str, measure: Measure) -> Option<&'static Target> {
+    TARGETS.iter().find(|t| t.row == row && t.measure == measure)
+}
+
+/// Target `t`'s bound in its measure's units: Floyd–Steinberg's figure
+/// among `rows` times the ratio (`None` without it).
+pub fn bound(rows: &[&DitherRow], t: &Target) -> Option<f64> {
+    Some(t.ratio * t.measure.of(reference(rows)?)?)
 }
 
 #[cfg(test)]
@@ -204,9 +205,10 @@ mod tests {
         assert!((s[1].ratio() - 0.8).abs() < 1e-12 && s[1].met());
         let worse = row(PLAIN, 0.39, 9.5);
         assert!(standings(&[&fs, &worse]).iter().all(|s| !s.met()));
-        assert_eq!(bound(&rows, PLAIN, Measure::De2000), Some(9.0));
-        assert_eq!(bound(&rows, WALL, Measure::De2000), Some(9.5));
-        assert_eq!(bound(&rows, PLAIN, Measure::Shimmer), None);
+        let bound_of = |row, m| bound(&rows, target(row, m)?);
+        assert_eq!(bound_of(PLAIN, Measure::De2000), Some(9.0));
+        assert_eq!(bound_of(WALL, Measure::De2000), Some(9.5));
+        assert_eq!(bound_of(PLAIN, Measure::Shimmer), None);
         assert!(standings(&rows[1..]).is_empty(), "no reference, no standing");
         assert_eq!(WALL, format!("dbs W={WALL_WEIGHT}"));
     }
