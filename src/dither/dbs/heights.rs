@@ -24,8 +24,10 @@
 //!   size of the group's walls ([`Shapes::far_targets`]).
 //! * **Jump**: the wall at h and at h+1 brought back to the 80x160 grid
 //!   ([`wall_on_texture_grid`]), `D_h = Sc_h⊗Sr_h − Sc_{h+1}⊗Sr_{h+1}`,
-//!   seen through the still blur, against the source's own jump:
-//!   `(s − t)ᵀ D_hᵀ G D_h (s − t)`. Written as `D_h = ΔC ⊗ Sr_h + Sc_{h+1}
+//!   seen through the still blur, against a flat wall `m` (the source's
+//!   mean, `D_h m = 0`): `(m − t)ᵀ D_hᵀ G D_h (m − t)`, the texture's own
+//!   flicker (`m` rather than 0 keeps it so where the cut bands are not
+//!   exactly blind to a flat wall). Written as `D_h = ΔC ⊗ Sr_h + Sc_{h+1}
 //!   ⊗ ΔR` (columns that move, rows that move; exact), each family is one
 //!   Kronecker product per height; their cross product is left out.
 
@@ -47,7 +49,12 @@ pub(super) const GROUPS: [(u32, u32); 2] = [(16, 64), (64, 160)];
 /// Far views below this height are a term each, exactly: a small wall
 /// shows few texture pixels (a move touches it rarely), but its blur spans
 /// many (a group's band, uncut, would be 121 x 255 pixels at 16 rows).
-pub(super) const EXACT_BELOW: u32 = 64;
+/// At 80 rather than 64 (the far groups 80..120 and 120..160 instead of
+/// 64..112 and 112..160), on the 40 demo pictures at W = 1 with far views
+/// 4.5, jump 2.6 and structure 3 (`examples/wall_trial`): FLIP 28 / still /
+/// far walls / shimmer against Floyd–Steinberg 1.000 / 0.940 / 0.898 /
+/// 0.639 against 0.998 / 0.938 / 0.900 / 0.670, in the same time.
+pub(super) const EXACT_BELOW: u32 = 80;
 
 /// Where a group's band is cut: entries below 5% of its largest. Against
 /// a cut at 1%, on the 40 demo pictures at W = 1 (`examples/wall_trial`):
@@ -59,7 +66,7 @@ pub(super) const EXACT_BELOW: u32 = 64;
 const BAND_CUT: f64 = 0.05;
 
 /// The groups of far views at and above [`EXACT_BELOW`].
-pub(super) const FAR_GROUPS: [(u32, u32); 2] = [(64, 112), (112, 160)];
+pub(super) const FAR_GROUPS: [(u32, u32); 2] = [(80, 120), (120, 160)];
 
 /// One separable quadratic: `ax ⊗ ay` on the texture grid, with the weight
 /// it carries in the mean over [`WALL_HEIGHTS`].

@@ -27,9 +27,9 @@
 //!   height table's rows, the engine's columns — against the source
 //!   area-averaged to that size, so far walls look like the picture;
 //! * **the jump** (weight `JUMP · W`): the wall at every height h and at
-//!   h+1, each brought back to the 80x160 grid, differenced, against the
-//!   source's own jump — what the report's shimmer measures, at every
-//!   height instead of ten.
+//!   h+1, each brought back to the 80x160 grid, differenced: the
+//!   texture's own flicker (against a flat wall, which no jump changes),
+//!   what the report's shimmer counts, at every height instead of ten.
 //!
 //! Far views and jumps over 144 heights are grouped into a few separable
 //! terms on the texture's grid (module `heights`, with the approximation's
@@ -136,36 +136,56 @@ impl Default for Search {
 /// --release --example eye_trial -- viewtv`); at 2 and 3 FLIP rises.
 pub const CHROMA_WEIGHT: f64 = 1.5;
 
-/// The far views' weight per unit of `--shimmer-weight`.
-pub const FAR_VIEWS: f64 = 3.0;
+/// The far views' weight per unit of `--shimmer-weight`. Set with
+/// [`JUMP`], [`STRUCTURE`] and [`STILL_MIX`] (below).
+pub const FAR_VIEWS: f64 = 4.75;
 
 /// The jump's weight per unit of `--shimmer-weight`.
-pub const JUMP: f64 = 2.5;
+///
+/// The jump is measured against a flat wall (the source's mean colour,
+/// which no jump changes): the texture's own flicker, which is what the
+/// report's shimmer counts beyond the source's. Against the source's own
+/// jump, as before, the search spent its effort copying a photo's own
+/// aliasing into the texture: at the weights of then (far views 3, jump
+/// 2.5, structure 2), FLIP 28 / still blurred CIEDE2000 / far walls /
+/// shimmer against Floyd–Steinberg at W = 1 (`cargo run --release
+/// --example wall_trial -- fs 1`, and with `DIR=assets/photos`): drawings
+/// 0.985 / 0.947 / 0.921 / 0.690 against a flat wall's 0.997 / 0.949 /
+/// 0.911 / 0.547; photos 0.984 / 0.617 / 0.581 / 0.764 against 0.998 /
+/// 0.634 / 0.584 / 0.670. The shimmer that frees is spent on far views.
+pub const JUMP: f64 = 2.7;
 
 /// With a shimmer weight, the weight of the structure term: the picture
-/// band-passed by the eye's luminance blur minus one twice as wide. At
-/// W = 1 on the 40 demo pictures (`wall_trial`; FLIP 28 / still / far
-/// walls / shimmer against Floyd–Steinberg): without it 1.005 / 0.936 /
-/// 0.906 / 0.72; at 2, 0.985 / 0.946 / 0.920 / 0.69; at 4, 0.977 / 0.951 /
-/// 0.932 / 0.68. The photos' structure (`structure_trial`, the mean SSIM
-/// of the seen luminance; Floyd–Steinberg 0.513): 0.385 without, 0.450 at
-/// 2, 0.495 at 4.
-pub const STRUCTURE: f64 = 2.0;
+/// band-passed by the eye's luminance blur minus one twice as wide. It
+/// brings FLIP down and costs far walls: at W = 1 on the 40 demo pictures
+/// (as for [`JUMP`]), with far views 4.5 and jump 2.6, structure 3 gave
+/// 1.000 / 0.940 / 0.898 / 0.639, 3.25 gave 0.999 / 0.940 / 0.900 /
+/// 0.629. The photos' structure (`structure_trial`, the mean SSIM of the
+/// seen luminance; Floyd–Steinberg 0.513): 0.385 without the term, 0.450
+/// at 2 with the weights of then.
+pub const STRUCTURE: f64 = 3.5;
 
 /// With a shimmer weight, the share of the still term seen through the
 /// one `blur` rather than the opponent eye.
 ///
-/// This, [`FAR_VIEWS`] and [`JUMP`] were set on the 40 demo pictures with
-/// the structure term on (`cargo run --release --example wall_trial -- fs
-/// 1`; FLIP 28 / still blurred CIEDE2000 / far walls / shimmer against
-/// Floyd–Steinberg at W = 1): far views 0.5, jump 1.5, half the still
-/// term blurred once: 0.983 / 0.975 / 0.942 / 0.511; far 1.5, jump 1.5,
-/// half: 0.977 / 0.943 / 0.931 / 0.736; far 4, jump 3.5, half: 0.994 /
-/// 0.955 / 0.918 / 0.631; far 3, jump 2.5 with none: 0.983 / 0.945 /
-/// 0.922 / 0.696; a quarter (these): 0.985 / 0.946 / 0.920 / 0.691; all
-/// of it: 0.995 / 0.951 / 0.915 / 0.667. (Measured with the grouped bands
-/// cut at 1%; at today's 5% these weights give 0.985 / 0.947 / 0.921 /
-/// 0.690.)
+/// This, [`FAR_VIEWS`], [`JUMP`] and [`STRUCTURE`] were set on the 40
+/// demo pictures and the 11 photos together (`cargo run --release
+/// --example wall_trial -- fs 1`, and with `DIR=assets/photos`) to meet
+/// the wall setting's four targets (FLIP 28 ≤ 1.0x, still ≤ 0.95x, far
+/// walls ≤ 0.9x, shimmer ≤ 0.75x Floyd–Steinberg's) on both: these give
+/// drawings 0.999 / 0.941 / 0.899 / 0.635, photos 0.984 / 0.601 / 0.558 /
+/// 0.738. The edge is narrow: FLIP and far walls pull against each other
+/// on the drawings, shimmer on the photos against both. Far views 4.5,
+/// jump 2.6, structure 3 (with far views exact below 64 rows): drawings
+/// 0.998 / 0.938 / 0.900 / 0.670, photos 0.989 / 0.598 / 0.557 / 0.737;
+/// jump 2.3, structure 3: drawings 1.000 / 0.934 / 0.895 / 0.697, photos'
+/// shimmer 0.771; far views 4.75, jump 2.6, structure 3.5: drawings 0.999
+/// / 0.939 / 0.898 / 0.655, photos' shimmer 0.753; jump 2.4, far 4.25,
+/// structure 3.5: drawings' far walls 0.901, photos' shimmer 0.755. With
+/// the weights of then (far views 3, jump 2.5 against the source's jump,
+/// structure 2), none of the still term through the one blur gave 0.983 /
+/// 0.945 / 0.922 / 0.696, a quarter 0.985 / 0.946 / 0.920 / 0.691, all of
+/// it 0.995 / 0.951 / 0.915 / 0.667.
 pub const STILL_MIX: f64 = 0.25;
 
 /// What the search did.

@@ -2,6 +2,7 @@
 //! and targets.
 
 use super::heights::{EXACT_BELOW, Shapes};
+use super::space::mean_colour;
 use super::term::{Band, Part, Term};
 use super::{CHROMA_WEIGHT, FAR_VIEWS, JUMP, STILL_MIX, STRUCTURE, Search};
 use crate::c64::{TEXTURE_H, TEXTURE_W};
@@ -145,10 +146,14 @@ pub(super) fn objective(
             ALL,
         ));
     }
+    // The jump against a flat wall (the source's mean, which every jump
+    // maps to nothing): the texture's own flicker, as the report's
+    // shimmer counts it (see JUMP).
+    let flat = vec![mean_colour(&source); source.len()];
     for kron in &shapes.jump {
         let bands = (kron.ax.clone(), kron.ay.clone());
         let weight = s.shimmer_weight * JUMP * kron.share / n_static;
-        terms.push(whole(bands, weight, source.clone(), ALL));
+        terms.push(whole(bands, weight, flat.clone(), ALL));
     }
     terms
 }

@@ -29,7 +29,7 @@ pub(super) fn lab_jacobian(c: [f64; 3]) -> [[f64; 3]; 3] {
     j
 }
 
-/// The mean colour of a picture (sRGB 0..255, as a grid).
+/// The mean colour of a picture (as a grid, in whatever space it is).
 pub(super) fn mean_colour(source: &Grid) -> [f64; 3] {
     let mut mean = [0.0; 3];
     for p in source {
