@@ -49,12 +49,14 @@ pub(super) const GROUPS: [(u32, u32); 2] = [(16, 64), (64, 160)];
 /// Far views below this height are a term each, exactly: a small wall
 /// shows few texture pixels (a move touches it rarely), but its blur spans
 /// many (a group's band, uncut, would be 121 x 255 pixels at 16 rows).
-/// At 80 rather than 64 (the far groups 80..120 and 120..160 instead of
-/// 64..112 and 112..160), on the 40 demo pictures at W = 1 with far views
-/// 4.5, jump 2.6 and structure 3 (`examples/wall_trial`): FLIP 28 / still /
-/// far walls / shimmer against Floyd–Steinberg 1.000 / 0.940 / 0.898 /
-/// 0.639 against 0.998 / 0.938 / 0.900 / 0.670, in the same time.
-pub(super) const EXACT_BELOW: u32 = 80;
+/// At 80 (the far groups 80..120 and 120..160 instead of 64..112 and
+/// 112..160), on the 40 demo pictures at W = 1 with far views 4.5, jump
+/// 2.6 and structure 3 (`examples/wall_trial`): FLIP 28 / still / far
+/// walls / shimmer against Floyd–Steinberg 1.000 / 0.940 / 0.898 / 0.639,
+/// against 0.998 / 0.938 / 0.900 / 0.670 at 64; and 27% more instructions
+/// (callgrind, greybrick, wood and letterK at far views 4.75, jump 2.7,
+/// structure 3.5).
+pub(super) const EXACT_BELOW: u32 = 64;
 
 /// Where a group's band is cut: entries below 5% of its largest. Against
 /// a cut at 1%, on the 40 demo pictures at W = 1 (`examples/wall_trial`):
@@ -66,7 +68,7 @@ pub(super) const EXACT_BELOW: u32 = 80;
 const BAND_CUT: f64 = 0.05;
 
 /// The groups of far views at and above [`EXACT_BELOW`].
-pub(super) const FAR_GROUPS: [(u32, u32); 2] = [(80, 120), (120, 160)];
+pub(super) const FAR_GROUPS: [(u32, u32); 2] = [(64, 112), (112, 160)];
 
 /// One separable quadratic: `ax ⊗ ay` on the texture grid, with the weight
 /// it carries in the mean over [`WALL_HEIGHTS`].

@@ -138,15 +138,15 @@ pub const CHROMA_WEIGHT: f64 = 1.5;
 
 /// The far views' weight per unit of `--shimmer-weight`. Set with
 /// [`JUMP`], [`STRUCTURE`] and [`STILL_MIX`] (below).
-pub const FAR_VIEWS: f64 = 4.75;
+pub const FAR_VIEWS: f64 = 5.0;
 
 /// The jump's weight per unit of `--shimmer-weight`.
 ///
 /// The jump is measured against a flat wall (the source's mean colour,
 /// which no jump changes): the texture's own flicker, which is what the
 /// report's shimmer counts beyond the source's. Against the source's own
-/// jump, as before, the search spent its effort copying a photo's own
-/// aliasing into the texture: at the weights of then (far views 3, jump
+/// jump, as before, a photo's own aliasing was a target to match: at the
+/// weights of then (far views 3, jump
 /// 2.5, structure 2), FLIP 28 / still blurred CIEDE2000 / far walls /
 /// shimmer against Floyd–Steinberg at W = 1 (`cargo run --release
 /// --example wall_trial -- fs 1`, and with `DIR=assets/photos`): drawings
@@ -158,12 +158,12 @@ pub const JUMP: f64 = 2.7;
 /// With a shimmer weight, the weight of the structure term: the picture
 /// band-passed by the eye's luminance blur minus one twice as wide. It
 /// brings FLIP down and costs far walls: at W = 1 on the 40 demo pictures
-/// (as for [`JUMP`]), with far views 4.5 and jump 2.6, structure 3 gave
-/// 1.000 / 0.940 / 0.898 / 0.639, 3.25 gave 0.999 / 0.940 / 0.900 /
-/// 0.629. The photos' structure (`structure_trial`, the mean SSIM of the
+/// (as for [`JUMP`]), with far views 4.75 and jump 2.6, structure 3 gave
+/// 1.000 / 0.937 / 0.898 / 0.678, 3.25 gave 0.997 / 0.936 / 0.900 /
+/// 0.677. The photos' structure (`structure_trial`, the mean SSIM of the
 /// seen luminance; Floyd–Steinberg 0.513): 0.385 without the term, 0.450
 /// at 2 with the weights of then.
-pub const STRUCTURE: f64 = 3.5;
+pub const STRUCTURE: f64 = 3.75;
 
 /// With a shimmer weight, the share of the still term seen through the
 /// one `blur` rather than the opponent eye.
@@ -173,20 +173,19 @@ pub const STRUCTURE: f64 = 3.5;
 /// --example wall_trial -- fs 1`, and with `DIR=assets/photos`) to meet
 /// the wall setting's four targets (FLIP 28 ≤ 1.0x, still ≤ 0.95x, far
 /// walls ≤ 0.9x, shimmer ≤ 0.75x Floyd–Steinberg's) on both: these give
-/// drawings 0.999 / 0.941 / 0.899 / 0.635, photos 0.984 / 0.601 / 0.558 /
-/// 0.738. The edge is narrow: FLIP and far walls pull against each other
-/// on the drawings, shimmer on the photos against both. Far views 4.5,
-/// jump 2.6, structure 3 (with far views exact below 64 rows): drawings
-/// 0.998 / 0.938 / 0.900 / 0.670, photos 0.989 / 0.598 / 0.557 / 0.737;
-/// jump 2.3, structure 3: drawings 1.000 / 0.934 / 0.895 / 0.697, photos'
-/// shimmer 0.771; far views 4.75, jump 2.6, structure 3.5: drawings 0.999
-/// / 0.939 / 0.898 / 0.655, photos' shimmer 0.753; jump 2.4, far 4.25,
-/// structure 3.5: drawings' far walls 0.901, photos' shimmer 0.755. With
-/// the weights of then (far views 3, jump 2.5 against the source's jump,
-/// structure 2), none of the still term through the one blur gave 0.983 /
-/// 0.945 / 0.922 / 0.696, a quarter 0.985 / 0.946 / 0.920 / 0.691, all of
-/// it 0.995 / 0.951 / 0.915 / 0.667.
-pub const STILL_MIX: f64 = 0.25;
+/// drawings 0.999 / 0.939 / 0.899 / 0.673, photos 0.988 / 0.600 / 0.556 /
+/// 0.737. The edge is narrow: FLIP and far walls pull against each other
+/// on the drawings, shimmer on the photos against both. Far views 5, jump
+/// 2.7, structure 3.5 and 0.35 of the still term through the one blur:
+/// drawings 0.999 / 0.938 / 0.898 / 0.675, photos' shimmer 0.745; far
+/// views 5, jump 2.8, structure 3.75, 0.4 of it: drawings 0.998 / 0.940 /
+/// 0.901 / 0.660. Far views 4.5, jump 2.6, structure 3, a quarter:
+/// drawings 0.998 / 0.938 / 0.900 / 0.670, photos 0.989 / 0.598 / 0.557 /
+/// 0.737. With the weights of then (far views 3, jump 2.5 against
+/// the source's jump, structure 2), none of the still term through the
+/// one blur gave 0.983 / 0.945 / 0.922 / 0.696, a quarter 0.985 / 0.946 /
+/// 0.920 / 0.691, all of it 0.995 / 0.951 / 0.915 / 0.667.
+pub const STILL_MIX: f64 = 0.5;
 
 /// What the search did.
 #[derive(Debug, Clone, PartialEq)]
