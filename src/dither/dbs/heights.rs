@@ -40,7 +40,9 @@ use std::sync::{Arc, Mutex};
 
 /// The groups of heights whose jumps share one term (each `lo..hi`). Four
 /// groups (16..32, 32..64, 64..100, 100..160) instead of two, on the 40
-/// demo pictures at W = 1 (`examples/wall_trial`): shimmer 1% higher (0.516
+/// demo pictures at W = 1 with the wall terms of 2026-12-17 (far views
+/// 3, jump 2.5 against the source's jump, structure 2;
+/// `examples/wall_trial`): shimmer 1% higher (0.516
 /// against 0.510), the other figures within 0.1%, and more time (`cargo
 /// bench -- dbs-80x160`: greybrick, wood, letterK 182, 105, 87 ms against
 /// 143, 74, 51).
@@ -59,7 +61,8 @@ pub(super) const GROUPS: [(u32, u32); 2] = [(16, 64), (64, 160)];
 pub(super) const EXACT_BELOW: u32 = 64;
 
 /// Where a group's band is cut: entries below 5% of its largest. Against
-/// a cut at 1%, on the 40 demo pictures at W = 1 (`examples/wall_trial`):
+/// a cut at 1%, on the 40 demo pictures at W = 1 with the wall terms of
+/// 2026-12-17 (as for [`GROUPS`]; `examples/wall_trial`):
 /// FLIP 28 0.3280 against 0.3281, blurred CIEDE2000 7.775 against 7.767,
 /// far walls 8.364 against 8.355, shimmer 0.510 against 0.511; greybrick,
 /// wood and letterK take 143, 74 and 51 ms against 191, 89 and 55 (`cargo

@@ -161,8 +161,9 @@ pub const JUMP: f64 = 2.7;
 /// (as for [`JUMP`]), with far views 4.75 and jump 2.6, structure 3 gave
 /// 1.000 / 0.937 / 0.898 / 0.678, 3.25 gave 0.997 / 0.936 / 0.900 /
 /// 0.677. The photos' structure (`structure_trial`, the mean SSIM of the
-/// seen luminance; Floyd–Steinberg 0.513): 0.385 without the term, 0.450
-/// at 2 with the weights of then.
+/// seen luminance; Floyd–Steinberg 0.513, plain dbs 0.600): 0.385 without
+/// the term and 0.450 at 2 with the weights of then (the jump against the
+/// source's), 0.431 with these.
 pub const STRUCTURE: f64 = 3.75;
 
 /// With a shimmer weight, the share of the still term seen through the
