@@ -16,11 +16,11 @@
 //! exactly as the report's scoring blurs).
 //!
 //! * **static**: the texture itself against the source (weight 1): the
-//!   opponent eye, one term per channel; with a shimmer weight a quarter
-//!   of it ([`STILL_MIX`]) through the one σ blur instead, and a
-//!   **structure** term ([`STRUCTURE`]): luminance band-passed (the eye's
-//!   blur minus one twice as wide) against the source's, so the lines the
-//!   jump would smooth away stay;
+//!   opponent eye, one term per channel; with a shimmer weight half of
+//!   it ([`STILL_MIX`]) through the one σ blur instead, and a
+//!   **structure** term ([`STRUCTURE`]): the picture band-passed (the
+//!   eye's luminance blur minus one twice as wide) against the source's,
+//!   so the lines the jump would smooth away stay;
 //! * **far views** (`--shimmer-weight W` > 0, weight `FAR_VIEWS · W`): the
 //!   texture as the blaster shows a face-on wall of every height of
 //!   [`WALL_HEIGHTS`](crate::far::WALL_HEIGHTS) (16..159 rows) — its

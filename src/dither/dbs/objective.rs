@@ -67,7 +67,7 @@ pub(super) fn objective(
     let blur = |sigma: f64| (Band::gram(TEXTURE_W, sigma), Band::gram(TEXTURE_H, 2.0 * sigma));
     // The still picture: one term for an eye that blurs every channel
     // alike, one per channel for the opponent eye. With a shimmer weight,
-    // a quarter of it through the one blur: FLIP prefers the eye, and the
+    // STILL_MIX of it through the one blur: FLIP prefers the eye, and the
     // blurred CIEDE2000 (which the far views and the jump pull against)
     // the one blur.
     let one_blur = |weight: f64| whole(blur(s.blur), weight / n_static, source.clone(), ALL);
