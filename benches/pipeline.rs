@@ -23,6 +23,12 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;
 
+/// The binary's allocator (src/main.rs), so that the search's times here
+/// are the ones `crazy-tools dither` takes.
+#[cfg(feature = "cli")]
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 // The tests' harness: the demo scene and the project root, written once.
 #[path = "../tests/util/mod.rs"]
 mod util;

@@ -208,18 +208,18 @@ fn gram_apply_n<const C: usize>(
             across[gy * gw + gx] = acc;
         }
     }
+    // Down the columns a grid row at a time: each output row gathers whole
+    // rows of `across` (contiguous, so it vectorises), in the order of the
+    // band's entries, so every sum is the one a column's dot product makes.
     let mut c = vec![[0.0; C]; gw * gh];
-    for gy in 0..gh {
+    let (across, row_len) = (across.as_flattened(), gw * C);
+    for (gy, out) in c.as_flattened_mut().chunks_exact_mut(row_len).enumerate() {
         let (lo, w) = ay.row(gy, gh);
-        for gx in 0..gw {
-            let mut acc = [0.0; C];
-            for (i, &a) in w.iter().enumerate() {
-                let v = across[(lo + i) * gw + gx];
-                for k in 0..C {
-                    acc[k] += a * v[k];
-                }
+        for (i, &a) in w.iter().enumerate() {
+            let from = &across[(lo + i) * row_len..(lo + i + 1) * row_len];
+            for (o, &v) in out.iter_mut().zip(from) {
+                *o += a * v;
             }
-            c[gy * gw + gx] = acc;
         }
     }
     c
