@@ -56,12 +56,15 @@ pub(super) fn search_core(
     // The objective at the start, from the terms' own fields; after it,
     // the sum of the accepted moves' changes (the whole field does not
     // keep each term's `e` and `c`; a test checks the sum against the
-    // objective computed afresh). So the identity terms' own `e` and `c`
-    // are dropped here: from now on they would be stale.
+    // objective computed afresh). So every term's `e` is dropped here, and
+    // the identity terms' `c`: from now on they would be stale, or kept up
+    // for nothing.
     let mut objective = terms.iter().map(Term::value).sum::<f64>();
-    for term in terms.iter_mut().filter(|term| term.identity) {
+    for term in terms.iter_mut() {
         term.e = Vec::new();
-        term.c = Vec::new();
+        if term.identity {
+            term.c = Vec::new();
+        }
     }
     let g = Geometry::get(s, &terms);
     let (identity, seeing, quad, cross) = (&g.identity, &g.seeing, &g.quad, &g.cross);

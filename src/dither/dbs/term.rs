@@ -284,7 +284,8 @@ pub(super) struct Term {
     pub(super) ay: Band,
     pub(super) weight: f64,
     pub(super) parts: Vec<Part>,
-    /// target − V t, on the grid.
+    /// target − V t, on the grid, as the term is built (the search drops
+    /// it once it has the objective at the start).
     pub(super) e: Vec<[f64; 3]>,
     /// BᵀB e.
     pub(super) c: Vec<[f64; 3]>,
@@ -435,24 +436,12 @@ impl Term {
         acc
     }
 
-    /// Texture pixel p changes by d: `e` at the grid points showing p, and
-    /// `c` ([`Term::spread`]).
+    /// Texture pixel p changes by d: `c` ([`Term::spread`]). Not `e`: the
+    /// search needs it only for the objective at the start, and drops it
+    /// then (after it, the objective is the sum of the moves' changes).
     #[inline]
     pub(super) fn apply(&mut self, p: usize, d: [f64; 3]) {
         let d = self.masked(d);
-        let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
-        let gw = self.gw;
-        for part in &self.parts {
-            let s = part.sign;
-            for &gy in &part.rows[y] {
-                for &gx in &part.cols[x] {
-                    let v = &mut self.e[gy as usize * gw + gx as usize];
-                    for k in 0..3 {
-                        v[k] -= s * d[k];
-                    }
-                }
-            }
-        }
         let mut c = std::mem::take(&mut self.c);
         self.spread(&mut c, p, d, 1.0);
         self.c = c;
