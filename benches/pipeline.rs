@@ -5,9 +5,10 @@
 //!   other one under 200 µs), and the whole decode + resize + dither of a
 //!   512x512 PNG. On a shared VM the means carry its noise: compare old
 //!   and new in the same run.
-//! * dbs: the search on three demo textures (target: 20 ms each; 200 ms
-//!   with `--shimmer-weight 1`), and the demo's 40 textures as a batch on
-//!   every core (target: 1 s).
+//! * dbs: the search on three demo textures (targets, issue 20: 20 ms a
+//!   texture plain, 60 ms with the demo's `--shimmer-weight 1`, each a
+//!   median over the demo's textures, which `report` measures), and the
+//!   demo's 40 textures at W = 1 as a batch on every core (target: 1 s).
 //! * the largest picture accepted (16384x16384) read and fitted to a
 //!   texture (target: 1.5 s).
 //! * walk: 1,000 frames of the demo walk rendered and encoded as a GIF
