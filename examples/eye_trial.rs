@@ -11,7 +11,6 @@
 //! every picture's figures.
 //!
 //! `cargo run --release --example eye_trial -- fs viewtv 1 0.25`
-use crazy_tools::c64::palette::C64Palette;
 use crazy_tools::display::Display;
 use crazy_tools::dither::Method;
 use crazy_tools::dither::dbs::{Search, search};
@@ -31,10 +30,7 @@ fn main() {
         .map(|d| d.parse().unwrap())
         .unwrap_or_default();
     // `EYE_TRIAL_PALETTE=pepto`: the default pens in Pepto 2001's RGB.
-    let palette: C64Palette = std::env::var("EYE_TRIAL_PALETTE")
-        .map(|p| crazy_tools::named::parse(&p).unwrap())
-        .unwrap_or_default();
-    let pens = crazy_tools::c64::palette::CRAZY_COLOURS.map(|c| palette.rgb(c));
+    let pens = trial::pens("EYE_TRIAL_PALETTE");
     let configs: Vec<(String, Result<Search, Method>)> = std::env::args()
         .skip(1)
         .map(|a| (a.clone(), setting(&a)))

@@ -1,7 +1,8 @@
 //! The wall setting against the judges, on the 40 demo pictures (or the
-//! PNGs of `DIR=folder`; `PALETTE=pepto` for Pepto 2001's pens): for each argument the mean FLIP at 28 and 56
-//! pixels per degree, the blurred CIEDE2000, the far-wall error and the
-//! shimmer (beyond the source's own), as the report measures them.
+//! PNGs of `DIR=folder`; `PALETTE=pepto` for Pepto 2001's pens): for each
+//! argument the mean FLIP at 28 and 56 pixels per degree, the blurred
+//! CIEDE2000, the far-wall error and the shimmer (beyond the source's
+//! own), as the report measures them.
 //! Arguments: `fs`, `atk`, `nearest`, or a shimmer weight for `-a dbs`
 //! (`W:L,RG,BY`: with the eye's σ per channel, texels).
 //!
@@ -19,10 +20,7 @@ fn main() {
     let dir = std::env::var("DIR").unwrap_or("assets".into());
     let names = trial::pictures(std::path::Path::new(&dir));
     // `PALETTE=pepto`: the default pens in Pepto 2001's RGB.
-    let palette: crazy_tools::c64::palette::C64Palette = std::env::var("PALETTE")
-        .map(|p| crazy_tools::named::parse(&p).unwrap())
-        .unwrap_or_default();
-    let pens = crazy_tools::c64::palette::CRAZY_COLOURS.map(|c| palette.rgb(c));
+    let pens = trial::pens("PALETTE");
     for a in std::env::args().skip(1) {
         let t0 = std::time::Instant::now();
         let rows: Vec<[f64; 5]> = names

@@ -10,8 +10,8 @@
 //! pixels would gain. Those views weigh little each, and the skip leaves
 //! their reach out: on the 40 demo pictures at `--shimmer-weight 1` (with
 //! the wall terms of 2026-12-17: far views 3, jump 2.5 against the
-//! source's jump, structure 2) two textures of 40 come out different and every mean the wall trial
-//! measures is the same to its four digits (FLIP 28 0.3280, blurred
+//! source's jump, structure 2) two textures of 40 come out different and
+//! every mean the wall trial measures is the same to its four digits (FLIP 28 0.3280, blurred
 //! CIEDE2000 7.775, far walls 8.364, shimmer 0.510), for a fifth less time
 //! (`cargo bench -- dbs-80x160`, measured with the bands cut at 1%:
 //! letterK 73 → 55 ms, wood 97 → 81 ms).
