@@ -9,7 +9,7 @@ fn refused(s: &Scratch, args: &[&str], needles: &[&str]) {
     let before: Vec<(std::path::PathBuf, Vec<u8>)> = crate::util::walk(&s.dir)
         .into_iter()
         .map(|p| {
-            let b = std::fs::read(&p).unwrap();
+            let b = contents(&p);
             (p, b)
         })
         .collect();
@@ -22,8 +22,16 @@ fn refused(s: &Scratch, args: &[&str], needles: &[&str]) {
         s.listing()
     );
     for (p, b) in before {
-        assert_eq!(std::fs::read(&p).unwrap(), b, "{args:?} changed {}", p.display());
+        assert_eq!(contents(&p), b, "{args:?} changed {}", p.display());
     }
+}
+
+/// A file's bytes, or for a link that leads nowhere, where it points.
+fn contents(p: &std::path::Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|_| {
+        let to = std::fs::read_link(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        to.to_string_lossy().as_bytes().to_vec()
+    })
 }
 
 #[test]
@@ -103,5 +111,50 @@ fn no_output_may_be_an_input_or_another_output() {
     for (line, needle) in &cases {
         let args: Vec<&str> = line.split(' ').collect();
         refused(&s, &args, &[needle]);
+    }
+}
+
+/// The cases of the third round: `..` after a folder that does not exist
+/// (the writer makes it, then renames through it), and a link whose target
+/// does so. Each once destroyed its input with exit 0.
+#[test]
+fn a_missing_folder_before_dot_dot_leads_no_output_onto_an_input() {
+    let s = Scratch::new("guard-missing");
+    s.write("s.png", &std::fs::read(fixture("redbrick-80x160.png")).unwrap());
+    s.write("in.png", &std::fs::read(fixture("gradient-80x160.png")).unwrap());
+    let r = root();
+    for (from, to) in [("arena1.txt", "m.txt"), ("arena1.sym", "m.sym")] {
+        s.write(to, &std::fs::read(r.join("maps").join(from)).unwrap());
+    }
+    s.write("t.textures", b"1 s.png\n2 in.png\n");
+    let mm = "mapmake m.txt -s m.sym";
+    let mut cases: Vec<(String, &str)> = vec![
+        ("dither s.png -o ./sub/../s.png".into(), "is the input s.png"),
+        (format!("{mm} -o a/../m.txt"), "is the input m.txt"),
+        (format!("{mm} -o q.map -k b/../m.sym"), "is the input m.sym"),
+        (
+            "disk t.textures --map m.txt -s m.sym -o x.d81 --slang z/../t.textures".into(),
+            "is the input t.textures",
+        ),
+        (
+            "dither s.png -o x.bitmap --png nope/../s.png".into(),
+            "is the input s.png",
+        ),
+        (
+            "dither s.png -o a/b/../../c/../s.png".into(),
+            "is the input s.png",
+        ),
+    ];
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink("nodir/../in.png", s.path("lnk.bitmap")).unwrap();
+        cases.push(("dither in.png -o lnk.bitmap".into(), "is the input in.png"));
+    }
+    for (line, needle) in &cases {
+        let args: Vec<&str> = line.split(' ').collect();
+        refused(&s, &args, &[needle]);
+        for d in ["sub", "a", "b", "z", "nope", "nodir", "c"] {
+            assert!(!s.path(d).exists(), "{line} made the folder {d}");
+        }
     }
 }

@@ -1,7 +1,9 @@
 //! Nothing lost: before anything is written, every output is compared with
-//! every input and with every other output. The same file — by path after
-//! resolving `.`, `..` and symbolic links, or by device and inode where both
-//! exist — is a usage error naming both, and nothing is written.
+//! every input and with every other output. The same file — by the path
+//! the kernel will write to ([`crazy_tools::io::resolve`]: links followed,
+//! `.` and `..` taken, a `..` after a folder still to be made included), or
+//! by device and inode where both exist — is a usage error naming both, and
+//! nothing is written.
 
 use super::{Result, usage};
 use std::path::{Path, PathBuf};
@@ -22,18 +24,12 @@ fn identity(p: &Path) -> Identity {
     };
     #[cfg(not(unix))]
     let inode = None;
-    // Resolve the folder (it may exist when the file does not yet) and keep
-    // the file name; a path whose folder does not exist stays as written,
-    // made absolute.
-    let path = std::fs::canonicalize(p).unwrap_or_else(|_| {
-        let abs = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
-        match (abs.parent(), abs.file_name()) {
-            (Some(dir), Some(name)) => std::fs::canonicalize(dir)
-                .map(|d| d.join(name))
-                .unwrap_or(abs.clone()),
-            _ => abs,
-        }
-    });
+    // Where the kernel will take the path once the writer has made its
+    // missing folders (io::resolve, the path the writer itself writes to);
+    // a path that cannot be resolved (a loop of links) is compared as
+    // written, and the writer refuses it.
+    let path = crazy_tools::io::resolve(p)
+        .unwrap_or_else(|_| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()));
     Identity { inode, path }
 }
 
@@ -96,5 +92,46 @@ mod tests {
         assert!(check(&[&a], &[&b]).is_ok());
         let b2 = dir.path().join("sub/../b.bitmap");
         assert!(check(&[&a], &[&b, &b2]).is_err());
+    }
+
+    /// The property: whatever path an output is given, built from `.`,
+    /// `..`, missing folders, links and the inputs' names, either the guard
+    /// refuses it or writing it leaves every input as it was (and the bytes
+    /// land where `resolve` said).
+    #[cfg(unix)]
+    #[test]
+    fn no_output_path_replaces_an_input() {
+        use proptest::prelude::*;
+        use std::os::unix::fs::symlink;
+        const PARTS: &[&str] = &[
+            ".", "..", "sub", "tosub", "nodir", "nodir2", "lnk", "flink", "dangling", "in.png", "m.txt",
+        ];
+        let parts = prop::collection::vec(prop::sample::select(PARTS), 1..7);
+        proptest!(ProptestConfig::with_cases(400), |(parts in parts)| {
+            let d = tempfile::tempdir().unwrap();
+            // Deep enough that `..` stays inside the scratch folder.
+            let top = d.path().canonicalize().unwrap();
+            let root = top.join("a/b/c");
+            std::fs::create_dir_all(root.join("sub")).unwrap();
+            let inputs = [root.join("in.png"), root.join("m.txt"), top.join("a/in.png")];
+            for i in &inputs {
+                std::fs::write(i, b"input").unwrap();
+            }
+            symlink("sub", root.join("tosub")).unwrap();
+            symlink("..", root.join("sub/up")).unwrap();
+            symlink("nodir/../in.png", root.join("lnk")).unwrap();
+            symlink("in.png", root.join("flink")).unwrap();
+            symlink("missing/x", root.join("dangling")).unwrap();
+            let out = parts.iter().fold(root.clone(), |p, c| p.join(c));
+            let lands = crazy_tools::io::resolve(&out).unwrap();
+            prop_assume!(lands.starts_with(&top));
+            let ins: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+            if check(&ins, &[&out]).is_ok() && crazy_tools::io::write(&out, b"output").is_ok() {
+                prop_assert_eq!(std::fs::read(&lands).unwrap(), b"output");
+            }
+            for i in &inputs {
+                prop_assert_eq!(std::fs::read(i).unwrap(), b"input", "{} replaced {}", out.display(), i.display());
+            }
+        });
     }
 }

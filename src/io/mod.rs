@@ -14,33 +14,44 @@
 //! first and renamed only when every one of them is complete.
 
 use crate::c64::bitmap::Texture;
-use crate::error::{Error, Problem, Result};
+use crate::error::{Error, Result};
 use image::{ImageFormat, RgbImage};
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
 
 mod bounded;
+mod landing;
 pub mod picture;
 
-pub use bounded::MAX_INPUT_BYTES;
+pub use bounded::{MAX_INPUT_BYTES, MAX_TEXT_BYTES};
+use landing::landing;
+pub use landing::{MAX_LINKS, names_folder, resolve};
 pub use picture::{MAX_DIMENSION, PictureRows};
 
 /// Reads a whole file, within [`MAX_INPUT_BYTES`]: a folder is refused,
 /// a size the file system knows is checked first, and the read stops one
 /// byte past the limit, so `/dev/zero` or a pipe ends too.
 pub fn read(path: &Path) -> Result<Vec<u8>> {
+    read_up_to(path, MAX_INPUT_BYTES)
+}
+
+/// [`read`] within `limit` bytes.
+fn read_up_to(path: &Path, limit: u64) -> Result<Vec<u8>> {
     use std::io::Read;
-    let file = bounded::open(path)?;
-    let mut bytes = Vec::new();
-    bounded::Counted::new(Box::new(file))
+    let (file, len) = bounded::open(path, limit)?;
+    // Sized from the length where it is known (one byte more, for the
+    // read that finds the end), so the buffer does not double past it.
+    let mut bytes = Vec::with_capacity(len.saturating_add(1).min(limit + 1) as usize);
+    bounded::Counted::up_to(Box::new(file), limit)
         .read_to_end(&mut bytes)
         .map_err(|e| bounded::read_error(path, e))?;
     Ok(bytes)
 }
 
-/// Reads a whole text file as UTF-8 (ASCII in practice).
+/// Reads a whole text file as UTF-8 (ASCII in practice), within
+/// [`MAX_TEXT_BYTES`].
 pub fn read_text(path: &Path) -> Result<String> {
-    let bytes = read(path)?;
+    let bytes = read_up_to(path, MAX_TEXT_BYTES)?;
     String::from_utf8(bytes).map_err(|e| {
         Error::input_at(
             path,
@@ -104,72 +115,14 @@ fn folder_error(path: &Path, dir: &Path, e: std::io::Error) -> Error {
     }
 }
 
-/// `p` is written as a folder (`out/`): its last character is a separator.
-pub fn names_folder(p: &Path) -> bool {
-    let s = p.as_os_str().to_string_lossy();
-    s.ends_with(std::path::MAIN_SEPARATOR) || s.ends_with('/')
-}
-
-/// The kernel's limit on symbolic links followed in one path (Linux's
-/// `MAXSYMLINKS`): a loop of links ends here.
-const MAX_LINKS: usize = 40;
-
-/// Where writing `path` lands, and whether it is written in place: a
-/// symbolic link is followed to its target (the link stays a link), a
-/// character device or a FIFO (`/dev/null`, a pipe) is written directly,
-/// anything else that exists must be a regular file.
-fn landing(path: &Path) -> Result<(PathBuf, bool)> {
-    let folder = || Error::problem(path, None, Problem::FolderAsOutput);
-    if names_folder(path) {
-        return Err(folder());
-    }
-    let mut p = path.to_path_buf();
-    for _ in 0..MAX_LINKS {
-        let meta = match std::fs::symlink_metadata(&p) {
-            Ok(m) => m,
-            // Nothing there (or a file where a folder should be, which
-            // making the folder names): a new file.
-            Err(_) => return Ok((p, false)),
-        };
-        let kind = meta.file_type();
-        if kind.is_symlink() {
-            let to = std::fs::read_link(&p).map_err(|e| Error::io(path, e))?;
-            p = match p.parent() {
-                Some(dir) if to.is_relative() => dir.join(to),
-                _ => to,
-            };
-            continue;
-        }
-        if kind.is_file() {
-            return Ok((p, false));
-        }
-        if kind.is_dir() {
-            return Err(folder());
-        }
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::FileTypeExt;
-            if kind.is_char_device() || kind.is_fifo() {
-                return Ok((p, true));
-            }
-        }
-        return Err(Error::input(
-            path,
-            "is not a regular file, a character device or a pipe: not written",
-        ));
-    }
-    Err(Error::input(
-        path,
-        format!("more than {MAX_LINKS} symbolic links: not written"),
-    ))
-}
-
 /// Writes several files so that either all of them are replaced or none is
 /// (short of a failure between two renames). Parent folders are created.
-/// Each output is checked before anything is written. A symbolic link is
-/// written through (the temporary file beside its target, renamed onto the
-/// target); a character device or FIFO is written in place, after the
-/// files.
+/// Each output is checked before anything is written, and written where
+/// [`resolve`] says it lands. A symbolic link is written through (the
+/// temporary file beside its target, renamed onto the target). A character
+/// device or FIFO cannot be staged: it is written in place once every file
+/// is staged and before any is renamed, so a device that fails
+/// (`/dev/full`) leaves none of the files.
 pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
     let mut landings = Vec::with_capacity(files.len());
     for (path, _) in files {
@@ -224,6 +177,14 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
         }
     }
     let _guard = Unregister(staged.iter().map(|(_, _, t)| t.path().to_path_buf()).collect());
+    // The staged files are still temporaries: a failure here drops them.
+    for (path, target, bytes) in in_place {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(target)
+            .map_err(|e| Error::io(path, e))?;
+        f.write_all(bytes).map_err(|e| Error::io(path, e))?;
+    }
     for (path, target, tmp) in staged {
         // Keep the permissions an ordinary `File::create` would give (tempfile
         // creates 0600), so outputs are readable by the rest of a build.
@@ -240,13 +201,6 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
         list.retain(|p| *p != tmp_path);
         drop(list);
         done.map_err(|e| Error::io(path, e.error))?;
-    }
-    for (path, target, bytes) in in_place {
-        let mut f = std::fs::OpenOptions::new()
-            .write(true)
-            .open(target)
-            .map_err(|e| Error::io(path, e))?;
-        f.write_all(bytes).map_err(|e| Error::io(path, e))?;
     }
     Ok(())
 }
