@@ -312,3 +312,85 @@ fn the_fuzz_seeds_replay_without_a_panic() {
         }
     }
 }
+
+/// A device among the outputs cannot be staged: it is written before any
+/// staged file is renamed, so when it fails (`/dev/full`) none of the
+/// files is there.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_failing_device_beside_files_leaves_none_of_them() {
+    let s = crate::util::Scratch::new("device-all-or-none");
+    let r = crate::util::root();
+    for f in ["arena1.txt", "arena1.sym", "arena1.textures"] {
+        s.write(f, &std::fs::read(r.join("maps").join(f)).unwrap());
+    }
+    // Every texture the arena names, each a copy of one picture (the disk
+    // wants a file name for each).
+    let brick = std::fs::read(crate::util::fixture("redbrick-80x160.png")).unwrap();
+    let mut list = String::new();
+    for l in std::fs::read_to_string(r.join("maps/arena1.textures"))
+        .unwrap()
+        .lines()
+    {
+        if let Some(n) = l.split_whitespace().next().filter(|n| n.parse::<u32>().is_ok()) {
+            s.write(&format!("r{n}.png"), &brick);
+            list += &format!("{n} r{n}.png\n");
+        }
+    }
+    s.write("t.textures", list.as_bytes());
+    let mm = ["mapmake", "arena1.txt", "-s", "arena1.sym"];
+    s.run(&[&mm[..], &["-o", "a.map"]].concat()).ok();
+    let pv = ["preview", "--map", "a.map", "--textures", "t.textures"];
+    let disk = ["disk", "t.textures", "--map", "a.map", "-k", "a.key"];
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            [&pv[..], &["-o", "ok/x.png", "--viewer", "/dev/full"]].concat(),
+            "ok/x.png",
+        ),
+        (
+            [&disk[..], &["-o", "ok/x.d81", "--slang", "/dev/full"]].concat(),
+            "ok/x.d81",
+        ),
+        (
+            [&mm[..], &["-o", "ok/a.map", "-k", "/dev/full"]].concat(),
+            "ok/a.map",
+        ),
+    ];
+    for (args, file) in cases {
+        s.run(&args).fails(1, &["/dev/full", "space"]);
+        assert!(!s.path(file).exists(), "{args:?} left {file}");
+        let left: Vec<_> = crate::util::walk(&s.path("ok"));
+        assert!(left.is_empty(), "{args:?} left {left:?}");
+    }
+}
+
+/// The signal handler is in place before any work: a TERM just after the
+/// start (well inside what the first picture takes) ends with 130, not by
+/// the default action.
+#[cfg(unix)]
+#[test]
+fn a_signal_in_the_first_instant_is_caught() {
+    use std::process::Command;
+    let s = crate::util::Scratch::new("signal-early");
+    let pic = crate::util::root().join("assets/marble512.png");
+    for wait_ms in [40u64, 80] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+            .args(["dither", "-a", "dbs", "--shimmer-weight", "2", "-o", "x.bitmap"])
+            .arg(&pic)
+            .current_dir(&s.dir)
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(wait_ms));
+        let killed = Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "TERM after {wait_ms} ms: {status}");
+        assert!(
+            !s.path("x.bitmap").exists(),
+            "the output was written before the signal"
+        );
+    }
+}

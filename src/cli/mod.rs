@@ -7,6 +7,7 @@ mod disk;
 mod dither;
 mod guard;
 mod mapmake;
+mod names;
 mod preview;
 mod report;
 mod scene_args;
@@ -97,23 +98,19 @@ fn write_files(
         )),
         // The write checks every output before any is written; one that
         // names a folder came from the command line: a usage error.
-        _ => {
-            catch_signals();
-            crazy_tools::io::write_all(files).map_err(|e| match e.input_problem() {
-                Some(crazy_tools::error::Problem::FolderAsOutput) => usage(e),
-                _ => e.into(),
-            })
-        }
+        _ => crazy_tools::io::write_all(files).map_err(|e| match e.input_problem() {
+            Some(crazy_tools::error::Problem::FolderAsOutput) => usage(e),
+            _ => e.into(),
+        }),
     }
 }
 
-/// From the first write on, Ctrl-C or a kill removes the temporary files of
-/// unfinished writes and stops with 130. Finished outputs are complete (each
-/// was renamed into place whole); the rest were never there. Before the
-/// first write there is nothing to remove and the signal's default stands:
-/// the handler's thread is started only when a command writes (`--version`,
-/// `--help` and a refused command line never start it).
-pub fn catch_signals() {
+/// From the moment a parsed command starts, Ctrl-C or a kill removes the
+/// temporary files of unfinished writes and stops with 130. Finished
+/// outputs are complete (each was renamed into place whole); the rest were
+/// never there. `run` installs it before any work; `--version`, `--help`
+/// and a refused command line end in `parse` and never start its thread.
+fn catch_signals() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         let _ = ctrlc::set_handler(|| {
@@ -261,6 +258,7 @@ fn invalid_value(e: &clap::Error) -> String {
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> Result<()> {
+    catch_signals();
     if let Some(n) = cli.jobs {
         // Only fails when the pool was already built, which cannot happen here.
         let _ = rayon::ThreadPoolBuilder::new()
