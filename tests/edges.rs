@@ -66,7 +66,7 @@ fn reads_that_never_end_are_bounded() {
         .fails(1, &["/dev/zero", "byte 0", "not a picture"]);
     assert!(!s.path("x.bitmap").exists());
     s.run(&["mapmake", "/dev/zero", "--symbols", "/dev/zero", "-o", "x.map"])
-        .fails(1, &["/dev/zero", "more than the 67108864 bytes allowed"]);
+        .fails(1, &["/dev/zero", "more than the 4194304 bytes allowed"]);
     assert!(!s.path("x.map").exists() && !s.path("x.key").exists());
 }
 

@@ -1,7 +1,7 @@
 //! `crazy-tools disk`.
 
 use super::args::ColourArgs;
-use super::{Ctx, Result};
+use super::{Ctx, Result, names};
 use clap::Args;
 use crazy_tools::c64::disk_image::{self, Format};
 use crazy_tools::dither::Settings;
@@ -72,6 +72,12 @@ pub struct DiskArgs {
     pub colours: ColourArgs,
 }
 
+/// What `--add` takes: files that start with their load address (the
+/// formats this tool writes, and any program). Anything else (a photo, a
+/// text) would go on the disk as a program that loads its first two bytes
+/// as an address.
+const ADDABLE: [&str; 6] = ["prg", "bitmap", "map", "key", "koa", "kla"];
+
 /// Runs `crazy-tools disk`.
 pub fn run(a: DiskArgs, ctx: &Ctx) -> Result<()> {
     let sources = Sources {
@@ -97,6 +103,16 @@ pub fn run(a: DiskArgs, ctx: &Ctx) -> Result<()> {
         let i: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
         let o: Vec<&Path> = outputs.iter().map(PathBuf::as_path).collect();
         super::guard::check(&i, &o)?;
+    }
+    names::optional("--slang", a.slang.as_deref(), &["s"], "Slang source", None)?;
+    for p in &a.add {
+        if !ADDABLE.contains(&names::extension(p).as_str()) {
+            return Err(super::usage(format!(
+                "--add {}: --add takes C64 files that start with their load address, named {}",
+                p.display(),
+                ADDABLE.map(|e| format!(".{e}")).join(", ")
+            )));
+        }
     }
     let added: Vec<(PathBuf, Vec<u8>)> = a
         .add

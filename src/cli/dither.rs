@@ -1,7 +1,7 @@
 //! `crazy-tools dither`.
 
 use super::args::{ColourArgs, blur_sigma, choice, max_passes, rgb_list, shimmer_weight, strength};
-use super::{Ctx, Result, usage};
+use super::{Ctx, Result, names, usage};
 use clap::{Args, ValueEnum};
 use crazy_tools::c64::bitmap::texture_file_bytes;
 use crazy_tools::c64::palette::{Rgb, SEED_GENERAL_COLORMAP};
@@ -197,6 +197,23 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
     if batch && a.output.as_os_str() == super::STDOUT {
         return Err(usage("-o - (standard output) takes one input"));
     }
+    // A name with an extension is a file: several inputs go into a folder
+    // that exists or is written with a trailing /.
+    for (option, p) in [("-o", Some(&a.output)), ("--png", a.png.as_ref())] {
+        if let Some(p) = p
+            && a.inputs.len() > 1
+            && p.extension().is_some()
+            && !p.is_dir()
+            && !io::names_folder(p)
+        {
+            return Err(usage(format!(
+                "{option} {}: {} inputs write one file each into a folder; name a folder that exists, \
+                 or end the name with / to make it",
+                p.display(),
+                a.inputs.len()
+            )));
+        }
+    }
     let stem = |p: &Path| -> Result<String> {
         p.file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -236,14 +253,31 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
     Ok(jobs)
 }
 
-/// No output over an input, no two jobs writing one file.
-fn check_jobs(jobs: &[Job]) -> Result<()> {
+/// No output over an input, no two jobs writing one file, and every
+/// output named for what it holds (`out_ext`'s format; --png's a PNG).
+fn check_jobs(jobs: &[Job], out_ext: &str) -> Result<()> {
     let inputs: Vec<&Path> = jobs.iter().map(|j| j.input.as_path()).collect();
     let outputs: Vec<&Path> = jobs
         .iter()
         .flat_map(|j| std::iter::once(j.output.as_path()).chain(j.png.as_deref()))
         .collect();
-    super::guard::check(&inputs, &outputs)
+    super::guard::check(&inputs, &outputs)?;
+    for j in jobs {
+        if out_ext == "png" {
+            names::output("-o", &j.output, &["png"], "a PNG picture", None)?;
+        } else {
+            let png = format!("for a PNG of the texture, add --png {}", j.output.display());
+            names::output(
+                "-o",
+                &j.output,
+                &["bitmap", "prg"],
+                "a texture (load $8000)",
+                Some(&png),
+            )?;
+        }
+        names::optional("--png", j.png.as_deref(), &["png"], "a PNG picture", None)?;
+    }
+    Ok(())
 }
 
 /// Runs `crazy-tools dither`.
@@ -254,7 +288,7 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
             return Err(usage("--decode writes the PNG to -o; --png is not used with it"));
         }
         let jobs = plan(&a, "png")?;
-        check_jobs(&jobs)?;
+        check_jobs(&jobs, "png")?;
         return for_each(&jobs, ctx, |j| {
             let tex = io::read_texture(&j.input)?;
             super::write_outputs(&[(j.output.clone(), encode_png(&tex.to_rgb(&s.pens)))])?;
@@ -263,7 +297,7 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
         });
     }
     let jobs = plan(&a, "bitmap")?;
-    check_jobs(&jobs)?;
+    check_jobs(&jobs, "bitmap")?;
     if let Some(list) = &a.options_from {
         let outputs: Vec<&Path> = jobs
             .iter()

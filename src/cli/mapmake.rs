@@ -1,7 +1,7 @@
 //! `crazy-tools mapmake`.
 
 use super::args::{ColourArgs, pose_of, position, theta};
-use super::{Ctx, Result, hint, usage};
+use super::{Ctx, Result, hint, names, usage};
 use clap::Args;
 use crazy_tools::dither::Settings;
 use crazy_tools::error::Problem;
@@ -103,6 +103,22 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         .map(PathBuf::as_path)
         .collect();
     super::guard::check(&inputs, &outputs)?;
+    let text_back = Some("--decompile turns a .map back into a text map");
+    names::optional(
+        "-o",
+        a.output.as_deref(),
+        &["map", "prg"],
+        "the map (load $c000)",
+        text_back,
+    )?;
+    names::optional(
+        "--key",
+        key_path.as_deref(),
+        &["key", "prg"],
+        "the key (load $5000)",
+        None,
+    )?;
+    names::optional("--png", a.png.as_deref(), &["png"], "a PNG picture", None)?;
     let table = SymbolTable::parse(&symbols_path, &io::read_text(&symbols_path)?)?;
     let text = io::read_text(&a.input)?;
     let size = match a.size {
@@ -216,6 +232,14 @@ fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         .clone()
         .unwrap_or_else(|| output.with_extension("sym"));
     super::guard::check(&[&a.input, &key_path], &[&output, &sym_path])?;
+    names::output("-o", &output, &["txt"], "the text map", None)?;
+    names::output(
+        "--symbols-out",
+        &sym_path,
+        &["sym", "txt"],
+        "the symbol table",
+        None,
+    )?;
     // A decompiled map and table are new text: they never replace a file a
     // person may have written by hand, unless asked to.
     if !a.force

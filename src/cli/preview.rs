@@ -2,7 +2,7 @@
 
 use super::args::{ColourArgs, pose_of, position, raw_cam, raw_dir, raw_position, theta};
 use super::scene_args::{CameraArgs, SceneArgs, load_textures};
-use super::{Ctx, Result, usage};
+use super::{Ctx, Result, names, usage};
 use clap::Args;
 use crazy_tools::c64::BUFFER_1;
 use crazy_tools::c64::koala::koala;
@@ -136,6 +136,30 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         }
     }
     super::guard::check(&inputs, &outputs)?;
+    let c64 = Some("--koala, --prg and --viewer write the C64's formats");
+    names::optional("-o", a.output.as_deref(), &["png"], "a PNG picture", c64)?;
+    names::optional(
+        "--koala",
+        a.koala.as_deref(),
+        &["koa", "kla"],
+        "a Koala Painter picture",
+        None,
+    )?;
+    names::optional(
+        "--prg",
+        a.prg.as_deref(),
+        &["prg"],
+        "the bitmap with its load address",
+        None,
+    )?;
+    names::optional("--viewer", a.viewer.as_deref(), &["prg"], "a C64 program", None)?;
+    names::optional(
+        "--dump-rays",
+        a.dump_rays.as_deref(),
+        &["csv"],
+        "a CSV table",
+        None,
+    )?;
     let colours = a.colours.colours();
     let rgb = a.colours.rgb();
     let pose = a.pose();

@@ -1,7 +1,7 @@
 //! `crazy-tools sheet`.
 
 use super::args::{ColourArgs, shimmer_weight};
-use super::{Ctx, Result, usage};
+use super::{Ctx, Result, names, usage};
 use clap::Args;
 use crazy_tools::dither::options::Options;
 use crazy_tools::dither::source::read_picture;
@@ -64,6 +64,7 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
     let mut inputs = vec![a.list.as_path()];
     inputs.extend(list.files.values().map(PathBuf::as_path));
     super::guard::check(&inputs, &[&a.output])?;
+    names::output("-o", &a.output, &["png"], "a PNG picture", None)?;
     let pens = a.colours.rgb();
     if !a.shimmer_weights.is_empty() && !a.algorithms.contains(&Algorithm::Dbs) {
         return Err(usage("--shimmer-weights needs dbs among --algorithms"));
