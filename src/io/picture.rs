@@ -67,7 +67,9 @@ pub struct PictureRows {
     sixteen: bool,
     /// Every row: a picture decoded whole (an interlaced PNG on the first
     /// row asked for).
-    whole: Option<Vec<u8>>,
+    whole: Option<Whole>,
+    /// The row handed out last, when rows are converted one at a time.
+    row: Vec<u8>,
     /// What the picture is, for messages ("PNG", "JPEG", …).
     format: &'static str,
     /// Rows handed out so far.
@@ -78,7 +80,17 @@ impl PictureRows {
     /// Opens `path` and reads its header, refusing what is not a picture
     /// of a known format or passes a limit.
     pub fn open(path: &Path) -> Result<PictureRows> {
-        PictureRows::from_reader(path, Box::new(bounded::open(path)?))
+        use std::io::Seek;
+        let (mut file, len) = bounded::open(path, super::MAX_INPUT_BYTES)?;
+        let start = first_bytes(path, &mut file)?;
+        // A picture decoded whole is decoded from the file itself (a
+        // regular file, whose length was checked): its bytes are not held
+        // in memory beside its pixels. A pipe's are read first, within the
+        // limit.
+        if !start.starts_with(PNG_SIGNATURE) && len > 0 && file.rewind().is_ok() {
+            return PictureRows::whole(path, &start, Source::File(BufReader::new(file)));
+        }
+        PictureRows::from_start(path, start, Box::new(file))
     }
 
     /// A picture already in memory (a fuzzer's bytes), with `path` for
@@ -88,16 +100,19 @@ impl PictureRows {
     }
 
     fn from_reader(path: &Path, mut input: Box<dyn Read>) -> Result<PictureRows> {
-        let mut start = Vec::with_capacity(16);
-        (&mut input)
-            .take(16)
-            .read_to_end(&mut start)
-            .map_err(|e| Error::io(path, e))?;
-        if start.is_empty() {
-            return Err(Error::input(path, "empty file, not a picture"));
-        }
+        let start = first_bytes(path, &mut input)?;
+        PictureRows::from_start(path, start, input)
+    }
+
+    /// A picture whose first bytes, `start`, were read from `input`.
+    fn from_start(path: &Path, start: Vec<u8>, input: Box<dyn Read>) -> Result<PictureRows> {
         if !start.starts_with(PNG_SIGNATURE) {
-            return PictureRows::whole(path, start, input);
+            whole_format(path, &start)?;
+            let mut bytes = Vec::new();
+            Counted::new(Box::new(Cursor::new(start.clone()).chain(input)))
+                .read_to_end(&mut bytes)
+                .map_err(|e| bounded::read_error(path, e))?;
+            return PictureRows::whole(path, &start, Source::Memory(Cursor::new(bytes)));
         }
         let counted = Counted::new(Box::new(Cursor::new(start).chain(input)));
         let mut decoder = png::Decoder::new_with_limits(
@@ -138,6 +153,7 @@ impl PictureRows {
             layout,
             sixteen,
             whole: None,
+            row: Vec::new(),
             format: "PNG",
             next: 0,
         };
@@ -155,45 +171,12 @@ impl PictureRows {
         Ok(rows)
     }
 
-    /// A picture in a format other than PNG: read to its end (within
-    /// [`MAX_INPUT_BYTES`](super::MAX_INPUT_BYTES)) and decoded whole within [`MAX_WHOLE_BYTES`].
-    fn whole(path: &Path, start: Vec<u8>, input: Box<dyn Read>) -> Result<PictureRows> {
+    /// A picture in a format other than PNG, decoded whole within
+    /// [`MAX_WHOLE_BYTES`] from `source` (the file, or a pipe's bytes read
+    /// within [`MAX_INPUT_BYTES`](super::MAX_INPUT_BYTES)).
+    fn whole(path: &Path, start: &[u8], mut source: Source) -> Result<PictureRows> {
         use image::ImageFormat as F;
-        // The format, its name, and what a header and a body it refuses
-        // are called.
-        let (format, name, header, body) = match image::guess_format(&start) {
-            Ok(F::Jpeg) => (
-                F::Jpeg,
-                "JPEG",
-                "corrupt JPEG header",
-                "corrupt or truncated JPEG",
-            ),
-            Ok(F::Gif) => (F::Gif, "GIF", "corrupt GIF header", "corrupt or truncated GIF"),
-            Ok(F::Bmp) => (F::Bmp, "BMP", "corrupt BMP header", "corrupt or truncated BMP"),
-            Ok(F::WebP) => (
-                F::WebP,
-                "WebP",
-                "corrupt WebP header",
-                "corrupt or truncated WebP",
-            ),
-            Ok(F::Tiff) => (
-                F::Tiff,
-                "TIFF",
-                "corrupt TIFF header",
-                "corrupt or truncated TIFF",
-            ),
-            _ => {
-                return Err(Error::input_at(
-                    path,
-                    "byte 0",
-                    "not a picture crazy-tools reads (PNG, JPEG, GIF, BMP, WebP or TIFF)",
-                ));
-            }
-        };
-        let mut bytes = Vec::new();
-        Counted::new(Box::new(Cursor::new(start).chain(input)))
-            .read_to_end(&mut bytes)
-            .map_err(|e| bounded::read_error(path, e))?;
+        let (format, name, header, body) = whole_format(path, start)?;
         let corrupt = |what: &'static str, e: image::ImageError| match e {
             image::ImageError::Limits(_) => Error::input(
                 path,
@@ -211,8 +194,16 @@ impl PictureRows {
                 },
             ),
         };
-        let reader = |bounded: bool| {
-            let mut r = image::ImageReader::with_format(Cursor::new(&bytes[..]), format);
+        let rewind = |source: &mut Source| {
+            use std::io::Seek;
+            source.rewind().map_err(|e| Error::io(path, e))
+        };
+        fn reader(
+            source: &mut Source,
+            format: image::ImageFormat,
+            bounded: bool,
+        ) -> image::ImageReader<&mut Source> {
+            let mut r = image::ImageReader::with_format(source, format);
             if bounded {
                 let mut limits = image::Limits::default();
                 limits.max_image_width = Some(MAX_DIMENSION);
@@ -224,32 +215,33 @@ impl PictureRows {
                 r.no_limits();
             }
             r
-        };
-        let (width, height) = reader(false).into_dimensions().map_err(|e| corrupt(header, e))?;
+        }
+        let (width, height) = reader(&mut source, format, false)
+            .into_dimensions()
+            .map_err(|e| corrupt(header, e))?;
         check_sides(path, name, width, height)?;
-        if format == F::Jpeg && !jpeg_ends(&bytes) {
+        rewind(&mut source)?;
+        if format == F::Jpeg && !jpeg_ends(&mut source).map_err(|e| Error::io(path, e))? {
             // The decoder fills a cut-off scan with grey and says nothing.
             return Err(Error::input(
                 path,
                 "truncated JPEG: its last scan has no end-of-image marker",
             ));
         }
-        let img = reader(true).decode().map_err(|e| corrupt(body, e))?;
+        rewind(&mut source)?;
+        let img = reader(&mut source, format, true)
+            .decode()
+            .map_err(|e| corrupt(body, e))?;
+        drop(source);
         use image::DynamicImage as D;
         let (layout, sixteen, data) = match img {
-            D::ImageLuma8(i) => (Layout::Grey, false, i.into_raw()),
-            D::ImageLumaA8(i) => (Layout::GreyAlpha, false, i.into_raw()),
-            D::ImageRgb8(i) => (Layout::Rgb, false, i.into_raw()),
-            D::ImageRgba8(i) => (Layout::Rgba, false, i.into_raw()),
-            // 16 bits and floats as 16-bit RGBA, big-endian as a PNG's rows.
-            other => {
-                let raw = other.to_rgba16().into_raw();
-                (
-                    Layout::Rgba,
-                    true,
-                    raw.iter().flat_map(|v| v.to_be_bytes()).collect(),
-                )
-            }
+            D::ImageLuma8(i) => (Layout::Grey, false, Whole::Bytes(i.into_raw())),
+            D::ImageLumaA8(i) => (Layout::GreyAlpha, false, Whole::Bytes(i.into_raw())),
+            D::ImageRgb8(i) => (Layout::Rgb, false, Whole::Bytes(i.into_raw())),
+            D::ImageRgba8(i) => (Layout::Rgba, false, Whole::Bytes(i.into_raw())),
+            // 16 bits and floats as 16-bit RGBA, big-endian as a PNG's
+            // rows, a row at a time (a copy of the whole would double it).
+            other => (Layout::Rgba, true, Whole::Image(other)),
         };
         Ok(PictureRows {
             path: path.to_path_buf(),
@@ -259,6 +251,7 @@ impl PictureRows {
             layout,
             sixteen,
             whole: Some(data),
+            row: Vec::new(),
             format: name,
             next: 0,
         })
@@ -306,10 +299,17 @@ impl PictureRows {
         {
             let mut frame = vec![0; reader.output_buffer_size().unwrap_or(0)];
             reader.next_frame(&mut frame).map_err(pixels)?;
-            self.whole = Some(frame);
+            self.whole = Some(Whole::Bytes(frame));
         }
-        if let Some(frame) = &self.whole {
-            return Ok(frame.get(y * n..(y + 1) * n));
+        match &self.whole {
+            Some(Whole::Bytes(frame)) => return Ok(frame.get(y * n..(y + 1) * n)),
+            Some(Whole::Image(img)) => {
+                let row = img.crop_imm(0, y as u32, self.width, 1).to_rgba16();
+                self.row.clear();
+                self.row.extend(row.as_raw().iter().flat_map(|v| v.to_be_bytes()));
+                return Ok(Some(&self.row));
+            }
+            None => {}
         }
         let Some(reader) = self.reader.as_mut() else {
             return Ok(None);
@@ -331,12 +331,129 @@ impl PictureRows {
 /// Whether a JPEG's last scan (after its last start-of-scan marker,
 /// `FF DA`) reaches the end-of-image marker `FF D9`. Inside a scan a data
 /// byte `FF` is always followed by `00` or a restart marker, so the first
-/// `FF D9` after the scan starts is its end.
-fn jpeg_ends(bytes: &[u8]) -> bool {
-    let Some(scan) = bytes.windows(2).rposition(|w| w == [0xff, 0xda]) else {
-        return false;
-    };
-    bytes[scan..].windows(2).any(|w| w == [0xff, 0xd9])
+/// `FF D9` after the scan starts is its end. Read once, in chunks.
+fn jpeg_ends(input: &mut impl Read) -> std::io::Result<bool> {
+    let (mut scan, mut ended, mut last) = (false, false, 0u8);
+    let mut buf = [0u8; 64 * 1024];
+    loop {
+        let n = match input.read(&mut buf) {
+            Ok(0) => return Ok(scan && ended),
+            Ok(n) => n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        for &b in &buf[..n] {
+            if last == 0xff && b == 0xda {
+                (scan, ended) = (true, false);
+            } else if last == 0xff && b == 0xd9 && scan {
+                ended = true;
+            }
+            last = b;
+        }
+    }
+}
+
+/// The format of a picture decoded whole, told from its first bytes: the
+/// format, its name, and what a header and a body it refuses are called.
+/// Anything else is refused here, before a pipe is read.
+fn whole_format(
+    path: &Path,
+    start: &[u8],
+) -> Result<(image::ImageFormat, &'static str, &'static str, &'static str)> {
+    use image::ImageFormat as F;
+    // The format, its name, and what a header and a body it refuses
+    // are called.
+    Ok(match image::guess_format(start) {
+        Ok(F::Jpeg) => (
+            F::Jpeg,
+            "JPEG",
+            "corrupt JPEG header",
+            "corrupt or truncated JPEG",
+        ),
+        Ok(F::Gif) => (F::Gif, "GIF", "corrupt GIF header", "corrupt or truncated GIF"),
+        Ok(F::Bmp) => (F::Bmp, "BMP", "corrupt BMP header", "corrupt or truncated BMP"),
+        Ok(F::WebP) => (
+            F::WebP,
+            "WebP",
+            "corrupt WebP header",
+            "corrupt or truncated WebP",
+        ),
+        Ok(F::Tiff) => (
+            F::Tiff,
+            "TIFF",
+            "corrupt TIFF header",
+            "corrupt or truncated TIFF",
+        ),
+        _ => {
+            return Err(Error::input_at(
+                path,
+                "byte 0",
+                "not a picture crazy-tools reads (PNG, JPEG, GIF, BMP, WebP or TIFF)",
+            ));
+        }
+    })
+}
+
+/// The first bytes of a picture, enough to tell its format.
+fn first_bytes(path: &Path, input: &mut impl Read) -> Result<Vec<u8>> {
+    let mut start = Vec::with_capacity(16);
+    input
+        .take(16)
+        .read_to_end(&mut start)
+        .map_err(|e| Error::io(path, e))?;
+    if start.is_empty() {
+        return Err(Error::input(path, "empty file, not a picture"));
+    }
+    Ok(start)
+}
+
+/// Where a picture decoded whole is read from.
+enum Source {
+    /// A regular file, read by the decoder itself.
+    File(BufReader<std::fs::File>),
+    /// Bytes read from a pipe or handed in (a fuzzer's).
+    Memory(Cursor<Vec<u8>>),
+}
+
+impl Read for Source {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        match self {
+            Source::File(f) => f.read(buf),
+            Source::Memory(m) => m.read(buf),
+        }
+    }
+}
+
+impl std::io::BufRead for Source {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        match self {
+            Source::File(f) => f.fill_buf(),
+            Source::Memory(m) => m.fill_buf(),
+        }
+    }
+    fn consume(&mut self, n: usize) {
+        match self {
+            Source::File(f) => f.consume(n),
+            Source::Memory(m) => m.consume(n),
+        }
+    }
+}
+
+impl std::io::Seek for Source {
+    fn seek(&mut self, to: std::io::SeekFrom) -> std::io::Result<u64> {
+        match self {
+            Source::File(f) => f.seek(to),
+            Source::Memory(m) => m.seek(to),
+        }
+    }
+}
+
+/// A picture's pixels decoded whole.
+enum Whole {
+    /// Rows as they are handed out (8-bit, or an interlaced PNG's frame).
+    Bytes(Vec<u8>),
+    /// 16-bit or floating-point samples, each row converted when asked for.
+    Image(image::DynamicImage),
 }
 
 /// Refuses a picture larger than [`MAX_DIMENSION`] a side, or empty.
