@@ -23,6 +23,7 @@ pub mod dither;
 pub mod error;
 pub mod far;
 pub mod fixed;
+pub mod http;
 pub mod io;
 pub mod map;
 pub mod measure;

@@ -1,6 +1,7 @@
 //! `crazy-tools site`: the world as a static web page (docs/site.md).
 
 use super::args::{ColourArgs, pose_of, position, theta};
+use super::serve::{self, watch};
 use super::{Ctx, Result, usage};
 use clap::Args;
 use crazy_tools::dither::Settings;
@@ -8,14 +9,21 @@ use crazy_tools::io;
 use crazy_tools::map::MapSize;
 use crazy_tools::scene::{Scene, Sources};
 use crazy_tools::site;
-use std::ffi::OsString;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicU64;
+use std::time::SystemTime;
 
 const SITE_HELP: &str = "\
 The folder: index.html, crazy.js, crazy.wasm (the engine, raycaster and
 blaster as preview and walk run them), and world/: the map, the key and
 every texture of the list as the C64 loads them, with world.txt naming them.
-Serve it with any static file server, or `crazy-tools serve DIR`.
+Serve it with any static file server, or `crazy-tools serve DIR`; or give
+--serve to serve it from here once built (as serve does), and --watch too
+to build it again, from this same command line, when the map, the key or
+symbol table, the texture list, a picture or the engine changes: the page
+reloads itself (it asks /_watch for the build's number). A failed build is
+reported here and the page keeps the last good one.
 
 On the page: arrows or WASD walk and turn as walk's joystick does (25 frames
 a second), M shows the map from above, E the next engine, P stops the clock.
@@ -25,15 +33,16 @@ script, played from the pose), &scale=N, &engine=NAME, &map, &still, &bare.
 Examples:
   crazy-tools site maps/arena1.textures --map out/arena1.map -k out/arena1.key \\
       --built out/textures -o out/site
-  crazy-tools serve out/site        (then open http://127.0.0.1:8064/)";
-
-/// The file beside the site that says how it was made, for `serve --watch`.
-pub const SOURCES_FILE: &str = ".crazy-site";
+  crazy-tools serve out/site        (then open http://127.0.0.1:8064/)
+  crazy-tools site maps/arena1.textures --map maps/arena1.txt -s maps/arena1.sym \\
+      -o out/site --serve --watch";
 
 /// Arguments of `crazy-tools site`.
 #[derive(Debug, Args)]
 #[command(after_help = SITE_HELP)]
-#[command(override_usage = "crazy-tools site [OPTIONS] <list> --map <file> (-s <file> | -k <file>) -o <dir>")]
+#[command(
+    override_usage = "crazy-tools site [OPTIONS] <list> --map <file> (-s <file> | -k <file>) -o <dir> [--serve [--port <n>] [--watch]]"
+)]
 #[command(group(clap::ArgGroup::new("table").required(true).args(["symbols", "key"])))]
 pub struct SiteArgs {
     /// Texture list (NUMBER PATH [OPTIONS] lines, animate lines)
@@ -69,6 +78,15 @@ pub struct SiteArgs {
     /// The folder to write the site into
     #[arg(short, long, value_name = "dir")]
     pub output: PathBuf,
+    /// Then serve the folder on 127.0.0.1, as `crazy-tools serve` does
+    #[arg(long)]
+    pub serve: bool,
+    /// With --serve: the port (0: any free one; the line printed names it) [default: 8064]
+    #[arg(long, value_name = "n", requires = "serve")]
+    pub port: Option<u16>,
+    /// With --serve: build again when a file read changes, and reload the page
+    #[arg(long, requires = "serve")]
+    pub watch: bool,
 }
 
 /// Where `cargo build -p crazy-web --target wasm32-unknown-unknown
@@ -84,8 +102,37 @@ fn default_wasm() -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
-/// Runs `crazy-tools site`.
+/// Runs `crazy-tools site`: builds, and with `--serve` serves (until
+/// stopped), with `--watch` building again on a change.
 pub fn run(a: SiteArgs, ctx: &Ctx) -> Result<()> {
+    let began = SystemTime::now();
+    let inputs = build(&a, ctx)?;
+    if !a.serve {
+        return Ok(());
+    }
+    let root = serve::root_of(&a.output)?;
+    // What the watch compares against, taken before the address is
+    // printed: a change made once a client can know the server is up is a
+    // change.
+    let seen = watch::first_stamps(&inputs, began);
+    let listener = serve::listen(&a.output, a.port.unwrap_or(serve::PORT))?;
+    let number = Arc::new(AtomicU64::new(u64::from(a.watch)));
+    if a.watch {
+        let n = Arc::clone(&number);
+        let ctx = Ctx {
+            verbose: ctx.verbose,
+            progress: false,
+        };
+        std::thread::spawn(move || {
+            watch::watch(inputs, seen, &n, || build(&a, &ctx).map_err(|e| e.to_string()));
+        });
+    }
+    serve::serve(listener, root, number);
+    Ok(())
+}
+
+/// Writes the site; the files it read.
+fn build(a: &SiteArgs, ctx: &Ctx) -> Result<Vec<PathBuf>> {
     if a.output.is_file() {
         return Err(usage(format!(
             "-o {} is a file: site writes a folder of files",
@@ -118,13 +165,12 @@ pub fn run(a: SiteArgs, ctx: &Ctx) -> Result<()> {
         pens: a.colours.rgb(),
         ..Settings::default()
     };
-    let mut files: Vec<(PathBuf, Vec<u8>)> = site::files(&scene, start, a.colours.rgb(), &settings, &wasm)?
+    let files: Vec<(PathBuf, Vec<u8>)> = site::files(&scene, start, a.colours.rgb(), &settings, &wasm)?
         .into_iter()
         .map(|(p, b)| (a.output.join(p), b))
         .collect();
     let mut inputs = scene.inputs();
     inputs.push(wasm_path.clone());
-    files.push((a.output.join(SOURCES_FILE), sources_text(&inputs)?.into_bytes()));
     {
         let i: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
         let o: Vec<&Path> = files.iter().map(|(p, _)| p.as_path()).collect();
@@ -137,77 +183,5 @@ pub fn run(a: SiteArgs, ctx: &Ctx) -> Result<()> {
         a.output.display(),
         wasm.len().div_ceil(1024)
     ));
-    Ok(())
-}
-
-/// `.crazy-site`: the folder the command ran in, its arguments, and the
-/// files it read (what `serve --watch` watches, and runs again on a
-/// change). Arguments that are not one line of UTF-8 cannot be written.
-fn sources_text(inputs: &[PathBuf]) -> Result<String> {
-    let line = |what: &str, s: OsString| -> Result<String> {
-        match s.into_string() {
-            Ok(t) if !t.contains('\n') => Ok(t),
-            _ => Err(usage(format!(
-                "{what} is not one line of UTF-8: serve --watch could not read it back"
-            ))),
-        }
-    };
-    let cwd = std::env::current_dir().map_err(|e| crazy_tools::Error::io(".", e))?;
-    let mut s = String::from("# How crazy-tools site made this folder (read by crazy-tools serve --watch)\n");
-    s.push_str(&format!(
-        "cwd {}\n",
-        line("the current folder", cwd.into_os_string())?
-    ));
-    for arg in std::env::args_os().skip(1) {
-        s.push_str(&format!("arg {}\n", line("an argument", arg)?));
-    }
-    for i in inputs {
-        s.push_str(&format!(
-            "input {}\n",
-            line("an input's name", i.clone().into_os_string())?
-        ));
-    }
-    Ok(s)
-}
-
-/// What `.crazy-site` says: the folder, the arguments, the inputs.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Made {
-    /// The folder `site` ran in.
-    pub cwd: PathBuf,
-    /// Its arguments (after the program's name).
-    pub args: Vec<String>,
-    /// The files it read, relative to `cwd` as given.
-    pub inputs: Vec<PathBuf>,
-}
-
-/// Reads `DIR/.crazy-site`.
-pub fn read_made(dir: &Path) -> crazy_tools::Result<Made> {
-    let path = dir.join(SOURCES_FILE);
-    let text = io::read_text(&path)?;
-    let mut m = Made::default();
-    for (i, l) in text.lines().enumerate() {
-        if l.starts_with('#') || l.is_empty() {
-            continue;
-        }
-        match l.split_once(' ') {
-            Some(("cwd", v)) => m.cwd = PathBuf::from(v),
-            Some(("arg", v)) => m.args.push(v.to_string()),
-            Some(("input", v)) => m.inputs.push(PathBuf::from(v)),
-            _ => {
-                return Err(crazy_tools::Error::input_at(
-                    &path,
-                    format!("{}:1", i + 1),
-                    "expected cwd, arg or input and a value",
-                ));
-            }
-        }
-    }
-    if m.cwd.as_os_str().is_empty() || m.args.is_empty() {
-        return Err(crazy_tools::Error::input(
-            &path,
-            "no cwd or no arg line: not written by crazy-tools site",
-        ));
-    }
-    Ok(m)
+    Ok(inputs)
 }
