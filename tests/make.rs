@@ -50,8 +50,6 @@ fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
             let name = p.strip_prefix(dir).unwrap().display().to_string();
             (name, std::fs::read(&p).unwrap())
         })
-        // The site's note of how it was made names the folder make ran in.
-        .filter(|(name, _)| !name.ends_with(".crazy-site"))
         .collect();
     v.sort();
     v

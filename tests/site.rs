@@ -135,7 +135,7 @@ fn site_errors_name_the_cause_and_write_nothing() {
     );
 }
 
-/// A running `crazy-tools serve`, stopped when dropped.
+/// A running `crazy-tools serve` (or `site --serve`), stopped when dropped.
 struct Server {
     child: Child,
     url: String,
@@ -143,11 +143,17 @@ struct Server {
 
 impl Server {
     fn start(dir: &Path, extra: &[&str]) -> Server {
+        let mut args = vec!["serve".into(), dir.to_string_lossy().into_owned()];
+        args.extend(extra.iter().map(|a| a.to_string()));
+        Server::run(&std::env::current_dir().unwrap(), &args)
+    }
+
+    /// `crazy-tools ARGS --port 0` in `cwd`, once it has said where it listens.
+    fn run(cwd: &Path, args: &[String]) -> Server {
         let mut child = Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
-            .arg("serve")
-            .arg(dir)
+            .args(args)
             .args(["--port", "0"])
-            .args(extra)
+            .current_dir(cwd)
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
@@ -173,6 +179,17 @@ impl Server {
             .parse()
             .unwrap()
     }
+
+    /// The server's peak resident memory so far, in KiB (Linux's
+    /// /proc/PID/status VmHWM).
+    fn peak_kib(&self) -> u64 {
+        let status = std::fs::read_to_string(format!("/proc/{}/status", self.child.id())).unwrap();
+        status
+            .lines()
+            .find_map(|l| l.strip_prefix("VmHWM:"))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+            .unwrap()
+    }
 }
 
 impl Drop for Server {
@@ -182,24 +199,42 @@ impl Drop for Server {
     }
 }
 
-/// A raw request to 127.0.0.1:`port`: the status code and the body.
-fn request(port: u16, raw: &[u8]) -> (u16, Vec<u8>) {
+/// An answer: the status code, the head's text and the body; and whether
+/// the connection ended cleanly (not reset).
+struct Answer {
+    code: u16,
+    head: String,
+    body: Vec<u8>,
+    clean: bool,
+}
+
+/// A raw request to 127.0.0.1:`port`.
+fn ask(port: u16, raw: &[u8]) -> Answer {
     let mut c = TcpStream::connect(("127.0.0.1", port)).unwrap();
     c.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
-    c.write_all(raw).unwrap();
+    let _ = c.write_all(raw);
     let mut answer = Vec::new();
-    let _ = c.read_to_end(&mut answer);
-    let text = String::from_utf8_lossy(&answer);
-    let code = text
+    let clean = c.read_to_end(&mut answer).is_ok();
+    let split = answer.windows(4).position(|w| w == b"\r\n\r\n");
+    let head = String::from_utf8_lossy(&answer[..split.unwrap_or(answer.len())]).into_owned();
+    let code = head
         .split_whitespace()
         .nth(1)
         .and_then(|c| c.parse().ok())
         .unwrap_or(0);
-    let body = match answer.windows(4).position(|w| w == b"\r\n\r\n") {
-        Some(i) => answer[i + 4..].to_vec(),
-        None => Vec::new(),
-    };
-    (code, body)
+    let body = split.map_or(Vec::new(), |i| answer[i + 4..].to_vec());
+    Answer {
+        code,
+        head,
+        body,
+        clean,
+    }
+}
+
+/// A raw request: the status code and the body.
+fn request(port: u16, raw: &[u8]) -> (u16, Vec<u8>) {
+    let a = ask(port, raw);
+    (a.code, a.body)
 }
 
 fn get(port: u16, path: &str) -> (u16, Vec<u8>) {
@@ -211,17 +246,34 @@ fn get(port: u16, path: &str) -> (u16, Vec<u8>) {
 
 #[test]
 fn serve_answers_inside_the_folder_only() {
+    use std::os::unix::fs::symlink;
     let s = Scratch::new("serve");
     s.write("site/index.html", b"<p>hi</p>");
     s.write("site/world/a.bitmap", b"\x00\x80");
     s.write("site/.crazy-site", b"secret");
+    s.write("site/.hidden", b"secret");
+    s.write("site/.git/config", b"secret");
     s.write("outside.txt", b"outside");
+    // Links to dot-names, and through a dot-folder: each is found only
+    // after the link is followed.
+    symlink(".hidden", s.path("site/visible.txt")).unwrap();
+    symlink(".crazy-site", s.path("site/sources.txt")).unwrap();
+    symlink(".git", s.path("site/g")).unwrap();
+    symlink("../.git/config", s.path("site/world/config")).unwrap();
+    symlink("world", s.path("site/w")).unwrap();
     let srv = Server::start(&s.path("site"), &[]);
     let p = srv.port();
     assert_eq!(get(p, "/"), (200, b"<p>hi</p>".to_vec()));
     assert_eq!(get(p, "/world/a.bitmap").1, b"\x00\x80");
+    assert_eq!(get(p, "/w/a.bitmap").1, b"\x00\x80");
     for bad in [
         "/.crazy-site",
+        "/.hidden",
+        "/visible.txt",
+        "/sources.txt",
+        "/g/config",
+        "/g",
+        "/world/config",
         "/../outside.txt",
         "/%2e%2e/outside.txt",
         "/nope",
@@ -232,20 +284,232 @@ fn serve_answers_inside_the_folder_only() {
     assert_eq!(request(p, b"POST / HTTP/1.1\r\n\r\n").0, 405);
     let (code, body) = request(p, b"HEAD / HTTP/1.1\r\n\r\n");
     assert_eq!((code, body.len()), (200, 0));
-    // A head longer than the bound is cut there: no answer but a refusal.
-    let mut huge = b"GET /".to_vec();
-    huge.extend(std::iter::repeat_n(b'a', 20_000));
-    huge.extend(b" HTTP/1.1\r\n\r\n");
-    assert_eq!(request(p, &huge).0, 404);
-    // Still serving.
-    assert_eq!(get(p, "/").0, 200);
     s.run(&["serve", "nowhere"])
         .fails(2, &["nowhere is not a folder"]);
-    s.run(&["serve", "site", "--watch"]).fails(1, &[".crazy-site"]);
 }
 
 #[test]
-fn serve_watch_rebuilds_when_the_list_changes() {
+fn serve_refuses_odd_requests_with_their_status_and_closes_cleanly() {
+    let s = Scratch::new("serve-odd");
+    s.write("site/index.html", b"<p>hi</p>");
+    let srv = Server::start(&s.path("site"), &[]);
+    let p = srv.port();
+    // A request line past 8 KiB is refused, never acted on cut short.
+    let mut line = b"GET /".to_vec();
+    line.extend(std::iter::repeat_n(b'a', 20_000));
+    line.extend(b" HTTP/1.1\r\n\r\n");
+    let a = ask(p, &line);
+    assert_eq!((a.code, a.clean), (414, true), "{}", a.head);
+    // A head past 8 KiB: 431, and the rest read so that the close is clean.
+    let mut head = b"GET / HTTP/1.1\r\n".to_vec();
+    while head.len() < 20_000 {
+        head.extend(b"X-Filler: aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa\r\n");
+    }
+    head.extend(b"\r\n");
+    let a = ask(p, &head);
+    assert_eq!((a.code, a.clean), (431, true), "{}", a.head);
+    for (raw, code) in [
+        (&b"GET /\xff\xfe HTTP/1.1\r\n\r\n"[..], 400),
+        (b"GET / HTTP/1.1\r\nX-Name: \xff\xfe\r\n\r\n", 400),
+        (b"GET / HTTP/1.1\r\nno colon here\r\n\r\n", 400),
+        (b"GET / HTTP/2.0\r\n\r\n", 505),
+    ] {
+        assert_eq!(request(p, raw).0, code, "{}", String::from_utf8_lossy(raw));
+    }
+    // HTTP/0.9 sends its line and waits (no empty line): answered at once.
+    let t = Instant::now();
+    let mut c = TcpStream::connect(("127.0.0.1", p)).unwrap();
+    c.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
+    c.write_all(b"GET /\r\n").unwrap();
+    let mut answer = String::new();
+    let _ = c.read_to_string(&mut answer);
+    assert!(answer.starts_with("HTTP/1.1 400 "), "{answer:?}");
+    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+    // Still serving.
+    assert_eq!(get(p, "/").0, 200);
+}
+
+#[test]
+fn serve_answers_ranges_and_if_modified_since() {
+    let s = Scratch::new("serve-range");
+    let bytes: Vec<u8> = (0..100_000u32).map(|i| (i * 7 % 251) as u8).collect();
+    s.write("site/big.bin", &bytes);
+    let srv = Server::start(&s.path("site"), &[]);
+    let p = srv.port();
+    let with = |h: &str| ask(p, format!("GET /big.bin HTTP/1.1\r\n{h}\r\n\r\n").as_bytes());
+    let whole = ask(p, b"GET /big.bin HTTP/1.1\r\n\r\n");
+    assert_eq!(whole.code, 200);
+    assert!(whole.body == bytes, "the whole file, streamed");
+    assert!(whole.head.contains("Accept-Ranges: bytes"), "{}", whole.head);
+    let a = with("Range: bytes=10-19");
+    assert_eq!((a.code, &a.body[..]), (206, &bytes[10..20]));
+    assert!(a.head.contains("Content-Range: bytes 10-19/100000"), "{}", a.head);
+    let a = with("Range: bytes=-5");
+    assert_eq!((a.code, &a.body[..]), (206, &bytes[99_995..]));
+    let a = with("Range: bytes=65530-65545");
+    assert_eq!(
+        (a.code, &a.body[..]),
+        (206, &bytes[65_530..65_546]),
+        "across a chunk's end"
+    );
+    let a = with("Range: bytes=100000-");
+    assert_eq!(a.code, 416);
+    assert!(a.head.contains("Content-Range: bytes */100000"), "{}", a.head);
+    // Several ranges: the whole file (a server may answer 200).
+    assert_eq!(with("Range: bytes=0-1,5-6").code, 200);
+    let modified = whole
+        .head
+        .lines()
+        .find_map(|l| l.strip_prefix("Last-Modified: "))
+        .unwrap()
+        .to_string();
+    let a = with(&format!("If-Modified-Since: {modified}"));
+    assert_eq!((a.code, a.body.len()), (304, 0), "{}", a.head);
+    assert_eq!(with("If-Modified-Since: Thu, 01 Jan 1970 00:00:00 GMT").code, 200);
+    // If-Range: the part only while the file is the one the client had.
+    let a = with(&format!("Range: bytes=0-3\r\nIf-Range: {modified}"));
+    assert_eq!(a.code, 206);
+    assert_eq!(
+        with("Range: bytes=0-3\r\nIf-Range: Thu, 01 Jan 1970 00:00:00 GMT").code,
+        200
+    );
+}
+
+#[test]
+fn serve_answers_a_fresh_client_while_slow_ones_send_their_heads() {
+    let s = Scratch::new("serve-slow");
+    s.write("site/index.html", b"<p>hi</p>");
+    let srv = Server::start(&s.path("site"), &[]);
+    let p = srv.port();
+    let begun = Instant::now();
+    // More slow clients than there are head slots (128) and answer slots
+    // (32), each with part of a head.
+    let slow: Vec<TcpStream> = (0..200)
+        .map(|_| {
+            let mut c = TcpStream::connect(("127.0.0.1", p)).unwrap();
+            c.write_all(b"GET / HTTP/1.1\r\nHost: x\r\n").unwrap();
+            c
+        })
+        .collect();
+    // One more that keeps sending, a byte a second: its head is bounded
+    // from the connect, not by the pause between bytes.
+    let mut trickle = TcpStream::connect(("127.0.0.1", p)).unwrap();
+    trickle.write_all(b"GET / HTTP/1.1\r\nX: ").unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    for _ in 0..5 {
+        let t = Instant::now();
+        let (code, body) = get(p, "/");
+        assert_eq!((code, &body[..]), (200, &b"<p>hi</p>"[..]));
+        assert!(
+            t.elapsed() < Duration::from_secs(2),
+            "a fresh request took {:?}",
+            t.elapsed()
+        );
+    }
+    // The oldest slow ones were closed to make room, at once.
+    let mut first = &slow[0];
+    first.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    let mut buf = [0u8; 64];
+    assert!(matches!(first.read(&mut buf), Ok(0) | Err(_)));
+    let trickled = Instant::now();
+    trickle
+        .set_read_timeout(Some(Duration::from_millis(100)))
+        .unwrap();
+    let mut answer = Vec::new();
+    // Bounded: 20 s at most, a byte a second.
+    while begun.elapsed() < Duration::from_secs(20) {
+        if trickle.write_all(b"a").is_err() {
+            break;
+        }
+        match trickle.read(&mut buf) {
+            Ok(0) => break,
+            Ok(k) => answer.extend(&buf[..k]),
+            Err(_) => std::thread::sleep(Duration::from_millis(900)),
+        }
+    }
+    let answer = String::from_utf8_lossy(&answer);
+    assert!(
+        answer.starts_with("HTTP/1.1 408 "),
+        "{answer:?} after {:?}",
+        trickled.elapsed()
+    );
+    assert!(begun.elapsed() < Duration::from_secs(14), "{:?}", begun.elapsed());
+    assert_eq!(get(p, "/").0, 200);
+}
+
+#[test]
+fn serve_streams_files_memory_stays_bounded() {
+    let s = Scratch::new("serve-memory");
+    s.write("site/index.html", b"<p>hi</p>");
+    // 60 MB, sparse: no disk to speak of, but read as 60 MB.
+    let big = std::fs::File::create(s.path("site/big.bin")).unwrap();
+    big.set_len(60_000_000).unwrap();
+    let srv = Server::start(&s.path("site"), &[]);
+    let p = srv.port();
+    // 32 clients ask for it and do not read (the answer slots full), and
+    // 128 more are sending heads.
+    let stuck: Vec<TcpStream> = (0..32)
+        .map(|_| {
+            let mut c = TcpStream::connect(("127.0.0.1", p)).unwrap();
+            c.write_all(b"GET /big.bin HTTP/1.1\r\n\r\n").unwrap();
+            c
+        })
+        .collect();
+    let heads: Vec<TcpStream> = (0..128)
+        .map(|_| {
+            let mut c = TcpStream::connect(("127.0.0.1", p)).unwrap();
+            c.write_all(b"GET /big.bin HTTP/1.1\r\n").unwrap();
+            c
+        })
+        .collect();
+    std::thread::sleep(Duration::from_secs(2));
+    let kib = srv.peak_kib();
+    if std::env::var_os("PRINT_SERVE").is_some() {
+        eprintln!("serve's peak resident memory: {kib} KiB");
+    }
+    // docs/site.md: under 64 MiB (the whole file read by each would be
+    // 32 x 60 MB).
+    assert!(kib < 64 * 1024, "serve's peak resident memory {kib} KiB");
+    drop((stuck, heads));
+}
+
+#[test]
+fn serve_watch_is_gone_and_a_sent_folder_runs_nothing() {
+    let s = Scratch::new("serve-sent");
+    for f in ["arena1.txt", "arena1.sym"] {
+        std::fs::copy(root().join("maps").join(f), s.path(f)).unwrap();
+    }
+    std::fs::create_dir(s.path("elsewhere")).unwrap();
+    // A folder someone sent: its .crazy-site names another command, another
+    // output and another folder to run in, as the old serve --watch ran.
+    let (txt, sym, victim) = (s.path("arena1.txt"), s.path("arena1.sym"), s.path("victim.map"));
+    let crafted = format!(
+        "cwd {}\narg mapmake\narg {}\narg -s\narg {}\narg -o\narg {}\ninput {}\n",
+        s.path("elsewhere").display(),
+        txt.display(),
+        sym.display(),
+        victim.display(),
+        txt.display()
+    );
+    s.write("sent/index.html", b"<p>hi</p>");
+    s.write("sent/.crazy-site", crafted.as_bytes());
+    let before = s.listing();
+    s.run(&["serve", "sent", "--watch"])
+        .fails(2, &["serve --watch is gone", "--serve --watch"]);
+    let srv = Server::start(&s.path("sent"), &[]);
+    assert_eq!(get(srv.port(), "/").0, 200);
+    assert_eq!(get(srv.port(), "/_watch").0, 404);
+    // The input the file names changes; the watch looked every 0.4 s.
+    std::thread::sleep(Duration::from_millis(1100));
+    s.write("arena1.txt", &std::fs::read(&txt).unwrap());
+    std::thread::sleep(Duration::from_millis(2000));
+    drop(srv);
+    assert_eq!(s.listing(), before, "something was written");
+    assert!(!victim.exists());
+}
+
+#[test]
+fn site_serve_watch_builds_from_its_own_command_line_and_rebuilds() {
     let Some(wasm) = page_engine() else { return };
     let s = Scratch::new("serve-watch");
     for f in ["arena1.txt", "arena1.sym", "arena1.textures"] {
@@ -259,7 +523,20 @@ fn serve_watch_rebuilds_when_the_list_changes() {
         "arena1.textures",
         list.replace("../assets", assets.to_str().unwrap()).as_bytes(),
     );
-    s.run(&[
+    // The folder holds a crafted .crazy-site from an old site: it is data
+    // nobody reads, and what it names never runs.
+    let victim = s.path("victim.map");
+    s.write(
+        "site/.crazy-site",
+        format!(
+            "cwd /\narg mapmake\narg {0}\narg -s\narg {1}\narg -o\narg {2}\ninput {0}\n",
+            s.path("arena1.txt").display(),
+            s.path("arena1.sym").display(),
+            victim.display()
+        )
+        .as_bytes(),
+    );
+    let args: Vec<String> = [
         "site",
         "arena1.textures",
         "--map",
@@ -270,10 +547,12 @@ fn serve_watch_rebuilds_when_the_list_changes() {
         wasm.to_str().unwrap(),
         "-o",
         "site",
-    ])
-    .ok();
-    let before = s.read("site/world/world.txt");
-    // The start pose is the command's; a new animation line is the list's.
+        "--serve",
+        "--watch",
+    ]
+    .iter()
+    .map(|a| a.to_string())
+    .collect();
     let animate = |from: &str, to: &str| {
         let list = std::fs::read_to_string(s.path("arena1.textures")).unwrap();
         assert!(list.contains(from), "{list}");
@@ -281,29 +560,40 @@ fn serve_watch_rebuilds_when_the_list_changes() {
     };
     // Bounded: the watch looks every 0.4 s; a rebuild takes seconds (more
     // while the other tests run).
-    let wait_for = |port: u16, build: &[u8], why: &str| {
+    let wait_for = |port: u16, text: &str, why: &str| -> u64 {
         let until = Instant::now() + Duration::from_secs(300);
-        while get(port, "/_watch").1 != build {
+        loop {
+            let world = std::fs::read_to_string(s.path("site/world/world.txt")).unwrap_or_default();
+            let n = String::from_utf8_lossy(&get(port, "/_watch").1)
+                .parse()
+                .unwrap_or(0);
+            if world.contains(text) && n > 0 {
+                return n;
+            }
             assert!(Instant::now() < until, "no rebuild {why}");
             std::thread::sleep(Duration::from_millis(200));
         }
     };
-    // Changed before serve starts: the folder is stale, built again at once.
-    // (The folder's own times are older than the change's, whatever the
-    // file system's clock step.)
-    std::thread::sleep(Duration::from_millis(1100));
-    animate("animate 127=16,17,18/12", "animate 127=16,17/6");
-    let srv = Server::start(&s.path("site"), &["--watch"]);
-    wait_for(srv.port(), b"2", "of a folder stale at the start");
-    let after = String::from_utf8(s.read("site/world/world.txt")).unwrap();
-    assert_ne!(before, after.as_bytes());
-    assert!(after.contains("animate 127=16,17/6"), "{after}");
+    let srv = Server::run(&s.dir, &args);
+    let first = wait_for(srv.port(), "animate 127=16,17,18/12", "at the start");
+    assert_eq!(get(srv.port(), "/").0, 200);
     // Changed as soon as the server answers: never missed (the watch's
     // stamps are read before the address is printed).
+    animate("animate 127=16,17,18/12", "animate 127=16,17/6");
+    let second = wait_for(srv.port(), "animate 127=16,17/6", "after the list changed");
+    assert!(second > first);
     animate("animate 127=16,17/6", "animate 127=17,18/5");
-    wait_for(srv.port(), b"3", "after the list changed");
-    let again = String::from_utf8(s.read("site/world/world.txt")).unwrap();
-    assert!(again.contains("animate 127=17,18/5"), "{again}");
+    let third = wait_for(srv.port(), "animate 127=17,18/5", "after the list changed again");
+    assert!(third > second);
+    // The old folder's file named another command: it never ran.
+    s.write("arena1.txt", &std::fs::read(s.path("arena1.txt")).unwrap());
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(!victim.exists(), "{}", s.listing());
+    // --port and --watch are --serve's.
+    let mut plain = args.clone();
+    plain.retain(|a| a != "--serve");
+    let strs: Vec<&str> = plain.iter().map(String::as_str).collect();
+    s.run(&strs).fails(2, &["--serve"]);
 }
 
 /// The page's player, run natively on the files `site` wrote: its frames
