@@ -342,12 +342,14 @@ pub fn parse_date(s: &str) -> Option<u64> {
         || y < 1970
         || hh > 23
         || mm > 59
-        || ss > 60
+        || ss > 59
     {
         return None;
     }
     let days = days_from_civil(y as i64, m as i64, d as i64);
-    Some(days as u64 * 86_400 + hh * 3600 + mm * 60 + ss)
+    let t = days as u64 * 86_400 + hh * 3600 + mm * 60 + ss;
+    // A date that is not one (30 February, the wrong weekday) is none.
+    (format_date(t) == s).then_some(t)
 }
 
 /// Days since 1970-01-01 as (year, month 1..12, day 1..31), proleptic
@@ -481,6 +483,8 @@ mod tests {
             "Sunday, 06-Nov-94 08:49:37 GMT",
             "Sun Nov  6 08:49:37 1994",
             "Sun, 06 Nov 1994 08:49:37 UTC",
+            "Mon, 06 Nov 1994 08:49:37 GMT",
+            "Thu, 31 Feb 1994 08:49:37 GMT",
         ] {
             assert_eq!(parse_date(bad), None);
         }
