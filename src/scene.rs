@@ -54,8 +54,8 @@ pub struct Sources {
     pub key: Option<PathBuf>,
     /// A symbol table: the text map is compiled in memory.
     pub symbols: Option<PathBuf>,
-    /// The map's size; `None`: the text's (its lines and their length) or a
-    /// square `.map`'s ([`MapSize::of_text`], [`MapSize::of_map_file`]).
+    /// The map's size; `None`: the text's (its lines and their length) or,
+    /// for a `.map`, its key's ([`MapSize::of_text`], [`Key::room_size`]).
     pub size: Option<MapSize>,
     /// The texture list.
     pub list: Option<PathBuf>,
@@ -179,26 +179,23 @@ impl Scene {
         if symbols.is_some() {
             return Scene::from_text(map, &io::read_text(map)?, &second, &io::read_text(&second)?, size);
         }
-        // The map is checked before the key is read, so a bad map is named
-        // even when its key is missing too.
+        // The map is read first, so a missing map is named even when its
+        // key is missing too; its size is the key's.
         let bytes = io::read(map)?;
-        let size = size.unwrap_or_else(|| MapSize::of_map_file(bytes.len()));
-        let cells = parse_map(map, &bytes, size)?;
-        Scene::compiled(cells, map, (&second, &io::read(&second)?))
+        Scene::from_bytes((map, &bytes), (&second, &io::read(&second)?), size)
     }
 
     /// A scene from a `.map` file's bytes and its key's, each with the
-    /// name messages give it (the map's values above 127 are refused).
-    pub fn from_bytes(map: (&Path, &[u8]), key: (&Path, &[u8]), size: MapSize) -> Result<Scene> {
-        Scene::compiled(parse_map(map.0, map.1, size)?, map.0, key)
-    }
-
-    /// A scene of a parsed `.map` (from `map_path`) and its key's bytes.
-    fn compiled(cells: Map, map_path: &Path, key: (&Path, &[u8])) -> Result<Scene> {
+    /// name messages give it (the map's values above 127 are refused). The
+    /// size is the one the key holds ([`Key::room_size`]); `size`, when
+    /// given, must be the same.
+    pub fn from_bytes(map: (&Path, &[u8]), key: (&Path, &[u8]), size: Option<MapSize>) -> Result<Scene> {
+        let k = Key::from_file_bytes(key.0, key.1)?;
+        let room = k.size_for(key.0, size)?;
         Ok(Scene {
-            map: cells,
-            key: Key::from_file_bytes(key.0, key.1)?,
-            map_path: map_path.to_path_buf(),
+            map: parse_map(map.0, map.1, room)?,
+            key: k,
+            map_path: map.0.to_path_buf(),
             key_path: key.0.to_path_buf(),
             map_is_text: false,
             textures: TextureList::default(),
@@ -245,7 +242,7 @@ fn parse_map(map_path: &Path, bytes: &[u8], size: MapSize) -> Result<Map> {
         let (x, y) = (i % size.w, i / size.w);
         return Err(Error::input_at(
             map_path,
-            format!("byte {}", i + 2),
+            format!("byte {}", 2 + y * size.row_stride() + x),
             format!(
                 "square ({x}, {y}) holds value {}, above {MAX_VALUE}: the key has no texture for it",
                 map.cells[i]

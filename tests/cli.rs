@@ -14,6 +14,7 @@ mod help;
 mod layers;
 mod make;
 mod mapmake;
+mod maprule;
 mod preview;
 mod readme;
 mod report;

@@ -15,6 +15,28 @@ pub mod viewer;
 pub const TEXTURE_LOAD: u16 = 0x8000;
 /// The 64x64 map lives at `$c000-$cfff` (§5.2, §4.3).
 pub const MAP_LOAD: u16 = 0xc000;
+/// Squares a side of the seed's map array: "stored as a 64x64 array at
+/// $c000-$cfff" (§4.3), each row 64 bytes after the last.
+pub const SEED_MAP_SIDE: usize = 64;
+/// Bytes of `$c000-$cfff`, the map's area in Crazy's memory map (§5.1).
+pub const MAP_AREA_BYTES: usize = 4096;
+/// Low bytes of the map rows' addresses, indexed by row (§5.2: "the tables
+/// at $5e00 and $5e80"; §4.3's `lda mapylo,x`). The library's
+/// `tables5100-5fff` fills them for the 64x64 array (§5.3.1).
+pub const MAP_ROWS_LO: u16 = 0x5e00;
+/// High bytes of the map rows' addresses (§5.2, §4.3's `mapyhi`).
+pub const MAP_ROWS_HI: u16 = 0x5e80;
+/// Entries in each row table: `$5e00-$5e7f`, 128 rows, the "up to 128x128"
+/// of §5.2.
+pub const MAP_ROW_ENTRIES: usize = 128;
+/// The I/O area, `$d000-$dfff`: with I/O banked in (as the KERNAL needs it
+/// to load from disk) a write there goes to the VIC, SID, colour RAM and
+/// CIAs, not to RAM (C64 memory map; §5.2: larger maps need "ROM at
+/// $d000-$ffff" switched out).
+pub const IO_START: u16 = 0xd000;
+/// The KERNAL ROM, `$e000-$ffff`: a write there reaches the RAM beneath,
+/// a read needs the ROM switched out (C64 memory map).
+pub const KERNAL_START: u16 = 0xe000;
 /// The key: `xmaptex` at `$5000`, `ymaptex` at `$5080` (§5.2).
 pub const KEY_LOAD: u16 = 0x5000;
 /// `ymaptex`, the y-side half of the key (§5.2).

@@ -47,9 +47,12 @@ pub struct DiskArgs {
     /// The key file of a .map --map
     #[arg(short, long, value_name = "file")]
     pub key: Option<PathBuf>,
-    /// Map size in squares [default: the text's, or a square .map's]
+    /// Map size in squares [default: the text's, or a .map's, from its key]
     #[arg(long, value_name = "WxH")]
     pub size: Option<MapSize>,
+    /// A map over 4,096 bytes: let it run past $cfff, for a game that switches ROM and I/O out at $d000-$ffff
+    #[arg(long)]
+    pub rom_out: bool,
     /// Folder of the pipeline's .bitmaps: a listed picture is taken from DIR/<stem>.bitmap when there
     #[arg(long, value_name = "dir")]
     pub built: Option<PathBuf>,
@@ -90,6 +93,7 @@ pub fn run(a: DiskArgs, ctx: &Ctx) -> Result<()> {
         )));
     };
     let scene = Scene::open(&sources)?;
+    crazy_tools::map::check_fits(&scene.map_path, scene.map.size, a.rom_out)?;
     let mut inputs = scene.inputs();
     inputs.extend(a.add.iter().cloned());
     let outputs: Vec<PathBuf> = std::iter::once(a.output.clone()).chain(a.slang.clone()).collect();

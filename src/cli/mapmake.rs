@@ -48,9 +48,12 @@ pub struct MapmakeArgs {
     /// With --decompile: replace outputs that exist (never a source: the guard still refuses inputs)
     #[arg(long, requires = "decompile")]
     pub force: bool,
-    /// Map size in squares, 3..128 a side [default: the text's lines and their length; a .map's square]
+    /// Map size in squares, 3..128 a side [default: the text's lines and their length; a .map's, from its key]
     #[arg(long, value_name = "WxH")]
     pub size: Option<MapSize>,
+    /// A map over 4,096 bytes: let it run past $cfff, for a game that switches ROM and I/O out at $d000-$ffff
+    #[arg(long, conflicts_with = "decompile")]
+    pub rom_out: bool,
     /// Accept empty squares on the map's outer ring
     #[arg(long)]
     pub allow_open_border: bool,
@@ -95,20 +98,27 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         .key
         .clone()
         .or_else(|| a.output.as_ref().map(|o| o.with_extension("key")));
+    let text = io::read_text(&a.input)?;
+    let size = match a.size {
+        Some(s) => s,
+        None => MapSize::of_text(&a.input, &text)?,
+    };
+    map::check_fits(&a.input, size, a.rom_out)?;
+    // A map outside the seed's 64x64 array brings the row table Crazy finds
+    // its rows by, beside the map.
+    let rows_path = match (&a.output, map::row_table(size)) {
+        (Some(o), Some(_)) => Some(o.with_extension("rows")),
+        _ => None,
+    };
     let mut inputs = vec![a.input.as_path(), symbols_path.as_path()];
     inputs.extend(a.textures.as_deref());
-    let outputs: Vec<&std::path::Path> = [&a.output, &key_path, &a.png]
+    let outputs: Vec<&std::path::Path> = [&a.output, &key_path, &rows_path, &a.png]
         .into_iter()
         .flatten()
         .map(PathBuf::as_path)
         .collect();
     super::guard::check(&inputs, &outputs)?;
     let table = SymbolTable::parse(&symbols_path, &io::read_text(&symbols_path)?)?;
-    let text = io::read_text(&a.input)?;
-    let size = match a.size {
-        Some(s) => s,
-        None => MapSize::of_text(&a.input, &text)?,
-    };
     let opt = CompileOptions {
         size,
         allow_open_border: a.allow_open_border,
@@ -162,6 +172,9 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         && a.output.is_some()
     {
         out.push((k.clone(), c.key.to_prg().to_bytes()));
+    }
+    if let (Some(r), Some(table)) = (&rows_path, map::row_table(size)) {
+        out.push((r.clone(), table.to_bytes()));
     }
     if let Some(p) = &a.png {
         out.push((p.clone(), map_picture(&a, &c.map, &c.key, &symbols_path)?));
@@ -227,12 +240,14 @@ fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         )));
     }
     let bytes = io::read(&a.input)?;
-    let size = a.size.unwrap_or_else(|| MapSize::of_map_file(bytes.len()));
+    let key = Key::from_file_bytes(&key_path, &io::read(&key_path)?)?;
+    let size = key.size_for(&key_path, a.size)?;
     let map = hint(Map::from_file_bytes(&a.input, &bytes, size), |p| match p {
-        Problem::WrongLength { .. } => Some("--size WxH for a map that is not square"),
+        Problem::WrongLength { .. } => {
+            Some("the size is the key's: a map of at most 64x64 is 4,098 bytes, a larger one 2 + W*H")
+        }
         _ => None,
     })?;
-    let key = Key::from_file_bytes(&key_path, &io::read(&key_path)?)?;
     let (text, table) = map::decompile(&a.input, &key_path, &map, &key)?;
     super::write_outputs(&[
         (output.clone(), text.into_bytes()),

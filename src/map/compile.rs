@@ -116,6 +116,7 @@ pub fn compile(
         map.check_border(map_path, true)?;
     }
     let mut key = Key::default();
+    key.set_room_size(opt.size);
     let mut warnings = Vec::new();
     for s in &table.symbols {
         key.x[s.value as usize] = s.x_texture;
@@ -141,13 +142,18 @@ const DECOMPILE_SYMBOLS: &[u8] =
 
 /// Turns a map and key back into a text map and a symbol table that compile
 /// to the same bytes (with [`CompileOptions::allow_open_border`] when the
-/// map's border is open).
+/// map's border is open). The key must give the map's size
+/// ([`Key::room_size`]).
 pub fn decompile(map_path: &Path, key_path: &Path, map: &Map, key: &Key) -> Result<(String, SymbolTable)> {
-    if key.x[0] != 0 || key.y[0] != 0 {
+    if key.room_size(key_path)? != map.size {
+        let k = key.room_size(key_path)?;
         return Err(Error::input_at(
             key_path,
             "byte 2",
-            "the key has textures for value 0, the empty square, which a symbol table cannot express",
+            format!(
+                "the key gives a {}x{} room, the map is {}x{}",
+                k.w, k.h, map.size.w, map.size.h
+            ),
         ));
     }
     let mut values: Vec<u8> = Vec::new();
@@ -166,6 +172,7 @@ pub fn decompile(map_path: &Path, key_path: &Path, map: &Map, key: &Key) -> Resu
             values.push(v);
         }
     }
+    // Value 0's entries hold the room's size, not textures.
     for v in 1..KEY_ENTRIES as u8 {
         if (key.x[v as usize] != 0 || key.y[v as usize] != 0) && !values.contains(&v) {
             values.push(v);
@@ -253,8 +260,11 @@ mod tests {
         assert_eq!(c.map.cells, [2, 2, 2, 2, 3, 0, 0, 1, 1, 1, 1, 1]);
         let bytes = c.map.to_prg().to_bytes();
         assert_eq!(&bytes[..2], &[0x00, 0xc0]);
-        // Byte 2 + w*y + x: square (0, 1) is the '3'.
-        assert_eq!(bytes[2 + 4], 3);
+        // In the seed's 64x64 array, byte 2 + 64*y + x: square (0, 1) is
+        // the '3'; the squares outside the 4x3 room are the corner's 2.
+        assert_eq!(bytes.len(), 4098);
+        assert_eq!(bytes[2 + 64], 3);
+        assert_eq!((bytes[2 + 4], bytes[2 + 64 * 3]), (2, 2));
     }
 
     #[test]
@@ -267,7 +277,9 @@ mod tests {
         assert_eq!(b[2 + 48], 4);
         assert_eq!(b[2 + 128 + 48], 5);
         assert_eq!(b[2 + 1], 1);
-        assert_eq!(b.iter().skip(2).filter(|&&v| v != 0).count(), 4);
+        // Value 0's entries hold the room's size, 4x3.
+        assert_eq!((b[2], b[2 + 128]), (4, 3));
+        assert_eq!(b.iter().skip(2).filter(|&&v| v != 0).count(), 6);
     }
 
     #[test]

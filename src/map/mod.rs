@@ -2,18 +2,27 @@
 //! key files, and back.
 //!
 //! Replaces the seed's `mapmaker.m` (CRAZY write-up, appendix A.3); the file
-//! layout and what the engine expects are in §5.2 and §4.3.
+//! layout and what the engine expects are in §5.2 and §4.3, the rule for
+//! sizes other than 64x64 in docs/formats.md.
 //!
 //! * The text map has `H` lines of `W` characters (64x64 by default, up to
 //!   128x128 as §5.2 allows). The **first** line is the top of the map, the
 //!   highest y: as in `mapmaker.m` (`mapy = 64-y`), the last text line
 //!   becomes row y = 0 ([`file_row_of_text_line`]). A space is an empty
 //!   square.
-//! * The map file: load address `$c000`, then W·H bytes, row y = 0 first,
-//!   x = 0..W-1 within a row. Byte `2 + W*y + x` is square (x, y).
+//! * The map file is memory as Crazy reads it: load address `$c000`, row y
+//!   at [`MapSize::row_address`], x = 0..W-1 within a row. A map of at most
+//!   64x64 is placed in the seed's 64x64 array (4,098 bytes, rows 64 bytes
+//!   apart, the tables `tables5100-5fff` loads at `$5e00`/`$5e80` find
+//!   them), the squares outside the room solid ([`Map::filler`]). A wider or
+//!   taller map has rows of W bytes one after the other, and a row table
+//!   file for `$5e00`/`$5e80` ([`row_table`]).
 //! * The key file: load address `$5000`, then 128 x-side textures indexed by
 //!   map value (`xmaptex`, `$5000`), then 128 y-side textures (`ymaptex`,
-//!   `$5080`); entries of values no symbol has are 0.
+//!   `$5080`); entries of values no symbol has are 0. The entries of value
+//!   0, the empty square, which Crazy never reads (§4.3: a 0 is no hit),
+//!   hold the room's W and H ([`Key::room_size`]; 0 for 64, as the seed's
+//!   keys have it).
 //!
 //! **A choice the seed leaves open.** `mapmaker.m` writes a key entry only
 //! for values that occur in the map. crazy-tools fills the key from the whole
@@ -32,7 +41,9 @@ pub mod symbols;
 pub use compile::{CompileOptions, Compiled, Warning, compile, decompile, file_row_of_text_line};
 
 use crate::c64::prg::Prg;
-use crate::c64::{KEY_LOAD, MAP_LOAD};
+use crate::c64::{
+    KEY_LOAD, MAP_AREA_BYTES, MAP_LOAD, MAP_ROW_ENTRIES, MAP_ROWS_LO, SEED_MAP_SIDE,
+};
 use crate::error::{BorderGaps, Error, Problem, Result};
 use std::path::Path;
 pub use symbols::{Symbol, SymbolTable};
@@ -83,18 +94,84 @@ impl MapSize {
         Ok(MapSize { w, h })
     }
 
-    /// The size a `.map` file of `len` bytes has when none is given: the
-    /// square its squares make (258 bytes: 16x16), else the seed's 64x64,
-    /// which then names the length it expected.
-    pub fn of_map_file(len: usize) -> MapSize {
-        let n = len.saturating_sub(2);
-        let side = n.isqrt();
-        if side * side == n && (3..=MAX_SIDE).contains(&side) {
-            MapSize { w: side, h: side }
+    /// The map fits the seed's 64x64 array (§4.3), where the tables
+    /// `tables5100-5fff` loads find its rows.
+    pub fn in_seed_array(self) -> bool {
+        self.w <= SEED_MAP_SIDE && self.h <= SEED_MAP_SIDE
+    }
+
+    /// Bytes from one row to the next in memory: 64 in the seed's array,
+    /// else W (rows one after the other).
+    pub fn row_stride(self) -> usize {
+        if self.in_seed_array() { SEED_MAP_SIDE } else { self.w }
+    }
+
+    /// Data bytes of the `.map` file: the whole 64x64 array (4,096), or
+    /// W·H.
+    pub fn file_bytes(self) -> usize {
+        if self.in_seed_array() {
+            SEED_MAP_SIDE * SEED_MAP_SIDE
         } else {
-            MapSize::default()
+            self.w * self.h
         }
     }
+
+    /// Where Crazy finds row `y` (below [`MAX_SIDE`]): the address the row
+    /// tables give it, `$c000 + stride·y`.
+    pub fn row_address(self, y: usize) -> u16 {
+        // At most $c000 + 127·128 = $ff80: no overflow.
+        MAP_LOAD + (self.row_stride() * y) as u16
+    }
+
+    /// The map's bytes run past `$cfff`, into the I/O area and under the
+    /// KERNAL ROM (§5.2: "switch out ROM at $d000-$ffff").
+    pub fn runs_past_cfff(self) -> bool {
+        self.file_bytes() > MAP_AREA_BYTES
+    }
+}
+
+/// Refuses a map whose bytes run past `$cfff` (see
+/// [`MapSize::runs_past_cfff`]) unless `rom_out` (the `--rom-out` option)
+/// says the game switches ROM and I/O out at `$d000-$ffff`: a map read
+/// there with them banked in is the VIC's registers and the KERNAL's code.
+/// `path` is the map's file, named in the error.
+pub fn check_fits(path: &Path, size: MapSize, rom_out: bool) -> Result<()> {
+    if !size.runs_past_cfff() || rom_out {
+        return Ok(());
+    }
+    Err(Error::input(
+        path,
+        format!(
+            "a {}x{} map takes {} bytes from $c000, past $cfff (Crazy's map area, {MAP_AREA_BYTES} bytes): \
+             --rom-out puts it at $c000-${:04x} for a game that switches ROM and I/O out at $d000-$ffff",
+            size.w,
+            size.h,
+            size.file_bytes(),
+            u32::from(MAP_LOAD) + size.file_bytes() as u32 - 1
+        ),
+    ))
+}
+
+/// The byte of the key that stands for a map side: the side, with 64 as 0
+/// (what a 64x64 key has always held there).
+fn side_byte(side: usize) -> u8 {
+    if side == SEED_MAP_SIDE { 0 } else { side as u8 }
+}
+
+/// The row table file of a map outside the seed's 64x64 array: load
+/// address `$5e00`, the low bytes of the 128 rows' addresses, then the high
+/// bytes (`$5e80`), over the ones `tables5100-5fff` put there (§5.2). Rows
+/// past the map's top give the top row's address, a wall when the border is
+/// closed. `None` for a map in the seed's array: the library's tables find
+/// it.
+pub fn row_table(size: MapSize) -> Option<Prg> {
+    if size.in_seed_array() {
+        return None;
+    }
+    let addr = |y: usize| size.row_address(y.min(size.h - 1));
+    let mut data: Vec<u8> = (0..MAP_ROW_ENTRIES).map(|y| addr(y).to_le_bytes()[0]).collect();
+    data.extend((0..MAP_ROW_ENTRIES).map(|y| addr(y).to_le_bytes()[1]));
+    Some(Prg::new(MAP_ROWS_LO, data))
 }
 
 impl std::str::FromStr for MapSize {
@@ -136,18 +213,58 @@ impl Map {
         self.cells[y * self.size.w + x]
     }
 
-    /// The `.map` file: `$c000`, then the cells.
-    pub fn to_prg(&self) -> Prg {
-        Prg::new(MAP_LOAD, self.cells.clone())
+    /// The value the squares of the seed's 64x64 array outside a smaller
+    /// room hold: the room's corner square (0, 0), a wall of the room when
+    /// its border is closed; with an open border, the first wall in row
+    /// order; 1 in a map of no walls. Never 0: the raycaster does not check
+    /// the edges (§5.2) and must meet a wall wherever it goes.
+    pub fn filler(&self) -> u8 {
+        self.cells.iter().copied().find(|&v| v != 0).unwrap_or(1)
     }
 
-    /// Reads a `.map` file of the given size.
+    /// The `.map` file: `$c000`, then memory as Crazy reads it (see
+    /// [`MapSize::row_address`]; the squares of the 64x64 array outside a
+    /// smaller room are [`Map::filler`]).
+    pub fn to_prg(&self) -> Prg {
+        let MapSize { w, h } = self.size;
+        let stride = self.size.row_stride();
+        let mut data = vec![self.filler(); self.size.file_bytes()];
+        for y in 0..h {
+            data[y * stride..y * stride + w].copy_from_slice(&self.cells[y * w..(y + 1) * w]);
+        }
+        Prg::new(MAP_LOAD, data)
+    }
+
+    /// Reads a `.map` file of the given size (the key's,
+    /// [`Key::room_size`]). Outside a room smaller than 64x64 every square
+    /// must be the [`Map::filler`] `to_prg` writes, so nothing in the file
+    /// is lost when it is read.
     pub fn from_file_bytes(path: &Path, bytes: &[u8], size: MapSize) -> Result<Map> {
-        let prg = Prg::parse_exact(path, bytes, MAP_LOAD, size.w * size.h)?;
-        Ok(Map {
-            size,
-            cells: prg.data,
-        })
+        let prg = Prg::parse_exact(path, bytes, MAP_LOAD, size.file_bytes())?;
+        let MapSize { w, h } = size;
+        let stride = size.row_stride();
+        let mut cells = Vec::with_capacity(w * h);
+        for y in 0..h {
+            cells.extend_from_slice(&prg.data[y * stride..y * stride + w]);
+        }
+        let map = Map { size, cells };
+        let filler = map.filler();
+        if let Some(i) = (0..prg.data.len()).find(|&i| {
+            let (x, y) = (i % stride, i / stride);
+            (x >= w || y >= h) && prg.data[i] != filler
+        }) {
+            let (x, y) = (i % stride, i / stride);
+            return Err(Error::input_at(
+                path,
+                format!("byte {}", i + 2),
+                format!(
+                    "square ({x}, {y}) of the 64x64 array is outside the {w}x{h} room the key gives \
+                     and holds {}, not the filler {filler} mapmake writes there",
+                    prg.data[i]
+                ),
+            ));
+        }
+        Ok(map)
     }
 
     /// The squares of the outer ring that are empty, as (x, y).
@@ -241,6 +358,55 @@ impl Key {
         table.get(value as usize).copied()
     }
 
+    /// The room's size the key holds in the entries of value 0
+    /// (`$5000` and `$5080`, which Crazy never reads): W and H, 0 for 64.
+    /// A byte that is no side 3..128 is an error naming it.
+    pub fn room_size(&self, path: &Path) -> Result<MapSize> {
+        let side = |b: u8, offset: usize| -> Result<usize> {
+            match b {
+                0 => Ok(SEED_MAP_SIDE),
+                3..=128 => Ok(b as usize),
+                _ => Err(Error::input_at(
+                    path,
+                    format!("byte {offset}"),
+                    format!(
+                        "the key's entry for value 0 holds {b}: there the key gives the room's \
+                         {} (3..{MAX_SIDE}, 0 for 64; docs/formats.md)",
+                        if offset == 2 { "width" } else { "height" }
+                    ),
+                )),
+            }
+        };
+        Ok(MapSize {
+            w: side(self.x[0], 2)?,
+            h: side(self.y[0], 2 + KEY_ENTRIES)?,
+        })
+    }
+
+    /// The size of the map this key goes with: [`Key::room_size`], which
+    /// `asked` (a `--size`), when given, must be.
+    pub fn size_for(&self, path: &Path, asked: Option<MapSize>) -> Result<MapSize> {
+        let room = self.room_size(path)?;
+        match asked {
+            Some(s) if s != room => Err(Error::input_at(
+                path,
+                "byte 2",
+                format!(
+                    "the key gives a {}x{} room, not the {}x{} asked for (a .map's size is its key's)",
+                    room.w, room.h, s.w, s.h
+                ),
+            )),
+            _ => Ok(room),
+        }
+    }
+
+    /// Puts the room's size into the entries of value 0 (see
+    /// [`Key::room_size`]).
+    pub fn set_room_size(&mut self, size: MapSize) {
+        self.x[0] = side_byte(size.w);
+        self.y[0] = side_byte(size.h);
+    }
+
     /// The `.key` file: `$5000`, then `xmaptex`, then `ymaptex`.
     pub fn to_prg(&self) -> Prg {
         let mut data = self.x.to_vec();
@@ -271,6 +437,55 @@ mod tests {
     }
 
     use super::*;
+
+    /// Every size from 3x3 to 128x128 comes back from its files, and each
+    /// square sits at its row's address plus its column.
+    #[test]
+    fn every_size_reads_back_from_its_files() {
+        let p = Path::new("m");
+        for w in (3..=MAX_SIDE).step_by(5).chain([64, 65, 128]) {
+            for h in (3..=MAX_SIDE).step_by(7).chain([64, 65, 128]) {
+                let size = MapSize { w, h };
+                let cells: Vec<u8> = (0..w * h).map(|i| (i % 127 + 1) as u8).collect();
+                let map = Map { size, cells };
+                let bytes = map.to_prg().to_bytes();
+                assert_eq!(bytes.len(), 2 + size.file_bytes());
+                for (x, y) in [(0, 0), (w - 1, 0), (0, h - 1), (w - 1, h - 1), (w / 2, h / 3)] {
+                    let at = (size.row_address(y) - MAP_LOAD) as usize + x;
+                    assert_eq!(bytes[2 + at], map.at(x, y), "{w}x{h} ({x}, {y})");
+                }
+                assert_eq!(Map::from_file_bytes(p, &bytes, size).unwrap(), map);
+                let mut key = Key::default();
+                key.set_room_size(size);
+                assert_eq!(key.room_size(p).unwrap(), size);
+                let rows = row_table(size);
+                assert_eq!(rows.is_none(), size.in_seed_array(), "{w}x{h}");
+                if let Some(r) = rows {
+                    let addr = |y: usize| u16::from_le_bytes([r.data[y], r.data[128 + y]]);
+                    assert_eq!(addr(h - 1), size.row_address(h - 1));
+                    assert_eq!(addr(127), size.row_address(h - 1));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_room_in_the_array_keeps_its_filler() {
+        let p = Path::new("m");
+        let map = Map {
+            size: MapSize { w: 3, h: 3 },
+            cells: vec![5, 5, 5, 5, 0, 5, 5, 5, 5],
+        };
+        let mut bytes = map.to_prg().to_bytes();
+        assert!(bytes[2 + 3..].iter().all(|&v| v == 5 || v == 0));
+        bytes[2 + 64 * 10 + 10] = 0;
+        let e = Map::from_file_bytes(p, &bytes, map.size).unwrap_err().to_string();
+        assert!(e.starts_with("m:byte 652: square (10, 10) of the 64x64 array is outside the 3x3 room"), "{e}");
+        let mut key = Key::default();
+        key.x[0] = 2;
+        let e = key.room_size(p).unwrap_err().to_string();
+        assert!(e.starts_with("m:byte 2: the key's entry for value 0 holds 2"), "{e}");
+    }
 
     #[test]
     fn size_parses() {

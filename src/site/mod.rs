@@ -89,8 +89,15 @@ pub fn files(
     let mut textures = BTreeMap::new();
     for e in &entries {
         let n = match e.source {
-            disk::Source::Map => name(&e.name, "map.map".into()),
+            // The page reads the whole map (the disk may hold it in
+            // parts) and finds its rows as preview does.
+            disk::Source::Map => {
+                let n = name(&e.name, "map.map".into());
+                world_files.push((n, scene.map.to_prg().to_bytes()));
+                continue;
+            }
             disk::Source::Key => name(&e.name, "map.key".into()),
+            disk::Source::MapPart(_) | disk::Source::Rows => continue,
             disk::Source::Texture { number, .. } => {
                 let n = name(&e.name, format!("t{number:03}.bitmap"));
                 textures.insert(number, n.clone());

@@ -70,7 +70,7 @@ impl Player {
         let scene = Scene::from_bytes(
             (Path::new(map_name), get(map_name)?),
             (Path::new(&world.key), get(&world.key)?),
-            *size,
+            Some(*size),
         )?;
         scene.check_border()?;
         scene.check_pose(world.start)?;
