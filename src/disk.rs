@@ -12,9 +12,9 @@
 //! the list as it is), then each added PRG under its own stem.
 
 use crate::c64::bitmap::{Texture, texture_file_bytes};
+use crate::c64::disk_image::{self as d64, Format};
 use crate::c64::prg::Prg;
 use crate::c64::{IO_START, KERNAL_START, MAP_LOAD, MAP_ROWS_LO, TEXTURE_LOAD};
-use crate::c64::disk_image::{self as d64, Format};
 use crate::dither::Settings;
 use crate::error::{Error, Result};
 use crate::scene::{Scene, built_bitmap, load_texture};
@@ -159,7 +159,9 @@ pub fn map_parts(map: &Prg) -> Vec<Prg> {
     let mut parts = Vec::new();
     for (i, &at) in cuts.iter().enumerate() {
         let from = (at - MAP_LOAD) as usize;
-        let to = cuts.get(i + 1).map_or(map.data.len(), |&n| (n - MAP_LOAD) as usize);
+        let to = cuts
+            .get(i + 1)
+            .map_or(map.data.len(), |&n| (n - MAP_LOAD) as usize);
         if from < map.data.len() {
             parts.push(Prg::new(at, map.data[from..to.min(map.data.len())].to_vec()));
         }
@@ -319,7 +321,10 @@ pub fn slang(entries: &[Entry]) -> String {
             out += &format!("  load \"{m}\",dev,$c000 ;map, $c000-$cfff\n");
         }
         if let Some(e) = entry_of(&Source::MapPart(KERNAL_START)) {
-            out += &format!("  load \"{}\",dev,$e000 ;map, $e000-$ffff (under the KERNAL ROM)\n", e.name);
+            out += &format!(
+                "  load \"{}\",dev,$e000 ;map, $e000-$ffff (under the KERNAL ROM)\n",
+                e.name
+            );
         }
         if let Some(e) = io_part {
             let pages = (e.bytes.len() - 2).div_ceil(256);

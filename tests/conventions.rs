@@ -29,7 +29,8 @@ fn the_map_size_comes_from_the_map() {
     let list = list.to_str().unwrap();
     s.run(&["mapmake", "room.txt", "-s", "room.sym", "-o", "room.map"])
         .ok();
-    assert_eq!(s.read("room.map").len(), 2 + 16 * 16);
+    // Placed in the seed's 64x64 array (docs/formats.md).
+    assert_eq!(s.read("room.map").len(), 2 + 64 * 64);
     assert_eq!(s.read("room.key").len(), 258);
     let pose = ["--pos", "8.5,8.5", "--theta", "16"];
     let from_text = [
@@ -87,7 +88,7 @@ fn the_map_size_comes_from_the_map() {
         "mapmake", "room.txt", "-s", "room.sym", "-o", "x.map", "--size", "16x17",
     ])
     .fails(1, &["room.txt:17:1", "16 lines, expected 17", "--size"]);
-    // A .map whose length is no square names --size.
+    // A .map whose length is not the one its key's size makes says so.
     let mut odd = s.read("room.map");
     odd.truncate(200);
     s.write("odd.map", &odd);
@@ -107,7 +108,7 @@ fn the_map_size_comes_from_the_map() {
         ]
         .concat(),
     )
-    .fails(1, &["odd.map", "200 bytes", "--size WxH"]);
+    .fails(1, &["odd.map", "200 bytes", "the size is the key's"]);
     s.run(&[
         "mapmake",
         "--decompile",
@@ -117,7 +118,7 @@ fn the_map_size_comes_from_the_map() {
         "-o",
         "odd.txt",
     ])
-    .fails(1, &["odd.map", "200 bytes", "--size WxH"]);
+    .fails(1, &["odd.map", "200 bytes", "the size is the key's"]);
     // A text too small to be a map.
     s.write("tiny.txt", b"WW\nWW\n");
     s.run(&["mapmake", "tiny.txt", "-s", "room.sym", "-o", "tiny.map"])

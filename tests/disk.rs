@@ -111,7 +111,7 @@ fn a_disk_holds_what_mapmake_and_dither_write_under_the_seeds_names() {
             d64::name_text(&f.name)
         );
     }
-    assert_eq!(disk.free, 664 - 2 - 2 - 26 - 26);
+    assert_eq!(disk.free, 664 - 17 - 2 - 26 - 26);
     assert_eq!(d64::name_text(&disk.name), "room");
     // Names are PETSCII as a cross-assembler stores lowercase text.
     assert_eq!(disk.files[0].name, b"ROOM.MAP");
@@ -229,7 +229,7 @@ fn bad_disks_are_one_line_and_write_nothing() {
     full_list(&s);
     disk("full.textures", &[]).fails(
         1,
-        &["need 680 blocks", "more than the 664", "a .d81 (1581) holds 3160"],
+        &["need 695 blocks", "more than the 664", "a .d81 (1581) holds 3160"],
     );
     // An image whose extension names no format: a usage error.
     s.run(&[
@@ -341,13 +341,14 @@ fn a_d81_holds_what_a_d64_cannot() {
     let disk = d64::read(&s.read("full.D81")).unwrap();
     assert_eq!(disk.format, d64::Format::D81);
     assert_eq!(disk.files.len(), 28);
-    assert_eq!(disk.free, 3160 - 2 - 2 - 26 * 26);
+    // The map in the seed's 64x64 array (17 blocks), the key (2).
+    assert_eq!(disk.free, 3160 - 17 - 2 - 26 * 26);
     assert_eq!(d64::name_text(&disk.files[27].name), "p25.bitmap");
     // cc1541 4.0 validates (-V) only 1541 disks: a plain listing.
     let Some(listing) = cc1541_listing(&s, "full.D81", &[]) else {
         return;
     };
-    for line in ["\"room.map\"", "26   \"p25.bitmap\"", "2480 blocks free"] {
+    for line in ["\"room.map\"", "26   \"p25.bitmap\"", "2465 blocks free"] {
         assert!(
             listing.contains(line),
             "cc1541's listing lacks {line}:\n{listing}"

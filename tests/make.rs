@@ -227,7 +227,8 @@ fn the_readmes_makefile_block_is_the_demos_rules_and_runs() {
     for f in ["out/textures/a.bitmap", "out/textures/b.bitmap"] {
         assert_eq!(std::fs::read(s.path(f)).unwrap().len(), 6402, "{f}");
     }
-    assert_eq!(std::fs::read(s.path("out/world.map")).unwrap().len(), 2 + 16 * 16);
+    // The 16x16 room in the seed's 64x64 array.
+    assert_eq!(std::fs::read(s.path("out/world.map")).unwrap().len(), 2 + 64 * 64);
     assert_eq!(std::fs::read(s.path("out/world.key")).unwrap().len(), 258);
     let mut dec = gif::DecodeOptions::new()
         .read_info(std::fs::File::open(s.path("out/walk.gif")).unwrap())

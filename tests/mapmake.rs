@@ -29,16 +29,21 @@ fn small_map_golden() {
     let key = s.read("small.key");
     golden_bytes("mapmake/small.map", &map);
     golden_bytes("mapmake/small.key", &key);
-    // Row order: byte 2 + 8*y + x, y = 0 is the last text line.
+    // Row order: byte 2 + 64*y + x in the seed's 64x64 array, y = 0 is
+    // the last text line; the squares outside the room are solid.
     assert_eq!(&map[..2], &[0x00, 0xc0]);
-    assert_eq!(map.len(), 2 + 48);
+    assert_eq!(map.len(), 2 + 64 * 64);
     assert_eq!(map[2..10], [1; 8], "the last line is row 0");
-    assert_eq!(map[2 + 8 + 2], 3, "the ''' on line 5 is square (2,1)");
-    assert_eq!(map[2 + 8 * 5 + 4], 48, "the 'r' on line 1 is square (4,5)");
+    assert_eq!(map[2 + 64 + 2], 3, "the ''' on line 5 is square (2,1)");
+    assert_eq!(map[2 + 64 * 5 + 4], 48, "the 'r' on line 1 is square (4,5)");
+    assert!(map[2 + 8..2 + 64].iter().all(|&v| v == 1), "row 0 past the room");
+    assert!(map[2 + 64 * 6..].iter().all(|&v| v == 1), "rows past the room");
     // Key layout: $5000 + value = x texture, $5080 + value = y texture.
     assert_eq!(&key[..2], &[0x00, 0x50]);
     assert_eq!((key[2 + 48], key[2 + 128 + 48]), (4, 5));
     assert_eq!((key[2 + 4], key[2 + 128 + 4]), (40, 41));
+    // Value 0's entries, which Crazy never reads, hold the room's W and H.
+    assert_eq!((key[2], key[2 + 128]), (8, 6));
 }
 
 #[test]
@@ -223,7 +228,8 @@ fn every_error_names_the_place_and_writes_nothing() {
     write_case(&s, &good_map, good_sym);
     s.run(&["mapmake", "m.txt", "--symbols", "t.sym", "-o", "x.map"])
         .ok();
-    assert_eq!(s.read("x.map").len(), 2 + 4 * 3);
+    // In the seed's 64x64 array, as every map up to 64x64.
+    assert_eq!(s.read("x.map").len(), 2 + 64 * 64);
 }
 
 #[test]
@@ -289,8 +295,32 @@ fn larger_maps_up_to_128x128() {
         "-o",
         "big.map",
     ])
+    .fails(1, &["m.txt", "past $cfff", "--rom-out"]);
+    assert!(!s.path("big.map").exists());
+    // The map from above alone writes no map: any size.
+    s.write("t.textures", b"1 t.bitmap\n");
+    let mut tex = vec![0x00, 0x80];
+    tex.resize(6402, 0);
+    s.write("t.bitmap", &tex);
+    let png = ["mapmake", "m.txt", "--symbols", "t.sym", "--png", "big.png"];
+    s.run(&[&png[..], &["--textures", "t.textures"]].concat()).ok();
+    s.run(&[
+        "mapmake",
+        "m.txt",
+        "--symbols",
+        "t.sym",
+        "--size",
+        "128x128",
+        "--rom-out",
+        "-o",
+        "big.map",
+    ])
     .ok();
     assert_eq!(s.read("big.map").len(), 2 + 128 * 128);
+    // And the row table for $5e00/$5e80 beside it.
+    let rows = s.read("big.rows");
+    assert_eq!(rows.len(), 2 + 256);
+    assert_eq!((rows[2 + 1], rows[2 + 128 + 1]), (0x80, 0xc0), "row 1 at $c080");
 }
 
 /// A random valid map: solid border, random interior, random table.

@@ -76,7 +76,10 @@ pub fn run_init_map(slang: &str, disk: &disk_image::Disk) -> Memory {
                 .map(|l| l.split(';').next().unwrap().trim())
                 .take_while(|l| *l != "cli")
                 .collect();
-            assert!(block.contains(&"lda #$34"), "the copy switches I/O out: {block:?}");
+            assert!(
+                block.contains(&"lda #$34"),
+                "the copy switches I/O out: {block:?}"
+            );
             let find = |p: &str| {
                 let l = block
                     .iter()
@@ -156,7 +159,7 @@ fn text_map(w: usize, h: usize) -> String {
             let start = x == 1 && y == h - 2;
             text.push(if edge {
                 '1'
-            } else if r % 3 == 0 && !start {
+            } else if r.is_multiple_of(3) && !start {
                 SYMBOLS[r / 3 % SYMBOLS.len()] as char
             } else {
                 ' '
@@ -167,17 +170,21 @@ fn text_map(w: usize, h: usize) -> String {
     text
 }
 
-fn symbol_table() -> String {
+/// The table of the symbols `text` uses (an unused one is a warning, and
+/// a run must be silent), each value its place in the list of 35.
+fn symbol_table(text: &str) -> String {
     b"123456789abcdefghijklmnopqrstuvwxyz"
         .iter()
         .enumerate()
+        .filter(|&(_, &c)| text.contains(c as char))
         .map(|(i, &c)| format!("{} {} 1 1\n", c as char, i + 1))
         .collect()
 }
 
 /// Writes a `w`x`h` text map, its table and a one-texture list into `s`.
 fn world(s: &Scratch, w: usize, h: usize) -> (String, String) {
-    let (text, sym) = (text_map(w, h), symbol_table());
+    let text = text_map(w, h);
+    let sym = symbol_table(&text);
     s.write("m.txt", text.as_bytes());
     s.write("m.sym", sym.as_bytes());
     let mut tex = vec![0x00, 0x80];
@@ -289,8 +296,17 @@ fn a_map_past_cfff_needs_rom_out() {
     let r = s.run(&["mapmake", "m.txt", "-s", "m.sym", "-o", "m.map"]);
     r.fails(1, &needles);
     assert_eq!(r.stderr().lines().count(), 1, "{}", r.stderr());
-    s.run(&["disk", "m.textures", "--map", "m.txt", "-s", "m.sym", "-o", "m.d64"])
-        .fails(1, &needles);
+    s.run(&[
+        "disk",
+        "m.textures",
+        "--map",
+        "m.txt",
+        "-s",
+        "m.sym",
+        "-o",
+        "m.d64",
+    ])
+    .fails(1, &needles);
     assert!(!s.path("m.map").exists() && !s.path("m.d64").exists());
     // With it: the map, its key and its row table; the Slang says why.
     s.run(&["mapmake", "m.txt", "-s", "m.sym", "-o", "m.map", "--rom-out"])

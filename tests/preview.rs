@@ -501,6 +501,12 @@ fn errors_are_one_line_exit_1_and_write_nothing() {
     s.run(&["preview", "--map", "nope.map", "-o", "f.png"])
         .fails(1, &["nope.map", "no such file"]);
     std::fs::write(s.path("m.map"), vec![0u8; 4098]).unwrap();
+    // A map's key (beside it) comes first: it holds the room's size.
+    s.run(&["preview", "--map", "m.map", "-o", "f.png"])
+        .fails(1, &["m.key", "no such file"]);
+    let mut key = vec![0u8; 258];
+    key[1] = 0x50;
+    s.write("m.key", &key);
     s.run(&["preview", "--map", "m.map", "-o", "f.png"])
         .fails(1, &["m.map", "byte 1: load address is $0000"]);
     // A map value the key has no entry for (128..255).

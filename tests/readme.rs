@@ -68,7 +68,7 @@ fn the_quick_start_runs_as_written() {
     );
     assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(s.read("photo.bitmap").len(), 6402);
-    assert_eq!(s.read("room.map").len(), 258);
+    assert_eq!(s.read("room.map").len(), 4098);
     assert_eq!(s.read("room.key").len(), 258);
     for f in ["photo-look.png", "frame.png"] {
         image::open(s.path(f)).unwrap();

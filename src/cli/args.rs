@@ -11,6 +11,11 @@ use crazy_tools::dither::Strength;
 use crazy_tools::named::Named;
 use std::path::PathBuf;
 
+/// What a `.map` of the wrong length is told (docs/formats.md): its size
+/// is the key's, and the length follows from it.
+pub const MAP_LENGTH_HINT: &str =
+    "the size is the key's: a map of at most 64x64 is 4,098 bytes, a larger one 2 + W*H";
+
 /// A parser for a [`Named`] enum: its names, each with its description in
 /// `--help`.
 pub fn choice<T: Named + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {

@@ -12,13 +12,15 @@ use std::path::{Path, PathBuf};
 
 const DISK_HELP: &str = "\
 The disk holds, in this order: <map>.map and <map>.key (the bytes mapmake
-writes), each texture of the list in number order as <picture>.bitmap (from
+writes; a map wider or taller than 64 adds <map>.rows, the row table for
+$5e00, and one past $cfff, with --rom-out, its parts <map>.mpd and
+<map>.mpe for $d000 and $e000: docs/formats.md), each texture of the list in number order as <picture>.bitmap (from
 --built DIR when the pipeline made it, else dithered with the list line's
 options), then each --add file under its own stem. Names are PETSCII as a
 cross-assembler stores lowercase text, at most 16 characters.
 
 The format follows -o's extension. A .d64 (1541) holds 664 blocks: a texture
-takes 26, a map 17 and its key 2, so 24 textures; a .d81 (1581, as CMD FD and
+takes 26, a map up to 64x64 17 and its key 2, so 24 textures; a .d81 (1581, as CMD FD and
 SD2IEC drives read it) holds 3,160, the demo's 40 textures and more.
 
 Examples:

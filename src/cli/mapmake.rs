@@ -103,7 +103,11 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         Some(s) => s,
         None => MapSize::of_text(&a.input, &text)?,
     };
-    map::check_fits(&a.input, size, a.rom_out)?;
+    // Only a map file can overrun $cfff: the map from above (--png) alone
+    // is drawn at any size.
+    if a.output.is_some() {
+        map::check_fits(&a.input, size, a.rom_out)?;
+    }
     // A map outside the seed's 64x64 array brings the row table Crazy finds
     // its rows by, beside the map.
     let rows_path = match (&a.output, map::row_table(size)) {
@@ -267,9 +271,7 @@ fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     let key = Key::from_file_bytes(&key_path, &io::read(&key_path)?)?;
     let size = key.size_for(&key_path, a.size)?;
     let map = hint(Map::from_file_bytes(&a.input, &bytes, size), |p| match p {
-        Problem::WrongLength { .. } => {
-            Some("the size is the key's: a map of at most 64x64 is 4,098 bytes, a larger one 2 + W*H")
-        }
+        Problem::WrongLength { .. } => Some(super::args::MAP_LENGTH_HINT),
         _ => None,
     })?;
     let (text, table) = map::decompile(&a.input, &key_path, &map, &key)?;

@@ -24,7 +24,7 @@ pub struct SceneArgs {
     /// Symbol table: compile a text --map in memory
     #[arg(short, long, value_name = "file", conflicts_with = "key")]
     pub symbols: Option<PathBuf>,
-    /// Map size in squares [default: a text map's lines and their length; a .map's square (64x64 for 4098 bytes)]
+    /// Map size in squares [default: a text map's lines and their length; the size a .map's key holds]
     #[arg(long, value_name = "WxH")]
     pub size: Option<MapSize>,
     /// Texture list (NUMBER PATH lines; .bitmap or .png files)
@@ -86,7 +86,7 @@ impl SceneArgs {
         use crazy_tools::error::Problem;
         super::hint(Scene::open(&self.sources()), |p| match p {
             Problem::WrongLength { load, .. } if *load == crazy_tools::c64::MAP_LOAD => {
-                Some("--size WxH for a map that is not square")
+                Some(super::args::MAP_LENGTH_HINT)
             }
             Problem::LineCount { .. } => Some("the size is --size's; without it, the text's"),
             _ => None,

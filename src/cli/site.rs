@@ -57,7 +57,7 @@ pub struct SiteArgs {
     /// The key file of a .map --map
     #[arg(short, long, value_name = "file")]
     pub key: Option<PathBuf>,
-    /// Map size in squares [default: the text's, or a square .map's]
+    /// Map size in squares [default: the text's, or the one a .map's key holds]
     #[arg(long, value_name = "WxH")]
     pub size: Option<MapSize>,
     /// Folder of the pipeline's .bitmaps: a listed picture is taken from DIR/<stem>.bitmap when there

@@ -41,9 +41,7 @@ pub mod symbols;
 pub use compile::{CompileOptions, Compiled, Warning, compile, decompile, file_row_of_text_line};
 
 use crate::c64::prg::Prg;
-use crate::c64::{
-    KEY_LOAD, MAP_AREA_BYTES, MAP_LOAD, MAP_ROW_ENTRIES, MAP_ROWS_LO, SEED_MAP_SIDE,
-};
+use crate::c64::{KEY_LOAD, MAP_AREA_BYTES, MAP_LOAD, MAP_ROW_ENTRIES, MAP_ROWS_LO, SEED_MAP_SIDE};
 use crate::error::{BorderGaps, Error, Problem, Result};
 use std::path::Path;
 pub use symbols::{Symbol, SymbolTable};
@@ -103,7 +101,11 @@ impl MapSize {
     /// Bytes from one row to the next in memory: 64 in the seed's array,
     /// else W (rows one after the other).
     pub fn row_stride(self) -> usize {
-        if self.in_seed_array() { SEED_MAP_SIDE } else { self.w }
+        if self.in_seed_array() {
+            SEED_MAP_SIDE
+        } else {
+            self.w
+        }
     }
 
     /// Data bytes of the `.map` file: the whole 64x64 array (4,096), or
@@ -480,11 +482,17 @@ mod tests {
         assert!(bytes[2 + 3..].iter().all(|&v| v == 5 || v == 0));
         bytes[2 + 64 * 10 + 10] = 0;
         let e = Map::from_file_bytes(p, &bytes, map.size).unwrap_err().to_string();
-        assert!(e.starts_with("m:byte 652: square (10, 10) of the 64x64 array is outside the 3x3 room"), "{e}");
+        assert!(
+            e.starts_with("m:byte 652: square (10, 10) of the 64x64 array is outside the 3x3 room"),
+            "{e}"
+        );
         let mut key = Key::default();
         key.x[0] = 2;
         let e = key.room_size(p).unwrap_err().to_string();
-        assert!(e.starts_with("m:byte 2: the key's entry for value 0 holds 2"), "{e}");
+        assert!(
+            e.starts_with("m:byte 2: the key's entry for value 0 holds 2"),
+            "{e}"
+        );
     }
 
     #[test]
