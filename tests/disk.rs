@@ -179,7 +179,7 @@ fn cc1541_lists_the_disk() {
         "\"room.key\"",
         "\"brick.bitmap\"",
         "\"smiley.bitmap\"",
-        "608 blocks free",
+        "593 blocks free",
     ] {
         assert!(
             listing.contains(line),

@@ -340,3 +340,174 @@ fn a_dash_is_standard_output_for_the_one_output() {
     );
     assert!(!s.path("-").exists(), "a file named - was made");
 }
+
+/// Peak resident memory of `dither -j 1 -a nearest PICTURE` in `s`, in KiB,
+/// with its exit code and stderr; `None` where GNU `time` is not installed.
+fn peak_of(s: &Scratch, picture: &str) -> Option<(u64, i32, String)> {
+    peak_of_all(s, &[picture], "x.bitmap")
+}
+
+/// [`peak_of`] for several pictures, one after the other (`-j 1`), into
+/// `out` (a folder for several).
+fn peak_of_all(s: &Scratch, pictures: &[&str], to: &str) -> Option<(u64, i32, String)> {
+    let time = std::path::Path::new("/usr/bin/time");
+    if !time.exists() {
+        return None;
+    }
+    let out = std::process::Command::new(time)
+        .args(["-f", "%M"])
+        .arg(env!("CARGO_BIN_EXE_crazy-tools"))
+        .args(["dither", "-j", "1", "-a", "nearest"])
+        .args(pictures)
+        .args(["-o", to])
+        .current_dir(s.path(""))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    let mut lines: Vec<&str> = stderr.trim().lines().collect();
+    let kb: u64 = lines.pop().unwrap().trim().parse().unwrap();
+    // GNU time says so when the command failed; the tool's own line is
+    // before that.
+    lines.retain(|l| !l.starts_with("Command exited"));
+    let _ = std::fs::remove_file(s.path(to));
+    Some((kb, out.status.code().unwrap_or(-1), lines.join("\n")))
+}
+
+/// A picture of `side`² in `format` (an RGB gradient with a little
+/// noise, or indexed for GIF), written to `path`.
+fn picture_of(path: &std::path::Path, format: &str, side: u32) {
+    use image::{ImageBuffer, Rgb};
+    let rgb: ImageBuffer<Rgb<u8>, Vec<u8>> = ImageBuffer::from_fn(side, side, |x, y| {
+        let n = (x.wrapping_mul(2_654_435_761) ^ y.wrapping_mul(40_503)) >> 7;
+        Rgb([(x * 255 / side) as u8, (y * 255 / side) as u8, (n & 63) as u8])
+    });
+    match format {
+        "gif" => {
+            // Indexed, as a GIF is: no quantiser in the way.
+            let file = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+            let palette: Vec<u8> = (0..=255u8).flat_map(|i| [i, 255 - i, i / 2]).collect();
+            let mut e = gif::Encoder::new(file, side as u16, side as u16, &palette).unwrap();
+            let pixels: Vec<u8> = (0..side * side).map(|i| (i % side * 255 / side) as u8).collect();
+            let frame = gif::Frame::from_indexed_pixels(side as u16, side as u16, pixels, None);
+            e.write_frame(&frame).unwrap();
+        }
+        "png-interlaced" => {
+            // The head of an interlaced RGB PNG and one chunk of image data:
+            // the size is refused before the data is read.
+            let mut b = b"\x89PNG\r\n\x1a\n".to_vec();
+            let chunk = |b: &mut Vec<u8>, kind: &[u8], data: &[u8]| {
+                b.extend((data.len() as u32).to_be_bytes());
+                let start = b.len();
+                b.extend(kind);
+                b.extend(data);
+                let crc = crc32(&b[start..]);
+                b.extend(crc.to_be_bytes());
+            };
+            let mut ihdr = side.to_be_bytes().to_vec();
+            ihdr.extend(side.to_be_bytes());
+            ihdr.extend([8, 2, 0, 0, 1]);
+            chunk(&mut b, b"IHDR", &ihdr);
+            chunk(&mut b, b"IDAT", &[0x78, 0x01, 0x01, 0x00, 0x00, 0xff, 0xff]);
+            std::fs::write(path, b).unwrap();
+        }
+        "jpg" => rgb.save_with_format(path, image::ImageFormat::Jpeg).unwrap(),
+        "bmp" => rgb.save_with_format(path, image::ImageFormat::Bmp).unwrap(),
+        "tif" => rgb.save_with_format(path, image::ImageFormat::Tiff).unwrap(),
+        "webp" => rgb.save_with_format(path, image::ImageFormat::WebP).unwrap(),
+        _ => unreachable!("{format}"),
+    }
+}
+
+/// The CRC of a PNG chunk (ISO 3309, as the PNG specification gives it).
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut c = 0xffff_ffffu32;
+    for &b in bytes {
+        c ^= u32::from(b);
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                0xedb8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+        }
+    }
+    !c
+}
+
+/// Every picture decoded whole stays under 64 MiB with `-j 1`: each format
+/// at the largest size its budget accepts becomes a texture under it, and
+/// one a pixel wider each way is refused with one line naming the budget
+/// (a JPEG is decoded at a smaller scale instead, under 64 MiB too).
+/// Measured with GNU `time`; skipped, visibly, where it is not installed.
+#[cfg(unix)]
+#[test]
+fn every_format_decoded_whole_stays_under_64_mib() {
+    use image::ImageFormat as F;
+    let s = Scratch::new("edges-whole-memory");
+    if peak_of(&s, "none.png").is_none() {
+        eprintln!("SKIPPED: /usr/bin/time (Debian package time) is not installed");
+        return;
+    }
+    // Format, its file's extension, its decoded bytes a pixel.
+    for (format, ext, bytes) in [
+        (F::Bmp, "bmp", 3u64),
+        (F::Jpeg, "jpg", 3),
+        (F::Gif, "gif", 4),
+        (F::Tiff, "tif", 3),
+        (F::WebP, "webp", 3),
+        (F::Png, "png-interlaced", 3),
+    ] {
+        let budget = crazy_tools::io::whole_budget(format) as u64;
+        let largest = (budget / bytes).isqrt() as u32;
+        for side in [largest, largest + 1] {
+            if ext == "png-interlaced" && side == largest {
+                // An interlaced PNG at the edge is too slow to write here:
+                // docs/dither.md has its peak, measured by hand.
+                continue;
+            }
+            let name = if ext == "png-interlaced" {
+                format!("i{side}.png")
+            } else {
+                format!("p{side}.{ext}")
+            };
+            picture_of(&s.path(&name), ext, side);
+            let (kb, code, stderr) = peak_of(&s, &name).unwrap();
+            eprintln!("{name}: peak {kb} KiB, exit {code}");
+            assert!(kb <= 64 * 1024, "{name}: peak {kb} KiB, past 64 MiB");
+            if side == largest {
+                // Three in a row take no more than one: what the first
+                // freed is given back before the next is decoded.
+                for copy in ["a", "b"] {
+                    std::fs::copy(s.path(&name), s.path(&format!("{copy}{name}"))).unwrap();
+                }
+                let (a, b) = (format!("a{name}"), format!("b{name}"));
+                let (kb, code, stderr) = peak_of_all(&s, &[&name, &a, &b], "three/").unwrap();
+                eprintln!("three {name}: peak {kb} KiB");
+                assert!(
+                    kb <= 64 * 1024 && code == 0,
+                    "three {name}: peak {kb} KiB, {stderr}"
+                );
+                let _ = std::fs::remove_dir_all(s.path("three"));
+                for f in [a, b] {
+                    let _ = std::fs::remove_file(s.path(&f));
+                }
+            }
+            if side == largest || format == F::Jpeg {
+                assert_eq!(code, 0, "{name}: {stderr}");
+            } else {
+                assert_eq!(code, 1, "{name} was not refused");
+                assert!(
+                    stderr.contains(&name) && stderr.contains(&format!("{} MiB", budget >> 20)),
+                    "{name}: {stderr}"
+                );
+                assert_eq!(stderr.lines().count(), 1, "{stderr}");
+            }
+            let _ = std::fs::remove_file(s.path(&name));
+        }
+    }
+    // And a JPEG four times past the budget each way, at 1/4.
+    picture_of(&s.path("big.jpg"), "jpg", 6000);
+    let (kb, code, stderr) = peak_of(&s, "big.jpg").unwrap();
+    eprintln!("big.jpg (6000x6000): peak {kb} KiB");
+    assert!(kb <= 64 * 1024 && code == 0, "big.jpg: {kb} KiB, {stderr}");
+}

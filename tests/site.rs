@@ -43,15 +43,12 @@ fn site_writes_the_page_the_engine_and_the_c64_files() {
     let Some(wasm) = page_engine() else { return };
     let s = Scratch::new("site-files");
     demo_site(&s, &wasm, &["--pos", "2.5,3.5"]).ok();
-    for f in [
-        "index.html",
-        "crazy.js",
-        "crazy.wasm",
-        "world/world.txt",
-        ".crazy-site",
-    ] {
+    for f in ["index.html", "crazy.js", "crazy.wasm", "world/world.txt"] {
         assert!(s.path("site").join(f).is_file(), "{f}\n{}", s.listing());
     }
+    // Nothing in the folder says what ran (serve once re-ran what
+    // `.crazy-site` named).
+    assert!(!s.path("site/.crazy-site").exists(), "{}", s.listing());
     assert_eq!(s.read("site/crazy.wasm"), std::fs::read(&wasm).unwrap());
     let world = String::from_utf8(s.read("site/world/world.txt")).unwrap();
     let w = crazy_tools::site::world::World::parse(Path::new("world.txt"), &world).unwrap();

@@ -24,8 +24,37 @@ pub const MAX_DIMENSION: u32 = 16_384;
 /// row buffers and chunks), whatever the picture.
 pub const MAX_DECODER_BYTES: usize = 16 << 20;
 /// Largest picture decoded whole (an interlaced PNG, every other format):
-/// 48 MiB, a 4096x4096 RGB picture.
+/// 48 MiB, a 4096x4096 RGB picture. Each format's decoder takes more than
+/// its pixels, so each has its own, smaller budget ([`whole_budget`]); this
+/// bounds what the decoders may allocate.
 pub const MAX_WHOLE_BYTES: usize = 48 << 20;
+
+/// The largest JPEG file `image`'s decoder is given (it reads all of it
+/// into memory first); a larger one is decoded by scale.
+pub const MAX_WHOLE_JPEG_FILE: u64 = 8 << 20;
+
+/// The pixels a JPEG decoded at a smaller scale may take.
+pub const SCALED_JPEG_BYTES: usize = 12 << 20;
+
+/// The pixels a picture of `format` may decode to, whole: what keeps the
+/// process under 64 MiB with `-j 1` (docs/dither.md has the peaks). Peak
+/// resident memory measured (`/usr/bin/time -f %M`, `dither -j 1 -a
+/// nearest`) at 2000², 3000² and 4000² is about 14 MiB of program plus a
+/// multiple of the pixel bytes: BMP 1.0, JPEG 1.25 (on 24 MiB), GIF 1.3,
+/// TIFF 2.1, WebP 2.4. An interlaced PNG (its frame, with the PNG
+/// decoder's 16 MiB) has 32 MiB. A larger JPEG is decoded at a smaller
+/// scale instead; a larger picture of another format is refused.
+pub fn whole_budget(format: image::ImageFormat) -> usize {
+    use image::ImageFormat as F;
+    match format {
+        F::Bmp => 40 << 20,
+        F::Jpeg => 22 << 20,
+        F::Gif => 32 << 20,
+        F::Tiff => 18 << 20,
+        F::WebP => 16 << 20,
+        _ => 30 << 20,
+    }
+}
 
 const PNG_SIGNATURE: &[u8; 8] = b"\x89PNG\r\n\x1a\n";
 
@@ -157,14 +186,15 @@ impl PictureRows {
             format: "PNG",
             next: 0,
         };
-        if interlaced && need > MAX_WHOLE_BYTES {
+        let budget = whole_budget(image::ImageFormat::Png);
+        if interlaced && need > budget {
             return Err(Error::input(
                 path,
                 format!(
                     "PNG image is {width}x{height} and interlaced: decoding it whole needs {} MiB, \
                      more than the {} MiB allowed (save it without interlacing, which is read by rows)",
                     need.div_ceil(1 << 20),
-                    MAX_WHOLE_BYTES >> 20
+                    budget >> 20
                 ),
             ));
         }
@@ -216,9 +246,18 @@ impl PictureRows {
             }
             r
         }
-        let (width, height) = reader(&mut source, format, false)
-            .into_dimensions()
-            .map_err(|e| corrupt(header, e))?;
+        // A JPEG's header is read by `jpeg-decoder`, which streams: `image`'s
+        // decoder reads the whole file first.
+        let (width, height) = if format == F::Jpeg {
+            let mut d = jpeg_decoder::Decoder::new(BufReader::new(&mut source));
+            d.read_info().map_err(|e| jpeg_fail(path, header, e))?;
+            let info = d.info().ok_or_else(|| Error::input(path, header))?;
+            (u32::from(info.width), u32::from(info.height))
+        } else {
+            reader(&mut source, format, false)
+                .into_dimensions()
+                .map_err(|e| corrupt(header, e))?
+        };
         check_sides(path, name, width, height)?;
         rewind(&mut source)?;
         if format == F::Jpeg && !jpeg_ends(&mut source).map_err(|e| Error::io(path, e))? {
@@ -229,9 +268,32 @@ impl PictureRows {
             ));
         }
         rewind(&mut source)?;
-        let img = reader(&mut source, format, true)
-            .decode()
-            .map_err(|e| corrupt(body, e))?;
+        // `image`'s JPEG decoder holds the file as well as the pixels: a
+        // large one, or a file larger than its pixels need, goes by scale.
+        if format == F::Jpeg
+            && (u64::from(width) * u64::from(height) * 3 > whole_budget(format) as u64
+                || source.len() > MAX_WHOLE_JPEG_FILE)
+        {
+            return PictureRows::scaled_jpeg(path, &mut source, width, height);
+        }
+        let decoder = reader(&mut source, format, true)
+            .into_decoder()
+            .map_err(|e| corrupt(header, e))?;
+        let need = image::ImageDecoder::total_bytes(&decoder);
+        let budget = whole_budget(format) as u64;
+        if need > budget {
+            return Err(Error::input(
+                path,
+                format!(
+                    "{name} image is {width}x{height}: decoding it whole takes {} MiB of pixels, more than \
+                     the {} MiB a {name} may (its decoder's own buffers come on top, and the whole stays under \
+                     64 MiB); make it smaller, or save it as a PNG, which is read by rows",
+                    need.div_ceil(1 << 20),
+                    budget >> 20
+                ),
+            ));
+        }
+        let img = image::DynamicImage::from_decoder(decoder).map_err(|e| corrupt(body, e))?;
         drop(source);
         use image::DynamicImage as D;
         let (layout, sixteen, data) = match img {
@@ -253,6 +315,61 @@ impl PictureRows {
             whole: Some(data),
             row: Vec::new(),
             format: name,
+            next: 0,
+        })
+    }
+
+    /// A JPEG whose whole decode would pass [`whole_budget`] (or whose file
+    /// passes [`MAX_WHOLE_JPEG_FILE`]), decoded by `jpeg-decoder` at the
+    /// largest of 1, 1/2, 1/4 and 1/8 scale that fits [`SCALED_JPEG_BYTES`]
+    /// (the DCT's own scaling): the texture is 80x160, and a 4000x3000 photo
+    /// at 1/2 is still 25 times its size each way.
+    fn scaled_jpeg(path: &Path, source: &mut Source, width: u32, height: u32) -> Result<PictureRows> {
+        use jpeg_decoder::PixelFormat as P;
+        let fail = |e| jpeg_fail(path, "corrupt or truncated JPEG", e);
+        let mut d = jpeg_decoder::Decoder::new(BufReader::new(source));
+        d.set_max_decoding_buffer_size(MAX_WHOLE_BYTES);
+        d.read_info().map_err(fail)?;
+        let format = d.info().map(|i| i.pixel_format);
+        let (layout, bytes) = match format {
+            Some(P::L8) => (Layout::Grey, 1),
+            Some(P::RGB24) => (Layout::Rgb, 3),
+            _ => {
+                return Err(Error::input(
+                    path,
+                    format!(
+                        "JPEG image is {width}x{height} and not grey or RGB (CMYK or 16-bit): too large to decode \
+                         whole within the {} MiB a JPEG may; make it smaller, or save it as a PNG",
+                        whole_budget(image::ImageFormat::Jpeg) >> 20
+                    ),
+                ));
+            }
+        };
+        let budget = SCALED_JPEG_BYTES as u64;
+        let side = |s: u32, eighths: u32| (s * eighths).div_ceil(8);
+        let eighths = [8, 4, 2, 1]
+            .into_iter()
+            .find(|&k| u64::from(side(width, k)) * u64::from(side(height, k)) * bytes <= budget)
+            .unwrap_or(1);
+        // Sides of at most 16384 (checked): they fit u16.
+        let (w, h) = d
+            .scale(side(width, eighths) as u16, side(height, eighths) as u16)
+            .map_err(fail)?;
+        let data = d.decode().map_err(fail)?;
+        let (w, h) = (u32::from(w), u32::from(h));
+        if data.len() as u64 != u64::from(w) * u64::from(h) * bytes {
+            return Err(Error::input(path, "JPEG decoded to fewer bytes than its size"));
+        }
+        Ok(PictureRows {
+            path: path.to_path_buf(),
+            reader: None,
+            width: w,
+            height: h,
+            layout,
+            sixteen: false,
+            whole: Some(Whole::Bytes(data)),
+            row: Vec::new(),
+            format: "JPEG",
             next: 0,
         })
     }
@@ -394,6 +511,18 @@ fn whole_format(
     })
 }
 
+/// `jpeg-decoder`'s refusal of `path` as the error `what` names.
+fn jpeg_fail(path: &Path, what: &'static str, e: jpeg_decoder::Error) -> Error {
+    Error::problem(
+        path,
+        None,
+        Problem::Picture {
+            what,
+            source: Box::new(e),
+        },
+    )
+}
+
 /// The first bytes of a picture, enough to tell its format.
 fn first_bytes(path: &Path, input: &mut impl Read) -> Result<Vec<u8>> {
     let mut start = Vec::with_capacity(16);
@@ -413,6 +542,16 @@ enum Source {
     File(BufReader<std::fs::File>),
     /// Bytes read from a pipe or handed in (a fuzzer's).
     Memory(Cursor<Vec<u8>>),
+}
+
+impl Source {
+    /// Its length in bytes (a file's, as the file system knows it).
+    fn len(&self) -> u64 {
+        match self {
+            Source::File(f) => f.get_ref().metadata().map_or(u64::MAX, |m| m.len()),
+            Source::Memory(m) => m.get_ref().len() as u64,
+        }
+    }
 }
 
 impl Read for Source {
