@@ -1,6 +1,6 @@
 //! The library's layers: no two top-level modules import each other,
 //! directly or through others. The check reads every file under `src/`
-//! (but `main.rs` and `cli/`, the binary), follows each `crate::` and
+//! (but `main.rs`, `alloc.rs` and `cli/`, the binary), follows each `crate::` and
 //! `super::` path outside `#[cfg(test)]` items to the top-level module it
 //! names, and looks for strongly connected components in that graph.
 //!
@@ -223,14 +223,14 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 /// The library's module graph under `src`, leaving out the binary
-/// (`main.rs`, `cli/`) and files declared only for tests.
+/// (`main.rs`, `alloc.rs`, `cli/`) and files declared only for tests.
 fn uses(src: &Path) -> Uses {
     let mut files = Vec::new();
     rust_files(src, &mut files);
     let mut graph = Uses::new();
     for file in files {
         let path = module_path(src, &file);
-        if path.is_empty() || path[0] == "main" || path[0] == "cli" {
+        if path.is_empty() || ["main", "alloc", "cli"].contains(&path[0].as_str()) {
             continue;
         }
         let text = std::fs::read_to_string(&file).unwrap();

@@ -181,7 +181,7 @@ pub enum Command {
     Disk(Box<disk::DiskArgs>),
     /// The world as a web page: the engine in WebAssembly, walked with the keys
     Site(Box<site::SiteArgs>),
-    /// Serve a folder (a site) on 127.0.0.1; --watch rebuilds it and reloads the page
+    /// Serve a folder (a site) on 127.0.0.1 (site --serve --watch rebuilds it on a change)
     Serve(serve::ServeArgs),
 }
 

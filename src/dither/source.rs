@@ -509,15 +509,17 @@ mod tests {
                 );
             }
         }
-        // 4097x4096 RGB is just over the 48 MiB a whole picture may take.
+        // 3240x3240 RGB is just over the 30 MiB an interlaced PNG may take
+        // (io::whole_budget).
+        assert_eq!(io::whole_budget(image::ImageFormat::Png), 30 << 20);
         let path = dir.path().join("big-adam7.png");
-        let (w, h) = (4097, 4096);
+        let (w, h) = (3240, 3240);
         std::fs::write(&path, adam7_png(w, h, &vec![9; (w * h * 3) as usize])).unwrap();
         let e = read_picture(&path, Fit::Stretch, Alpha::Ignore)
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("interlaced") && e.contains("49 MiB") && e.contains("48 MiB"),
+            e.contains("interlaced") && e.contains("31 MiB") && e.contains("30 MiB"),
             "{e}"
         );
     }
