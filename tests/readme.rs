@@ -81,9 +81,12 @@ fn the_quick_start_runs_as_written() {
         "frame"
     );
     assert_eq!(disk.files[4].data, s.read("frame.prg"));
-    assert!(
-        String::from_utf8(s.read("loadgfx.s"))
-            .unwrap()
-            .contains("AddTexture(2)")
-    );
+    let slang = String::from_utf8(s.read("loadgfx.s")).unwrap();
+    assert!(slang.contains("AddTexture(2)"));
+    // And Crazy, loading the disk with that Slang, reads the room as the
+    // text has it (issue 37's model: tests/maprule.rs).
+    let text = String::from_utf8(s.read("room.txt")).unwrap();
+    let sym = String::from_utf8(s.read("room.sym")).unwrap();
+    let read = crate::maprule::crazy_reads(&crate::maprule::run_init_map(&slang, &disk), 16, 16);
+    assert_eq!(read, crate::maprule::text_squares(&text, &sym));
 }
