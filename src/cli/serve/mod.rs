@@ -2,7 +2,7 @@
 //! `site` writes (docs/site.md); `site --serve` runs the same server.
 //!
 //! Written on std's `TcpListener` rather than an HTTP crate (docs/site.md
-//! weighs tiny_http) because what matters here is the bounds, each stated
+//! weighs tiny_http and hyper, with figures) because what matters here is the bounds, each stated
 //! and each a constant below. The head is read by [`crazy_tools::http`], a
 //! pure function the fuzzer drives; [`conn`] reads and answers one
 //! connection, [`files`] finds and sends a file, [`watch`] rebuilds.
