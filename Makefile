@@ -156,7 +156,7 @@ report-photos: $(TOOL)
 # `cargo install cargo-fuzz`): each target FUZZ_SECONDS long, from the
 # committed seeds (fuzz/seeds/) and what earlier runs kept (fuzz/corpus/).
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS := text_map files engines
+FUZZ_TARGETS := text_map files engines http_head
 fuzz:
 	@for t in $(FUZZ_TARGETS); do \
 	    mkdir -p fuzz/corpus/$$t && cp -r fuzz/seeds/$$t/. fuzz/corpus/$$t/ && \
