@@ -100,7 +100,7 @@ pub fn read_head(bytes: &[u8]) -> Read {
         // A request line that is refused already is answered at once: an
         // HTTP/0.9 client (`GET /` and no version) sends no empty line.
         if let Some(nl) = window.iter().position(|&b| b == b'\n')
-            && let Err(r) = request_line(&window[..nl])
+            && let Err(r) = request_line(window[..nl].strip_suffix(b"\r").unwrap_or(&window[..nl]))
         {
             return Read::Refused(r);
         }
@@ -145,9 +145,10 @@ fn lines(head: &[u8]) -> impl Iterator<Item = &[u8]> {
 
 /// The request line's method and target (the method not yet checked
 /// against GET and HEAD, the target not yet against `/`): its form and its
-/// version.
+/// version. `line` is without its LF or CR LF: one CR more is the line's
+/// own, and refused (the fuzzer found `…HTTP/1.1\r\r\n` read two ways).
 fn request_line(line: &[u8]) -> Result<(&str, &str), Refusal> {
-    let line = text(line.strip_suffix(b"\r").unwrap_or(line), false)?;
+    let line = text(line, false)?;
     let mut parts = line.split(' ');
     let (Some(method), Some(target), Some(version), None) =
         (parts.next(), parts.next(), parts.next(), parts.next())
@@ -420,6 +421,11 @@ mod tests {
             (b"\r\n", 400),
             (b"GET / HTTP/2.0\r\n\r\n", 505),
             (b"POST / HTTP/1.1\r\n\r\n", 405),
+            // Two CRs end no line: the line is refused as it is, ended or
+            // not (the fuzzer's find).
+            (b"a64GET / HTTP/1.1\r\r\n", 400),
+            (b"a64GET / HTTP/1.1\r\r\n\r\n", 400),
+            (b"GET / HTTP/1.1\r\r\n\r\n", 400),
         ] {
             assert_eq!(refused(bad), code, "{}", String::from_utf8_lossy(bad));
         }

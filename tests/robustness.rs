@@ -311,6 +311,22 @@ fn the_fuzz_seeds_replay_without_a_panic() {
             assert_eq!(again.map.to_prg().to_bytes(), c.map.to_prg().to_bytes());
         }
     }
+    // serve's head reader: what a head reads as does not change with what
+    // follows it (the fuzz target's check; `two-crs` was its find).
+    use crazy_tools::http::{Read, read_head};
+    let heads = read_dir("http_head");
+    assert!(heads.len() >= 5);
+    for data in heads {
+        let r = read_head(&data);
+        let mut more = data.clone();
+        more.extend_from_slice(b"\r\n\r\nGET / HTTP/1.1\r\n\r\n");
+        if let Read::Head { len, .. } = &r {
+            assert_eq!(read_head(&data[..*len]), r);
+        }
+        if !matches!(r, Read::More) {
+            assert_eq!(read_head(&more), r, "{}", String::from_utf8_lossy(&data));
+        }
+    }
 }
 
 /// A device among the outputs cannot be staged: it is written before any
