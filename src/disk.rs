@@ -313,7 +313,10 @@ pub fn slang(entries: &[Entry]) -> String {
     if rows.is_some() {
         out += "\n";
     }
-    out += "sub InitMap()\n  ubyte dev@$ba\n";
+    // `byte dev@$ba` in both routines: the seed's §5.3.1 has `byte` in the
+    // library's own LoadTables and in LoadGfx, and `ubyte` once, in InitMap;
+    // one type for one variable (the device number, 8..30, fits either).
+    out += "sub InitMap()\n  byte dev@$ba\n";
     if let (Some(m), Some(k)) = (name_of(&Source::Map), name_of(&Source::Key)) {
         if io_part.is_none() {
             out += &format!("  load \"{m}\",dev,$c000 ;map\n");

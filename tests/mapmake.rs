@@ -464,3 +464,53 @@ fn the_seeds_table_as_printed_compiles_to_mapmakers_key() {
             ],
         );
 }
+
+/// Files as editors leave them: a byte-order mark (Windows Notepad writes
+/// one) at the start of the map, the table and a texture list, CR LF, and
+/// blank lines after the map are taken as the plain file; spaces past a
+/// line's end are named in the error.
+#[test]
+fn files_as_editors_leave_them() {
+    let s = Scratch::new("mapmake-editors");
+    let map = std::fs::read_to_string(fixture("small-8x6.txt")).unwrap();
+    let sym = std::fs::read_to_string(fixture("small.sym")).unwrap();
+    s.write("m.txt", map.as_bytes());
+    s.write("m.sym", sym.as_bytes());
+    s.run(&["mapmake", "m.txt", "-s", "m.sym", "-o", "plain.map"])
+        .ok();
+    let bom = "\u{feff}";
+    let crlf = map.replace('\n', "\r\n");
+    s.write("e.txt", format!("{bom}{crlf}\r\n\n\n").as_bytes());
+    s.write("e.sym", format!("{bom}{sym}").as_bytes());
+    s.run(&["mapmake", "e.txt", "-s", "e.sym", "-o", "e.map"]).ok();
+    assert_eq!(s.read("e.map"), s.read("plain.map"));
+    assert_eq!(s.read("e.key"), s.read("plain.key"));
+    // A texture list with a mark, read by sheet.
+    std::fs::copy(fixture("redbrick-80x160.png"), s.path("r.png")).unwrap();
+    s.write("t.textures", format!("{bom}1 r.png\n").as_bytes());
+    s.run(&["sheet", "t.textures", "-o", "sheet.png"]).ok();
+    // Two spaces past the end of line 3, and a first line with them.
+    let mut lines: Vec<String> = map.lines().map(String::from).collect();
+    lines[2].push_str("  ");
+    s.write("sp.txt", (lines.join("\n") + "\n").as_bytes());
+    s.run(&["mapmake", "sp.txt", "-s", "m.sym", "-o", "sp.map"])
+        .fails(
+            1,
+            &[
+                "sp.txt:3:9",
+                "line 3 is 10 characters long, expected 8: 2 trailing spaces",
+            ],
+        );
+    let mut lines: Vec<String> = map.lines().map(String::from).collect();
+    lines[0].push_str("  ");
+    s.write("sp1.txt", (lines.join("\n") + "\n").as_bytes());
+    s.run(&["mapmake", "sp1.txt", "-s", "m.sym", "-o", "sp1.map"])
+        .fails(
+            1,
+            &[
+                "sp1.txt:2:9",
+                "expected 10 (the first line's, which has 2 trailing spaces)",
+            ],
+        );
+    assert!(!s.path("sp.map").exists() && !s.path("sp1.map").exists());
+}

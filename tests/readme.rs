@@ -83,6 +83,13 @@ fn the_quick_start_runs_as_written() {
     assert_eq!(disk.files[4].data, s.read("frame.prg"));
     let slang = String::from_utf8(s.read("loadgfx.s")).unwrap();
     assert!(slang.contains("AddTexture(2)"));
+    // One type for the device number in every routine (the seed's LoadTables
+    // and LoadGfx have `byte`).
+    let decls: Vec<&str> = slang.lines().filter(|l| l.contains("dev@$ba")).collect();
+    assert!(
+        decls.len() >= 2 && decls.iter().all(|l| l.trim() == "byte dev@$ba"),
+        "{decls:?}"
+    );
     // And Crazy, loading the disk with that Slang, reads the room as the
     // text has it (issue 37's model: tests/maprule.rs).
     let text = String::from_utf8(s.read("room.txt")).unwrap();

@@ -48,14 +48,25 @@ fn read_up_to(path: &Path, limit: u64) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// The UTF-8 byte-order mark.
+const UTF8_BOM: &[u8] = b"\xef\xbb\xbf";
+
 /// Reads a whole text file as UTF-8 (ASCII in practice), within
-/// [`MAX_TEXT_BYTES`].
+/// [`MAX_TEXT_BYTES`]. A byte-order mark at the start, as Windows Notepad
+/// writes one, is dropped: it is no part of the text (it would be an
+/// invisible '\u{feff}' in the first symbol, number or square).
 pub fn read_text(path: &Path) -> Result<String> {
-    let bytes = read_up_to(path, MAX_TEXT_BYTES)?;
+    let mut bytes = read_up_to(path, MAX_TEXT_BYTES)?;
+    let skipped = if bytes.starts_with(UTF8_BOM) {
+        bytes.drain(..UTF8_BOM.len());
+        UTF8_BOM.len()
+    } else {
+        0
+    };
     String::from_utf8(bytes).map_err(|e| {
         Error::input_at(
             path,
-            format!("byte {}", e.utf8_error().valid_up_to()),
+            format!("byte {}", skipped + e.utf8_error().valid_up_to()),
             "not valid UTF-8 text",
         )
     })

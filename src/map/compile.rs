@@ -6,6 +6,17 @@ use crate::c64::{MAX_TEXTURE, MIN_TEXTURE};
 use crate::error::{Error, Problem, Result, show_char};
 use std::path::Path;
 
+/// The lines of a text map: split at LF (a CR before it is the line's,
+/// taken off where the line is read), without the final newline and
+/// without empty lines at the end, as an editor leaves them.
+pub fn text_lines(text: &str) -> Vec<&str> {
+    let mut lines: Vec<&str> = text.split('\n').collect();
+    while lines.last().is_some_and(|l| l.is_empty() || *l == "\r") {
+        lines.pop();
+    }
+    lines
+}
+
 /// The map file row that text line `line` (1-based, top line = 1) becomes:
 /// `h - line`, the seed's `mapy = 64 - y` turned around.
 pub const fn file_row_of_text_line(line: usize, h: usize) -> usize {
@@ -47,10 +58,7 @@ pub fn compile(
     opt: CompileOptions,
 ) -> Result<Compiled> {
     let MapSize { w, h } = opt.size;
-    let mut lines: Vec<&str> = map_text.split('\n').collect();
-    if lines.last() == Some(&"") {
-        lines.pop(); // the final newline
-    }
+    let lines = text_lines(map_text);
     if lines.len() != h {
         let at = format!("{}:1", lines.len().min(h) + 1);
         return Err(Error::problem(
@@ -87,10 +95,23 @@ pub fn compile(
         }
         let n = line.len();
         if n != w {
+            // Spaces past the end are invisible in an editor: say so.
+            let trailing = |l: &str| l.len() - l.trim_end_matches(' ').len();
+            let first = lines[0].strip_suffix('\r').unwrap_or(lines[0]);
+            let why = if n > w && trailing(line) >= n - w {
+                format!(": {} trailing spaces", n - w)
+            } else if n < w && trailing(first) > 0 && line_no > 1 {
+                format!(
+                    " (the first line's, which has {} trailing spaces)",
+                    trailing(first)
+                )
+            } else {
+                String::new()
+            };
             return Err(Error::input_at(
                 map_path,
                 format!("{line_no}:{}", n.min(w) + 1),
-                format!("line {line_no} is {n} characters long, expected {w}"),
+                format!("line {line_no} is {n} characters long, expected {w}{why}"),
             ));
         }
         let y = file_row_of_text_line(line_no, h);

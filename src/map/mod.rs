@@ -72,10 +72,7 @@ impl MapSize {
     /// characters. Sides outside 3..[`MAX_SIDE`] are refused here; lines of
     /// other lengths are [`compile`]'s to name.
     pub fn of_text(path: &Path, text: &str) -> Result<MapSize> {
-        let mut lines: Vec<&str> = text.split('\n').collect();
-        if lines.last() == Some(&"") {
-            lines.pop();
-        }
+        let lines = compile::text_lines(text);
         let first = lines.first().copied().unwrap_or("");
         let w = first.strip_suffix('\r').unwrap_or(first).chars().count();
         let h = lines.len();
