@@ -182,6 +182,12 @@ impl Scene {
         // The map is read first, so a missing map is named even when its
         // key is missing too; its size is the key's.
         let bytes = io::read(map)?;
+        if looks_like_a_text_map(&bytes) {
+            return Err(Error::input(
+                map,
+                "is a text map, not a .map file (no load address $c000): add --symbols FILE to compile it",
+            ));
+        }
         Scene::from_bytes((map, &bytes), (&second, &io::read(&second)?), size)
     }
 
@@ -321,4 +327,16 @@ pub fn load_textures(
         textures.add(n, t);
     }
     Ok(textures)
+}
+
+/// Whether `bytes` read as a `.map` are a text map instead: no `$c000`
+/// load address, and nothing but printable ASCII, spaces and line ends in
+/// the first lines (a `.map` starts `00 c0`).
+fn looks_like_a_text_map(bytes: &[u8]) -> bool {
+    !bytes.starts_with(&crate::c64::MAP_LOAD.to_le_bytes())
+        && bytes.len() >= 3
+        && bytes
+            .iter()
+            .take(1024)
+            .all(|&b| b == b'\n' || b == b'\r' || (b' '..=b'~').contains(&b))
 }

@@ -511,3 +511,30 @@ fn every_format_decoded_whole_stays_under_64_mib() {
     eprintln!("big.jpg (6000x6000): peak {kb} KiB");
     assert!(kb <= 64 * 1024 && code == 0, "big.jpg: {kb} KiB, {stderr}");
 }
+
+/// A file given where another kind belongs is named for what it is, with
+/// the option that takes it (issue 35): a text map where a `.map` is read,
+/// a picture where a text is read, a `.bitmap` given to `dither`.
+#[test]
+fn a_file_of_another_kind_is_named_for_what_it_is() {
+    let s = Scratch::new("edges-other-kind");
+    std::fs::copy(fixture("small-8x6.txt"), s.path("room.txt")).unwrap();
+    std::fs::copy(fixture("redbrick-80x160.png"), s.path("photo.png")).unwrap();
+    s.run(&["preview", "--map", "room.txt", "-o", "f.png"])
+        .fails(1, &["room.txt", "is a text map", "--symbols FILE"]);
+    s.run(&["preview", "--map", "room.txt", "-s", "photo.png", "-o", "f.png"])
+        .fails(
+            1,
+            &[
+                "photo.png",
+                "is a PNG picture, not a text file",
+                "--texture N=PATH",
+            ],
+        );
+    s.run(&["sheet", "photo.png", "-o", "s.png"])
+        .fails(1, &["photo.png", "is a PNG picture", "--texture N=PATH"]);
+    s.run(&["dither", "photo.png", "-o", "p.bitmap"]).ok();
+    s.run(&["dither", "p.bitmap", "-o", "q.bitmap"])
+        .fails(1, &["p.bitmap:byte 0", "a .bitmap texture", "dither --decode"]);
+    assert!(!s.path("f.png").exists() && !s.path("s.png").exists() && !s.path("q.bitmap").exists());
+}

@@ -63,6 +63,21 @@ pub fn read_text(path: &Path) -> Result<String> {
     } else {
         0
     };
+    // A picture where a text belongs (`--textures photo.jpg`) says so.
+    if let Ok(format) = image::guess_format(&bytes) {
+        return Err(Error::input(
+            path,
+            format!(
+                "is a {} picture, not a text file: a picture becomes a texture through a list's line \
+                 (NUMBER PATH) or --texture N=PATH",
+                format
+                    .extensions_str()
+                    .first()
+                    .map_or("", |e| e)
+                    .to_ascii_uppercase()
+            ),
+        ));
+    }
     String::from_utf8(bytes).map_err(|e| {
         Error::input_at(
             path,

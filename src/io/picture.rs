@@ -501,6 +501,14 @@ fn whole_format(
             "corrupt TIFF header",
             "corrupt or truncated TIFF",
         ),
+        _ if start.starts_with(&crate::c64::TEXTURE_LOAD.to_le_bytes()) => {
+            return Err(Error::input_at(
+                path,
+                "byte 0",
+                "a .bitmap texture (load address $8000), not a picture: `dither --decode FILE -o x.png` \
+                 turns it into one",
+            ));
+        }
         _ => {
             return Err(Error::input_at(
                 path,
