@@ -158,3 +158,45 @@ fn a_missing_folder_before_dot_dot_leads_no_output_onto_an_input() {
         }
     }
 }
+
+/// The pictures a texture list names are inputs of every command that
+/// reads the list, `mapmake --textures` and `dither --options-from`
+/// included, and so are the pipeline's `.bitmap`s (`--built`): the tester
+/// of the third round replaced one with the map from above.
+#[test]
+fn a_listed_picture_is_an_input_of_mapmake_and_dither() {
+    let s = Scratch::new("guard-listed");
+    s.write("pic.png", &std::fs::read(fixture("redbrick-80x160.png")).unwrap());
+    s.write("t6.png", &std::fs::read(fixture("gradient-80x160.png")).unwrap());
+    let r = root();
+    for (from, to) in [("arena1.txt", "m.txt"), ("arena1.sym", "m.sym")] {
+        s.write(to, &std::fs::read(r.join("maps").join(from)).unwrap());
+    }
+    s.write("l.textures", b"1 pic.png\n6 t6.png\n");
+    std::fs::create_dir_all(s.path("built")).unwrap();
+    s.write("built/pic.bitmap", &[0u8; 6402]);
+    let mm = "mapmake m.txt -s m.sym --textures l.textures";
+    let mut cases: Vec<(String, &str)> = vec![
+        (format!("{mm} -o a.map --png pic.png"), "pic.png"),
+        (format!("{mm} -o pic.png"), "pic.png"),
+        (format!("{mm} -o a.map -k pic.png"), "pic.png"),
+        (
+            format!("{mm} --built built -o a.map --png built/pic.bitmap"),
+            "pic.bitmap",
+        ),
+    ];
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink("pic.png", s.path("p.map")).unwrap();
+        std::os::unix::fs::symlink("pic.png", s.path("of.bitmap")).unwrap();
+        cases.push((format!("{mm} -o p.map"), "pic.png"));
+        cases.push((
+            "dither t6.png --options-from l.textures -o of.bitmap".into(),
+            "pic.png",
+        ));
+    }
+    for (line, needle) in &cases {
+        let args: Vec<&str> = line.split(' ').collect();
+        refused(&s, &args, &[needle]);
+    }
+}

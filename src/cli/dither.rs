@@ -207,8 +207,8 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
             && !io::names_folder(p)
         {
             return Err(usage(format!(
-                "{option} {}: {} inputs write one file each into a folder; name a folder that exists, \
-                 or end the name with / to make it",
+                "{option} {}: {} inputs write one file each into a folder; name a folder without an \
+                 extension, or end the name with / (it is made if missing)",
                 p.display(),
                 a.inputs.len()
             )));
@@ -303,7 +303,12 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
             .iter()
             .flat_map(|j| std::iter::once(j.output.as_path()).chain(j.png.as_deref()))
             .collect();
-        super::guard::check(&[list.as_path()], &outputs)?;
+        // The list and every picture it names are inputs: an output may
+        // not land on one (one the run does not read included).
+        let named: Vec<PathBuf> = TextureList::read(list)?.files.into_values().collect();
+        let mut inputs = vec![list.as_path()];
+        inputs.extend(named.iter().map(PathBuf::as_path));
+        super::guard::check(&inputs, &outputs)?;
     }
     // Each job's mode: the list's line for its input, or the options.
     let modes: Vec<Mode> = match &a.options_from {

@@ -114,8 +114,23 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         (Some(o), Some(_)) => Some(o.with_extension("rows")),
         _ => None,
     };
+    // The list's pictures and the pipeline's .bitmaps for them are inputs
+    // too: no output may land on one.
+    let listed: Vec<PathBuf> = match &a.textures {
+        Some(p) => {
+            let list = TextureList::parse(p, &io::read_text(p)?)?;
+            let files: Vec<PathBuf> = list.files.values().cloned().collect();
+            let built = files
+                .iter()
+                .filter_map(|f| scene::built_bitmap(a.built.as_deref(), f))
+                .collect::<Vec<_>>();
+            files.into_iter().chain(built).collect()
+        }
+        None => Vec::new(),
+    };
     let mut inputs = vec![a.input.as_path(), symbols_path.as_path()];
     inputs.extend(a.textures.as_deref());
+    inputs.extend(listed.iter().map(PathBuf::as_path));
     let outputs: Vec<&std::path::Path> = [&a.output, &key_path, &rows_path, &a.png]
         .into_iter()
         .flatten()
