@@ -488,6 +488,26 @@ fn every_format_decoded_whole_stays_under_64_mib() {
                     "three {name}: peak {kb} KiB, {stderr}"
                 );
                 let _ = std::fs::remove_dir_all(s.path("three"));
+                // From a pipe, with 10 MB after the picture: spooled to a
+                // temporary file, not held in memory beside the pixels.
+                let script = format!(
+                    "(cat {name}; head -c 10000000 /dev/zero) | /usr/bin/time -f %M {} dither -j 1 -a nearest \
+                     /dev/stdin -o piped.bitmap",
+                    env!("CARGO_BIN_EXE_crazy-tools")
+                );
+                let out = std::process::Command::new("bash")
+                    .args(["-c", &script])
+                    .current_dir(s.path(""))
+                    .output()
+                    .unwrap();
+                let err = String::from_utf8_lossy(&out.stderr);
+                let kb: u64 = err.trim().lines().last().unwrap().parse().unwrap();
+                eprintln!("piped {name}: peak {kb} KiB");
+                assert!(
+                    out.status.success() && kb <= 64 * 1024,
+                    "piped {name}: {kb} KiB, {err}"
+                );
+                let _ = std::fs::remove_file(s.path("piped.bitmap"));
                 for f in [a, b] {
                     let _ = std::fs::remove_file(s.path(&f));
                 }

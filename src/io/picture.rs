@@ -125,6 +125,12 @@ impl PictureRows {
     /// A picture already in memory (a fuzzer's bytes), with `path` for
     /// messages.
     pub fn from_bytes(path: &Path, bytes: Vec<u8>) -> Result<PictureRows> {
+        // Already in memory: decoded from there, not spooled as a pipe's.
+        if !bytes.is_empty() && !bytes.starts_with(PNG_SIGNATURE) {
+            let start = bytes[..bytes.len().min(16)].to_vec();
+            whole_format(path, &start)?;
+            return PictureRows::whole(path, &start, Source::Memory(Cursor::new(bytes)));
+        }
         PictureRows::from_reader(path, Box::new(Cursor::new(bytes)))
     }
 
@@ -137,11 +143,18 @@ impl PictureRows {
     fn from_start(path: &Path, start: Vec<u8>, input: Box<dyn Read>) -> Result<PictureRows> {
         if !start.starts_with(PNG_SIGNATURE) {
             whole_format(path, &start)?;
-            let mut bytes = Vec::new();
-            Counted::new(Box::new(Cursor::new(start.clone()).chain(input)))
-                .read_to_end(&mut bytes)
-                .map_err(|e| bounded::read_error(path, e))?;
-            return PictureRows::whole(path, &start, Source::Memory(Cursor::new(bytes)));
+            // A pipe's picture is spooled to an unnamed temporary file
+            // (within the input limit), not to memory: a Vec grown to
+            // 64 MiB would hold up to twice that beside the pixels.
+            let mut spool = tempfile::tempfile().map_err(|e| Error::io(path, e))?;
+            std::io::copy(
+                &mut Counted::new(Box::new(Cursor::new(start.clone()).chain(input))),
+                &mut spool,
+            )
+            .map_err(|e| bounded::read_error(path, e))?;
+            use std::io::Seek;
+            spool.rewind().map_err(|e| Error::io(path, e))?;
+            return PictureRows::whole(path, &start, Source::File(BufReader::new(spool)));
         }
         let counted = Counted::new(Box::new(Cursor::new(start).chain(input)));
         let mut decoder = png::Decoder::new_with_limits(
