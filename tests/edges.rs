@@ -558,3 +558,38 @@ fn a_file_of_another_kind_is_named_for_what_it_is() {
         .fails(1, &["p.bitmap:byte 0", "a .bitmap texture", "dither --decode"]);
     assert!(!s.path("f.png").exists() && !s.path("s.png").exists() && !s.path("q.bitmap").exists());
 }
+
+/// A GIF whose first frame is moved on its screen, or larger than it, is
+/// decoded apart and then placed: both count against the GIF's budget (a
+/// tester's screen of 2896x2896 with the frame at 1,1 peaked at 88,900
+/// KiB, a 1x1 screen with a 3540x3540 frame at 76,856).
+#[cfg(unix)]
+#[test]
+fn a_gif_frame_apart_from_its_screen_counts() {
+    let s = Scratch::new("edges-gif-apart");
+    let gif = |name: &str, screen: u16, at: u16, side: u16| {
+        let file = std::io::BufWriter::new(std::fs::File::create(s.path(name)).unwrap());
+        let palette: Vec<u8> = (0..=255u8).flat_map(|i| [i, 255 - i, i / 2]).collect();
+        let mut e = gif::Encoder::new(file, screen, screen, &palette).unwrap();
+        let pixels: Vec<u8> = (0..u32::from(side) * u32::from(side))
+            .map(|i| (i % 251) as u8)
+            .collect();
+        let mut frame = gif::Frame::from_indexed_pixels(side, side, pixels, None);
+        (frame.left, frame.top) = (at, at);
+        e.write_frame(&frame).unwrap();
+    };
+    gif("moved.gif", 2896, 1, 2895);
+    gif("larger.gif", 1, 0, 3540);
+    gif("small-moved.gif", 400, 8, 300);
+    for name in ["moved.gif", "larger.gif"] {
+        let Some((kb, code, stderr)) = peak_of(&s, name) else {
+            eprintln!("SKIPPED: /usr/bin/time (Debian package time) is not installed");
+            return;
+        };
+        assert!(kb <= 64 * 1024, "{name}: peak {kb} KiB");
+        assert_eq!(code, 1, "{name}: {stderr}");
+        assert!(stderr.contains("more than the 32 MiB a GIF may"), "{stderr}");
+    }
+    let (kb, code, stderr) = peak_of(&s, "small-moved.gif").unwrap();
+    assert!(code == 0 && kb <= 64 * 1024, "{kb} KiB {stderr}");
+}

@@ -289,10 +289,20 @@ impl PictureRows {
         {
             return PictureRows::scaled_jpeg(path, &mut source, width, height);
         }
+        // A GIF's first frame that is not the whole screen (moved, or
+        // larger than it) is decoded apart and then placed: its pixels count
+        // too.
+        let apart = if format == F::Gif {
+            let n = gif_frame_apart(&mut source).map_err(|e| corrupt(header, e))?;
+            rewind(&mut source)?;
+            n
+        } else {
+            0
+        };
         let decoder = reader(&mut source, format, true)
             .into_decoder()
             .map_err(|e| corrupt(header, e))?;
-        let need = image::ImageDecoder::total_bytes(&decoder);
+        let need = image::ImageDecoder::total_bytes(&decoder) + apart;
         let budget = whole_budget(format) as u64;
         if need > budget {
             return Err(Error::input(
@@ -529,6 +539,32 @@ fn whole_format(
                 "not a picture crazy-tools reads (PNG, JPEG, GIF, BMP, WebP or TIFF)",
             ));
         }
+    })
+}
+
+/// The RGBA bytes of a GIF's first frame when it is decoded apart from the
+/// screen (not at 0,0 or not the screen's size), else 0.
+fn gif_frame_apart(source: &mut Source) -> std::result::Result<u64, image::ImageError> {
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::Indexed);
+    let mut d = options.read_info(BufReader::new(source)).map_err(|e| {
+        image::ImageError::Decoding(image::error::DecodingError::new(
+            image::ImageFormat::Gif.into(),
+            e,
+        ))
+    })?;
+    let (sw, sh) = (d.width(), d.height());
+    let frame = d.next_frame_info().map_err(|e| {
+        image::ImageError::Decoding(image::error::DecodingError::new(
+            image::ImageFormat::Gif.into(),
+            e,
+        ))
+    })?;
+    Ok(match frame {
+        Some(f) if (f.left, f.top, f.width, f.height) != (0, 0, sw, sh) => {
+            u64::from(f.width) * u64::from(f.height) * 4
+        }
+        _ => 0,
     })
 }
 
