@@ -593,3 +593,74 @@ fn a_gif_frame_apart_from_its_screen_counts() {
     let (kb, code, stderr) = peak_of(&s, "small-moved.gif").unwrap();
     assert!(code == 0 && kb <= 64 * 1024, "{kb} KiB {stderr}");
 }
+
+/// A progressive JPEG is bounded by its pixels: both decoders keep every
+/// coefficient first (a tester's 4000x4000 one peaked at 145 MB). The
+/// largest accepted stays under 64 MiB, one pixel more is refused.
+#[cfg(unix)]
+#[test]
+fn a_progressive_jpeg_is_bounded_by_its_pixels() {
+    let s = Scratch::new("edges-progressive");
+    let side = (crazy_tools::io::MAX_PROGRESSIVE_JPEG_PIXELS.isqrt()) as u16;
+    for (name, side) in [("p.jpg", side), ("q.jpg", side + 1), ("r.jpg", 4000)] {
+        let n = usize::from(side);
+        let px: Vec<u8> = (0..n * n)
+            .flat_map(|i| [(i % n * 255 / n) as u8, (i / n * 255 / n) as u8, (i & 63) as u8])
+            .collect();
+        let mut e = jpeg_encoder::Encoder::new_file(s.path(name), 90).unwrap();
+        e.set_progressive(true);
+        e.encode(&px, side, side, jpeg_encoder::ColorType::Rgb).unwrap();
+    }
+    let Some((kb, code, stderr)) = peak_of(&s, "p.jpg") else {
+        eprintln!("SKIPPED: /usr/bin/time (Debian package time) is not installed");
+        return;
+    };
+    eprintln!("progressive {side}x{side}: peak {kb} KiB");
+    assert!(code == 0 && kb <= 64 * 1024, "{kb} KiB {stderr}");
+    for name in ["q.jpg", "r.jpg"] {
+        let (kb, code, stderr) = peak_of(&s, name).unwrap();
+        assert!(code == 1 && kb <= 64 * 1024, "{name}: {kb} KiB {stderr}");
+        assert!(
+            stderr.contains("progressive JPEG") && stderr.contains("baseline"),
+            "{stderr}"
+        );
+    }
+}
+
+/// A TIFF whose strips are JPEGs is refused: the JPEG inside may be of any
+/// size whatever the TIFF says (a tester's 80x160 TIFF held a 16384x16384
+/// JPEG and peaked at 817 MB).
+#[test]
+fn a_jpeg_compressed_tiff_is_refused() {
+    let s = Scratch::new("edges-tiff-jpeg");
+    // Little-endian TIFF, one IFD at 8: 80x160, 3 samples of 8 bits,
+    // compression 7 (JPEG), YCbCr, one strip of 16 bytes at 200.
+    let entries: [(u16, u16, u32); 9] = [
+        (256, 3, 80),
+        (257, 3, 160),
+        (258, 3, 8),
+        (259, 3, 7),
+        (262, 3, 6),
+        (273, 4, 200),
+        (277, 3, 3),
+        (278, 3, 160),
+        (279, 4, 16),
+    ];
+    let mut b = b"II*\0".to_vec();
+    b.extend(8u32.to_le_bytes());
+    b.extend((entries.len() as u16).to_le_bytes());
+    for (tag, kind, value) in entries {
+        b.extend(tag.to_le_bytes());
+        b.extend(kind.to_le_bytes());
+        b.extend(1u32.to_le_bytes());
+        b.extend(value.to_le_bytes());
+    }
+    b.extend(0u32.to_le_bytes());
+    b.resize(200, 0);
+    b.extend([0xff, 0xd8, 0xff, 0xd9]);
+    b.resize(216, 0);
+    s.write("j.tif", &b);
+    s.run(&["dither", "j.tif", "-o", "j.bitmap"])
+        .fails(1, &["j.tif", "JPEG-compressed"]);
+    assert!(!s.path("j.bitmap").exists());
+}

@@ -26,7 +26,7 @@ pub mod picture;
 pub use bounded::{MAX_INPUT_BYTES, MAX_TEXT_BYTES};
 use landing::landing;
 pub use landing::{MAX_LINKS, names_folder, resolve};
-pub use picture::{MAX_DIMENSION, PictureRows, SCALED_JPEG_BYTES, whole_budget};
+pub use picture::{MAX_DIMENSION, MAX_PROGRESSIVE_JPEG_PIXELS, PictureRows, SCALED_JPEG_BYTES, whole_budget};
 
 /// Reads a whole file, within [`MAX_INPUT_BYTES`]: a folder is refused,
 /// a size the file system knows is checked first, and the read stops one

@@ -33,6 +33,12 @@ pub const MAX_WHOLE_BYTES: usize = 48 << 20;
 /// into memory first); a larger one is decoded by scale.
 pub const MAX_WHOLE_JPEG_FILE: u64 = 8 << 20;
 
+/// The largest progressive JPEG, in pixels (1870x1870): both decoders keep
+/// every coefficient of the whole picture before the first pixel, about 11
+/// bytes a pixel at any scale (peaks of 62,668 KiB at 2048x2048, 93,332 at
+/// 2773x2773, 145,324 at 4000x4000, before this bound).
+pub const MAX_PROGRESSIVE_JPEG_PIXELS: u64 = 3_500_000;
+
 /// The pixels a JPEG decoded at a smaller scale may take.
 pub const SCALED_JPEG_BYTES: usize = 12 << 20;
 
@@ -259,13 +265,43 @@ impl PictureRows {
             }
             r
         }
+        // A TIFF's strips may be JPEGs of any size whatever the TIFF's own
+        // (a tester's 80x160 TIFF held a 16384x16384 JPEG: 817 MB).
+        if format == F::Tiff {
+            let compression = tiff::decoder::Decoder::new(BufReader::new(&mut source))
+                .and_then(|mut d| d.get_tag_u32(tiff::tags::Tag::Compression))
+                .unwrap_or(1);
+            rewind(&mut source)?;
+            if matches!(compression, 6 | 7) {
+                return Err(Error::input(
+                    path,
+                    "a TIFF whose pixels are JPEG-compressed: its JPEGs are not bounded by the TIFF's size; \
+                     save it with other compression, or as a PNG",
+                ));
+            }
+        }
         // A JPEG's header is read by `jpeg-decoder`, which streams: `image`'s
         // decoder reads the whole file first.
         let (width, height) = if format == F::Jpeg {
             let mut d = jpeg_decoder::Decoder::new(BufReader::new(&mut source));
             d.read_info().map_err(|e| jpeg_fail(path, header, e))?;
             let info = d.info().ok_or_else(|| Error::input(path, header))?;
-            (u32::from(info.width), u32::from(info.height))
+            let (w, h) = (u32::from(info.width), u32::from(info.height));
+            let pixels = u64::from(w) * u64::from(h);
+            if info.coding_process == jpeg_decoder::CodingProcess::DctProgressive
+                && pixels > MAX_PROGRESSIVE_JPEG_PIXELS
+            {
+                return Err(Error::input(
+                    path,
+                    format!(
+                        "progressive JPEG of {w}x{h}: more than the {:.1} megapixels a progressive JPEG may \
+                         have (its decoder keeps every coefficient, about 11 bytes a pixel); save it as a \
+                         baseline JPEG or a PNG, or make it smaller",
+                        MAX_PROGRESSIVE_JPEG_PIXELS as f64 / 1e6
+                    ),
+                ));
+            }
+            (w, h)
         } else {
             reader(&mut source, format, false)
                 .into_dimensions()
