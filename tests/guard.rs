@@ -200,3 +200,37 @@ fn a_listed_picture_is_an_input_of_mapmake_and_dither() {
         refused(&s, &args, &[needle]);
     }
 }
+
+/// `-o -` when standard output is an input (`>> in.png`, `1<>in.png`): the
+/// file behind it is compared by its inode, and refused.
+#[cfg(unix)]
+#[test]
+fn standard_output_on_an_input_is_refused() {
+    let s = Scratch::new("guard-stdout");
+    s.write("r.png", &std::fs::read(fixture("redbrick-80x160.png")).unwrap());
+    let before = s.read("r.png");
+    let append = std::fs::OpenOptions::new()
+        .append(true)
+        .open(s.path("r.png"))
+        .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+        .args(["dither", "r.png", "-o", "-"])
+        .current_dir(s.path(""))
+        .stdout(append)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("output - is the input r.png"), "{err}");
+    assert_eq!(s.read("r.png"), before);
+    // Another file on standard output is fine.
+    let other = std::fs::File::create(s.path("x.bitmap")).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+        .args(["dither", "r.png", "-o", "-"])
+        .current_dir(s.path(""))
+        .stdout(other)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(s.read("x.bitmap").len(), 6402);
+}

@@ -17,6 +17,28 @@ struct Identity {
 }
 
 fn identity(p: &Path) -> Identity {
+    // `-o -` is standard output: the file it was opened on, if it is one
+    // (`-o - > in.png`, `1<>in.png`), is compared by its inode.
+    if p.as_os_str() == super::STDOUT {
+        #[cfg(unix)]
+        let inode = {
+            use std::os::fd::AsFd;
+            use std::os::unix::fs::MetadataExt;
+            std::io::stdout()
+                .as_fd()
+                .try_clone_to_owned()
+                .ok()
+                .and_then(|fd| std::fs::File::from(fd).metadata().ok())
+                .filter(|m| m.is_file())
+                .map(|m| (m.dev(), m.ino()))
+        };
+        #[cfg(not(unix))]
+        let inode = None;
+        return Identity {
+            inode,
+            path: PathBuf::from("-"),
+        };
+    }
     #[cfg(unix)]
     let inode = {
         use std::os::unix::fs::MetadataExt;
