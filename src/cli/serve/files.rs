@@ -27,6 +27,21 @@ pub fn open(root: &Path, target: &str) -> Option<(PathBuf, File, u64, Option<Sys
         p = visible(root, &p.join("index.html"))?;
     }
     let f = File::open(&p).ok()?;
+    // What was opened, checked again by the kernel's own name for it: a
+    // link swapped in between the check and the open (by someone who can
+    // write in the folder) would otherwise send a file from outside it.
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::fd::AsRawFd;
+        let opened = std::fs::read_link(format!("/proc/self/fd/{}", f.as_raw_fd())).ok()?;
+        let rel = opened.strip_prefix(root).ok()?;
+        if !rel
+            .components()
+            .all(|c| matches!(c, Component::Normal(s) if !s.as_encoded_bytes().starts_with(b".")))
+        {
+            return None;
+        }
+    }
     let md = f.metadata().ok()?;
     md.is_file().then(|| (p, f, md.len(), md.modified().ok()))
 }
