@@ -601,14 +601,16 @@ fn site_serve_watch_builds_from_its_own_command_line_and_rebuilds() {
     };
     // Bounded: the watch looks every 0.4 s; a rebuild takes seconds (more
     // while the other tests run).
-    let wait_for = |port: u16, text: &str, why: &str| -> u64 {
+    // The build's number goes up once its files are written: a world.txt
+    // with the new text can be read a moment before it does.
+    let wait_for = |port: u16, text: &str, after: u64, why: &str| -> u64 {
         let until = Instant::now() + Duration::from_secs(300);
         loop {
             let world = std::fs::read_to_string(s.path("site/world/world.txt")).unwrap_or_default();
             let n = String::from_utf8_lossy(&get(port, "/_watch").1)
                 .parse()
                 .unwrap_or(0);
-            if world.contains(text) && n > 0 {
+            if world.contains(text) && n > after {
                 return n;
             }
             assert!(Instant::now() < until, "no rebuild {why}");
@@ -616,15 +618,20 @@ fn site_serve_watch_builds_from_its_own_command_line_and_rebuilds() {
         }
     };
     let srv = Server::run(&s.dir, &args);
-    let first = wait_for(srv.port(), "animate 127=16,17,18/12", "at the start");
+    let first = wait_for(srv.port(), "animate 127=16,17,18/12", 0, "at the start");
     assert_eq!(get(srv.port(), "/").0, 200);
     // Changed as soon as the server answers: never missed (the watch's
     // stamps are read before the address is printed).
     animate("animate 127=16,17,18/12", "animate 127=16,17/6");
-    let second = wait_for(srv.port(), "animate 127=16,17/6", "after the list changed");
+    let second = wait_for(srv.port(), "animate 127=16,17/6", first, "after the list changed");
     assert!(second > first);
     animate("animate 127=16,17/6", "animate 127=17,18/5");
-    let third = wait_for(srv.port(), "animate 127=17,18/5", "after the list changed again");
+    let third = wait_for(
+        srv.port(),
+        "animate 127=17,18/5",
+        second,
+        "after the list changed again",
+    );
     assert!(third > second);
     // The old folder's file named another command: it never ran.
     s.write("arena1.txt", &std::fs::read(s.path("arena1.txt")).unwrap());
