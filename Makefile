@@ -82,9 +82,12 @@ previews: $(PREVIEWS)
 
 # The frames show the .bitmaps the pipeline built: what the C64 will load;
 # each also as a Koala file and as a program that shows it on a C64.
+# --max-steps 16 is the seed's cap, given so that the frames show it as
+# Crazy draws it (the hall's far end beyond it) without the warning a
+# default cap gives when columns run out.
 out/preview/%.png: out/$(NAME).map $(LIST) $(BITMAPS) $(TOOL)
 	$(BIN) preview --map out/$(NAME).map --textures $(LIST) --built out/textures $(POSE) \
-	    -o $@ --scale 2 --koala out/preview/$*.koa --viewer out/preview/$*.prg
+	    --max-steps 16 -o $@ --scale 2 --koala out/preview/$*.koa --viewer out/preview/$*.prg
 
 # The walkthrough: maps/arena1.walk's joystick script played by Crazy's main
 # loop (ReadJoy, Animate) past every word on the walls, down the hall beyond
@@ -93,7 +96,7 @@ out/preview/%.png: out/$(NAME).map $(LIST) $(BITMAPS) $(TOOL)
 walk: out/walk.gif out/$(NAME)-map.png
 
 WALK := $(BIN) walk --map out/$(NAME).map --textures $(LIST) --built out/textures \
-	    --script-file maps/$(NAME).walk $(START) --minimap
+	    --script-file maps/$(NAME).walk $(START) --minimap --max-steps 16
 
 out/walk.gif: out/$(NAME).map maps/$(NAME).walk $(LIST) $(BITMAPS) $(TOOL)
 	$(WALK) -o $@

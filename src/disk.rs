@@ -129,7 +129,7 @@ pub fn entries(scene: &Scene, added: &[(PathBuf, Vec<u8>)], settings: &Settings)
         })
         .collect();
     for e in made {
-        out.push(e?);
+        out.push(e.map_err(|e| list.explain(e))?);
     }
     for (path, bytes) in added {
         if bytes.len() < 2 {

@@ -121,6 +121,7 @@ impl Scene {
             &self.key_path,
             &settings,
         )
+        .map_err(|e| self.textures.explain(e))
     }
 
     /// Compiles a text map with its symbol table, in memory. The border is
@@ -223,7 +224,10 @@ impl Scene {
         if pose.x.raw() < 0 || pose.y.raw() < 0 || x >= w || y >= h {
             return Err(Error::input(
                 &self.map_path,
-                format!("position ({}, {}) is outside the {w}x{h} map", pose.x, pose.y),
+                format!(
+                    "position ({}, {}) is outside the {w}x{h} map (x counts squares from the left, 0..{w}; y up from the bottom line, 0..{h})",
+                    pose.x, pose.y
+                ),
             ));
         }
         let v = self.map.at(x as usize, y as usize);
@@ -231,8 +235,11 @@ impl Scene {
             return Err(Error::input(
                 &self.map_path,
                 format!(
-                    "position ({}, {}) is inside a wall: square ({x}, {y}) holds value {v}",
-                    pose.x, pose.y
+                    "position ({}, {}) is inside a wall: square ({x}, {y}) holds value {v} (y counts up from the bottom line: square ({x}, {y}) is line {} of the text map, column {})",
+                    pose.x,
+                    pose.y,
+                    h - y,
+                    x + 1
                 ),
             ));
         }

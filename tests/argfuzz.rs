@@ -130,7 +130,7 @@ fn commands() -> Vec<(&'static str, Vec<&'static str>, Vec<&'static str>)> {
             vec![
                 "--symbols",
                 "-o",
-                "--key",
+                "--key-out",
                 "--size",
                 "--allow-open-border",
                 "--textures",
@@ -198,10 +198,7 @@ fn snapshot(s: &Scratch) -> Vec<String> {
 fn the_command_line_never_panics_and_stays_in_its_folder() {
     // The runs work in argfuzz/work; argfuzz/ itself must stay as it is.
     let outer = Scratch::new("argfuzz");
-    let s = Scratch {
-        dir: outer.path("work"),
-    };
-    std::fs::create_dir_all(&s.dir).unwrap();
+    let s = outer.within("work");
     s.write("in.png", &std::fs::read(fixture("smiley-80x160.png")).unwrap());
     s.write(
         "arena.txt",

@@ -16,6 +16,7 @@ mod make;
 mod mapmake;
 mod maprule;
 mod names;
+mod newcomer;
 mod preview;
 mod readme;
 mod report;

@@ -354,7 +354,14 @@ fn options_named_alike_mean_alike() {
     let list = root().join("maps/arena1.textures");
     let list = list.to_str().unwrap();
     s.run(&[
-        "mapmake", "room.txt", "-s", "room.sym", "-o", "room.map", "-k", "room.key",
+        "mapmake",
+        "room.txt",
+        "-s",
+        "room.sym",
+        "-o",
+        "room.map",
+        "--key-out",
+        "room.key",
     ])
     .ok();
     let pose = ["--pos", "8.5,8.5"];

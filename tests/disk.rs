@@ -243,9 +243,9 @@ fn bad_disks_are_one_line_and_write_nothing() {
         "x.img",
     ])
     .fails(2, &["x.img", ".d64", ".d81"]);
-    // --map without --symbols or --key: a usage error.
+    // A text --map without --symbols: what to add.
     s.run(&["disk", "room.textures", "--map", "room.txt", "-o", "x.d64"])
-        .fails(2, &["--symbols", "--key"]);
+        .fails(1, &["room.txt", "is a text map", "--symbols FILE"]);
     // An --add file too short to be a PRG.
     s.write("one.prg", b"\x01");
     disk("room.textures", &["--add", "one.prg"]).fails(1, &["one.prg", "byte 1", "not a PRG"]);
@@ -286,6 +286,8 @@ fn the_viewer_shows_the_frame_preview_writes() {
         "view.prg",
         "--colors",
         "black,white,brown,yellow",
+        "--max-steps",
+        "16",
     ])
     .ok();
     let prg = s.read("view.prg");

@@ -252,7 +252,7 @@ fn a_folder_as_an_output() {
         sym.to_str().unwrap(),
         "-o",
         "mapdir",
-        "--key",
+        "--key-out",
         "k.key",
     ])
     .fails(2, &["mapdir", "is a folder"]);
@@ -283,8 +283,16 @@ fn decompiling_never_replaces_a_source() {
         "arena1.sym",
     ])
     .fails(2, &["--symbols", "--decompile"]);
-    s.run(&["mapmake", "--decompile", "a.map", "--key", "a.key", "-o", "d.txt"])
-        .fails(2, &["--key", "--decompile"]);
+    s.run(&[
+        "mapmake",
+        "--decompile",
+        "a.map",
+        "--key-out",
+        "a.key",
+        "-o",
+        "d.txt",
+    ])
+    .fails(2, &["--key-out", "--decompile"]);
     // An existing map or table is kept.
     s.run(&["mapmake", "--decompile", "a.map", "-o", "arena1.txt"])
         .fails(2, &["arena1.txt exists", "--force"]);

@@ -72,13 +72,13 @@ fn no_output_may_be_an_input_or_another_output() {
             "dither --decode r.bitmap -o r.bitmap".into(),
             "is the input r.bitmap",
         ),
-        // mapmake: -o, --key, the symbol table, --textures; decompile's -o and --symbols.
+        // mapmake: -o, --key-out, the symbol table, --textures; decompile's -o and --symbols.
         (format!("{mm} -o arena1.txt"), "is the input arena1.txt"),
         (
-            format!("{mm} -o b.map --key arena1.sym"),
+            format!("{mm} -o b.map --key-out arena1.sym"),
             "output arena1.sym is the input arena1.sym",
         ),
-        (format!("{mm} -o b.map --key b.map"), "are the same file"),
+        (format!("{mm} -o b.map --key-out b.map"), "are the same file"),
         (
             format!("{mm} --textures t.textures -o t.textures"),
             "is the input t.textures",
@@ -131,7 +131,10 @@ fn a_missing_folder_before_dot_dot_leads_no_output_onto_an_input() {
     let mut cases: Vec<(String, &str)> = vec![
         ("dither s.png -o ./sub/../s.png".into(), "is the input s.png"),
         (format!("{mm} -o a/../m.txt"), "is the input m.txt"),
-        (format!("{mm} -o q.map -k b/../m.sym"), "is the input m.sym"),
+        (
+            format!("{mm} -o q.map --key-out b/../m.sym"),
+            "is the input m.sym",
+        ),
         (
             "disk t.textures --map m.txt -s m.sym -o x.d81 --slang z/../t.textures".into(),
             "is the input t.textures",
@@ -179,7 +182,7 @@ fn a_listed_picture_is_an_input_of_mapmake_and_dither() {
     let mut cases: Vec<(String, &str)> = vec![
         (format!("{mm} -o a.map --png pic.png"), "pic.png"),
         (format!("{mm} -o pic.png"), "pic.png"),
-        (format!("{mm} -o a.map -k pic.png"), "pic.png"),
+        (format!("{mm} -o a.map --key-out pic.png"), "pic.png"),
         (
             format!("{mm} --built built -o a.map --png built/pic.bitmap"),
             "pic.bitmap",

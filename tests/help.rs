@@ -152,3 +152,67 @@ fn bad_option_values_are_usage_errors_that_name_the_option() {
     }
     assert!(crate::util::walk(&s.dir).is_empty(), "{}", s.listing());
 }
+
+/// Help fits the terminal: at 80 columns (`COLUMNS`, as when the terminal's
+/// size is unknown) no line of any command's `-h` or `--help` is wider, an
+/// example is never broken by the wrapping, `-h` is the short one (no
+/// examples) and `-j` shows only on commands that work in parallel.
+#[test]
+fn help_fits_80_columns_and_short_help_is_short() {
+    let help = |args: &[&str], cols: &str| -> String {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+            .args(args)
+            .env("COLUMNS", cols)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{args:?}");
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let commands = [
+        "", "dither", "mapmake", "preview", "walk", "sheet", "report", "disk", "site", "serve",
+    ];
+    for c in commands {
+        let args = |h: &'static str| -> Vec<&str> { [c, h].into_iter().filter(|a| !a.is_empty()).collect() };
+        let (short, long) = (help(&args("-h"), "80"), help(&args("--help"), "80"));
+        for (text, h) in [(&short, "-h"), (&long, "--help")] {
+            for l in text.lines() {
+                assert!(
+                    l.chars().count() <= 80,
+                    "crazy-tools {c} {h}: {} columns: {l}",
+                    l.chars().count()
+                );
+            }
+        }
+        let examples = |t: &str| t.split_once("Examples:").map(|(_, e)| e.to_string());
+        if !c.is_empty() {
+            assert!(
+                examples(&short).is_none(),
+                "crazy-tools {c} -h shows the examples"
+            );
+            let wide = help(&args("--help"), "100");
+            assert_eq!(
+                examples(&long),
+                examples(&wide),
+                "crazy-tools {c} --help: an example wraps at 80"
+            );
+            assert!(short.lines().count() < long.lines().count(), "{c}");
+        }
+        let jobs = short.contains("-j, --jobs");
+        assert_eq!(
+            jobs,
+            !matches!(c, "" | "serve"),
+            "crazy-tools {c} -h: -j shown = {jobs}"
+        );
+    }
+    // The colours --colors takes are listed, and --view is said in words.
+    let dither = help(&["dither", "--help"], "100")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(
+        dither.contains("light-blue, light-grey")
+            && dither.contains("TV at about 2 m")
+            && dither.contains("monitor at 60 cm"),
+        "{dither}"
+    );
+}

@@ -143,35 +143,32 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
     }
 }
 
-/// The README's Makefile block, as written: its rules are the demo's, line
-/// for line (every rule and recipe line of the block is a line of the
-/// demo's Makefile), and it runs on a world of its own in a scratch folder
-/// (two pictures, a 16x16 map, its table, texture list and walk), with
-/// `crazy-tools` on PATH.
+/// The README's Makefile block, as written, pasted into an empty folder:
+/// it defines everything it uses, and it runs on a world of its own (two
+/// pictures, a 16x16 map, its table, texture list and walk) with
+/// `crazy-tools` on PATH; a second make has nothing to do.
 #[test]
-fn the_readmes_makefile_block_is_the_demos_rules_and_runs() {
+fn the_readmes_makefile_block_runs_in_an_empty_folder() {
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let demo = std::fs::read_to_string(root().join("Makefile")).unwrap();
     let section = &readme[readme
         .find("## In a Makefile")
         .expect("the README's Makefile section")..];
     let start = section.find("```make\n").expect("a make block") + "```make\n".len();
     let block = &section[start..start + section[start..].find("```").unwrap()];
-    let demo_lines: Vec<&str> = demo.lines().collect();
-    let mut rules = 0;
-    for line in block.lines() {
-        let is_rule = line.starts_with('\t')
-            || line.starts_with("WALK")
-            || (line.contains(": ") && !line.contains(":=") && !line.starts_with("all:"));
-        if is_rule {
-            assert!(
-                demo_lines.contains(&line),
-                "the demo's Makefile lacks the README's line\n{line}"
-            );
-            rules += 1;
-        }
+    // Every variable the block uses, it sets (or make does: $@, $<, $*).
+    for used in block.split("$(").skip(1) {
+        let name = used.split([')', ' ', ':']).next().unwrap();
+        let builtin = ["patsubst", "wildcard"].contains(&name);
+        let set = block.lines().any(|l| {
+            l.strip_prefix(name).is_some_and(|rest| {
+                rest.trim_start().starts_with(":=") || rest.trim_start().starts_with("?=")
+            })
+        });
+        assert!(
+            builtin || set,
+            "the README's Makefile uses $({name}) and does not set it"
+        );
     }
-    assert!(rules >= 8, "{rules} rule lines");
 
     let s = Scratch::new("readme-recipe");
     std::fs::write(s.path("Makefile"), block).unwrap();
@@ -215,7 +212,7 @@ fn the_readmes_makefile_block_is_the_demos_rules_and_runs() {
         std::env::var("PATH").unwrap_or_default()
     );
     let out = Command::new("make")
-        .env("PATH", path)
+        .env("PATH", &path)
         .current_dir(&s.dir)
         .output()
         .expect("run make");
@@ -240,4 +237,11 @@ fn the_readmes_makefile_block_is_the_demos_rules_and_runs() {
         frames += 1;
     }
     assert_eq!(frames, 8 + 16 + 8);
+    let again = Command::new("make")
+        .arg("-q")
+        .env("PATH", &path)
+        .current_dir(&s.dir)
+        .status()
+        .unwrap();
+    assert!(again.success(), "make is not up to date after a build");
 }

@@ -77,7 +77,7 @@ fn decompile_gives_text_that_compiles_to_the_same_bytes() {
         &demo("arena1.sym"),
         "-o",
         "a.map",
-        "--key",
+        "--key-out",
         "a.key",
     ])
     .ok();

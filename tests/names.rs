@@ -51,8 +51,8 @@ fn an_output_named_for_another_format_is_refused_and_nothing_is_written() {
             vec!["-o r.txt", ".map", "--decompile"],
         ),
         (
-            "mapmake arena1.txt -s arena1.sym -o r.map -k r.txt".into(),
-            vec!["--key r.txt", ".key"],
+            "mapmake arena1.txt -s arena1.sym -o r.map --key-out r.txt".into(),
+            vec!["--key-out r.txt", ".key"],
         ),
         (
             "mapmake --decompile a.map -o back.map".into(),

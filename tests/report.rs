@@ -210,12 +210,17 @@ fn quick_report_writes_tables_and_plots_and_is_deterministic_but_for_timings() {
 fn report_input_errors_exit_1() {
     let s = Scratch::new("report-errors");
     s.write("none.textures", b"1 a.bitmap\n");
+    let map = root().join("maps/arena1.txt").display().to_string();
+    let sym = root().join("maps/arena1.sym").display().to_string();
     s.run(&[
         "report",
         "--quick",
         "--no-outside",
-        "--textures",
         "none.textures",
+        "--map",
+        &map,
+        "-s",
+        &sym,
         "-o",
         "r",
     ])
@@ -250,7 +255,7 @@ fn a_report_through_pal_says_so_and_judges_otherwise() {
         String::from_utf8(s.read(&format!("{out}/report.md"))).unwrap()
     };
     let (rgb, pal) = (run("rgb", &[]), run("pal", &["--display", "pal"]));
-    assert!(pal.contains("crazy-tools report --quick --display pal"));
+    assert!(pal.contains("crazy-tools report --quick ") && pal.contains(" --display pal"));
     assert!(pal.contains("through a PAL decoder") && !rgb.contains("through a PAL decoder"));
     let row = |md: &str| {
         without_timings(md)

@@ -368,7 +368,7 @@ fn a_failing_device_beside_files_leaves_none_of_them() {
             "ok/x.d81",
         ),
         (
-            [&mm[..], &["-o", "ok/a.map", "-k", "/dev/full"]].concat(),
+            [&mm[..], &["-o", "ok/a.map", "--key-out", "/dev/full"]].concat(),
             "ok/a.map",
         ),
     ];

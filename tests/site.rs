@@ -663,9 +663,12 @@ fn the_player_draws_what_preview_and_walk_draw() {
         .collect();
     let mut player = Player::open(&world, &files).unwrap();
     let scene = scene_args(&s);
+    // The seed's cap, given: the page draws with it, and a default cap
+    // would add the warning for columns that run out.
     let run = |args: &[&str]| {
         let mut a: Vec<&str> = args.to_vec();
         a.extend(scene.iter().map(String::as_str));
+        a.extend(["--max-steps", "16"]);
         s.run(&a).ok();
     };
     let mut frame = |fragment: &str| -> image::RgbImage {
@@ -919,11 +922,35 @@ fn the_page_draws_what_preview_and_walk_draw_and_moves_as_walk_moves() {
     demo_site(&s, &wasm, &["--pos", "2.5,3.5"]).ok();
     let srv = Server::start(&s.path("site"), &[]);
     let scene = scene_args(&s);
+    // The seed's cap, given: the page draws with it, and a default cap
+    // would add the warning for columns that run out.
     let run = |args: &[&str]| {
         let mut a: Vec<&str> = args.to_vec();
         a.extend(scene.iter().map(String::as_str));
+        a.extend(["--max-steps", "16"]);
         s.run(&a).ok();
     };
+
+    // At the seed's start some columns run out of the seed's 16 steps: the
+    // status line says how many, and the cap that reaches, as preview does.
+    b.open(&format!("{}#pos=2.5,3.5&theta=16&scale=2", srv.url));
+    b.settle();
+    let said = b.eval("document.getElementById('status').textContent");
+    let mut a = vec!["preview", "--pos", "2.5,3.5", "--theta", "16", "-o", "p.png"];
+    a.extend(scene.iter().map(String::as_str));
+    let warned = s.run(&a).stderr();
+    let (short, reach) = (
+        warned.split(" of 160").next().unwrap(),
+        warned.split("--max-steps ").nth(1).unwrap(),
+    );
+    let short = short.rsplit(' ').next().unwrap();
+    let reach = reach.split(' ').next().unwrap();
+    assert!(
+        said.as_str().unwrap().contains(&format!(
+            "{short} of 160 columns ran out of steps (the seed's cap, 16; {reach} reaches the far walls)"
+        )),
+        "the page says {said}; preview says {warned}"
+    );
 
     // Opened with a fragment: the frame preview draws at that pose.
     b.open(&format!("{}#pos=9.5,11.5&theta=40&scale=2&bare", srv.url));

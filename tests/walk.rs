@@ -26,6 +26,10 @@ fn scene_args(s: &Scratch) -> Vec<String> {
         r.join("maps/arena1.sym").display().to_string(),
         "--textures".into(),
         fast_list(s).display().to_string(),
+        // The seed's cap, given: the arena's long views run out of it, and
+        // the default cap would add a warning (tests/newcomer.rs).
+        "--max-steps".into(),
+        "16".into(),
     ]
 }
 

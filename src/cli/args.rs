@@ -27,11 +27,25 @@ pub fn choice<T: Named + Clone + Send + Sync>() -> impl TypedValueParser<Value =
     .map(|s| crazy_tools::named::parse::<T>(&s).expect("clap checked the name"))
 }
 
+/// `--colors`' long help: the names it takes (a test keeps them equal to
+/// [`Colour::all_names`]).
+pub const COLORS_LONG_HELP: &str = "Four C64 colours for bit pairs 00,01,10,11 [default: black,red,blue,light-grey]
+
+Each is a number 0..15 or a name: black, white, red, cyan, purple, green, blue, yellow, orange, brown, light-red, dark-grey, grey, light-green, light-blue, light-grey";
+
+/// `-j`, on the commands that work in parallel.
+#[derive(Debug, Args)]
+pub struct Jobs {
+    /// Worker threads, 1..=256 [default: one per core]
+    #[arg(short = 'j', long, value_name = "n", value_parser = clap::value_parser!(u16).range(1..=super::MAX_JOBS as i64))]
+    pub jobs: Option<u16>,
+}
+
 /// The four colours, by C64 colour names or numbers.
 #[derive(Debug, Args)]
 pub struct ColourArgs {
     /// Four C64 colours for bit pairs 00,01,10,11 [default: black,red,blue,light-grey]
-    #[arg(long, value_name = "list", value_parser = colour_list)]
+    #[arg(long, value_name = "list", value_parser = colour_list, long_help = COLORS_LONG_HELP)]
     pub colors: Option<[Colour; 4]>,
     /// RGB values of the C64 colours
     #[arg(long, value_parser = choice::<C64Palette>(), value_name = "name", default_value_t = C64Palette::Colodore)]
@@ -214,5 +228,13 @@ mod tests {
         );
         assert!(strength("1.5").is_err() && strength("0.5").is_ok());
         assert!(fov("200").is_err() && fov("90").is_ok());
+    }
+
+    #[test]
+    fn colors_help_lists_every_name_colour_takes() {
+        assert!(
+            COLORS_LONG_HELP.ends_with(&format!("a name: {}", Colour::all_names())),
+            "{COLORS_LONG_HELP}"
+        );
     }
 }

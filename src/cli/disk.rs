@@ -14,39 +14,41 @@ const DISK_HELP: &str = "\
 The disk holds, in this order: <map>.map and <map>.key (the bytes mapmake
 writes; a map wider or taller than 64 adds <map>.rows, the row table for
 $5e00, and one past $cfff, with --rom-out, its parts <map>.mpd and
-<map>.mpe for $d000 and $e000: docs/formats.md), each texture of the list in number order as <picture>.bitmap (from
---built DIR when the pipeline made it, else dithered with the list line's
-options), then each --add file under its own stem. Names are PETSCII as a
+<map>.mpe for $d000 and $e000: docs/formats.md), each texture of the list
+in number order as <picture>.bitmap (from --built DIR when the pipeline made
+it, else dithered with the list line's options), then each --add file under its own stem. Names are PETSCII as a
 cross-assembler stores lowercase text, at most 16 characters.
 
 The format follows -o's extension. A .d64 (1541) holds 664 blocks: a texture
-takes 26, a map up to 64x64 17 and its key 2, so 24 textures; a .d81 (1581, as CMD FD and
-SD2IEC drives read it) holds 3,160, the demo's 40 textures and more.
+takes 26, a map up to 64x64 17 and its key 2, so 24 textures; a .d81 (1581,
+as CMD FD and SD2IEC drives read it) holds 3,160, the demo's 40 textures and
+more.
 
 Examples:
-  crazy-tools disk maps/arena1.textures --map maps/arena1.txt -s maps/arena1.sym \\
-      --built out/textures -o out/arena1.d81 --slang out/loadgfx.s
-  crazy-tools disk maps/arena1.textures --map out/arena1.map -k out/arena1.key \\
-      --add out/frame.prg -o arena1.d81";
+  crazy-tools disk maps/arena1.textures --map maps/arena1.txt \\
+      -s maps/arena1.sym --built out/textures -o out/arena1.d81 \\
+      --slang out/loadgfx.s
+  crazy-tools disk maps/arena1.textures --map out/arena1.map \\
+      --add out/frame.prg -o arena1.d81     (the key: out/arena1.key)";
 
 /// Arguments of `crazy-tools disk`.
 #[derive(Debug, Args)]
-#[command(after_help = DISK_HELP)]
+#[command(after_long_help = DISK_HELP)]
 #[command(
-    override_usage = "crazy-tools disk [OPTIONS] <list> --map <file> (-s <file> | -k <file>) -o <file>"
+    override_usage = "crazy-tools disk [OPTIONS] <list> --map <file> -o <file>\n       \
+                      crazy-tools disk [OPTIONS] <list> --map <text map> -s <file> -o <file>"
 )]
-#[command(group(clap::ArgGroup::new("table").required(true).args(["symbols", "key"])))]
 pub struct DiskArgs {
     /// Texture list (NUMBER PATH [OPTIONS] lines): the textures, in number order
     #[arg(value_name = "list")]
     pub list: PathBuf,
-    /// The map: a .map file (with --key), or a text map (with --symbols)
+    /// The map: a .map file, or a text map with --symbols
     #[arg(long, value_name = "file")]
     pub map: PathBuf,
     /// Symbol table: compile the text --map as mapmake does
-    #[arg(short, long, value_name = "file")]
+    #[arg(short, long, value_name = "file", conflicts_with = "key")]
     pub symbols: Option<PathBuf>,
-    /// The key file of a .map --map
+    /// The key file [default: the map's name with .key]
     #[arg(short, long, value_name = "file")]
     pub key: Option<PathBuf>,
     /// Map size in squares [default: the text's, or a .map's, from its key]
@@ -75,6 +77,8 @@ pub struct DiskArgs {
     pub id: String,
     #[command(flatten)]
     pub colours: ColourArgs,
+    #[command(flatten)]
+    pub jobs: super::args::Jobs,
 }
 
 /// What `--add` takes: files that start with their load address (the

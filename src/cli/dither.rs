@@ -19,8 +19,9 @@ use std::path::{Path, PathBuf};
 const DITHER_HELP: &str = "\
 Examples:
   crazy-tools dither assets/redbrick.png -o out/redbrick.bitmap
-  crazy-tools dither -a stucki --png out/smiley.png assets/smiley.png -o out/smiley.bitmap
-  crazy-tools dither photo.jpg -o photo.bitmap    (JPEG, GIF, BMP, WebP, TIFF too)
+  crazy-tools dither -a stucki assets/smiley.png -o out/smiley.bitmap \\
+      --png out/smiley.png
+  crazy-tools dither photo.jpg -o photo.bitmap     (JPEG, GIF, BMP, WebP, TIFF)
   crazy-tools dither assets/*.png -o out/          (batch, in parallel)
   crazy-tools dither --decode out/redbrick.bitmap -o redbrick.png
 Makefile:
@@ -35,7 +36,7 @@ pub enum Compat {
 
 /// Arguments of `crazy-tools dither`.
 #[derive(Debug, Args)]
-#[command(after_help = DITHER_HELP)]
+#[command(after_long_help = DITHER_HELP)]
 pub struct DitherArgs {
     /// Pictures: PNG, JPEG, GIF, BMP, WebP or TIFF (with --decode: .bitmap files)
     #[arg(required = true, value_name = "input")]
@@ -48,6 +49,8 @@ pub struct DitherArgs {
     pub algorithm: Algorithm,
     #[command(flatten)]
     pub colours: ColourArgs,
+    #[command(flatten)]
+    pub jobs: super::args::Jobs,
     /// Four explicit sRGB colours instead: rrggbb,rrggbb,rrggbb,rrggbb
     #[arg(long, value_name = "list", conflicts_with = "colors", value_parser = rgb_list)]
     pub rgb: Option<[Rgb; 4]>,
@@ -60,7 +63,7 @@ pub struct DitherArgs {
     /// Fraction of the error diffused, 0..1
     #[arg(long, value_name = "f", default_value = "1", allow_negative_numbers = true, value_parser = strength)]
     pub strength: Strength,
-    /// dbs: the distance its eye sees from: tv (28 pixels per degree), far (56), near (13) or a number
+    /// dbs: how far the viewer sits: tv (a TV at 2 m), far (the TV at 4 m), near (a monitor at 60 cm) or pixels per degree (28, 56, 13)
     #[arg(long, value_name = "view", default_value = "tv", long_help = VIEW_HELP)]
     pub view: View,
     /// dbs: one blur for every channel instead, σ in multicolor pixels (σ across, 2σ rows down)
@@ -114,7 +117,7 @@ const VIEW_HELP: &str = "\
 dbs: the distance its eye sees the texture from, in hires pixels per degree
 of visual angle: tv (28, a PAL TV at about 2 m, the default), far (56, the
 same TV at about 4 m), near (13, an emulator window at 3x on a monitor at
-arm's length), or a number 4..200. The eye blurs luminance, red-green and
+60 cm), or a number 4..200. The eye blurs luminance, red-green and
 blue-yellow by S-CIELAB's narrowest lobes (0.05, 0.0685 and 0.092 degrees):
 at TV distance it sees the dither's luminance pattern and averages its
 colours. --blur replaces it by one Gaussian for every channel. With
@@ -329,7 +332,14 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
                         .ok_or_else(|| {
                             crazy_tools::Error::input(
                                 list_path,
-                                format!("names no line for {}", j.input.display()),
+                                match list.folder.as_os_str().is_empty() {
+                                    true => format!("names no line for {}", j.input.display()),
+                                    false => format!(
+                                        "names no line for {} (paths in a list are relative to the list's folder, {}/)",
+                                        j.input.display(),
+                                        list.folder.display()
+                                    ),
+                                },
                             )
                         })?;
                     let options = list.options.get(&n).map(|(o, _)| *o).unwrap_or_default();

@@ -14,18 +14,20 @@ use std::path::PathBuf;
 
 const MAPMAKE_HELP: &str = "\
 Examples:
-  crazy-tools mapmake maps/arena1.txt --symbols maps/arena1.sym -o out/arena1.map
-  crazy-tools mapmake --decompile out/arena1.map -o arena1.txt   (writes arena1.sym too)
-  crazy-tools mapmake --decompile a.map --key-in a.key -o a.txt --symbols-out a.sym
-  crazy-tools mapmake maps/arena1.txt --symbols maps/arena1.sym \\
-      --textures maps/arena1.textures --png arena1-map.png   (the map from above)
+  crazy-tools mapmake maps/arena1.txt -s maps/arena1.sym -o out/arena1.map
+      (writes out/arena1.key too: --key-out names it)
+  crazy-tools mapmake --decompile out/arena1.map -o arena1.txt
+      (reads out/arena1.key, writes arena1.sym too)
+  crazy-tools mapmake --decompile a.map -k a.key -o a.txt --symbols-out a.sym
+  crazy-tools mapmake maps/arena1.txt -s maps/arena1.sym \\
+      --textures maps/arena1.textures --png arena1-map.png  (the map from above)
 Makefile:
   out/arena1.map: maps/arena1.txt maps/arena1.sym
   \tcrazy-tools mapmake $< --symbols maps/arena1.sym -o $@";
 
 /// Arguments of `crazy-tools mapmake`.
 #[derive(Debug, Args)]
-#[command(after_help = MAPMAKE_HELP)]
+#[command(after_long_help = MAPMAKE_HELP)]
 pub struct MapmakeArgs {
     /// Text map (with --decompile: a .map file)
     #[arg(value_name = "map")]
@@ -36,12 +38,12 @@ pub struct MapmakeArgs {
     /// Output .map file (with --decompile: the text map)
     #[arg(short, long, value_name = "file", required_unless_present = "png")]
     pub output: Option<PathBuf>,
-    /// Key file to write [default: <output>.key]
-    #[arg(short, long, value_name = "file", conflicts_with = "decompile")]
+    /// The key file to write [default: <output>.key]
+    #[arg(long, value_name = "file", conflicts_with = "decompile")]
+    pub key_out: Option<PathBuf>,
+    /// With --decompile: the key file to read [default: <map>.key]; -k reads a key in every command
+    #[arg(short, long, value_name = "file", alias = "key-in")]
     pub key: Option<PathBuf>,
-    /// With --decompile: the key file to read [default: <map>.key]
-    #[arg(long, value_name = "file", requires = "decompile")]
-    pub key_in: Option<PathBuf>,
     /// With --decompile: the symbol table to write [default: <output>.sym]
     #[arg(long, value_name = "file", requires = "decompile")]
     pub symbols_out: Option<PathBuf>,
@@ -83,6 +85,8 @@ pub struct MapmakeArgs {
     pub built: Option<PathBuf>,
     #[command(flatten)]
     pub colours: ColourArgs,
+    #[command(flatten)]
+    pub jobs: super::args::Jobs,
 }
 
 /// Runs `crazy-tools mapmake`.
@@ -94,8 +98,14 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         .symbols
         .clone()
         .ok_or_else(|| usage("mapmake needs --symbols FILE (the symbol table)"))?;
+    if let Some(k) = &a.key {
+        return Err(usage(format!(
+            "-k {}: -k names a key to read (with --decompile), as in every command; the key mapmake writes is --key-out FILE [default: <output>.key]",
+            k.display()
+        )));
+    }
     let key_path = a
-        .key
+        .key_out
         .clone()
         .or_else(|| a.output.as_ref().map(|o| o.with_extension("key")));
     let text = io::read_text(&a.input)?;
@@ -146,7 +156,7 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         text_back,
     )?;
     names::optional(
-        "--key",
+        "--key-out",
         key_path.as_deref(),
         &["key", "prg"],
         "the key (load $5000)",
@@ -247,7 +257,8 @@ fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::
         a.built.as_deref(),
         symbols_path,
         &settings,
-    )?;
+    )
+    .map_err(|e| list.explain(e))?;
     let averages = averages(&textures, &needed, &pens);
     let pic = Minimap::new(map, key, &averages, &pens, a.square as usize);
     let pose = pose_of(a.pos, Some(a.theta));
@@ -258,7 +269,7 @@ fn map_picture(a: &MapmakeArgs, map: &Map, key: &Key, symbols_path: &std::path::
 
 fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
     let output = a.output.clone().expect("clap requires -o without --png");
-    let key_path = a.key_in.clone().unwrap_or_else(|| a.input.with_extension("key"));
+    let key_path = a.key.clone().unwrap_or_else(|| a.input.with_extension("key"));
     let sym_path = a
         .symbols_out
         .clone()

@@ -154,9 +154,6 @@ pub struct Cli {
     /// Report what is done, on stderr
     #[arg(short, long, global = true)]
     pub verbose: bool,
-    /// Worker threads for batches, 1..=256 [default: one per core]
-    #[arg(short = 'j', long, global = true, value_name = "n", value_parser = clap::value_parser!(u16).range(1..=MAX_JOBS as i64))]
-    pub jobs: Option<u16>,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -183,6 +180,23 @@ pub enum Command {
     Site(Box<site::SiteArgs>),
     /// Serve a folder (a site) on 127.0.0.1 (site --serve --watch rebuilds it on a change)
     Serve(serve::ServeArgs),
+}
+
+impl Command {
+    /// `-j`, on the commands that take it.
+    fn jobs(&self) -> Option<u16> {
+        match self {
+            Command::Dither(a) => a.jobs.jobs,
+            Command::Mapmake(a) => a.jobs.jobs,
+            Command::Preview(a) => a.jobs.jobs,
+            Command::Report(a) => a.jobs.jobs,
+            Command::Walk(a) => a.jobs.jobs,
+            Command::Sheet(a) => a.jobs.jobs,
+            Command::Disk(a) => a.jobs.jobs,
+            Command::Site(a) => a.jobs.jobs,
+            Command::Serve(_) => None,
+        }
+    }
 }
 
 /// Parses the command line. Help and version go to stdout with exit 0; a
@@ -259,7 +273,7 @@ fn invalid_value(e: &clap::Error) -> String {
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> Result<()> {
     catch_signals();
-    if let Some(n) = cli.jobs {
+    if let Some(n) = cli.command.jobs() {
         // Only fails when the pool was already built, which cannot happen here.
         let _ = rayon::ThreadPoolBuilder::new()
             .num_threads(usize::from(n))

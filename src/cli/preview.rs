@@ -15,9 +15,11 @@ use std::path::PathBuf;
 
 const PREVIEW_HELP: &str = "\
 Examples:
-  crazy-tools preview --map out/arena1.map --textures maps/arena1.textures -o out/frame.png
+  crazy-tools preview --map out/arena1.map --textures maps/arena1.textures \\
+      -o out/frame.png                      (the key: out/arena1.key)
   crazy-tools preview --map maps/arena1.txt --symbols maps/arena1.sym \\
-      --textures maps/arena1.textures --pos 20.5,16.5 --theta 0 -o hall.png --koala hall.koa
+      --textures maps/arena1.textures --pos 20.5,16.5 --theta 0 \\
+      -o hall.png --koala hall.koa
   crazy-tools preview ... --engine exact --dump-rays rays.csv";
 
 pub const PREVIEW_ABOUT: &str = "\
@@ -37,7 +39,7 @@ Exact: the blaster's bytes for given hits, and the file formats.";
 
 /// Arguments of `crazy-tools preview`.
 #[derive(Debug, Args)]
-#[command(after_help = PREVIEW_HELP)]
+#[command(after_long_help = PREVIEW_HELP)]
 pub struct PreviewArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
@@ -64,6 +66,8 @@ pub struct PreviewArgs {
     pub raw_cam: Option<(i32, i32)>,
     #[command(flatten)]
     pub colours: ColourArgs,
+    #[command(flatten)]
+    pub jobs: super::args::Jobs,
     #[command(flatten)]
     pub camera: CameraArgs,
     /// Write the 320x200 screen as a PNG (- for standard output, when it is the one output)
@@ -194,6 +198,11 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         ));
     }
     super::write_outputs(&out)?;
+    if let Some((short, reach)) = preview::out_of_steps(&scene.map, pose, &cam, a.camera.engine, &rays)
+        && let Some(w) = a.camera.out_of_steps_warning(short, None, reach)
+    {
+        eprintln!("crazy-tools: {w}");
+    }
     let hits = rays.iter().filter(|r| r.wall().is_some()).count();
     ctx.note(format_args!(
         "pose ({}, {}) theta {} {}: {hits} of 160 columns hit, {} textures loaded",

@@ -15,39 +15,80 @@ use std::time::Instant;
 
 /// Arguments of `crazy-tools report`.
 #[derive(Debug, Args)]
-#[command(
-    after_help = "Examples:\n  crazy-tools report -o out/report/          (make report: about a minute on two cores)\n  crazy-tools report --quick -o out/quick/   (about 4 s)"
-)]
+#[command(after_long_help = REPORT_HELP)]
 pub struct ReportArgs {
+    /// Texture list whose pictures are dithered [default: the demo's maps/arena1.textures, where it is]
+    #[arg(value_name = "list")]
+    pub list: Option<PathBuf>,
     /// Output folder: report.md and the plots
     #[arg(short, long, value_name = "dir", default_value = "out/report")]
     pub output: PathBuf,
-    /// A smaller run (4 textures, fewer configurations and poses; about 7 s), as CI uses
+    /// A smaller run: 4 textures, fewer configurations and poses (about 5 s on two cores; docs/report.md), as CI uses
     #[arg(long)]
     pub quick: bool,
-    /// The distance dbs searches for: tv (28 pixels per degree), far (56), near (13) or a number; FLIP judges at 28 and 56 whatever it is
+    /// How far the viewer sits, for dbs: tv (a TV at 2 m), far (the TV at 4 m), near (a monitor at 60 cm) or pixels per degree (28, 56, 13); FLIP judges at 28 and 56 whatever it is
     #[arg(long, value_name = "view", default_value = "tv")]
     pub view: crazy_tools::view::View,
     /// The screen the judges see source and texture on: rgb (as they are) or pal (through a PAL decoder's chroma filters; docs/dither.md)
     #[arg(long, value_name = "display", default_value = "rgb")]
     pub display: crazy_tools::display::Display,
-    /// Texture list whose pictures are the ones to dither
-    #[arg(long, value_name = "list", default_value = "maps/arena1.textures")]
-    pub textures: PathBuf,
-    /// The map for the engine part: .map, or a text map with --symbols
-    #[arg(long, value_name = "file", default_value = "maps/arena1.txt")]
-    pub map: PathBuf,
-    /// Symbol table of a text --map
-    #[arg(short, long, value_name = "file", default_value = "maps/arena1.sym")]
-    pub symbols: PathBuf,
-    /// Key file when --map is a .map file [default: the map's name with .key]
+    /// The list, as an option (older command lines)
+    #[arg(long, value_name = "list", hide = true, conflicts_with = "list")]
+    pub textures: Option<PathBuf>,
+    /// The map the engine part walks: a .map file, or a text map with --symbols [default: the demo's maps/arena1.txt, where it is]
+    #[arg(long, value_name = "file")]
+    pub map: Option<PathBuf>,
+    /// Symbol table: compile the text --map as mapmake does
+    #[arg(short, long, value_name = "file", conflicts_with = "key")]
+    pub symbols: Option<PathBuf>,
+    /// The key file [default: the map's name with .key]
     #[arg(short, long, value_name = "file")]
     pub key: Option<PathBuf>,
     #[command(flatten)]
     pub colours: ColourArgs,
+    #[command(flatten)]
+    pub jobs: super::args::Jobs,
     /// Do not run outside tools (ImageMagick) even when installed
     #[arg(long)]
     pub no_outside: bool,
+}
+
+const REPORT_HELP: &str = "\
+Examples:
+  crazy-tools report --quick -o out/quick/   (the demo, in the repository)
+  crazy-tools report my.textures --map my.txt -s my.sym -o my-report/
+  crazy-tools report my.textures --map out/my.map -o my-report/
+      (the key: out/my.key)
+  make report       (the demo's whole report, about 2 min)";
+
+/// The demo's list, map and symbol table, which `report` takes when run in
+/// the repository without a list or a map.
+const DEMO: [&str; 3] = ["maps/arena1.textures", "maps/arena1.txt", "maps/arena1.sym"];
+
+/// The list, the map and the table or key `a` names, the demo's where it
+/// names none and the demo is here.
+fn sources(a: &ReportArgs) -> Result<(PathBuf, PathBuf, Option<PathBuf>, Option<PathBuf>)> {
+    let list = match a.list.clone().or_else(|| a.textures.clone()) {
+        Some(l) => l,
+        None if Path::new(DEMO[0]).exists() => PathBuf::from(DEMO[0]),
+        None => {
+            return Err(super::usage(format!(
+                "report needs a texture list: crazy-tools report LIST --map MAP [-s SYMBOLS] (the demo's {} is not in this folder)",
+                DEMO[0]
+            )));
+        }
+    };
+    let (map, symbols) = match &a.map {
+        Some(m) => (m.clone(), a.symbols.clone()),
+        None if Path::new(DEMO[1]).exists() => (PathBuf::from(DEMO[1]), Some(PathBuf::from(DEMO[2]))),
+        None => {
+            return Err(super::usage(format!(
+                "report {} needs --map FILE too (a .map, or a text map with -s SYMBOLS): the engine part walks it",
+                list.display()
+            )));
+        }
+    };
+    Ok((list, map, symbols, a.key.clone()))
 }
 
 fn machine() -> String {
@@ -116,7 +157,8 @@ fn run_imagemagick(
 /// Runs `crazy-tools report`.
 pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     let pens = a.colours.rgb();
-    let list = TextureList::read(&a.textures)?;
+    let (list_path, map, symbols, key) = sources(&a)?;
+    let list = TextureList::read(&list_path)?;
     let names = [
         "report.md",
         "dither-error-vs-time.png",
@@ -128,10 +170,9 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         "dither-eye-front.png",
     ];
     let outputs: Vec<PathBuf> = names.iter().map(|n| a.output.join(n)).collect();
-    let is_text = a.map.extension().is_some_and(|e| e == "txt");
-    let symbols = is_text.then_some(a.symbols.as_path());
-    let scene_files = Scene::files(&a.map, a.key.as_deref(), symbols);
-    let mut inputs = vec![a.textures.as_path()];
+    let symbols = symbols.as_deref();
+    let scene_files = Scene::files(&map, key.as_deref(), symbols);
+    let mut inputs = vec![list_path.as_path()];
     inputs.extend(scene_files.iter().map(PathBuf::as_path));
     inputs.extend(list.files.values().map(PathBuf::as_path));
     let outs: Vec<&Path> = outputs.iter().map(PathBuf::as_path).collect();
@@ -139,7 +180,7 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     let mut sources = Vec::new();
     for (n, path) in &list.files {
         if crazy_tools::textures::is_picture(path) {
-            let img = read_picture(path, Fit::Stretch, Alpha::Over(pens[0]))?;
+            let img = read_picture(path, Fit::Stretch, Alpha::Over(pens[0])).map_err(|e| list.explain(e))?;
             let name = path
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
@@ -148,12 +189,12 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
         }
     }
     if sources.is_empty() {
-        return Err(Error::input(&a.textures, "the list names no pictures to dither").into());
+        return Err(Error::input(&list_path, "the list names no pictures to dither").into());
     }
     if a.quick {
         sources.truncate(4);
     }
-    let scene = Scene::load(&a.map, a.key.as_deref(), symbols, None)?;
+    let scene = Scene::load(&map, key.as_deref(), symbols, None)?;
     scene.check_border()?;
     let mut outside = Vec::new();
     let mut notes = Vec::new();
@@ -187,6 +228,12 @@ pub fn run(a: ReportArgs, ctx: &Ctx) -> Result<()> {
     }
     ctx.note(format_args!("measured in {:.1} s", t.elapsed().as_secs_f64()));
     let mut command = format!("crazy-tools report{}", if a.quick { " --quick" } else { "" });
+    if list_path != Path::new(DEMO[0]) {
+        command += &format!(" {} --map {}", list_path.display(), map.display());
+        if let Some(s) = symbols {
+            command += &format!(" -s {}", s.display());
+        }
+    }
     if a.display != crazy_tools::display::Display::Rgb {
         command += &format!(" --display {}", a.display);
     }

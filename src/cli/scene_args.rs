@@ -44,9 +44,9 @@ pub struct CameraArgs {
     /// The engine: fixed (the seed's), fixed16, fixed16-dda, robust, exact
     #[arg(long, value_parser = choice::<Engine>(), value_name = "name", default_value_t)]
     pub engine: Engine,
-    /// Iteration cap of the ray stepper (the seed's 16)
-    #[arg(long, value_name = "n", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=255))]
-    pub max_steps: u32,
+    /// Iteration cap of the ray stepper [default: the seed's 16; a column that runs out is said once on stderr unless given]
+    #[arg(long, value_name = "n", value_parser = clap::value_parser!(u32).range(1..=255))]
+    pub max_steps: Option<u32>,
     /// Magnification g of h = g*dx/(N+lx) (the seed's 4 suits 64 degrees)
     #[arg(long, value_name = "g", default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=15))]
     pub g: u32,
@@ -56,12 +56,39 @@ pub struct CameraArgs {
 }
 
 impl CameraArgs {
+    /// The line said once when columns ran out of the seed's cap, which
+    /// the command line did not choose: `short` columns of `frames`
+    /// (frames with any, of all), and the cap that reaches every wall.
+    pub fn out_of_steps_warning(
+        &self,
+        short: usize,
+        frames: Option<(usize, usize)>,
+        reach: Option<u32>,
+    ) -> Option<String> {
+        if self.max_steps.is_some() || short == 0 {
+            return None;
+        }
+        let what = match frames {
+            None => format!("{short} of 160 columns ran out of steps"),
+            Some((with, all)) => {
+                format!("in {with} of {all} frames, up to {short} of 160 columns ran out of steps")
+            }
+        };
+        let cap = crazy_tools::raycast::DEFAULT_MAX_STEPS;
+        Some(match reach {
+            Some(n) => {
+                format!("warning: {what} (the seed's cap, {cap}); --max-steps {n} reaches the far walls")
+            }
+            None => format!("warning: {what} (the seed's cap, {cap}); no cap up to 255 reaches them all"),
+        })
+    }
+
     /// The camera, with `fan` for a given ray fan.
     pub fn camera(&self, fan: Option<Fan>) -> Camera {
         Camera {
             g: self.g,
             fov: self.fov,
-            max_steps: self.max_steps,
+            max_steps: self.max_steps.unwrap_or(crazy_tools::raycast::DEFAULT_MAX_STEPS),
             fan,
         }
     }

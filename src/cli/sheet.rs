@@ -23,12 +23,14 @@ a wall setting beside the still search.
 
 Examples:
   crazy-tools sheet maps/arena1.textures -o out/sheet.png
-  crazy-tools sheet maps/arena1.textures --algorithms nearest,floyd-steinberg,dbs -o compare.png
-  crazy-tools sheet assets/photos/fine.textures --algorithms floyd-steinberg,dbs --shimmer-weights 0,1 -o fine.png";
+  crazy-tools sheet maps/arena1.textures \\
+      --algorithms nearest,floyd-steinberg,dbs -o compare.png
+  crazy-tools sheet assets/photos/fine.textures \\
+      --algorithms floyd-steinberg,dbs --shimmer-weights 0,1 -o fine.png";
 
 /// Arguments of `crazy-tools sheet`.
 #[derive(Debug, Args)]
-#[command(after_help = SHEET_HELP)]
+#[command(after_long_help = SHEET_HELP)]
 pub struct SheetArgs {
     /// Texture list (NUMBER PATH [OPTIONS] lines)
     #[arg(value_name = "list")]
@@ -45,7 +47,7 @@ pub struct SheetArgs {
     /// Blocks per row [default: as many as make 8 tiles]
     #[arg(long, value_name = "n", value_parser = clap::value_parser!(u32).range(1..=64))]
     pub columns: Option<u32>,
-    /// The distance the textures are judged (FLIP) and, for dbs, searched at: tv (28 pixels per degree), far (56), near (13) or a number
+    /// How far the viewer sits, for FLIP and dbs: tv (a TV at 2 m), far (the TV at 4 m), near (a monitor at 60 cm) or pixels per degree (28, 56, 13)
     #[arg(long, value_name = "view", default_value = "tv")]
     pub view: View,
     /// The screen the tiles are drawn and judged on: rgb (as they are) or pal (through a PAL decoder's chroma filters)
@@ -53,6 +55,8 @@ pub struct SheetArgs {
     pub display: crazy_tools::display::Display,
     #[command(flatten)]
     pub colours: ColourArgs,
+    #[command(flatten)]
+    pub jobs: super::args::Jobs,
 }
 
 /// Runs `crazy-tools sheet`.
@@ -98,7 +102,7 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
                 .unwrap_or_default();
             let picture = crazy_tools::textures::is_picture(path);
             if !picture {
-                let t = io::read_texture(path)?;
+                let t = io::read_texture(path).map_err(|e| list.explain(e))?;
                 return Ok(Entry {
                     number: n,
                     name,
@@ -106,7 +110,7 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
                     results: vec![("bitmap".into(), t)],
                 });
             }
-            let src = read_picture(path, Fit::Stretch, Alpha::Over(pens[0]))?;
+            let src = read_picture(path, Fit::Stretch, Alpha::Over(pens[0])).map_err(|e| list.explain(e))?;
             let modes: Vec<(String, crazy_tools::dither::Mode)> = if algorithms.is_empty() {
                 let o = list.options.get(&n).map(|(o, _)| *o).unwrap_or_default();
                 // The list's parser checked that its options fit together.

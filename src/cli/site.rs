@@ -31,30 +31,31 @@ The URL's fragment sets the view: #pos=X,Y&theta=T, #keys=F6 L3 (walk's
 script, played from the pose), &scale=N, &engine=NAME, &map, &still, &bare.
 
 Examples:
-  crazy-tools site maps/arena1.textures --map out/arena1.map -k out/arena1.key \\
-      --built out/textures -o out/site
+  crazy-tools site maps/arena1.textures --map out/arena1.map \\
+      --built out/textures -o out/site      (the key: out/arena1.key)
   crazy-tools serve out/site        (then open http://127.0.0.1:8064/)
-  crazy-tools site maps/arena1.textures --map maps/arena1.txt -s maps/arena1.sym \\
-      -o out/site --serve --watch";
+  crazy-tools site maps/arena1.textures --map maps/arena1.txt \\
+      -s maps/arena1.sym -o out/site --serve --watch";
 
 /// Arguments of `crazy-tools site`.
 #[derive(Debug, Args)]
-#[command(after_help = SITE_HELP)]
+#[command(after_long_help = SITE_HELP)]
 #[command(
-    override_usage = "crazy-tools site [OPTIONS] <list> --map <file> (-s <file> | -k <file>) -o <dir> [--serve [--port <n>] [--watch]]"
+    override_usage = "crazy-tools site [OPTIONS] <list> --map <file> -o <dir>\n       \
+                      crazy-tools site [OPTIONS] <list> --map <text map> -s <file> -o <dir>\n       \
+                      crazy-tools site ... -o <dir> --serve [--port <n>] [--watch]"
 )]
-#[command(group(clap::ArgGroup::new("table").required(true).args(["symbols", "key"])))]
 pub struct SiteArgs {
     /// Texture list (NUMBER PATH [OPTIONS] lines, animate lines)
     #[arg(value_name = "list")]
     pub list: PathBuf,
-    /// The map: a .map file (with --key), or a text map (with --symbols)
+    /// The map: a .map file, or a text map with --symbols
     #[arg(long, value_name = "file")]
     pub map: PathBuf,
     /// Symbol table: compile the text --map as mapmake does
-    #[arg(short, long, value_name = "file")]
+    #[arg(short, long, value_name = "file", conflicts_with = "key")]
     pub symbols: Option<PathBuf>,
-    /// The key file of a .map --map
+    /// The key file [default: the map's name with .key]
     #[arg(short, long, value_name = "file")]
     pub key: Option<PathBuf>,
     /// Map size in squares [default: the text's, or the one a .map's key holds]
@@ -71,6 +72,8 @@ pub struct SiteArgs {
     pub theta: Option<u8>,
     #[command(flatten)]
     pub colours: ColourArgs,
+    #[command(flatten)]
+    pub jobs: super::args::Jobs,
     /// The page's engine module [default: the one cargo built beside this program,
     /// ../wasm32-unknown-unknown/wasm/crazy_web.wasm]
     #[arg(long, value_name = "file.wasm")]

@@ -28,12 +28,18 @@ Path (--path): one pose a line, X Y THETA (X, Y in squares, THETA 0..63).
 Examples:
   crazy-tools walk --map out/arena1.map --textures maps/arena1.textures \\
       --script 'F20 L16 F40' -o walk.gif --minimap
-  crazy-tools walk ... --path tour.path -o tour.png --frames-dir frames/   (.png: an APNG)
-  crazy-tools walk ... --script-file maps/arena1.walk --animate 127=16,17,18/8 -o w.gif";
+  crazy-tools walk ... --path tour.path -o tour.png --frames-dir frames/
+      (.png: an APNG)
+  crazy-tools walk ... --script-file maps/arena1.walk \\
+      --animate 127=16,17,18/8 -o w.gif";
 
 /// Arguments of `crazy-tools walk`.
 #[derive(Debug, Args)]
-#[command(after_help = WALK_HELP)]
+#[command(after_long_help = WALK_HELP)]
+#[command(
+    override_usage = "crazy-tools walk [OPTIONS] --map <file> -o <file> MOVES\n       \
+                      MOVES: --script <moves>, --script-file <file> or --path <file>"
+)]
 #[command(group(clap::ArgGroup::new("moves").required(true).args(["script", "script_file", "path"])))]
 pub struct WalkArgs {
     #[command(flatten)]
@@ -58,6 +64,8 @@ pub struct WalkArgs {
     pub animate: Vec<Animation>,
     #[command(flatten)]
     pub colours: ColourArgs,
+    #[command(flatten)]
+    pub jobs: super::args::Jobs,
     #[command(flatten)]
     pub camera: CameraArgs,
     /// Write the walk: .gif an animated GIF, .png or .apng an APNG (- for a GIF on standard output)
@@ -318,6 +326,17 @@ pub fn run(a: WalkArgs, ctx: &Ctx) -> Result<()> {
         out.push((p.clone(), walk::path_text(&poses).into_bytes()));
     }
     super::write_outputs(&out)?;
+    // Said of the frames drawn (a walk to --poses alone draws none).
+    let drawn = a.output.is_some() || a.apng.is_some() || a.frames_dir.is_some();
+    if drawn
+        && a.camera.max_steps.is_none()
+        && let Some((frames, short, reach)) = w.out_of_steps()
+        && let Some(line) = a
+            .camera
+            .out_of_steps_warning(short, Some((frames, poses.len())), reach)
+    {
+        eprintln!("crazy-tools: {line}");
+    }
     let last = poses[poses.len() - 1];
     ctx.note(format_args!(
         "{} frames at {} fps; last pose ({}, {}) theta {}",

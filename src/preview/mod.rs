@@ -65,6 +65,43 @@ pub fn cast_keyed(map: &Map, key: &Key, pose: Pose, cam: &Camera, engine: Engine
         .collect()
 }
 
+/// The largest step cap a ray takes (the stepper counts in a `u32`, and
+/// Crazy's is a byte).
+pub const MOST_STEPS: u32 = 255;
+
+/// Columns of a frame that ran out of steps: how many hit nothing within the
+/// camera's cap, and the cap that lets every one of them hit (the most steps
+/// any column takes with a cap of [`MOST_STEPS`]), or `None` when some
+/// column hits nothing even then. `None` overall when every column hit.
+pub fn out_of_steps(
+    map: &Map,
+    pose: Pose,
+    cam: &Camera,
+    engine: Engine,
+    rays: &[Ray],
+) -> Option<(usize, Option<u32>)> {
+    let short = rays
+        .iter()
+        .filter(|r| r.cast.hit.is_none() && (r.cast.dx.0, r.cast.dy.0) != (0, 0))
+        .count();
+    if short == 0 {
+        return None;
+    }
+    let far = Camera {
+        max_steps: MOST_STEPS,
+        ..*cam
+    };
+    let mut most = 0;
+    for c in cast_columns(map, pose, &far, engine) {
+        match c.hit {
+            Some(_) => most = most.max(c.steps),
+            None if c.dx.0 == 0 && c.dy.0 == 0 => {}
+            None => return Some((short, None)),
+        }
+    }
+    Some((short, Some(most)))
+}
+
 /// The texture numbers the visible walls need.
 pub fn needed(rays: &[Ray]) -> BTreeSet<u8> {
     rays.iter()

@@ -90,9 +90,13 @@
     }
     const pixels = new Uint8ClampedArray(w.memory.buffer, p, width * height * 4);
     ctx.putImageData(new ImageData(pixels, width, height), 0, 0);
-    const { x, y, theta, frame, engine } = status();
+    const { x, y, theta, frame, engine, short, reach } = status();
     $("status").textContent =
       `x ${(x / 256).toFixed(3)}, y ${(y / 256).toFixed(3)}, theta ${theta} of 64 · frame ${frame} · engine ${engine}` +
+      (short > 0
+        ? ` · ${short} of 160 columns ran out of steps (the seed's cap, 16` +
+          (reach > 0 ? `; ${reach} reaches the far walls)` : ")")
+        : "") +
       (still || paused ? " · clock stopped" : "");
     check(w.crazy_link(), "link");
     $("link").href = `#${text()}`;
@@ -102,8 +106,8 @@
   // The pose (8.8 raw), the frame and the engine.
   function status() {
     check(w.crazy_status(), "status");
-    const [x, y, theta, frame, engine] = text().split(" ");
-    return { x: +x, y: +y, theta: +theta, frame: +frame, engine };
+    const [x, y, theta, frame, engine, short, reach] = text().split(" ");
+    return { x: +x, y: +y, theta: +theta, frame: +frame, engine, short: +short, reach: +reach };
   }
 
   function loop(now) {

@@ -46,6 +46,9 @@ pub struct Player {
     pub scale: usize,
     /// The map from above beside the frame.
     pub show_map: bool,
+    /// Columns of the last frame drawn that ran out of steps (the seed's
+    /// cap, 16), and the cap that would reach their walls.
+    pub out_of_steps: Option<(usize, Option<u32>)>,
     cam: Camera,
     trail: Vec<Pose>,
     /// Where the inputs since the last fragment started, and the inputs
@@ -93,6 +96,7 @@ impl Player {
             engine: Engine::default(),
             scale: 2,
             show_map: false,
+            out_of_steps: None,
             cam: Camera::default(),
             trail: Vec::new(),
             origin: world.start,
@@ -213,6 +217,7 @@ impl Player {
         self.look_map();
         let key = animate(&self.scene.key, &self.animations, self.frame);
         let rays = preview::cast_keyed(&self.scene.map, &key, self.pose, &self.cam, self.engine);
+        self.out_of_steps = preview::out_of_steps(&self.scene.map, self.pose, &self.cam, self.engine, &rays);
         let bitmap = preview::render(&rays, &self.bank);
         let look = self.look();
         let canvas = look.compose(&bitmap, self.pose, &self.cam, &self.trail);

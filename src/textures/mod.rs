@@ -49,6 +49,8 @@ pub struct TextureList {
     pub animations: Vec<(Animation, usize)>,
     /// Texture number to the line that names its file.
     pub lines: BTreeMap<u8, usize>,
+    /// The list's folder, which its paths are relative to.
+    pub folder: PathBuf,
 }
 
 impl TextureList {
@@ -67,6 +69,34 @@ impl TextureList {
         self.files.insert(n, file);
         self.options.remove(&n);
         self.lines.remove(&n);
+    }
+
+    /// `e`, or, when it says a file a line of the list names is not there
+    /// and the list is in another folder, the same with the rule that
+    /// surprises: `maps/assets/photo.png: no such file (paths in a list are
+    /// relative to the list's folder, maps/)`.
+    pub fn explain(&self, e: Error) -> Error {
+        let listed = |p: &Path| {
+            self.lines
+                .keys()
+                .any(|n| self.files.get(n).is_some_and(|f| f == p))
+        };
+        match &e {
+            Error::Io { path, source }
+                if source.kind() == std::io::ErrorKind::NotFound
+                    && !self.folder.as_os_str().is_empty()
+                    && listed(path) =>
+            {
+                Error::input(
+                    path,
+                    format!(
+                        "no such file (paths in a list are relative to the list's folder, {}/)",
+                        self.folder.display()
+                    ),
+                )
+            }
+            _ => e,
+        }
     }
 
     /// Reads and parses the list at `path`.
@@ -195,6 +225,7 @@ impl TextureList {
             options,
             animations,
             lines: lines_of,
+            folder: base.to_path_buf(),
         })
     }
 }

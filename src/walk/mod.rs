@@ -105,6 +105,26 @@ impl Walk<'_> {
         preview::cast_keyed(self.map, &self.key_at(k), self.poses[k], &self.cam, self.engine)
     }
 
+    /// Frames with columns that ran out of steps ([`preview::out_of_steps`]):
+    /// how many frames, the most columns one of them has, and the cap that
+    /// lets every column of every frame hit (`None` if none up to
+    /// [`preview::MOST_STEPS`] does). `None` when every column of every
+    /// frame hit.
+    pub fn out_of_steps(&self) -> Option<(usize, usize, Option<u32>)> {
+        let per_frame: Vec<(usize, Option<u32>)> = (0..self.poses.len())
+            .into_par_iter()
+            .filter_map(|k| {
+                preview::out_of_steps(self.map, self.poses[k], &self.cam, self.engine, &self.rays(k))
+            })
+            .collect();
+        if per_frame.is_empty() {
+            return None;
+        }
+        let most = per_frame.iter().map(|f| f.0).max().unwrap_or(0);
+        let reach = per_frame.iter().try_fold(0, |m, f| f.1.map(|n| m.max(n)));
+        Some((per_frame.len(), most, reach))
+    }
+
     /// The textures some frame shows.
     pub fn needed(&self) -> BTreeSet<u8> {
         (0..self.poses.len())

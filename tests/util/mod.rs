@@ -42,6 +42,11 @@ pub fn preview_demo(s: &Scratch, extra: &[&str]) -> Run {
         sym.to_str().unwrap(),
     ];
     args.extend(["--textures", list.to_str().unwrap()]);
+    // The seed's cap, given unless the test gives one: the arena's long
+    // views run out of it, and the default cap adds a warning.
+    if !extra.contains(&"--max-steps") {
+        args.extend(["--max-steps", "16"]);
+    }
     args.extend_from_slice(extra);
     s.run(&args)
 }
@@ -54,6 +59,10 @@ pub fn fixture(name: &str) -> PathBuf {
 /// A fresh, empty folder for one test, under `target/test-scratch/`.
 pub struct Scratch {
     pub dir: PathBuf,
+    /// The program `run` runs.
+    pub bin: PathBuf,
+    /// A folder outside the repository, removed when the test ends.
+    outside: bool,
 }
 
 impl Scratch {
@@ -61,7 +70,43 @@ impl Scratch {
         let dir = root().join("target/test-scratch").join(name);
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        Scratch { dir }
+        Scratch {
+            dir,
+            bin: PathBuf::from(env!("CARGO_BIN_EXE_crazy-tools")),
+            outside: false,
+        }
+    }
+
+    /// A folder outside the repository (in the system's temporary folder)
+    /// holding `bin/crazy-tools`, the binary alone, as `cargo install`
+    /// leaves it: nothing of the repository beside it or above the folder.
+    /// `run` runs that copy from `DIR/work`, which `dir` is.
+    pub fn outside(name: &str) -> Scratch {
+        let top = std::env::temp_dir().join(format!("crazy-tools-test-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&top);
+        std::fs::create_dir_all(top.join("bin")).unwrap();
+        std::fs::create_dir_all(top.join("work")).unwrap();
+        let bin = top.join("bin/crazy-tools");
+        let built = Path::new(env!("CARGO_BIN_EXE_crazy-tools"));
+        if std::fs::hard_link(built, &bin).is_err() {
+            std::fs::copy(built, &bin).unwrap();
+        }
+        Scratch {
+            dir: top.join("work"),
+            bin,
+            outside: true,
+        }
+    }
+
+    /// The folder `sub` of this one (made), run in with the same program.
+    pub fn within(&self, sub: &str) -> Scratch {
+        let dir = self.dir.join(sub);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch {
+            dir,
+            bin: self.bin.clone(),
+            outside: false,
+        }
     }
 
     pub fn path(&self, name: &str) -> PathBuf {
@@ -93,7 +138,7 @@ impl Scratch {
 
     /// Runs crazy-tools with `args`, in this folder.
     pub fn run(&self, args: &[&str]) -> Run {
-        let out = Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+        let out = Command::new(&self.bin)
             .args(args)
             .current_dir(&self.dir)
             .output()
@@ -102,6 +147,16 @@ impl Scratch {
             cmd: format!("crazy-tools {}", args.join(" ")),
             cwd: self.dir.clone(),
             out,
+        }
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if self.outside {
+            if let Some(top) = self.dir.parent() {
+                let _ = std::fs::remove_dir_all(top);
+            }
         }
     }
 }

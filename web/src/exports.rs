@@ -142,7 +142,9 @@ pub extern "C" fn crazy_height() -> u32 {
     with(|s| s.player.as_mut().map_or(0, |p| p.size().1 as u32))
 }
 
-/// The text becomes `x y theta frame engine` (x and y raw 8.8).
+/// The text becomes `x y theta frame engine short reach` (x and y raw 8.8;
+/// short: columns of the last frame that ran out of steps, reach: the cap
+/// that reaches their walls).
 #[unsafe(no_mangle)]
 pub extern "C" fn crazy_status() -> i32 {
     with(|s| {

@@ -96,11 +96,15 @@ impl State {
         Ok(())
     }
 
-    /// The status line's parts: x and y (8.8 raw), theta, frame, engine.
+    /// The status line's parts: x and y (8.8 raw), theta, frame, engine,
+    /// and of the last frame drawn the columns that ran out of steps and the
+    /// cap that reaches their walls (0 for none; 0 when no cap up to 255
+    /// does).
     fn status(&mut self) -> Result<String, String> {
         let p = self.player()?;
+        let (short, reach) = p.out_of_steps.map_or((0, 0), |(n, r)| (n, r.unwrap_or(0)));
         Ok(format!(
-            "{} {} {} {} {}",
+            "{} {} {} {} {} {short} {reach}",
             p.pose.x.raw(),
             p.pose.y.raw(),
             p.pose.theta,

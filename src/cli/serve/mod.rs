@@ -69,7 +69,7 @@ Examples:
 
 /// Arguments of `crazy-tools serve`.
 #[derive(Debug, Args)]
-#[command(after_help = SERVE_HELP)]
+#[command(after_long_help = SERVE_HELP)]
 pub struct ServeArgs {
     /// The folder to serve
     #[arg(value_name = "dir")]
