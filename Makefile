@@ -15,15 +15,17 @@ else
 TOOL   :=
 endif
 
-# The page's engine (crazy-tools site): the web/ crate built for
-# wasm32-unknown-unknown, whose target the rule adds with rustup (the
-# set-up step: nothing else to install). With BIN given, site finds the
-# module beside that program unless WASM=/path/to/crazy_web.wasm says.
+# The page's engine (crazy-tools site) is in the binary: the web/ crate
+# built for wasm32-unknown-unknown, committed as src/cli/crazy.wasm, so
+# the site needs nothing else. `make WASM=/path/to/module.wasm` makes the
+# page use another. Here, `make wasm` builds web/ (adding the target with
+# rustup) and `make wasm-commit` copies that over the committed one: run
+# it after changing web/ or the library (.ci/run fails until it is run).
+WASM   ?=
 WASM_TARGET := wasm32-unknown-unknown
 ifneq ($(TOOL),)
-WASM   := target/$(WASM_TARGET)/wasm/crazy_web.wasm
-else
-WASM   ?=
+BUILT_WASM := target/$(WASM_TARGET)/wasm/crazy_web.wasm
+ENGINE     := src/cli/crazy.wasm
 endif
 
 # The world: maps/$(NAME).txt and .sym, its texture list and walk script.
@@ -44,7 +46,7 @@ out/preview/start.png:  POSE :=
 out/preview/hall.png:   POSE := --pos 3.5,16.5 --theta 0
 out/preview/corner.png: POSE := --pos 9.5,11.5 --theta 40
 
-.PHONY: all textures map previews walk sheet disk site wasm docs report report-photos clean fuzz asan
+.PHONY: all textures map previews walk sheet disk site wasm wasm-commit docs report report-photos clean fuzz asan
 # A rule that fails leaves no half-made target behind for the next make.
 .DELETE_ON_ERROR:
 all: textures map previews walk sheet disk site
@@ -56,12 +58,15 @@ $(BIN): $(SRC)
 endif
 
 ifneq ($(TOOL),)
-wasm: $(WASM)
+wasm: $(BUILT_WASM)
 
-$(WASM): $(SRC) $(shell find web -type f)
+$(BUILT_WASM): $(filter-out $(ENGINE),$(SRC)) $(shell find web -type f)
 	rustup target add $(WASM_TARGET) >/dev/null 2>&1 || rustup target list --installed | grep -qx $(WASM_TARGET)
 	$(CARGO) build -p crazy-web --target $(WASM_TARGET) --profile wasm --locked --quiet
 	@touch $@
+
+wasm-commit: $(BUILT_WASM)
+	cp $(BUILT_WASM) $(ENGINE)
 endif
 
 textures: $(BITMAPS)
@@ -108,8 +113,8 @@ out/$(NAME).d81: out/$(NAME).map $(LIST) $(BITMAPS) out/preview/start.png $(TOOL
 	    --add out/preview/start.prg -o $@ --slang out/$(NAME)-loadgfx.s
 
 # The world as a web page (out/site/; `crazy-tools serve out/site` serves
-# it): the engine in WebAssembly, the map, key and textures as the disk has
-# them, starting where the walk starts.
+# it): the engine in WebAssembly (the binary's own, or WASM's), the map,
+# key and textures as the disk has them, starting where the walk starts.
 site: out/site/index.html
 
 out/site/index.html: out/$(NAME).map $(LIST) $(BITMAPS) $(WASM) $(TOOL)

@@ -1,11 +1,12 @@
 //! The demo pipeline under make, on a copy of the demo (no `src/`) in a
 //! scratch folder, with the binary cargo built for the tests (`BIN=...`, so
-//! nothing is built): a second make does nothing; touching one picture
-//! remakes that texture and what shows every texture (the frames, the walk,
-//! the map from above, the sheet, the disk, the site) and not the map; `make -j2` writes the
-//! same bytes as `make`.
+//! nothing is built, as with an installed one): everything, the site
+//! with the binary's own engine included; a second make does nothing;
+//! touching one picture remakes that texture and what shows every texture
+//! (the frames, the walk, the map from above, the sheet, the disk, the
+//! site) and not the map; `make -j2` writes the same bytes as `make`.
 
-use crate::util::{Scratch, page_engine, root, walk};
+use crate::util::{Scratch, root, walk};
 use std::path::Path;
 use std::process::Command;
 
@@ -34,13 +35,25 @@ fn copy_demo(to: &Path) {
     std::fs::copy(root().join("Makefile"), to.join("Makefile")).unwrap();
 }
 
-fn make(dir: &Path, args: &[&str]) -> std::process::Output {
-    let mut c = Command::new("make");
-    c.arg(format!("BIN={}", env!("CARGO_BIN_EXE_crazy-tools")));
-    if let Some(w) = page_engine() {
-        c.arg(format!("WASM={}", w.display()));
+/// Whether GNU make is on PATH (said visibly when not: the test skips).
+fn gnu_make() -> bool {
+    let gnu = Command::new("make")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success() && o.stdout.starts_with(b"GNU Make"));
+    if !gnu {
+        eprintln!("SKIPPED: GNU make is not on PATH");
     }
-    c.args(args).current_dir(dir).output().expect("run make")
+    gnu
+}
+
+fn make(dir: &Path, args: &[&str]) -> std::process::Output {
+    Command::new("make")
+        .arg(format!("BIN={}", env!("CARGO_BIN_EXE_crazy-tools")))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run make")
 }
 
 fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
@@ -57,18 +70,14 @@ fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
 
 #[test]
 fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
-    // Without the page's engine, everything but the site (said visibly).
-    let all: &[&str] = if page_engine().is_some() {
-        &["all"]
-    } else {
-        eprintln!("SKIPPED: make site (no page engine): the rest of make all runs");
-        &["textures", "map", "previews", "walk", "sheet", "disk"]
-    };
+    if !gnu_make() {
+        return;
+    }
     let s = Scratch::new("make");
     let (a, b) = (s.path("a"), s.path("b"));
     copy_demo(&a);
     copy_demo(&b);
-    let first = make(&a, all);
+    let first = make(&a, &[]);
     assert!(
         first.status.success(),
         "make: {}",
@@ -77,9 +86,31 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
     // With BIN given, nothing is built and nothing is said about src/.
     let stderr = String::from_utf8_lossy(&first.stderr);
     assert!(!stderr.contains("src") && !stderr.contains("cargo"), "{stderr}");
+    // Everything is there, the site with the engine the binary holds.
+    for f in [
+        "out/arena1.map",
+        "out/arena1.key",
+        "out/preview/start.png",
+        "out/walk.gif",
+        "out/arena1-map.png",
+        "out/sheet.png",
+        "out/sheet-fine.png",
+        "out/arena1.d81",
+        "out/site/index.html",
+        "out/site/crazy.js",
+        "out/site/world/world.txt",
+        "out/site/world/arena1.map",
+    ] {
+        assert!(a.join(f).is_file(), "make did not write {f}");
+    }
+    assert!(
+        std::fs::read(a.join("out/site/crazy.wasm")).unwrap()
+            == std::fs::read(root().join("src/cli/crazy.wasm")).unwrap(),
+        "out/site/crazy.wasm is not the engine the binary holds"
+    );
     // A second make has nothing to do.
     assert!(
-        make(&a, &[&["-q"], all].concat()).status.success(),
+        make(&a, &["-q"]).status.success(),
         "make is not up to date after a build"
     );
     // Touch one picture (a second ahead, so its time is surely newer): what
@@ -93,7 +124,7 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         .unwrap()
         .set_modified(later)
         .unwrap();
-    let plan = String::from_utf8(make(&a, &[&["-n"], all].concat()).stdout).unwrap();
+    let plan = String::from_utf8(make(&a, &["-n"]).stdout).unwrap();
     let lines: Vec<&str> = plan
         .lines()
         .filter(|l| l.contains(env!("CARGO_BIN_EXE_crazy-tools")))
@@ -113,8 +144,7 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
             && !plan.contains("-o out/arena1.map"),
         "{plan}"
     );
-    let site = usize::from(page_engine().is_some());
-    for (cmd, n) in [(" walk ", 1), (" sheet ", 2), (" disk ", 1), (" site ", site)] {
+    for (cmd, n) in [(" walk ", 1), (" sheet ", 2), (" disk ", 1), (" site ", 1)] {
         assert_eq!(
             lines.iter().filter(|l| l.contains(cmd)).count(),
             n,
@@ -122,7 +152,7 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
         );
     }
     // make -j2 from scratch: the same files, the same bytes.
-    let par = make(&b, &[&["-j2"], all].concat());
+    let par = make(&b, &["-j2"]);
     assert!(
         par.status.success(),
         "make -j2: {}",
@@ -150,6 +180,9 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
 /// `crazy-tools` on PATH.
 #[test]
 fn the_readmes_makefile_block_is_the_demos_rules_and_runs() {
+    if !gnu_make() {
+        return;
+    }
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     let demo = std::fs::read_to_string(root().join("Makefile")).unwrap();
     let section = &readme[readme

@@ -4,7 +4,7 @@
 //! over the DevTools protocol: its frames equal `preview`'s and `walk`'s
 //! pixel for pixel, keys move it as `walk` moves, a bad fragment says so.
 
-use crate::util::{Scratch, page_engine, root};
+use crate::util::{Scratch, root};
 use base64::Engine as _;
 use serde_json::{Value, json};
 use std::io::{BufRead, BufReader, Read, Write};
@@ -13,9 +13,16 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+/// The page's engine the binary holds: the committed build of `web/`
+/// (`.ci/run` checks it is web/ as built now).
+fn engine() -> Vec<u8> {
+    std::fs::read(root().join("src/cli/crazy.wasm")).unwrap()
+}
+
 /// `crazy-tools site` of the demo (its text map, table and list) into
-/// `s/site`, with `extra` arguments.
-fn demo_site(s: &Scratch, wasm: &Path, extra: &[&str]) -> crate::util::Run {
+/// `s/site`, with `extra` arguments (`--wasm FILE` among them, or the
+/// binary's own engine).
+fn demo_site(s: &Scratch, extra: &[&str]) -> crate::util::Run {
     let r = root();
     let (map, sym, list) = (
         r.join("maps/arena1.txt"),
@@ -29,8 +36,6 @@ fn demo_site(s: &Scratch, wasm: &Path, extra: &[&str]) -> crate::util::Run {
         map.to_str().unwrap(),
         "-s",
         sym.to_str().unwrap(),
-        "--wasm",
-        wasm.to_str().unwrap(),
         "-o",
         "site",
     ];
@@ -40,16 +45,15 @@ fn demo_site(s: &Scratch, wasm: &Path, extra: &[&str]) -> crate::util::Run {
 
 #[test]
 fn site_writes_the_page_the_engine_and_the_c64_files() {
-    let Some(wasm) = page_engine() else { return };
     let s = Scratch::new("site-files");
-    demo_site(&s, &wasm, &["--pos", "2.5,3.5"]).ok();
+    demo_site(&s, &["--pos", "2.5,3.5"]).ok();
     for f in ["index.html", "crazy.js", "crazy.wasm", "world/world.txt"] {
         assert!(s.path("site").join(f).is_file(), "{f}\n{}", s.listing());
     }
     // Nothing in the folder says what ran (serve once re-ran what
     // `.crazy-site` named).
     assert!(!s.path("site/.crazy-site").exists(), "{}", s.listing());
-    assert_eq!(s.read("site/crazy.wasm"), std::fs::read(&wasm).unwrap());
+    assert!(s.read("site/crazy.wasm") == engine(), "not the committed engine");
     let world = String::from_utf8(s.read("site/world/world.txt")).unwrap();
     let w = crazy_tools::site::world::World::parse(Path::new("world.txt"), &world).unwrap();
     assert_eq!(w.start.x.raw(), 640);
@@ -79,7 +83,7 @@ fn site_writes_the_page_the_engine_and_the_c64_files() {
         .iter()
         .map(|f| s.read(&format!("site/world/{f}")))
         .collect();
-    demo_site(&s, &wasm, &["--pos", "2.5,3.5"]).ok();
+    demo_site(&s, &["--pos", "2.5,3.5"]).ok();
     let again: Vec<Vec<u8>> = w
         .files()
         .iter()
@@ -90,12 +94,12 @@ fn site_writes_the_page_the_engine_and_the_c64_files() {
 
 #[test]
 fn site_errors_name_the_cause_and_write_nothing() {
-    let Some(wasm) = page_engine() else { return };
     let s = Scratch::new("site-errors");
     s.write("not.wasm", b"\x7fELF\x02\x01\x01\x00 not a module");
-    demo_site(&s, &s.path("not.wasm"), &[]).fails(1, &["not.wasm:byte 0: not a WebAssembly module"]);
-    demo_site(&s, &s.path("missing.wasm"), &[]).fails(1, &["missing.wasm"]);
-    demo_site(&s, &wasm, &["--pos", "0.5,0.5"]).fails(1, &["inside a wall"]);
+    demo_site(&s, &["--wasm", "not.wasm"]).fails(1, &["not.wasm:byte 0: not a WebAssembly module"]);
+    // A --wasm file that is not there is a missing input, not a usage error.
+    demo_site(&s, &["--wasm", "missing.wasm"]).fails(1, &["missing.wasm: no such file"]);
+    demo_site(&s, &["--pos", "0.5,0.5"]).fails(1, &["inside a wall"]);
     s.write("file", b"x");
     let r = root();
     s.run(&[
@@ -105,8 +109,6 @@ fn site_errors_name_the_cause_and_write_nothing() {
         r.join("maps/arena1.txt").to_str().unwrap(),
         "-s",
         r.join("maps/arena1.sym").to_str().unwrap(),
-        "--wasm",
-        wasm.to_str().unwrap(),
         "-o",
         "file",
     ])
@@ -119,8 +121,6 @@ fn site_errors_name_the_cause_and_write_nothing() {
         r.join("maps/arena1.txt").to_str().unwrap(),
         "-s",
         r.join("maps/arena1.sym").to_str().unwrap(),
-        "--wasm",
-        wasm.to_str().unwrap(),
         "-o",
         "out",
     ])
@@ -130,6 +130,81 @@ fn site_errors_name_the_cause_and_write_nothing() {
         "{}",
         s.listing()
     );
+}
+
+/// The program alone, copied into a folder of its own with nothing beside
+/// it (what `cargo install` leaves), run from another folder: `site` needs
+/// no module beside it, no `--wasm`, no toolchain target, and writes the
+/// engine it holds.
+#[test]
+fn the_installed_program_alone_writes_the_page_with_its_own_engine() {
+    let s = Scratch::new("site-installed");
+    let bin = s.path("bin/crazy-tools");
+    std::fs::create_dir_all(bin.parent().unwrap()).unwrap();
+    std::fs::copy(env!("CARGO_BIN_EXE_crazy-tools"), &bin).unwrap();
+    std::fs::create_dir_all(s.path("mine")).unwrap();
+    let r = root();
+    let out = Command::new(&bin)
+        .args(["site", r.join("maps/arena1.textures").to_str().unwrap(), "--map"])
+        .args([r.join("maps/arena1.txt"), "-s".into(), r.join("maps/arena1.sym")])
+        .args(["-o", "site"])
+        .current_dir(s.path("mine"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success() && out.stderr.is_empty(),
+        "exit {:?}: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        s.read("mine/site/crazy.wasm") == engine(),
+        "not the committed engine"
+    );
+    for f in ["index.html", "crazy.js", "world/world.txt", "world/arena1.map"] {
+        assert!(s.path("mine/site").join(f).is_file(), "{f}\n{}", s.listing());
+    }
+}
+
+/// The committed engine builds to the same bytes in any clone on any
+/// machine (with the same rustc): the only paths in it are the
+/// workspace's, relative (`src/...`), and the toolchain's own
+/// (`/rustc/<commit>/...`, `/rust/deps/...`); none of a registry crate
+/// (`$CARGO_HOME/registry/src/...`), of the clone or of its target folder.
+#[test]
+fn the_committed_engine_names_no_path_of_the_machine_that_built_it() {
+    let wasm = engine();
+    let is_path = |b: u8| b.is_ascii_alphanumeric() || b"_./-+".contains(&b);
+    let mut paths = Vec::new();
+    for i in 0..wasm.len().saturating_sub(3) {
+        if &wasm[i..i + 3] == b".rs" && !wasm.get(i + 3).is_some_and(|&b| is_path(b)) {
+            let start = (0..i).rev().find(|&j| !is_path(wasm[j])).map_or(0, |j| j + 1);
+            paths.push(String::from_utf8_lossy(&wasm[start..i + 3]).into_owned());
+        }
+    }
+    // The library's panics name their files: the check sees something.
+    assert!(paths.iter().any(|p| p == "src/site/player.rs"), "{paths:?}");
+    let machine: Vec<&String> = paths
+        .iter()
+        .filter(|p| p.starts_with('/') && !p.starts_with("/rustc/") && !p.starts_with("/rust/deps/"))
+        .collect();
+    assert!(
+        machine.is_empty(),
+        "absolute paths in src/cli/crazy.wasm: {machine:?}"
+    );
+    let text = String::from_utf8_lossy(&wasm);
+    let root = root().display().to_string();
+    for leak in [
+        root.as_str(),
+        "/.cargo/",
+        "registry/src",
+        "/home/",
+        "/root/",
+        "/tmp/",
+        "/target/",
+    ] {
+        assert!(!text.contains(leak), "src/cli/crazy.wasm names {leak:?}");
+    }
 }
 
 /// A running `crazy-tools serve` (or `site --serve`), stopped when dropped.
@@ -551,7 +626,6 @@ fn serve_watch_is_gone_and_a_sent_folder_runs_nothing() {
 
 #[test]
 fn site_serve_watch_builds_from_its_own_command_line_and_rebuilds() {
-    let Some(wasm) = page_engine() else { return };
     let s = Scratch::new("serve-watch");
     for f in ["arena1.txt", "arena1.sym", "arena1.textures"] {
         std::fs::copy(root().join("maps").join(f), s.path(f)).unwrap();
@@ -584,8 +658,6 @@ fn site_serve_watch_builds_from_its_own_command_line_and_rebuilds() {
         "arena1.txt",
         "-s",
         "arena1.sym",
-        "--wasm",
-        wasm.to_str().unwrap(),
         "-o",
         "site",
         "--serve",
@@ -653,7 +725,7 @@ fn the_player_draws_what_preview_and_walk_draw() {
     let s = Scratch::new("site-player");
     // Only the first eight bytes of a module are checked.
     s.write("magic.wasm", b"\0asm\x01\0\0\0");
-    demo_site(&s, &s.path("magic.wasm"), &["--pos", "2.5,3.5"]).ok();
+    demo_site(&s, &["--pos", "2.5,3.5", "--wasm", "magic.wasm"]).ok();
     let text = String::from_utf8(s.read("site/world/world.txt")).unwrap();
     let world = World::parse(Path::new("world.txt"), &text).unwrap();
     let files = world
@@ -913,10 +985,9 @@ fn scene_args(s: &Scratch) -> Vec<String> {
 
 #[test]
 fn the_page_draws_what_preview_and_walk_draw_and_moves_as_walk_moves() {
-    let Some(wasm) = page_engine() else { return };
     let s = Scratch::new("site-browser");
     let Some(mut b) = Browser::start(&s) else { return };
-    demo_site(&s, &wasm, &["--pos", "2.5,3.5"]).ok();
+    demo_site(&s, &["--pos", "2.5,3.5"]).ok();
     let srv = Server::start(&s.path("site"), &[]);
     let scene = scene_args(&s);
     let run = |args: &[&str]| {
@@ -1073,7 +1144,7 @@ fn the_page_draws_what_preview_and_walk_draw_and_moves_as_walk_moves() {
     // The frame rate at scale 3, as requestAnimationFrame paces it.
     let bench = b.eval("crazy.bench(150, '#scale=3&still')");
     if std::env::var_os("PRINT_SITE").is_some() {
-        let size = std::fs::metadata(&wasm).unwrap().len();
+        let size = engine().len();
         eprintln!("site: {bench} (crazy.wasm {size} bytes)");
     }
     assert!(bench["fps"].as_f64().unwrap() > 0.0, "{bench}");

@@ -9,6 +9,7 @@ use crazy_tools::io;
 use crazy_tools::map::MapSize;
 use crazy_tools::scene::{Scene, Sources};
 use crazy_tools::site;
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicU64;
@@ -16,14 +17,15 @@ use std::time::SystemTime;
 
 const SITE_HELP: &str = "\
 The folder: index.html, crazy.js, crazy.wasm (the engine, raycaster and
-blaster as preview and walk run them), and world/: the map, the key and
-every texture of the list as the C64 loads them, with world.txt naming them.
-Serve it with any static file server, or `crazy-tools serve DIR`; or give
---serve to serve it from here once built (as serve does), and --watch too
-to build it again, from this same command line, when the map, the key or
-symbol table, the texture list, a picture or the engine changes: the page
-reloads itself (it asks /_watch for the build's number). A failed build is
-reported here and the page keeps the last good one.
+blaster as preview and walk run them; this program carries it), and world/:
+the map, the key and every texture of the list as the C64 loads them, with
+world.txt naming them. Serve it with any static file server, or
+`crazy-tools serve DIR`; or give --serve to serve it from here once built
+(as serve does), and --watch too to build it again, from this same command
+line, when the map, the key or symbol table, the texture list, a picture or
+the --wasm module changes: the page reloads itself (it asks /_watch for the
+build's number). A failed build is reported here and the page keeps the
+last good one.
 
 On the page: arrows or WASD walk and turn as walk's joystick does (25 frames
 a second), M shows the map from above, E the next engine, P stops the clock.
@@ -71,8 +73,8 @@ pub struct SiteArgs {
     pub theta: Option<u8>,
     #[command(flatten)]
     pub colours: ColourArgs,
-    /// The page's engine module [default: the one cargo built beside this program,
-    /// ../wasm32-unknown-unknown/wasm/crazy_web.wasm]
+    /// The page's engine module, for one rebuilt from web/ [default: the one built into this
+    /// program]
     #[arg(long, value_name = "file.wasm")]
     pub wasm: Option<PathBuf>,
     /// The folder to write the site into
@@ -89,18 +91,12 @@ pub struct SiteArgs {
     pub watch: bool,
 }
 
-/// Where `cargo build -p crazy-web --target wasm32-unknown-unknown
-/// --profile wasm` puts the module, seen from this program's folder
-/// (`target/release`).
-const BUILT_WASM: &str = "../wasm32-unknown-unknown/wasm/crazy_web.wasm";
-
-fn default_wasm() -> Option<PathBuf> {
-    let exe = std::env::current_exe().ok()?;
-    let dir = exe.parent()?;
-    [dir.join("crazy.wasm"), dir.join(BUILT_WASM)]
-        .into_iter()
-        .find(|p| p.is_file())
-}
+/// The page's engine: the `web/` crate built for wasm32-unknown-unknown
+/// with the `wasm` profile, committed beside this file so that the
+/// installed program needs no toolchain target (docs/site.md says why;
+/// `.ci/run` builds it again and checks the bytes are these, `make
+/// wasm-commit` refreshes it).
+const ENGINE: &[u8] = include_bytes!("crazy.wasm");
 
 /// Runs `crazy-tools site`: builds, and with `--serve` serves (until
 /// stopped), with `--watch` building again on a change.
@@ -139,15 +135,6 @@ fn build(a: &SiteArgs, ctx: &Ctx) -> Result<Vec<PathBuf>> {
             a.output.display()
         )));
     }
-    let wasm_path = match &a.wasm {
-        Some(p) => p.clone(),
-        None => default_wasm().ok_or_else(|| {
-            usage(
-                "no page engine beside this program: build it with `make site` (or `cargo build -p crazy-web \
-                 --target wasm32-unknown-unknown --profile wasm`), or name it with --wasm FILE",
-            )
-        })?,
-    };
     let sources = Sources {
         map: a.map.clone(),
         key: a.key.clone(),
@@ -158,8 +145,14 @@ fn build(a: &SiteArgs, ctx: &Ctx) -> Result<Vec<PathBuf>> {
         built: a.built.clone(),
     };
     let scene = Scene::open(&sources)?;
-    let wasm = io::read(&wasm_path)?;
-    site::check_wasm(&wasm_path, &wasm)?;
+    let wasm: Cow<[u8]> = match &a.wasm {
+        Some(p) => {
+            let w = io::read(p)?;
+            site::check_wasm(p, &w)?;
+            Cow::Owned(w)
+        }
+        None => Cow::Borrowed(ENGINE),
+    };
     let start = pose_of(a.pos, a.theta);
     let settings = Settings {
         pens: a.colours.rgb(),
@@ -170,7 +163,7 @@ fn build(a: &SiteArgs, ctx: &Ctx) -> Result<Vec<PathBuf>> {
         .map(|(p, b)| (a.output.join(p), b))
         .collect();
     let mut inputs = scene.inputs();
-    inputs.push(wasm_path.clone());
+    inputs.extend(a.wasm.clone());
     {
         let i: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
         let o: Vec<&Path> = files.iter().map(|(p, _)| p.as_path()).collect();

@@ -303,36 +303,3 @@ pub fn big_grey_png(path: &Path, side: u32) {
     }
     stream.finish().unwrap();
 }
-
-/// The page's engine module, `web/` built for wasm32 (`make` builds it;
-/// so does this, once, when it is missing); `None`, said visibly, where
-/// the wasm32 target is not installed (`rustup target add
-/// wasm32-unknown-unknown`, which `make` and `.ci/run` do).
-pub fn page_engine() -> Option<PathBuf> {
-    use std::sync::OnceLock;
-    static BUILT: OnceLock<Option<PathBuf>> = OnceLock::new();
-    BUILT
-        .get_or_init(|| {
-            let wasm = root().join("target/wasm32-unknown-unknown/wasm/crazy_web.wasm");
-            if wasm.is_file() {
-                return Some(wasm);
-            }
-            let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-            let out = Command::new(cargo)
-                .args(["build", "--quiet", "-p", "crazy-web", "--target", "wasm32-unknown-unknown"])
-                .args(["--profile", "wasm", "--locked"])
-                .current_dir(root())
-                .output()
-                .expect("run cargo");
-            if out.status.success() && wasm.is_file() {
-                Some(wasm)
-            } else {
-                eprintln!(
-                    "SKIPPED: the page's engine could not be built (rustup target add wasm32-unknown-unknown): {}",
-                    String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or("")
-                );
-                None
-            }
-        })
-        .clone()
-}
