@@ -203,7 +203,9 @@ fn the_readmes_makefile_block_runs_in_an_empty_folder() {
         );
     }
 
-    let s = Scratch::new("readme-recipe");
+    // An empty folder outside the repository, the installed binary alone
+    // on PATH.
+    let s = Scratch::outside("readme-recipe");
     std::fs::write(s.path("Makefile"), block).unwrap();
     for (name, colour) in [("a.png", [200u8, 40, 40]), ("b.png", [40, 40, 200])] {
         let img = image::RgbImage::from_fn(80, 160, |x, y| {
@@ -238,7 +240,7 @@ fn the_readmes_makefile_block_runs_in_an_empty_folder() {
         "1 ../assets/a.png\n2 ../assets/b.png -a nearest\n",
     )
     .unwrap();
-    let bin_dir = Path::new(env!("CARGO_BIN_EXE_crazy-tools")).parent().unwrap();
+    let bin_dir = s.bin.parent().unwrap();
     let path = format!(
         "{}:{}",
         bin_dir.display(),

@@ -39,7 +39,9 @@ fn the_quick_start_runs_as_written() {
     let section = &text[text.find("## Quick start").unwrap()..];
     let start = section.find("```sh\n").unwrap() + "```sh\n".len();
     let script = &section[start..start + section[start..].find("```").unwrap()];
-    let s = Scratch::new("readme-quick-start");
+    // An empty folder outside the repository, the installed binary alone
+    // on PATH.
+    let s = Scratch::outside("readme-quick-start");
     // A picture of one's own: the smiley, as a JPEG.
     let img = image::open(crate::util::fixture("smiley-80x160.png"))
         .unwrap()
@@ -47,9 +49,7 @@ fn the_quick_start_runs_as_written() {
     img.save_with_format(s.path("photo.jpg"), image::ImageFormat::Jpeg)
         .unwrap();
     std::fs::write(s.path("quick-start.sh"), format!("set -eu\n{script}")).unwrap();
-    let bin_dir = std::path::Path::new(env!("CARGO_BIN_EXE_crazy-tools"))
-        .parent()
-        .unwrap();
+    let bin_dir = s.bin.parent().unwrap();
     let path = format!(
         "{}:{}",
         bin_dir.display(),
