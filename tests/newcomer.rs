@@ -5,23 +5,29 @@
 
 use crate::util::{Scratch, fixture};
 
-/// The README's 16x16 room (W walls, P pillars), its table and a list.
-fn room(s: &Scratch) {
+/// A square room `side` squares a side, W on its outer ring and P on the
+/// squares `pillars` names (column, line from the top), as `NAME.txt`.
+fn walled(s: &Scratch, name: &str, side: usize, pillars: &[(usize, usize)]) {
     let mut map = String::new();
-    for y in 0..16 {
-        let row: String = (0..16)
+    for y in 0..side {
+        let row: String = (0..side)
             .map(|x| match (x, y) {
-                (0 | 15, _) | (_, 0 | 15) => 'W',
-                (5 | 10, 3 | 11) => 'P',
+                _ if x == 0 || y == 0 || x == side - 1 || y == side - 1 => 'W',
+                _ if pillars.contains(&(x, y)) => 'P',
                 _ => ' ',
             })
             .collect();
         map += &row;
         map.push('\n');
     }
-    s.write("room.txt", map.as_bytes());
-    s.write("room.sym", b"W 1 1 1\nP 2 2 2\n");
+    s.write(&format!("{name}.txt"), map.as_bytes());
     s.write("photo.png", &std::fs::read(fixture("smiley-80x160.png")).unwrap());
+}
+
+/// The README's 16x16 room (W walls, P pillars), its table and a list.
+fn room(s: &Scratch) {
+    walled(s, "room", 16, &[(5, 3), (10, 3), (5, 11), (10, 11)]);
+    s.write("room.sym", b"W 1 1 1\nP 2 2 2\n");
     s.write(
         "pillar.png",
         &std::fs::read(fixture("smiley-80x160.png")).unwrap(),
@@ -261,23 +267,8 @@ fn a_pose_error_says_which_way_y_counts() {
 #[test]
 fn columns_that_run_out_of_steps_are_said_once() {
     let s = Scratch::outside("steps");
-    let mut map = String::new();
-    for y in 0..32 {
-        let row: String = (0..32)
-            .map(|x| {
-                if x == 0 || y == 0 || x == 31 || y == 31 {
-                    'W'
-                } else {
-                    ' '
-                }
-            })
-            .collect();
-        map += &row;
-        map.push('\n');
-    }
-    s.write("big.txt", map.as_bytes());
+    walled(&s, "big", 32, &[]);
     s.write("big.sym", b"W 1 1 1\n");
-    s.write("photo.png", &std::fs::read(fixture("smiley-80x160.png")).unwrap());
     s.write("big.textures", b"1 photo.png\n");
     let scene = [
         "--map",

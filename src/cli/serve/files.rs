@@ -34,13 +34,7 @@ pub fn open(root: &Path, target: &str) -> Option<(PathBuf, File, u64, Option<Sys
     {
         use std::os::fd::AsRawFd;
         let opened = std::fs::read_link(format!("/proc/self/fd/{}", f.as_raw_fd())).ok()?;
-        let rel = opened.strip_prefix(root).ok()?;
-        if !rel
-            .components()
-            .all(|c| matches!(c, Component::Normal(s) if !s.as_encoded_bytes().starts_with(b".")))
-        {
-            return None;
-        }
+        inside(root, &opened)?;
     }
     let md = f.metadata().ok()?;
     md.is_file().then(|| (p, f, md.len(), md.modified().ok()))
@@ -50,10 +44,17 @@ pub fn open(root: &Path, target: &str) -> Option<(PathBuf, File, u64, Option<Sys
 /// under `root` starts with a dot.
 fn visible(root: &Path, p: &Path) -> Option<PathBuf> {
     let real = p.canonicalize().ok()?;
+    inside(root, &real)?;
+    Some(real)
+}
+
+/// `Some` if `real` (a path with no links left in it) lies in `root` and no
+/// name in it under `root` starts with a dot.
+fn inside(root: &Path, real: &Path) -> Option<()> {
     let rel = real.strip_prefix(root).ok()?;
     rel.components()
         .all(|c| matches!(c, Component::Normal(s) if !s.as_encoded_bytes().starts_with(b".")))
-        .then_some(real)
+        .then_some(())
 }
 
 fn percent_decode(s: &str) -> Option<String> {
