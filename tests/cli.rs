@@ -17,6 +17,7 @@ mod mapmake;
 mod maprule;
 mod names;
 mod newcomer;
+mod pairs;
 mod preview;
 mod readme;
 mod report;

@@ -21,6 +21,8 @@ fn docs_help_is_the_current_help_of_every_command() {
         &["disk", "-h"],
         &["site", "-h"],
         &["serve", "-h"],
+        &["pairs", "-h"],
+        &["tally", "-h"],
     ] {
         let r = s.run(args);
         r.ok();
@@ -169,7 +171,8 @@ fn help_fits_80_columns_and_short_help_is_short() {
         String::from_utf8(out.stdout).unwrap()
     };
     let commands = [
-        "", "dither", "mapmake", "preview", "walk", "sheet", "report", "disk", "site", "serve",
+        "", "dither", "mapmake", "preview", "walk", "sheet", "report", "disk", "site", "serve", "pairs",
+        "tally",
     ];
     for c in commands {
         let args = |h: &'static str| -> Vec<&str> { [c, h].into_iter().filter(|a| !a.is_empty()).collect() };
@@ -184,7 +187,7 @@ fn help_fits_80_columns_and_short_help_is_short() {
             }
         }
         let examples = |t: &str| t.split_once("Examples:").map(|(_, e)| e.to_string());
-        if !c.is_empty() {
+        if !c.is_empty() && c != "tally" {
             assert!(
                 examples(&short).is_none(),
                 "crazy-tools {c} -h shows the examples"
@@ -200,7 +203,7 @@ fn help_fits_80_columns_and_short_help_is_short() {
         let jobs = short.contains("-j, --jobs");
         assert_eq!(
             jobs,
-            !matches!(c, "" | "serve"),
+            !matches!(c, "" | "serve" | "tally"),
             "crazy-tools {c} -h: -j shown = {jobs}"
         );
     }

@@ -8,6 +8,7 @@ mod dither;
 mod guard;
 mod mapmake;
 mod names;
+mod pairs;
 mod preview;
 mod report;
 mod scene_args;
@@ -180,6 +181,10 @@ pub enum Command {
     Site(Box<site::SiteArgs>),
     /// Serve a folder (a site) on 127.0.0.1 (site --serve --watch rebuilds it on a change)
     Serve(serve::ServeArgs),
+    /// Blind pairs for viewers: two methods' textures beside the picture, unnamed, shuffled
+    Pairs(Box<pairs::PairsArgs>),
+    /// Count the viewers' answers to blind pairs by the key pairs wrote
+    Tally(pairs::TallyArgs),
 }
 
 impl Command {
@@ -194,7 +199,8 @@ impl Command {
             Command::Sheet(a) => a.jobs.jobs,
             Command::Disk(a) => a.jobs.jobs,
             Command::Site(a) => a.jobs.jobs,
-            Command::Serve(_) => None,
+            Command::Pairs(a) => a.jobs.jobs,
+            Command::Serve(_) | Command::Tally(_) => None,
         }
     }
 }
@@ -294,6 +300,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Disk(a) => disk::run(*a, &ctx),
         Command::Site(a) => site::run(*a, &ctx),
         Command::Serve(a) => serve::run(a),
+        Command::Pairs(a) => pairs::run(*a, &ctx),
+        Command::Tally(a) => pairs::tally(a),
     }
 }
 

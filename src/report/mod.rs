@@ -22,6 +22,7 @@ pub mod engines;
 pub mod fronts;
 pub mod labels;
 pub mod markdown;
+pub mod pairs;
 pub mod plot;
 pub mod sheet;
 pub mod targets;

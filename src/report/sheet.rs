@@ -56,23 +56,30 @@ pub fn error(
 }
 
 /// An 80x160 source as `display` shows it.
-fn shown_source(source: &image::RgbImage, display: Display) -> Grid {
+pub(crate) fn shown_source(source: &image::RgbImage, display: Display) -> Grid {
     display.show(&grid_of_image(source), (TEXTURE_W, TEXTURE_H))
 }
 
 /// A texture's colours as `display` shows them.
-fn shown_texture(t: &Texture, pens: &[Rgb; 4], display: Display) -> Grid {
+pub(crate) fn shown_texture(t: &Texture, pens: &[Rgb; 4], display: Display) -> Grid {
     display.show(&grid_of_texture(t, pens), (TEXTURE_W, TEXTURE_H))
 }
 
 /// Draws an 80x160 grid with its top left at `(x0, y0)`, each texel two
 /// pixels wide.
-fn draw(canvas: &mut image::RgbImage, g: &Grid, (x0, y0): (u32, u32)) {
+fn draw(canvas: &mut image::RgbImage, g: &Grid, at: (u32, u32)) {
+    draw_scaled(canvas, g, at, 1);
+}
+
+/// [`draw`] with every screen pixel `s` by `s` pixels.
+pub(crate) fn draw_scaled(canvas: &mut image::RgbImage, g: &Grid, (x0, y0): (u32, u32), s: u32) {
     for (i, c) in g.iter().enumerate() {
         let (x, y) = ((i % TEXTURE_W) as u32, (i / TEXTURE_W) as u32);
         let p = image::Rgb(c.map(|v| v.round().clamp(0.0, 255.0) as u8));
-        for dx in 0..2 {
-            canvas.put_pixel(x0 + 2 * x + dx, y0 + y, p);
+        for dy in 0..s {
+            for dx in 0..2 * s {
+                canvas.put_pixel(x0 + 2 * s * x + dx, y0 + s * y + dy, p);
+            }
         }
     }
 }

@@ -153,10 +153,10 @@ impl Scratch {
 
 impl Drop for Scratch {
     fn drop(&mut self) {
-        if self.outside {
-            if let Some(top) = self.dir.parent() {
-                let _ = std::fs::remove_dir_all(top);
-            }
+        if self.outside
+            && let Some(top) = self.dir.parent()
+        {
+            let _ = std::fs::remove_dir_all(top);
         }
     }
 }
