@@ -23,7 +23,7 @@ pub struct ReportArgs {
     /// Output folder: report.md and the plots
     #[arg(short, long, value_name = "dir", default_value = "out/report")]
     pub output: PathBuf,
-    /// A smaller run: 4 textures, fewer configurations and poses (about 5 s on two cores; docs/report.md), as CI uses
+    /// A smaller run: 4 textures, fewer configurations and poses (about 10 s of processor time: 5 s on two free cores), as CI uses
     #[arg(long)]
     pub quick: bool,
     /// How far the viewer sits, for dbs: tv (a TV at 2 m), far (the TV at 4 m), near (a monitor at 60 cm) or pixels per degree (28, 56, 13); FLIP judges at 28 and 56 whatever it is
