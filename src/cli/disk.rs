@@ -83,6 +83,36 @@ pub struct DiskArgs {
 /// as an address.
 const ADDABLE: [&str; 6] = ["prg", "bitmap", "map", "key", "koa", "kla"];
 
+/// The Slang that loads the disk.
+const SLANG: names::Out = names::Out {
+    option: "--slang",
+    exts: &["s"],
+    writes: "Slang source",
+};
+
+/// What a name `disk` refuses may be meant for: the disk (`--slang
+/// x.d64`), the Slang (`-o x.s`), a frame or the map from above (`-o
+/// x.png`, which the disk has no picture for), or a texture.
+const DISK_OTHERS: [names::Out; 5] = [
+    names::Out {
+        option: "-o",
+        exts: &["d64", "d81"],
+        writes: "the disk image",
+    },
+    SLANG,
+    names::Out {
+        option: "crazy-tools preview --map MAP ... -o",
+        exts: &["png"],
+        writes: "a frame of the scene",
+    },
+    names::Out {
+        option: "crazy-tools mapmake TEXT -s SYMBOLS --textures LIST --png",
+        exts: &["png"],
+        writes: "the map from above",
+    },
+    names::DITHER,
+];
+
 /// Runs `crazy-tools disk`.
 pub fn run(a: DiskArgs, ctx: &Ctx) -> Result<()> {
     let sources = Sources {
@@ -96,8 +126,9 @@ pub fn run(a: DiskArgs, ctx: &Ctx) -> Result<()> {
     };
     let Some(format) = Format::of_name(&a.output) else {
         return Err(super::usage(format!(
-            "-o {}: the format comes from the name: .d64 for a 1541 disk, .d81 for a 1581",
-            a.output.display()
+            "-o {}: the format comes from the name: .d64 for a 1541 disk, .d81 for a 1581{}",
+            a.output.display(),
+            names::hint("-o", &a.output, &DISK_OTHERS)
         )));
     };
     let scene = Scene::open(&sources)?;
@@ -110,7 +141,7 @@ pub fn run(a: DiskArgs, ctx: &Ctx) -> Result<()> {
         let o: Vec<&Path> = outputs.iter().map(PathBuf::as_path).collect();
         super::guard::check(&i, &o)?;
     }
-    names::optional("--slang", a.slang.as_deref(), &["s"], "Slang source", None)?;
+    names::optional(&SLANG, a.slang.as_deref(), &DISK_OTHERS)?;
     for p in &a.add {
         if !ADDABLE.contains(&names::extension(p).as_str()) {
             return Err(super::usage(format!(

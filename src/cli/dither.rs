@@ -1,6 +1,7 @@
 //! `crazy-tools dither`.
 
 use super::args::{ColourArgs, blur_sigma, choice, max_passes, rgb_list, shimmer_weight, strength};
+use super::names::Out;
 use super::{Ctx, Result, names, usage};
 use clap::{Args, ValueEnum};
 use crazy_tools::c64::bitmap::texture_file_bytes;
@@ -262,20 +263,34 @@ fn check_jobs(jobs: &[Job], out_ext: &str) -> Result<()> {
         .flat_map(|j| std::iter::once(j.output.as_path()).chain(j.png.as_deref()))
         .collect();
     super::guard::check(&inputs, &outputs)?;
+    const TEXTURE: Out = Out {
+        option: "-o",
+        exts: &["bitmap", "prg"],
+        writes: "a texture (load $8000)",
+    };
+    const PNG: Out = Out {
+        option: "--png",
+        exts: &["png"],
+        writes: "a PNG of the texture",
+    };
+    // --decode writes a PNG to -o; a texture is made from a picture
+    // without it.
+    const DECODED: Out = Out {
+        option: "-o",
+        exts: &["png"],
+        writes: "a PNG picture",
+    };
+    const DITHERED: Out = Out {
+        option: "without --decode, crazy-tools dither PICTURE -o",
+        ..names::DITHER
+    };
     for j in jobs {
         if out_ext == "png" {
-            names::output("-o", &j.output, &["png"], "a PNG picture", None)?;
+            names::output(&DECODED, &j.output, &[DITHERED])?;
         } else {
-            let png = format!("for a PNG of the texture, add --png {}", j.output.display());
-            names::output(
-                "-o",
-                &j.output,
-                &["bitmap", "prg"],
-                "a texture (load $8000)",
-                Some(&png),
-            )?;
+            names::output(&TEXTURE, &j.output, &[PNG])?;
         }
-        names::optional("--png", j.png.as_deref(), &["png"], "a PNG picture", None)?;
+        names::optional(&PNG, j.png.as_deref(), &[TEXTURE])?;
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `crazy-tools mapmake`.
 
 use super::args::{ColourArgs, pose_of, position, theta};
+use super::names::Out;
 use super::{Ctx, Result, hint, names, usage};
 use clap::Args;
 use crazy_tools::dither::Settings;
@@ -22,6 +23,57 @@ Examples:
 Makefile:
   out/arena1.map: maps/arena1.txt maps/arena1.sym
   \tcrazy-tools mapmake $< --symbols maps/arena1.sym -o $@";
+
+/// The map compiled (`-o`).
+const MAP: Out = Out {
+    option: "-o",
+    exts: &["map", "prg"],
+    writes: "the map (load $c000)",
+};
+/// Its key.
+const KEY: Out = Out {
+    option: "--key",
+    exts: &["key", "prg"],
+    writes: "the key (load $5000)",
+};
+/// The map from above.
+const MINIMAP: Out = Out {
+    option: "--png",
+    exts: &["png"],
+    writes: "the map from above (with --textures LIST)",
+};
+/// What compiling writes, and the text map decompiling does (for `-o
+/// r.txt`).
+const COMPILED: [Out; 4] = [
+    MAP,
+    KEY,
+    MINIMAP,
+    Out {
+        option: "crazy-tools mapmake --decompile MAP -o",
+        exts: &["txt"],
+        writes: "the text map of a .map",
+    },
+];
+/// The text map decompiled (`-o` with `--decompile`).
+const TEXT: Out = Out {
+    option: "-o",
+    exts: &["txt"],
+    writes: "the text map",
+};
+/// What decompiling writes, and the map compiling does (for `-o x.map`).
+const DECOMPILED: [Out; 3] = [
+    TEXT,
+    Out {
+        option: "--symbols-out",
+        exts: &["sym", "txt"],
+        writes: "the symbol table",
+    },
+    Out {
+        option: "without --decompile, crazy-tools mapmake TEXT -s SYMBOLS -o",
+        exts: &["map", "prg"],
+        writes: "the map",
+    },
+];
 
 /// Arguments of `crazy-tools mapmake`.
 #[derive(Debug, Args)]
@@ -137,22 +189,9 @@ pub fn run(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         .map(PathBuf::as_path)
         .collect();
     super::guard::check(&inputs, &outputs)?;
-    let text_back = Some("--decompile turns a .map back into a text map");
-    names::optional(
-        "-o",
-        a.output.as_deref(),
-        &["map", "prg"],
-        "the map (load $c000)",
-        text_back,
-    )?;
-    names::optional(
-        "--key",
-        key_path.as_deref(),
-        &["key", "prg"],
-        "the key (load $5000)",
-        None,
-    )?;
-    names::optional("--png", a.png.as_deref(), &["png"], "a PNG picture", None)?;
+    names::optional(&MAP, a.output.as_deref(), &COMPILED)?;
+    names::optional(&KEY, key_path.as_deref(), &COMPILED)?;
+    names::optional(&MINIMAP, a.png.as_deref(), &COMPILED)?;
     let table = SymbolTable::parse(&symbols_path, &io::read_text(&symbols_path)?)?;
     let opt = CompileOptions {
         size,
@@ -264,14 +303,8 @@ fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
         .clone()
         .unwrap_or_else(|| output.with_extension("sym"));
     super::guard::check(&[&a.input, &key_path], &[&output, &sym_path])?;
-    names::output("-o", &output, &["txt"], "the text map", None)?;
-    names::output(
-        "--symbols-out",
-        &sym_path,
-        &["sym", "txt"],
-        "the symbol table",
-        None,
-    )?;
+    names::output(&TEXT, &output, &DECOMPILED)?;
+    names::output(&DECOMPILED[1], &sym_path, &DECOMPILED)?;
     // A decompiled map and table are new text: they never replace a file a
     // person may have written by hand, unless asked to.
     if !a.force

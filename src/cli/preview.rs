@@ -99,6 +99,36 @@ impl PreviewArgs {
     }
 }
 
+/// What preview writes, in the order of its options: `-o`, `--koala`,
+/// `--prg`, `--viewer`, `--dump-rays`.
+const FRAME_OUTPUTS: [names::Out; 5] = [
+    names::Out {
+        option: "-o",
+        exts: &["png"],
+        writes: "a PNG picture",
+    },
+    names::Out {
+        option: "--koala",
+        exts: &["koa", "kla"],
+        writes: "a Koala Painter picture",
+    },
+    names::Out {
+        option: "--prg",
+        exts: &["prg"],
+        writes: "the bitmap with its load address",
+    },
+    names::Out {
+        option: "--viewer",
+        exts: &["prg"],
+        writes: "a C64 program that shows the frame",
+    },
+    names::Out {
+        option: "--dump-rays",
+        exts: &["csv"],
+        writes: "a CSV table of the rays",
+    },
+];
+
 /// Runs `crazy-tools preview`.
 pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
     if a.output.is_none()
@@ -136,30 +166,12 @@ pub fn run(a: PreviewArgs, ctx: &Ctx) -> Result<()> {
         }
     }
     super::guard::check(&inputs, &outputs)?;
-    let c64 = Some("--koala, --prg and --viewer write the C64's formats");
-    names::optional("-o", a.output.as_deref(), &["png"], "a PNG picture", c64)?;
-    names::optional(
-        "--koala",
-        a.koala.as_deref(),
-        &["koa", "kla"],
-        "a Koala Painter picture",
-        None,
-    )?;
-    names::optional(
-        "--prg",
-        a.prg.as_deref(),
-        &["prg"],
-        "the bitmap with its load address",
-        None,
-    )?;
-    names::optional("--viewer", a.viewer.as_deref(), &["prg"], "a C64 program", None)?;
-    names::optional(
-        "--dump-rays",
-        a.dump_rays.as_deref(),
-        &["csv"],
-        "a CSV table",
-        None,
-    )?;
+    for (out, path) in FRAME_OUTPUTS
+        .iter()
+        .zip([&a.output, &a.koala, &a.prg, &a.viewer, &a.dump_rays])
+    {
+        names::optional(out, path.as_deref(), &FRAME_OUTPUTS)?;
+    }
     let colours = a.colours.colours();
     let rgb = a.colours.rgb();
     let pose = a.pose();

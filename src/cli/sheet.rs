@@ -64,7 +64,12 @@ pub fn run(a: SheetArgs, ctx: &Ctx) -> Result<()> {
     let mut inputs = vec![a.list.as_path()];
     inputs.extend(list.files.values().map(PathBuf::as_path));
     super::guard::check(&inputs, &[&a.output])?;
-    names::output("-o", &a.output, &["png"], "a PNG picture", None)?;
+    let sheet = names::Out {
+        option: "-o",
+        exts: &["png"],
+        writes: "a PNG picture of the textures",
+    };
+    names::output(&sheet, &a.output, &[names::DITHER])?;
     let pens = a.colours.rgb();
     if !a.shimmer_weights.is_empty() && !a.algorithms.contains(&Algorithm::Dbs) {
         return Err(usage("--shimmer-weights needs dbs among --algorithms"));
