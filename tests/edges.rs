@@ -414,8 +414,84 @@ fn picture_of(path: &std::path::Path, format: &str, side: u32) {
         "bmp" => rgb.save_with_format(path, image::ImageFormat::Bmp).unwrap(),
         "tif" => rgb.save_with_format(path, image::ImageFormat::Tiff).unwrap(),
         "webp" => rgb.save_with_format(path, image::ImageFormat::WebP).unwrap(),
+        "webp-animated" => std::fs::write(path, animated_webp(side)).unwrap(),
+        "webp-lossy-alpha" => std::fs::write(path, lossy_webp(side, side, true)).unwrap(),
+        "webp-lossy" => std::fs::write(path, lossy_webp(side, side, false)).unwrap(),
         _ => unreachable!("{format}"),
     }
+}
+
+/// A still lossy WebP of `w`x`h` (a gradient with a little noise), with
+/// `alpha` half transparent at the left (its VP8X, ALPH and VP8 chunks),
+/// else RGB (a VP8 chunk).
+fn lossy_webp(w: u32, h: u32, alpha: bool) -> Vec<u8> {
+    let channels = if alpha { 4 } else { 3 };
+    let rgba: Vec<u8> = (0..w * h)
+        .flat_map(|i| {
+            let (x, y) = (i % w, i / w);
+            let n = (x.wrapping_mul(2_654_435_761) ^ y.wrapping_mul(40_503)) >> 7;
+            let a = if x < w / 2 { 128 } else { 255 };
+            let px = [(x * 255 / w) as u8, (y * 255 / h) as u8, (n & 63) as u8, a];
+            px.into_iter().take(channels)
+        })
+        .collect();
+    let mut still = Vec::new();
+    let mut e = image_webp::WebPEncoder::new(&mut still);
+    let mut params = image_webp::EncoderParams::default();
+    params.use_lossy = true;
+    params.lossy_quality = 80;
+    e.set_params(params);
+    let colour = if alpha {
+        image_webp::ColorType::Rgba8
+    } else {
+        image_webp::ColorType::Rgb8
+    };
+    e.encode(&rgba, w, h, colour).unwrap();
+    still
+}
+
+/// An animated WebP of `side`² with alpha, as a camera or a converted GIF
+/// makes one: two lossy frames with their alpha, the first the whole
+/// canvas (a gradient with a little noise), the second 16x16 at the corner.
+fn animated_webp(side: u32) -> Vec<u8> {
+    // A still lossy WebP with alpha's ALPH and VP8 chunks (headers and
+    // padding included): all of it after its VP8X chunk (12 + 18 bytes).
+    let frame_chunks = |w: u32, h: u32| {
+        let still = lossy_webp(w, h, true);
+        assert_eq!(&still[12..16], b"VP8X", "an extended WebP");
+        assert_eq!(&still[30..34], b"ALPH", "alpha first");
+        still[30..].to_vec()
+    };
+    let three = |v: u32| v.to_le_bytes()[..3].to_vec();
+    let chunk = |kind: &[u8], data: &[u8]| {
+        let mut c = kind.to_vec();
+        c.extend((data.len() as u32).to_le_bytes());
+        c.extend(data);
+        if data.len() % 2 == 1 {
+            c.push(0);
+        }
+        c
+    };
+    let frame = |w: u32, h: u32| {
+        // At 0,0; 100 ms; no blending, no disposal.
+        let mut d = [three(0), three(0), three(w - 1), three(h - 1), three(100)].concat();
+        d.push(0b10);
+        d.extend(frame_chunks(w, h));
+        chunk(b"ANMF", &d)
+    };
+    // Animation and alpha.
+    let mut vp8x = vec![0b0001_0010, 0, 0, 0];
+    vp8x.extend(three(side - 1));
+    vp8x.extend(three(side - 1));
+    let mut body = b"WEBP".to_vec();
+    body.extend(chunk(b"VP8X", &vp8x));
+    body.extend(chunk(b"ANIM", &[0, 0, 0, 0, 0, 0]));
+    body.extend(frame(side, side));
+    body.extend(frame(16.min(side), 16.min(side)));
+    let mut file = b"RIFF".to_vec();
+    file.extend((body.len() as u32).to_le_bytes());
+    file.extend(body);
+    file
 }
 
 /// The CRC of a PNG chunk (ISO 3309, as the PNG specification gives it).
@@ -455,6 +531,13 @@ fn every_format_decoded_whole_stays_under_64_mib() {
         (F::Gif, "gif", 4),
         (F::Tiff, "tif", 3),
         (F::WebP, "webp", 3),
+        (F::WebP, "webp-lossy", 3),
+        // Lossy with alpha (RGBA): the alpha plane is decoded apart, as an
+        // RGBA picture and then the plane: 4 + 5 bytes a pixel.
+        (F::WebP, "webp-lossy-alpha", 9),
+        // Animated, lossy with alpha: the canvas and first frame (RGBA, at
+        // most the canvas) count too: 4 + 5 + 8.
+        (F::WebP, "webp-animated", 17),
         (F::Png, "png-interlaced", 3),
     ] {
         let budget = crazy_tools::io::whole_budget(format) as u64;
@@ -465,10 +548,12 @@ fn every_format_decoded_whole_stays_under_64_mib() {
                 // docs/dither.md has its peak, measured by hand.
                 continue;
             }
-            let name = if ext == "png-interlaced" {
-                format!("i{side}.png")
-            } else {
-                format!("p{side}.{ext}")
+            let name = match ext {
+                "png-interlaced" => format!("i{side}.png"),
+                "webp-animated" => format!("a{side}.webp"),
+                "webp-lossy-alpha" => format!("l{side}.webp"),
+                "webp-lossy" => format!("y{side}.webp"),
+                _ => format!("p{side}.{ext}"),
             };
             picture_of(&s.path(&name), ext, side);
             let (kb, code, stderr) = peak_of(&s, &name).unwrap();
@@ -525,6 +610,13 @@ fn every_format_decoded_whole_stays_under_64_mib() {
             let _ = std::fs::remove_file(s.path(&name));
         }
     }
+    // An animated WebP of 2048x2048 (a tester's peaked at 66,040 KiB when
+    // only its pixels counted): refused under the bound.
+    picture_of(&s.path("anim.webp"), "webp-animated", 2048);
+    let (kb, code, stderr) = peak_of(&s, "anim.webp").unwrap();
+    eprintln!("anim.webp (2048x2048): peak {kb} KiB, exit {code}");
+    assert!(kb <= 64 * 1024 && code == 1, "anim.webp: {kb} KiB, {stderr}");
+    assert!(stderr.contains("animated"), "{stderr}");
     // And a JPEG four times past the budget each way, at 1/4.
     picture_of(&s.path("big.jpg"), "jpg", 6000);
     let (kb, code, stderr) = peak_of(&s, "big.jpg").unwrap();

@@ -47,9 +47,12 @@ pub const SCALED_JPEG_BYTES: usize = 12 << 20;
 /// resident memory measured (`/usr/bin/time -f %M`, `dither -j 1 -a
 /// nearest`) at 2000², 3000² and 4000² is about 14 MiB of program plus a
 /// multiple of the pixel bytes: BMP 1.0, JPEG 1.25 (on 24 MiB), GIF 1.3,
-/// TIFF 2.1, WebP 2.4. An interlaced PNG (its frame, with the PNG
-/// decoder's 16 MiB) has 32 MiB. A larger JPEG is decoded at a smaller
-/// scale instead; a larger picture of another format is refused.
+/// TIFF 2.1, WebP 2.4. A WebP counts what its decoder holds beside its
+/// pixels: an animated one its canvas and first frame (8 bytes a pixel
+/// more), a lossy one with alpha its alpha plane (5 more). An interlaced
+/// PNG (its frame, beside the PNG decoder's [`MAX_DECODER_BYTES`]) has
+/// 30 MiB. A larger JPEG is decoded at a smaller scale instead; a larger
+/// picture of another format is refused.
 pub fn whole_budget(format: image::ImageFormat) -> usize {
     use image::ImageFormat as F;
     match format {
@@ -328,12 +331,42 @@ impl PictureRows {
         // A GIF's first frame that is not the whole screen (moved, or
         // larger than it) is decoded apart and then placed: its pixels count
         // too.
-        let apart = if format == F::Gif {
-            let n = gif_frame_apart(&mut source).map_err(|e| corrupt(header, e))?;
-            rewind(&mut source)?;
-            n
-        } else {
-            0
+        // What a WebP's decoder holds beside its pixels: a lossy one's
+        // alpha plane is decoded apart (as a lossless RGBA picture, then its
+        // plane: 5 bytes a pixel; a 2048x2048 one peaked at 66,248 KiB when
+        // only its pixels counted); an animated one's first frame is
+        // decoded onto a canvas (RGBA) from a frame of its own (RGBA, at
+        // most the canvas: 8 bytes a pixel; 2048x2048 peaked at 84,608 KiB).
+        let (apart, why) = match format {
+            F::Gif => {
+                let n = gif_frame_apart(&mut source).map_err(|e| corrupt(header, e))?;
+                rewind(&mut source)?;
+                let why = " with its first frame apart from its screen (that frame counts too)";
+                (n, if n > 0 { why } else { "" })
+            }
+            F::WebP => {
+                let mut d = image_webp::WebPDecoder::new(&mut source).map_err(|e| {
+                    corrupt(
+                        header,
+                        image::ImageError::Decoding(image::error::DecodingError::new(F::WebP.into(), e)),
+                    )
+                })?;
+                let (animated, lossy_alpha) = (d.is_animated(), d.is_lossy() && d.has_alpha());
+                rewind(&mut source)?;
+                let pixels = u64::from(width) * u64::from(height);
+                let n = if animated { 8 * pixels } else { 0 } + if lossy_alpha { 5 * pixels } else { 0 };
+                let why = match (animated, lossy_alpha) {
+                    (true, true) => {
+                        " and animated, lossy with alpha (its canvas, first frame and alpha plane count beside \
+                         its pixels)"
+                    }
+                    (true, false) => " and animated (its canvas and first frame count beside its pixels)",
+                    (false, true) => " and lossy with alpha (its alpha plane, decoded apart, counts too)",
+                    (false, false) => "",
+                };
+                (n, why)
+            }
+            _ => (0, ""),
         };
         let decoder = reader(&mut source, format, true)
             .into_decoder()
@@ -344,7 +377,7 @@ impl PictureRows {
             return Err(Error::input(
                 path,
                 format!(
-                    "{name} image is {width}x{height}: decoding it whole takes {} MiB of pixels, more than \
+                    "{name} image is {width}x{height}{why}: decoding it whole takes {} MiB of pixels, more than \
                      the {} MiB a {name} may (its decoder's own buffers come on top, and the whole stays under \
                      64 MiB); make it smaller, or save it as a PNG, which is read by rows",
                     need.div_ceil(1 << 20),
