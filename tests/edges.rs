@@ -756,3 +756,77 @@ fn a_jpeg_compressed_tiff_is_refused() {
         .fails(1, &["j.tif", "JPEG-compressed"]);
     assert!(!s.path("j.bitmap").exists());
 }
+
+/// A PNG's metadata chunks are bounded with the rest of its decoder: an
+/// `eXIf` chunk (which the PNG decoder keeps, whatever it is told) of
+/// 45 MiB is refused with one line under 64 MiB (it peaked at 66,596 KiB
+/// when the decoder had 16 MiB: the chunk's buffer grown by doubling, each
+/// old copy still resident), one of half the decoder's memory is read; the
+/// chunks the decoder is told to skip (text, ICC profiles, private ones)
+/// take nothing whatever their size. Each three times, at `-j 2` and `-j 1`
+/// (a worker thread's freed memory lingered longer).
+#[cfg(unix)]
+#[test]
+fn a_png_s_metadata_chunks_are_bounded() {
+    let s = Scratch::new("edges-png-chunks");
+    if peak_of(&s, "none.png").is_none() {
+        eprintln!("SKIPPED: /usr/bin/time (Debian package time) is not installed");
+        return;
+    }
+    // A 16x16 PNG with one chunk of `len` bytes after its header.
+    let png = |name: &str, kind: &[u8; 4], len: usize| {
+        let mut small = Vec::new();
+        image::RgbImage::from_fn(16, 16, |x, y| image::Rgb([x as u8 * 16, y as u8 * 16, 7]))
+            .write_to(&mut std::io::Cursor::new(&mut small), image::ImageFormat::Png)
+            .unwrap();
+        // The signature and IHDR: 8 + 25 bytes.
+        let mut b = small[..33].to_vec();
+        b.extend((len as u32).to_be_bytes());
+        let start = b.len();
+        b.extend(kind);
+        b.resize(b.len() + len, 0);
+        let crc = crc32(&b[start..]);
+        b.extend(crc.to_be_bytes());
+        b.extend(&small[33..]);
+        std::fs::write(s.path(name), b).unwrap();
+    };
+    let decoder = crazy_tools::io::picture::MAX_DECODER_BYTES;
+    png("exif45.png", b"eXIf", 45 << 20);
+    png("exif-half.png", b"eXIf", decoder / 2 - 1024);
+    png("text45.png", b"tEXt", 45 << 20);
+    png("private45.png", b"prIv", 45 << 20);
+    let peak = |name: &str, jobs: &str| {
+        let out = std::process::Command::new("/usr/bin/time")
+            .args(["-f", "%M"])
+            .arg(env!("CARGO_BIN_EXE_crazy-tools"))
+            .args(["dither", "-j", jobs, "-a", "nearest", name, "-o", "x.bitmap"])
+            .current_dir(s.path(""))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+        let mut lines: Vec<&str> = stderr.trim().lines().collect();
+        let kb: u64 = lines.pop().unwrap().trim().parse().unwrap();
+        lines.retain(|l| !l.starts_with("Command exited"));
+        let _ = std::fs::remove_file(s.path("x.bitmap"));
+        (kb, out.status.code().unwrap_or(-1), lines.join("\n"))
+    };
+    for name in ["exif45.png", "exif-half.png", "text45.png", "private45.png"] {
+        for jobs in ["2", "1"] {
+            for _ in 0..3 {
+                let (kb, code, stderr) = peak(name, jobs);
+                eprintln!("{name} -j {jobs}: peak {kb} KiB, exit {code}");
+                assert!(kb <= 64 * 1024, "{name} -j {jobs}: peak {kb} KiB, {stderr}");
+                if name == "exif45.png" {
+                    assert_eq!(code, 1, "{name}: {stderr}");
+                    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+                    assert!(
+                        stderr.contains("exif45.png") && stderr.contains("eXIf"),
+                        "{stderr}"
+                    );
+                } else {
+                    assert_eq!(code, 0, "{name}: {stderr}");
+                }
+            }
+        }
+    }
+}

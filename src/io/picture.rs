@@ -20,9 +20,13 @@ use std::path::{Path, PathBuf};
 
 /// Largest accepted width or height of an input picture.
 pub const MAX_DIMENSION: u32 = 16_384;
-/// Largest amount of memory the PNG decoder may allocate for itself (its
-/// row buffers and chunks), whatever the picture.
-pub const MAX_DECODER_BYTES: usize = 16 << 20;
+/// Largest amount of memory the PNG decoder may allocate for itself (a
+/// row, at most 128 KiB, and the metadata chunks it keeps: an `eXIf` of up
+/// to 2 MiB is read), whatever the picture. Text and ICC profiles it is
+/// told to skip, and other chunks it skips, take nothing. A chunk's buffer
+/// grows by doubling and the old copies stay resident a moment: 16 MiB here
+/// let a refused 45 MiB `eXIf` peak at 66,596 KiB.
+pub const MAX_DECODER_BYTES: usize = 4 << 20;
 /// Largest picture decoded whole (an interlaced PNG, every other format):
 /// 48 MiB, a 4096x4096 RGB picture. Each format's decoder takes more than
 /// its pixels, so each has its own, smaller budget ([`whole_budget`]); this
@@ -747,10 +751,13 @@ fn fail(path: &Path, what: &'static str, e: png::DecodingError) -> Error {
         png::DecodingError::IoError(e) if e.kind() != std::io::ErrorKind::UnexpectedEof => {
             bounded::read_error(path, e)
         }
+        // Only the metadata the decoder keeps can pass the limit (a row
+        // takes 128 KiB at most).
         png::DecodingError::LimitsExceeded => Error::input(
             path,
             format!(
-                "decoding it needs more than the {} MiB allowed",
+                "its metadata (an eXIf chunk) needs more than the {} MiB the PNG decoder may take; \
+                 save it without the metadata",
                 MAX_DECODER_BYTES >> 20
             ),
         ),
