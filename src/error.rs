@@ -181,14 +181,24 @@ impl fmt::Display for BorderGaps {
 }
 
 /// `e`'s message with its first letter in lower case, as every message of
-/// this crate is ("corrupt PNG: invalid signature").
+/// this crate is ("corrupt PNG: invalid signature"), on one line: a
+/// decoder's own line breaks (zune-jpeg's I/O errors end with one, `image`'s
+/// parameter errors put their cause on a second line) are joined with `: `,
+/// blank lines dropped.
 pub fn lowercase_first(e: &dyn fmt::Display) -> String {
-    let s = e.to_string();
+    let s = one_line(&e.to_string());
     let mut c = s.chars();
     match c.next() {
         Some(f) => f.to_lowercase().chain(c).collect(),
         None => s,
     }
+}
+
+/// `text` on one line: its lines trimmed, the blank ones dropped, the rest
+/// joined with `: `.
+pub fn one_line(text: &str) -> String {
+    let lines: Vec<&str> = text.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+    lines.join(": ")
 }
 
 impl Error {

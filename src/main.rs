@@ -15,7 +15,8 @@ fn main() -> ExitCode {
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("crazy-tools: {e}");
+            // One line, whatever a decoder's message held.
+            eprintln!("crazy-tools: {}", crazy_tools::error::one_line(&e.to_string()));
             ExitCode::from(e.exit_code())
         }
     }

@@ -830,3 +830,55 @@ fn a_png_s_metadata_chunks_are_bounded() {
         }
     }
 }
+
+/// A corrupt JPEG is one line too: zune-jpeg's I/O errors end with a line
+/// break, which made the message's second line blank (`crazy-tools: c.jpg:
+/// corrupt or truncated JPEG: … expected 12 but found 8` and an empty
+/// line). Scans cut off by a marker segment that runs past the end, as a
+/// fuzzer found them.
+#[test]
+fn a_corrupt_jpeg_is_one_line() {
+    let s = Scratch::new("edges-corrupt-jpeg");
+    let rgb = image::RgbImage::from_fn(256, 256, |x, y| {
+        let n = (x.wrapping_mul(2_654_435_761) ^ y.wrapping_mul(40_503)) >> 9;
+        image::Rgb([x as u8, y as u8, n as u8])
+    });
+    let mut jpeg = Vec::new();
+    rgb.write_to(&mut std::io::Cursor::new(&mut jpeg), image::ImageFormat::Jpeg)
+        .unwrap();
+    let sos = jpeg.windows(2).position(|w| w == [0xff, 0xda]).unwrap();
+    let mut names = Vec::new();
+    for (i, cut) in [sos + 20, (sos + jpeg.len()) / 2, jpeg.len() - 40]
+        .into_iter()
+        .enumerate()
+    {
+        for (j, tail) in [
+            &[
+                0xff, 0xe2, 0x60, 0xce, 0xc3, 0x05, 0xff, 0xda, 0x00, 0x08, 0xff, 0xd9,
+            ][..],
+            &[0xff, 0xc4, 0x40, 0x00, 0xff, 0xda, 0x00, 0x08, 0xff, 0xd9][..],
+            &[0xff, 0xfe, 0x10, 0x00, 0x01, 0xff, 0xd9][..],
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let name = format!("c{i}{j}.jpg");
+            let mut b = jpeg[..cut].to_vec();
+            b.extend(tail);
+            s.write(&name, &b);
+            names.push(name);
+        }
+    }
+    let mut short = 0;
+    for name in &names {
+        let run = s.run(&["dither", name, "-o", "c.bitmap"]);
+        if run.out.status.success() {
+            let _ = std::fs::remove_file(s.path("c.bitmap"));
+            continue;
+        }
+        run.fails(1, &[name.as_str(), "JPEG"]);
+        short += usize::from(run.stderr().contains("Not enough bytes"));
+    }
+    assert!(short > 0, "no JPEG ran short inside a segment");
+    assert!(!s.path("c.bitmap").exists());
+}
