@@ -171,7 +171,7 @@ pub fn map_parts(map: &Prg) -> Vec<Prg> {
 
 /// A `.bitmap`'s bytes, checked to be a texture.
 fn checked_texture(path: &Path) -> Result<Vec<u8>> {
-    let bytes = crate::io::read(path)?;
+    let bytes = crate::io::read_texture_bytes(path)?;
     Texture::from_file_bytes(path, &bytes)?;
     Ok(bytes)
 }

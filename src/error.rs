@@ -68,6 +68,21 @@ pub enum Problem {
         /// The load address it must have.
         load: u16,
     },
+    /// A C64 file longer than its kind may be, read no further than one
+    /// byte past that (`/dev/zero` given as a texture reads 6,403 bytes).
+    #[error("{}", too_long(*.len, *.most, *.load, *.exact))]
+    TooLong {
+        /// Its length, where the file system knows it (not a pipe's or a
+        /// device's).
+        len: Option<u64>,
+        /// The most it may have, load address included.
+        most: usize,
+        /// The load address it must have.
+        load: u16,
+        /// Whether its kind has that one length (a texture, a key), not
+        /// only at most that (a map, whose length is its key's).
+        exact: bool,
+    },
     /// A C64 file with the wrong load address.
     #[error("load address is ${got:04x}, expected ${expected:04x}")]
     WrongLoadAddress {
@@ -111,6 +126,23 @@ pub enum Problem {
     /// Anything else, lowercase, no trailing period.
     #[error("{0}")]
     Other(String),
+}
+
+/// [`Problem::TooLong`]'s message.
+fn too_long(len: Option<u64>, most: usize, load: u16, exact: bool) -> String {
+    let got = match len {
+        Some(n) => format!("{n} bytes"),
+        None => format!("it goes on past {most} bytes"),
+    };
+    let (expected, data) = if exact {
+        ("expected", "")
+    } else {
+        ("expected at most", "at most ")
+    };
+    format!(
+        "file is too long: {got}, {expected} {most} (2-byte load address ${load:04x} and {data}{} data bytes)",
+        most - 2
+    )
 }
 
 fn io_reason(e: &io::Error) -> String {

@@ -8,6 +8,7 @@
 
 use crate::blaster::Bank;
 use crate::c64::bitmap::Texture;
+use crate::c64::{KEY_LOAD, MAP_LOAD};
 use crate::dither::source::{Alpha, Fit, read_picture};
 use crate::dither::{Settings, dither};
 use crate::error::{Error, Problem, Result};
@@ -181,14 +182,20 @@ impl Scene {
         }
         // The map is read first, so a missing map is named even when its
         // key is missing too; its size is the key's.
-        let bytes = io::read(map)?;
+        // Each is read no further than one byte past its longest
+        // (`/dev/zero` as a map reads 16,387 bytes).
+        let (bytes, len) = io::read_head(map, map::MAX_MAP_FILE_BYTES)?;
         if looks_like_a_text_map(&bytes) {
             return Err(Error::input(
                 map,
                 "is a text map, not a .map file (no load address $c000): add --symbols FILE to compile it",
             ));
         }
-        Scene::from_bytes((map, &bytes), (&second, &io::read(&second)?), size)
+        if bytes.len() > map::MAX_MAP_FILE_BYTES {
+            return Err(io::too_long(map, MAP_LOAD, map::MAX_MAP_FILE_BYTES, false, len));
+        }
+        let key = io::read_c64(&second, KEY_LOAD, map::KEY_FILE_BYTES, true)?;
+        Scene::from_bytes((map, &bytes), (&second, &key), size)
     }
 
     /// A scene from a `.map` file's bytes and its key's, each with the

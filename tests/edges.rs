@@ -882,3 +882,85 @@ fn a_corrupt_jpeg_is_one_line() {
     assert!(short > 0, "no JPEG ran short inside a segment");
     assert!(!s.path("c.bitmap").exists());
 }
+
+/// A C64 file is read no further than one byte past its longest (issue
+/// 33): a texture 6,402 bytes, a key 258, a map 16,386 (128x128 and its
+/// load address). Each from a FIFO that never ends, which took 64 MiB
+/// before the length was checked (218,408 KiB peak for `dither --decode
+/// /dev/zero`): now the writer gets at most that and a pipe's buffer in,
+/// and the one line says the file is too long.
+#[cfg(unix)]
+#[test]
+fn a_c64_file_is_read_no_further_than_its_length() {
+    let s = Scratch::new("edges-c64-lengths");
+    let r = root();
+    for f in ["arena1.txt", "arena1.sym"] {
+        s.write(f, &std::fs::read(r.join("maps").join(f)).unwrap());
+    }
+    s.run(&["mapmake", "arena1.txt", "-s", "arena1.sym", "-o", "a.map"])
+        .ok();
+    s.write("z.textures", b"1 z.bitmap\n");
+    let cases: [(&str, &[&str], &[&str]); 5] = [
+        (
+            "z.bitmap",
+            &["dither", "--decode", "z.bitmap", "-o", "x.png"],
+            &["z.bitmap:byte 6402", "too long", "expected 6402"],
+        ),
+        (
+            "z.bitmap",
+            &["sheet", "z.textures", "-o", "s.png"],
+            &["z.bitmap", "too long", "expected 6402"],
+        ),
+        (
+            "z.map",
+            &["preview", "--map", "z.map", "-k", "a.key", "-o", "f.png"],
+            &["z.map:byte 16386", "too long", "expected at most 16386"],
+        ),
+        (
+            "z.key",
+            &["preview", "--map", "a.map", "-k", "z.key", "-o", "f.png"],
+            &["z.key:byte 258", "too long", "expected 258"],
+        ),
+        (
+            "z.map",
+            &[
+                "mapmake",
+                "--decompile",
+                "z.map",
+                "--key-in",
+                "a.key",
+                "-o",
+                "x.txt",
+            ],
+            &["z.map:byte 16386", "too long", "expected at most 16386"],
+        ),
+    ];
+    for (fifo, args, needles) in cases {
+        let path = s.path(fifo);
+        let _ = std::fs::remove_file(&path);
+        let made = std::process::Command::new("mkfifo").arg(&path).status();
+        if !made.is_ok_and(|st| st.success()) {
+            eprintln!("SKIPPED: mkfifo is not available");
+            return;
+        }
+        let writer = std::thread::spawn(move || {
+            use std::io::Write;
+            let Ok(mut f) = std::fs::OpenOptions::new().write(true).open(&path) else {
+                return 0;
+            };
+            // Zeros until the reader hangs up (at most 64 MiB and a bit).
+            let block = [0u8; 4096];
+            let mut written = 0usize;
+            while written <= 65 << 20 && f.write_all(&block).is_ok() {
+                written += block.len();
+            }
+            written
+        });
+        s.run(args).fails(1, needles);
+        let written = writer.join().unwrap();
+        // What was read, and at most a pipe's buffer (64 KiB) more.
+        assert!(written < 256 << 10, "{args:?}: {written} bytes went in");
+        let _ = std::fs::remove_file(s.path(fifo));
+    }
+    assert!(!s.path("x.png").exists() && !s.path("f.png").exists() && !s.path("x.txt").exists());
+}

@@ -4,6 +4,7 @@ use super::args::{ColourArgs, pose_of, position, theta};
 use super::names::Out;
 use super::{Ctx, Result, hint, names, usage};
 use clap::Args;
+use crazy_tools::c64::{KEY_LOAD, MAP_LOAD};
 use crazy_tools::dither::Settings;
 use crazy_tools::error::Problem;
 use crazy_tools::map::{self, CompileOptions, Key, Map, MapSize, SymbolTable};
@@ -315,13 +316,21 @@ fn decompile(a: MapmakeArgs, ctx: &Ctx) -> Result<()> {
             there.display()
         )));
     }
-    let bytes = io::read(&a.input)?;
-    let key = Key::from_file_bytes(&key_path, &io::read(&key_path)?)?;
-    let size = key.size_for(&key_path, a.size)?;
-    let map = hint(Map::from_file_bytes(&a.input, &bytes, size), |p| match p {
-        Problem::WrongLength { .. } => Some(super::args::MAP_LENGTH_HINT),
+    // Each read no further than one byte past its longest.
+    let length = |p: &Problem| match p {
+        Problem::WrongLength { .. } | Problem::TooLong { .. } => Some(super::args::MAP_LENGTH_HINT),
         _ => None,
-    })?;
+    };
+    let bytes = hint(
+        io::read_c64(&a.input, MAP_LOAD, map::MAX_MAP_FILE_BYTES, false),
+        length,
+    )?;
+    let key = Key::from_file_bytes(
+        &key_path,
+        &io::read_c64(&key_path, KEY_LOAD, map::KEY_FILE_BYTES, true)?,
+    )?;
+    let size = key.size_for(&key_path, a.size)?;
+    let map = hint(Map::from_file_bytes(&a.input, &bytes, size), length)?;
     let (text, table) = map::decompile(&a.input, &key_path, &map, &key)?;
     super::write_outputs(&[
         (output.clone(), text.into_bytes()),

@@ -85,7 +85,9 @@ impl SceneArgs {
     pub fn open(&self) -> Result<Scene> {
         use crazy_tools::error::Problem;
         super::hint(Scene::open(&self.sources()), |p| match p {
-            Problem::WrongLength { load, .. } if *load == crazy_tools::c64::MAP_LOAD => {
+            Problem::WrongLength { load, .. } | Problem::TooLong { load, .. }
+                if *load == crazy_tools::c64::MAP_LOAD =>
+            {
                 Some(super::args::MAP_LENGTH_HINT)
             }
             Problem::LineCount { .. } => Some("the size is --size's; without it, the text's"),

@@ -48,6 +48,50 @@ fn read_up_to(path: &Path, limit: u64) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// Reads a C64 file (a load address, then its data) of at most `most`
+/// bytes, the load address included: no more than one byte past `most` is
+/// read, so a file too long — `/dev/zero` given as a texture, a pipe, a
+/// 64 MiB file — is refused having read `most + 1` bytes. `exact` when its kind has that one
+/// length (a texture, a key), not only at most that (a map). The bytes'
+/// length and load address are the caller's to check
+/// ([`Prg::parse_exact`](crate::c64::prg::Prg::parse_exact)).
+pub fn read_c64(path: &Path, load: u16, most: usize, exact: bool) -> Result<Vec<u8>> {
+    let (bytes, len) = read_head(path, most)?;
+    if bytes.len() > most {
+        return Err(too_long(path, load, most, exact, len));
+    }
+    Ok(bytes)
+}
+
+/// The first `most + 1` bytes of `path` (all of it, when shorter; none
+/// past those), and its length as the file system gives it (0 for a pipe
+/// or a device).
+pub(crate) fn read_head(path: &Path, most: usize) -> Result<(Vec<u8>, u64)> {
+    use std::io::Read;
+    let (file, len) = bounded::open(path, u64::MAX)?;
+    let most = most as u64;
+    let mut bytes = Vec::with_capacity(len.min(most) as usize + 1);
+    file.take(most + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, e))?;
+    Ok((bytes, len))
+}
+
+/// [`read_c64`]'s refusal of `path`, `len` bytes long as the file system
+/// says (0 when it does not know), for more than `most`.
+pub(crate) fn too_long(path: &Path, load: u16, most: usize, exact: bool, len: u64) -> Error {
+    Error::problem(
+        path,
+        Some(format!("byte {most}")),
+        crate::error::Problem::TooLong {
+            len: (len > most as u64).then_some(len),
+            most,
+            load,
+            exact,
+        },
+    )
+}
+
 /// The UTF-8 byte-order mark.
 const UTF8_BOM: &[u8] = b"\xef\xbb\xbf";
 
@@ -242,7 +286,13 @@ pub fn encode_png(img: &RgbImage) -> Vec<u8> {
 
 /// Reads a `.bitmap` texture file (load address `$8000`, 6400 bytes).
 pub fn read_texture(path: &Path) -> Result<Texture> {
-    Texture::from_file_bytes(path, &read(path)?)
+    Texture::from_file_bytes(path, &read_texture_bytes(path)?)
+}
+
+/// The bytes of a `.bitmap` texture file, within its 6,402 ([`read_c64`]).
+pub fn read_texture_bytes(path: &Path) -> Result<Vec<u8>> {
+    use crate::c64::{TEXTURE_BITMAP_BYTES, TEXTURE_LOAD};
+    read_c64(path, TEXTURE_LOAD, 2 + TEXTURE_BITMAP_BYTES, true)
 }
 
 #[cfg(test)]

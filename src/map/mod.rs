@@ -50,6 +50,11 @@ pub use symbols::{Symbol, SymbolTable};
 pub const KEY_ENTRIES: usize = 128;
 /// Largest map side (§5.2: "up to 128x128").
 pub const MAX_SIDE: usize = 128;
+/// The longest `.map` file: its load address and 128x128 squares (a map of
+/// at most 64x64 is 4,098 bytes, a larger one 2 + W·H).
+pub const MAX_MAP_FILE_BYTES: usize = 2 + MAX_SIDE * MAX_SIDE;
+/// A `.key` file's length: its load address and both tables.
+pub const KEY_FILE_BYTES: usize = 2 + 2 * KEY_ENTRIES;
 
 /// Width and height of a map, in squares.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
