@@ -7,10 +7,16 @@ mod cli;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    // A signal from here on waits for its handler (installed first thing
+    // in `run`), rather than killing the process by its default action.
+    cli::hold_signals();
     alloc::configure();
     let args = match cli::parse() {
         Ok(a) => a,
-        Err(code) => return code,
+        Err(code) => {
+            cli::release_signals();
+            return code;
+        }
     };
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,

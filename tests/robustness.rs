@@ -204,6 +204,101 @@ fn a_signal_mid_batch_leaves_no_partial_output_and_no_temporary_file() {
     }
 }
 
+/// A signal from the first instant (issue 33): SIGTERM sent as soon as the
+/// process exists leaves nothing — no output, no temporary file — and,
+/// once `main` has begun (its libraries loaded), is handled (exit 130)
+/// rather than killing the process by its default action. The handler is
+/// installed after the command line is parsed; a signal before then waits
+/// for it. A command line of 100,000 inputs takes the parse past 50 ms, and
+/// the signal is sent while it runs: once `/proc` shows the signals held
+/// (or caught), else after 30 ms of the child's processor time (a build
+/// that holds nothing was killed mid-parse, exit by SIGTERM).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_signal_from_the_first_instant_leaves_nothing() {
+    use nix::sys::signal::{Signal, kill};
+    use nix::unistd::Pid;
+    use std::process::{Command, Stdio};
+    let s = crate::util::Scratch::new("signals-first-instant");
+    let smiley = crate::util::fixture("smiley-80x160.png");
+    s.write("s.png", &std::fs::read(smiley).unwrap());
+    let term = |child: &std::process::Child| {
+        kill(Pid::from_raw(child.id() as i32), Signal::SIGTERM).unwrap();
+    };
+    let nothing_left = |what: &str| {
+        let names: Vec<String> = std::fs::read_dir(s.path("out"))
+            .map(|r| {
+                r.map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        let whole = names
+            .iter()
+            .all(|n| n == "x.bitmap" && std::fs::metadata(s.path("out").join(n)).unwrap().len() == 6402);
+        assert!(whole, "{what} left {names:?}");
+        let _ = std::fs::remove_dir_all(s.path("out"));
+    };
+    // Right after spawn, twenty times: killed by the default action (before
+    // main), or stopped by the handler (130), or done; nothing half-written.
+    for i in 0..20 {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+            .args(["dither", "-a", "dbs", "s.png", "-o", "out/x.bitmap"])
+            .current_dir(&s.dir)
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        term(&child);
+        let status = child.wait().unwrap();
+        use std::os::unix::process::ExitStatusExt;
+        assert!(
+            status.signal() == Some(15) || matches!(status.code(), Some(0 | 130)),
+            "run {i}: {status}"
+        );
+        nothing_left(&format!("run {i} ({status})"));
+    }
+    // While the command line is parsed: held, then handled.
+    let status_of = |pid: u32, field: &str| -> Option<u64> {
+        let text = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
+        let line = text.lines().find(|l| l.starts_with(field))?;
+        u64::from_str_radix(line[field.len()..].trim(), 16).ok()
+    };
+    let cpu_ms = |pid: u32| -> u64 {
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
+        // After the command's name in parentheses: utime and stime are the
+        // 12th and 13th fields, in clock ticks (100 a second).
+        let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
+        let f: Vec<u64> = rest.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+        f.get(10).zip(f.get(11)).map_or(0, |(u, s)| (u + s) * 10)
+    };
+    let sigterm = 1u64 << 14;
+    let mut args = vec!["dither".to_string(), "-o".into(), "out/".into()];
+    // Names that are not there: were the run to go on, checking them would
+    // take longer than the handler takes to stop it.
+    args.extend((0..100_000).map(|i| format!("n{i}.png")));
+    for i in 0..3 {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
+            .args(&args)
+            .current_dir(&s.dir)
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let pid = child.id();
+        let start = std::time::Instant::now();
+        loop {
+            let held = status_of(pid, "SigBlk:").is_some_and(|m| m & sigterm != 0);
+            let caught = status_of(pid, "SigCgt:").is_some_and(|m| m & sigterm != 0);
+            if held || caught || cpu_ms(pid) >= 30 || start.elapsed().as_secs() > 20 {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_micros(100));
+        }
+        term(&child);
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "run {i}: {status}");
+        nothing_left(&format!("parse run {i}"));
+    }
+}
+
 /// Two processes writing the same output at once: one complete, valid file
 /// (either one's), no temporary file left.
 #[test]

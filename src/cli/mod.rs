@@ -105,11 +105,46 @@ fn write_files(
     }
 }
 
+/// The signals the handler takes (ctrlc's `termination` feature: SIGINT,
+/// SIGTERM, SIGHUP).
+#[cfg(unix)]
+fn stopping() -> nix::sys::signal::SigSet {
+    use nix::sys::signal::{SigSet, Signal};
+    let mut set = SigSet::empty();
+    for s in [Signal::SIGINT, Signal::SIGTERM, Signal::SIGHUP] {
+        set.add(s);
+    }
+    set
+}
+
+/// Holds SIGINT, SIGTERM and SIGHUP (blocks them on the main thread, the
+/// only one) from `main`'s first line: one arriving while the command line
+/// is parsed waits, and [`catch_signals`] lets it in to its handler, so from
+/// then on a signal is handled (exit 130, nothing left) whenever it comes.
+/// Before `main` (the program loaded, its libraries linked, about a
+/// millisecond) the default action applies: nothing is open then. One
+/// system call: `--version` takes no longer (docs/exit-codes.md has the
+/// figures).
+pub fn hold_signals() {
+    #[cfg(unix)]
+    let _ = stopping().thread_block();
+}
+
+/// Lets the signals [`hold_signals`] held go by their default action again:
+/// for `--version`, `--help` and a refused command line, which end before
+/// the handler is installed and have written nothing (a signal that came
+/// while they parsed kills them now, as it would have).
+pub fn release_signals() {
+    #[cfg(unix)]
+    let _ = stopping().thread_unblock();
+}
+
 /// From the moment a parsed command starts, Ctrl-C or a kill removes the
 /// temporary files of unfinished writes and stops with 130. Finished
 /// outputs are complete (each was renamed into place whole); the rest were
-/// never there. `run` installs it before any work; `--version`, `--help`
-/// and a refused command line end in `parse` and never start its thread.
+/// never there. `run` installs it before any work, then lets in a signal
+/// held since `main` began ([`hold_signals`]); `--version`, `--help` and a
+/// refused command line end in `parse` and never start its thread.
 fn catch_signals() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
@@ -118,6 +153,7 @@ fn catch_signals() {
             std::process::exit(130);
         });
     });
+    release_signals();
 }
 
 /// A usage error.
