@@ -422,8 +422,84 @@ fn picture_of(path: &std::path::Path, format: &str, side: u32) {
         "bmp" => rgb.save_with_format(path, image::ImageFormat::Bmp).unwrap(),
         "tif" => rgb.save_with_format(path, image::ImageFormat::Tiff).unwrap(),
         "webp" => rgb.save_with_format(path, image::ImageFormat::WebP).unwrap(),
+        "webp-animated" => std::fs::write(path, animated_webp(side)).unwrap(),
+        "webp-lossy-alpha" => std::fs::write(path, lossy_webp(side, side, true)).unwrap(),
+        "webp-lossy" => std::fs::write(path, lossy_webp(side, side, false)).unwrap(),
         _ => unreachable!("{format}"),
     }
+}
+
+/// A still lossy WebP of `w`x`h` (a gradient with a little noise), with
+/// `alpha` half transparent at the left (its VP8X, ALPH and VP8 chunks),
+/// else RGB (a VP8 chunk).
+fn lossy_webp(w: u32, h: u32, alpha: bool) -> Vec<u8> {
+    let channels = if alpha { 4 } else { 3 };
+    let rgba: Vec<u8> = (0..w * h)
+        .flat_map(|i| {
+            let (x, y) = (i % w, i / w);
+            let n = (x.wrapping_mul(2_654_435_761) ^ y.wrapping_mul(40_503)) >> 7;
+            let a = if x < w / 2 { 128 } else { 255 };
+            let px = [(x * 255 / w) as u8, (y * 255 / h) as u8, (n & 63) as u8, a];
+            px.into_iter().take(channels)
+        })
+        .collect();
+    let mut still = Vec::new();
+    let mut e = image_webp::WebPEncoder::new(&mut still);
+    let mut params = image_webp::EncoderParams::default();
+    params.use_lossy = true;
+    params.lossy_quality = 80;
+    e.set_params(params);
+    let colour = if alpha {
+        image_webp::ColorType::Rgba8
+    } else {
+        image_webp::ColorType::Rgb8
+    };
+    e.encode(&rgba, w, h, colour).unwrap();
+    still
+}
+
+/// An animated WebP of `side`² with alpha, as a camera or a converted GIF
+/// makes one: two lossy frames with their alpha, the first the whole
+/// canvas (a gradient with a little noise), the second 16x16 at the corner.
+fn animated_webp(side: u32) -> Vec<u8> {
+    // A still lossy WebP with alpha's ALPH and VP8 chunks (headers and
+    // padding included): all of it after its VP8X chunk (12 + 18 bytes).
+    let frame_chunks = |w: u32, h: u32| {
+        let still = lossy_webp(w, h, true);
+        assert_eq!(&still[12..16], b"VP8X", "an extended WebP");
+        assert_eq!(&still[30..34], b"ALPH", "alpha first");
+        still[30..].to_vec()
+    };
+    let three = |v: u32| v.to_le_bytes()[..3].to_vec();
+    let chunk = |kind: &[u8], data: &[u8]| {
+        let mut c = kind.to_vec();
+        c.extend((data.len() as u32).to_le_bytes());
+        c.extend(data);
+        if data.len() % 2 == 1 {
+            c.push(0);
+        }
+        c
+    };
+    let frame = |w: u32, h: u32| {
+        // At 0,0; 100 ms; no blending, no disposal.
+        let mut d = [three(0), three(0), three(w - 1), three(h - 1), three(100)].concat();
+        d.push(0b10);
+        d.extend(frame_chunks(w, h));
+        chunk(b"ANMF", &d)
+    };
+    // Animation and alpha.
+    let mut vp8x = vec![0b0001_0010, 0, 0, 0];
+    vp8x.extend(three(side - 1));
+    vp8x.extend(three(side - 1));
+    let mut body = b"WEBP".to_vec();
+    body.extend(chunk(b"VP8X", &vp8x));
+    body.extend(chunk(b"ANIM", &[0, 0, 0, 0, 0, 0]));
+    body.extend(frame(side, side));
+    body.extend(frame(16.min(side), 16.min(side)));
+    let mut file = b"RIFF".to_vec();
+    file.extend((body.len() as u32).to_le_bytes());
+    file.extend(body);
+    file
 }
 
 /// The CRC of a PNG chunk (ISO 3309, as the PNG specification gives it).
@@ -463,6 +539,13 @@ fn every_format_decoded_whole_stays_under_64_mib() {
         (F::Gif, "gif", 4),
         (F::Tiff, "tif", 3),
         (F::WebP, "webp", 3),
+        (F::WebP, "webp-lossy", 3),
+        // Lossy with alpha (RGBA): the alpha plane is decoded apart, as an
+        // RGBA picture and then the plane: 4 + 5 bytes a pixel.
+        (F::WebP, "webp-lossy-alpha", 9),
+        // Animated, lossy with alpha: the canvas and first frame (RGBA, at
+        // most the canvas) count too: 4 + 5 + 8.
+        (F::WebP, "webp-animated", 17),
         (F::Png, "png-interlaced", 3),
     ] {
         let budget = crazy_tools::io::whole_budget(format) as u64;
@@ -473,10 +556,12 @@ fn every_format_decoded_whole_stays_under_64_mib() {
                 // docs/dither.md has its peak, measured by hand.
                 continue;
             }
-            let name = if ext == "png-interlaced" {
-                format!("i{side}.png")
-            } else {
-                format!("p{side}.{ext}")
+            let name = match ext {
+                "png-interlaced" => format!("i{side}.png"),
+                "webp-animated" => format!("a{side}.webp"),
+                "webp-lossy-alpha" => format!("l{side}.webp"),
+                "webp-lossy" => format!("y{side}.webp"),
+                _ => format!("p{side}.{ext}"),
             };
             picture_of(&s.path(&name), ext, side);
             let (kb, code, stderr) = peak_of(&s, &name).unwrap();
@@ -533,6 +618,13 @@ fn every_format_decoded_whole_stays_under_64_mib() {
             let _ = std::fs::remove_file(s.path(&name));
         }
     }
+    // An animated WebP of 2048x2048 (a tester's peaked at 66,040 KiB when
+    // only its pixels counted): refused under the bound.
+    picture_of(&s.path("anim.webp"), "webp-animated", 2048);
+    let (kb, code, stderr) = peak_of(&s, "anim.webp").unwrap();
+    eprintln!("anim.webp (2048x2048): peak {kb} KiB, exit {code}");
+    assert!(kb <= 64 * 1024 && code == 1, "anim.webp: {kb} KiB, {stderr}");
+    assert!(stderr.contains("animated"), "{stderr}");
     // And a JPEG four times past the budget each way, at 1/4.
     picture_of(&s.path("big.jpg"), "jpg", 6000);
     let (kb, code, stderr) = peak_of(&s, "big.jpg").unwrap();
@@ -671,4 +763,212 @@ fn a_jpeg_compressed_tiff_is_refused() {
     s.run(&["dither", "j.tif", "-o", "j.bitmap"])
         .fails(1, &["j.tif", "JPEG-compressed"]);
     assert!(!s.path("j.bitmap").exists());
+}
+
+/// A PNG's metadata chunks are bounded with the rest of its decoder: an
+/// `eXIf` chunk (which the PNG decoder keeps, whatever it is told) of
+/// 45 MiB is refused with one line under 64 MiB (it peaked at 66,596 KiB
+/// when the decoder had 16 MiB: the chunk's buffer grown by doubling, each
+/// old copy still resident), one of half the decoder's memory is read; the
+/// chunks the decoder is told to skip (text, ICC profiles, private ones)
+/// take nothing whatever their size. Each three times, at `-j 2` and `-j 1`
+/// (a worker thread's freed memory lingered longer).
+#[cfg(unix)]
+#[test]
+fn a_png_s_metadata_chunks_are_bounded() {
+    let s = Scratch::new("edges-png-chunks");
+    if peak_of(&s, "none.png").is_none() {
+        eprintln!("SKIPPED: /usr/bin/time (Debian package time) is not installed");
+        return;
+    }
+    // A 16x16 PNG with one chunk of `len` bytes after its header.
+    let png = |name: &str, kind: &[u8; 4], len: usize| {
+        let mut small = Vec::new();
+        image::RgbImage::from_fn(16, 16, |x, y| image::Rgb([x as u8 * 16, y as u8 * 16, 7]))
+            .write_to(&mut std::io::Cursor::new(&mut small), image::ImageFormat::Png)
+            .unwrap();
+        // The signature and IHDR: 8 + 25 bytes.
+        let mut b = small[..33].to_vec();
+        b.extend((len as u32).to_be_bytes());
+        let start = b.len();
+        b.extend(kind);
+        b.resize(b.len() + len, 0);
+        let crc = crc32(&b[start..]);
+        b.extend(crc.to_be_bytes());
+        b.extend(&small[33..]);
+        std::fs::write(s.path(name), b).unwrap();
+    };
+    let decoder = crazy_tools::io::picture::MAX_DECODER_BYTES;
+    png("exif45.png", b"eXIf", 45 << 20);
+    png("exif-half.png", b"eXIf", decoder / 2 - 1024);
+    png("text45.png", b"tEXt", 45 << 20);
+    png("private45.png", b"prIv", 45 << 20);
+    let peak = |name: &str, jobs: &str| {
+        let out = std::process::Command::new("/usr/bin/time")
+            .args(["-f", "%M"])
+            .arg(env!("CARGO_BIN_EXE_crazy-tools"))
+            .args(["dither", "-j", jobs, "-a", "nearest", name, "-o", "x.bitmap"])
+            .current_dir(s.path(""))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+        let mut lines: Vec<&str> = stderr.trim().lines().collect();
+        let kb: u64 = lines.pop().unwrap().trim().parse().unwrap();
+        lines.retain(|l| !l.starts_with("Command exited"));
+        let _ = std::fs::remove_file(s.path("x.bitmap"));
+        (kb, out.status.code().unwrap_or(-1), lines.join("\n"))
+    };
+    for name in ["exif45.png", "exif-half.png", "text45.png", "private45.png"] {
+        for jobs in ["2", "1"] {
+            for _ in 0..3 {
+                let (kb, code, stderr) = peak(name, jobs);
+                eprintln!("{name} -j {jobs}: peak {kb} KiB, exit {code}");
+                assert!(kb <= 64 * 1024, "{name} -j {jobs}: peak {kb} KiB, {stderr}");
+                if name == "exif45.png" {
+                    assert_eq!(code, 1, "{name}: {stderr}");
+                    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+                    assert!(
+                        stderr.contains("exif45.png") && stderr.contains("eXIf"),
+                        "{stderr}"
+                    );
+                } else {
+                    assert_eq!(code, 0, "{name}: {stderr}");
+                }
+            }
+        }
+    }
+}
+
+/// A corrupt JPEG is one line too: zune-jpeg's I/O errors end with a line
+/// break, which made the message's second line blank (`crazy-tools: c.jpg:
+/// corrupt or truncated JPEG: … expected 12 but found 8` and an empty
+/// line). Scans cut off by a marker segment that runs past the end, as a
+/// fuzzer found them.
+#[test]
+fn a_corrupt_jpeg_is_one_line() {
+    let s = Scratch::new("edges-corrupt-jpeg");
+    let rgb = image::RgbImage::from_fn(256, 256, |x, y| {
+        let n = (x.wrapping_mul(2_654_435_761) ^ y.wrapping_mul(40_503)) >> 9;
+        image::Rgb([x as u8, y as u8, n as u8])
+    });
+    let mut jpeg = Vec::new();
+    rgb.write_to(&mut std::io::Cursor::new(&mut jpeg), image::ImageFormat::Jpeg)
+        .unwrap();
+    let sos = jpeg.windows(2).position(|w| w == [0xff, 0xda]).unwrap();
+    let mut names = Vec::new();
+    for (i, cut) in [sos + 20, (sos + jpeg.len()) / 2, jpeg.len() - 40]
+        .into_iter()
+        .enumerate()
+    {
+        for (j, tail) in [
+            &[
+                0xff, 0xe2, 0x60, 0xce, 0xc3, 0x05, 0xff, 0xda, 0x00, 0x08, 0xff, 0xd9,
+            ][..],
+            &[0xff, 0xc4, 0x40, 0x00, 0xff, 0xda, 0x00, 0x08, 0xff, 0xd9][..],
+            &[0xff, 0xfe, 0x10, 0x00, 0x01, 0xff, 0xd9][..],
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let name = format!("c{i}{j}.jpg");
+            let mut b = jpeg[..cut].to_vec();
+            b.extend(tail);
+            s.write(&name, &b);
+            names.push(name);
+        }
+    }
+    let mut short = 0;
+    for name in &names {
+        let run = s.run(&["dither", name, "-o", "c.bitmap"]);
+        if run.out.status.success() {
+            let _ = std::fs::remove_file(s.path("c.bitmap"));
+            continue;
+        }
+        run.fails(1, &[name.as_str(), "JPEG"]);
+        short += usize::from(run.stderr().contains("Not enough bytes"));
+    }
+    assert!(short > 0, "no JPEG ran short inside a segment");
+    assert!(!s.path("c.bitmap").exists());
+}
+
+/// A C64 file is read no further than one byte past its longest (issue
+/// 33): a texture 6,402 bytes, a key 258, a map 16,386 (128x128 and its
+/// load address). Each from a FIFO that never ends, which took 64 MiB
+/// before the length was checked (218,408 KiB peak for `dither --decode
+/// /dev/zero`): now the writer gets at most that and a pipe's buffer in,
+/// and the one line says the file is too long.
+#[cfg(unix)]
+#[test]
+fn a_c64_file_is_read_no_further_than_its_length() {
+    let s = Scratch::new("edges-c64-lengths");
+    let r = root();
+    for f in ["arena1.txt", "arena1.sym"] {
+        s.write(f, &std::fs::read(r.join("maps").join(f)).unwrap());
+    }
+    s.run(&["mapmake", "arena1.txt", "-s", "arena1.sym", "-o", "a.map"])
+        .ok();
+    s.write("z.textures", b"1 z.bitmap\n");
+    let cases: [(&str, &[&str], &[&str]); 5] = [
+        (
+            "z.bitmap",
+            &["dither", "--decode", "z.bitmap", "-o", "x.png"],
+            &["z.bitmap:byte 6402", "too long", "expected 6402"],
+        ),
+        (
+            "z.bitmap",
+            &["sheet", "z.textures", "-o", "s.png"],
+            &["z.bitmap", "too long", "expected 6402"],
+        ),
+        (
+            "z.map",
+            &["preview", "--map", "z.map", "-k", "a.key", "-o", "f.png"],
+            &["z.map:byte 16386", "too long", "expected at most 16386"],
+        ),
+        (
+            "z.key",
+            &["preview", "--map", "a.map", "-k", "z.key", "-o", "f.png"],
+            &["z.key:byte 258", "too long", "expected 258"],
+        ),
+        (
+            "z.map",
+            &[
+                "mapmake",
+                "--decompile",
+                "z.map",
+                "--key-in",
+                "a.key",
+                "-o",
+                "x.txt",
+            ],
+            &["z.map:byte 16386", "too long", "expected at most 16386"],
+        ),
+    ];
+    for (fifo, args, needles) in cases {
+        let path = s.path(fifo);
+        let _ = std::fs::remove_file(&path);
+        let made = std::process::Command::new("mkfifo").arg(&path).status();
+        if !made.is_ok_and(|st| st.success()) {
+            eprintln!("SKIPPED: mkfifo is not available");
+            return;
+        }
+        let writer = std::thread::spawn(move || {
+            use std::io::Write;
+            let Ok(mut f) = std::fs::OpenOptions::new().write(true).open(&path) else {
+                return 0;
+            };
+            // Zeros until the reader hangs up (at most 64 MiB and a bit).
+            let block = [0u8; 4096];
+            let mut written = 0usize;
+            while written <= 65 << 20 && f.write_all(&block).is_ok() {
+                written += block.len();
+            }
+            written
+        });
+        s.run(args).fails(1, needles);
+        let written = writer.join().unwrap();
+        // What was read, and at most a pipe's buffer (64 KiB) more.
+        assert!(written < 256 << 10, "{args:?}: {written} bytes went in");
+        let _ = std::fs::remove_file(s.path(fifo));
+    }
+    assert!(!s.path("x.png").exists() && !s.path("f.png").exists() && !s.path("x.txt").exists());
 }

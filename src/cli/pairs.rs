@@ -194,7 +194,12 @@ pub fn tally(a: TallyArgs) -> Result<()> {
         let mut inputs: Vec<&Path> = vec![a.key.as_path()];
         inputs.extend(a.answers.iter().map(PathBuf::as_path));
         super::guard::check(&inputs, &[o.as_path()])?;
-        names::output("-o", o, &["md", "txt"], "a Markdown table", None)?;
+        let table = names::Out {
+            option: "-o",
+            exts: &["md", "txt"],
+            writes: "a Markdown table",
+        };
+        names::output(&table, o, &[])?;
     }
     let key = io::read_text(&a.key)?;
     let answers = a

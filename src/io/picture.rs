@@ -20,9 +20,13 @@ use std::path::{Path, PathBuf};
 
 /// Largest accepted width or height of an input picture.
 pub const MAX_DIMENSION: u32 = 16_384;
-/// Largest amount of memory the PNG decoder may allocate for itself (its
-/// row buffers and chunks), whatever the picture.
-pub const MAX_DECODER_BYTES: usize = 16 << 20;
+/// Largest amount of memory the PNG decoder may allocate for itself (a
+/// row, at most 128 KiB, and the metadata chunks it keeps: an `eXIf` of up
+/// to 2 MiB is read), whatever the picture. Text and ICC profiles it is
+/// told to skip, and other chunks it skips, take nothing. A chunk's buffer
+/// grows by doubling and the old copies stay resident a moment: 16 MiB here
+/// let a refused 45 MiB `eXIf` peak at 66,596 KiB.
+pub const MAX_DECODER_BYTES: usize = 4 << 20;
 /// Largest picture decoded whole (an interlaced PNG, every other format):
 /// 48 MiB, a 4096x4096 RGB picture. Each format's decoder takes more than
 /// its pixels, so each has its own, smaller budget ([`whole_budget`]); this
@@ -47,9 +51,12 @@ pub const SCALED_JPEG_BYTES: usize = 12 << 20;
 /// resident memory measured (`/usr/bin/time -f %M`, `dither -j 1 -a
 /// nearest`) at 2000², 3000² and 4000² is about 14 MiB of program plus a
 /// multiple of the pixel bytes: BMP 1.0, JPEG 1.25 (on 24 MiB), GIF 1.3,
-/// TIFF 2.1, WebP 2.4. An interlaced PNG (its frame, with the PNG
-/// decoder's 16 MiB) has 32 MiB. A larger JPEG is decoded at a smaller
-/// scale instead; a larger picture of another format is refused.
+/// TIFF 2.1, WebP 2.4. A WebP counts what its decoder holds beside its
+/// pixels: an animated one its canvas and first frame (8 bytes a pixel
+/// more), a lossy one with alpha its alpha plane (5 more). An interlaced
+/// PNG (its frame, beside the PNG decoder's [`MAX_DECODER_BYTES`]) has
+/// 30 MiB. A larger JPEG is decoded at a smaller scale instead; a larger
+/// picture of another format is refused.
 pub fn whole_budget(format: image::ImageFormat) -> usize {
     use image::ImageFormat as F;
     match format {
@@ -328,12 +335,42 @@ impl PictureRows {
         // A GIF's first frame that is not the whole screen (moved, or
         // larger than it) is decoded apart and then placed: its pixels count
         // too.
-        let apart = if format == F::Gif {
-            let n = gif_frame_apart(&mut source).map_err(|e| corrupt(header, e))?;
-            rewind(&mut source)?;
-            n
-        } else {
-            0
+        // What a WebP's decoder holds beside its pixels: a lossy one's
+        // alpha plane is decoded apart (as a lossless RGBA picture, then its
+        // plane: 5 bytes a pixel; a 2048x2048 one peaked at 66,248 KiB when
+        // only its pixels counted); an animated one's first frame is
+        // decoded onto a canvas (RGBA) from a frame of its own (RGBA, at
+        // most the canvas: 8 bytes a pixel; 2048x2048 peaked at 84,608 KiB).
+        let (apart, why) = match format {
+            F::Gif => {
+                let n = gif_frame_apart(&mut source).map_err(|e| corrupt(header, e))?;
+                rewind(&mut source)?;
+                let why = " with its first frame apart from its screen (that frame counts too)";
+                (n, if n > 0 { why } else { "" })
+            }
+            F::WebP => {
+                let mut d = image_webp::WebPDecoder::new(&mut source).map_err(|e| {
+                    corrupt(
+                        header,
+                        image::ImageError::Decoding(image::error::DecodingError::new(F::WebP.into(), e)),
+                    )
+                })?;
+                let (animated, lossy_alpha) = (d.is_animated(), d.is_lossy() && d.has_alpha());
+                rewind(&mut source)?;
+                let pixels = u64::from(width) * u64::from(height);
+                let n = if animated { 8 * pixels } else { 0 } + if lossy_alpha { 5 * pixels } else { 0 };
+                let why = match (animated, lossy_alpha) {
+                    (true, true) => {
+                        " and animated, lossy with alpha (its canvas, first frame and alpha plane count beside \
+                         its pixels)"
+                    }
+                    (true, false) => " and animated (its canvas and first frame count beside its pixels)",
+                    (false, true) => " and lossy with alpha (its alpha plane, decoded apart, counts too)",
+                    (false, false) => "",
+                };
+                (n, why)
+            }
+            _ => (0, ""),
         };
         let decoder = reader(&mut source, format, true)
             .into_decoder()
@@ -344,7 +381,7 @@ impl PictureRows {
             return Err(Error::input(
                 path,
                 format!(
-                    "{name} image is {width}x{height}: decoding it whole takes {} MiB of pixels, more than \
+                    "{name} image is {width}x{height}{why}: decoding it whole takes {} MiB of pixels, more than \
                      the {} MiB a {name} may (its decoder's own buffers come on top, and the whole stays under \
                      64 MiB); make it smaller, or save it as a PNG, which is read by rows",
                     need.div_ceil(1 << 20),
@@ -714,10 +751,13 @@ fn fail(path: &Path, what: &'static str, e: png::DecodingError) -> Error {
         png::DecodingError::IoError(e) if e.kind() != std::io::ErrorKind::UnexpectedEof => {
             bounded::read_error(path, e)
         }
+        // Only the metadata the decoder keeps can pass the limit (a row
+        // takes 128 KiB at most).
         png::DecodingError::LimitsExceeded => Error::input(
             path,
             format!(
-                "decoding it needs more than the {} MiB allowed",
+                "its metadata (an eXIf chunk) needs more than the {} MiB the PNG decoder may take; \
+                 save it without the metadata",
                 MAX_DECODER_BYTES >> 20
             ),
         ),
