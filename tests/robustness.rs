@@ -209,10 +209,11 @@ fn a_signal_mid_batch_leaves_no_partial_output_and_no_temporary_file() {
 /// once `main` has begun (its libraries loaded), is handled (exit 130)
 /// rather than killing the process by its default action. The handler is
 /// installed after the command line is parsed; a signal before then waits
-/// for it. A command line of 100,000 inputs takes the parse past 50 ms, and
+/// for it. A command line of 100,000 inputs takes the parse past 30 ms, and
 /// the signal is sent while it runs: once `/proc` shows the signals held
-/// (or caught), else after 30 ms of the child's processor time (a build
-/// that holds nothing was killed mid-parse, exit by SIGTERM).
+/// (or caught), else 10 ms after Rust's runtime began (a build that holds
+/// nothing was killed mid-parse, exit by SIGTERM). Loading the program
+/// took up to 54 ms here, beside other builds: the signal waits for it.
 #[cfg(target_os = "linux")]
 #[test]
 fn a_signal_from_the_first_instant_leaves_nothing() {
@@ -262,15 +263,7 @@ fn a_signal_from_the_first_instant_leaves_nothing() {
         let line = text.lines().find(|l| l.starts_with(field))?;
         u64::from_str_radix(line[field.len()..].trim(), 16).ok()
     };
-    let cpu_ms = |pid: u32| -> u64 {
-        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
-        // After the command's name in parentheses: utime and stime are the
-        // 12th and 13th fields, in clock ticks (100 a second).
-        let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
-        let f: Vec<u64> = rest.split_whitespace().filter_map(|x| x.parse().ok()).collect();
-        f.get(10).zip(f.get(11)).map_or(0, |(u, s)| (u + s) * 10)
-    };
-    let sigterm = 1u64 << 14;
+    let (sigterm, sigsegv) = (1u64 << 14, 1u64 << 10);
     let mut args = vec!["dither".to_string(), "-o".into(), "out/".into()];
     // Names that are not there: were the run to go on, checking them would
     // take longer than the handler takes to stop it.
@@ -284,10 +277,17 @@ fn a_signal_from_the_first_instant_leaves_nothing() {
             .unwrap();
         let pid = child.id();
         let start = std::time::Instant::now();
+        let mut in_main = None;
         loop {
             let held = status_of(pid, "SigBlk:").is_some_and(|m| m & sigterm != 0);
-            let caught = status_of(pid, "SigCgt:").is_some_and(|m| m & sigterm != 0);
-            if held || caught || cpu_ms(pid) >= 30 || start.elapsed().as_secs() > 20 {
+            let caught = status_of(pid, "SigCgt:").unwrap_or(0);
+            // Rust's runtime catches SIGSEGV just before `main`: 10 ms on,
+            // `main` has begun (and a build that holds nothing is parsing).
+            if caught & sigsegv != 0 && in_main.is_none() {
+                in_main = Some(std::time::Instant::now());
+            }
+            let parsing = in_main.is_some_and(|t| t.elapsed().as_millis() >= 10);
+            if held || caught & sigterm != 0 || parsing || start.elapsed().as_secs() > 20 {
                 break;
             }
             std::thread::sleep(std::time::Duration::from_micros(100));
