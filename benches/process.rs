@@ -6,7 +6,7 @@
 //! --release`) and, as the yardstick of `--version`, the minimal clap
 //! program built with the same profile (`cargo build --release --example
 //! minimal_clap`); when either is missing it says so and skips what needs
-//! it. ImageMagick's `convert` (or `magick`), when installed, is the other
+//! it (`CRAZY_TOOLS=path` times that binary instead). ImageMagick's `convert` (or `magick`), when installed, is the other
 //! yardstick, for Floyd–Steinberg of a 512x512 PNG.
 //!
 //! The machine is shared, so every figure is a ratio measured in one run:
@@ -150,7 +150,8 @@ fn main() {
         .ok()
         .and_then(|e| Some(e.parent()?.parent()?.to_path_buf()))
         .unwrap_or_else(|| root.join("target/release"));
-    let bin = release.join("crazy-tools");
+    // CRAZY_TOOLS=path times another build (an older one, say) instead.
+    let bin = std::env::var_os("CRAZY_TOOLS").map_or_else(|| release.join("crazy-tools"), PathBuf::from);
     let clap = release.join("examples/minimal_clap");
     if !bin.is_file() {
         println!(

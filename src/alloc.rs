@@ -17,6 +17,13 @@
 //! itself would do for pictures, but its thread heaps take `serve` to
 //! 79,352 KiB under 160 connections (64 MiB is its bound too).
 //!
+//! Without transparent huge pages: `.cargo/config.toml` builds mimalloc
+//! with its `allow_thp` option off by default (`MI_DEFAULT_ALLOW_THP=0`;
+//! mimalloc reads it when it starts, before `main`, so it cannot be set
+//! here). With it on, mimalloc asks for huge pages for its first region
+//! and the kernel zeroes 2 MiB in every process, `--version` included
+//! (docs/speed.md, "As make pays it").
+//!
 //! `unsafe` (allowed in this module only, for the bound above): one call
 //! into mimalloc's option table, whose proof is at the call.
 #![allow(unsafe_code)]
@@ -46,6 +53,28 @@ pub fn configure() {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// mimalloc's option `allow_thp`: its place in `mi_option_e` in
+    /// mimalloc 3's `mimalloc.h` (the 44th entry).
+    const MI_OPTION_ALLOW_THP: libmimalloc_sys::mi_option_t = 43;
+
+    /// mimalloc is built with transparent huge pages off
+    /// (`.cargo/config.toml`): option 43 reads 0 (it read mimalloc 3's
+    /// default, 1, before that define).
+    #[test]
+    fn mimalloc_is_built_without_transparent_huge_pages() {
+        if std::env::var_os("MIMALLOC_ALLOW_THP").is_some() {
+            return;
+        }
+        // SAFETY: as in `configure`: `mi_option_get` reads a number from
+        // the option table, for any option below `_mi_option_last` (47;
+        // 43 is below it).
+        let thp = unsafe { libmimalloc_sys::mi_option_get(MI_OPTION_ALLOW_THP) };
+        assert_eq!(
+            thp, 0,
+            "mimalloc was built allowing huge pages (see .cargo/config.toml)"
+        );
+    }
 
     /// Option 15 is the purge delay: mimalloc 3's default for it is 1000
     /// (ms), no other option's, and after [`configure`] it is 10.

@@ -22,4 +22,5 @@ mod readme;
 mod report;
 mod robustness;
 mod site;
+mod startup;
 mod walk;

@@ -199,9 +199,23 @@ impl Command {
     }
 }
 
+/// What `crazy-tools --version` prints: clap's version line (a test holds
+/// the two to the same bytes).
+const VERSION_LINE: &str = concat!("crazy-tools ", env!("CARGO_PKG_VERSION"), "\n");
+
 /// Parses the command line. Help and version go to stdout with exit 0; a
 /// usage error is one line on stderr and exit 2.
 pub fn parse() -> std::result::Result<Cli, ExitCode> {
+    // `--version` alone is answered without building clap's tree of every
+    // command and option (a third of the process's instructions).
+    let mut args = std::env::args_os().skip(1);
+    if let (Some(a), None) = (args.next(), args.next())
+        && (a == "--version" || a == "-V")
+    {
+        use std::io::Write;
+        let _ = std::io::stdout().write_all(VERSION_LINE.as_bytes());
+        return Err(ExitCode::SUCCESS);
+    }
     match Cli::try_parse() {
         Ok(c) => Ok(c),
         Err(e) => {
@@ -324,5 +338,17 @@ impl Ctx {
         if self.verbose {
             eprintln!("crazy-tools: {msg}");
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    /// The answer to `--version` alone is clap's own version line.
+    #[test]
+    fn the_version_line_is_claps() {
+        assert_eq!(Cli::command().render_version(), VERSION_LINE);
     }
 }

@@ -7,7 +7,7 @@
 
 use super::Search;
 use super::stencil::Stencil;
-use super::term::Term;
+use super::term::{Crosses, Term};
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use std::sync::{Arc, Mutex};
 
@@ -57,10 +57,11 @@ impl Geometry {
             .map(|p| partial.iter().copied().filter(|&i| terms[i].shows(p)).collect())
             .collect();
         // Per channel: a term measures only the channels of its mask.
-        let per_channel = |of: &mut dyn Iterator<Item = &usize>, f: &dyn Fn(&Term) -> f64| {
+        let crosses: Vec<Crosses> = terms.iter().map(Term::crosses).collect();
+        let per_channel = |of: &mut dyn Iterator<Item = &usize>, f: &dyn Fn(&Crosses) -> f64| {
             let mut acc = [0.0; 3];
-            for term in of.map(|&i| &terms[i]) {
-                let v = term.weight * f(term);
+            for (term, c) in of.map(|&i| (&terms[i], &crosses[i])) {
+                let v = term.weight * f(c);
                 for (a, m) in acc.iter_mut().zip(term.mask) {
                     *a += v * m;
                 }
@@ -68,7 +69,7 @@ impl Geometry {
             acc
         };
         let quad = (0..TEXTURE_W * TEXTURE_H)
-            .map(|p| per_channel(&mut identity.iter().chain(&seeing[p]), &|term| term.cross(p, p)))
+            .map(|p| per_channel(&mut identity.iter().chain(&seeing[p]), &|c| c.at(p, p)))
             .collect();
         let pair = |dx: usize, dy: usize| -> Vec<[f64; 3]> {
             (0..TEXTURE_W * TEXTURE_H)
@@ -81,7 +82,7 @@ impl Geometry {
                     let mut both = identity
                         .iter()
                         .chain(seeing[p].iter().filter(|&&i| terms[i].shows(r)));
-                    per_channel(&mut both, &|term| term.cross(p, r))
+                    per_channel(&mut both, &|c| c.at(p, r))
                 })
                 .collect()
         };

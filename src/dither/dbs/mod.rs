@@ -239,6 +239,7 @@ mod tests {
     use super::space::apply;
     use super::term::Band;
     use super::*;
+    use crate::c64::{TEXTURE_H, TEXTURE_W};
     use crate::dither::Settings;
     use crate::dither::source::{Alpha, Fit};
     use crate::metrics::{self, Grid};
@@ -344,6 +345,37 @@ mod tests {
             |img: &RgbImage| -> Vec<[f64; 3]> { img.pixels().map(|p| work(p.0.map(f64::from))).collect() };
         let far = objective::FarSources::new(img, s);
         objective::objective(img, &far, s, &to_work, t, &pw)
+    }
+
+    #[test]
+    fn the_crosses_by_column_and_row_are_each_pixels_own_bit_for_bit() {
+        // Geometry takes every term's (VᵀBᵀBV)_pr from its column and row
+        // factors: the same bits as summing them at each pixel, far views
+        // and jumps (several parts, signs) included.
+        let img = demo("wood.png");
+        let s = Search {
+            shimmer_weight: 1.0,
+            ..Search::default()
+        };
+        let t = vec![1u8; TEXTURE_W * TEXTURE_H];
+        let terms = ycbcr_objective(&img, &s, &t);
+        assert!(terms.iter().any(|term| term.parts.len() > 1));
+        for term in &terms {
+            let c = term.crosses();
+            for p in 0..TEXTURE_W * TEXTURE_H {
+                let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
+                let mut rs = vec![p];
+                if x + 1 < TEXTURE_W {
+                    rs.push(p + 1);
+                }
+                if y + 1 < TEXTURE_H {
+                    rs.push(p + TEXTURE_W);
+                }
+                for r in rs {
+                    assert_eq!(c.at(p, r).to_bits(), term.cross(p, r).to_bits(), "pixel {p}, {r}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -276,6 +276,40 @@ impl Part {
     }
 }
 
+/// A term's `(VᵀBᵀBV)_pr` for r = p, its right and its lower neighbour
+/// ([`Term::crosses`]).
+pub(super) struct Crosses {
+    pairs: Vec<CrossPair>,
+}
+
+/// Two parts' factors: `sx[d][x]` across from column x to x + d, `sy[d][y]`
+/// down from row y to y + d.
+struct CrossPair {
+    sign: f64,
+    sx: [Vec<f64>; 2],
+    sy: [Vec<f64>; 2],
+}
+
+impl Crosses {
+    /// [`Term::cross`]`(p, r)`, r being p, p + 1 or p + 80 (within the
+    /// texture).
+    #[inline]
+    pub(super) fn at(&self, p: usize, r: usize) -> f64 {
+        let (px, py, rx, ry) = (p % TEXTURE_W, p / TEXTURE_W, r % TEXTURE_W, r / TEXTURE_W);
+        let (dx, dy) = (rx - px, ry - py);
+        debug_assert!(dx + dy <= 1);
+        let mut sum = 0.0;
+        for pair in &self.pairs {
+            let sx = pair.sx[dx][px];
+            if sx == 0.0 {
+                continue;
+            }
+            sum += pair.sign * sx * pair.sy[dy][py];
+        }
+        sum
+    }
+}
+
 /// One quadratic term of the objective.
 pub(super) struct Term {
     pub(super) gw: usize,
@@ -387,8 +421,9 @@ impl Term {
                 .any(|part| !part.rows[y].is_empty() && !part.cols[x].is_empty())
     }
 
-    /// (VᵀBᵀBV)_pr.
-    #[inline]
+    /// (VᵀBᵀBV)_pr, one pixel pair at a time: what [`Term::crosses`]
+    /// gives for all of them (the tests hold the two to the same bits).
+    #[cfg(test)]
     pub(super) fn cross(&self, p: usize, r: usize) -> f64 {
         let (px, py, rx, ry) = (p % TEXTURE_W, p / TEXTURE_W, r % TEXTURE_W, r / TEXTURE_W);
         let mut sum = 0.0;
@@ -411,6 +446,44 @@ impl Term {
             }
         }
         sum
+    }
+
+    /// [`Term::cross`] for every pixel and its right and lower neighbour
+    /// at once: the across and down factors of each pair of parts, which
+    /// depend on a pixel's column or row alone, summed once per column
+    /// and row rather than once per pixel (the same sums in the same
+    /// order, so the same bits).
+    pub(super) fn crosses(&self) -> Crosses {
+        let mut pairs = Vec::with_capacity(self.parts.len() * self.parts.len());
+        for a in &self.parts {
+            for b in &self.parts {
+                let sx = |px: usize, rx: usize| -> f64 {
+                    a.cols[px]
+                        .iter()
+                        .flat_map(|&i| b.cols[rx].iter().map(move |&j| (i, j)))
+                        .map(|(i, j)| self.ax.at(i as usize, j as usize))
+                        .sum()
+                };
+                let sy = |py: usize, ry: usize| -> f64 {
+                    a.rows[py]
+                        .iter()
+                        .flat_map(|&i| b.rows[ry].iter().map(move |&j| (i, j)))
+                        .map(|(i, j)| self.ay.at(i as usize, j as usize))
+                        .sum()
+                };
+                let next = |n: usize, f: &dyn Fn(usize, usize) -> f64| -> Vec<f64> {
+                    (0..n)
+                        .map(|i| if i + 1 < n { f(i, i + 1) } else { 0.0 })
+                        .collect()
+                };
+                pairs.push(CrossPair {
+                    sign: a.sign * b.sign,
+                    sx: [(0..TEXTURE_W).map(|x| sx(x, x)).collect(), next(TEXTURE_W, &sx)],
+                    sy: [(0..TEXTURE_H).map(|y| sy(y, y)).collect(), next(TEXTURE_H, &sy)],
+                });
+            }
+        }
+        Crosses { pairs }
     }
 
     /// (Vᵀc)_p, for a term whose view is not the texture itself (those
