@@ -162,12 +162,12 @@ fn every_hint_names_an_option_that_takes_the_name() {
             vec!["mapmake --decompile a.map -o r.txt".into()],
         ),
         (
-            format!("{mm} -o k.key --key j.key"),
-            "; --key k.key writes the key (load $5000)".into(),
-            vec![format!("{mm} -o k.map --key k.key")],
+            format!("{mm} -o k.key --key-out j.key"),
+            "; --key-out k.key writes the key (load $5000)".into(),
+            vec![format!("{mm} -o k.map --key-out k.key")],
         ),
         (
-            format!("{mm} -o m.map --key m2.map"),
+            format!("{mm} -o m.map --key-out m2.map"),
             "; -o m2.map writes the map (load $c000)".into(),
             vec![format!("{mm} -o m2.map")],
         ),
