@@ -12,8 +12,9 @@ pub mod csv;
 
 use crate::blaster::{Bank, draw_column};
 use crate::c64::bitmap::ScreenBitmap;
+use crate::fixed::Fx;
 use crate::map::{Key, Map};
-use crate::raycast::{Camera, Column, Engine, Hit, Pose, cast_columns};
+use crate::raycast::{self, Camera, Column, Engine, Hit, Pose, cast_columns};
 use crate::scene::Scene;
 use std::collections::BTreeSet;
 
@@ -71,8 +72,9 @@ pub const MOST_STEPS: u32 = 255;
 
 /// Columns of a frame that ran out of steps: how many hit nothing within the
 /// camera's cap, and the cap that lets every one of them hit (the most steps
-/// any column takes with a cap of [`MOST_STEPS`]), or `None` when some
-/// column hits nothing even then. `None` overall when every column hit.
+/// any of them takes with a cap of [`MOST_STEPS`]; a column that hit took
+/// fewer), or `None` when one hits nothing even then. `None` overall when
+/// every column hit. Only the columns that ran out are cast again.
 pub fn out_of_steps(
     map: &Map,
     pose: Pose,
@@ -80,26 +82,25 @@ pub fn out_of_steps(
     engine: Engine,
     rays: &[Ray],
 ) -> Option<(usize, Option<u32>)> {
-    let short = rays
-        .iter()
-        .filter(|r| r.cast.hit.is_none() && (r.cast.dx.0, r.cast.dy.0) != (0, 0))
-        .count();
-    if short == 0 {
-        return None;
-    }
     let far = Camera {
         max_steps: MOST_STEPS,
         ..*cam
     };
-    let mut most = 0;
-    for c in cast_columns(map, pose, &far, engine) {
-        match c.hit {
-            Some(_) => most = most.max(c.steps),
-            None if c.dx.0 == 0 && c.dy.0 == 0 => {}
-            None => return Some((short, None)),
-        }
+    let short: Vec<(Fx, Fx)> = rays
+        .iter()
+        .filter(|r| r.cast.hit.is_none() && (r.cast.dx.0, r.cast.dy.0) != (0, 0))
+        .map(|r| (r.cast.dx, r.cast.dy))
+        .collect();
+    if short.is_empty() {
+        return None;
     }
-    Some((short, Some(most)))
+    let reach = short.iter().try_fold(0, |most, &ray| {
+        match raycast::cast(map, pose, ray, &far, engine) {
+            (steps, Some(_)) => Some(most.max(steps)),
+            (_, None) => None,
+        }
+    });
+    Some((short.len(), reach))
 }
 
 /// The texture numbers the visible walls need.
