@@ -1,7 +1,7 @@
 //! A frame as the seed's engine computes it (CRAZY write-up §2–4): cast and
 //! render.
 //!
-//! [`raycast`](crate::raycast) casts the 160 rays, each hit gets the texture
+//! [`raycast`] casts the 160 rays, each hit gets the texture
 //! §4.2 picks for it (the map value indexes `xmaptex` for an x-side hit and
 //! `ymaptex` for a y-side hit, [`Key::texture_of`]), and
 //! [`blaster`](crate::blaster) ORs each hit's texture column into an
