@@ -153,12 +153,14 @@ out/sheet-fine.png: $(FINE) assets/photos/brick.png assets/photos/gravel.png ass
 report: $(TOOL)
 	$(BIN) report -o out/report
 
-# The same measures on photographs (assets/photos/, scikit-image's sample
-# data with their licences), with the demo's colours and with Pepto's 2001
-# palette.
+# The same measures on photographs (assets/photos/, with their licences),
+# each half (tuning: what weights are set on; test: what the docs quote),
+# with the demo's colours and with Pepto's 2001 palette.
 report-photos: $(TOOL)
-	$(BIN) report --textures assets/photos/photos.textures -o out/report-photos
-	$(BIN) report --textures assets/photos/photos.textures --c64-palette pepto -o out/report-photos-pepto
+	$(BIN) report --textures assets/photos/test.textures -o out/report-photos-test
+	$(BIN) report --textures assets/photos/test.textures --c64-palette pepto -o out/report-photos-test-pepto
+	$(BIN) report --textures assets/photos/tuning.textures -o out/report-photos-tuning
+	$(BIN) report --textures assets/photos/tuning.textures --c64-palette pepto -o out/report-photos-tuning-pepto
 
 # Coverage-guided fuzzing (needs a nightly toolchain and cargo-fuzz:
 # `cargo install cargo-fuzz`): each target FUZZ_SECONDS long, from the
