@@ -1,7 +1,7 @@
 //! The dithering experiment: every algorithm x colour distance x serpentine
 //! on/off, over every source picture, timed and measured.
 
-use super::{Input, median};
+use super::{Input, artefacts, median};
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
@@ -39,6 +39,21 @@ pub struct Quality {
     /// per degree: the independent judge (`None` without the `flip`
     /// feature).
     pub flip: [Option<f64>; 2],
+    /// FLIP at 28 ppd of walls at 40–150 rows ([`artefacts::wall_flip`]).
+    pub wall_flip: Option<f64>,
+    /// Hiss: the texture's mean lightness spread where the source is flat
+    /// ([`artefacts::flat_spread`], pooled over the pictures; L*).
+    pub flat_spread: f64,
+    /// Streaks: row-to-row over column-to-column error steps
+    /// ([`artefacts::error_steps`], pooled).
+    pub streaks: f64,
+    /// Structure: mean SSIM of the luma the eye sees
+    /// ([`artefacts::structure`]; 1 is the picture's own).
+    pub structure: f64,
+    /// Casts: the blurred chroma of a grey ramp's texture
+    /// ([`artefacts::grey_ramp`], [`artefacts::chroma`]; `None` for an
+    /// outside tool).
+    pub grey_chroma: Option<f64>,
 }
 
 /// The views FLIP judges at: [`View::TV`] (the headline) and [`View::FAR`].
@@ -64,6 +79,9 @@ pub struct DitherRow {
 
 /// The sources as the metrics take them, with their own shimmer.
 struct Sources {
+    /// The pictures as read (the far walls are the blaster's own: no
+    /// display between).
+    images: Vec<image::RgbImage>,
     grids: Vec<Grid>,
     /// Each source blurred, that in OKLab and in CIELAB, and its far walls.
     blurred: Vec<Grid>,
@@ -98,6 +116,7 @@ impl Sources {
             far: input.sources.par_iter().map(|(_, i)| FarWalls::new(i)).collect(),
             blurred,
             grids,
+            images: input.sources.iter().map(|(_, i)| i.clone()).collect(),
             shimmer: input
                 .sources
                 .par_iter()
@@ -109,9 +128,11 @@ impl Sources {
     }
 
     /// The error metrics of `textures` against the sources.
-    fn quality(&self, textures: &[Texture], pens: &[Rgb; 4]) -> Quality {
+    fn quality(&self, textures: &[Texture], grey: Option<&Texture>, pens: &[Rgb; 4]) -> Quality {
         let (mut se, mut se_b, mut n, mut de, mut de00, mut far, mut sh) = (0.0, 0.0, 0, 0.0, 0.0, 0.0, 0.0);
         let mut flips = [Some(0.0); 2];
+        let (mut wall_flip, mut flat, mut flat_n, mut steps, mut structure) =
+            (Some(0.0), 0.0, 0, [0.0; 2], 0.0);
         for (i, (src, tex)) in self.grids.iter().zip(textures).enumerate() {
             let g = self
                 .display
@@ -143,6 +164,13 @@ impl Sources {
                 let f = flip(src, &g, (TEXTURE_W, TEXTURE_H), view);
                 *sum = sum.zip(f).map(|(a, b)| a + b);
             }
+            let wf = artefacts::wall_flip(&self.images[i], colour);
+            wall_flip = wall_flip.zip(wf).map(|(a, b)| a + b);
+            let (fs, fn_) = artefacts::flat_spread(src, &g);
+            (flat, flat_n) = (flat + fs, flat_n + fn_);
+            let [r, c] = artefacts::error_steps(src, &g);
+            steps = [steps[0] + r, steps[1] + c];
+            structure += artefacts::structure(src, &g, View::TV);
         }
         let k = self.grids.len().max(1) as f64;
         Quality {
@@ -153,6 +181,11 @@ impl Sources {
             far_wall: far / k,
             shimmer: sh / k,
             flip: flips.map(|f| f.map(|v| v / k)),
+            wall_flip: wall_flip.map(|v| v / k),
+            flat_spread: flat / flat_n.max(1) as f64,
+            streaks: steps[0] / steps[1].max(f64::MIN_POSITIVE),
+            structure: structure / k,
+            grey_chroma: grey.map(|t| artefacts::chroma(&grid_of_texture(t, pens))),
         }
     }
 }
@@ -180,7 +213,8 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
     let sources = Sources::new(input, spec);
     let runs = if q { 3 } else { 7 };
     let configs = configs(q, input.view);
-    let timed: Vec<(f64, Vec<Texture>)> = configs
+    let ramp = artefacts::grey_ramp();
+    let timed: Vec<(f64, Vec<Texture>, Texture)> = configs
         .iter()
         .map(|&(mode, _)| {
             let s = Settings {
@@ -203,14 +237,14 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
                 out.push(tex);
             }
             progress();
-            (median(per_texture), out)
+            (median(per_texture), out, dither::dither(&ramp, &s))
         })
         .collect();
     let mut rows: Vec<DitherRow> = configs
         .par_iter()
         .zip(&timed)
-        .map(|((mode, name), (time, textures))| {
-            let quality = sources.quality(textures, &input.pens);
+        .map(|((mode, name), (time, textures, grey))| {
+            let quality = sources.quality(textures, Some(grey), &input.pens);
             progress();
             let (distance, serpentine) = match mode {
                 Mode::OnePass(t) => (t.distance, t.serpentine),
@@ -234,7 +268,7 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
             distance: Distance::Srgb,
             serpentine: false,
             time_us: o.ms_per_picture * 1000.0,
-            quality: sources.quality(&o.textures, &input.pens),
+            quality: sources.quality(&o.textures, None, &input.pens),
             outside: true,
         });
     }

@@ -17,7 +17,7 @@ fn guide(rows: &[&DitherRow], row: &str, measure: Measure, upright: bool) -> Opt
     Some(Guide {
         x: upright.then_some(v),
         y: (!upright).then_some(v),
-        label: format!("target: {} ≤ {}x floyd-steinberg", measure.name(), t.ratio),
+        label: format!("target: {} {}", measure.name(), t.bound.words()),
     })
 }
 

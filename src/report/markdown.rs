@@ -87,9 +87,14 @@ The still search's eye as a front: FLIP at 28 pixels per degree against blurred 
 ![the eye's front](dither-eye-front.png)
 ";
 
+const ARTEFACTS_INTRO: &str = "### What viewers penalise
+
+Blind viewers penalised hiss in calm areas, horizontal streaks, lost shapes and colour casts in greys (`src/report/artefacts.rs`). FLIP of walls: FLIP at 28 ppd of the wall the blaster draws at 40–150 rows against the picture at that size (lower is better). Flat spread: the texture's lightness spread (L*) in 5x5 windows where the picture's is below 2 (hiss; lower is calmer). Streaks: the error's steps from row to row over those from column to column (above Floyd–Steinberg's: streaks). Structure: SSIM of the luma an eye at 28 ppd sees (higher keeps more). Greys: a grey ramp's blurred chroma (0 is neutral).
+";
+
 const TARGETS_INTRO: &str = "### Against the targets
 
-Each target is a ratio to Floyd–Steinberg's figure on the same pictures: plain `dbs` ({plain}) and the demo list's wall setting ({wall}).
+Plain `dbs` ({plain}) and the demo list's wall setting ({wall}), each held to another row's figure on the same pictures (Floyd–Steinberg's, the best one-pass method's, Atkinson's) or to a number. FLIP of walls: FLIP 28 of the wall the blaster draws at 40–150 rows against the picture at that size; flat spread: the texture's lightness spread (L*) in 5x5 windows where the picture's is below 2; streaks: error steps from row to row over those from column to column; structure: SSIM of the luma the eye sees; greys: a grey ramp's blurred chroma.
 ";
 
 const ENGINE_INTRO: &str = "## The engine
@@ -257,6 +262,37 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
         }
         s += &t.to_string();
     }
+    // What blind viewers penalised (report::artefacts), for the one-pass
+    // methods (srgb, raster order) and every search row.
+    let viewers: Vec<&super::DitherRow> = r
+        .dither
+        .iter()
+        .filter(|d| !d.outside && !d.serpentine && d.distance == crate::dither::Distance::Srgb)
+        .collect();
+    if viewers.iter().any(|d| d.name.starts_with("dbs")) {
+        let _ = writeln!(s, "\n{ARTEFACTS_INTRO}");
+        let mut t = Table::new(&[
+            "algorithm",
+            "FLIP of walls>",
+            "flat spread>",
+            "streaks>",
+            "structure>",
+            "greys>",
+        ]);
+        for d in viewers {
+            let q = &d.quality;
+            let opt = |v: Option<f64>, p: usize| v.map_or_else(|| "-".into(), |v| format!("{v:.p$}"));
+            t.row(vec![
+                d.name.clone(),
+                opt(q.wall_flip, 4),
+                format!("{:.2}", q.flat_spread),
+                format!("{:.3}", q.streaks),
+                format!("{:.4}", q.structure),
+                opt(q.grey_chroma, 2),
+            ]);
+        }
+        s += &t.to_string();
+    }
     let standings = targets::standings(&refs);
     if !standings.is_empty() {
         let _ = writeln!(
@@ -272,18 +308,26 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
             "measure",
             "target",
             "measured>",
-            "floyd-steinberg>",
-            "ratio>",
+            "held to",
+            "limit>",
             "met",
         ]);
         for st in &standings {
+            let (lo, hi) = st.limits;
+            let limit = match (lo.is_finite(), hi.is_finite()) {
+                (true, true) => format!("{lo:.4}–{hi:.4}"),
+                (true, false) => format!("≥ {lo:.4}"),
+                _ => format!("≤ {hi:.4}"),
+            };
             t.row(vec![
                 st.target.row.into(),
                 st.target.measure.name().into(),
-                format!("≤ {}x", st.target.ratio),
+                st.target.bound.words(),
                 format!("{:.4}", st.value),
-                format!("{:.4}", st.reference),
-                format!("{:.3}x", st.ratio()),
+                st.against
+                    .as_ref()
+                    .map_or_else(|| "-".into(), |(n, v)| format!("{n} {v:.4}")),
+                limit,
                 if st.met() { "yes" } else { "**no**" }.into(),
             ]);
         }

@@ -16,6 +16,7 @@
 //! numbers, the Markdown ([`markdown`]) and the plots (PNG bytes, [`plot`]);
 //! the CLI writes them.
 
+pub mod artefacts;
 mod axes;
 pub mod dithering;
 pub mod engines;
