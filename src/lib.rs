@@ -17,6 +17,7 @@ pub mod blaster;
 pub mod c64;
 pub mod canvas;
 pub mod colour;
+pub mod csf;
 pub mod disk;
 pub mod display;
 pub mod dither;

@@ -1,6 +1,6 @@
 //! `crazy-tools dither`.
 
-use super::args::{ColourArgs, blur_sigma, choice, max_passes, rgb_list, shimmer_weight, strength};
+use super::args::{ColourArgs, blur_sigma, calm, choice, max_passes, rgb_list, shimmer_weight, strength};
 use super::names::Out;
 use super::{Ctx, Result, names, usage};
 use clap::{Args, ValueEnum};
@@ -10,7 +10,7 @@ use crazy_tools::dither::dbs::Search;
 use crazy_tools::dither::options::Options;
 use crazy_tools::dither::source::read_picture;
 use crazy_tools::dither::source::{Alpha, Fit};
-use crazy_tools::dither::{self as dith, Algorithm, Distance, Mode, SeedMethod, Settings, Strength};
+use crazy_tools::dither::{self as dith, Algorithm, Distance, Eye, Mode, SeedMethod, Settings, Strength};
 use crazy_tools::io::{self, encode_png};
 use crazy_tools::textures::TextureList;
 use crazy_tools::view::View;
@@ -70,6 +70,12 @@ pub struct DitherArgs {
     /// dbs: one blur for every channel instead, σ in multicolor pixels (σ across, 2σ rows down)
     #[arg(long, value_name = "sigma", allow_negative_numbers = true, value_parser = blur_sigma, conflicts_with = "view")]
     pub blur: Option<f64>,
+    /// dbs: the eye the search sees through, at --view's distance
+    #[arg(long, value_parser = choice::<Eye>(), value_name = "eye", default_value_t, long_help = EYE_HELP)]
+    pub eye: Eye,
+    /// dbs: flat areas within this CIEDE2000 of a pen are that pen, undithered (0 = off)
+    #[arg(long, value_name = "de", default_value = "0", allow_negative_numbers = true, value_parser = calm)]
+    pub calm: f64,
     /// dbs: upper bound on search passes
     #[arg(long, value_name = "n", default_value_t = Search::MAX_PASSES, allow_negative_numbers = true, value_parser = max_passes)]
     pub max_passes: u32,
@@ -80,7 +86,7 @@ pub struct DitherArgs {
     #[arg(
         long,
         value_name = "list",
-        conflicts_with_all = ["algorithm", "distance", "serpentine", "strength", "blur", "view", "max_passes", "shimmer_weight", "compat", "decode"]
+        conflicts_with_all = ["algorithm", "distance", "serpentine", "strength", "blur", "view", "eye", "calm", "max_passes", "shimmer_weight", "compat", "decode"]
     )]
     pub options_from: Option<PathBuf>,
     /// How a picture that is not 80x160 is resized
@@ -96,6 +102,16 @@ pub struct DitherArgs {
     #[arg(long)]
     pub decode: bool,
 }
+
+const EYE_HELP: &str = "\
+The eye -a dbs minimises its error through, at --view's distance:
+  lobes  S-CIELAB's narrowest Gaussian lobe per channel, on the texel grid
+         (the default)
+  csf    contrast sensitivity with a measured tail: Näsänen's exponential
+         for luminance, Kolpatzik and Bouman's for colour, sampled on the
+         screen's pixels (a texel two across, one down). Alternating rows
+         cost what they look like, not nothing
+See docs/dither.md for what each does to the test photos.";
 
 const DISTANCE_HELP: &str = "\
 Colour distance that picks the nearest pen. The default, srgb, is the seed's
@@ -155,6 +171,8 @@ impl DitherArgs {
             view: self.view,
             max_passes: self.max_passes,
             shimmer_weight: self.shimmer_weight,
+            eye: self.eye,
+            calm: self.calm,
         }
     }
 

@@ -4,7 +4,7 @@
 //! they accept the same values and refuse the same mixtures.
 
 use super::dbs::Search;
-use super::{Algorithm, Distance, Method, Mode, OnePass, Strength};
+use super::{Algorithm, Distance, Eye, Method, Mode, OnePass, Strength};
 use crate::view::View;
 
 /// What `-a`, `--distance`, `--serpentine`, `--strength`, `--blur`,
@@ -28,6 +28,11 @@ pub struct Options {
     pub max_passes: u32,
     /// `--shimmer-weight`.
     pub shimmer_weight: f64,
+    /// `--eye`: the search's eye, at `view`'s distance.
+    pub eye: Eye,
+    /// `--calm`: flat areas within this CIEDE2000 of a pen are that pen
+    /// (0: off).
+    pub calm: f64,
 }
 
 impl Default for Options {
@@ -41,6 +46,8 @@ impl Default for Options {
             view: View::TV,
             max_passes: Search::MAX_PASSES,
             shimmer_weight: 0.0,
+            eye: Eye::Lobes,
+            calm: 0.0,
         }
     }
 }
@@ -74,6 +81,11 @@ pub fn shimmer_weight(s: &str) -> Result<f64, String> {
     within(s, 0.0..=100.0, "a number")
 }
 
+/// `--calm`: 0..=100 CIEDE2000.
+pub fn calm(s: &str) -> Result<f64, String> {
+    within(s, 0.0..=100.0, "a number")
+}
+
 /// `--max-passes`: 1..=1000.
 pub fn max_passes(s: &str) -> Result<u32, String> {
     within(s, 1..=1000, "a whole number")
@@ -82,7 +94,7 @@ pub fn max_passes(s: &str) -> Result<u32, String> {
 impl Options {
     /// The options of a texture-list line: `-a NAME`, `--distance NAME`,
     /// `--serpentine`, `--strength F`, `--blur S`, `--view V`, `--max-passes N`,
-    /// `--shimmer-weight W`. A mistake is described with the token's index.
+    /// `--shimmer-weight W`, `--eye E`, `--calm D`. A mistake is described with the token's index.
     pub fn parse(tokens: &[&str]) -> Result<Options, (usize, String)> {
         let mut o = Options::default();
         let mut i = 0;
@@ -107,6 +119,8 @@ impl Options {
                 "--view" => o.view = value.parse().map_err(bad)?,
                 "--max-passes" => o.max_passes = max_passes(value).map_err(bad)?,
                 "--shimmer-weight" => o.shimmer_weight = shimmer_weight(value).map_err(bad)?,
+                "--eye" => o.eye = crate::named::parse(value).map_err(|e| bad(e.to_string()))?,
+                "--calm" => o.calm = calm(value).map_err(bad)?,
                 _ => return Err((i, format!("'{flag}' is not a dither option a texture list takes"))),
             }
             i += 2;
@@ -120,12 +134,14 @@ impl Options {
         let search_options = self.blur.is_some()
             || self.view != View::TV
             || self.max_passes != Search::MAX_PASSES
-            || self.shimmer_weight != 0.0;
+            || self.shimmer_weight != 0.0
+            || self.eye != Eye::Lobes
+            || self.calm != 0.0;
         match self.algorithm {
             Algorithm::OnePass(m) => {
                 if search_options {
                     return Err(format!(
-                        "--blur, --view, --max-passes and --shimmer-weight are options of -a dbs, not of {m}"
+                        "--blur, --view, --eye, --calm, --max-passes and --shimmer-weight are options of -a dbs, not of {m}"
                     ));
                 }
                 Ok(Mode::OnePass(OnePass {
@@ -145,6 +161,9 @@ impl Options {
                 if self.blur.is_some() && self.view != View::TV {
                     return Err("--blur (one blur for every channel) and --view (the eye at a distance) exclude each other".into());
                 }
+                if self.blur.is_some() && self.eye != Eye::Lobes {
+                    return Err("--blur (one blur for every channel) and --eye csf exclude each other".into());
+                }
                 Ok(Mode::Dbs(Search {
                     blur: self.blur.unwrap_or(Search::BLUR),
                     channel_blur: match self.blur {
@@ -153,6 +172,8 @@ impl Options {
                     },
                     max_passes: self.max_passes,
                     shimmer_weight: self.shimmer_weight,
+                    csf: (self.eye == Eye::Csf).then_some(self.view.ppd),
+                    calm: self.calm,
                     ..Search::default()
                 }))
             }

@@ -120,6 +120,16 @@ impl std::fmt::Display for Algorithm {
 }
 
 crate::named::named_enum! {
+    /// The eye `-a dbs` minimises its error through (`--eye`).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub enum Eye {
+        #[default]
+        Lobes => "lobes", "S-CIELAB's narrowest Gaussian lobe per channel, sampled on the texel grid";
+        Csf => "csf", "contrast sensitivity with a measured tail (Näsänen; Kolpatzik and Bouman), sampled on the screen's pixels";
+    }
+}
+
+crate::named::named_enum! {
     /// The four algorithms of `dither_test.m` (its `dtype` 1..4), replayed
     /// bit for bit.
     #[derive(Debug, Clone, Copy, PartialEq, Eq)]

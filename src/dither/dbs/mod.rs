@@ -66,6 +66,7 @@
 //! stops when a pass changes nothing or after `max_passes`. Serial and in a
 //! fixed order: the same bytes on every machine and thread count.
 
+mod calm;
 mod dirty;
 mod geometry;
 mod heights;
@@ -105,6 +106,14 @@ pub struct Search {
     /// exactly, CIELAB's a* and b* as close stand-ins). Only with
     /// `channel_blur`.
     pub display: crate::display::Display,
+    /// The still eye as contrast sensitivity with a measured tail
+    /// ([`crate::csf`]) at this many pixels per degree, sampled on the
+    /// screen's grid, in place of `channel_blur`'s Gaussian lobes (`None`:
+    /// the lobes). The still search only, as `channel_blur`.
+    pub csf: Option<f64>,
+    /// Calm: where the source is flat and a pen is within this CIEDE2000
+    /// of it, that pen, left alone by the search (module `calm`; 0: off).
+    pub calm: f64,
 }
 
 impl Search {
@@ -123,6 +132,8 @@ impl Default for Search {
             start: Method::Atkinson,
             channel_blur: Some(crate::view::View::TV.opponent_sigmas()),
             display: crate::display::Display::Rgb,
+            csf: None,
+            calm: 0.0,
         }
     }
 }

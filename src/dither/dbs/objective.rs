@@ -22,6 +22,27 @@ fn seen_through(display: Display, sigma: f64) -> (Band, Band) {
     )
 }
 
+/// The still eye of [`crate::csf`] at `ppd`: for each channel (luminance
+/// weight 1, the colour channels [`CHROMA_WEIGHT`]), a term per blur of
+/// its mixture, σ on the screen's pixels across (a texel two of them) and
+/// down (a row one), made by `term(bands, weight, mask)`.
+fn csf_eye(ppd: f64, term: &dyn Fn((Band, Band), f64, [f64; 3]) -> Term) -> Vec<Term> {
+    let mut terms = Vec::new();
+    for (k, alpha) in crate::csf::alphas().into_iter().enumerate() {
+        let mut mask = [0.0; 3];
+        mask[k] = 1.0;
+        let channel = if k == 0 { 1.0 } else { CHROMA_WEIGHT };
+        for (w, sigma) in crate::csf::components(alpha, ppd) {
+            if w < 1e-4 {
+                continue;
+            }
+            let bands = (Band::gram_screen(TEXTURE_W, sigma), Band::gram(TEXTURE_H, sigma));
+            terms.push(term(bands, channel * w, mask));
+        }
+    }
+    terms
+}
+
 /// The source area-averaged to each exact far view's size (walls below
 /// [`EXACT_BELOW`] rows), none without a shimmer weight: the same in every
 /// working space, so the two searches of a picture share them.
@@ -79,7 +100,11 @@ pub(super) fn objective(
             } else {
                 1.0
             };
-            let mut eye: Vec<Term> = (0..3)
+            let mut eye: Vec<Term> = match s.csf {
+                Some(ppd) => csf_eye(ppd, &|bands, weight, mask| {
+                    whole(bands, share * weight / n_static, source.clone(), mask)
+                }),
+                None => (0..3)
                 .map(|k| {
                     let mut mask = [0.0; 3];
                     mask[k] = 1.0;
@@ -91,7 +116,8 @@ pub(super) fn objective(
                     };
                     whole(bands, share * weight / n_static, source.clone(), mask)
                 })
-                .collect();
+                .collect(),
+            };
             if share < 1.0 {
                 eye.push(one_blur(1.0 - share));
             }

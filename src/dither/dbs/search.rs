@@ -34,6 +34,13 @@ pub(super) fn search_core(
         },
     );
     let mut t = start.pens().to_vec();
+    // Calm: the pixels held to a pen start on it and never move.
+    let pins = super::calm::pins(src, pens, s.calm);
+    for (v, pin) in t.iter_mut().zip(&pins) {
+        if let Some(pen) = *pin {
+            *v = pen;
+        }
+    }
     let pw: [[f64; 3]; 4] = pens.map(|p| to_work(p.map(f64::from)));
     let work = |img: &image::RgbImage| -> Vec<[f64; 3]> {
         img.pixels().map(|p| to_work(p.0.map(f64::from))).collect()
@@ -112,7 +119,7 @@ pub(super) fn search_core(
         let mut ahead: Option<(usize, [f64; 3])> = None;
         for p in 0..TEXTURE_W * TEXTURE_H {
             let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
-            if skip && !dirty.needs_look(x, y) {
+            if (skip && !dirty.needs_look(x, y)) || pins[p].is_some() {
                 continue;
             }
             let i = t[p];
@@ -144,7 +151,7 @@ pub(super) fn search_core(
                 .filter_map(|(r, c)| Some((r?, c[p])))
             {
                 let j = t[r];
-                if j == i {
+                if j == i || pins[r].is_some() {
                     continue;
                 }
                 let d = diff(j, i);

@@ -129,6 +129,35 @@ impl Band {
         Band { r, m }
     }
 
+    /// `BᵀB / 2` for B a blur of σ `sigma_px` on the screen's pixels of a
+    /// line of `n` texels each two pixels across (`2n` pixels, mirrored at
+    /// the screen's edges): the eye sampled on the screen's grid, not the
+    /// texel's. Halved so that it is a mean per texel, as [`Band::gram`] is.
+    pub(super) fn gram_screen(n: usize, sigma_px: f64) -> Band {
+        let key = vec![3, n as u64, sigma_px.to_bits()];
+        Band::kept(key, || {
+            let k = gaussian(sigma_px);
+            let kr = (k.len() / 2) as i64;
+            let px = 2 * n;
+            // Row q of B: the texels pixel q's blur reads.
+            let mut dense = vec![0.0; n * n];
+            let mut row = vec![0.0; n];
+            for q in 0..px {
+                row.iter_mut().for_each(|v| *v = 0.0);
+                for (o, &w) in k.iter().enumerate() {
+                    let p = mirror(q as i64 + o as i64 - kr, px as i64) as usize;
+                    row[p / 2] += w;
+                }
+                for i in (0..n).filter(|&i| row[i] != 0.0) {
+                    for j in (0..n).filter(|&j| row[j] != 0.0) {
+                        dense[i * n + j] += 0.5 * row[i] * row[j];
+                    }
+                }
+            }
+            Band::from_dense(n, &dense, 0.0)
+        })
+    }
+
     /// A symmetric `n` x `n` matrix (row-major), stored by its band: the
     /// radius is the farthest entry from the diagonal above `cut` times the
     /// largest (beyond it the band is taken as zero).

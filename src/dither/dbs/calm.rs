@@ -1,0 +1,76 @@
+//! Calm where the picture is calm (the team's issue 34): where the source
+//! is flat and one pen is close enough to it, that pen, and no pattern; the
+//! search leaves those pixels alone. Pixel artists dither only where a
+//! tone needs it; blind viewers called speckle in calm areas "hiss".
+
+use crate::c64::palette::Rgb;
+use crate::c64::{TEXTURE_H, TEXTURE_W};
+use crate::metrics::{ciede2000, lab};
+
+/// Half the side of the window a pixel's neighbourhood is judged in: 5x5.
+const RADIUS: usize = 2;
+
+/// The source's lightness spread (standard deviation of L* in the window)
+/// below which a neighbourhood is flat.
+pub const FLAT: f64 = 2.0;
+
+/// For each pixel of an 80x160 source, the pen it is held to: where the
+/// 5x5 window around it is flat ([`FLAT`]) and the pen nearest the
+/// window's mean colour is within `limit` CIEDE2000 of it, that pen;
+/// elsewhere `None` (the search decides). Windows at the edges are
+/// clipped to the texture.
+pub fn pins(src: &image::RgbImage, pens: &[Rgb; 4], limit: f64) -> Vec<Option<u8>> {
+    if limit <= 0.0 {
+        return vec![None; TEXTURE_W * TEXTURE_H];
+    }
+    let colour: Vec<[f64; 3]> = src.pixels().map(|p| p.0.map(f64::from)).collect();
+    let l: Vec<f64> = colour.iter().map(|&c| lab(c).l).collect();
+    let pens_f = pens.map(|p| p.map(f64::from));
+    (0..TEXTURE_W * TEXTURE_H)
+        .map(|p| {
+            let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
+            let xs = x.saturating_sub(RADIUS)..(x + RADIUS + 1).min(TEXTURE_W);
+            let ys = y.saturating_sub(RADIUS)..(y + RADIUS + 1).min(TEXTURE_H);
+            let at: Vec<usize> = ys
+                .flat_map(|yy| xs.clone().map(move |xx| yy * TEXTURE_W + xx))
+                .collect();
+            let n = at.len() as f64;
+            let mean_l = at.iter().map(|&q| l[q]).sum::<f64>() / n;
+            let spread = (at.iter().map(|&q| (l[q] - mean_l).powi(2)).sum::<f64>() / n).sqrt();
+            if spread >= FLAT {
+                return None;
+            }
+            let mut mean = [0.0; 3];
+            for &q in &at {
+                for k in 0..3 {
+                    mean[k] += colour[q][k] / n;
+                }
+            }
+            let (pen, d) = (0..4u8)
+                .map(|k| (k, ciede2000(mean, pens_f[k as usize])))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("four pens");
+            (d < limit).then_some(pen)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flat_area_near_a_pen_is_held_and_a_ramp_is_not() {
+        let pens: [Rgb; 4] = [[0, 0, 0], [136, 57, 50], [64, 49, 141], [184, 184, 184]];
+        // Near black, flat: every pixel held to black.
+        let dark = image::RgbImage::from_pixel(80, 160, image::Rgb([6, 6, 6]));
+        assert!(pins(&dark, &pens, 8.0).iter().all(|p| *p == Some(0)));
+        assert!(pins(&dark, &pens, 0.0).iter().all(|p| p.is_none()));
+        // Flat but between pens (mid grey): nothing held at a small limit.
+        let mid = image::RgbImage::from_pixel(80, 160, image::Rgb([100, 100, 100]));
+        assert!(pins(&mid, &pens, 8.0).iter().all(|p| p.is_none()));
+        // A steep ramp is not flat anywhere.
+        let ramp = image::RgbImage::from_fn(80, 160, |_, y| image::Rgb([(y * 8 % 256) as u8; 3]));
+        assert!(pins(&ramp, &pens, 100.0).iter().all(|p| p.is_none()));
+    }
+}
