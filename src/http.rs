@@ -8,7 +8,8 @@
 //!
 //! - a request line of exactly `METHOD SP TARGET SP HTTP/1.x`: anything else
 //!   (HTTP/0.9's `GET /` without a version among them) is 400, another
-//!   version 505; a method other than GET and HEAD is 405;
+//!   version 505; a method other than GET, HEAD and PUT is 405 (PUT is
+//!   read for the editor, `crazy-tools edit`; `serve` answers it 405);
 //! - a target that starts with `/`; its path is what comes before `?` or `#`;
 //! - every line UTF-8 without control characters (a tab is allowed in a
 //!   value), every header `name: value` with a token for a name: else 400;
@@ -16,7 +17,9 @@
 //!   request line does not, else 431 (it is never acted on cut short).
 //!
 //! Of the headers only `Range`, `If-Range` and `If-Modified-Since` mean
-//! something here ([`plan`]); the rest are checked and passed over.
+//! something here ([`plan`]), and for the editor's PUT `Content-Length`,
+//! `Transfer-Encoding`, `X-Crazy-Token` and `X-Crazy-Base` (kept as sent);
+//! the rest are checked and passed over.
 
 /// The most bytes of a request's line and headers, the empty line included.
 pub const MAX_HEAD: usize = 8 * 1024;
@@ -28,6 +31,8 @@ pub enum Method {
     Get,
     /// The file's headers only.
     Head,
+    /// A file's new bytes (the editor's save; `serve` refuses it).
+    Put,
 }
 
 /// A request head that was read whole and is one this server answers.
@@ -44,6 +49,15 @@ pub struct Head {
     pub if_range: Option<String>,
     /// The `If-Modified-Since` header's value.
     pub if_modified_since: Option<String>,
+    /// The `Content-Length` header's value.
+    pub content_length: Option<String>,
+    /// The `Transfer-Encoding` header's value.
+    pub transfer_encoding: Option<String>,
+    /// The `X-Crazy-Token` header's value: the editor's secret.
+    pub token: Option<String>,
+    /// The `X-Crazy-Base` header's value: the version of a file the
+    /// editor's page loaded.
+    pub base: Option<String>,
 }
 
 /// Why a head is refused: each is one status code.
@@ -51,7 +65,7 @@ pub struct Head {
 pub enum Refusal {
     /// 400: not a request line, a header that is not one, not UTF-8.
     BadRequest,
-    /// 405: a method other than GET and HEAD.
+    /// 405: a method other than GET, HEAD and PUT.
     MethodNotAllowed,
     /// 414: the request line does not end within [`MAX_HEAD`] bytes.
     UriTooLong,
@@ -81,8 +95,8 @@ pub enum Read {
     More,
     /// The head, read whole.
     Head {
-        /// What it asks.
-        head: Head,
+        /// What it asks (boxed: it is most of the enum's size).
+        head: Box<Head>,
         /// Its length, to the end of its empty line (what follows is not
         /// the head's).
         len: usize,
@@ -114,7 +128,10 @@ pub fn read_head(bytes: &[u8]) -> Read {
         });
     };
     match parse(&window[..len]) {
-        Ok(head) => Read::Head { head, len },
+        Ok(head) => Read::Head {
+            head: Box::new(head),
+            len,
+        },
         Err(r) => Read::Refused(r),
     }
 }
@@ -174,6 +191,10 @@ fn parse(head: &[u8]) -> Result<Head, Refusal> {
         range: None,
         if_range: None,
         if_modified_since: None,
+        content_length: None,
+        transfer_encoding: None,
+        token: None,
+        base: None,
     };
     for l in lines {
         let l = text(l, true)?;
@@ -186,6 +207,10 @@ fn parse(head: &[u8]) -> Result<Head, Refusal> {
             "range" => &mut h.range,
             "if-range" => &mut h.if_range,
             "if-modified-since" => &mut h.if_modified_since,
+            "content-length" => &mut h.content_length,
+            "transfer-encoding" => &mut h.transfer_encoding,
+            "x-crazy-token" => &mut h.token,
+            "x-crazy-base" => &mut h.base,
             _ => continue,
         };
         // Two of one: which one the client meant is not known.
@@ -196,6 +221,7 @@ fn parse(head: &[u8]) -> Result<Head, Refusal> {
     h.method = match method {
         "GET" => Method::Get,
         "HEAD" => Method::Head,
+        "PUT" => Method::Put,
         _ => return Err(Refusal::MethodNotAllowed),
     };
     if !target.starts_with('/') {
@@ -384,7 +410,7 @@ mod tests {
 
     fn head(bytes: &[u8]) -> Head {
         match read_head(bytes) {
-            Read::Head { head, .. } => head,
+            Read::Head { head, .. } => *head,
             other => panic!("{other:?}"),
         }
     }
@@ -402,6 +428,19 @@ mod tests {
         assert_eq!((h.method, h.path.as_str()), (Method::Get, "/a%20b"));
         assert_eq!(h.range.as_deref(), Some("bytes=0-1"));
         assert_eq!(head(b"HEAD / HTTP/1.0\n\n").method, Method::Head);
+        // The editor's save: its length, token and base kept as sent.
+        let p = head(
+            b"PUT /_edit/map HTTP/1.1\r\nContent-Length: 12\r\nX-Crazy-Token: ab\r\nx-crazy-base: 7f\r\n\r\n",
+        );
+        assert_eq!(p.method, Method::Put);
+        assert_eq!(
+            (p.content_length.as_deref(), p.token.as_deref(), p.base.as_deref()),
+            (Some("12"), Some("ab"), Some("7f"))
+        );
+        assert_eq!(
+            refused(b"PUT / HTTP/1.1\r\nX-Crazy-Token: a\r\nX-Crazy-Token: b\r\n\r\n"),
+            400
+        );
         assert_eq!(read_head(b"GET / HTTP/1.1\r\nHost: x\r\n"), Read::More);
         assert_eq!(read_head(b""), Read::More);
         assert_eq!(read_head(b"GET / HT"), Read::More);

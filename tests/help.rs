@@ -21,6 +21,7 @@ fn docs_help_is_the_current_help_of_every_command() {
         &["disk", "-h"],
         &["site", "-h"],
         &["serve", "-h"],
+        &["edit", "-h"],
         &["pairs", "-h"],
         &["tally", "-h"],
     ] {
@@ -171,8 +172,8 @@ fn help_fits_80_columns_and_short_help_is_short() {
         String::from_utf8(out.stdout).unwrap()
     };
     let commands = [
-        "", "dither", "mapmake", "preview", "walk", "sheet", "report", "disk", "site", "serve", "pairs",
-        "tally",
+        "", "dither", "mapmake", "preview", "walk", "sheet", "report", "disk", "site", "serve", "edit",
+        "pairs", "tally",
     ];
     for c in commands {
         let args = |h: &'static str| -> Vec<&str> { [c, h].into_iter().filter(|a| !a.is_empty()).collect() };

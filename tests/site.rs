@@ -222,9 +222,14 @@ impl Server {
 
     /// `crazy-tools ARGS --port 0` in `cwd`, once it has said where it listens.
     fn run(cwd: &Path, args: &[String]) -> Server {
+        // `edit` makes the page's folder in the temporary folder: the
+        // scratch one's, since a killed server cannot remove it.
+        let tmp = cwd.join("tmp");
+        std::fs::create_dir_all(&tmp).unwrap();
         let mut child = Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
             .args(args)
             .args(["--port", "0"])
+            .env("TMPDIR", &tmp)
             .current_dir(cwd)
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
@@ -243,13 +248,8 @@ impl Server {
     }
 
     fn port(&self) -> u16 {
-        self.url
-            .trim_end_matches('/')
-            .rsplit(':')
-            .next()
-            .unwrap()
-            .parse()
-            .unwrap()
+        let after = self.url.strip_prefix("http://127.0.0.1:").unwrap();
+        after.split('/').next().unwrap().parse().unwrap()
     }
 
     /// The server's peak resident memory so far, in KiB (Linux's
@@ -1175,4 +1175,333 @@ fn the_page_draws_what_preview_and_walk_draw_and_moves_as_walk_moves() {
         eprintln!("site: {bench} (crazy.wasm {size} bytes)");
     }
     assert!(bench["fps"].as_f64().unwrap() > 0.0, "{bench}");
+}
+
+/// A 16x16 room for the editor: its text map, a symbol table and a texture
+/// list with comments and blank lines, and the two textures dithered
+/// beforehand (so the page and preview read the same bytes).
+fn room(s: &Scratch) {
+    let mut map = String::new();
+    for y in 0..16 {
+        let line: String = (0..16)
+            .map(|x| {
+                if x == 0 || y == 0 || x == 15 || y == 15 {
+                    '1'
+                } else if (x, y) == (8, 4) {
+                    '2'
+                } else if (x, y) == (12, 3) {
+                    'r'
+                } else {
+                    ' '
+                }
+            })
+            .collect();
+        map += &line;
+        map.push('\n');
+    }
+    s.write("room/room.txt", map.as_bytes());
+    s.write(
+        "room/room.sym",
+        b"# the room's symbols\n\n1 1 1 1   # grey brick: the border\n2 2 2 2   # blue stone\nr 3 1 2   # each side its own\n",
+    );
+    s.write(
+        "room/room.textures",
+        b"# the room's textures\n\n1 greybrick.bitmap\n2 bluestone.bitmap   # a wall\n",
+    );
+    for p in ["greybrick", "bluestone"] {
+        s.run(&[
+            "dither",
+            root().join(format!("assets/{p}.png")).to_str().unwrap(),
+            "-o",
+            &format!("room/{p}.bitmap"),
+        ])
+        .ok();
+    }
+}
+
+fn edit_args() -> Vec<String> {
+    [
+        "edit",
+        "room/room.textures",
+        "--map",
+        "room/room.txt",
+        "-s",
+        "room/room.sym",
+        "--pos",
+        "4.5,2.5",
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+fn token_of(url: &str) -> String {
+    url.split("token=").nth(1).unwrap().to_string()
+}
+
+/// A PUT of `body` to `path` with the given extra header lines.
+fn put(port: u16, path: &str, headers: &str, body: &[u8]) -> Answer {
+    let mut raw = format!(
+        "PUT {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: {}\r\n{headers}\r\n",
+        body.len()
+    )
+    .into_bytes();
+    raw.extend_from_slice(body);
+    ask(port, &raw)
+}
+
+#[test]
+fn edit_saves_only_with_its_token_only_its_files_and_nothing_else() {
+    let s = Scratch::new("edit-bounds");
+    room(&s);
+    let srv = Server::run(&s.path(""), &edit_args());
+    assert!(srv.url.contains("/?token="), "{}", srv.url);
+    let token = token_of(&srv.url);
+    assert_eq!(token.len(), 32, "{token}");
+    let p = srv.port();
+    let before = s.listing();
+    let map = s.read("room/room.txt");
+    let auth = format!("X-Crazy-Token: {token}\r\n");
+    // Reading needs the token too; with it, the file and its version.
+    assert_eq!(get(p, "/_edit/map").0, 403);
+    let a = ask(
+        p,
+        format!("GET /_edit/map HTTP/1.1\r\nHost: x\r\n{auth}\r\n").as_bytes(),
+    );
+    assert_eq!((a.code, a.body.as_slice()), (200, map.as_slice()), "{}", a.head);
+    let version = a
+        .head
+        .lines()
+        .find_map(|l| l.strip_prefix("X-Crazy-Version: "))
+        .unwrap()
+        .to_string();
+    let mut edited = map.clone();
+    edited[17 * 3 + 5] = b'2';
+    let base = format!("{auth}X-Crazy-Base: {version}\r\n");
+    let wrong = "X-Crazy-Token: 00000000000000000000000000000000\r\n".to_string() + &base[auth.len()..];
+    let big = vec![b' '; 256 * 1024 + 1];
+    for (what, path, headers, body, code) in [
+        (
+            "no token",
+            "/_edit/map",
+            format!("X-Crazy-Base: {version}\r\n"),
+            &edited[..],
+            403,
+        ),
+        ("a wrong token", "/_edit/map", wrong, &edited, 403),
+        ("another path", "/_edit/other.txt", base.clone(), &edited, 404),
+        (
+            "a path with ..",
+            "/_edit/../room/room.txt",
+            base.clone(),
+            &edited,
+            404,
+        ),
+        (
+            "a path with %2e%2e",
+            "/_edit/%2e%2e/room.txt",
+            base.clone(),
+            &edited,
+            404,
+        ),
+        ("a file of the page", "/index.html", base.clone(), &edited, 405),
+        ("over the bound", "/_edit/map", base.clone(), &big, 413),
+        ("no base", "/_edit/map", auth.clone(), &edited, 428),
+        (
+            "an old base",
+            "/_edit/map",
+            format!("{auth}X-Crazy-Base: 0-0\r\n"),
+            &edited,
+            409,
+        ),
+    ] {
+        let a = put(p, path, &headers, body);
+        assert_eq!(a.code, code, "{what}: {}", String::from_utf8_lossy(&a.body));
+        assert_eq!(s.read("room/room.txt"), map, "{what}: the map was written");
+        assert_eq!(s.listing(), before, "{what}: a file was written");
+    }
+    // An open border is refused (mapmake's rule), naming the square.
+    let mut open = map.clone();
+    open[3] = b' ';
+    let a = put(p, "/_edit/map", &base, &open);
+    assert_eq!(a.code, 422, "{}", String::from_utf8_lossy(&a.body));
+    assert!(
+        String::from_utf8_lossy(&a.body).contains("border"),
+        "{}",
+        String::from_utf8_lossy(&a.body)
+    );
+    assert_eq!(s.read("room/room.txt"), map);
+    // A good save: written, only its line changed, a new version.
+    let a = put(p, "/_edit/map", &base, &edited);
+    assert_eq!(a.code, 200, "{}", String::from_utf8_lossy(&a.body));
+    assert_eq!(s.read("room/room.txt"), edited);
+    assert_eq!(s.listing(), before, "a save left another file");
+    // The old version is now stale.
+    assert_eq!(put(p, "/_edit/map", &base, &map).code, 409);
+    assert_eq!(s.read("room/room.txt"), edited);
+}
+
+#[test]
+fn edit_removes_its_pages_folder_when_stopped() {
+    let s = Scratch::new("edit-stop");
+    room(&s);
+    let srv = Server::run(&s.path(""), &edit_args());
+    let made = || std::fs::read_dir(s.path("tmp")).unwrap().count();
+    assert_eq!(made(), 1, "{}", s.listing());
+    let (code, page) = get(srv.port(), "/");
+    assert!(code == 200 && page.starts_with(b"<!doctype html>"), "{code}");
+    let killed = Command::new("kill")
+        .args(["-TERM", &srv.child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let until = Instant::now() + Duration::from_secs(10);
+    while made() > 0 {
+        assert!(
+            Instant::now() < until,
+            "the page's folder is left: {}",
+            s.listing()
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn edit_keeps_crlf_and_the_lines_it_did_not_change() {
+    let s = Scratch::new("edit-lines");
+    room(&s);
+    let crlf = String::from_utf8(s.read("room/room.txt"))
+        .unwrap()
+        .replace('\n', "\r\n");
+    s.write("room/room.txt", crlf.as_bytes());
+    let srv = Server::run(&s.path(""), &edit_args());
+    let token = token_of(&srv.url);
+    let version = crazy_tools::site::edit::version(crlf.as_bytes());
+    // The page sends LF lines; the file keeps its CR LF.
+    let mut lf = crlf.replace("\r\n", "\n").into_bytes();
+    lf[17 * 2 + 3] = b'r';
+    let a = put(
+        srv.port(),
+        "/_edit/map",
+        &format!("X-Crazy-Token: {token}\r\nX-Crazy-Base: {version}\r\n"),
+        &lf,
+    );
+    assert_eq!(a.code, 200, "{}", String::from_utf8_lossy(&a.body));
+    let mut want = crlf.into_bytes();
+    want[18 * 2 + 3] = b'r';
+    assert_eq!(
+        String::from_utf8(s.read("room/room.txt")).unwrap(),
+        String::from_utf8(want).unwrap()
+    );
+}
+
+#[test]
+fn edit_refuses_an_open_border_at_start_unless_allowed() {
+    let s = Scratch::new("edit-open");
+    room(&s);
+    let mut map = s.read("room/room.txt");
+    map[5] = b' ';
+    s.write("room/room.txt", &map);
+    let mut a = edit_args();
+    a.extend(["--port", "0"].map(String::from));
+    s.run(&a.iter().map(String::as_str).collect::<Vec<_>>())
+        .fails(1, &["room/room.txt", "border"]);
+}
+
+#[test]
+fn the_editor_paints_saves_undoes_and_sees_a_change_on_disk() {
+    let s = Scratch::new("edit-browser");
+    let Some(mut b) = Browser::start(&s) else { return };
+    room(&s);
+    let srv = Server::run(&s.path(""), &edit_args());
+    let original = s.read("room/room.txt");
+    let (sym, list) = (s.read("room/room.sym"), s.read("room/room.textures"));
+    let mapmake = |s: &Scratch, text: &str, out: &str| {
+        s.run(&["mapmake", text, "-s", "room/room.sym", "-o", out]).ok();
+        s.read(out)
+    };
+    let first = mapmake(&s, "room/room.txt", "first.map");
+    b.open(&format!("{}#pos=4.5,2.5&theta=16&scale=2&bare&still", srv.url));
+    assert_eq!(
+        b.eval("crazy.edit.mapFile()"),
+        json!(first),
+        "the page's map is not mapmake's"
+    );
+    // Paint square (4, 6), in front of the player, with '2' by the mouse:
+    // the map from above is beside the 640-pixel frame, 25 pixels a square
+    // (400 rows / 16), its top line the text's first.
+    b.eval("crazy.edit.choose('2')");
+    let (x, y) = (640 + 4 * 25 + 12, (15 - 6) * 25 + 12);
+    for kind in ["mousePressed", "mouseReleased"] {
+        b.call(
+            "Input.dispatchMouseEvent",
+            json!({"type": kind, "x": x, "y": y, "button": "left", "clickCount": 1}),
+        );
+    }
+    b.settle();
+    let text = b.eval("crazy.edit.text()").as_str().unwrap().to_string();
+    let mut want = String::from_utf8(original.clone()).unwrap().into_bytes();
+    want[(15 - 6) * 17 + 4] = b'2';
+    assert_eq!(text, String::from_utf8(want).unwrap());
+    s.write("edited.txt", text.as_bytes());
+    s.run(&[
+        "preview",
+        "--map",
+        "edited.txt",
+        "-s",
+        "room/room.sym",
+        "--textures",
+        "room/room.textures",
+        "--pos",
+        "4.5,2.5",
+        "--theta",
+        "16",
+        "--scale",
+        "2",
+        "--max-steps",
+        "16",
+        "-o",
+        "p.png",
+    ])
+    .ok();
+    same_pixels("painted", &b.shot(640, 400), &png(&s.path("p.png")));
+    let edited = mapmake(&s, "edited.txt", "edited.map");
+    assert_eq!(b.eval("crazy.edit.mapFile()"), json!(edited));
+    // Saved: the text map is the edit, mapmake of it the page's map; the
+    // table and the list, comments and all, are as they were.
+    assert_eq!(b.eval("crazy.edit.save()"), 200);
+    assert_eq!(s.read("room/room.txt"), text.as_bytes());
+    assert_eq!(mapmake(&s, "room/room.txt", "saved.map"), edited);
+    assert_eq!(
+        (s.read("room/room.sym"), s.read("room/room.textures")),
+        (sym, list)
+    );
+    // Undo gives the bytes before the paint back; redo the paint.
+    b.eval("crazy.edit.undo()");
+    assert_eq!(b.eval("crazy.edit.mapFile()"), json!(first));
+    b.eval("crazy.edit.redo()");
+    assert_eq!(b.eval("crazy.edit.mapFile()"), json!(edited));
+    // Right-click picks the symbol up.
+    b.eval("crazy.edit.choose(' ')");
+    b.call(
+        "Input.dispatchMouseEvent",
+        json!({"type": "mousePressed", "x": 640 + 12, "y": 12, "button": "right", "clickCount": 1}),
+    );
+    b.call(
+        "Input.dispatchMouseEvent",
+        json!({"type": "mouseReleased", "x": 640 + 12, "y": 12, "button": "right", "clickCount": 1}),
+    );
+    assert_eq!(b.eval("crazy.edit.brush()"), "1");
+    // A change on disk since the page loaded the file: the save is
+    // refused, the file kept, and the page offers to reload.
+    let mut theirs = s.read("room/room.txt");
+    theirs[17 + 1] = b'2';
+    s.write("room/room.txt", &theirs);
+    b.eval("crazy.edit.undo()");
+    assert_eq!(b.eval("crazy.edit.save()"), 409);
+    assert_eq!(s.read("room/room.txt"), theirs);
+    let said = b.eval("document.getElementById('message').textContent");
+    assert!(said.as_str().unwrap().contains("changed on disk"), "{said}");
+    assert_eq!(b.eval("document.getElementById('reload').hidden"), false);
+    b.eval("crazy.edit.reload()");
+    assert_eq!(b.eval("crazy.edit.text()"), String::from_utf8(theirs).unwrap());
 }

@@ -5,6 +5,7 @@
 mod args;
 mod disk;
 mod dither;
+mod edit;
 mod guard;
 mod mapmake;
 mod names;
@@ -151,10 +152,26 @@ fn catch_signals() {
     ONCE.call_once(|| {
         let _ = ctrlc::set_handler(|| {
             let _held = crazy_tools::io::remove_staged();
+            for dir in ours().iter() {
+                let _ = std::fs::remove_dir_all(dir);
+            }
             std::process::exit(130);
         });
     });
     release_signals();
+}
+
+/// Folders this process made for itself (`edit`'s page) and removes when
+/// it is stopped by a signal, when destructors do not run.
+static OURS: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn ours() -> std::sync::MutexGuard<'static, Vec<std::path::PathBuf>> {
+    OURS.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// `dir` is removed if a signal stops the process.
+pub fn remove_on_signal(dir: &std::path::Path) {
+    ours().push(dir.to_path_buf());
 }
 
 /// A usage error.
@@ -217,6 +234,8 @@ pub enum Command {
     Site(Box<site::SiteArgs>),
     /// Serve a folder (a site) on 127.0.0.1 (site --serve --watch rebuilds it on a change)
     Serve(serve::ServeArgs),
+    /// Paint the map in the page, walk it at once, save it to the text map (on 127.0.0.1)
+    Edit(Box<edit::EditArgs>),
     /// Blind pairs for viewers: two methods' textures beside the picture, unnamed, shuffled
     Pairs(Box<pairs::PairsArgs>),
     /// Count the viewers' answers to blind pairs by the key pairs wrote
@@ -236,6 +255,7 @@ impl Command {
             Command::Disk(a) => a.jobs.jobs,
             Command::Site(a) => a.jobs.jobs,
             Command::Pairs(a) => a.jobs.jobs,
+            Command::Edit(a) => a.jobs.jobs,
             Command::Serve(_) | Command::Tally(_) => None,
         }
     }
@@ -350,6 +370,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Disk(a) => disk::run(*a, &ctx),
         Command::Site(a) => site::run(*a, &ctx),
         Command::Serve(a) => serve::run(a),
+        Command::Edit(a) => edit::run(*a),
         Command::Pairs(a) => pairs::run(*a, &ctx),
         Command::Tally(a) => pairs::tally(a),
     }

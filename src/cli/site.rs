@@ -99,7 +99,7 @@ pub struct SiteArgs {
 /// installed program needs no toolchain target (docs/site.md says why;
 /// `.ci/run` builds it again and checks the bytes are these, `make
 /// wasm-commit` refreshes it).
-const ENGINE: &[u8] = include_bytes!("crazy.wasm");
+pub(super) const ENGINE: &[u8] = include_bytes!("crazy.wasm");
 
 /// Runs `crazy-tools site`: builds, and with `--serve` serves (until
 /// stopped), with `--watch` building again on a change.
@@ -126,7 +126,7 @@ pub fn run(a: SiteArgs, ctx: &Ctx) -> Result<()> {
             watch::watch(inputs, seen, &n, || build(&a, &ctx).map_err(|e| e.to_string()));
         });
     }
-    serve::serve(listener, root, number);
+    serve::serve(listener, root, number, None);
     Ok(())
 }
 

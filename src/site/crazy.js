@@ -19,6 +19,8 @@
   let ticks = 0; // ticks run since `since`
   let since = 0;
   let engines = [];
+  const token = new URLSearchParams(location.search).get("token");
+  const editing = token !== null; // crazy-tools edit served the page
   const held = new Set(); // keys down
   const tapped = new Set(); // keys pressed since the last tick
 
@@ -54,6 +56,7 @@
     } catch (e) {
       return `the fragment's % escapes do not decode: ${hash}`;
     }
+    if (editing && !f.split("&").includes("map")) f = f ? `${f}&map` : "map";
     put(encoder.encode(f));
     if (w.crazy_fragment() !== 0) return `#${f}: ${text()}`;
     still = w.crazy_still() === 1;
@@ -129,11 +132,17 @@
   const KEYS = new Set(["ArrowUp", "ArrowDown", "ArrowLeft", "ArrowRight", "w", "a", "s", "d"]);
   function keydown(e) {
     const k = e.key.length === 1 ? e.key.toLowerCase() : e.key;
+    if (editing && (e.ctrlKey || e.metaKey) && (k === "z" || k === "y")) {
+      if (k === "y" || e.shiftKey) redo();
+      else undo();
+      e.preventDefault();
+      return;
+    }
     if (KEYS.has(k)) {
       held.add(k);
       tapped.add(k);
       e.preventDefault();
-    } else if (k === "m" && !e.repeat) {
+    } else if (k === "m" && !e.repeat && !editing) {
       w.crazy_toggle_map();
       dirty = true;
     } else if (k === "e" && !e.repeat) {
@@ -167,6 +176,254 @@
     }
   }
 
+
+  // ---- The editor (crazy-tools edit): the text map painted from the map
+  // from above, compiled by the module with the symbol table (as mapmake
+  // compiles it) after every change, and saved to the project.
+  const ed = {
+    map: "", // the text map as painted
+    mapVersion: "", // the version of the file the page loaded
+    symbols: [], // {ch, value, x, y}
+    brush: null, // the symbol painted (a character; " " is floor)
+    undo: [],
+    redo: [],
+    drag: null, // "paint" or "pose" while a button is held
+    gap: "", // the border's first gap, "X Y", or ""
+  };
+
+  async function editFetch(path, options = {}) {
+    const headers = Object.assign({ "X-Crazy-Token": token }, options.headers || {});
+    return fetch(`_edit/${path}`, Object.assign({}, options, { headers, cache: "no-store" }));
+  }
+
+  async function editText(path) {
+    const r = await editFetch(path);
+    const t = await r.text();
+    if (!r.ok) throw new Error(`${path}: ${r.status} ${t}`);
+    return { text: t, version: r.headers.get("X-Crazy-Version") };
+  }
+
+  // Compiles `text` in the module and shows it; false (and the reason on
+  // the page) when the module refuses it.
+  function compile(t) {
+    put(encoder.encode(t));
+    if (w.crazy_edit_map() !== 0) {
+      message(text());
+      return false;
+    }
+    ed.gap = text();
+    ed.map = t;
+    dirty = true;
+    return true;
+  }
+
+  function saidBorder() {
+    return ed.gap
+      ? `the border is open at ${ed.gap} (squares from the left, from the bottom line): saving needs --allow-open-border`
+      : "";
+  }
+
+  // Squares of the map from above under a mouse event, or null.
+  function mapPoint(e) {
+    const r = canvas.getBoundingClientRect();
+    const px = Math.floor(((e.clientX - r.left) * canvas.width) / r.width);
+    const py = Math.floor(((e.clientY - r.top) * canvas.height) / r.height);
+    if (px < 0 || py < 0 || w.crazy_map_point(px, py) !== 0) return null;
+    const [x, y] = text().split(" ").map(Number);
+    return { x, y };
+  }
+
+  function mapLines() {
+    return ed.map.split("\n");
+  }
+
+  // The character at square (x, y) (y up from the bottom line) and its
+  // place in the text.
+  function square(p) {
+    const lines = mapLines();
+    const h = lines.length - (lines[lines.length - 1] === "" ? 1 : 0);
+    const line = h - 1 - Math.floor(p.y);
+    const col = Math.floor(p.x);
+    return { lines, line, col, ch: (lines[line] || "")[col] };
+  }
+
+  function paintAt(p) {
+    const s = square(p);
+    if (ed.brush === null || s.ch === undefined || s.ch === ed.brush) return;
+    const l = s.lines[s.line];
+    s.lines[s.line] = l.slice(0, s.col) + ed.brush + l.slice(s.col + 1);
+    if (compile(s.lines.join("\n"))) message(saidBorder());
+  }
+
+  function startStroke() {
+    ed.undo.push(ed.map);
+    ed.redo = [];
+  }
+
+  function undo() {
+    if (!ed.undo.length) return;
+    const was = ed.map;
+    if (compile(ed.undo[ed.undo.length - 1])) {
+      ed.undo.pop();
+      ed.redo.push(was);
+      message(saidBorder());
+    }
+  }
+
+  function redo() {
+    if (!ed.redo.length) return;
+    const was = ed.map;
+    if (compile(ed.redo[ed.redo.length - 1])) {
+      ed.redo.pop();
+      ed.undo.push(was);
+      message(saidBorder());
+    }
+  }
+
+  function choose(ch) {
+    ed.brush = ch;
+    for (const b of document.querySelectorAll("#palette button")) {
+      b.classList.toggle("chosen", b.dataset.ch === ch);
+    }
+  }
+
+  function nearPlayer(p) {
+    const { x, y } = status();
+    return Math.hypot(p.x - x / 256, p.y - y / 256) < 0.75;
+  }
+
+  function mousedown(e) {
+    const p = mapPoint(e);
+    if (!p) return;
+    e.preventDefault();
+    if (e.button === 2) {
+      const s = square(p);
+      if (s.ch !== undefined) choose(s.ch);
+      return;
+    }
+    if (e.button !== 0) return;
+    if (nearPlayer(p)) {
+      ed.drag = "pose";
+      return;
+    }
+    ed.drag = "paint";
+    startStroke();
+    const before = ed.map;
+    paintAt(p);
+    // A click that changed nothing is no step to undo.
+    if (ed.map === before) ed.undo.pop();
+    else ed.stroke = true;
+  }
+
+  function mousemove(e) {
+    if (!ed.drag) return;
+    const p = mapPoint(e);
+    if (!p) return;
+    if (ed.drag === "pose") {
+      if (w.crazy_place(Math.round(p.x * 256), Math.round(p.y * 256)) === 0) dirty = true;
+      return;
+    }
+    if (!ed.stroke) {
+      startStroke();
+      ed.stroke = true;
+    }
+    paintAt(p);
+  }
+
+  function mouseup() {
+    if (ed.drag === "paint" && ed.stroke && ed.undo[ed.undo.length - 1] === ed.map) ed.undo.pop();
+    ed.drag = null;
+    ed.stroke = false;
+  }
+
+  async function save() {
+    const r = await editFetch("map", {
+      method: "PUT",
+      headers: { "X-Crazy-Base": ed.mapVersion, "Content-Type": "text/plain; charset=utf-8" },
+      body: ed.map,
+    });
+    const said = await r.text();
+    if (r.ok) {
+      ed.mapVersion = r.headers.get("X-Crazy-Version");
+      message("saved");
+    } else {
+      message(said);
+      $("reload").hidden = r.status !== 409;
+    }
+    return r.status;
+  }
+
+  async function reload() {
+    const m = await editText("map");
+    ed.mapVersion = m.version;
+    ed.undo = [];
+    ed.redo = [];
+    $("reload").hidden = true;
+    if (compile(m.text)) message(saidBorder() || "reloaded from disk");
+  }
+
+  function textureCanvas(n) {
+    const c = document.createElement("canvas");
+    c.width = 80;
+    c.height = 160;
+    c.title = `texture ${n}`;
+    const p = w.crazy_texture(n);
+    if (p !== 0) {
+      const px = new Uint8ClampedArray(w.memory.buffer, p, 80 * 160 * 4).slice();
+      c.getContext("2d").putImageData(new ImageData(px, 80, 160), 0, 0);
+    }
+    return c;
+  }
+
+  function palette() {
+    const box = $("palette");
+    box.hidden = false;
+    const add = (ch, label, textures) => {
+      const b = document.createElement("button");
+      b.dataset.ch = ch;
+      b.title = label;
+      const name = document.createElement("span");
+      name.textContent = ch === " " ? "floor" : ch;
+      b.append(name, ...textures.map(textureCanvas));
+      b.addEventListener("click", () => choose(ch));
+      box.append(b);
+    };
+    add(" ", "empty: floor", []);
+    for (const s of ed.symbols) add(s.ch, `'${s.ch}' value ${s.value}: x side texture ${s.x}, y side ${s.y}`, [s.x, s.y]);
+  }
+
+  async function startEditing() {
+    const sym = await editText("symbols");
+    put(encoder.encode(sym.text));
+    check(w.crazy_symbols(), "the symbol table");
+    ed.symbols = text()
+      .split("\n")
+      .filter((l) => l)
+      .map((l) => {
+        const [c, value, x, y] = l.split(" ").map(Number);
+        return { ch: String.fromCharCode(c), value, x, y };
+      });
+    const m = await editText("map");
+    ed.mapVersion = m.version;
+    put(encoder.encode(m.text));
+    check(w.crazy_edit_map(), "the map");
+    ed.gap = text();
+    ed.map = m.text;
+    palette();
+    choose(ed.symbols.length ? ed.symbols[0].ch : " ");
+    $("editor").hidden = false;
+    $("save").addEventListener("click", save);
+    $("undo").addEventListener("click", undo);
+    $("redo").addEventListener("click", redo);
+    $("reload").addEventListener("click", reload);
+    canvas.addEventListener("mousedown", mousedown);
+    canvas.addEventListener("contextmenu", (e) => e.preventDefault());
+    window.addEventListener("mousemove", mousemove);
+    window.addEventListener("mouseup", mouseup);
+    message(saidBorder());
+    dirty = true;
+  }
+
   async function start() {
     const wasm = await fetchBytes("crazy.wasm");
     const { instance } = await WebAssembly.instantiate(wasm, {});
@@ -183,6 +440,7 @@
     check(w.crazy_start(), "the world");
     engines = text().split("\n");
     message(show(location.hash));
+    if (editing) await startEditing();
     draw();
     window.addEventListener("hashchange", () => message(show(location.hash)));
     window.addEventListener("keydown", keydown);
@@ -215,6 +473,21 @@
       resetClock();
     },
     status,
+    // The editor's state, for tests: the text map painted, the map's file
+    // as the module has it, undo, redo, save (its status).
+    edit: {
+      text: () => ed.map,
+      brush: () => ed.brush,
+      choose,
+      undo,
+      redo,
+      save,
+      reload,
+      mapFile: () => {
+        const p = w.crazy_map_file();
+        return Array.from(new Uint8Array(w.memory.buffer, p, w.crazy_bytes_len()));
+      },
+    },
     keys: () => {
       check(w.crazy_keys(), "keys");
       return text();

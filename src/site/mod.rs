@@ -7,6 +7,7 @@
 //! the bytes [`crate::disk`] puts on a disk: the map, the key and every
 //! texture of the list. The page reads the URL's [`fragment`].
 
+pub mod edit;
 pub mod fragment;
 pub mod player;
 pub mod world;

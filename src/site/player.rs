@@ -14,6 +14,8 @@ use crate::blaster::Bank;
 use crate::c64::bitmap::Texture;
 use crate::c64::palette::Rgb;
 use crate::error::{Error, Result};
+use crate::fixed::Fx;
+use crate::map::{Key, Map};
 use crate::minimap::{Minimap, averages, wall_textures};
 use crate::preview;
 use crate::raycast::{Camera, Engine, Pose};
@@ -177,6 +179,89 @@ impl Player {
             l.push_str("&map");
         }
         l
+    }
+
+    /// The world's map and key become `map` and `key` (an edit, compiled
+    /// by [`super::edit::compile`]): the frame and the map from above show
+    /// them from now on. Refused, with nothing changed, when the player's
+    /// square would be a wall or outside the map.
+    pub fn set_map(&mut self, map: Map, key: Key) -> std::result::Result<(), String> {
+        let old = std::mem::replace(&mut self.scene.map, map);
+        if let Err(e) = self.scene.check_pose(self.pose) {
+            self.scene.map = old;
+            return Err(e
+                .input_problem()
+                .map(ToString::to_string)
+                .unwrap_or_else(|| e.to_string()));
+        }
+        self.scene.key = key;
+        let mut walls = wall_textures(&self.scene.map, &self.scene.key);
+        walls.retain(|t| self.bank.get(*t).is_some());
+        self.averages = averages(&self.bank, &walls, &self.pens);
+        self.minimap = None;
+        Ok(())
+    }
+
+    /// Texture `n` as RGBA pixels, 80 wide and 160 high (a C64 pixel a
+    /// pixel; the page draws them twice as wide), in the world's pens; none
+    /// when the world has no texture `n`.
+    pub fn texture_rgba(&self, n: u8, out: &mut Vec<u8>) -> Option<(usize, usize)> {
+        use crate::c64::{TEXTURE_H as TEX_H, TEXTURE_W as TEX_W};
+        let t = self.bank.get(n)?;
+        out.clear();
+        for y in 0..TEX_H {
+            for x in 0..TEX_W {
+                let [r, g, b] = self.pens[t.pen(x, y) as usize & 3];
+                out.extend_from_slice(&[r, g, b, 255]);
+            }
+        }
+        Some((TEX_W, TEX_H))
+    }
+
+    /// The map as its `.map` file's bytes (what `mapmake` writes).
+    pub fn map_bytes(&self) -> Vec<u8> {
+        self.scene.map.to_prg().to_bytes()
+    }
+
+    /// The key as its `.key` file's bytes.
+    pub fn key_bytes(&self) -> Vec<u8> {
+        self.scene.key.to_prg().to_bytes()
+    }
+
+    /// The point of the map from above under the frame's pixel (`px`,
+    /// `py`), in squares (x from the left, y up from the bottom line), when
+    /// the map is shown and the pixel is on it.
+    pub fn map_point(&mut self, px: usize, py: usize) -> Option<(f64, f64)> {
+        self.look_map();
+        let (_, m) = self.minimap.as_ref().filter(|_| self.show_map)?;
+        let ox = 2 * crate::c64::SCREEN_W * self.scale;
+        let (w, h) = (self.scene.map.size.w, self.scene.map.size.h);
+        let s = m.square as f64;
+        if px < ox || px >= ox + w * m.square || py >= h * m.square {
+            return None;
+        }
+        Some(((px - ox) as f64 / s, h as f64 - py as f64 / s))
+    }
+
+    /// Moves the player to (`x`, `y`) in squares, the look kept: refused,
+    /// with nothing changed, outside the map or in a wall. The view starts
+    /// there (as a fragment's `pos` starts it).
+    pub fn place(&mut self, x: f64, y: f64) -> std::result::Result<(), String> {
+        let to = Pose {
+            x: Fx::from_f64(x),
+            y: Fx::from_f64(y),
+            theta: self.pose.theta,
+        };
+        self.scene.check_pose(to).map_err(|e| {
+            e.input_problem()
+                .map(ToString::to_string)
+                .unwrap_or_else(|| e.to_string())
+        })?;
+        self.pose = to;
+        self.origin = to;
+        self.trail.clear();
+        self.log = Some(Vec::new());
+        Ok(())
     }
 
     /// The frame's size in pixels: the screen, and the map beside it when

@@ -206,3 +206,91 @@ pub extern "C" fn crazy_set_engine(i: u32) {
         }
     })
 }
+
+/// Reads the buffer as the editor's symbol table; the text lists its
+/// symbols (`CHAR VALUE X Y` a line, the character as its code).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_symbols() -> i32 {
+    with(|s| {
+        let r = s.symbols();
+        status(s, r)
+    })
+}
+
+/// Compiles the buffer as the edited text map with the symbol table and
+/// walks it; the text is the border's first gap (`X Y`) or empty.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_edit_map() -> i32 {
+    with(|s| {
+        let r = s.edit_map();
+        status(s, r)
+    })
+}
+
+/// The map's `.map` file as the player has it now: its address (see
+/// [`crazy_bytes_len`]).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_map_file() -> usize {
+    with(|s| {
+        s.bytes = s.player.as_ref().map(|p| p.map_bytes()).unwrap_or_default();
+        s.bytes.as_ptr() as usize
+    })
+}
+
+/// The key's `.key` file as the player has it now: its address.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_key_file() -> usize {
+    with(|s| {
+        s.bytes = s.player.as_ref().map(|p| p.key_bytes()).unwrap_or_default();
+        s.bytes.as_ptr() as usize
+    })
+}
+
+/// Texture `n`'s RGBA pixels (80 x 160), their address; 0 when the world
+/// has no texture `n`.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_texture(n: u32) -> usize {
+    with(|s| {
+        let State { player, bytes, .. } = s;
+        match player.as_ref().zip(u8::try_from(n).ok()) {
+            Some((p, n)) if p.texture_rgba(n, bytes).is_some() => bytes.as_ptr() as usize,
+            _ => 0,
+        }
+    })
+}
+
+/// The length of the bytes the last of [`crazy_map_file`],
+/// [`crazy_key_file`] and [`crazy_texture`] gave.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_bytes_len() -> u32 {
+    with(|s| s.bytes.len() as u32)
+}
+
+/// The text becomes the map square under the frame's pixel (`px`, `py`),
+/// `X Y` in squares (fractions; y up from the bottom line); -1 when the
+/// pixel is not on the map from above.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_map_point(px: u32, py: u32) -> i32 {
+    with(|s| {
+        let r = s
+            .player()
+            .and_then(|p| {
+                p.map_point(px as usize, py as usize)
+                    .ok_or_else(|| "not on the map".to_string())
+            })
+            .map(|(x, y)| Some(format!("{x} {y}")));
+        answer(s, r)
+    })
+}
+
+/// Moves the player to (`x`, `y`) squares, given in 256ths: refused (-1,
+/// the text says why) outside the map or in a wall.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_place(x: i32, y: i32) -> i32 {
+    with(|s| {
+        let r = s
+            .player()
+            .and_then(|p| p.place(f64::from(x) / 256.0, f64::from(y) / 256.0));
+        status(s, r)
+    })
+}

@@ -13,9 +13,10 @@
 
 mod exports;
 
-use crazy_tools::site::fragment;
+use crazy_tools::map::SymbolTable;
 use crazy_tools::site::player::Player;
 use crazy_tools::site::world::World;
+use crazy_tools::site::{edit, fragment};
 use crazy_tools::walk::Input;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -29,6 +30,10 @@ struct State {
     files: BTreeMap<String, Vec<u8>>,
     player: Option<Player>,
     pixels: Vec<u8>,
+    /// Bytes an export hands the page (the map's file, a texture's pixels).
+    bytes: Vec<u8>,
+    /// The editor's symbol table, as text.
+    symbols: Option<String>,
     bare: bool,
     still: bool,
 }
@@ -113,6 +118,43 @@ impl State {
         ))
     }
 }
+
+impl State {
+    /// The buffer is the editor's symbol table: kept for the text maps to
+    /// come; the text lists its symbols, `CHAR VALUE X Y` a line (the
+    /// character as its code).
+    fn symbols(&mut self) -> Result<(), String> {
+        let text = self.buffer_text()?.to_string();
+        let t = SymbolTable::parse(Path::new(SYMBOLS), &text).map_err(|e| e.to_string())?;
+        self.text = t
+            .symbols
+            .iter()
+            .map(|s| format!("{} {} {} {}", s.ch, s.value, s.x_texture, s.y_texture))
+            .collect::<Vec<_>>()
+            .join("\n");
+        self.symbols = Some(text);
+        Ok(())
+    }
+
+    /// The buffer is the edited text map: compiled with the symbol table as
+    /// `mapmake` compiles it (the border open or not), and walked from now
+    /// on. The text is the border's first gap (`X Y`, squares from the left
+    /// and from the bottom line), or empty when it is closed.
+    fn edit_map(&mut self) -> Result<(), String> {
+        let sym = self.symbols.as_deref().ok_or("no symbol table loaded")?;
+        let text = self.buffer_text()?;
+        let c =
+            edit::compile(Path::new(MAP), text, Path::new(SYMBOLS), sym, true).map_err(|e| e.to_string())?;
+        let gap = c.map.border_gaps().first().map(|(x, y)| format!("{x} {y}"));
+        self.player()?.set_map(c.map, c.key)?;
+        self.text = gap.unwrap_or_default();
+        Ok(())
+    }
+}
+
+/// The names the editor's files have in the module's messages.
+const MAP: &str = "the map";
+const SYMBOLS: &str = "the symbol table";
 
 fn engines() -> Vec<&'static str> {
     use crazy_tools::named::Named;

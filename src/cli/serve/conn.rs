@@ -1,8 +1,8 @@
 //! One connection: its head read within [`HEAD_TIME`] of accept, one
 //! answer, a clean close.
 
-use super::files;
 use super::{ANSWER_TIME, CHUNK, HEAD_TIME, MAX_CONNECTIONS, MAX_HEAD, Shared, TIMEOUT};
+use super::{edit, files};
 use crazy_tools::http::{self, Head, Method, Plan, Read};
 use std::io::{ErrorKind, Read as _, Seek, SeekFrom, Write};
 use std::net::{Shutdown, TcpStream};
@@ -21,7 +21,7 @@ const DRAIN_BYTES: usize = 1024 * 1024;
 pub(super) fn handle(stream: TcpStream, id: u64, shared: &Shared) {
     let accepted = Instant::now();
     let head = read_head(&stream, accepted + HEAD_TIME);
-    let head = match head {
+    let (head, rest) = match head {
         Ok(h) => h,
         Err(code) => {
             if let Some(code) = code {
@@ -40,14 +40,15 @@ pub(super) fn handle(stream: TcpStream, id: u64, shared: &Shared) {
         return;
     }
     shared.leave_heads(id);
-    let _ = answer(&stream, &head, shared);
+    let _ = answer(&stream, &head, &rest, shared);
     close(&stream);
     shared.answering.fetch_sub(1, Ordering::SeqCst);
 }
 
-/// The head, or the status to refuse it with (none: the client left, or
-/// the connection was closed to make room).
-fn read_head(mut stream: &TcpStream, deadline: Instant) -> Result<Head, Option<u16>> {
+/// The head and the bytes read after it (a PUT's body begins there), or
+/// the status to refuse it with (none: the client left, or the connection
+/// was closed to make room).
+fn read_head(mut stream: &TcpStream, deadline: Instant) -> Result<(Head, Vec<u8>), Option<u16>> {
     // On the thread's stack, as the file's chunk is: mimalloc commits a
     // thread's heap in large steps (a 64 KiB buffer there cost 1.2 MB
     // resident a connection, measured), a stack only the pages touched.
@@ -57,7 +58,7 @@ fn read_head(mut stream: &TcpStream, deadline: Instant) -> Result<Head, Option<u
     // ends; and the whole by the deadline.
     loop {
         match http::read_head(&buf[..n]) {
-            Read::Head { head, .. } => return Ok(head),
+            Read::Head { head, len } => return Ok((*head, buf[len..n].to_vec())),
             Read::Refused(r) => return Err(Some(r.status())),
             // `More` only below MAX_HEAD: there is room.
             Read::More => {}
@@ -106,12 +107,19 @@ fn reason(code: u16) -> &'static str {
         206 => "Partial Content",
         304 => "Not Modified",
         400 => "Bad Request",
+        403 => "Forbidden",
         404 => "Not Found",
         405 => "Method Not Allowed",
         408 => "Request Timeout",
+        409 => "Conflict",
+        411 => "Length Required",
+        413 => "Content Too Large",
         414 => "URI Too Long",
         416 => "Range Not Satisfiable",
+        422 => "Unprocessable Content",
+        428 => "Precondition Required",
         431 => "Request Header Fields Too Large",
+        500 => "Internal Server Error",
         503 => "Service Unavailable",
         505 => "HTTP Version Not Supported",
         _ => "Error",
@@ -129,8 +137,25 @@ fn head_of(mut stream: &TcpStream, code: u16, fields: &[(&str, String)]) -> std:
     stream.write_all(s.as_bytes())
 }
 
-/// A short text answer (an error's, `/_watch`'s).
-fn short(mut stream: &TcpStream, code: u16, body: &str, extra: &[(&str, String)]) -> std::io::Result<()> {
+/// A text answer's head alone (to a HEAD): its length, and `extra`.
+pub(super) fn text_answer(
+    stream: &TcpStream,
+    code: u16,
+    len: usize,
+    extra: &[(&str, String)],
+) -> std::io::Result<()> {
+    let mut fields = vec![("Content-Length", len.to_string())];
+    fields.extend(extra.iter().cloned());
+    head_of(stream, code, &fields)
+}
+
+/// A short text answer (an error's, `/_watch`'s, an edited file's).
+pub(super) fn short(
+    mut stream: &TcpStream,
+    code: u16,
+    body: &str,
+    extra: &[(&str, String)],
+) -> std::io::Result<()> {
     let body = if body.is_empty() { reason(code) } else { body };
     let mut fields = vec![
         ("Content-Type", "text/plain; charset=utf-8".to_string()),
@@ -142,9 +167,18 @@ fn short(mut stream: &TcpStream, code: u16, body: &str, extra: &[(&str, String)]
     stream.flush()
 }
 
-/// The answer to a head that was read.
-fn answer(stream: &TcpStream, head: &Head, shared: &Shared) -> std::io::Result<()> {
+/// The answer to a head that was read (`rest`: the bytes after it).
+fn answer(stream: &TcpStream, head: &Head, rest: &[u8], shared: &Shared) -> std::io::Result<()> {
     let until = Instant::now() + ANSWER_TIME;
+    if let Some(ed) = &shared.edit
+        && head.path.starts_with("/_edit/")
+    {
+        return edit::answer(stream, head, rest, ed, until);
+    }
+    if head.method == Method::Put {
+        let _ = short(stream, 405, "", &[]);
+        return Ok(());
+    }
     let get = head.method == Method::Get;
     let text = |code, body: &str| {
         if get {

@@ -16,6 +16,7 @@
 //! however many slow ones wait, since a slow one is closed to make room.
 
 mod conn;
+pub mod edit;
 mod files;
 pub mod watch;
 
@@ -92,7 +93,7 @@ pub fn run(a: ServeArgs) -> Result<()> {
     }
     let root = root_of(&a.dir)?;
     let listener = listen(&a.dir, a.port)?;
-    serve(listener, root, Arc::new(AtomicU64::new(0)));
+    serve(listener, root, Arc::new(AtomicU64::new(0)), None);
     Ok(())
 }
 
@@ -107,15 +108,21 @@ pub fn root_of(dir: &Path) -> Result<PathBuf> {
 /// Listens on 127.0.0.1:`port` and prints the one line a server prints:
 /// where to point the browser.
 pub fn listen(dir: &Path, port: u16) -> Result<TcpListener> {
+    let (listener, port) = bind(port)?;
+    println!("serving {} at http://127.0.0.1:{port}/", dir.display());
+    let _ = std::io::stdout().flush();
+    Ok(listener)
+}
+
+/// Listens on 127.0.0.1:`port` (0: any free one); the port taken.
+pub fn bind(port: u16) -> Result<(TcpListener, u16)> {
     let listener = TcpListener::bind((Ipv4Addr::LOCALHOST, port))
         .map_err(|e| crazy_tools::Error::input(format!("127.0.0.1:{port}"), format!("cannot listen: {e}")))?;
     let port = listener
         .local_addr()
         .map_err(|e| crazy_tools::Error::io("the socket", e))?
         .port();
-    println!("serving {} at http://127.0.0.1:{port}/", dir.display());
-    let _ = std::io::stdout().flush();
-    Ok(listener)
+    Ok((listener, port))
 }
 
 /// What every connection's thread shares.
@@ -124,6 +131,9 @@ struct Shared {
     root: PathBuf,
     /// 0: not watching (`/_watch` is 404); else the build's number, from 1.
     build: Arc<AtomicU64>,
+    /// The editor's files and token (`crazy-tools edit`); none: `/_edit/`
+    /// is a path like any other, and PUT is 405.
+    edit: Option<edit::Edit>,
     /// The connections still sending their head, oldest first, by number.
     heads: Mutex<VecDeque<(u64, TcpStream)>>,
     /// How many are being answered.
@@ -139,11 +149,13 @@ impl Shared {
 }
 
 /// Answers connections on `listener` until the process is stopped; `build`
-/// is the number `/_watch` answers (0: not watching).
-pub fn serve(listener: TcpListener, root: PathBuf, build: Arc<AtomicU64>) {
+/// is the number `/_watch` answers (0: not watching); with `edit`, the
+/// editor's requests too.
+pub fn serve(listener: TcpListener, root: PathBuf, build: Arc<AtomicU64>, edit: Option<edit::Edit>) {
     let shared = Arc::new(Shared {
         root,
         build,
+        edit,
         heads: Mutex::new(VecDeque::new()),
         answering: AtomicUsize::new(0),
     });

@@ -1,0 +1,128 @@
+//! `crazy-tools edit`: the page in edit mode, served as `serve` serves a
+//! site, and the editor's saves to the three files named here (docs/site.md).
+
+use super::Result;
+use super::args::{ColourArgs, pose_of, position, theta};
+use super::serve::{self, edit::Edit};
+use clap::Args;
+use crazy_tools::dither::Settings;
+use crazy_tools::scene::{Scene, Sources};
+use crazy_tools::{io, site};
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicU64;
+
+const EDIT_HELP: &str = "\
+Serves the page of the world (as site writes it) on 127.0.0.1 only, in edit
+mode: the map from above beside the frame; click or drag on it to paint
+squares with the symbol table's symbols (the palette shows each one's x
+and y textures), right-click to pick a symbol up, drag the player to move
+it, Ctrl+Z and Ctrl+Y (or the buttons) to undo and redo. The frame is drawn
+by the same engine after every change. Save writes the text map.
+
+It prints one line: the address, with a token only that page holds. A save
+must carry it, and writes only the text map, the symbol table or the texture
+list named here, atomically, changing only the lines that changed; a file
+changed on disk since the page loaded it is not overwritten (the page says
+so and offers to reload). A saved map must compile as mapmake compiles it:
+an open border needs --allow-open-border. Everything else is as serve: its
+bounds, its paths, nothing else written. A save is at most 256 KiB.
+
+Examples:
+  crazy-tools edit maps/arena1.textures --map maps/arena1.txt -s maps/arena1.sym
+  crazy-tools edit room.textures --map room.txt -s room.sym --port 0";
+
+/// Arguments of `crazy-tools edit`.
+#[derive(Debug, Args)]
+#[command(after_long_help = EDIT_HELP)]
+pub struct EditArgs {
+    /// Texture list (NUMBER PATH [OPTIONS] lines, animate lines)
+    #[arg(value_name = "list")]
+    pub list: PathBuf,
+    /// The text map to edit
+    #[arg(long, value_name = "file")]
+    pub map: PathBuf,
+    /// Its symbol table
+    #[arg(short, long, value_name = "file")]
+    pub symbols: PathBuf,
+    /// Folder of the pipeline's .bitmaps: a listed picture is taken from DIR/<stem>.bitmap when there
+    #[arg(long, value_name = "dir")]
+    pub built: Option<PathBuf>,
+    /// Where the page starts, in map squares, X,Y [default: the seed's 2,3.94921875]
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = position)]
+    pub pos: Option<(f64, f64)>,
+    /// The start's look direction, 0..63 [default: 16, north]
+    #[arg(long, value_name = "t", allow_negative_numbers = true, value_parser = theta)]
+    pub theta: Option<u8>,
+    /// Save a map whose outer ring has an empty square (as mapmake's)
+    #[arg(long)]
+    pub allow_open_border: bool,
+    #[command(flatten)]
+    pub colours: ColourArgs,
+    #[command(flatten)]
+    pub jobs: super::args::Jobs,
+    /// The port on 127.0.0.1 (0: any free one; the line printed names it)
+    #[arg(long, value_name = "n", default_value_t = serve::PORT)]
+    pub port: u16,
+}
+
+/// Runs `crazy-tools edit` (until stopped).
+pub fn run(a: EditArgs) -> Result<()> {
+    let sources = Sources {
+        map: a.map.clone(),
+        key: None,
+        symbols: Some(a.symbols.clone()),
+        size: None,
+        list: Some(a.list.clone()),
+        overrides: Vec::new(),
+        built: a.built.clone(),
+    };
+    let scene = Scene::open(&sources)?;
+    if !a.allow_open_border {
+        scene.check_border()?;
+    }
+    let settings = Settings {
+        pens: a.colours.rgb(),
+        ..Settings::default()
+    };
+    let files = site::files(
+        &scene,
+        pose_of(a.pos, a.theta),
+        a.colours.rgb(),
+        &settings,
+        super::site::ENGINE,
+    )?;
+    // The page is served from a folder of its own that this process made
+    // and removes when it ends; the editor's files are reached only by
+    // /_edit/.
+    let dir = tempfile::Builder::new()
+        .prefix("crazy-tools-edit-")
+        .tempdir()
+        .map_err(|e| crazy_tools::Error::io("a temporary folder", e))?;
+    super::remove_on_signal(dir.path());
+    let files: Vec<_> = files.into_iter().map(|(p, b)| (dir.path().join(p), b)).collect();
+    io::write_all(&files)?;
+    let root = serve::root_of(dir.path())?;
+    let mut secret = [0u8; 16];
+    getrandom::fill(&mut secret)
+        .map_err(|e| crazy_tools::Error::input("the system's random source", format!("no token: {e}")))?;
+    let token: String = secret.iter().map(|b| format!("{b:02x}")).collect();
+    let (listener, port) = serve::bind(a.port)?;
+    println!(
+        "editing {} at http://127.0.0.1:{port}/?token={token}",
+        a.map.display()
+    );
+    let _ = std::io::stdout().flush();
+    let edit = Edit {
+        map: a.map,
+        symbols: a.symbols,
+        list: a.list,
+        token,
+        allow_open_border: a.allow_open_border,
+        saving: Default::default(),
+    };
+    serve::serve(listener, root, Arc::new(AtomicU64::new(0)), Some(edit));
+    drop(dir);
+    Ok(())
+}

@@ -1,0 +1,240 @@
+//! The editor's requests (`crazy-tools edit`): `/_edit/map`, `/_edit/symbols`
+//! and `/_edit/list`, the three files named on the command line, read with
+//! GET and saved with PUT; nothing else is written. Every request under
+//! `/_edit/` needs the token the server printed (`X-Crazy-Token`); a save
+//! names the version it replaces (`X-Crazy-Base`, what the GET gave in
+//! `X-Crazy-Version`) and is refused (409) when the file is no longer that
+//! one. What is saved is checked first as `mapmake` would read it, then laid
+//! over the file on disk a line at a time (only changed lines change) and
+//! written atomically (`crazy_tools::io::write`).
+
+use super::conn::{short, text_answer};
+use crazy_tools::http::{Head, Method};
+use crazy_tools::site::edit;
+use crazy_tools::textures::TextureList;
+use std::io::{ErrorKind, Read};
+use std::net::TcpStream;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The most bytes one save may send (a 128x128 text map is 16,512).
+pub const MAX_UPLOAD: usize = 256 * 1024;
+
+/// What the editor may write, and the secret a request must carry.
+pub struct Edit {
+    /// The text map.
+    pub map: PathBuf,
+    /// The symbol table.
+    pub symbols: PathBuf,
+    /// The texture list.
+    pub list: PathBuf,
+    /// Hex; printed once, in the address.
+    pub token: String,
+    /// `--allow-open-border`.
+    pub allow_open_border: bool,
+    /// One save at a time: read, compare, write.
+    pub saving: Mutex<()>,
+}
+
+/// A file the editor names: which one, by the request's path.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Which {
+    Map,
+    Symbols,
+    List,
+}
+
+impl Edit {
+    fn path(&self, w: Which) -> &PathBuf {
+        match w {
+            Which::Map => &self.map,
+            Which::Symbols => &self.symbols,
+            Which::List => &self.list,
+        }
+    }
+
+    /// The file's text and its version, as it is on disk now.
+    fn read(&self, w: Which) -> Result<(String, String), String> {
+        let p = self.path(w);
+        let bytes = crazy_tools::io::read(p).map_err(|e| e.to_string())?;
+        if bytes.len() > MAX_UPLOAD {
+            return Err(format!(
+                "{}: {} bytes, more than the editor takes ({MAX_UPLOAD})",
+                p.display(),
+                bytes.len()
+            ));
+        }
+        let v = edit::version(&bytes);
+        let t = String::from_utf8(bytes).map_err(|_| format!("{}: not UTF-8 text", p.display()))?;
+        Ok((t, v))
+    }
+
+    /// `text` is a good `w`: the text map compiles with the table on disk
+    /// (its border closed unless allowed), a table compiles the map on disk,
+    /// a list reads.
+    fn check(&self, w: Which, text: &str) -> Result<(), String> {
+        let e = |e: crazy_tools::Error| e.to_string();
+        match w {
+            Which::Map => {
+                let (sym, _) = self.read(Which::Symbols)?;
+                edit::compile(&self.map, text, &self.symbols, &sym, self.allow_open_border).map_err(e)?;
+            }
+            Which::Symbols => {
+                let (map, _) = self.read(Which::Map)?;
+                edit::compile(&self.map, &map, &self.symbols, text, self.allow_open_border).map_err(e)?;
+            }
+            Which::List => {
+                TextureList::parse(&self.list, text).map_err(e)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The same bytes, compared in a time that does not depend on where they
+/// differ.
+fn same_secret(a: &str, b: &str) -> bool {
+    a.len() == b.len() && a.bytes().zip(b.bytes()).fold(0u8, |d, (x, y)| d | (x ^ y)) == 0
+}
+
+/// Answers a request under `/_edit/`; `rest` is what followed its head in
+/// the bytes read so far (the start of a PUT's body).
+pub(super) fn answer(
+    stream: &TcpStream,
+    head: &Head,
+    rest: &[u8],
+    ed: &Edit,
+    until: Instant,
+) -> std::io::Result<()> {
+    let no = |code, msg: &str| short(stream, code, msg, &[]);
+    if !head.token.as_deref().is_some_and(|t| same_secret(t, &ed.token)) {
+        return no(
+            403,
+            "no token: only the page the editor printed may read and save",
+        );
+    }
+    let which = match head.path.strip_prefix("/_edit/") {
+        Some("map") => Which::Map,
+        Some("symbols") => Which::Symbols,
+        Some("list") => Which::List,
+        _ => {
+            return no(
+                404,
+                "the editor writes only its map, symbol table and texture list",
+            );
+        }
+    };
+    match head.method {
+        Method::Get | Method::Head => match ed.read(which) {
+            Ok((text, version)) => {
+                let v = [("X-Crazy-Version", version)];
+                if head.method == Method::Get {
+                    short(stream, 200, &text, &v)
+                } else {
+                    text_answer(stream, 200, text.len(), &v)
+                }
+            }
+            Err(e) => no(500, &e),
+        },
+        Method::Put => {
+            if head.transfer_encoding.is_some() {
+                return no(411, "a save sends its Content-Length, not chunks");
+            }
+            let Some(len) = head.content_length.as_deref() else {
+                return no(411, "a save sends its Content-Length");
+            };
+            let Ok(len) = len.parse::<u64>() else {
+                return no(400, "Content-Length is not a number");
+            };
+            if len > MAX_UPLOAD as u64 {
+                return no(
+                    413,
+                    &format!("{len} bytes is more than a save may send ({MAX_UPLOAD})"),
+                );
+            }
+            let Some(base) = head.base.as_deref() else {
+                return no(428, "a save names the version it replaces (X-Crazy-Base)");
+            };
+            let body = match body(stream, rest, len as usize, until) {
+                Ok(b) => b,
+                Err(e) if e.kind() == ErrorKind::TimedOut => {
+                    return no(408, "the body did not arrive in time");
+                }
+                Err(e) => return Err(e),
+            };
+            let Ok(new) = String::from_utf8(body) else {
+                return no(400, "the text is not UTF-8");
+            };
+            let _one = ed.saving.lock().unwrap_or_else(|p| p.into_inner());
+            let (old, now) = match ed.read(which) {
+                Ok(r) => r,
+                Err(e) => return no(500, &e),
+            };
+            if now != base {
+                return no(
+                    409,
+                    &format!(
+                        "{} changed on disk since the page loaded it: reload to see it (nothing was written)",
+                        ed.path(which).display()
+                    ),
+                );
+            }
+            let merged = edit::merge_lines(&old, &new);
+            if let Err(e) = ed.check(which, &merged) {
+                return no(422, &e);
+            }
+            if merged != old
+                && let Err(e) = crazy_tools::io::write(ed.path(which), merged.as_bytes())
+            {
+                return no(500, &e.to_string());
+            }
+            short(
+                stream,
+                200,
+                "saved",
+                &[("X-Crazy-Version", edit::version(merged.as_bytes()))],
+            )
+        }
+    }
+}
+
+/// A PUT's body of `len` bytes: `rest` (read with the head) and the rest
+/// from the stream, by `until`. More than `len` in `rest` is refused by the
+/// caller's bound (no pipelining here: one request a connection).
+fn body(mut stream: &TcpStream, rest: &[u8], len: usize, until: Instant) -> std::io::Result<Vec<u8>> {
+    let mut out = rest[..rest.len().min(len)].to_vec();
+    let mut buf = [0u8; 16 * 1024];
+    // Bounded: each pass reads at least a byte, or ends.
+    while out.len() < len {
+        let t = until.saturating_duration_since(Instant::now());
+        if t.is_zero() {
+            return Err(ErrorKind::TimedOut.into());
+        }
+        stream.set_read_timeout(Some(t))?;
+        let want = (len - out.len()).min(buf.len());
+        match stream.read(&mut buf[..want]) {
+            Ok(0) => return Err(ErrorKind::UnexpectedEof.into()),
+            Ok(k) => out.extend_from_slice(&buf[..k]),
+            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
+                return Err(ErrorKind::TimedOut.into());
+            }
+            Err(e) if e.kind() == ErrorKind::Interrupted => {}
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn secrets_compare_whole() {
+        assert!(same_secret("ab12", "ab12"));
+        assert!(!same_secret("ab12", "ab13"));
+        assert!(!same_secret("ab1", "ab12"));
+        assert!(!same_secret("", "a"));
+    }
+}
