@@ -1505,3 +1505,75 @@ fn the_editor_paints_saves_undoes_and_sees_a_change_on_disk() {
     b.eval("crazy.edit.reload()");
     assert_eq!(b.eval("crazy.edit.text()"), String::from_utf8(theirs).unwrap());
 }
+
+#[test]
+fn edit_writes_a_new_picture_beside_the_list_and_never_over_one() {
+    let s = Scratch::new("edit-picture");
+    room(&s);
+    let png = std::fs::read(root().join("assets/frowny.png")).unwrap();
+    s.write("room/old.png", b"not to be replaced");
+    let srv = Server::run(&s.path(""), &edit_args());
+    let p = srv.port();
+    let auth = format!("X-Crazy-Token: {}\r\n", token_of(&srv.url));
+    let before = s.listing();
+    for (what, path, headers, body, code) in [
+        ("no token", "/_edit/picture/new.png", String::new(), &png[..], 403),
+        (
+            "a path with ..",
+            "/_edit/picture/../new.png",
+            auth.clone(),
+            &png,
+            400,
+        ),
+        (
+            "a path with %2e%2e",
+            "/_edit/picture/%2e%2e%2fnew.png",
+            auth.clone(),
+            &png,
+            400,
+        ),
+        ("a dot-name", "/_edit/picture/.new.png", auth.clone(), &png, 400),
+        (
+            "not a picture's name",
+            "/_edit/picture/new.txt",
+            auth.clone(),
+            &png,
+            400,
+        ),
+        (
+            "not the picture it says",
+            "/_edit/picture/new.gif",
+            auth.clone(),
+            &png,
+            415,
+        ),
+        (
+            "not a picture",
+            "/_edit/picture/new.png",
+            auth.clone(),
+            b"GIF89a but no",
+            415,
+        ),
+        ("a file there", "/_edit/picture/old.png", auth.clone(), &png, 409),
+    ] {
+        let a = put(p, path, &headers, body);
+        assert_eq!(a.code, code, "{what}: {}", String::from_utf8_lossy(&a.body));
+        assert_eq!(s.listing(), before, "{what}: a file was written");
+    }
+    assert_eq!(s.read("room/old.png"), b"not to be replaced");
+    // Over the bound: refused on its Content-Length, before the body.
+    let a = ask(
+        p,
+        format!(
+            "PUT /_edit/picture/big.png HTTP/1.1\r\nHost: x\r\n{auth}Content-Length: 16777217\r\n\r\nPNG"
+        )
+        .as_bytes(),
+    );
+    assert_eq!(a.code, 413, "{}", String::from_utf8_lossy(&a.body));
+    assert_eq!(s.listing(), before);
+    // A new one: beside the list, its bytes as sent, nothing else.
+    let a = put(p, "/_edit/picture/new.png", &auth, &png);
+    assert_eq!(a.code, 201, "{}", String::from_utf8_lossy(&a.body));
+    assert_eq!(s.read("room/new.png"), png);
+    assert_eq!(put(p, "/_edit/picture/new.png", &auth, &png).code, 409);
+}

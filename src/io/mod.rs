@@ -275,6 +275,53 @@ pub fn write_all(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
     Ok(())
 }
 
+/// Writes `bytes` as a new file at `path`, atomically (a temporary file
+/// beside it, linked into place only when whole) and never over a file
+/// that is there: one that is, even one made meanwhile, is an error naming
+/// it and nothing is written.
+pub fn write_new(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let exists = || Error::input(path, "is there already: a new file never replaces one");
+    if std::fs::symlink_metadata(path).is_ok() {
+        return Err(exists());
+    }
+    let mut tmp = {
+        let mut list = registry();
+        let tmp = tempfile::Builder::new()
+            .prefix(".crazy-tools-")
+            .suffix(".tmp")
+            .tempfile_in(&dir)
+            .map_err(|e| Error::input(path, format!("cannot create a file in {}: {e}", dir.display())))?;
+        list.push(tmp.path().to_path_buf());
+        tmp
+    };
+    let tmp_path = tmp.path().to_path_buf();
+    let unregister = || registry().retain(|p| *p != tmp_path);
+    if let Err(e) = tmp.write_all(bytes).and_then(|()| tmp.flush()) {
+        unregister();
+        return Err(Error::io(path, e));
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let _ = tmp
+            .as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644));
+    }
+    let list = registry();
+    let done = tmp.persist_noclobber(path);
+    drop(list);
+    unregister();
+    match done {
+        Ok(_) => Ok(()),
+        Err(e) if e.error.kind() == std::io::ErrorKind::AlreadyExists => Err(exists()),
+        Err(e) => Err(Error::io(path, e.error)),
+    }
+}
+
 /// A picture as PNG bytes.
 pub fn encode_png(img: &RgbImage) -> Vec<u8> {
     let mut out = Vec::new();

@@ -104,6 +104,7 @@ fn close(stream: &TcpStream) {
 fn reason(code: u16) -> &'static str {
     match code {
         200 => "OK",
+        201 => "Created",
         206 => "Partial Content",
         304 => "Not Modified",
         400 => "Bad Request",
@@ -115,6 +116,7 @@ fn reason(code: u16) -> &'static str {
         411 => "Length Required",
         413 => "Content Too Large",
         414 => "URI Too Long",
+        415 => "Unsupported Media Type",
         416 => "Range Not Satisfiable",
         422 => "Unprocessable Content",
         428 => "Precondition Required",

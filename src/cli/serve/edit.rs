@@ -6,7 +6,10 @@
 //! `X-Crazy-Version`) and is refused (409) when the file is no longer that
 //! one. What is saved is checked first as `mapmake` would read it, then laid
 //! over the file on disk a line at a time (only changed lines change) and
-//! written atomically (`crazy_tools::io::write`).
+//! written atomically (`crazy_tools::io::write`). A new picture for the
+//! list is `PUT /_edit/picture/NAME`: a plain name with a picture's
+//! extension, written beside the list as a new file, never over one
+//! (`crazy_tools::io::write_new`).
 
 use super::conn::{short, text_answer};
 use crazy_tools::http::{Head, Method};
@@ -20,6 +23,18 @@ use std::time::Instant;
 
 /// The most bytes one save may send (a 128x128 text map is 16,512).
 pub const MAX_UPLOAD: usize = 256 * 1024;
+/// The most bytes a new picture may have.
+pub const MAX_PICTURE: usize = 16 * 1024 * 1024;
+/// The pictures a new one may be, by its name's extension (what `dither`
+/// reads; TIFF is not offered to a browser's drop).
+const PICTURES: [(&str, image::ImageFormat); 6] = [
+    ("png", image::ImageFormat::Png),
+    ("jpg", image::ImageFormat::Jpeg),
+    ("jpeg", image::ImageFormat::Jpeg),
+    ("gif", image::ImageFormat::Gif),
+    ("bmp", image::ImageFormat::Bmp),
+    ("webp", image::ImageFormat::WebP),
+];
 
 /// What the editor may write, and the secret a request must carry.
 pub struct Edit {
@@ -118,6 +133,9 @@ pub(super) fn answer(
         Some("map") => Which::Map,
         Some("symbols") => Which::Symbols,
         Some("list") => Which::List,
+        Some(p) if p.starts_with("picture/") => {
+            return picture(stream, head, rest, ed, until, &p["picture/".len()..]);
+        }
         _ => {
             return no(
                 404,
@@ -138,25 +156,14 @@ pub(super) fn answer(
             Err(e) => no(500, &e),
         },
         Method::Put => {
-            if head.transfer_encoding.is_some() {
-                return no(411, "a save sends its Content-Length, not chunks");
-            }
-            let Some(len) = head.content_length.as_deref() else {
-                return no(411, "a save sends its Content-Length");
+            let len = match length(head, MAX_UPLOAD) {
+                Ok(l) => l,
+                Err((code, msg)) => return no(code, &msg),
             };
-            let Ok(len) = len.parse::<u64>() else {
-                return no(400, "Content-Length is not a number");
-            };
-            if len > MAX_UPLOAD as u64 {
-                return no(
-                    413,
-                    &format!("{len} bytes is more than a save may send ({MAX_UPLOAD})"),
-                );
-            }
             let Some(base) = head.base.as_deref() else {
                 return no(428, "a save names the version it replaces (X-Crazy-Base)");
             };
-            let body = match body(stream, rest, len as usize, until) {
+            let body = match body(stream, rest, len, until) {
                 Ok(b) => b,
                 Err(e) if e.kind() == ErrorKind::TimedOut => {
                     return no(408, "the body did not arrive in time");
@@ -196,6 +203,75 @@ pub(super) fn answer(
                 &[("X-Crazy-Version", edit::version(merged.as_bytes()))],
             )
         }
+    }
+}
+
+/// The length a PUT announces, within `most`; else the answer to give.
+fn length(head: &Head, most: usize) -> Result<usize, (u16, String)> {
+    if head.transfer_encoding.is_some() {
+        return Err((411, "a save sends its Content-Length, not chunks".into()));
+    }
+    let len = head
+        .content_length
+        .as_deref()
+        .ok_or((411, "a save sends its Content-Length".to_string()))?;
+    let len: u64 = len
+        .parse()
+        .map_err(|_| (400, "Content-Length is not a number".to_string()))?;
+    if len > most as u64 {
+        return Err((413, format!("{len} bytes is more than a save may send ({most})")));
+    }
+    Ok(len as usize)
+}
+
+/// `PUT /_edit/picture/NAME`: a new picture beside the list.
+fn picture(
+    stream: &TcpStream,
+    head: &Head,
+    rest: &[u8],
+    ed: &Edit,
+    until: Instant,
+    name: &str,
+) -> std::io::Result<()> {
+    let no = |code, msg: &str| short(stream, code, msg, &[]);
+    if head.method != Method::Put {
+        return no(405, "a new picture is sent with PUT");
+    }
+    let ext = name.rsplit_once('.').map(|(_, e)| e.to_ascii_lowercase());
+    let Some(&(_, format)) = PICTURES.iter().find(|(e, _)| Some(*e) == ext.as_deref()) else {
+        return no(
+            400,
+            "a new picture's name is NAME.png, .jpg, .jpeg, .gif, .bmp or .webp",
+        );
+    };
+    if !crazy_tools::site::world::is_plain_name(name) {
+        return no(
+            400,
+            "a new picture's name is plain: letters, digits, '.', '-', '_', not first a '.'",
+        );
+    }
+    let len = match length(head, MAX_PICTURE) {
+        Ok(l) => l,
+        Err((code, msg)) => return no(code, &msg),
+    };
+    let bytes = match body(stream, rest, len, until) {
+        Ok(b) => b,
+        Err(e) if e.kind() == ErrorKind::TimedOut => return no(408, "the body did not arrive in time"),
+        Err(e) => return Err(e),
+    };
+    if image::guess_format(&bytes).ok() != Some(format) {
+        return no(
+            415,
+            &format!("the bytes are not the picture {name} says ({format:?})"),
+        );
+    }
+    let dir = ed.list.parent().filter(|d| !d.as_os_str().is_empty());
+    let path = dir.map_or_else(|| PathBuf::from(name), |d| d.join(name));
+    let _one = ed.saving.lock().unwrap_or_else(|p| p.into_inner());
+    match crazy_tools::io::write_new(&path, &bytes) {
+        Ok(()) => short(stream, 201, "saved", &[]),
+        Err(e) if std::fs::symlink_metadata(&path).is_ok() => no(409, &e.to_string()),
+        Err(e) => no(500, &e.to_string()),
     }
 }
 
