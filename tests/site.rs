@@ -1491,6 +1491,42 @@ fn the_editor_paints_saves_undoes_and_sees_a_change_on_disk() {
         json!({"type": "mouseReleased", "x": 640 + 12, "y": 12, "button": "right", "clickCount": 1}),
     );
     assert_eq!(b.eval("crazy.edit.brush()"), "1");
+    // The player dragged from its place on the map from above to square
+    // (10, 5): the pose under the mouse, and the frame preview draws there.
+    let (from, to) = ((640 + 112, 16 * 25 - 62), (640 + 262, 16 * 25 - 138));
+    for (kind, (x, y)) in [("mousePressed", from), ("mouseMoved", to), ("mouseReleased", to)] {
+        b.call(
+            "Input.dispatchMouseEvent",
+            json!({"type": kind, "x": x, "y": y, "button": "left", "buttons": 1, "clickCount": 1}),
+        );
+    }
+    b.settle();
+    let st = b.eval("crazy.status()");
+    let raw = |v: f64| (v * 256.0).round() as i64;
+    let (x, y) = (raw(262.0 / 25.0), raw(16.0 - 262.0 / 25.0));
+    assert_eq!((st["x"].as_i64(), st["y"].as_i64()), (Some(x), Some(y)), "{st}");
+    let pos = format!("{},{}", x as f64 / 256.0, y as f64 / 256.0);
+    s.run(&[
+        "preview",
+        "--map",
+        "edited.txt",
+        "-s",
+        "room/room.sym",
+        "--textures",
+        "room/room.textures",
+        "--pos",
+        &pos,
+        "--theta",
+        "16",
+        "--scale",
+        "2",
+        "--max-steps",
+        "16",
+        "-o",
+        "moved.png",
+    ])
+    .ok();
+    same_pixels("moved", &b.shot(640, 400), &png(&s.path("moved.png")));
     // A change on disk since the page loaded the file: the save is
     // refused, the file kept, and the page offers to reload.
     let mut theirs = s.read("room/room.txt");
