@@ -75,6 +75,13 @@ impl Scene {
     /// and refuses an open border. Textures are loaded later, only those a
     /// view needs ([`Scene::load_textures`]).
     pub fn open(s: &Sources) -> Result<Scene> {
+        Scene::open_with(s, false)
+    }
+
+    /// [`Scene::open`], with an open border taken when `open_border` (the
+    /// editor's `--allow-open-border`: the engines stop at the map's edge,
+    /// the C64's would not).
+    pub fn open_with(s: &Sources, open_border: bool) -> Result<Scene> {
         let mut textures = match &s.list {
             Some(l) => TextureList::read(l)?,
             None => TextureList::default(),
@@ -83,7 +90,9 @@ impl Scene {
             textures.set(*n, p.clone());
         }
         let mut scene = Scene::load(&s.map, s.key.as_deref(), s.symbols.as_deref(), s.size)?;
-        scene.check_border()?;
+        if !open_border {
+            scene.check_border()?;
+        }
         scene.textures = textures;
         scene.list_path = s.list.clone();
         scene.built = s.built.clone();

@@ -1613,3 +1613,24 @@ fn edit_writes_a_new_picture_beside_the_list_and_never_over_one() {
     assert_eq!(s.read("room/new.png"), png);
     assert_eq!(put(p, "/_edit/picture/new.png", &auth, &png).code, 409);
 }
+
+#[test]
+fn the_editor_shows_an_open_border_and_saves_it_when_allowed() {
+    let s = Scratch::new("edit-open-browser");
+    let Some(mut b) = Browser::start(&s) else { return };
+    room(&s);
+    let mut map = s.read("room/room.txt");
+    map[5] = b' ';
+    s.write("room/room.txt", &map);
+    let mut args = edit_args();
+    args.push("--allow-open-border".into());
+    let srv = Server::run(&s.path(""), &args);
+    b.open(&format!("{}#pos=4.5,2.5&theta=16&scale=2&still", srv.url));
+    let said = b.eval("document.getElementById('message').textContent");
+    assert!(
+        said.as_str().unwrap().starts_with("the border is open at 5 15"),
+        "{said}"
+    );
+    assert_eq!(b.eval("crazy.edit.save()"), 200);
+    assert_eq!(s.read("room/room.txt"), map);
+}

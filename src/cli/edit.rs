@@ -80,10 +80,7 @@ pub fn run(a: EditArgs) -> Result<()> {
         overrides: Vec::new(),
         built: a.built.clone(),
     };
-    let scene = Scene::open(&sources)?;
-    if !a.allow_open_border {
-        scene.check_border()?;
-    }
+    let scene = Scene::open_with(&sources, a.allow_open_border)?;
     let settings = Settings {
         pens: a.colours.rgb(),
         ..Settings::default()

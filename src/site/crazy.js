@@ -437,6 +437,7 @@
       put(bytes);
       check(w.crazy_file(i), `world/${names[i]}`);
     });
+    if (editing) w.crazy_edit_mode();
     check(w.crazy_start(), "the world");
     engines = text().split("\n");
     message(show(location.hash));

@@ -65,6 +65,13 @@ impl Player {
     /// [`World::files`] names; each is read as `preview` reads it (a bad
     /// file is an error naming it).
     pub fn open(world: &World, files: &BTreeMap<String, Vec<u8>>) -> Result<Player> {
+        Player::open_with(world, files, false)
+    }
+
+    /// [`Player::open`], with a map whose outer ring has an empty square
+    /// taken when `open_border` (the editor shows such a map, and says so;
+    /// saving it needs `edit --allow-open-border`).
+    pub fn open_with(world: &World, files: &BTreeMap<String, Vec<u8>>, open_border: bool) -> Result<Player> {
         let get = |name: &str| -> Result<&[u8]> {
             files
                 .get(name)
@@ -77,7 +84,9 @@ impl Player {
             (Path::new(&world.key), get(&world.key)?),
             Some(*size),
         )?;
-        scene.check_border()?;
+        if !open_border {
+            scene.check_border()?;
+        }
         scene.check_pose(world.start)?;
         let mut bank = Bank::default();
         for (&n, name) in &world.textures {

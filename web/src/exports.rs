@@ -294,3 +294,11 @@ pub extern "C" fn crazy_place(x: i32, y: i32) -> i32 {
         status(s, r)
     })
 }
+
+/// The page is the editor's: from now on a world whose map has an open
+/// border is opened too (the page says so; the editor's server refuses to
+/// save it without `--allow-open-border`).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_edit_mode() {
+    with(|s| s.editing = true)
+}

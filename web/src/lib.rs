@@ -34,6 +34,8 @@ struct State {
     bytes: Vec<u8>,
     /// The editor's symbol table, as text.
     symbols: Option<String>,
+    /// The editor's page: a map with an open border is walked too.
+    editing: bool,
     bare: bool,
     still: bool,
 }
@@ -79,7 +81,7 @@ impl State {
     /// engines' names, one a line.
     fn start(&mut self) -> Result<(), String> {
         let w = self.world.as_ref().ok_or("no world loaded")?;
-        self.player = Some(Player::open(w, &self.files).map_err(|e| e.to_string())?);
+        self.player = Some(Player::open_with(w, &self.files, self.editing).map_err(|e| e.to_string())?);
         self.files.clear();
         self.text = engines().join("\n");
         Ok(())
