@@ -7,12 +7,13 @@
 //! Settings: `fs`, `atkinson`, `nearest`, `stucki` (one pass); `lobes`
 //! (plain dbs, today's eye); `csf` (`--eye csf` at 28 ppd) or `csfPPD`;
 //! `W=1` after either for the wall setting (`csf,W=1`); `calm=D` holds
-//! flat areas within D CIEDE2000 of a pen to it (`lobes,calm=6`).
+//! flat areas within D CIEDE2000 of a pen to it (`lobes,calm=6`);
+//! `rows=R` the row-step term at weight R.
 //! `CALM_TRIAL_LIST=assets/photos/test.textures`, `CALM_TRIAL_PALETTE=pepto`.
 //!
 //! `cargo run --release --example calm_trial -- fs atkinson nearest lobes csf`
-use crazy_tools::dither::dbs::{Search, search};
 use crazy_tools::dither::Method;
+use crazy_tools::dither::dbs::{Search, search};
 use crazy_tools::metrics::{blurred_ciede2000, flip, grid_of_image, grid_of_texture};
 use crazy_tools::report::artefacts;
 use crazy_tools::view::View;
@@ -32,6 +33,7 @@ fn setting(a: &str) -> Result<Search, Method> {
             "csf" => s.csf = Some(28.0),
             p if p.starts_with("csf") => s.csf = Some(p[3..].parse().unwrap()),
             p if p.starts_with("calm=") => s.calm = p[5..].parse().unwrap(),
+            p if p.starts_with("rows=") => s.row_steps = p[5..].parse().unwrap(),
             p if p.starts_with("W=") => s.shimmer_weight = p[2..].parse().unwrap(),
             p => panic!("unknown setting {p}"),
         }
@@ -88,7 +90,8 @@ fn main() {
             .collect();
         let n = rows.len() as f64;
         let mean = |k: usize| rows.iter().map(|r| r.0[k]).sum::<f64>() / n;
-        let flat = rows.iter().map(|r| r.1.0).sum::<f64>() / rows.iter().map(|r| r.1.1).sum::<usize>().max(1) as f64;
+        let flat =
+            rows.iter().map(|r| r.1.0).sum::<f64>() / rows.iter().map(|r| r.1.1).sum::<usize>().max(1) as f64;
         let streak = rows.iter().map(|r| r.1.2[0]).sum::<f64>() / rows.iter().map(|r| r.1.2[1]).sum::<f64>();
         let mut ms: Vec<f64> = rows.iter().map(|r| r.2).collect();
         ms.sort_by(f64::total_cmp);

@@ -588,3 +588,49 @@ fn options_from_a_texture_list() {
     .fails(2, &["--options-from", "cannot be used with"]);
     assert!(!s.path("n.bitmap").exists());
 }
+
+#[test]
+fn the_calm_setting_has_a_golden_and_its_options_are_checked() {
+    // The calm setting of issue 34 (report::dithering::CALM_OPTIONS),
+    // byte for byte; and each of its options refused where it does not
+    // belong, one line, exit 2, nothing written.
+    let s = Scratch::new("dither-calm");
+    let input = fixture("smiley-80x160.png");
+    let i = input.to_str().unwrap();
+    let calm = [
+        "-a",
+        "dbs",
+        "--eye",
+        "csf",
+        "--view",
+        "near",
+        "--calm",
+        "20",
+        "--row-steps",
+        "0.025",
+    ];
+    let mut args = vec!["dither", i, "-o", "calm.bitmap"];
+    args.extend(calm);
+    s.run(&args).ok();
+    golden_bytes("dither/smiley-dbs-calm.bitmap", &s.read("calm.bitmap"));
+    // The same options from a texture list's line give the same bytes.
+    std::fs::copy(&input, s.path("smiley.png")).unwrap();
+    s.write("l.textures", format!("1 smiley.png {}\n", calm.join(" ")).as_bytes());
+    s.run(&["dither", "smiley.png", "--options-from", "l.textures", "-o", "from-list.bitmap"])
+        .ok();
+    assert_eq!(s.read("from-list.bitmap"), s.read("calm.bitmap"));
+    for (extra, says) in [
+        (&["-a", "atkinson", "--calm", "3"][..], "options of -a dbs"),
+        (&["-a", "nearest", "--row-steps", "0.1"][..], "options of -a dbs"),
+        (&["-a", "dbs", "--eye", "sharp"][..], "lobes, csf"),
+        (&["-a", "dbs", "--eye", "csf", "--blur", "1"][..], "exclude each other"),
+        (&["-a", "dbs", "--calm", "101"][..], "out of range"),
+    ] {
+        let mut args = vec!["dither", i, "-o", "bad.bitmap"];
+        args.extend(extra);
+        let r = s.run(&args);
+        r.fails(2, &[says]);
+        assert_eq!(r.stderr().lines().count(), 1, "{extra:?}: {}", r.stderr());
+        assert!(!s.path("bad.bitmap").exists(), "{extra:?}");
+    }
+}

@@ -104,7 +104,7 @@ pub fn strength(s: &str) -> Result<Strength, String> {
     crazy_tools::dither::options::strength(s)
 }
 
-pub use crazy_tools::dither::options::{blur as blur_sigma, calm, max_passes, shimmer_weight};
+pub use crazy_tools::dither::options::{blur as blur_sigma, calm, max_passes, row_steps, shimmer_weight};
 
 /// `X,Y` as two numbers.
 fn pair<T: std::str::FromStr>(s: &str, what: &str) -> Result<(T, T), String> {

@@ -1,6 +1,8 @@
 //! `crazy-tools dither`.
 
-use super::args::{ColourArgs, blur_sigma, calm, choice, max_passes, rgb_list, shimmer_weight, strength};
+use super::args::{
+    ColourArgs, blur_sigma, calm, choice, max_passes, rgb_list, row_steps, shimmer_weight, strength,
+};
 use super::names::Out;
 use super::{Ctx, Result, names, usage};
 use clap::{Args, ValueEnum};
@@ -76,6 +78,9 @@ pub struct DitherArgs {
     /// dbs: flat areas within this CIEDE2000 of a pen are that pen, undithered (0 = off)
     #[arg(long, value_name = "de", default_value = "0", allow_negative_numbers = true, value_parser = calm)]
     pub calm: f64,
+    /// dbs: weight of the error's steps from row to row, against streaks (0 = off)
+    #[arg(long, value_name = "w", default_value = "0", allow_negative_numbers = true, value_parser = row_steps)]
+    pub row_steps: f64,
     /// dbs: upper bound on search passes
     #[arg(long, value_name = "n", default_value_t = Search::MAX_PASSES, allow_negative_numbers = true, value_parser = max_passes)]
     pub max_passes: u32,
@@ -86,7 +91,7 @@ pub struct DitherArgs {
     #[arg(
         long,
         value_name = "list",
-        conflicts_with_all = ["algorithm", "distance", "serpentine", "strength", "blur", "view", "eye", "calm", "max_passes", "shimmer_weight", "compat", "decode"]
+        conflicts_with_all = ["algorithm", "distance", "serpentine", "strength", "blur", "view", "eye", "calm", "row_steps", "max_passes", "shimmer_weight", "compat", "decode"]
     )]
     pub options_from: Option<PathBuf>,
     /// How a picture that is not 80x160 is resized
@@ -173,6 +178,7 @@ impl DitherArgs {
             shimmer_weight: self.shimmer_weight,
             eye: self.eye,
             calm: self.calm,
+            row_steps: self.row_steps,
         }
     }
 

@@ -33,6 +33,8 @@ pub struct Options {
     /// `--calm`: flat areas within this CIEDE2000 of a pen are that pen
     /// (0: off).
     pub calm: f64,
+    /// `--row-steps`: the weight of the error's row-to-row steps (0: off).
+    pub row_steps: f64,
 }
 
 impl Default for Options {
@@ -48,6 +50,7 @@ impl Default for Options {
             shimmer_weight: 0.0,
             eye: Eye::Lobes,
             calm: 0.0,
+            row_steps: 0.0,
         }
     }
 }
@@ -86,6 +89,11 @@ pub fn calm(s: &str) -> Result<f64, String> {
     within(s, 0.0..=100.0, "a number")
 }
 
+/// `--row-steps`: 0..=10.
+pub fn row_steps(s: &str) -> Result<f64, String> {
+    within(s, 0.0..=10.0, "a number")
+}
+
 /// `--max-passes`: 1..=1000.
 pub fn max_passes(s: &str) -> Result<u32, String> {
     within(s, 1..=1000, "a whole number")
@@ -94,7 +102,8 @@ pub fn max_passes(s: &str) -> Result<u32, String> {
 impl Options {
     /// The options of a texture-list line: `-a NAME`, `--distance NAME`,
     /// `--serpentine`, `--strength F`, `--blur S`, `--view V`, `--max-passes N`,
-    /// `--shimmer-weight W`, `--eye E`, `--calm D`. A mistake is described with the token's index.
+    /// `--shimmer-weight W`, `--eye E`, `--calm D`, `--row-steps R`. A
+    /// mistake is described with the token's index.
     pub fn parse(tokens: &[&str]) -> Result<Options, (usize, String)> {
         let mut o = Options::default();
         let mut i = 0;
@@ -121,6 +130,7 @@ impl Options {
                 "--shimmer-weight" => o.shimmer_weight = shimmer_weight(value).map_err(bad)?,
                 "--eye" => o.eye = crate::named::parse(value).map_err(|e| bad(e.to_string()))?,
                 "--calm" => o.calm = calm(value).map_err(bad)?,
+                "--row-steps" => o.row_steps = row_steps(value).map_err(bad)?,
                 _ => return Err((i, format!("'{flag}' is not a dither option a texture list takes"))),
             }
             i += 2;
@@ -136,12 +146,13 @@ impl Options {
             || self.max_passes != Search::MAX_PASSES
             || self.shimmer_weight != 0.0
             || self.eye != Eye::Lobes
-            || self.calm != 0.0;
+            || self.calm != 0.0
+            || self.row_steps != 0.0;
         match self.algorithm {
             Algorithm::OnePass(m) => {
                 if search_options {
                     return Err(format!(
-                        "--blur, --view, --eye, --calm, --max-passes and --shimmer-weight are options of -a dbs, not of {m}"
+                        "--blur, --view, --eye, --calm, --row-steps, --max-passes and --shimmer-weight are options of -a dbs, not of {m}"
                     ));
                 }
                 Ok(Mode::OnePass(OnePass {
@@ -162,7 +173,9 @@ impl Options {
                     return Err("--blur (one blur for every channel) and --view (the eye at a distance) exclude each other".into());
                 }
                 if self.blur.is_some() && self.eye != Eye::Lobes {
-                    return Err("--blur (one blur for every channel) and --eye csf exclude each other".into());
+                    return Err(
+                        "--blur (one blur for every channel) and --eye csf exclude each other".into(),
+                    );
                 }
                 Ok(Mode::Dbs(Search {
                     blur: self.blur.unwrap_or(Search::BLUR),
@@ -174,6 +187,7 @@ impl Options {
                     shimmer_weight: self.shimmer_weight,
                     csf: (self.eye == Eye::Csf).then_some(self.view.ppd),
                     calm: self.calm,
+                    row_steps: self.row_steps,
                     ..Search::default()
                 }))
             }
@@ -192,6 +206,46 @@ impl Options {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_calm_options_parse_and_belong_to_dbs() {
+        let o = Options::parse(&[
+            "-a",
+            "dbs",
+            "--eye",
+            "csf",
+            "--view",
+            "near",
+            "--calm",
+            "20",
+            "--row-steps",
+            "0.025",
+        ])
+        .unwrap();
+        match o.mode() {
+            Ok(Mode::Dbs(s)) => {
+                assert_eq!((s.csf, s.calm, s.row_steps), (Some(13.0), 20.0, 0.025));
+            }
+            m => panic!("{m:?}"),
+        }
+        // The lobes eye has no csf.
+        assert!(
+            matches!(Options::parse(&["-a", "dbs"]).unwrap().mode(), Ok(Mode::Dbs(s)) if s.csf.is_none())
+        );
+        for (line, says) in [
+            (&["-a", "atkinson", "--calm", "3"][..], "options of -a dbs"),
+            (&["-a", "dbs", "--eye", "sharp"][..], "lobes, csf"),
+            (
+                &["-a", "dbs", "--eye", "csf", "--blur", "1"][..],
+                "exclude each other",
+            ),
+            (&["-a", "dbs", "--calm", "-1"][..], "out of range"),
+            (&["-a", "dbs", "--row-steps", "11"][..], "out of range"),
+        ] {
+            let e = Options::parse(line).unwrap_err().1;
+            assert!(e.contains(says), "{line:?}: {e}");
+        }
+    }
 
     #[test]
     fn list_options_parse_and_refuse_like_the_command_line() {

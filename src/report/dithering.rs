@@ -275,6 +275,13 @@ pub fn run(input: &Input, progress: &(dyn Fn() + Sync)) -> Vec<DitherRow> {
     rows
 }
 
+/// The calm setting (issue 34), as a texture list's line says it: the eye
+/// with a measured tail at `near`'s 13 ppd, flat areas within 20 CIEDE2000
+/// of a pen held to it, and the row-step term at 0.025. Set on the tuning
+/// half of the photos (`cargo run --release --example calm_trial`,
+/// docs/dither.md); the report's row "dbs calm".
+pub const CALM_OPTIONS: &str = "-a dbs --eye csf --view near --calm 20 --row-steps 0.025";
+
 /// The eyes of the report's other still `dbs` rows: the opponent eye at
 /// these distances (pixels per degree: `near`, two between, `far`)...
 pub const EYE_VIEWS: [f64; 4] = [13.0, 20.0, 40.0, 56.0];
@@ -284,7 +291,8 @@ pub const EYE_BLURS: [f64; 3] = [0.25, 0.5, 1.0];
 
 /// The configurations with their rows' names: every one-pass algorithm x
 /// distance x serpentine (srgb only when `quick`), `dbs` at each of
-/// [`DBS_WEIGHTS`] ("dbs W=1"), then still `dbs` with the eyes of
+/// [`DBS_WEIGHTS`] ("dbs W=1"), the calm setting ([`CALM_OPTIONS`], "dbs
+/// calm"), then still `dbs` with the eyes of
 /// [`EYE_VIEWS`] ("dbs view=13") and [`EYE_BLURS`] ("dbs blur=0.5"): the
 /// still search's front of FLIP against blurred CIEDE2000.
 fn configs(quick: bool, view: View) -> Vec<(Mode, String)> {
@@ -311,6 +319,11 @@ fn configs(quick: bool, view: View) -> Vec<(Mode, String)> {
         };
         configs.push((Mode::Dbs(s), format!("dbs W={w}")));
     }
+    let tokens: Vec<&str> = CALM_OPTIONS.split_whitespace().collect();
+    let calm = crate::dither::options::Options::parse(&tokens)
+        .and_then(|o| o.mode().map_err(|e| (0, e)))
+        .expect("CALM_OPTIONS are a list line's options");
+    configs.push((calm, super::targets::CALM.to_string()));
     for ppd in EYE_VIEWS {
         let s = Search {
             channel_blur: Some(View { ppd }.opponent_sigmas()),

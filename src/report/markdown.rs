@@ -94,7 +94,7 @@ Blind viewers penalised hiss in calm areas, horizontal streaks, lost shapes and 
 
 const TARGETS_INTRO: &str = "### Against the targets
 
-Plain `dbs` ({plain}) and the demo list's wall setting ({wall}), each held to another row's figure on the same pictures (Floyd–Steinberg's, the best one-pass method's, Atkinson's) or to a number. FLIP of walls: FLIP 28 of the wall the blaster draws at 40–150 rows against the picture at that size; flat spread: the texture's lightness spread (L*) in 5x5 windows where the picture's is below 2; streaks: error steps from row to row over those from column to column; structure: SSIM of the luma the eye sees; greys: a grey ramp's blurred chroma.
+Plain `dbs` ({plain}), the demo list's wall setting ({wall}) and the calm setting ({calm}: `{calm_options}`), each held to another row's figure on the same pictures (Floyd–Steinberg's, the best one-pass method's, Atkinson's) or to a number. FLIP of walls: FLIP 28 of the wall the blaster draws at 40–150 rows against the picture at that size; flat spread: the texture's lightness spread (L*) in 5x5 windows where the picture's is below 2; streaks: error steps from row to row over those from column to column; structure: SSIM of the luma the eye sees; greys: a grey ramp's blurred chroma.
 ";
 
 const ENGINE_INTRO: &str = "## The engine
@@ -300,7 +300,12 @@ pub fn markdown(r: &Report, machine: &str, command: &str) -> String {
             "\n{}",
             fill(
                 TARGETS_INTRO,
-                &[("plain", targets::PLAIN), ("wall", targets::WALL)]
+                &[
+                    ("plain", targets::PLAIN),
+                    ("wall", targets::WALL),
+                    ("calm", targets::CALM),
+                    ("calm_options", super::dithering::CALM_OPTIONS),
+                ]
             )
         );
         let mut t = Table::new(&[

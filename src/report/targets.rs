@@ -117,6 +117,9 @@ pub const WALL_WEIGHT: f64 = 1.0;
 pub const PLAIN: &str = "dbs W=0";
 /// See [`PLAIN`].
 pub const WALL: &str = "dbs W=1";
+/// The calm setting's row ([`super::dithering::CALM_OPTIONS`]), held to
+/// plain `dbs`'s targets.
+pub const CALM: &str = "dbs calm";
 
 const fn t(row: &'static str, measure: Measure, bound: Bound) -> Target {
     Target { row, measure, bound }
@@ -127,8 +130,9 @@ const fn t(row: &'static str, measure: Measure, bound: Bound) -> Target {
 /// Floyd–Steinberg's, flat spread ≤ Atkinson's, streaks within 10% of
 /// Floyd–Steinberg's, structure at least Floyd–Steinberg's, greys ≤ 1.5;
 /// the wall setting shimmer ≤ 0.75x, far walls ≤ 0.9x, FLIP of walls no
-/// worse than the best one-pass method, greys ≤ 1.5.
-pub const TARGETS: [Target; 12] = [
+/// worse than the best one-pass method, greys ≤ 1.5; the calm setting
+/// plain `dbs`'s.
+pub const TARGETS: [Target; 20] = [
     t(PLAIN, Measure::Flip28, Bound::BestOnePass),
     t(PLAIN, Measure::Flip56, Bound::BestOnePass),
     t(PLAIN, Measure::WallFlip, Bound::BestOnePass),
@@ -141,6 +145,14 @@ pub const TARGETS: [Target; 12] = [
     t(WALL, Measure::FarWall, Bound::TimesFs(0.9)),
     t(WALL, Measure::WallFlip, Bound::BestOnePass),
     t(WALL, Measure::Greys, Bound::Below(1.5)),
+    t(CALM, Measure::Flip28, Bound::BestOnePass),
+    t(CALM, Measure::Flip56, Bound::BestOnePass),
+    t(CALM, Measure::WallFlip, Bound::BestOnePass),
+    t(CALM, Measure::De2000, Bound::TimesFs(0.8)),
+    t(CALM, Measure::Flat, Bound::Row("atkinson")),
+    t(CALM, Measure::Streaks, Bound::NearFs(0.1)),
+    t(CALM, Measure::Structure, Bound::AtLeastFs),
+    t(CALM, Measure::Greys, Bound::Below(1.5)),
 ];
 
 /// A target as measured.

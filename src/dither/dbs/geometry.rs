@@ -32,13 +32,13 @@ pub(super) struct Geometry {
 impl Geometry {
     /// The geometry of `terms`, the objective built for setting `s`.
     pub(super) fn get(s: &Search, terms: &[Term]) -> Arc<Geometry> {
-        static CACHE: Mutex<Vec<([u64; 7], Arc<Geometry>)>> = Mutex::new(Vec::new());
+        static CACHE: Mutex<Vec<([u64; 8], Arc<Geometry>)>> = Mutex::new(Vec::new());
         let [l, rg, by] = s.channel_blur.unwrap_or([-1.0; 3]);
         let display = f64::from(s.display as u8);
         // Every field the terms' bands depend on (a setting missing here
         // would be handed another's geometry).
         let csf = s.csf.unwrap_or(-1.0);
-        let key = [s.blur, s.shimmer_weight, l, rg, by, display, csf].map(f64::to_bits);
+        let key = [s.blur, s.shimmer_weight, l, rg, by, display, csf, s.row_steps].map(f64::to_bits);
         // A poisoned lock only means another search panicked mid-build;
         // the list itself is always whole.
         let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());

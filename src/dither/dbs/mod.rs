@@ -114,6 +114,11 @@ pub struct Search {
     /// Calm: where the source is flat and a pen is within this CIEDE2000
     /// of it, that pen, left alone by the search (module `calm`; 0: off).
     pub calm: f64,
+    /// Weight of the row-step term: the error's steps from each row to the
+    /// next, squared (0: off). Alternating rows are what a search hides its
+    /// error in when its eye blurs rows more than columns: viewers call
+    /// them streaks.
+    pub row_steps: f64,
 }
 
 impl Search {
@@ -134,6 +139,7 @@ impl Default for Search {
             display: crate::display::Display::Rgb,
             csf: None,
             calm: 0.0,
+            row_steps: 0.0,
         }
     }
 }
@@ -313,6 +319,78 @@ mod tests {
             assert_eq!(a.pens(), b.pens(), "{name}");
             assert_eq!(sa.moves, sb.moves, "{name}");
         }
+    }
+
+    #[test]
+    fn the_calm_eye_falls_stops_and_keeps_its_pins() {
+        // The eye with a tail, calm pins and the row-step term: the
+        // objective never rises, the search ends within its bound, every
+        // held pixel is its pen, and with the skip off the same pens.
+        let s = Search {
+            csf: Some(13.0),
+            calm: 20.0,
+            row_steps: 0.025,
+            ..Search::default()
+        };
+        for name in ["greybrick.png", "smiley.png"] {
+            let img = demo(name);
+            let (t, stats) = search_in(&img, &pens(), &s, &YCBCR);
+            assert!(stats.moves.len() <= s.max_passes as usize);
+            for o in stats.objective.windows(2) {
+                assert!(o[1] <= o[0] * (1.0 + 1e-12), "{name}: {} -> {}", o[0], o[1]);
+            }
+            let pins = calm::pins(&img, &pens(), s.calm);
+            let held = pins.iter().filter(|p| p.is_some()).count();
+            assert!(held > 0, "{name}: nothing held");
+            for (p, pin) in pins.iter().enumerate() {
+                if let Some(pen) = pin {
+                    assert_eq!(t.pens()[p], *pen, "{name}: pixel {p}");
+                }
+            }
+            let far = objective::FarSources::new(&img, &s);
+            let (a, _) = search_core(&img, &far, &pens(), &s, &YCBCR, true);
+            let (b, _) = search_core(&img, &far, &pens(), &s, &YCBCR, false);
+            assert_eq!(a.pens(), b.pens(), "{name}");
+        }
+    }
+
+    #[test]
+    fn the_row_step_term_lowers_the_steps_it_counts() {
+        // Against the same search without it, on a photo-like drawing:
+        // the error's summed squared row steps fall.
+        let img = demo("marble512.png");
+        let steps = |t: &Texture| {
+            let p = t.pens();
+            let work = |c: [u8; 3]| apply(&YCBCR, c.map(f64::from));
+            let e: Vec<[f64; 3]> = img
+                .pixels()
+                .zip(p)
+                .map(|(s, &k)| {
+                    let (a, b) = (work(s.0), work(pens()[k as usize]));
+                    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+                })
+                .collect();
+            (0..TEXTURE_W * (TEXTURE_H - 1))
+                .map(|i| {
+                    (0..3)
+                        .map(|k| (e[i + TEXTURE_W][k] - e[i][k]).powi(2))
+                        .sum::<f64>()
+                })
+                .sum::<f64>()
+        };
+        let base = Search {
+            csf: Some(13.0),
+            ..Search::default()
+        };
+        let with = Search {
+            row_steps: 0.05,
+            ..base
+        };
+        let (a, b) = (
+            search_in(&img, &pens(), &base, &YCBCR).0,
+            search_in(&img, &pens(), &with, &YCBCR).0,
+        );
+        assert!(steps(&b) < 0.9 * steps(&a), "{} {}", steps(&b), steps(&a));
     }
 
     #[test]

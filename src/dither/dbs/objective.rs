@@ -105,18 +105,18 @@ pub(super) fn objective(
                     whole(bands, share * weight / n_static, source.clone(), mask)
                 }),
                 None => (0..3)
-                .map(|k| {
-                    let mut mask = [0.0; 3];
-                    mask[k] = 1.0;
-                    let weight = if k == 0 { 1.0 } else { CHROMA_WEIGHT };
-                    let bands = if k == 0 {
-                        blur(sigmas[k])
-                    } else {
-                        seen_through(s.display, sigmas[k])
-                    };
-                    whole(bands, share * weight / n_static, source.clone(), mask)
-                })
-                .collect(),
+                    .map(|k| {
+                        let mut mask = [0.0; 3];
+                        mask[k] = 1.0;
+                        let weight = if k == 0 { 1.0 } else { CHROMA_WEIGHT };
+                        let bands = if k == 0 {
+                            blur(sigmas[k])
+                        } else {
+                            seen_through(s.display, sigmas[k])
+                        };
+                        whole(bands, share * weight / n_static, source.clone(), mask)
+                    })
+                    .collect(),
             };
             if share < 1.0 {
                 eye.push(one_blur(1.0 - share));
@@ -124,6 +124,27 @@ pub(super) fn objective(
             eye
         }
     };
+    if s.row_steps > 0.0 {
+        // |D e|², D the step from each row to the next: Dᵀ D is the
+        // second difference down (1 at the ends), nothing across.
+        let n = TEXTURE_H;
+        let mut dd = vec![0.0; n * n];
+        for y in 0..n - 1 {
+            dd[y * n + y] += 1.0;
+            dd[(y + 1) * n + y + 1] += 1.0;
+            dd[y * n + y + 1] -= 1.0;
+            dd[(y + 1) * n + y] -= 1.0;
+        }
+        let mut id = vec![0.0; TEXTURE_W * TEXTURE_W];
+        for x in 0..TEXTURE_W {
+            id[x * TEXTURE_W + x] = 1.0;
+        }
+        let bands = (
+            Band::from_dense(TEXTURE_W, &id, 0.0),
+            Band::from_dense(n, &dd, 0.0),
+        );
+        terms.push(whole(bands, s.row_steps / n_static, source.clone(), ALL));
+    }
     if s.shimmer_weight == 0.0 {
         return terms;
     }
