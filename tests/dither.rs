@@ -615,15 +615,28 @@ fn the_calm_setting_has_a_golden_and_its_options_are_checked() {
     golden_bytes("dither/smiley-dbs-calm.bitmap", &s.read("calm.bitmap"));
     // The same options from a texture list's line give the same bytes.
     std::fs::copy(&input, s.path("smiley.png")).unwrap();
-    s.write("l.textures", format!("1 smiley.png {}\n", calm.join(" ")).as_bytes());
-    s.run(&["dither", "smiley.png", "--options-from", "l.textures", "-o", "from-list.bitmap"])
-        .ok();
+    s.write(
+        "l.textures",
+        format!("1 smiley.png {}\n", calm.join(" ")).as_bytes(),
+    );
+    s.run(&[
+        "dither",
+        "smiley.png",
+        "--options-from",
+        "l.textures",
+        "-o",
+        "from-list.bitmap",
+    ])
+    .ok();
     assert_eq!(s.read("from-list.bitmap"), s.read("calm.bitmap"));
     for (extra, says) in [
         (&["-a", "atkinson", "--calm", "3"][..], "options of -a dbs"),
         (&["-a", "nearest", "--row-steps", "0.1"][..], "options of -a dbs"),
         (&["-a", "dbs", "--eye", "sharp"][..], "lobes, csf"),
-        (&["-a", "dbs", "--eye", "csf", "--blur", "1"][..], "exclude each other"),
+        (
+            &["-a", "dbs", "--eye", "csf", "--blur", "1"][..],
+            "exclude each other",
+        ),
         (&["-a", "dbs", "--calm", "101"][..], "out of range"),
     ] {
         let mut args = vec!["dither", i, "-o", "bad.bitmap"];

@@ -75,7 +75,7 @@ pub struct DitherArgs {
     /// dbs: the eye the search sees through, at --view's distance
     #[arg(long, value_parser = choice::<Eye>(), value_name = "eye", default_value_t, long_help = EYE_HELP)]
     pub eye: Eye,
-    /// dbs: flat areas within this CIEDE2000 of a pen are that pen, undithered (0 = off)
+    /// dbs: flat areas within this CIEDE2000 of a pen are that pen, grey areas grey pens only (0 = off)
     #[arg(long, value_name = "de", default_value = "0", allow_negative_numbers = true, value_parser = calm)]
     pub calm: f64,
     /// dbs: weight of the error's steps from row to row, against streaks (0 = off)

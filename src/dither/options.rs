@@ -30,8 +30,8 @@ pub struct Options {
     pub shimmer_weight: f64,
     /// `--eye`: the search's eye, at `view`'s distance.
     pub eye: Eye,
-    /// `--calm`: flat areas within this CIEDE2000 of a pen are that pen
-    /// (0: off).
+    /// `--calm`: flat areas within this CIEDE2000 of a pen are that pen,
+    /// grey areas grey pens only (0: off).
     pub calm: f64,
     /// `--row-steps`: the weight of the error's row-to-row steps (0: off).
     pub row_steps: f64,

@@ -1,7 +1,9 @@
 //! Calm where the picture is calm (the team's issue 34): where the source
 //! is flat and one pen is close enough to it, that pen, and no pattern; the
 //! search leaves those pixels alone. Pixel artists dither only where a
-//! tone needs it; blind viewers called speckle in calm areas "hiss".
+//! tone needs it; blind viewers called speckle in calm areas "hiss". And
+//! grey where the picture is grey: there only grey pens are allowed
+//! (viewers penalised "red or purple in grey scenes" most of all).
 
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
@@ -55,9 +57,74 @@ pub fn pins(src: &image::RgbImage, pens: &[Rgb; 4], limit: f64) -> Vec<Option<u8
         .collect()
 }
 
+/// A window's mean chroma (CIELAB C*ab) below which the picture is grey
+/// there.
+pub const NEUTRAL: f64 = 4.0;
+
+/// A pen's chroma below which it is a grey (black, greys, white).
+pub const NEUTRAL_PEN: f64 = 8.0;
+
+/// For each pixel, the pens the search may give it: where the 5x5 window
+/// around it is grey ([`NEUTRAL`]) and at least two pens are greys
+/// ([`NEUTRAL_PEN`]), only those, so a grey picture stays grey with any
+/// pens; elsewhere all four. Off (all four everywhere) when `on` is false.
+pub fn allowed(src: &image::RgbImage, pens: &[Rgb; 4], on: bool) -> Vec<[bool; 4]> {
+    let n = TEXTURE_W * TEXTURE_H;
+    let grey_pens: [bool; 4] = pens.map(|p| {
+        let l = lab(p.map(f64::from));
+        (l.a * l.a + l.b * l.b).sqrt() < NEUTRAL_PEN
+    });
+    if !on || grey_pens.iter().filter(|&&g| g).count() < 2 {
+        return vec![[true; 4]; n];
+    }
+    let chroma: Vec<f64> = src
+        .pixels()
+        .map(|p| {
+            let l = lab(p.0.map(f64::from));
+            (l.a * l.a + l.b * l.b).sqrt()
+        })
+        .collect();
+    (0..n)
+        .map(|p| {
+            let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
+            let xs = x.saturating_sub(RADIUS)..(x + RADIUS + 1).min(TEXTURE_W);
+            let ys = y.saturating_sub(RADIUS)..(y + RADIUS + 1).min(TEXTURE_H);
+            let (mut sum, mut k) = (0.0, 0);
+            for yy in ys {
+                for xx in xs.clone() {
+                    sum += chroma[yy * TEXTURE_W + xx];
+                    k += 1;
+                }
+            }
+            if sum / (k as f64) < NEUTRAL {
+                grey_pens
+            } else {
+                [true; 4]
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn where_the_picture_is_grey_only_grey_pens_are_allowed() {
+        let pens: [Rgb; 4] = [[0, 0, 0], [104, 55, 43], [53, 40, 121], [149, 149, 149]];
+        let ramp = image::RgbImage::from_fn(80, 160, |_, y| image::Rgb([(y * 187 / 159) as u8; 3]));
+        assert!(
+            allowed(&ramp, &pens, true)
+                .iter()
+                .all(|a| *a == [true, false, false, true])
+        );
+        assert!(allowed(&ramp, &pens, false).iter().all(|a| *a == [true; 4]));
+        // A coloured picture allows every pen; so do pens with one grey.
+        let red = image::RgbImage::from_pixel(80, 160, image::Rgb([180, 60, 50]));
+        assert!(allowed(&red, &pens, true).iter().all(|a| *a == [true; 4]));
+        let one_grey: [Rgb; 4] = [[0, 0, 0], [104, 55, 43], [53, 40, 121], [200, 180, 40]];
+        assert!(allowed(&ramp, &one_grey, true).iter().all(|a| *a == [true; 4]));
+    }
 
     #[test]
     fn a_flat_area_near_a_pen_is_held_and_a_ramp_is_not() {
@@ -70,7 +137,7 @@ mod tests {
         let mid = image::RgbImage::from_pixel(80, 160, image::Rgb([100, 100, 100]));
         assert!(pins(&mid, &pens, 8.0).iter().all(|p| p.is_none()));
         // A steep ramp is not flat anywhere.
-        let ramp = image::RgbImage::from_fn(80, 160, |_, y| image::Rgb([(y * 8 % 256) as u8; 3]));
+        let ramp = image::RgbImage::from_fn(80, 160, |_, y| image::Rgb([(y * 8 % 200 + 40) as u8; 3]));
         assert!(pins(&ramp, &pens, 100.0).iter().all(|p| p.is_none()));
     }
 }

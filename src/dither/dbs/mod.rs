@@ -112,7 +112,8 @@ pub struct Search {
     /// the lobes). The still search only, as `channel_blur`.
     pub csf: Option<f64>,
     /// Calm: where the source is flat and a pen is within this CIEDE2000
-    /// of it, that pen, left alone by the search (module `calm`; 0: off).
+    /// of it, that pen, left alone by the search; and where the source is
+    /// grey, grey pens only (module `calm`; 0: off).
     pub calm: f64,
     /// Weight of the row-step term: the error's steps from each row to the
     /// next, squared (0: off). Alternating rows are what a search hides its
@@ -339,7 +340,18 @@ mod tests {
             for o in stats.objective.windows(2) {
                 assert!(o[1] <= o[0] * (1.0 + 1e-12), "{name}: {} -> {}", o[0], o[1]);
             }
-            let pins = calm::pins(&img, &pens(), s.calm);
+            let allowed = calm::allowed(&img, &pens(), true);
+            let pins: Vec<Option<u8>> = calm::pins(&img, &pens(), s.calm)
+                .into_iter()
+                .zip(&allowed)
+                .map(|(pin, ok)| pin.filter(|&pen| ok[pen as usize]))
+                .collect();
+            for (p, ok) in allowed.iter().enumerate() {
+                assert!(
+                    ok[t.pens()[p] as usize],
+                    "{name}: pixel {p} has a pen its grey forbids"
+                );
+            }
             let held = pins.iter().filter(|p| p.is_some()).count();
             assert!(held > 0, "{name}: nothing held");
             for (p, pin) in pins.iter().enumerate() {

@@ -34,11 +34,31 @@ pub(super) fn search_core(
         },
     );
     let mut t = start.pens().to_vec();
-    // Calm: the pixels held to a pen start on it and never move.
-    let pins = super::calm::pins(src, pens, s.calm);
-    for (v, pin) in t.iter_mut().zip(&pins) {
-        if let Some(pen) = *pin {
+    // Calm: the pixels held to a pen start on it and never move; where
+    // the picture is grey only grey pens are allowed, and a pixel the
+    // start gave another pen starts on the allowed pen nearest its source.
+    let allowed = super::calm::allowed(src, pens, s.calm > 0.0);
+    let pins: Vec<Option<u8>> = super::calm::pins(src, pens, s.calm)
+        .into_iter()
+        .zip(&allowed)
+        .map(|(pin, ok)| pin.filter(|&pen| ok[pen as usize]))
+        .collect();
+    for (p, v) in t.iter_mut().enumerate() {
+        if let Some(pen) = pins[p] {
             *v = pen;
+        } else if !allowed[p][*v as usize] {
+            let c = src.as_raw()[3 * p..3 * p + 3]
+                .iter()
+                .map(|&b| f64::from(b))
+                .collect::<Vec<_>>();
+            let c = [c[0], c[1], c[2]];
+            *v = (0..4u8)
+                .filter(|&k| allowed[p][k as usize])
+                .min_by(|&a, &b| {
+                    let d = |k: u8| crate::metrics::ciede2000(c, pens[k as usize].map(f64::from));
+                    d(a).total_cmp(&d(b))
+                })
+                .expect("two grey pens at least");
         }
     }
     let pw: [[f64; 3]; 4] = pens.map(|p| to_work(p.map(f64::from)));
@@ -129,7 +149,7 @@ pub(super) fn search_core(
             };
             let mut best: Option<(f64, Move)> = None;
             for j in 0..4u8 {
-                if j == i {
+                if j == i || !allowed[p][j as usize] {
                     continue;
                 }
                 let d = diff(j, i);
@@ -151,7 +171,7 @@ pub(super) fn search_core(
                 .filter_map(|(r, c)| Some((r?, c[p])))
             {
                 let j = t[r];
-                if j == i || pins[r].is_some() {
+                if j == i || pins[r].is_some() || !allowed[p][j as usize] || !allowed[r][i as usize] {
                     continue;
                 }
                 let d = diff(j, i);
