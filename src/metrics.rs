@@ -143,6 +143,25 @@ pub fn mean_ciede2000(a: &Grid, b: &Grid) -> f64 {
     a.iter().zip(b).map(|(p, q)| ciede2000(*p, *q)).sum::<f64>() / a.len().max(1) as f64
 }
 
+/// The indices of the (2r+1)² window centred at (x, y) on a `w` x `h`
+/// grid, clipped to the grid, row by row.
+pub fn window(
+    (w, h): (usize, usize),
+    (x, y): (usize, usize),
+    r: usize,
+) -> impl Iterator<Item = usize> + Clone {
+    let xs = x.saturating_sub(r)..(x + r + 1).min(w);
+    (y.saturating_sub(r)..(y + r + 1).min(h)).flat_map(move |yy| xs.clone().map(move |xx| yy * w + xx))
+}
+
+/// The mean and standard deviation of `v` over the indices `at`: two
+/// passes, so a window of equal values has a spread of 0 exactly.
+pub fn mean_and_spread(v: &[f64], at: impl Iterator<Item = usize> + Clone) -> (f64, f64) {
+    let n = at.clone().count().max(1) as f64;
+    let mean = at.clone().map(|i| v[i]).sum::<f64>() / n;
+    (mean, (at.map(|i| (v[i] - mean).powi(2)).sum::<f64>() / n).sqrt())
+}
+
 /// Mean blurred ΔE00 — the report's headline error: both pictures blurred
 /// by the eye ([`EYE_SIGMA`]) in sRGB values, then compared.
 pub fn blurred_ciede2000(a: &Grid, b: &Grid, (w, h): (usize, usize)) -> f64 {

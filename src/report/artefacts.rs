@@ -17,13 +17,12 @@
 
 use crate::c64::{TEXTURE_H, TEXTURE_W};
 use crate::far::{far_view, far_width};
-use crate::metrics::{Grid, blur, flip, lab};
+use crate::metrics::{Grid, blur, flip, lab, mean_and_spread, window};
 use crate::resample::area_average;
 use crate::view::View;
 
 /// Half the side of the square window of [`flat_spread`]: 5x5 texels.
 pub const FLAT_RADIUS: usize = 2;
-const _: () = assert!(FLAT_RADIUS == 2, "window_spread indexes a 5x5 window");
 
 /// The source's lightness spread (standard deviation of CIELAB L* in the
 /// window) below which a window counts as flat: about two just-noticeable
@@ -41,12 +40,7 @@ fn lightness(g: &Grid) -> Vec<f64> {
 /// The standard deviation of `v` (an 80x160 grid) in the window centred
 /// at (x, y).
 fn window_spread(v: &[f64], x: usize, y: usize) -> f64 {
-    let at = |i: usize| v[(y + i / 5 - FLAT_RADIUS) * TEXTURE_W + x + i % 5 - FLAT_RADIUS];
-    let n = (2 * FLAT_RADIUS + 1) * (2 * FLAT_RADIUS + 1);
-    // Two passes: the mean, then the deviations (a flat window is 0
-    // exactly).
-    let mean = (0..n).map(at).sum::<f64>() / n as f64;
-    ((0..n).map(|i| (at(i) - mean).powi(2)).sum::<f64>() / n as f64).sqrt()
+    mean_and_spread(v, window((TEXTURE_W, TEXTURE_H), (x, y), FLAT_RADIUS)).1
 }
 
 /// Hiss: over every window of the source whose lightness spread is below

@@ -7,10 +7,15 @@
 
 use crate::c64::palette::Rgb;
 use crate::c64::{TEXTURE_H, TEXTURE_W};
-use crate::metrics::{ciede2000, lab};
+use crate::metrics::{ciede2000, lab, mean_and_spread, window};
 
 /// Half the side of the window a pixel's neighbourhood is judged in: 5x5.
 const RADIUS: usize = 2;
+
+/// The window around pixel `p` of the texture, clipped to it.
+fn around(p: usize) -> impl Iterator<Item = usize> + Clone {
+    window((TEXTURE_W, TEXTURE_H), (p % TEXTURE_W, p / TEXTURE_W), RADIUS)
+}
 
 /// The source's lightness spread (standard deviation of L* in the window)
 /// below which a neighbourhood is flat.
@@ -30,20 +35,13 @@ pub fn pins(src: &image::RgbImage, pens: &[Rgb; 4], limit: f64) -> Vec<Option<u8
     let pens_f = pens.map(|p| p.map(f64::from));
     (0..TEXTURE_W * TEXTURE_H)
         .map(|p| {
-            let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
-            let xs = x.saturating_sub(RADIUS)..(x + RADIUS + 1).min(TEXTURE_W);
-            let ys = y.saturating_sub(RADIUS)..(y + RADIUS + 1).min(TEXTURE_H);
-            let at: Vec<usize> = ys
-                .flat_map(|yy| xs.clone().map(move |xx| yy * TEXTURE_W + xx))
-                .collect();
-            let n = at.len() as f64;
-            let mean_l = at.iter().map(|&q| l[q]).sum::<f64>() / n;
-            let spread = (at.iter().map(|&q| (l[q] - mean_l).powi(2)).sum::<f64>() / n).sqrt();
-            if spread >= FLAT {
+            let at = around(p);
+            if mean_and_spread(&l, at.clone()).1 >= FLAT {
                 return None;
             }
+            let n = at.clone().count() as f64;
             let mut mean = [0.0; 3];
-            for &q in &at {
+            for q in at {
                 for k in 0..3 {
                     mean[k] += colour[q][k] / n;
                 }

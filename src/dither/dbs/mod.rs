@@ -109,7 +109,8 @@ pub struct Search {
     /// The still eye as contrast sensitivity with a measured tail
     /// ([`crate::csf`]) at this many pixels per degree, sampled on the
     /// screen's grid, in place of `channel_blur`'s Gaussian lobes (`None`:
-    /// the lobes). The still search only, as `channel_blur`.
+    /// the lobes). The still search only, and only with `channel_blur`
+    /// set (one blur for every channel has no eye to replace).
     pub csf: Option<f64>,
     /// Calm: where the source is flat and a pen is within this CIEDE2000
     /// of it, that pen, left alone by the search; and where the source is

@@ -47,17 +47,14 @@ pub(super) fn search_core(
         if let Some(pen) = pins[p] {
             *v = pen;
         } else if !allowed[p][*v as usize] {
-            let c = src.as_raw()[3 * p..3 * p + 3]
-                .iter()
-                .map(|&b| f64::from(b))
-                .collect::<Vec<_>>();
-            let c = [c[0], c[1], c[2]];
+            let c = src
+                .get_pixel((p % TEXTURE_W) as u32, (p / TEXTURE_W) as u32)
+                .0
+                .map(f64::from);
+            let d = |k: &u8| crate::metrics::ciede2000(c, pens[*k as usize].map(f64::from));
             *v = (0..4u8)
                 .filter(|&k| allowed[p][k as usize])
-                .min_by(|&a, &b| {
-                    let d = |k: u8| crate::metrics::ciede2000(c, pens[k as usize].map(f64::from));
-                    d(a).total_cmp(&d(b))
-                })
+                .min_by(|a, b| d(a).total_cmp(&d(b)))
                 .expect("two grey pens at least");
         }
     }
