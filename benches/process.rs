@@ -34,7 +34,14 @@ struct Case {
     cmd: Vec<String>,
     /// Pictures it dithers: its time is divided by this.
     per: u32,
+    /// Its `CRAZY_TOOLS_CACHE` (the search's table files, docs/speed.md):
+    /// the bench's own folder, which the warm-up round fills, unless a
+    /// case says `off`.
+    cache: String,
 }
+
+/// The bench's folder of table files (set in `main`).
+static CACHE: std::sync::OnceLock<String> = std::sync::OnceLock::new();
 
 impl Case {
     fn new(name: &'static str, cmd: &[&str], per: u32) -> Case {
@@ -42,6 +49,7 @@ impl Case {
             name,
             cmd: cmd.iter().map(|s| s.to_string()).collect(),
             per,
+            cache: CACHE.get().cloned().unwrap_or_else(|| "off".into()),
         }
     }
     /// Runs it once; seconds per picture.
@@ -49,6 +57,7 @@ impl Case {
         let t = Instant::now();
         let out = Command::new(&self.cmd[0])
             .args(&self.cmd[1..])
+            .env("CRAZY_TOOLS_CACHE", &self.cache)
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .output()
@@ -163,6 +172,7 @@ fn main() {
     let b = s(&bin);
     let dir = tempfile::tempdir().expect("a scratch folder");
     let tmp = dir.path();
+    let _ = CACHE.set(s(&tmp.join("tables")).to_string());
     let asset = |n: &str| root.join("assets").join(n);
 
     if on("version") {
@@ -204,12 +214,17 @@ fn main() {
             &[b, "dither", "-a", "floyd-steinberg", s(&png), "-o", s(&out)],
             1,
         )];
-        let magick = ["magick", "convert"].into_iter().find(|c| {
-            Command::new(c)
-                .arg("-version")
-                .output()
-                .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).contains("ImageMagick"))
-        });
+        // ImageMagick 7's `magick`, 6's `convert` (Debian's also under its
+        // own name): the first that says it is ImageMagick, by its version
+        // line (a stand-in `convert` that only names it does not count).
+        let magick = ["magick", "convert", "convert-im6.q16", "/usr/bin/convert"]
+            .into_iter()
+            .find(|c| {
+                Command::new(c)
+                    .arg("-version")
+                    .output()
+                    .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).starts_with("Version: ImageMagick"))
+            });
         if let Some(m) = magick {
             let pal = tmp.join("palette.png");
             let pens = crazy_tools::c64::palette::SEED_GENERAL_COLORMAP;
@@ -264,11 +279,19 @@ fn main() {
             } else {
                 cmd.extend([s(&wood).to_string(), "-o".into(), s(&one_out).to_string()]);
             }
-            Case {
+            Case::new(
                 name,
-                cmd,
-                per: if many { 10 } else { 1 },
-            }
+                &cmd.iter().map(String::as_str).collect::<Vec<_>>(),
+                if many { 10 } else { 1 },
+            )
+        };
+        // The first process of a setting builds its tables and writes them
+        // (the warm-up round); `-nofile`, with no table files, builds them
+        // in every process.
+        let nofile = |mut c: Case, name| {
+            c.name = name;
+            c.cache = "off".into();
+            c
         };
         group(
             "dbs on wood, -j 1: one picture a process against ten in one",
@@ -277,11 +300,15 @@ fn main() {
                 mk("dbs-10", "0", true),
                 mk("wall-1", "1", false),
                 mk("wall-10", "1", true),
+                nofile(mk("", "0", false), "dbs-1-nofile"),
+                nofile(mk("", "1", false), "wall-1-nofile"),
             ],
             7,
             &[
                 ("dbs-1", "dbs-10", "<= 1.25x"),
                 ("wall-1", "wall-10", "<= 1.25x"),
+                ("dbs-1-nofile", "dbs-10", "-"),
+                ("wall-1-nofile", "wall-10", "-"),
                 ("wall-1", "dbs-1", "-"),
             ],
         );
@@ -306,16 +333,16 @@ fn main() {
         group(
             "the demo's textures, one process on every core",
             &[
-                Case {
-                    name: "batch-plain",
-                    cmd: cmd_plain,
-                    per: 1,
-                },
-                Case {
-                    name: "batch-wall",
-                    cmd: cmd_wall,
-                    per: 1,
-                },
+                Case::new(
+                    "batch-plain",
+                    &cmd_plain.iter().map(String::as_str).collect::<Vec<_>>(),
+                    1,
+                ),
+                Case::new(
+                    "batch-wall",
+                    &cmd_wall.iter().map(String::as_str).collect::<Vec<_>>(),
+                    1,
+                ),
             ],
             3,
             &[("batch-wall", "batch-plain", "<= 2.5x")],

@@ -17,12 +17,13 @@
 //! itself would do for pictures, but its thread heaps take `serve` to
 //! 79,352 KiB under 160 connections (64 MiB is its bound too).
 //!
-//! Without transparent huge pages: `.cargo/config.toml` builds mimalloc
-//! with its `allow_thp` option off by default (`MI_DEFAULT_ALLOW_THP=0`;
-//! mimalloc reads it when it starts, before `main`, so it cannot be set
-//! here). With it on, mimalloc asks for huge pages for its first region
-//! and the kernel zeroes 2 MiB in every process, `--version` included
-//! (docs/speed.md, "As make pays it").
+//! With transparent huge pages: `.cargo/config.toml` builds mimalloc with
+//! its `allow_thp` option on (`MI_DEFAULT_ALLOW_THP=1`, mimalloc 3's own
+//! default on Linux; mimalloc reads it when it starts, before `main`, so it
+//! cannot be set here). A search's first fields then take one fault per
+//! 2 MiB, not per 4 KiB: on this machine a one-texture process at the wall
+//! setting spent 31 ms in the kernel without them and 15 ms with, and
+//! `--version` is no slower (docs/speed.md, "The tables on disk").
 //!
 //! `unsafe` (allowed in this module only, for the bound above): one call
 //! into mimalloc's option table, whose proof is at the call.
@@ -58,11 +59,10 @@ mod tests {
     /// mimalloc 3's `mimalloc.h` (the 44th entry).
     const MI_OPTION_ALLOW_THP: libmimalloc_sys::mi_option_t = 43;
 
-    /// mimalloc is built with transparent huge pages off
-    /// (`.cargo/config.toml`): option 43 reads 0 (it read mimalloc 3's
-    /// default, 1, before that define).
+    /// mimalloc is built with transparent huge pages allowed
+    /// (`.cargo/config.toml`): option 43 reads 1.
     #[test]
-    fn mimalloc_is_built_without_transparent_huge_pages() {
+    fn mimalloc_is_built_with_transparent_huge_pages() {
         if std::env::var_os("MIMALLOC_ALLOW_THP").is_some() {
             return;
         }
@@ -71,8 +71,8 @@ mod tests {
         // 43 is below it).
         let thp = unsafe { libmimalloc_sys::mi_option_get(MI_OPTION_ALLOW_THP) };
         assert_eq!(
-            thp, 0,
-            "mimalloc was built allowing huge pages (see .cargo/config.toml)"
+            thp, 1,
+            "mimalloc was built without huge pages (see .cargo/config.toml)"
         );
     }
 

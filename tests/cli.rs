@@ -24,4 +24,5 @@ mod report;
 mod robustness;
 mod site;
 mod startup;
+mod tables;
 mod walk;

@@ -395,7 +395,17 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
     } else {
         Alpha::Over(s.pens[0])
     };
-    for_each(&jobs, ctx, |j| {
+    // The searches' tables from an earlier process's file, when there is
+    // one (cli::tables), and written for the next when there was not.
+    let searches: Vec<Search> = modes
+        .iter()
+        .filter_map(|m| match m {
+            Mode::Dbs(s) => Some(*s),
+            _ => None,
+        })
+        .collect();
+    let tables = super::tables::Tables::open(&searches, ctx);
+    let done = for_each(&jobs, ctx, |j| {
         let src = read_picture(&j.input, a.fit, alpha)?;
         let settings = Settings {
             mode: mode_of(j),
@@ -415,7 +425,9 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
             if seed { ", compat seed" } else { "" }
         ));
         Ok(())
-    })
+    });
+    tables.keep(ctx);
+    done
 }
 
 /// Runs `f` on every job in parallel. Every job is attempted; outputs of the

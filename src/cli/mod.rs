@@ -16,6 +16,7 @@ mod scene_args;
 mod serve;
 mod sheet;
 mod site;
+mod tables;
 mod walk;
 
 use clap::{Parser, Subcommand};

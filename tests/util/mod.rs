@@ -136,10 +136,19 @@ impl Scratch {
         format!("files in {}: {names:?}", self.dir.display())
     }
 
-    /// Runs crazy-tools with `args`, in this folder.
+    /// Runs crazy-tools with `args`, in this folder. The search's table
+    /// files go to `target/tmp/tables` (CARGO_TARGET_TMPDIR), not the
+    /// user's cache.
     pub fn run(&self, args: &[&str]) -> Run {
+        let cache = Path::new(env!("CARGO_TARGET_TMPDIR")).join("tables");
+        self.run_env(args, &[("CRAZY_TOOLS_CACHE", cache.to_str().unwrap())])
+    }
+
+    /// [`Scratch::run`] with `env` set in its environment.
+    pub fn run_env(&self, args: &[&str], env: &[(&str, &str)]) -> Run {
         let out = Command::new(&self.bin)
             .args(args)
+            .envs(env.iter().copied())
             .current_dir(&self.dir)
             .output()
             .expect("run crazy-tools");

@@ -29,23 +29,41 @@ pub(super) struct Geometry {
     pub(super) unstenciled: Vec<usize>,
 }
 
+/// The geometries built so far, by setting ([`Geometry::get`]).
+static CACHE: Mutex<Vec<([u64; 8], Arc<Geometry>)>> = Mutex::new(Vec::new());
+
+/// Sums read back from a file and not yet used, by setting.
+static READ_BACK: Mutex<Vec<([u64; 8], Sums)>> = Mutex::new(Vec::new());
+
+fn read_back() -> std::sync::MutexGuard<'static, Vec<([u64; 8], Sums)>> {
+    READ_BACK.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// [`CACHE`], locked. A poisoned lock only means another search panicked
+/// mid-build; the list itself is always whole.
+fn kept() -> std::sync::MutexGuard<'static, Vec<([u64; 8], Arc<Geometry>)>> {
+    CACHE.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 impl Geometry {
     /// The geometry of `terms`, the objective built for setting `s`.
     pub(super) fn get(s: &Search, terms: &[Term]) -> Arc<Geometry> {
-        static CACHE: Mutex<Vec<([u64; 8], Arc<Geometry>)>> = Mutex::new(Vec::new());
-        let [l, rg, by] = s.channel_blur.unwrap_or([-1.0; 3]);
-        let display = f64::from(s.display as u8);
-        // Every field the terms' bands depend on (a setting missing here
-        // would be handed another's geometry).
-        let csf = s.csf.unwrap_or(-1.0);
-        let key = [s.blur, s.shimmer_weight, l, rg, by, display, csf, s.row_steps].map(f64::to_bits);
-        // A poisoned lock only means another search panicked mid-build;
-        // the list itself is always whole.
-        let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+        let key = Geometry::key(s);
+        let mut cache = kept();
         if let Some((_, g)) = cache.iter().find(|(k, _)| *k == key) {
             return g.clone();
         }
-        let g = Arc::new(Geometry::build(terms));
+        // Sums read back from a file (`tables`) are checked against the
+        // terms they are for; ones that do not fit them are built again.
+        let read = {
+            let mut read = read_back();
+            let at = read.iter().position(|(k, _)| *k == key);
+            at.map(|at| read.remove(at).1)
+        };
+        let g = Arc::new(
+            read.and_then(|sums| Geometry::from_sums(terms, sums))
+                .unwrap_or_else(|| Geometry::from_sums_of(terms, Sums::build(terms))),
+        );
         if cache.len() == KEPT {
             cache.remove(0);
         }
@@ -53,7 +71,107 @@ impl Geometry {
         g
     }
 
-    fn build(terms: &[Term]) -> Geometry {
+    /// What a setting's geometry is kept by: every field of the search the
+    /// terms' bands depend on (a setting missing here would be handed
+    /// another's geometry).
+    pub(super) fn key(s: &Search) -> [u64; 8] {
+        let [l, rg, by] = s.channel_blur.unwrap_or([-1.0; 3]);
+        let display = f64::from(s.display as u8);
+        let csf = s.csf.unwrap_or(-1.0);
+        [s.blur, s.shimmer_weight, l, rg, by, display, csf, s.row_steps].map(f64::to_bits)
+    }
+
+    /// Every setting's sums kept, by key, in the order built (`tables`
+    /// writes them).
+    pub(super) fn all_kept() -> Vec<([u64; 8], Sums)> {
+        kept()
+            .iter()
+            .map(|(k, g)| {
+                let sums = Sums {
+                    seeing: g.seeing.clone(),
+                    quad: g.quad.clone(),
+                    cross: g.cross.clone(),
+                };
+                (*k, sums)
+            })
+            .collect()
+    }
+
+    /// Forgets every geometry built (a test of those read back).
+    #[cfg(test)]
+    pub(super) fn forget_built() {
+        kept().clear();
+    }
+
+    /// Whether the geometry of the setting whose key is `key` is kept,
+    /// built or read back.
+    pub(super) fn holds(key: &[u64; 8]) -> bool {
+        kept().iter().any(|(k, _)| k == key) || read_back().iter().any(|(k, _)| k == key)
+    }
+
+    /// Keeps `sums`, read back, for the setting whose key is `key`:
+    /// [`Geometry::get`] checks them against that setting's terms.
+    pub(super) fn keep_read(key: [u64; 8], sums: Sums) {
+        let mut read = read_back();
+        read.retain(|(k, _)| *k != key);
+        if read.len() == KEPT {
+            read.remove(0);
+        }
+        read.push((key, sums));
+    }
+
+    /// The geometry of `terms` from their sums, when they are theirs:
+    /// a table per texture pixel, and every pixel's seeing terms terms
+    /// whose view is not the texture. (The numbers are the file's, which
+    /// its checksum and the build it names vouch for.)
+    fn from_sums(terms: &[Term], sums: Sums) -> Option<Geometry> {
+        let n = TEXTURE_W * TEXTURE_H;
+        let fits = sums.seeing.len() == n
+            && sums
+                .seeing
+                .iter()
+                .flatten()
+                .all(|&i| i < terms.len() && !terms[i].identity)
+            && sums.quad.len() == n
+            && sums.cross.iter().all(|c| c.len() == n);
+        fits.then(|| Geometry::from_sums_of(terms, sums))
+    }
+
+    /// The geometry of `terms` whose sums are `sums`: the lists of terms
+    /// and the stencil, which cost little, made here.
+    fn from_sums_of(terms: &[Term], sums: Sums) -> Geometry {
+        let identity: Vec<usize> = (0..terms.len()).filter(|&i| terms[i].identity).collect();
+        let stencil = Stencil::build(terms, &identity);
+        let covered = stencil.as_ref().map_or(&[][..], |s| &s.terms[..]);
+        let unstenciled = identity
+            .iter()
+            .copied()
+            .filter(|i| !covered.contains(i))
+            .collect();
+        Geometry {
+            identity,
+            seeing: sums.seeing,
+            quad: sums.quad,
+            cross: sums.cross,
+            stencil,
+            unstenciled,
+        }
+    }
+}
+
+/// What of a geometry costs to build: which terms show each pixel, and the
+/// Gram entries.
+pub(super) struct Sums {
+    /// [`Geometry::seeing`].
+    pub(super) seeing: Vec<Vec<usize>>,
+    /// [`Geometry::quad`].
+    pub(super) quad: Vec<[f64; 3]>,
+    /// [`Geometry::cross`].
+    pub(super) cross: [Vec<[f64; 3]>; 2],
+}
+
+impl Sums {
+    fn build(terms: &[Term]) -> Sums {
         let identity: Vec<usize> = (0..terms.len()).filter(|&i| terms[i].identity).collect();
         let partial: Vec<usize> = (0..terms.len()).filter(|&i| !terms[i].identity).collect();
         let seeing: Vec<Vec<usize>> = (0..TEXTURE_W * TEXTURE_H)
@@ -90,20 +208,6 @@ impl Geometry {
                 .collect()
         };
         let cross = [pair(1, 0), pair(0, 1)];
-        let stencil = Stencil::build(terms, &identity);
-        let covered = stencil.as_ref().map_or(&[][..], |s| &s.terms[..]);
-        let unstenciled = identity
-            .iter()
-            .copied()
-            .filter(|i| !covered.contains(i))
-            .collect();
-        Geometry {
-            identity,
-            seeing,
-            quad,
-            cross,
-            stencil,
-            unstenciled,
-        }
+        Sums { seeing, quad, cross }
     }
 }

@@ -88,6 +88,15 @@ pub(super) struct Shapes {
     pub(super) far: Vec<(Kron, Vec<u32>)>,
 }
 
+/// The shapes built so far, by the blur's bits ([`Shapes::get`]).
+static KEPT: Mutex<Vec<(u64, Arc<Shapes>)>> = Mutex::new(Vec::new());
+
+/// [`KEPT`], locked. A poisoned lock only means another search panicked
+/// mid-build; the list itself is always whole.
+fn shapes_kept() -> std::sync::MutexGuard<'static, Vec<(u64, Arc<Shapes>)>> {
+    KEPT.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 /// Grid point → (texture index, sign) entries.
 type Sparse = Vec<Vec<(usize, f64)>>;
 
@@ -208,17 +217,33 @@ impl Shapes {
 
     /// The shapes for blur σ `sigma`, built once per σ a process uses.
     pub(super) fn get(sigma: f64) -> Arc<Shapes> {
-        static CACHE: Mutex<Vec<(u64, Arc<Shapes>)>> = Mutex::new(Vec::new());
         let key = sigma.to_bits();
-        // A poisoned lock only means another search panicked mid-build;
-        // the list itself is always whole.
-        let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+        let mut cache = shapes_kept();
         if let Some((_, s)) = cache.iter().find(|(k, _)| *k == key) {
             return s.clone();
         }
         let shapes = Arc::new(Shapes::build(sigma));
         cache.push((key, shapes.clone()));
         shapes
+    }
+
+    /// Keeps `shapes` as the ones for the blur whose bits are `key`, in
+    /// place of any kept (`tables` restores them).
+    pub(super) fn keep(key: u64, shapes: Shapes) {
+        let mut cache = shapes_kept();
+        cache.retain(|(k, _)| *k != key);
+        cache.push((key, Arc::new(shapes)));
+    }
+
+    /// Forgets every blur's shapes (a test of those read back).
+    #[cfg(test)]
+    pub(super) fn forget_built() {
+        shapes_kept().clear();
+    }
+
+    /// Every blur's shapes kept, by the blur's bits, in the order built.
+    pub(super) fn all_kept() -> Vec<(u64, Arc<Shapes>)> {
+        shapes_kept().clone()
     }
 
     /// Each far-view group's target on the texture grid: the source in

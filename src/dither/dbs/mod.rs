@@ -74,6 +74,7 @@ mod objective;
 mod search;
 mod space;
 mod stencil;
+pub mod tables;
 mod term;
 
 use super::Method;
