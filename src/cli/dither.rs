@@ -28,7 +28,12 @@ Examples:
   crazy-tools dither assets/*.png -o out/          (batch, in parallel)
   crazy-tools dither --decode out/redbrick.bitmap -o redbrick.png
 Makefile:
-  out/%.bitmap: assets/%.png ; crazy-tools dither $< -o $@";
+  out/%.bitmap: assets/%.png ; crazy-tools dither $< -o $@
+Environment:
+  CRAZY_TOOLS_CACHE  where -a dbs keeps the tables each setting needs, so
+                     that the next process need not build them again
+                     (default: $XDG_CACHE_HOME/crazy-tools, else
+                     ~/.cache/crazy-tools; off: none; docs/speed.md)";
 
 /// Compatibility modes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
