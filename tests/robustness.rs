@@ -484,10 +484,31 @@ fn a_signal_in_the_first_instant_is_caught() {
     use std::process::Command;
     let s = crate::util::Scratch::new("signal-early");
     let pic = crate::util::root().join("assets/marble512.png");
+    // Four pictures one after the other, each building its search's tables
+    // (no table files): the signal lands well before the last (one alone
+    // took 60-100 ms here).
+    let pics: Vec<String> = (0..4)
+        .map(|i| {
+            let p = s.path(&format!("m{i}.png"));
+            std::fs::copy(&pic, &p).unwrap();
+            p.to_str().unwrap().to_string()
+        })
+        .collect();
     for wait_ms in [40u64, 80] {
         let mut child = Command::new(env!("CARGO_BIN_EXE_crazy-tools"))
-            .args(["dither", "-a", "dbs", "--shimmer-weight", "2", "-o", "x.bitmap"])
-            .arg(&pic)
+            .args([
+                "dither",
+                "-a",
+                "dbs",
+                "--shimmer-weight",
+                "2",
+                "-j",
+                "1",
+                "-o",
+                "out/",
+            ])
+            .args(&pics)
+            .env("CRAZY_TOOLS_CACHE", "off")
             .current_dir(&s.dir)
             .spawn()
             .unwrap();
@@ -499,9 +520,17 @@ fn a_signal_in_the_first_instant_is_caught() {
         assert!(killed.success());
         let status = child.wait().unwrap();
         assert_eq!(status.code(), Some(130), "TERM after {wait_ms} ms: {status}");
+        // It stopped: not every picture was written, and no temporary
+        // file is left (one written before the signal is whole).
+        let left = crate::util::walk(&s.path("out"));
         assert!(
-            !s.path("x.bitmap").exists(),
-            "the output was written before the signal"
+            left.len() < pics.len(),
+            "TERM after {wait_ms} ms did not stop it: {left:?}"
         );
+        assert!(
+            left.iter().all(|p| p.extension().is_some_and(|e| e == "bitmap")),
+            "{left:?}"
+        );
+        let _ = std::fs::remove_dir_all(s.path("out"));
     }
 }
