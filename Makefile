@@ -17,15 +17,19 @@ endif
 
 # The page's engine (crazy-tools site) is in the binary: the web/ crate
 # built for wasm32-unknown-unknown, committed as src/cli/crazy.wasm, so
-# the site needs nothing else. `make WASM=/path/to/module.wasm` makes the
-# page use another. Here, `make wasm` builds web/ (adding the target with
-# rustup) and `make wasm-commit` copies that over the committed one: run
-# it after changing web/ or the library (.ci/run fails until it is run).
+# the site needs nothing else; the editor's dither (crazy-tools edit), the
+# web-dither/ crate, likewise as src/cli/dither.wasm. `make
+# WASM=/path/to/module.wasm` makes the page use another engine. Here,
+# `make wasm` builds both (adding the target with rustup) and `make
+# wasm-commit` copies them over the committed ones: run it after changing
+# web/, web-dither/ or the library (.ci/run fails until it is run).
 WASM   ?=
 WASM_TARGET := wasm32-unknown-unknown
 ifneq ($(TOOL),)
 BUILT_WASM := target/$(WASM_TARGET)/wasm/crazy_web.wasm
+BUILT_DITHER := target/$(WASM_TARGET)/wasm/crazy_dither_web.wasm
 ENGINE     := src/cli/crazy.wasm
+DITHER     := src/cli/dither.wasm
 endif
 
 # The world: maps/$(NAME).txt and .sym, its texture list and walk script.
@@ -58,15 +62,19 @@ $(BIN): $(SRC)
 endif
 
 ifneq ($(TOOL),)
-wasm: $(BUILT_WASM)
+wasm: $(BUILT_WASM) $(BUILT_DITHER)
 
-$(BUILT_WASM): $(filter-out $(ENGINE),$(SRC)) $(shell find web -type f)
+# One cargo run builds both modules.
+$(BUILT_WASM): $(filter-out $(ENGINE) $(DITHER),$(SRC)) $(shell find web web-dither -type f)
 	rustup target add $(WASM_TARGET) >/dev/null 2>&1 || rustup target list --installed | grep -qx $(WASM_TARGET)
-	$(CARGO) build -p crazy-web --target $(WASM_TARGET) --profile wasm --locked --quiet
-	@touch $@
+	$(CARGO) build -p crazy-web -p crazy-dither-web --target $(WASM_TARGET) --profile wasm --locked --quiet
+	@touch $@ $(BUILT_DITHER)
 
-wasm-commit: $(BUILT_WASM)
+$(BUILT_DITHER): $(BUILT_WASM)
+
+wasm-commit: $(BUILT_WASM) $(BUILT_DITHER)
 	cp $(BUILT_WASM) $(ENGINE)
+	cp $(BUILT_DITHER) $(DITHER)
 endif
 
 textures: $(BITMAPS)

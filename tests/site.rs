@@ -1634,3 +1634,208 @@ fn the_editor_shows_an_open_border_and_saves_it_when_allowed() {
     assert_eq!(b.eval("crazy.edit.save()"), 200);
     assert_eq!(s.read("room/room.txt"), map);
 }
+
+/// Drops the file `path` at (`x`, `y`) of the page as a user drags it in
+/// from outside (DevTools' drag events), and waits for the page's drop to
+/// end: what `crazy.edit.dropped()` gives ({n, ms}, or null when refused).
+fn drop_file(b: &mut Browser, path: &Path, (x, y): (f64, f64)) -> Value {
+    let data = json!({"items": [], "files": [path.to_str().unwrap()], "dragOperationsMask": 1});
+    let before = b.eval("crazy.edit.drops()");
+    for kind in ["dragEnter", "dragOver", "drop"] {
+        b.call(
+            "Input.dispatchDragEvent",
+            json!({"type": kind, "x": x, "y": y, "data": data}),
+        );
+    }
+    // The drop's handler has run once the count moves (bounded wait).
+    let moved = b.eval(&format!(
+        "new Promise((ok) => {{ const t0 = Date.now(); const t = () => {{ \
+           if (crazy.edit.drops() > {before}) ok(true); else if (Date.now() - t0 > 30000) ok(false); \
+           else setTimeout(t, 10); }}; t(); }})"
+    ));
+    assert_eq!(moved, true, "the page saw no drop of {}", path.display());
+    b.eval("crazy.edit.dropped()")
+}
+
+/// The centre of the page's element `selector`, in CSS pixels.
+fn centre(b: &mut Browser, selector: &str) -> (f64, f64) {
+    let r = b.eval(&format!(
+        "(() => {{ const r = document.querySelector({selector:?}).getBoundingClientRect(); \
+           return [r.left + r.width / 2, r.top + r.height / 2]; }})()"
+    ));
+    (r[0].as_f64().unwrap(), r[1].as_f64().unwrap())
+}
+
+#[test]
+fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_the_list() {
+    let s = Scratch::new("edit-drop");
+    let Some(mut b) = Browser::start(&s) else { return };
+    room(&s);
+    // The demo's wall setting as the list's default.
+    let list = "# the room's textures\n\n1 greybrick.bitmap\n2 bluestone.bitmap   # a wall\ndefault -a dbs --shimmer-weight 1\n";
+    s.write("room/room.textures", list.as_bytes());
+    let sym = String::from_utf8(s.read("room/room.sym")).unwrap();
+    let frowny = std::fs::read(root().join("assets/frowny.png")).unwrap();
+    s.write("drop/frowny.png", &frowny);
+    image::open(root().join("assets/smiley.png"))
+        .unwrap()
+        .to_rgb8()
+        .save(s.path("drop/smiley.jpg"))
+        .unwrap();
+    s.write("drop/notes.png", b"these are notes, not a picture\n");
+    let big = std::fs::File::create(s.path("drop/big.png")).unwrap();
+    big.set_len(16 * 1024 * 1024 + 1).unwrap();
+    let srv = Server::run(&s.path(""), &edit_args());
+    b.open(&format!("{}#pos=4.5,2.5&theta=16&scale=2&still", srv.url));
+    let dither = |s: &Scratch, file: &str, options: &[&str], out: &str| -> Vec<u8> {
+        let mut args = vec!["dither", file, "-o", out];
+        args.extend(options);
+        s.run(&args).ok();
+        s.read(out)
+    };
+    let texture = |b: &mut Browser, n: &Value| -> Vec<u8> {
+        serde_json::from_value(b.eval(&format!("crazy.edit.textureFile({n})"))).unwrap()
+    };
+    let said = |b: &mut Browser| -> String {
+        b.eval("document.getElementById('message').textContent")
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    let symbols = |b: &mut Browser| b.eval("crazy.edit.symbols()");
+    // Onto the x side of symbol 'r' (value 3): texture 3, the lowest free
+    // number, dithered with the list's default as `dither` does the file.
+    let at = centre(&mut b, "#palette button[data-ch='r'] canvas[data-side='x']");
+    let d = drop_file(&mut b, &s.path("drop/frowny.png"), at);
+    assert_eq!(d["n"], 3, "{d}: {}", said(&mut b));
+    eprintln!(
+        "dithered frowny.png (-a dbs --shimmer-weight 1) in the page in {:.0} ms",
+        d["ms"].as_f64().unwrap()
+    );
+    let want = dither(
+        &s,
+        "drop/frowny.png",
+        &["-a", "dbs", "--shimmer-weight", "1"],
+        "frowny.bitmap",
+    );
+    assert_eq!(
+        texture(&mut b, &d["n"]),
+        want,
+        "the page's texture is not dither's"
+    );
+    let r = symbols(&mut b)
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["ch"] == "r")
+        .cloned()
+        .unwrap();
+    assert_eq!((r["x"].clone(), r["y"].clone()), (json!(3), json!(2)), "{r}");
+    // Not a picture, and over the bound: one message each, nothing changed.
+    let before = (symbols(&mut b), b.eval("crazy.edit.list()"));
+    for (file, says) in [
+        ("drop/notes.png", "notes.png: "),
+        ("drop/big.png", "more than the editor takes (16 MiB)"),
+    ] {
+        let at = centre(&mut b, "#palette button[data-ch='2']");
+        let d = drop_file(&mut b, &s.path(file), at);
+        assert_eq!(d, Value::Null, "{file}");
+        let m = said(&mut b);
+        assert!(m.contains(says) && m.ends_with("nothing changed"), "{file}: {m}");
+        assert_eq!((symbols(&mut b), b.eval("crazy.edit.list()")), before, "{file}");
+    }
+    // Onto the wall in the middle of the frame (the border ahead, '1',
+    // value 1, its y side), with options of its own: texture 4.
+    b.eval("document.getElementById('options').value = '-a floyd-steinberg'");
+    let at = frame_point(&mut b, 320.0, 160.0);
+    let d = drop_file(&mut b, &s.path("drop/smiley.jpg"), at);
+    assert_eq!(d["n"], 4, "{d}: {}", said(&mut b));
+    let jpeg = dither(&s, "drop/smiley.jpg", &["-a", "floyd-steinberg"], "smiley.bitmap");
+    assert_eq!(
+        texture(&mut b, &d["n"]),
+        jpeg,
+        "the page's JPEG texture is not dither's"
+    );
+    // Saved: each picture beside the list, one line each, the table's
+    // lines of the two values changed and nothing else.
+    assert_eq!(b.eval("crazy.edit.save()"), 200, "{}", said(&mut b));
+    assert_eq!(s.read("room/frowny.png"), frowny);
+    assert_eq!(s.read("room/smiley.jpg"), s.read("drop/smiley.jpg"));
+    assert_eq!(
+        String::from_utf8(s.read("room/room.textures")).unwrap(),
+        format!("{list}3 frowny.png\n4 smiley.jpg -a floyd-steinberg\n")
+    );
+    let saved_sym = String::from_utf8(s.read("room/room.sym")).unwrap();
+    let wall = b.eval("crazy.edit.symbols()");
+    let one = wall
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["ch"] == "1")
+        .unwrap()
+        .clone();
+    let sides = (one["x"].as_u64().unwrap(), one["y"].as_u64().unwrap());
+    assert!(sides == (1, 4) || sides == (4, 1), "{one}");
+    assert_eq!(
+        saved_sym,
+        sym.replace("1 1 1 1 ", &format!("1 1 {} {} ", sides.0, sides.1))
+            .replace("r 3 1 2", "r 3 3 2")
+    );
+    // The list's lines rebuild the same bytes (dither --options-from, as
+    // make runs it), and preview of the saved world is the page's frame.
+    for (file, page) in [("room/frowny.png", &want), ("room/smiley.jpg", &jpeg)] {
+        s.run(&[
+            "dither",
+            "--options-from",
+            "room/room.textures",
+            file,
+            "-o",
+            "rebuilt.bitmap",
+        ])
+        .ok();
+        assert_eq!(&s.read("rebuilt.bitmap"), page, "{file}");
+    }
+    b.eval("document.body.classList.add('bare')");
+    b.settle();
+    s.run(&[
+        "preview",
+        "--map",
+        "room/room.txt",
+        "-s",
+        "room/room.sym",
+        "--textures",
+        "room/room.textures",
+        "--pos",
+        "4.5,2.5",
+        "--theta",
+        "16",
+        "--scale",
+        "2",
+        "--max-steps",
+        "16",
+        "-o",
+        "dropped.png",
+    ])
+    .ok();
+    same_pixels("dropped", &b.shot(640, 400), &png(&s.path("dropped.png")));
+    b.eval("document.body.classList.remove('bare')");
+    // The same name dropped again is saved under another, the first kept.
+    b.eval("document.getElementById('options').value = ''");
+    let at = centre(&mut b, "#palette button[data-ch='2'] span");
+    let d = drop_file(&mut b, &s.path("drop/frowny.png"), at);
+    assert_eq!(d["n"], 5, "{d}: {}", said(&mut b));
+    assert_eq!(b.eval("crazy.edit.save()"), 200, "{}", said(&mut b));
+    assert_eq!(s.read("room/frowny.png"), frowny);
+    assert_eq!(s.read("room/frowny-2.png"), frowny);
+    let now = String::from_utf8(s.read("room/room.textures")).unwrap();
+    assert!(
+        now.ends_with("4 smiley.jpg -a floyd-steinberg\n5 frowny-2.png\n"),
+        "{now}"
+    );
+}
+
+/// The page's point of the frame's pixel (`x`, `y`), in CSS pixels.
+fn frame_point(b: &mut Browser, x: f64, y: f64) -> (f64, f64) {
+    let r = b.eval("(() => { const r = document.getElementById('screen').getBoundingClientRect(); return [r.left, r.top]; })()");
+    (r[0].as_f64().unwrap() + x, r[1].as_f64().unwrap() + y)
+}

@@ -69,6 +69,14 @@ pub struct EditArgs {
     pub port: u16,
 }
 
+/// The editor's dither: the `web-dither/` crate built for
+/// wasm32-unknown-unknown and committed (as [`super::site::ENGINE`] is),
+/// served beside the page's engine in edit mode only: the page that walks
+/// does not load its picture decoders (docs/site.md).
+pub(super) const DITHER: &[u8] = include_bytes!("dither.wasm");
+/// Its name in the page's folder.
+const DITHER_NAME: &str = "dither.wasm";
+
 /// Runs `crazy-tools edit` (until stopped).
 pub fn run(a: EditArgs) -> Result<()> {
     let sources = Sources {
@@ -100,7 +108,8 @@ pub fn run(a: EditArgs) -> Result<()> {
         .tempdir()
         .map_err(|e| crazy_tools::Error::io("a temporary folder", e))?;
     super::remove_on_signal(dir.path());
-    let files: Vec<_> = files.into_iter().map(|(p, b)| (dir.path().join(p), b)).collect();
+    let mut files: Vec<_> = files.into_iter().map(|(p, b)| (dir.path().join(p), b)).collect();
+    files.push((dir.path().join(DITHER_NAME), DITHER.to_vec()));
     io::write_all(&files)?;
     let root = serve::root_of(dir.path())?;
     let mut secret = [0u8; 16];

@@ -173,6 +173,11 @@ pub(super) fn one_pass(
         _ => return pointwise(src, t, |v| choose(v).0),
     };
     let (next_w, taps) = fixed_taps(kernel, t.strength);
+    // WebAssembly (the page's engine) has no SIMD lanes to band rows into:
+    // the plain loop there, whose bytes the bands equal (`bands`' tests),
+    // and none of the bands' code in the module.
+    #[cfg(target_arch = "wasm32")]
+    let bands: Option<Banded> = bands.and(None);
     macro_rules! with_taps {
         ($($n:literal)+) => {
             match taps.len() {

@@ -144,6 +144,55 @@ impl SymbolTable {
         Ok(SymbolTable { symbols })
     }
 
+    /// `text` (a table, read from `path`) with every symbol of map value
+    /// `value` textured `x` on its x side and `y` on its y side (a value has
+    /// one key entry, so each symbol that has it changes): only those
+    /// fields' bytes change, the rest of each line (its spaces, commas,
+    /// quotes, comment and line end) and every other line are kept. Refused
+    /// when `text` does not parse, names no symbol of that value, or a
+    /// texture is outside the numbers a key takes.
+    pub fn retexture(path: &Path, text: &str, value: u8, x: u8, y: u8) -> Result<String> {
+        let table = SymbolTable::parse(path, text)?;
+        for (what, t) in [("x-texture", x), ("y-texture", y)] {
+            if !(MIN_TEXTURE..=MAX_TEXTURE).contains(&t) {
+                return Err(Error::input(
+                    path,
+                    format!("{what} {t} is outside {MIN_TEXTURE}..{MAX_TEXTURE}"),
+                ));
+            }
+        }
+        let lines: Vec<usize> = table
+            .symbols
+            .iter()
+            .filter(|s| s.value == value)
+            .map(|s| s.line)
+            .collect();
+        if lines.is_empty() {
+            return Err(Error::input(path, format!("no symbol has value {value}")));
+        }
+        let mut out = String::with_capacity(text.len() + 8);
+        for (i, raw) in text.split('\n').enumerate() {
+            if i > 0 {
+                out.push('\n');
+            }
+            if !lines.contains(&(i + 1)) {
+                out.push_str(raw);
+                continue;
+            }
+            let line = raw.strip_suffix('\r').unwrap_or(raw);
+            let fields = split_fields(path, i + 1, line)?;
+            // Columns are 1-based byte offsets; fields 2 and 3 are numbers.
+            let (xs, xf) = (fields[2].0 - 1, &fields[2].1);
+            let (ys, yf) = (fields[3].0 - 1, &fields[3].1);
+            out.push_str(&line[..xs]);
+            out.push_str(&x.to_string());
+            out.push_str(&line[xs + xf.len()..ys]);
+            out.push_str(&y.to_string());
+            out.push_str(&raw[ys + yf.len()..]);
+        }
+        Ok(out)
+    }
+
     /// The table as text that [`SymbolTable::parse`] reads back.
     pub fn to_text(&self) -> String {
         let mut out = String::from("# symbol value x-texture y-texture\n");
@@ -212,6 +261,24 @@ mod tests {
 
     fn parse(t: &str) -> Result<SymbolTable> {
         SymbolTable::parse(Path::new("s.sym"), t)
+    }
+
+    #[test]
+    fn retexturing_changes_only_the_texture_fields() {
+        let p = Path::new("s.sym");
+        let t = "# table\n'r', 48, 4, 5  # crazy1\r\n1 1 1 1\ns 48,4,5\n";
+        assert_eq!(
+            SymbolTable::retexture(p, t, 48, 120, 7).unwrap(),
+            "# table\n'r', 48, 120, 7  # crazy1\r\n1 1 1 1\ns 48,120,7\n"
+        );
+        assert_eq!(SymbolTable::retexture(p, "1 1 1 1", 1, 2, 3).unwrap(), "1 1 2 3");
+        for (value, x, says) in [
+            (9, 1, "no symbol has value 9"),
+            (1, 0, "x-texture 0 is outside 1..236"),
+        ] {
+            let e = SymbolTable::retexture(p, t, value, x, 1).unwrap_err().to_string();
+            assert!(e.contains(says), "{e}");
+        }
     }
 
     #[test]

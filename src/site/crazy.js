@@ -189,7 +189,19 @@
     redo: [],
     drag: null, // "paint" or "pose" while a button is held
     gap: "", // the border's first gap, "X Y", or ""
+    symText: "", // the symbol table as the page has it (dropped textures in)
+    symSaved: "", // ... and as it was loaded or last saved
+    symVersion: "",
+    listText: "", // the texture list likewise
+    listSaved: "",
+    listVersion: "",
+    defaultOptions: "", // the list's default line's options
+    pictures: [], // dropped: {n, file, bytes, ext, options, name, listed}
+    dither: null, // the dither module's exports, once loaded
+    dropping: Promise.resolve(null), // the last drop, for tests
+    drops: 0, // drops seen
   };
+  const MAX_PICTURE = 16 * 1024 * 1024; // what the server takes (site::edit::MAX_PICTURE)
 
   async function editFetch(path, options = {}) {
     const headers = Object.assign({ "X-Crazy-Token": token }, options.headers || {});
@@ -336,25 +348,205 @@
     ed.stroke = false;
   }
 
-  async function save() {
-    const r = await editFetch("map", {
+  // PUTs `body` to the editor's file `path` over version `base`: the new
+  // version, or null with the server's answer on the page.
+  async function putFile(path, base, body) {
+    const r = await editFetch(path, {
       method: "PUT",
-      headers: { "X-Crazy-Base": ed.mapVersion, "Content-Type": "text/plain; charset=utf-8" },
-      body: ed.map,
+      headers: { "X-Crazy-Base": base, "Content-Type": "text/plain; charset=utf-8" },
+      body,
     });
     const said = await r.text();
-    if (r.ok) {
-      ed.mapVersion = r.headers.get("X-Crazy-Version");
-      message("saved");
-    } else {
-      message(said);
-      $("reload").hidden = r.status !== 409;
+    if (r.ok) return { status: r.status, version: r.headers.get("X-Crazy-Version") };
+    message(said);
+    $("reload").hidden = r.status !== 409;
+    return { status: r.status, version: null };
+  }
+
+  // A dropped picture written beside the list under a free name (never over
+  // a file: the server answers 409 for a name taken, and the next is
+  // tried): the status, and the name on p.
+  async function upload(p) {
+    for (let k = 1; k <= 100; k++) {
+      put(encoder.encode(`${p.ext} ${p.file}`));
+      check(w.crazy_picture_name(k), "the picture's name");
+      const name = text();
+      const r = await editFetch(`picture/${encodeURIComponent(name)}`, { method: "PUT", body: p.bytes });
+      const said = await r.text();
+      if (r.status === 201) {
+        p.name = name;
+        return 201;
+      }
+      if (r.status !== 409) {
+        message(`${p.file}: ${said}`);
+        return r.status;
+      }
     }
+    message(`${p.file}: no free name beside the list (tried 100)`);
+    return 409;
+  }
+
+  const used = (n) => ed.symbols.some((s) => s.x === n || s.y === n);
+
+  // Saves the dropped pictures still used (each a new file beside the
+  // list, and one line of the list), then the list, the symbol table and
+  // the map, each only if it changed: the last status.
+  async function save() {
+    for (const p of ed.pictures) {
+      if (p.listed || !used(p.n)) continue;
+      if (!p.name) {
+        const st = await upload(p);
+        if (st !== 201) return st;
+      }
+      put(encoder.encode(p.options ? `${p.name} ${p.options}` : p.name));
+      if (w.crazy_add_line(p.n) !== 0) {
+        message(text());
+        return 422;
+      }
+      ed.listText = text();
+      p.listed = true;
+    }
+    if (ed.listText !== ed.listSaved) {
+      const r = await putFile("list", ed.listVersion, ed.listText);
+      if (!r.version) return r.status;
+      ed.listVersion = r.version;
+      ed.listSaved = ed.listText;
+    }
+    if (ed.symText !== ed.symSaved) {
+      const r = await putFile("symbols", ed.symVersion, ed.symText);
+      if (!r.version) return r.status;
+      ed.symVersion = r.version;
+      ed.symSaved = ed.symText;
+    }
+    const r = await putFile("map", ed.mapVersion, ed.map);
+    if (!r.version) return r.status;
+    ed.mapVersion = r.version;
+    message("saved");
     return r.status;
+  }
+
+  // The editor's dither module (web-dither/), loaded at the first drop.
+  async function ditherModule() {
+    if (!ed.dither) {
+      const { instance } = await WebAssembly.instantiate(await fetchBytes("dither.wasm"), {});
+      const d = instance.exports;
+      if (d.crazy_dither_abi() !== 1) throw new Error("dither.wasm is not the module this page was written for");
+      ed.dither = d;
+    }
+    return ed.dither;
+  }
+
+  // Dithers `file` (a File) in the page: the .bitmap file's bytes and the
+  // extension of its format, and the milliseconds the module took.
+  async function ditherFile(file, options) {
+    const d = await ditherModule();
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    const o = encoder.encode(options);
+    const p = d.crazy_dither_buffer(o.length + bytes.length);
+    if (p === 0) throw new Error(`${file.name}: ${bytes.length} bytes is more than the editor takes (16 MiB)`);
+    const mem = new Uint8Array(d.memory.buffer);
+    mem.set(o, p);
+    mem.set(bytes, p + o.length);
+    const pens = [0, 1, 2, 3].map((i) => w.crazy_pen(i));
+    const t0 = performance.now();
+    const r = d.crazy_dither(o.length, ...pens);
+    const ms = performance.now() - t0;
+    const m = new Uint8Array(d.memory.buffer);
+    const said = decoder.decode(m.slice(d.crazy_dither_text(), d.crazy_dither_text() + d.crazy_dither_text_len()));
+    if (r !== 0) throw new Error(`${file.name}: ${said.replace(/^the picture: /, "")}`);
+    const out = m.slice(d.crazy_dither_bytes(), d.crazy_dither_bytes() + d.crazy_dither_bytes_len());
+    return { bitmap: out, ext: said, bytes, ms };
+  }
+
+  // A picture dropped for the symbols of map value `value`, on `side`
+  // ("x", "y" or "both"): dithered with the options chosen (or the list's
+  // default), a new texture number, the symbols textured with it, the
+  // frame drawn with it. Refused with one message, nothing changed.
+  async function dropPicture(file, value, side) {
+    const chosen = $("options").value.trim();
+    const options = chosen || ed.defaultOptions;
+    if (file.size > MAX_PICTURE) {
+      message(`${file.name}: ${file.size} bytes is more than the editor takes (16 MiB): nothing changed`);
+      return null;
+    }
+    const syms = ed.symbols.filter((s) => s.value === value);
+    if (!syms.length) {
+      message(`no symbol has map value ${value}`);
+      return null;
+    }
+    message(`dithering ${file.name} (${options || "dither's defaults"})…`);
+    // Two frames, so the message is on the screen before the module runs.
+    await new Promise((ok) => requestAnimationFrame(() => requestAnimationFrame(ok)));
+    let d;
+    try {
+      d = await ditherFile(file, options);
+    } catch (e) {
+      message(`${e.message}: nothing changed`);
+      return null;
+    }
+    const n = w.crazy_free_texture();
+    if (n === 0) {
+      message(`${file.name}: every texture number 1..236 is taken: nothing changed`);
+      return null;
+    }
+    const x = side === "y" ? syms[0].x : n;
+    const y = side === "x" ? syms[0].y : n;
+    put(d.bitmap);
+    check(w.crazy_add_texture(n), file.name);
+    if (w.crazy_retexture(value, x, y) !== 0) {
+      message(text());
+      return null;
+    }
+    ed.symText = text();
+    for (const s of syms) {
+      s.x = x;
+      s.y = y;
+    }
+    ed.pictures.push({ n, file: file.name, bytes: d.bytes, ext: d.ext, options: chosen, name: null, listed: false });
+    compile(ed.map);
+    palette();
+    choose(ed.brush);
+    const names = syms.map((s) => `'${s.ch}'`).join(", ");
+    message(
+      `${file.name}: texture ${n} on ${names} (${side === "both" ? "both sides" : `${side} side`}), ` +
+        `dithered in ${Math.round(d.ms)} ms; save to keep it`,
+    );
+    return { n, ms: d.ms };
+  }
+
+  function dropFiles(e, value, side) {
+    e.preventDefault();
+    ed.drops++;
+    const files = e.dataTransfer ? Array.from(e.dataTransfer.files) : [];
+    if (files.length !== 1) {
+      message("drop one picture file (PNG, JPEG, GIF, BMP or WebP)");
+      ed.dropping = Promise.resolve(null);
+      return;
+    }
+    ed.dropping = dropPicture(files[0], value, side);
+  }
+
+  // A drop on the frame: the wall under it (the column's ray's hit).
+  function dropOnFrame(e) {
+    const r = canvas.getBoundingClientRect();
+    const px = Math.floor(((e.clientX - r.left) * canvas.width) / r.width);
+    const py = Math.floor(((e.clientY - r.top) * canvas.height) / r.height);
+    if (px < 0 || py < 0 || w.crazy_wall(px, py) !== 0) {
+      e.preventDefault();
+      ed.drops++;
+      ed.dropping = Promise.resolve(null);
+      message("drop a picture on a wall of the frame, or on a symbol of the palette");
+      return;
+    }
+    const [, , side, , value] = text().split(" ");
+    dropFiles(e, +value, side);
   }
 
   async function reload() {
     const m = await editText("map");
+    await loadTables();
+    palette();
+    choose(ed.brush);
     ed.mapVersion = m.version;
     ed.undo = [];
     ed.redo = [];
@@ -378,24 +570,37 @@
   function palette() {
     const box = $("palette");
     box.hidden = false;
-    const add = (ch, label, textures) => {
+    box.replaceChildren();
+    const add = (ch, label, textures, value) => {
       const b = document.createElement("button");
       b.dataset.ch = ch;
       b.title = label;
       const name = document.createElement("span");
       name.textContent = ch === " " ? "floor" : ch;
-      b.append(name, ...textures.map(textureCanvas));
+      const canvases = textures.map(textureCanvas);
+      canvases.forEach((c, i) => (c.dataset.side = i === 0 ? "x" : "y"));
+      b.append(name, ...canvases);
       b.addEventListener("click", () => choose(ch));
+      if (value !== undefined) {
+        // A picture dropped on a texture gives that side a new one; on the
+        // symbol's name, both sides.
+        b.addEventListener("dragover", (e) => e.preventDefault());
+        b.addEventListener("drop", (e) => dropFiles(e, value, e.target.dataset.side || "both"));
+      }
       box.append(b);
     };
     add(" ", "empty: floor", []);
-    for (const s of ed.symbols) add(s.ch, `'${s.ch}' value ${s.value}: x side texture ${s.x}, y side ${s.y}`, [s.x, s.y]);
+    for (const s of ed.symbols)
+      add(s.ch, `'${s.ch}' value ${s.value}: x side texture ${s.x}, y side ${s.y} (drop a picture here)`, [s.x, s.y], s.value);
   }
 
-  async function startEditing() {
+  // The symbol table and the texture list from the server, into the module.
+  async function loadTables() {
     const sym = await editText("symbols");
     put(encoder.encode(sym.text));
     check(w.crazy_symbols(), "the symbol table");
+    ed.symText = ed.symSaved = sym.text;
+    ed.symVersion = sym.version;
     ed.symbols = text()
       .split("\n")
       .filter((l) => l)
@@ -403,6 +608,18 @@
         const [c, value, x, y] = l.split(" ").map(Number);
         return { ch: String.fromCharCode(c), value, x, y };
       });
+    const list = await editText("list");
+    put(encoder.encode(list.text));
+    check(w.crazy_list(), "the texture list");
+    ed.defaultOptions = text();
+    ed.listText = ed.listSaved = list.text;
+    ed.listVersion = list.version;
+    ed.pictures = [];
+    $("options").placeholder = ed.defaultOptions || "dither's defaults";
+  }
+
+  async function startEditing() {
+    await loadTables();
     const m = await editText("map");
     ed.mapVersion = m.version;
     put(encoder.encode(m.text));
@@ -418,6 +635,18 @@
     $("reload").addEventListener("click", reload);
     canvas.addEventListener("mousedown", mousedown);
     canvas.addEventListener("contextmenu", (e) => e.preventDefault());
+    canvas.addEventListener("dragover", (e) => e.preventDefault());
+    canvas.addEventListener("drop", dropOnFrame);
+    // A picture dropped anywhere else is not opened by the browser.
+    window.addEventListener("dragover", (e) => e.preventDefault());
+    window.addEventListener("drop", (e) => {
+      if (!e.defaultPrevented) {
+        e.preventDefault();
+        ed.drops++;
+        ed.dropping = Promise.resolve(null);
+        message("drop a picture on a wall of the frame, or on a symbol of the palette");
+      }
+    });
     window.addEventListener("mousemove", mousemove);
     window.addEventListener("mouseup", mouseup);
     message(saidBorder());
@@ -488,6 +717,16 @@
         const p = w.crazy_map_file();
         return Array.from(new Uint8Array(w.memory.buffer, p, w.crazy_bytes_len()));
       },
+      // Texture n's .bitmap file as the page has it (null: none).
+      textureFile: (n) => {
+        const p = w.crazy_texture_file(n);
+        return p === 0 ? null : Array.from(new Uint8Array(w.memory.buffer, p, w.crazy_bytes_len()));
+      },
+      // The last drop: {n, ms} once dithered, null when refused.
+      dropped: () => ed.dropping,
+      drops: () => ed.drops,
+      symbols: () => ed.symbols.map((s) => ({ ...s })),
+      list: () => ed.listText,
     },
     keys: () => {
       check(w.crazy_keys(), "keys");

@@ -1,11 +1,144 @@
 //! The editor's rules (`crazy-tools edit`; docs/site.md): what a file's
 //! version is, how a saved text replaces the one on disk (only the lines
-//! that changed), and the text map compiled as `mapmake` compiles it. Pure
-//! functions: the server and the page's engine both call them.
+//! that changed), the text map compiled as `mapmake` compiles it, and a
+//! dropped picture dithered as `dither` dithers its file, with the name and
+//! the texture-list line it is saved under. Pure functions: the server and
+//! the page's engine both call them.
 
-use crate::error::Result;
+use crate::c64::bitmap::Texture;
+use crate::c64::palette::Rgb;
+use crate::c64::{MAX_TEXTURE, MIN_TEXTURE};
+use crate::dither::options::Options;
+use crate::dither::source::{Alpha, Fit, fit_picture};
+use crate::dither::{self, Settings};
+use crate::error::{Error, Result};
+use crate::io::PictureRows;
 use crate::map::{self, CompileOptions, Compiled, MapSize, SymbolTable};
+use crate::textures::TextureList;
 use std::path::Path;
+
+/// The most bytes a new picture may have: what the editor's server takes
+/// (`PUT /_edit/picture/NAME`) and the page dithers.
+pub const MAX_PICTURE: usize = 16 * 1024 * 1024;
+
+/// The pictures the editor takes, by what their first bytes say
+/// ([`PictureRows::format`]), with the extension a new one is saved
+/// under. TIFF, which `dither` reads, is not offered: a browser does not
+/// show it.
+pub const PICTURES: [(&str, &str); 5] = [
+    ("PNG", "png"),
+    ("JPEG", "jpg"),
+    ("GIF", "gif"),
+    ("BMP", "bmp"),
+    ("WebP", "webp"),
+];
+
+/// The options a picture dropped on the page is dithered with: `chosen`
+/// (a texture-list line's options, `-a dbs --shimmer-weight 1`), or when
+/// that is empty the list's `default` line's, or `dither`'s defaults.
+pub fn options(list: &TextureList, chosen: &str) -> std::result::Result<Options, String> {
+    let tokens: Vec<&str> = chosen.split_whitespace().collect();
+    if tokens.is_empty() {
+        return Ok(list.default.map(|(o, _)| o).unwrap_or_default());
+    }
+    Options::parse(&tokens).map_err(|(_, e)| e)
+}
+
+/// A dropped picture's texture, and the extension its format is saved
+/// under: `bytes` decoded by the library's bounded reader (at most
+/// [`MAX_PICTURE`]), stretched to 80x160, transparency over pen 0, and
+/// dithered with `options` in `pens`: the bytes `crazy-tools dither` makes
+/// of the same file with the same options and colours. `path` names the
+/// picture in messages.
+pub fn dither_picture(
+    path: &Path,
+    bytes: Vec<u8>,
+    options: &Options,
+    pens: [Rgb; 4],
+) -> Result<(Texture, &'static str)> {
+    if bytes.len() > MAX_PICTURE {
+        return Err(Error::input(
+            path,
+            format!(
+                "{} bytes is more than the editor takes ({MAX_PICTURE}, 16 MiB)",
+                bytes.len()
+            ),
+        ));
+    }
+    let mode = options.mode().map_err(|e| Error::input(path, e))?;
+    let rows = PictureRows::from_bytes(path, bytes)?;
+    let ext = PICTURES
+        .iter()
+        .find(|(f, _)| *f == rows.format())
+        .map(|(_, e)| *e)
+        .ok_or_else(|| {
+            Error::input(
+                path,
+                format!(
+                    "a {} picture: the editor takes PNG, JPEG, GIF, BMP and WebP",
+                    rows.format()
+                ),
+            )
+        })?;
+    let src = fit_picture(rows, Fit::Stretch, Alpha::Over(pens[0]))?;
+    Ok((dither::dither(&src, &Settings { mode, pens }), ext))
+}
+
+/// The lowest texture number no line of `list` gives and `taken` does not
+/// hold (a picture dropped but not saved yet), or `None` when all 236 are.
+pub fn free_texture(list: &TextureList, taken: impl Fn(u8) -> bool) -> Option<u8> {
+    (MIN_TEXTURE..=MAX_TEXTURE).find(|n| !list.files.contains_key(n) && !taken(*n))
+}
+
+/// The name a dropped picture is saved under beside the list: its own
+/// name's stem made plain (letters, digits, `.`, `-`, `_`; anything else
+/// `_`; `picture` when nothing is left) and the extension of its format;
+/// the `k`th try after a name is taken is `STEM-k.EXT`.
+pub fn picture_name(dropped: &str, ext: &str, k: u32) -> String {
+    let file = dropped.rsplit(['/', '\\']).next().unwrap_or("");
+    let stem = file.rsplit_once('.').map_or(file, |(s, _)| s);
+    let mut plain: String = stem
+        .chars()
+        .map(|c| match c {
+            'a'..='z' | 'A'..='Z' | '0'..='9' | '.' | '-' | '_' => c,
+            _ => '_',
+        })
+        .take(64)
+        .collect();
+    plain = plain.trim_start_matches('.').to_string();
+    if plain.trim_matches('_').is_empty() {
+        plain = "picture".to_string();
+    }
+    if k > 1 {
+        plain = format!("{plain}-{k}");
+    }
+    format!("{plain}.{ext}")
+}
+
+/// `list` with one line more, at its end: texture `n` from the picture
+/// `name` beside the list, with `chosen` options (none: the default line's
+/// apply). The line is checked as the list's parser reads it.
+pub fn add_texture_line(path: &Path, list: &str, n: u8, name: &str, chosen: &str) -> Result<String> {
+    let mut out = list.to_string();
+    if !out.is_empty() && !out.ends_with('\n') {
+        out.push_str(if out.contains("\r\n") { "\r\n" } else { "\n" });
+    }
+    let chosen = chosen.split_whitespace().collect::<Vec<_>>().join(" ");
+    out.push_str(&format!("{n} {name}"));
+    if !chosen.is_empty() {
+        out.push(' ');
+        out.push_str(&chosen);
+    }
+    out.push('\n');
+    let parsed = TextureList::parse(path, &out)?;
+    if parsed.files.get(&n).and_then(|f| f.file_name()) != Some(std::ffi::OsStr::new(name)) {
+        return Err(Error::input(
+            path,
+            format!("the line '{n} {name}' does not read back as that picture"),
+        ));
+    }
+    Ok(out)
+}
 
 /// A file's version as the page sends it back: FNV-1a (64 bits) of its
 /// bytes and their length, in hex. A save whose base is not the file's
@@ -41,7 +174,11 @@ pub fn merge_lines(old: &str, new: &str) -> String {
         let n_ended = n.ends_with('\n');
         match olds.get(i) {
             Some(o) if o.trim_end_matches('\n').trim_end_matches('\r') == n_text => {
-                if n_ended || !o.ends_with('\n') || i + 1 == olds.len() {
+                if n_ended && !o.ends_with('\n') {
+                    // `old`'s last line, with no end: a line follows now.
+                    out.push_str(o);
+                    out.push_str(first_end);
+                } else if n_ended || !o.ends_with('\n') || i + 1 == olds.len() {
                     out.push_str(o);
                 } else {
                     out.push_str(n_text);
@@ -100,6 +237,38 @@ mod tests {
         assert_eq!(merge_lines("a\nb\n", "a\nb"), "a\nb\n");
         assert_eq!(merge_lines("", "x\n"), "x\n");
         assert_eq!(merge_lines("a\r\n", "a\r\nb\r\n"), "a\r\nb\r\n");
+        // A line added after a last line that had no end: that line ends.
+        assert_eq!(merge_lines("a\nb", "a\nb\nc\n"), "a\nb\nc\n");
+        assert_eq!(merge_lines("a\r\nb", "a\r\nb\r\nc\n"), "a\r\nb\r\nc\r\n");
+    }
+
+    #[test]
+    fn a_dropped_picture_gets_a_plain_free_name_and_one_line() {
+        assert_eq!(picture_name("frowny.png", "png", 1), "frowny.png");
+        assert_eq!(picture_name("My photo (1).JPG", "jpg", 1), "My_photo__1_.jpg");
+        assert_eq!(picture_name("../../.hidden.gif", "gif", 1), "hidden.gif");
+        assert_eq!(picture_name("???", "bmp", 3), "picture-3.bmp");
+        assert_eq!(picture_name("a.tar.webp", "png", 2), "a.tar-2.png");
+        let p = Path::new("room/room.textures");
+        let list = "# the room\r\n\r\n1 a.bitmap\r\ndefault -a dbs";
+        let l = TextureList::parse(p, list).unwrap();
+        assert_eq!(free_texture(&l, |n| n == 2), Some(3));
+        let t = add_texture_line(p, list, 3, "new.png", " -a  stucki ").unwrap();
+        assert_eq!(t, format!("{list}\r\n3 new.png -a stucki\n"));
+        assert_eq!(add_texture_line(p, "", 7, "x.png", "").unwrap(), "7 x.png\n");
+        assert!(add_texture_line(p, list, 1, "x.png", "").is_err());
+        assert!(add_texture_line(p, list, 4, "x.png", "-a fancy").is_err());
+        let o = options(&l, "").unwrap();
+        assert_eq!(o.algorithm, crate::dither::Algorithm::Dbs);
+        assert_eq!(
+            options(&l, "-a nearest").unwrap().method(),
+            Some(crate::dither::Method::Nearest)
+        );
+        assert!(
+            options(&l, "-a nearest --calm 1")
+                .unwrap_err()
+                .contains("options of -a dbs")
+        );
     }
 
     #[test]

@@ -58,6 +58,8 @@ pub struct Player {
     origin: Pose,
     log: Option<Vec<Input>>,
     minimap: Option<(usize, Minimap)>,
+    /// The rays of the frame drawn last (what a wall dropped on is).
+    rays: Vec<preview::Ray>,
 }
 
 impl Player {
@@ -113,6 +115,7 @@ impl Player {
             origin: world.start,
             log: Some(Vec::new()),
             minimap: None,
+            rays: Vec::new(),
         })
     }
 
@@ -227,6 +230,39 @@ impl Player {
         Some((TEX_W, TEX_H))
     }
 
+    /// The four pens' colours.
+    pub fn pens(&self) -> [Rgb; 4] {
+        self.pens
+    }
+
+    /// Texture `n`, if the world has it.
+    pub fn texture(&self, n: u8) -> Option<&Texture> {
+        self.bank.get(n)
+    }
+
+    /// Texture `n` is `t` from now on (a picture dropped in the editor):
+    /// the frame and the map from above show it where the key names `n`.
+    pub fn set_texture(&mut self, n: u8, t: Texture) {
+        self.bank.add(n, t);
+        let mut walls = wall_textures(&self.scene.map, &self.scene.key);
+        walls.retain(|t| self.bank.get(*t).is_some());
+        self.averages = averages(&self.bank, &walls, &self.pens);
+        self.minimap = None;
+    }
+
+    /// The wall under the frame's pixel (`px`, `py`) in the frame drawn
+    /// last: the column's ray's hit, when the pixel is on the rows the
+    /// blaster drew it on.
+    pub fn wall_at(&self, px: usize, py: usize) -> Option<preview::Wall> {
+        let s = self.scale.max(1);
+        if px >= 2 * crate::c64::SCREEN_W * s {
+            return None;
+        }
+        let wall = self.rays.get(px / (2 * s))?.wall()?;
+        let (top, n) = crate::blaster::line_rows(wall.hit.drawn_height);
+        (top..top + n).contains(&(py / s)).then_some(wall)
+    }
+
     /// The map as its `.map` file's bytes (what `mapmake` writes).
     pub fn map_bytes(&self) -> Vec<u8> {
         self.scene.map.to_prg().to_bytes()
@@ -313,6 +349,7 @@ impl Player {
         let rays = preview::cast_keyed(&self.scene.map, &key, self.pose, &self.cam, self.engine);
         self.out_of_steps = preview::out_of_steps(&self.scene.map, self.pose, &self.cam, self.engine, &rays);
         let bitmap = preview::render(&rays, &self.bank);
+        self.rays = rays;
         let look = self.look();
         let canvas = look.compose(&bitmap, self.pose, &self.cam, &self.trail);
         let mut rgba = [[0, 0, 0, 255]; 256];

@@ -51,6 +51,8 @@ pub struct TextureList {
     pub lines: BTreeMap<u8, usize>,
     /// The list's folder, which its paths are relative to.
     pub folder: PathBuf,
+    /// The `default` line's options and its line number, if it has one.
+    pub default: Option<(Options, usize)>,
 }
 
 impl TextureList {
@@ -226,6 +228,7 @@ impl TextureList {
             animations,
             lines: lines_of,
             folder: base.to_path_buf(),
+            default,
         })
     }
 }
@@ -247,6 +250,10 @@ mod tests {
         assert_eq!(l.options[&2].0.algorithm, Algorithm::OnePass(Method::Stucki));
         assert!(l.options[&2].0.serpentine);
         assert_eq!((l.options[&1].0.algorithm, l.options[&1].1), (Algorithm::Dbs, 3));
+        assert_eq!(
+            l.default.map(|(o, n)| (o.algorithm, n)),
+            Some((Algorithm::Dbs, 3))
+        );
         assert!(TextureList::parse(p, "1 a.png\n").unwrap().options.is_empty());
         let l = TextureList::parse(p, "animate 127=1,2/8  # a cycle\n1 a.png\n").unwrap();
         assert_eq!(l.animations[0].0.to_string(), "127=1,2/8");

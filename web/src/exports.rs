@@ -260,7 +260,7 @@ pub extern "C" fn crazy_texture(n: u32) -> usize {
 }
 
 /// The length of the bytes the last of [`crazy_map_file`],
-/// [`crazy_key_file`] and [`crazy_texture`] gave.
+/// [`crazy_key_file`], [`crazy_texture`] and [`crazy_texture_file`] gave.
 #[unsafe(no_mangle)]
 pub extern "C" fn crazy_bytes_len() -> u32 {
     with(|s| s.bytes.len() as u32)
@@ -301,4 +301,123 @@ pub extern "C" fn crazy_place(x: i32, y: i32) -> i32 {
 #[unsafe(no_mangle)]
 pub extern "C" fn crazy_edit_mode() {
     with(|s| s.editing = true)
+}
+
+/// Reads the buffer as the editor's texture list; the text is its `default`
+/// line's options (empty: it has none).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_list() -> i32 {
+    with(|s| {
+        let r = s.list();
+        status(s, r)
+    })
+}
+
+/// Pen `i`'s colour (0..3), `0xRRGGBB`; 0 before the world is loaded.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_pen(i: u32) -> u32 {
+    with(|s| {
+        s.player.as_ref().map_or(0, |p| {
+            let [r, g, b] = p.pens()[i as usize % 4];
+            u32::from_be_bytes([0, r, g, b])
+        })
+    })
+}
+
+/// Takes the buffer (a `.bitmap` file) as texture `n` from now on.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_add_texture(n: u32) -> i32 {
+    with(|s| {
+        let r = s.add_texture(n);
+        status(s, r)
+    })
+}
+
+/// The lowest texture number neither the list nor the world has; 0 when
+/// none is free.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_free_texture() -> u32 {
+    with(|s| s.free_texture().unwrap_or(0))
+}
+
+/// Every symbol of map value `value` is textured `x` on its x side and `y`
+/// on its y side; the text is the symbol table now (compile the map again
+/// to see it).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_retexture(value: u32, x: u32, y: u32) -> i32 {
+    with(|s| {
+        let r = s.retexture(value, x, y);
+        status(s, r)
+    })
+}
+
+/// The buffer is `NAME OPTIONS`: the list gets the line `n NAME OPTIONS`;
+/// the text is the list now.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_add_line(n: u32) -> i32 {
+    with(|s| {
+        let r = s.add_line(n);
+        status(s, r)
+    })
+}
+
+/// The text becomes the wall under the frame's pixel (`px`, `py`) in the
+/// frame drawn last: `X Y SIDE TEXTURE VALUE` (the square, y up from the
+/// bottom line; `x` or `y`; the texture shown, the map value); -1 when no
+/// wall is there.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_wall(px: u32, py: u32) -> i32 {
+    with(|s| {
+        let r = s.player().and_then(|p| {
+            p.wall_at(px as usize, py as usize)
+                .map(|w| {
+                    let side = match w.hit.side {
+                        crazy_tools::map::Side::X => "x",
+                        crazy_tools::map::Side::Y => "y",
+                    };
+                    Some(format!(
+                        "{} {} {side} {} {}",
+                        w.hit.map_x, w.hit.map_y, w.texture, w.hit.value
+                    ))
+                })
+                .ok_or_else(|| "no wall there".to_string())
+        });
+        answer(s, r)
+    })
+}
+
+/// Texture `n`'s `.bitmap` file as the world has it now: its address (see
+/// [`crazy_bytes_len`]); 0 when the world has no texture `n`.
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_texture_file(n: u32) -> usize {
+    with(|s| {
+        let t = s
+            .player
+            .as_ref()
+            .zip(u8::try_from(n).ok())
+            .and_then(|(p, n)| p.texture(n))
+            .map(crazy_tools::c64::bitmap::texture_file_bytes);
+        match t {
+            Some(b) => {
+                s.bytes = b;
+                s.bytes.as_ptr() as usize
+            }
+            None => 0,
+        }
+    })
+}
+
+/// The buffer is `EXT NAME` (a dropped picture's extension by its format,
+/// and the name it was dropped with): the text becomes the plain name it is
+/// saved under beside the list, on the `k`th try (1 first; a name taken
+/// moves on to the next).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_picture_name(k: u32) -> i32 {
+    with(|s| {
+        let r = s.buffer_text().map(|t| {
+            let (ext, name) = t.split_once(' ').unwrap_or((t, ""));
+            Some(crazy_tools::site::edit::picture_name(name, ext, k))
+        });
+        answer(s, r)
+    })
 }

@@ -13,10 +13,13 @@
 
 mod exports;
 
+use crazy_tools::c64::bitmap::Texture;
+use crazy_tools::c64::{MAX_TEXTURE, MIN_TEXTURE};
 use crazy_tools::map::SymbolTable;
 use crazy_tools::site::player::Player;
 use crazy_tools::site::world::World;
 use crazy_tools::site::{edit, fragment};
+use crazy_tools::textures::TextureList;
 use crazy_tools::walk::Input;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -34,6 +37,8 @@ struct State {
     bytes: Vec<u8>,
     /// The editor's symbol table, as text.
     symbols: Option<String>,
+    /// The editor's texture list, as text.
+    list: Option<String>,
     /// The editor's page: a map with an open border is walked too.
     editing: bool,
     bare: bool,
@@ -42,7 +47,8 @@ struct State {
 
 /// The most bytes one buffer may hold: a texture is 6,402 and a map at most
 /// 65,538, so this is room to spare, and a bound on what the page can ask
-/// for.
+/// for. (A dropped picture goes to the editor's dither module,
+/// `web-dither/`.)
 const MAX_BUFFER: usize = 1 << 20;
 
 impl State {
@@ -154,9 +160,82 @@ impl State {
     }
 }
 
+impl State {
+    /// The buffer is the editor's texture list: kept for the pictures to
+    /// come; the text is its `default` line's options (empty: none).
+    fn list(&mut self) -> Result<(), String> {
+        let text = self.buffer_text()?.to_string();
+        let l = TextureList::parse(Path::new(LIST), &text).map_err(|e| e.to_string())?;
+        self.text = l
+            .default
+            .and_then(|(_, n)| text.lines().nth(n - 1))
+            .map(|line| {
+                let line = line.split('#').next().unwrap_or("").trim();
+                line.strip_prefix("default").unwrap_or(line).trim().to_string()
+            })
+            .unwrap_or_default();
+        self.list = Some(text);
+        Ok(())
+    }
+
+    fn texture_list(&self) -> Result<TextureList, String> {
+        let text = self.list.as_deref().ok_or("no texture list loaded")?;
+        TextureList::parse(Path::new(LIST), text).map_err(|e| e.to_string())
+    }
+
+    /// The buffer is a `.bitmap` file: texture `n` of the world from now on.
+    fn add_texture(&mut self, n: u32) -> Result<(), String> {
+        let n = u8::try_from(n)
+            .ok()
+            .filter(|n| (MIN_TEXTURE..=MAX_TEXTURE).contains(n))
+            .ok_or_else(|| format!("texture {n} is outside {MIN_TEXTURE}..{MAX_TEXTURE}"))?;
+        let t = Texture::from_file_bytes(Path::new(PICTURE), &self.buffer).map_err(|e| e.to_string())?;
+        self.player()?.set_texture(n, t);
+        Ok(())
+    }
+
+    /// A texture number no line of the list gives and the world does not
+    /// have (0: none is free).
+    fn free_texture(&mut self) -> Result<u32, String> {
+        let list = self.texture_list()?;
+        let p = self.player()?;
+        Ok(edit::free_texture(&list, |n| p.texture(n).is_some()).map_or(0, u32::from))
+    }
+
+    /// Every symbol of map value `value` is textured `x`, `y`: the text is
+    /// the symbol table now (the map is compiled with it from now on).
+    fn retexture(&mut self, value: u32, x: u32, y: u32) -> Result<(), String> {
+        let byte = |v: u32| u8::try_from(v).map_err(|_| format!("{v} is not a byte"));
+        let sym = self.symbols.as_deref().ok_or("no symbol table loaded")?;
+        let new = SymbolTable::retexture(Path::new(SYMBOLS), sym, byte(value)?, byte(x)?, byte(y)?)
+            .map_err(|e| e.to_string())?;
+        self.symbols = Some(new.clone());
+        self.text = new;
+        Ok(())
+    }
+
+    /// The buffer is `NAME OPTIONS`: the list gets the line `N NAME
+    /// OPTIONS` at its end; the text is the list now.
+    fn add_line(&mut self, n: u32) -> Result<(), String> {
+        let n =
+            u8::try_from(n).map_err(|_| format!("texture {n} is outside {MIN_TEXTURE}..{MAX_TEXTURE}"))?;
+        let line = self.buffer_text()?;
+        let (name, chosen) = line.split_once(' ').unwrap_or((line, ""));
+        let (name, chosen) = (name.to_string(), chosen.to_string());
+        let list = self.list.as_deref().ok_or("no texture list loaded")?;
+        let new =
+            edit::add_texture_line(Path::new(LIST), list, n, &name, &chosen).map_err(|e| e.to_string())?;
+        self.list = Some(new.clone());
+        self.text = new;
+        Ok(())
+    }
+}
+
 /// The names the editor's files have in the module's messages.
 const MAP: &str = "the map";
 const SYMBOLS: &str = "the symbol table";
+const LIST: &str = "the texture list";
+const PICTURE: &str = "the texture";
 
 fn engines() -> Vec<&'static str> {
     use crazy_tools::named::Named;

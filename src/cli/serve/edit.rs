@@ -23,8 +23,8 @@ use std::time::Instant;
 
 /// The most bytes one save may send (a 128x128 text map is 16,512).
 pub const MAX_UPLOAD: usize = 256 * 1024;
-/// The most bytes a new picture may have.
-pub const MAX_PICTURE: usize = 16 * 1024 * 1024;
+/// The most bytes a new picture may have (what the page dithers).
+pub use crazy_tools::site::edit::MAX_PICTURE;
 /// The pictures a new one may be, by its name's extension (what `dither`
 /// reads; TIFF is not offered to a browser's drop).
 const PICTURES: [(&str, image::ImageFormat); 6] = [
