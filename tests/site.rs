@@ -1832,6 +1832,29 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
         now.ends_with("4 smiley.jpg -a floyd-steinberg\n5 frowny-2.png\n"),
         "{now}"
     );
+    // A camera's photo, 4000x3000 (a JPEG past the 22 MiB decoded whole,
+    // so decoded by scale), with the wall setting: dither's bytes too.
+    let photo = image::open(root().join("assets/photos/bythewater.jpg")).unwrap();
+    photo
+        .resize_exact(4000, 3000, image::imageops::FilterType::Triangle)
+        .to_rgb8()
+        .save(s.path("drop/camera.jpg"))
+        .unwrap();
+    let at = centre(&mut b, "#palette button[data-ch='r'] canvas[data-side='y']");
+    let d = drop_file(&mut b, &s.path("drop/camera.jpg"), at);
+    assert_eq!(d["n"], 6, "{d}: {}", said(&mut b));
+    eprintln!(
+        "dithered a 4000x3000 JPEG ({} bytes; -a dbs --shimmer-weight 1) in the page in {:.0} ms",
+        std::fs::metadata(s.path("drop/camera.jpg")).unwrap().len(),
+        d["ms"].as_f64().unwrap()
+    );
+    let want = dither(
+        &s,
+        "drop/camera.jpg",
+        &["-a", "dbs", "--shimmer-weight", "1"],
+        "camera.bitmap",
+    );
+    assert_eq!(texture(&mut b, &d["n"]), want, "the page's photo is not dither's");
 }
 
 /// The page's point of the frame's pixel (`x`, `y`), in CSS pixels.
