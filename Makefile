@@ -64,10 +64,13 @@ endif
 ifneq ($(TOOL),)
 wasm: $(BUILT_WASM) $(BUILT_DITHER)
 
-# One cargo run builds both modules.
+# One cargo run builds both modules. The picture decoders' panics name
+# their files under the registry: CARGO_HOME is written as /cargo, so the
+# bytes do not depend on where the builder keeps it (docs/site.md).
+WASM_REMAP := --config 'target.$(WASM_TARGET).rustflags=["--remap-path-prefix=$(or $(CARGO_HOME),$(HOME)/.cargo)=/cargo"]'
 $(BUILT_WASM): $(filter-out $(ENGINE) $(DITHER),$(SRC)) $(shell find web web-dither -type f)
 	rustup target add $(WASM_TARGET) >/dev/null 2>&1 || rustup target list --installed | grep -qx $(WASM_TARGET)
-	$(CARGO) build -p crazy-web -p crazy-dither-web --target $(WASM_TARGET) --profile wasm --locked --quiet
+	$(CARGO) build -p crazy-web -p crazy-dither-web --target $(WASM_TARGET) --profile wasm --locked --quiet $(WASM_REMAP)
 	@touch $@ $(BUILT_DITHER)
 
 $(BUILT_DITHER): $(BUILT_WASM)

@@ -173,37 +173,53 @@ fn the_installed_program_alone_writes_the_page_with_its_own_engine() {
 /// (`$CARGO_HOME/registry/src/...`), of the clone or of its target folder.
 #[test]
 fn the_committed_engine_names_no_path_of_the_machine_that_built_it() {
-    let wasm = engine();
-    let is_path = |b: u8| b.is_ascii_alphanumeric() || b"_./-+".contains(&b);
-    let mut paths = Vec::new();
-    for i in 0..wasm.len().saturating_sub(3) {
-        if &wasm[i..i + 3] == b".rs" && !wasm.get(i + 3).is_some_and(|&b| is_path(b)) {
-            let start = (0..i).rev().find(|&j| !is_path(wasm[j])).map_or(0, |j| j + 1);
-            paths.push(String::from_utf8_lossy(&wasm[start..i + 3]).into_owned());
-        }
-    }
-    // The library's panics name their files: the check sees something.
-    assert!(paths.iter().any(|p| p == "src/site/player.rs"), "{paths:?}");
-    let machine: Vec<&String> = paths
-        .iter()
-        .filter(|p| p.starts_with('/') && !p.starts_with("/rustc/") && !p.starts_with("/rust/deps/"))
-        .collect();
-    assert!(
-        machine.is_empty(),
-        "absolute paths in src/cli/crazy.wasm: {machine:?}"
-    );
-    let text = String::from_utf8_lossy(&wasm);
-    let root = root().display().to_string();
-    for leak in [
-        root.as_str(),
-        "/.cargo/",
-        "registry/src",
-        "/home/",
-        "/root/",
-        "/tmp/",
-        "/target/",
+    // The editor's dither module holds the picture decoders' panic
+    // locations: under the registry, which make writes as /cargo.
+    for (name, file, allowed) in [
+        ("crazy.wasm", "src/site/player.rs", &[][..]),
+        (
+            "dither.wasm",
+            "src/dither/dbs/search.rs",
+            &["/cargo/registry/src/"][..],
+        ),
     ] {
-        assert!(!text.contains(leak), "src/cli/crazy.wasm names {leak:?}");
+        let wasm = std::fs::read(root().join("src/cli").join(name)).unwrap();
+        let is_path = |b: u8| b.is_ascii_alphanumeric() || b"_./-+".contains(&b);
+        let mut paths = Vec::new();
+        for i in 0..wasm.len().saturating_sub(3) {
+            if &wasm[i..i + 3] == b".rs" && !wasm.get(i + 3).is_some_and(|&b| is_path(b)) {
+                let start = (0..i).rev().find(|&j| !is_path(wasm[j])).map_or(0, |j| j + 1);
+                paths.push(String::from_utf8_lossy(&wasm[start..i + 3]).into_owned());
+            }
+        }
+        // The library's panics name their files: the check sees something.
+        assert!(paths.iter().any(|p| p == file), "{name}: {paths:?}");
+        let machine: Vec<&String> = paths
+            .iter()
+            .filter(|p| {
+                p.starts_with('/')
+                    && !p.starts_with("/rustc/")
+                    && !p.starts_with("/rust/deps/")
+                    && !allowed.iter().any(|a| p.starts_with(a))
+            })
+            .collect();
+        assert!(
+            machine.is_empty(),
+            "absolute paths in src/cli/{name}: {machine:?}"
+        );
+        let text = String::from_utf8_lossy(&wasm).replace("/cargo/registry/src/", "/cargo/");
+        let root = root().display().to_string();
+        for leak in [
+            root.as_str(),
+            "/.cargo/",
+            "registry/src",
+            "/home/",
+            "/root/",
+            "/tmp/",
+            "/target/",
+        ] {
+            assert!(!text.contains(leak), "src/cli/{name} names {leak:?}");
+        }
     }
 }
 

@@ -19,7 +19,13 @@ mode: the map from above beside the frame; click or drag on it to paint
 squares with the symbol table's symbols (the palette shows each one's x
 and y textures), right-click to pick a symbol up, drag the player to move
 it, Ctrl+Z and Ctrl+Y (or the buttons) to undo and redo. The frame is drawn
-by the same engine after every change. Save writes the text map.
+by the same engine after every change. Drop a picture (PNG, JPEG, GIF, BMP,
+WebP) on a symbol's texture in the palette, or on a wall in the frame: it is
+dithered in the page by the library (the bytes dither makes of the file,
+with the options typed in the page's box, or the list's default) and that
+side of the symbol gets a new texture number at once. Save writes the
+pictures beside the list (under a free name), one list line each, the
+symbol table and the text map.
 
 It prints one line: the address, with a token only that page holds. A save
 must carry it, and writes only the text map, the symbol table or the texture

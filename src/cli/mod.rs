@@ -234,7 +234,7 @@ pub enum Command {
     Site(Box<site::SiteArgs>),
     /// Serve a folder (a site) on 127.0.0.1 (site --serve --watch rebuilds it on a change)
     Serve(serve::ServeArgs),
-    /// Paint the map in the page, walk it at once, save it to the text map (on 127.0.0.1)
+    /// Paint the map and drop pictures on it in the page, walk it at once, save it (127.0.0.1)
     Edit(Box<edit::EditArgs>),
     /// Blind pairs for viewers: two methods' textures beside the picture, unnamed, shuffled
     Pairs(Box<pairs::PairsArgs>),
