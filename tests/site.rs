@@ -1676,8 +1676,8 @@ fn drop_file(b: &mut Browser, path: &Path, (x, y): (f64, f64)) -> Value {
 /// The centre of the page's element `selector`, in CSS pixels.
 fn centre(b: &mut Browser, selector: &str) -> (f64, f64) {
     let r = b.eval(&format!(
-        "(() => {{ const r = document.querySelector({selector:?}).getBoundingClientRect(); \
-           return [r.left + r.width / 2, r.top + r.height / 2]; }})()"
+        "(() => {{ const e = document.querySelector({selector:?}); e.scrollIntoView({{block: 'nearest'}}); \
+           const r = e.getBoundingClientRect(); return [r.left + r.width / 2, r.top + r.height / 2]; }})()"
     ));
     (r[0].as_f64().unwrap(), r[1].as_f64().unwrap())
 }
@@ -1734,9 +1734,8 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
         &["-a", "dbs", "--shimmer-weight", "1"],
         "frowny.bitmap",
     );
-    assert_eq!(
-        texture(&mut b, &d["n"]),
-        want,
+    assert!(
+        texture(&mut b, &d["n"]) == want,
         "the page's texture is not dither's"
     );
     let r = symbols(&mut b)
@@ -1767,9 +1766,8 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
     let d = drop_file(&mut b, &s.path("drop/smiley.jpg"), at);
     assert_eq!(d["n"], 4, "{d}: {}", said(&mut b));
     let jpeg = dither(&s, "drop/smiley.jpg", &["-a", "floyd-steinberg"], "smiley.bitmap");
-    assert_eq!(
-        texture(&mut b, &d["n"]),
-        jpeg,
+    assert!(
+        texture(&mut b, &d["n"]) == jpeg,
         "the page's JPEG texture is not dither's"
     );
     // Saved: each picture beside the list, one line each, the table's
@@ -1870,7 +1868,72 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
         &["-a", "dbs", "--shimmer-weight", "1"],
         "camera.bitmap",
     );
-    assert_eq!(texture(&mut b, &d["n"]), want, "the page's photo is not dither's");
+    assert!(
+        texture(&mut b, &d["n"]) == want,
+        "the page's photo is not dither's"
+    );
+    // The methods panel: the photo by each method, each with the blurred
+    // ΔE00 the library gives it; a click on one makes it the texture, and
+    // its options the list line's.
+    let methods = b.eval("crazy.edit.compare()");
+    let methods = methods.as_array().unwrap();
+    let names: Vec<&str> = methods.iter().map(|m| m["options"].as_str().unwrap()).collect();
+    assert_eq!(names.len(), crazy_tools::site::edit::PANEL.len(), "{names:?}");
+    assert_eq!(names[0], "-a dbs --shimmer-weight 1");
+    eprintln!(
+        "the panel dithered the photo again by {} methods in the page: {}",
+        names.len(),
+        methods
+            .iter()
+            .map(|m| format!(
+                "{} {:.0} ms",
+                m["options"].as_str().unwrap(),
+                m["ms"].as_f64().unwrap()
+            ))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let pens: Vec<u32> = serde_json::from_value(b.eval("crazy.edit.pens()")).unwrap();
+    let pens: [[u8; 3]; 4] = std::array::from_fn(|i| {
+        let [_, r, g, bl] = pens[i].to_be_bytes();
+        [r, g, bl]
+    });
+    let source = crazy_tools::dither::source::read_picture(
+        &s.path("drop/camera.jpg"),
+        crazy_tools::dither::source::Fit::Stretch,
+        crazy_tools::dither::source::Alpha::Over(pens[0]),
+    )
+    .unwrap();
+    for (m, options) in methods.iter().zip(&names) {
+        let tokens: Vec<&str> = options.split_whitespace().collect();
+        let file = dither(&s, "drop/camera.jpg", &tokens, "method.bitmap");
+        let t =
+            crazy_tools::c64::bitmap::Texture::from_file_bytes(Path::new("method.bitmap"), &file).unwrap();
+        let e = crazy_tools::site::edit::blurred_error(&source, &t, &pens);
+        let page = m["error"].as_f64().unwrap();
+        assert!(
+            (page - e).abs() < 1e-9,
+            "{options}: the page's ΔE00 {page}, the library's {e}"
+        );
+    }
+    let at = centre(&mut b, "#methods button[data-options='-a atkinson']");
+    for kind in ["mousePressed", "mouseReleased"] {
+        b.call(
+            "Input.dispatchMouseEvent",
+            json!({"type": kind, "x": at.0, "y": at.1, "button": "left", "clickCount": 1}),
+        );
+    }
+    let atkinson = dither(&s, "drop/camera.jpg", &["-a", "atkinson"], "atkinson.bitmap");
+    assert!(
+        texture(&mut b, &d["n"]) == atkinson,
+        "the panel's pick is not dither's"
+    );
+    assert_eq!(b.eval("crazy.edit.save()"), 200, "{}", said(&mut b));
+    let now = String::from_utf8(s.read("room/room.textures")).unwrap();
+    assert!(
+        now.ends_with("5 frowny-2.png\n6 camera.jpg -a atkinson\n"),
+        "{now}"
+    );
 }
 
 /// The page's point of the frame's pixel (`x`, `y`), in CSS pixels.

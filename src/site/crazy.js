@@ -198,6 +198,7 @@
     defaultOptions: "", // the list's default line's options
     pictures: [], // dropped: {n, file, bytes, ext, options, name, listed}
     dither: null, // the dither module's exports, once loaded
+    ditherOf: null, // the picture's bytes the dither module holds
     dropping: Promise.resolve(null), // the last drop, for tests
     drops: 0, // drops seen
   };
@@ -436,26 +437,51 @@
     return ed.dither;
   }
 
-  // Dithers `file` (a File) in the page: the .bitmap file's bytes and the
-  // extension of its format, and the milliseconds the module took.
-  async function ditherFile(file, options) {
+  const pens = () => [0, 1, 2, 3].map((i) => w.crazy_pen(i));
+  const ditherText = (d) => {
+    const m = new Uint8Array(d.memory.buffer);
+    return decoder.decode(m.slice(d.crazy_dither_text(), d.crazy_dither_text() + d.crazy_dither_text_len()));
+  };
+  const ditherOut = (d) =>
+    new Uint8Array(d.memory.buffer).slice(d.crazy_dither_bytes(), d.crazy_dither_bytes() + d.crazy_dither_bytes_len());
+
+  // Dithers a picture file's `bytes` (named `name`) in the page: the
+  // .bitmap file's bytes, the extension of its format, its blurred ΔE00 and
+  // the milliseconds the module took. The module keeps the picture for
+  // `ditherAgain`.
+  async function ditherBytes(name, bytes, options) {
     const d = await ditherModule();
-    const bytes = new Uint8Array(await file.arrayBuffer());
     const o = encoder.encode(options);
     const p = d.crazy_dither_buffer(o.length + bytes.length);
-    if (p === 0) throw new Error(`${file.name}: ${bytes.length} bytes is more than the editor takes (16 MiB)`);
+    if (p === 0) throw new Error(`${name}: ${bytes.length} bytes is more than the editor takes (16 MiB)`);
     const mem = new Uint8Array(d.memory.buffer);
     mem.set(o, p);
     mem.set(bytes, p + o.length);
-    const pens = [0, 1, 2, 3].map((i) => w.crazy_pen(i));
     const t0 = performance.now();
-    const r = d.crazy_dither(o.length, ...pens);
+    const r = d.crazy_dither(o.length, ...pens());
     const ms = performance.now() - t0;
-    const m = new Uint8Array(d.memory.buffer);
-    const said = decoder.decode(m.slice(d.crazy_dither_text(), d.crazy_dither_text() + d.crazy_dither_text_len()));
-    if (r !== 0) throw new Error(`${file.name}: ${said.replace(/^the picture: /, "")}`);
-    const out = m.slice(d.crazy_dither_bytes(), d.crazy_dither_bytes() + d.crazy_dither_bytes_len());
-    return { bitmap: out, ext: said, bytes, ms };
+    const said = ditherText(d);
+    ed.ditherOf = r === 0 ? bytes : null;
+    if (r !== 0) throw new Error(`${name}: ${said.replace(/^the picture: /, "")}`);
+    return { bitmap: ditherOut(d), ext: said, error: d.crazy_dither_error(), ms };
+  }
+
+  // The picture the module holds, dithered with other options.
+  function ditherAgain(options) {
+    const d = ed.dither;
+    const o = encoder.encode(options);
+    const p = d.crazy_dither_buffer(o.length);
+    new Uint8Array(d.memory.buffer).set(o, p);
+    const t0 = performance.now();
+    if (d.crazy_dither_again(o.length) !== 0) throw new Error(`${options}: ${ditherText(d)}`);
+    return { bitmap: ditherOut(d), error: d.crazy_dither_error(), ms: performance.now() - t0 };
+  }
+
+  async function ditherFile(file, options) {
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    const d = await ditherBytes(file.name, bytes, options);
+    d.bytes = bytes;
+    return d;
   }
 
   // A picture dropped for the symbols of map value `value`, on `side`
@@ -503,6 +529,8 @@
       s.y = y;
     }
     ed.pictures.push({ n, file: file.name, bytes: d.bytes, ext: d.ext, options: chosen, name: null, listed: false });
+    $("compare").disabled = false;
+    $("methods").hidden = true;
     compile(ed.map);
     palette();
     choose(ed.brush);
@@ -512,6 +540,104 @@
         `dithered in ${Math.round(d.ms)} ms; save to keep it`,
     );
     return { n, ms: d.ms };
+  }
+
+  // ---- The methods panel: the last picture dropped by each method of
+  // site::edit::PANEL, at the wall heights the player sees (the blaster's
+  // rows and columns of a face-on wall, far::far_rows and far_cols), each
+  // with its blurred ΔE00; a click makes that one the texture.
+  const HEIGHTS = [160, 112, 80, 56, 40]; // the full wall and far::FAR_HEIGHTS
+
+  // RGBA pixels (80x160) drawn as a face-on wall of each height.
+  function walls(rgba) {
+    const box = document.createElement("span");
+    box.className = "walls";
+    for (const h of HEIGHTS) {
+      check(w.crazy_far(h), "far");
+      const [rows, cols] = text()
+        .split(";")
+        .map((t) => t.split(" ").map(Number));
+      const c = document.createElement("canvas");
+      c.width = 2 * cols.length;
+      c.height = h;
+      c.title = `a wall ${h} rows high`;
+      const g = c.getContext("2d");
+      const img = g.createImageData(c.width, h);
+      rows.forEach((r, y) =>
+        cols.forEach((t, x) => {
+          const from = rgba.subarray((r * 80 + t) * 4, (r * 80 + t) * 4 + 4);
+          img.data.set(from, (y * c.width + 2 * x) * 4);
+          img.data.set(from, (y * c.width + 2 * x + 1) * 4);
+        }),
+      );
+      g.putImageData(img, 0, 0);
+      box.append(c);
+    }
+    return box;
+  }
+
+  function bitmapRgba(bitmap) {
+    put(bitmap);
+    const p = w.crazy_bitmap_rgba();
+    if (p === 0) throw new Error(text());
+    return new Uint8Array(w.memory.buffer, p, w.crazy_bytes_len()).slice();
+  }
+
+  const same = (a, b) => a.split(/\s+/).filter(Boolean).join(" ") === b.split(/\s+/).filter(Boolean).join(" ");
+
+  // Shows the panel for the last picture dropped: [{options, error}].
+  async function compare() {
+    const p = ed.pictures[ed.pictures.length - 1];
+    if (!p) {
+      message("drop a picture first");
+      return null;
+    }
+    const d = await ditherModule();
+    d.crazy_dither_panel();
+    const methods = ditherText(d).split("\n");
+    message(`dithering ${p.file} by ${methods.length} methods…`);
+    await new Promise((ok) => requestAnimationFrame(() => requestAnimationFrame(ok)));
+    const used = p.options || ed.defaultOptions;
+    if (ed.ditherOf !== p.bytes) await ditherBytes(p.file, p.bytes, used);
+    const box = $("methods");
+    box.replaceChildren();
+    const head = document.createElement("p");
+    const src = new Uint8Array(d.memory.buffer, d.crazy_dither_source(), 80 * 160 * 4).slice();
+    head.append(`${p.file}, texture ${p.n}, as the dither reads it: `, walls(src));
+    box.append(head);
+    const out = [];
+    const t0 = performance.now();
+    for (const o of methods) {
+      const r = ditherAgain(o);
+      out.push({ options: o, error: r.error, ms: r.ms });
+      const b = document.createElement("button");
+      b.dataset.options = o;
+      b.classList.toggle("chosen", same(o, used));
+      const label = document.createElement("span");
+      label.textContent = `${o}: blurred ΔE00 ${r.error.toFixed(2)}`;
+      b.append(label, walls(bitmapRgba(r.bitmap)));
+      b.addEventListener("click", () => pick(p, o, r.bitmap));
+      box.append(b);
+    }
+    box.hidden = false;
+    message(`${p.file} by ${methods.length} methods in ${Math.round(performance.now() - t0)} ms: click one to use it`);
+    return out;
+  }
+
+  // The panel's method `o` is picture p's texture from now on.
+  function pick(p, o, bitmap) {
+    if (p.listed) {
+      message(`${p.file} is saved already: drop it again to dither it otherwise`);
+      return;
+    }
+    put(bitmap);
+    check(w.crazy_add_texture(p.n), p.file);
+    p.options = same(o, ed.defaultOptions) ? "" : o;
+    for (const b of document.querySelectorAll("#methods button")) b.classList.toggle("chosen", b.dataset.options === o);
+    compile(ed.map);
+    palette();
+    choose(ed.brush);
+    message(`${p.file}: texture ${p.n} by ${o}; save to keep it`);
   }
 
   function dropFiles(e, value, side) {
@@ -633,6 +759,9 @@
     $("undo").addEventListener("click", undo);
     $("redo").addEventListener("click", redo);
     $("reload").addEventListener("click", reload);
+    $("compare").addEventListener("click", () => {
+      ed.comparing = compare().catch((e) => message(e.message));
+    });
     canvas.addEventListener("mousedown", mousedown);
     canvas.addEventListener("contextmenu", (e) => e.preventDefault());
     canvas.addEventListener("dragover", (e) => e.preventDefault());
@@ -724,6 +853,8 @@
       },
       // The last drop: {n, ms} once dithered, null when refused.
       dropped: () => ed.dropping,
+      compare,
+      pens: () => pens(),
       drops: () => ed.drops,
       symbols: () => ed.symbols.map((s) => ({ ...s })),
       list: () => ed.listText,

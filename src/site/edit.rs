@@ -44,18 +44,24 @@ pub fn options(list: &TextureList, chosen: &str) -> std::result::Result<Options,
     Options::parse(&tokens).map_err(|(_, e)| e)
 }
 
-/// A dropped picture's texture, and the extension its format is saved
-/// under: `bytes` decoded by the library's bounded reader (at most
-/// [`MAX_PICTURE`]), stretched to 80x160, transparency over pen 0, and
-/// dithered with `options` in `pens`: the bytes `crazy-tools dither` makes
-/// of the same file with the same options and colours. `path` names the
-/// picture in messages.
-pub fn dither_picture(
-    path: &Path,
-    bytes: Vec<u8>,
-    options: &Options,
-    pens: [Rgb; 4],
-) -> Result<(Texture, &'static str)> {
+/// A dropped picture, dithered.
+#[derive(Debug, Clone)]
+pub struct Dropped {
+    /// The texture.
+    pub texture: Texture,
+    /// The extension its format is saved under.
+    pub ext: &'static str,
+    /// The picture as the dither read it: 80x160, stretched, transparency
+    /// over pen 0 (another method dithers it again: [`dither_again`]).
+    pub source: image::RgbImage,
+}
+
+/// A dropped picture's texture: `bytes` decoded by the library's bounded
+/// reader (at most [`MAX_PICTURE`]), stretched to 80x160, transparency over
+/// pen 0, and dithered with `options` in `pens`: the bytes `crazy-tools
+/// dither` makes of the same file with the same options and colours.
+/// `path` names the picture in messages.
+pub fn dither_picture(path: &Path, bytes: Vec<u8>, options: &Options, pens: [Rgb; 4]) -> Result<Dropped> {
     if bytes.len() > MAX_PICTURE {
         return Err(Error::input(
             path,
@@ -80,9 +86,47 @@ pub fn dither_picture(
                 ),
             )
         })?;
-    let src = fit_picture(rows, Fit::Stretch, Alpha::Over(pens[0]))?;
-    Ok((dither::dither(&src, &Settings { mode, pens }), ext))
+    let source = fit_picture(rows, Fit::Stretch, Alpha::Over(pens[0]))?;
+    let texture = dither::dither(&source, &Settings { mode, pens });
+    Ok(Dropped { texture, ext, source })
 }
+
+/// `source` (a [`Dropped`]'s) dithered with other `options`: what
+/// [`dither_picture`] gives with them, without decoding the picture again.
+pub fn dither_again(
+    source: &image::RgbImage,
+    options: &Options,
+    pens: [Rgb; 4],
+) -> std::result::Result<Texture, String> {
+    let mode = options.mode()?;
+    Ok(dither::dither(source, &Settings { mode, pens }))
+}
+
+/// The blurred ΔE00 of `texture` against `source` in `pens`: the search's
+/// own measure, which `sheet` prints under each result
+/// ([`crate::metrics::blurred_ciede2000`]).
+pub fn blurred_error(source: &image::RgbImage, texture: &Texture, pens: &[Rgb; 4]) -> f64 {
+    use crate::c64::{TEXTURE_H, TEXTURE_W};
+    use crate::metrics::{blurred_ciede2000, grid_of_image, grid_of_texture};
+    blurred_ciede2000(
+        &grid_of_image(source),
+        &grid_of_texture(texture, pens),
+        (TEXTURE_W, TEXTURE_H),
+    )
+}
+
+/// The methods the editor's panel shows a dropped picture by, as a texture
+/// list's options: the demo's wall setting and the still search, then the
+/// one-pass methods from soft to none.
+pub const PANEL: [&str; 7] = [
+    "-a dbs --shimmer-weight 1",
+    "-a dbs",
+    "-a floyd-steinberg",
+    "-a atkinson",
+    "-a stucki",
+    "-a bayer4",
+    "-a nearest",
+];
 
 /// The lowest texture number no line of `list` gives and `taken` does not
 /// hold (a picture dropped but not saved yet), or `None` when all 236 are.

@@ -30,6 +30,12 @@ struct State {
     buffer: Vec<u8>,
     bytes: Vec<u8>,
     text: String,
+    /// The last picture as the dither read it, and its pens.
+    source: Option<(image::RgbImage, [[u8; 3]; 4])>,
+    /// Its blurred ΔE00 against the last texture.
+    error: f64,
+    /// The source as RGBA pixels, for the page.
+    rgba: Vec<u8>,
 }
 
 thread_local! {
@@ -83,19 +89,72 @@ pub extern "C" fn crazy_dither(options_len: u32, pen0: u32, pen1: u32, pen2: u32
     })
 }
 
-fn run(s: &mut State, options_len: usize, pens: [[u8; 3]; 4]) -> Result<&'static str, String> {
+/// The buffer's first `options_len` bytes as options, and the rest.
+fn split(s: &mut State, options_len: usize) -> Result<(Options, Vec<u8>), String> {
     if options_len > MAX_OPTIONS.min(s.buffer.len()) {
         return Err("the options are longer than the buffer".into());
     }
     let mut head = std::mem::take(&mut s.buffer);
-    let picture = head.split_off(options_len);
+    let rest = head.split_off(options_len);
     let chosen = std::str::from_utf8(&head).map_err(|e| format!("the options are not UTF-8: {e}"))?;
     let tokens: Vec<&str> = chosen.split_whitespace().collect();
     let options = Options::parse(&tokens).map_err(|(_, e)| format!("the options: {e}"))?;
-    let (t, ext) =
+    Ok((options, rest))
+}
+
+fn run(s: &mut State, options_len: usize, pens: [[u8; 3]; 4]) -> Result<&'static str, String> {
+    s.source = None;
+    let (options, picture) = split(s, options_len)?;
+    let d =
         edit::dither_picture(Path::new("the picture"), picture, &options, pens).map_err(|e| e.to_string())?;
-    s.bytes = texture_file_bytes(&t);
-    Ok(ext)
+    s.bytes = texture_file_bytes(&d.texture);
+    s.error = edit::blurred_error(&d.source, &d.texture, &pens);
+    s.source = Some((d.source, pens));
+    Ok(d.ext)
+}
+
+/// The last picture dithered again: the buffer is a texture-list line's
+/// options; 0 with the `.bitmap` file in the bytes, or -1 with the message
+/// in the text (no picture yet, options that do not fit together).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_dither_again(options_len: u32) -> i32 {
+    with(|s| {
+        let r = split(s, options_len as usize).and_then(|(options, _)| {
+            let (source, pens) = s.source.as_ref().ok_or("no picture dithered yet")?;
+            let t = edit::dither_again(source, &options, *pens)?;
+            Ok((texture_file_bytes(&t), edit::blurred_error(source, &t, pens)))
+        });
+        match r {
+            Ok((bytes, error)) => {
+                s.bytes = bytes;
+                s.error = error;
+                0
+            }
+            Err(e) => {
+                s.bytes.clear();
+                s.text = e;
+                -1
+            }
+        }
+    })
+}
+
+/// The blurred ΔE00 of the last texture against its picture (the search's
+/// measure, as `sheet` prints it).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_dither_error() -> f64 {
+    with(|s| s.error)
+}
+
+/// The last picture as the dither read it, 80x160 RGBA pixels: their
+/// address (0: none yet).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_dither_source() -> usize {
+    with(|s| {
+        let Some((src, _)) = &s.source else { return 0 };
+        s.rgba = src.pixels().flat_map(|p| [p.0[0], p.0[1], p.0[2], 255]).collect();
+        s.rgba.as_ptr() as usize
+    })
 }
 
 /// The texture's `.bitmap` file [`crazy_dither`] made: its address.
@@ -120,4 +179,14 @@ pub extern "C" fn crazy_dither_text() -> usize {
 #[unsafe(no_mangle)]
 pub extern "C" fn crazy_dither_text_len() -> u32 {
     with(|s| s.text.len() as u32)
+}
+
+/// The text becomes the methods the editor's panel shows a picture by, as
+/// texture-list options, one a line ([`edit::PANEL`]).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_dither_panel() -> i32 {
+    with(|s| {
+        s.text = edit::PANEL.join("\n");
+        0
+    })
 }

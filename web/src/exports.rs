@@ -421,3 +421,52 @@ pub extern "C" fn crazy_picture_name(k: u32) -> i32 {
         answer(s, r)
     })
 }
+
+/// The text becomes how the blaster shows a face-on wall of height `h`
+/// rows (1..160): the texture row of each screen row, `;`, the texture
+/// column of each screen column (`crazy_tools::far`).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_far(h: u32) -> i32 {
+    use crazy_tools::far::{far_cols, far_rows, far_width};
+    with(|s| {
+        let h = h.clamp(1, crazy_tools::c64::VIEW_H as u32);
+        let words = |v: Vec<usize>| v.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(" ");
+        s.text = format!("{};{}", words(far_rows(h)), words(far_cols(far_width(h))));
+        0
+    })
+}
+
+/// The buffer is a `.bitmap` file: the bytes become its 80x160 RGBA pixels
+/// in the world's pens (see [`crazy_bytes_len`]); 0 when it is not one (the
+/// text says why).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_bitmap_rgba() -> usize {
+    with(|s| {
+        let t = crazy_tools::c64::bitmap::Texture::from_file_bytes(
+            std::path::Path::new("the texture"),
+            &s.buffer,
+        );
+        match (t, s.player.as_ref()) {
+            (Ok(t), Some(p)) => {
+                let pens = p.pens();
+                s.bytes = t
+                    .pens()
+                    .iter()
+                    .flat_map(|&i| {
+                        let [r, g, b] = pens[i as usize & 3];
+                        [r, g, b, 255]
+                    })
+                    .collect();
+                s.bytes.as_ptr() as usize
+            }
+            (Err(e), _) => {
+                s.text = e.to_string();
+                0
+            }
+            (_, None) => {
+                s.text = "the world is not loaded".into();
+                0
+            }
+        }
+    })
+}
