@@ -3,7 +3,9 @@
 //! written by a build of other sources is never read back as this one's.
 //!
 //! `CRAZY_TOOLS_SOURCES` is FNV-1a (64 bits) of every file under `src/`
-//! and of `Cargo.toml`, each path and its bytes, in path order.
+//! and of `Cargo.toml`, each path and its bytes, in path order, but the
+//! committed WebAssembly (`src/cli/*.wasm`): it is built from these
+//! sources, not one of them.
 
 use std::path::{Path, PathBuf};
 
@@ -15,7 +17,7 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
         let p = e.path();
         if p.is_dir() {
             files(&p, out);
-        } else {
+        } else if p.extension().is_none_or(|e| e != "wasm") {
             out.push(p);
         }
     }
