@@ -22,8 +22,9 @@
 //! default on Linux; mimalloc reads it when it starts, before `main`, so it
 //! cannot be set here). A search's first fields then take one fault per
 //! 2 MiB, not per 4 KiB: on this machine a one-texture process at the wall
-//! setting spent 31 ms in the kernel without them and 15 ms with, and
-//! `--version` is no slower (docs/speed.md, "The tables on disk").
+//! setting spent 31 ms in the kernel without them and 15 ms with, while
+//! `--version` costs about a fifth of a minimal clap program's start more
+//! (docs/speed.md, "The tables on disk").
 //!
 //! `unsafe` (allowed in this module only, for the bound above): one call
 //! into mimalloc's option table, whose proof is at the call.

@@ -186,13 +186,19 @@ fn a_folder_that_cannot_be_written_costs_only_time() {
     let under = s.path("taken/cache");
     assert!(dither(&s, under.to_str().unwrap(), "k.bitmap") == built);
     assert_eq!(s.read("taken"), b"a file");
-    // Plain one-pass methods write no table file.
+    // One-pass methods and the still search write no table file (the
+    // still search's tables cost less to build than to read).
     let cache = s.path("cache");
     let pic = root().join("assets/letterK.png");
-    s.run_env(
-        &["dither", pic.to_str().unwrap(), "-o", "fs.bitmap"],
-        &[("CRAZY_TOOLS_CACHE", cache.to_str().unwrap())],
-    )
-    .ok();
-    assert!(!cache.exists(), "{}", s.listing());
+    for options in [
+        &[][..],
+        &["-a", "dbs"][..],
+        &["-a", "dbs", "--shimmer-weight", "0"][..],
+    ] {
+        let mut args = vec!["dither", pic.to_str().unwrap(), "-o", "still.bitmap"];
+        args.extend_from_slice(options);
+        s.run_env(&args, &[("CRAZY_TOOLS_CACHE", cache.to_str().unwrap())])
+            .ok();
+        assert!(!cache.exists(), "{options:?}: {}", s.listing());
+    }
 }

@@ -30,10 +30,10 @@ Examples:
 Makefile:
   out/%.bitmap: assets/%.png ; crazy-tools dither $< -o $@
 Environment:
-  CRAZY_TOOLS_CACHE  where -a dbs keeps the tables each setting needs, so
-                     that the next process need not build them again
-                     (default: $XDG_CACHE_HOME/crazy-tools, else
-                     ~/.cache/crazy-tools; off: none; docs/speed.md)";
+  CRAZY_TOOLS_CACHE  where -a dbs --shimmer-weight W keeps the tables its
+                     wall terms need, so that the next process need not
+                     build them again (default: $XDG_CACHE_HOME/crazy-tools,
+                     else ~/.cache/crazy-tools; off: none; docs/speed.md)";
 
 /// Compatibility modes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

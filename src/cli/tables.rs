@@ -1,7 +1,8 @@
 //! The search's tables on disk (docs/speed.md, "The tables on disk"): a
-//! `dither -a dbs` process reads the tables of its settings from the file
-//! an earlier process wrote (`dither::dbs::tables`), and writes that file
-//! when there was none, or a damaged or stale one.
+//! `dither -a dbs --shimmer-weight W` process (W > 0: the wall terms)
+//! reads the tables of its settings from the file an earlier process wrote
+//! (`dither::dbs::tables`), and writes that file when there was none, or a
+//! damaged or stale one.
 //!
 //! Where: `$CRAZY_TOOLS_CACHE` (`off` or empty: no files at all), else
 //! `$XDG_CACHE_HOME/crazy-tools`, else `$HOME/.cache/crazy-tools` (only
@@ -50,7 +51,14 @@ impl Tables {
     /// Reads the file of `searches`' settings, when there is one and it is
     /// whole; nothing when there are no searches.
     pub fn open(searches: &[Search], ctx: &Ctx) -> Tables {
-        let searches = searches.to_vec();
+        // Only the wall terms' tables are worth a file: a still search's
+        // are built in a tenth of the time its 1.9 MB take to read
+        // (`cargo bench --bench process dbs`, docs/speed.md).
+        let searches: Vec<Search> = searches
+            .iter()
+            .copied()
+            .filter(|s| s.shimmer_weight > 0.0)
+            .collect();
         let path = folder()
             .filter(|_| !searches.is_empty())
             .map(|d| d.join(tables::file_name(&searches)));
