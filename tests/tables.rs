@@ -155,25 +155,42 @@ fn the_folder_keeps_the_tools_own_files_and_at_most_32() {
     let old = std::time::SystemTime::now() - std::time::Duration::from_secs(3600);
     for i in 0..40 {
         let p = cache.join(format!("dbs-{i:016x}.tables"));
-        std::fs::write(&p, b"old").unwrap();
+        std::fs::write(&p, b"CRAZYTBL old").unwrap();
         let f = std::fs::File::options().write(true).open(&p).unwrap();
         f.set_modified(old + std::time::Duration::from_secs(i)).unwrap();
     }
-    for mine in ["notes.txt", "dbs-mine.tables.bak", "x.tables"] {
-        std::fs::write(cache.join(mine), b"mine").unwrap();
+    // ... among them two named as table files are (by a glob, or by
+    // chance), and one of the tool's temporary names, new.
+    let mine = [
+        "notes.txt",
+        "dbs-mine.tables.bak",
+        "x.tables",
+        "dbs-notes1.tables",
+        "dbs-00000000000fffff.tables",
+        ".dbs-new.tmp",
+    ];
+    for m in mine {
+        std::fs::write(cache.join(m), b"mine").unwrap();
     }
+    // And one the tool's crashed run left, an hour and more ago.
+    let stale = cache.join(".dbs-stale.tmp");
+    std::fs::write(&stale, b"half").unwrap();
+    let f = std::fs::File::options().write(true).open(&stale).unwrap();
+    f.set_modified(old - std::time::Duration::from_secs(60)).unwrap();
+    drop(f);
     dither(&s, cache.to_str().unwrap(), "k.bitmap");
     let left: Vec<String> = table_files(&cache)
         .iter()
         .filter_map(|p| p.file_name()?.to_str().map(String::from))
-        .filter(|n| n.starts_with("dbs-"))
+        .filter(|n| n.starts_with("dbs-") && std::fs::read(cache.join(n)).unwrap().starts_with(b"CRAZYTBL"))
         .collect();
     assert_eq!(left.len(), 32, "{left:?}");
+    assert!(!stale.exists(), "the stale temporary file stays");
     // The oldest went, the new one stayed.
     assert!(!left.contains(&format!("dbs-{:016x}.tables", 0)), "{left:?}");
     assert!(left.contains(&format!("dbs-{:016x}.tables", 39)), "{left:?}");
-    for mine in ["notes.txt", "dbs-mine.tables.bak", "x.tables"] {
-        assert_eq!(std::fs::read(cache.join(mine)).unwrap(), b"mine", "{mine}");
+    for m in mine {
+        assert_eq!(std::fs::read(cache.join(m)).unwrap(), b"mine", "{m}");
     }
 }
 
@@ -201,4 +218,75 @@ fn a_folder_that_cannot_be_written_costs_only_time() {
             .ok();
         assert!(!cache.exists(), "{options:?}: {}", s.listing());
     }
+}
+
+/// What is at a table file's name but is not a regular file (a link to the
+/// user's file, a pipe) is left alone, read nor written, and the run is the
+/// same; a folder others may write in, or a relative one, is not used.
+#[cfg(unix)]
+#[test]
+fn links_pipes_and_open_folders_are_left_alone() {
+    let s = Scratch::new("tables-links");
+    let built = dither(&s, "off", "none.bitmap");
+    let cache = s.path("cache");
+    let c = cache.to_str().unwrap();
+    dither(&s, c, "first.bitmap");
+    let name = table_files(&cache)[0].file_name().unwrap().to_owned();
+    let at = cache.join(&name);
+    // A link to the user's file.
+    s.write("precious.txt", b"precious user data");
+    std::fs::remove_file(&at).unwrap();
+    std::os::unix::fs::symlink(s.path("precious.txt"), &at).unwrap();
+    assert!(dither(&s, c, "linked.bitmap") == built);
+    assert_eq!(s.read("precious.txt"), b"precious user data");
+    assert!(std::fs::symlink_metadata(&at).unwrap().file_type().is_symlink());
+    // A pipe: nothing waits on it.
+    std::fs::remove_file(&at).unwrap();
+    assert!(
+        std::process::Command::new("mkfifo")
+            .arg(&at)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let pic = root().join("assets/letterK.png");
+    let mut child = std::process::Command::new(&s.bin)
+        .args([
+            "dither",
+            "-a",
+            "dbs",
+            "--shimmer-weight",
+            "1",
+            pic.to_str().unwrap(),
+            "-o",
+            "piped.bitmap",
+        ])
+        .env("CRAZY_TOOLS_CACHE", c)
+        .current_dir(&s.dir)
+        .spawn()
+        .unwrap();
+    let t = std::time::Instant::now();
+    let status = loop {
+        if let Some(st) = child.try_wait().unwrap() {
+            break st;
+        }
+        if t.elapsed() > std::time::Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("a pipe at the table file's name held the run");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    assert!(status.success());
+    assert!(s.read("piped.bitmap") == built);
+    assert!(std::fs::symlink_metadata(&at).unwrap().file_type().is_fifo());
+    // A folder others may write in: no file read or written there.
+    use std::os::unix::fs::{FileTypeExt, PermissionsExt};
+    let open = s.path("open");
+    std::fs::create_dir(&open).unwrap();
+    std::fs::set_permissions(&open, std::fs::Permissions::from_mode(0o777)).unwrap();
+    assert!(dither(&s, open.to_str().unwrap(), "open.bitmap") == built);
+    assert!(table_files(&open).is_empty(), "{}", s.listing());
+    // A relative folder is not one.
+    assert!(dither(&s, "rel", "rel.bitmap") == built);
+    assert!(!s.path("rel").exists(), "{}", s.listing());
 }

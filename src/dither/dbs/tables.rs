@@ -12,8 +12,9 @@
 //! from tables read back writes the same bytes as one that built them.
 //!
 //! What is refused, and then simply built again: bytes that do not start
-//! with [`MAGIC`] and this [`FORMAT`], that name another build of the
-//! library's sources (`build.rs`: a hash of `src/` and `Cargo.toml`), whose
+//! with [`MAGIC`] and this [`FORMAT`], that name another build ([`stamp`]:
+//! the library's sources, its dependencies, target and compiler, and the
+//! machine's maths library), whose
 //! CRC-32 does not match, that end early or go on, or whose tables have
 //! the wrong sizes for what they are. The numbers themselves are not
 //! checked: a table with a good checksum is the one the named build wrote.
@@ -31,8 +32,35 @@ pub const MAGIC: &[u8; 8] = b"CRAZYTBL";
 /// The layout's version.
 pub const FORMAT: u32 = 1;
 
-/// The build of the sources these tables are for (`build.rs`).
+/// The build of the sources these tables are for (`build.rs`: the sources,
+/// `Cargo.lock`, the target, the compiler and its flags).
 pub const SOURCES: &str = env!("CRAZY_TOOLS_SOURCES");
+
+/// What a file's tables were built by: [`SOURCES`], and the bits the
+/// machine's maths library gives for the functions the tables' kernels
+/// call (`exp` above all, glibc's or musl's, of one version or another):
+/// a home folder shared between machines or builds never hands one's
+/// tables to the other.
+pub fn stamp() -> u64 {
+    let mut h = u64::from_str_radix(SOURCES, 16).unwrap_or(0) ^ 0xcbf2_9ce4_8422_2325;
+    let probes = [
+        (-0.5f64).exp(),
+        (-1.234_567_890_123f64).exp(),
+        (-7.25f64 / 9.0).exp(),
+        3.3f64.ln(),
+        0.7f64.powf(2.4),
+        0.3f64.cbrt(),
+        1.1f64.sin(),
+        1.1f64.cos(),
+    ];
+    for v in probes {
+        for b in v.to_bits().to_le_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    h
+}
 
 /// The most bytes a table file may hold: the demo's wall setting writes
 /// about 2 MB (docs/speed.md).
@@ -73,7 +101,7 @@ pub fn file_name(searches: &[Search]) -> String {
             h = h.wrapping_mul(0x0000_0100_0000_01b3);
         }
     };
-    eat(SOURCES.as_bytes());
+    eat(&stamp().to_le_bytes());
     eat(&FORMAT.to_le_bytes());
     for k in keys.iter().flatten() {
         eat(&k.to_le_bytes());
@@ -124,7 +152,7 @@ pub fn export() -> Vec<u8> {
     let mut out = Vec::with_capacity(HEADER + payload.len());
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&FORMAT.to_le_bytes());
-    out.extend_from_slice(&u64::from_str_radix(SOURCES, 16).unwrap_or(0).to_le_bytes());
+    out.extend_from_slice(&stamp().to_le_bytes());
     out.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
     out.extend_from_slice(&payload);
     out
@@ -136,7 +164,7 @@ pub fn import(bytes: &[u8]) -> Result<usize, Refused> {
     if bytes.len() < HEADER || &bytes[..8] != MAGIC || bytes[8..12] != FORMAT.to_le_bytes() {
         return Err(Refused::Format);
     }
-    if bytes[12..20] != u64::from_str_radix(SOURCES, 16).unwrap_or(0).to_le_bytes() {
+    if bytes[12..20] != stamp().to_le_bytes() {
         return Err(Refused::Build);
     }
     let payload = &bytes[HEADER..];
