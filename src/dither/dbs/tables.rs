@@ -54,10 +54,16 @@ pub fn stamp() -> u64 {
         1.1f64.cos(),
     ];
     for v in probes {
-        for b in v.to_bits().to_le_bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
+        h = fnv1a(h, &v.to_bits().to_le_bytes());
+    }
+    h
+}
+
+/// FNV-1a (64 bits) of `bytes`, going on from `h`.
+fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
     h
 }
@@ -94,17 +100,10 @@ pub fn file_name(searches: &[Search]) -> String {
     let mut keys: Vec<[u64; 8]> = searches.iter().map(Geometry::key).collect();
     keys.sort_unstable();
     keys.dedup();
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |bytes: &[u8]| {
-        for &b in bytes {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    };
-    eat(&stamp().to_le_bytes());
-    eat(&FORMAT.to_le_bytes());
+    let mut h = fnv1a(0xcbf2_9ce4_8422_2325, &stamp().to_le_bytes());
+    h = fnv1a(h, &FORMAT.to_le_bytes());
     for k in keys.iter().flatten() {
-        eat(&k.to_le_bytes());
+        h = fnv1a(h, &k.to_le_bytes());
     }
     format!("dbs-{h:016x}.tables")
 }
