@@ -18,7 +18,7 @@
 //!
 //! Of the headers only `Range`, `If-Range` and `If-Modified-Since` mean
 //! something here ([`plan`]), and for the editor's PUT `Content-Length`,
-//! `Transfer-Encoding`, `X-Crazy-Token` and `X-Crazy-Base` (kept as sent);
+//! `Transfer-Encoding` and `X-Crazy-Token` (kept as sent);
 //! the rest are checked and passed over.
 
 /// The most bytes of a request's line and headers, the empty line included.
@@ -55,9 +55,6 @@ pub struct Head {
     pub transfer_encoding: Option<String>,
     /// The `X-Crazy-Token` header's value: the editor's secret.
     pub token: Option<String>,
-    /// The `X-Crazy-Base` header's value: the version of a file the
-    /// editor's page loaded.
-    pub base: Option<String>,
 }
 
 /// Why a head is refused: each is one status code.
@@ -194,7 +191,6 @@ fn parse(head: &[u8]) -> Result<Head, Refusal> {
         content_length: None,
         transfer_encoding: None,
         token: None,
-        base: None,
     };
     for l in lines {
         let l = text(l, true)?;
@@ -210,7 +206,6 @@ fn parse(head: &[u8]) -> Result<Head, Refusal> {
             "content-length" => &mut h.content_length,
             "transfer-encoding" => &mut h.transfer_encoding,
             "x-crazy-token" => &mut h.token,
-            "x-crazy-base" => &mut h.base,
             _ => continue,
         };
         // Two of one: which one the client meant is not known.
@@ -428,14 +423,12 @@ mod tests {
         assert_eq!((h.method, h.path.as_str()), (Method::Get, "/a%20b"));
         assert_eq!(h.range.as_deref(), Some("bytes=0-1"));
         assert_eq!(head(b"HEAD / HTTP/1.0\n\n").method, Method::Head);
-        // The editor's save: its length, token and base kept as sent.
-        let p = head(
-            b"PUT /_edit/map HTTP/1.1\r\nContent-Length: 12\r\nX-Crazy-Token: ab\r\nx-crazy-base: 7f\r\n\r\n",
-        );
+        // The editor's save: its length and token kept as sent.
+        let p = head(b"PUT /_edit/save HTTP/1.1\r\nContent-Length: 12\r\nx-crazy-token: ab\r\n\r\n");
         assert_eq!(p.method, Method::Put);
         assert_eq!(
-            (p.content_length.as_deref(), p.token.as_deref(), p.base.as_deref()),
-            (Some("12"), Some("ab"), Some("7f"))
+            (p.content_length.as_deref(), p.token.as_deref()),
+            (Some("12"), Some("ab"))
         );
         assert_eq!(
             refused(b"PUT / HTTP/1.1\r\nX-Crazy-Token: a\r\nX-Crazy-Token: b\r\n\r\n"),

@@ -1265,6 +1265,16 @@ fn put(port: u16, path: &str, headers: &str, body: &[u8]) -> Answer {
     ask(port, &raw)
 }
 
+/// A save's body (`site::edit::save_parts`): NAME BASE LENGTH, then the text.
+fn save_body(parts: &[(&str, &str, &[u8])]) -> Vec<u8> {
+    let mut out = Vec::new();
+    for (name, base, text) in parts {
+        out.extend_from_slice(format!("{name} {base} {}\n", text.len()).as_bytes());
+        out.extend_from_slice(text);
+    }
+    out
+}
+
 #[test]
 fn edit_saves_only_with_its_token_only_its_files_and_nothing_else() {
     let s = Scratch::new("edit-bounds");
@@ -1275,7 +1285,7 @@ fn edit_saves_only_with_its_token_only_its_files_and_nothing_else() {
     assert_eq!(token.len(), 32, "{token}");
     let p = srv.port();
     let before = s.listing();
-    let map = s.read("room/room.txt");
+    let (map, list) = (s.read("room/room.txt"), s.read("room/room.textures"));
     let auth = format!("X-Crazy-Token: {token}\r\n");
     // Reading needs the token too; with it, the file and its version.
     assert_eq!(get(p, "/_edit/map").0, 403);
@@ -1290,55 +1300,97 @@ fn edit_saves_only_with_its_token_only_its_files_and_nothing_else() {
         .find_map(|l| l.strip_prefix("X-Crazy-Version: "))
         .unwrap()
         .to_string();
+    assert_eq!(version, crazy_tools::site::edit::version(&map));
+    let list_version = crazy_tools::site::edit::version(&list);
     let mut edited = map.clone();
     edited[17 * 3 + 5] = b'2';
-    let base = format!("{auth}X-Crazy-Base: {version}\r\n");
-    let wrong = "X-Crazy-Token: 00000000000000000000000000000000\r\n".to_string() + &base[auth.len()..];
-    let big = vec![b' '; 256 * 1024 + 1];
+    let save = save_body(&[("map", &version, &edited)]);
+    let wrong = "X-Crazy-Token: 00000000000000000000000000000000\r\n".to_string();
+    let big = save_body(&[("map", &version, &vec![b' '; 256 * 1024 + 1])]);
+    let huge = vec![b' '; 3 * 256 * 1024 + 193];
+    let mut open = map.clone();
+    open[3] = b' ';
+    let more_list = [&list[..], b"3 greybrick.bitmap\n"].concat();
     for (what, path, headers, body, code) in [
+        ("no token", "/_edit/save", String::new(), save.clone(), 403),
+        ("a wrong token", "/_edit/save", wrong, save.clone(), 403),
         (
-            "no token",
-            "/_edit/map",
-            format!("X-Crazy-Base: {version}\r\n"),
-            &edited[..],
-            403,
+            "another path",
+            "/_edit/other.txt",
+            auth.clone(),
+            save.clone(),
+            404,
         ),
-        ("a wrong token", "/_edit/map", wrong, &edited, 403),
-        ("another path", "/_edit/other.txt", base.clone(), &edited, 404),
         (
             "a path with ..",
             "/_edit/../room/room.txt",
-            base.clone(),
-            &edited,
+            auth.clone(),
+            save.clone(),
             404,
         ),
         (
             "a path with %2e%2e",
             "/_edit/%2e%2e/room.txt",
-            base.clone(),
-            &edited,
+            auth.clone(),
+            save.clone(),
             404,
         ),
-        ("a file of the page", "/index.html", base.clone(), &edited, 405),
-        ("over the bound", "/_edit/map", base.clone(), &big, 413),
-        ("no base", "/_edit/map", auth.clone(), &edited, 428),
+        (
+            "a file of the page",
+            "/index.html",
+            auth.clone(),
+            save.clone(),
+            405,
+        ),
+        ("one file alone", "/_edit/map", auth.clone(), edited.clone(), 405),
+        ("over the bound", "/_edit/save", auth.clone(), huge, 413),
+        ("a file over the bound", "/_edit/save", auth.clone(), big, 400),
+        (
+            "not a save's parts",
+            "/_edit/save",
+            auth.clone(),
+            edited.clone(),
+            400,
+        ),
+        (
+            "a part cut short",
+            "/_edit/save",
+            auth.clone(),
+            save[..save.len() - 1].to_vec(),
+            400,
+        ),
         (
             "an old base",
-            "/_edit/map",
-            format!("{auth}X-Crazy-Base: 0-0\r\n"),
-            &edited,
+            "/_edit/save",
+            auth.clone(),
+            save_body(&[("map", "0-0", &edited)]),
             409,
         ),
+        // Refused whole: a good list with a map changed on disk meanwhile,
+        // or with a map whose border is open, writes not even the list.
+        (
+            "a good list, an old map",
+            "/_edit/save",
+            auth.clone(),
+            save_body(&[("list", &list_version, &more_list), ("map", "0-0", &edited)]),
+            409,
+        ),
+        (
+            "a good list, an open border",
+            "/_edit/save",
+            auth.clone(),
+            save_body(&[("list", &list_version, &more_list), ("map", &version, &open)]),
+            422,
+        ),
     ] {
-        let a = put(p, path, &headers, body);
+        let a = put(p, path, &headers, &body);
         assert_eq!(a.code, code, "{what}: {}", String::from_utf8_lossy(&a.body));
         assert_eq!(s.read("room/room.txt"), map, "{what}: the map was written");
+        assert_eq!(s.read("room/room.textures"), list, "{what}: the list was written");
         assert_eq!(s.listing(), before, "{what}: a file was written");
     }
     // An open border is refused (mapmake's rule), naming the square.
-    let mut open = map.clone();
-    open[3] = b' ';
-    let a = put(p, "/_edit/map", &base, &open);
+    let a = put(p, "/_edit/save", &auth, &save_body(&[("map", &version, &open)]));
     assert_eq!(a.code, 422, "{}", String::from_utf8_lossy(&a.body));
     assert!(
         String::from_utf8_lossy(&a.body).contains("border"),
@@ -1346,14 +1398,43 @@ fn edit_saves_only_with_its_token_only_its_files_and_nothing_else() {
         String::from_utf8_lossy(&a.body)
     );
     assert_eq!(s.read("room/room.txt"), map);
-    // A good save: written, only its line changed, a new version.
-    let a = put(p, "/_edit/map", &base, &edited);
+    // A good save: written, only its line changed, every version named.
+    let a = put(p, "/_edit/save", &auth, &save);
     assert_eq!(a.code, 200, "{}", String::from_utf8_lossy(&a.body));
     assert_eq!(s.read("room/room.txt"), edited);
     assert_eq!(s.listing(), before, "a save left another file");
+    let versions = a
+        .head
+        .lines()
+        .find_map(|l| l.strip_prefix("X-Crazy-Versions: "))
+        .unwrap()
+        .to_string();
+    let sym = s.read("room/room.sym");
+    let v = crazy_tools::site::edit::version;
+    assert_eq!(
+        versions,
+        format!("list={} symbols={} map={}", v(&list), v(&sym), v(&edited))
+    );
     // The old version is now stale.
-    assert_eq!(put(p, "/_edit/map", &base, &map).code, 409);
+    assert_eq!(put(p, "/_edit/save", &auth, &save).code, 409);
     assert_eq!(s.read("room/room.txt"), edited);
+    // A new symbol and a map that uses it are saved together (each
+    // checked with the other, not with the file on disk).
+    let new_sym = [&sym[..], b"n 9 2 1\n"].concat();
+    let mut with_n = edited.clone();
+    with_n[17 * 2 + 2] = b'n';
+    let a = put(
+        p,
+        "/_edit/save",
+        &auth,
+        &save_body(&[("symbols", &v(&sym), &new_sym), ("map", &v(&edited), &with_n)]),
+    );
+    assert_eq!(a.code, 200, "{}", String::from_utf8_lossy(&a.body));
+    assert_eq!(
+        (s.read("room/room.sym"), s.read("room/room.txt")),
+        (new_sym, with_n)
+    );
+    assert_eq!(s.listing(), before, "a save left another file");
 }
 
 #[test]
@@ -1397,9 +1478,9 @@ fn edit_keeps_crlf_and_the_lines_it_did_not_change() {
     lf[17 * 2 + 3] = b'r';
     let a = put(
         srv.port(),
-        "/_edit/map",
-        &format!("X-Crazy-Token: {token}\r\nX-Crazy-Base: {version}\r\n"),
-        &lf,
+        "/_edit/save",
+        &format!("X-Crazy-Token: {token}\r\n"),
+        &save_body(&[("map", &version, &lf)]),
     );
     assert_eq!(a.code, 200, "{}", String::from_utf8_lossy(&a.body));
     let mut want = crlf.into_bytes();

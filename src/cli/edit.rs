@@ -28,14 +28,15 @@ pictures beside the list (under a free name), one list line each, the
 symbol table and the text map.
 
 It prints one line: the address, with a token only that page holds. A save
-must carry it, and writes only the text map, the symbol table or the texture
-list named here, atomically, changing only the lines that changed; a file
-changed on disk since the page loaded it is not overwritten (the page says
-so and offers to reload). A saved map must compile as mapmake compiles it:
-an open border needs --allow-open-border. A new picture (PUT
-/_edit/picture/NAME, at most 16 MiB) is written beside the list, never over
-a file. Everything else is as serve: its bounds, its paths, nothing else
-written. A save is at most 256 KiB.
+must carry it, and writes only the text map, the symbol table and the
+texture list named here, together (all of them or none), changing only the
+lines that changed; when a file changed on disk since the page loaded it,
+none is written (the page says so and offers to reload). A saved map must
+compile with the saved table as mapmake compiles it: an open border needs
+--allow-open-border. A new picture (PUT /_edit/picture/NAME, at most 16 MiB)
+is written beside the list, never over a file. Everything else is as serve:
+its bounds, its paths, nothing else written. Each file saved is at most
+256 KiB.
 
 Examples:
   crazy-tools edit maps/arena1.textures --map maps/arena1.txt -s maps/arena1.sym

@@ -349,19 +349,29 @@
     ed.stroke = false;
   }
 
-  // PUTs `body` to the editor's file `path` over version `base`: the new
-  // version, or null with the server's answer on the page.
-  async function putFile(path, base, body) {
-    const r = await editFetch(path, {
+  // PUTs the files that changed, together, each over the version the page
+  // loaded (site::edit::save_parts): the server writes all of them or none.
+  // The status, and each file's version now ({list, symbols, map}), or
+  // null with the server's answer on the page.
+  async function putSave(parts) {
+    const body = parts.map((p) => `${p.name} ${p.base} ${encoder.encode(p.text).length}\n${p.text}`).join("");
+    const r = await editFetch("save", {
       method: "PUT",
-      headers: { "X-Crazy-Base": base, "Content-Type": "text/plain; charset=utf-8" },
+      headers: { "Content-Type": "text/plain; charset=utf-8" },
       body,
     });
     const said = await r.text();
-    if (r.ok) return { status: r.status, version: r.headers.get("X-Crazy-Version") };
+    if (r.ok) {
+      const versions = {};
+      for (const kv of (r.headers.get("X-Crazy-Versions") || "").split(" ")) {
+        const [k, v] = kv.split("=");
+        versions[k] = v;
+      }
+      return { status: r.status, versions };
+    }
     message(said);
     $("reload").hidden = r.status !== 409;
-    return { status: r.status, version: null };
+    return { status: r.status, versions: null };
   }
 
   // A dropped picture written beside the list under a free name (never over
@@ -391,7 +401,7 @@
 
   // Saves the dropped pictures still used (each a new file beside the
   // list, and one line of the list), then the list, the symbol table and
-  // the map, each only if it changed: the last status.
+  // the map together, all or none: the last status.
   async function save() {
     for (const p of ed.pictures) {
       if (p.listed || !used(p.n)) continue;
@@ -407,21 +417,17 @@
       ed.listText = text();
       p.listed = true;
     }
-    if (ed.listText !== ed.listSaved) {
-      const r = await putFile("list", ed.listVersion, ed.listText);
-      if (!r.version) return r.status;
-      ed.listVersion = r.version;
-      ed.listSaved = ed.listText;
-    }
-    if (ed.symText !== ed.symSaved) {
-      const r = await putFile("symbols", ed.symVersion, ed.symText);
-      if (!r.version) return r.status;
-      ed.symVersion = r.version;
-      ed.symSaved = ed.symText;
-    }
-    const r = await putFile("map", ed.mapVersion, ed.map);
-    if (!r.version) return r.status;
-    ed.mapVersion = r.version;
+    const parts = [];
+    if (ed.listText !== ed.listSaved) parts.push({ name: "list", base: ed.listVersion, text: ed.listText });
+    if (ed.symText !== ed.symSaved) parts.push({ name: "symbols", base: ed.symVersion, text: ed.symText });
+    parts.push({ name: "map", base: ed.mapVersion, text: ed.map });
+    const r = await putSave(parts);
+    if (!r.versions) return r.status;
+    ed.listVersion = r.versions.list;
+    ed.listSaved = ed.listText;
+    ed.symVersion = r.versions.symbols;
+    ed.symSaved = ed.symText;
+    ed.mapVersion = r.versions.map;
     message("saved");
     return r.status;
   }

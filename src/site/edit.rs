@@ -196,6 +196,67 @@ pub fn version(bytes: &[u8]) -> String {
     format!("{h:016x}-{}", bytes.len())
 }
 
+/// The files one save replaces, by name, as `PUT /_edit/save` sends them.
+pub const SAVED: [&str; 3] = ["list", "symbols", "map"];
+
+/// One file of a save: its name (one of [`SAVED`]), the version the page
+/// loaded ([`version`]) and the text that replaces it.
+#[derive(Debug, PartialEq, Eq)]
+pub struct SavePart<'a> {
+    /// `list`, `symbols` or `map`.
+    pub name: &'a str,
+    /// The version it replaces.
+    pub base: &'a str,
+    /// The new text.
+    pub text: &'a str,
+}
+
+/// A save's body read: parts, each a head line `NAME BASE LENGTH` (LF
+/// ended) and then LENGTH bytes of text, each name of [`SAVED`] at most
+/// once, each text at most `most` bytes; nothing before, between or after
+/// them. The error names the part and the byte offset where it went wrong.
+pub fn save_parts(body: &str, most: usize) -> std::result::Result<Vec<SavePart<'_>>, String> {
+    let mut parts: Vec<SavePart> = Vec::new();
+    let mut at = 0;
+    // Bounded: each pass consumes a head line, or ends.
+    while at < body.len() {
+        let rest = &body[at..];
+        let Some(end) = rest.find('\n') else {
+            return Err(format!("byte {at}: a part's head line has no end"));
+        };
+        let head = &rest[..end];
+        let words: Vec<&str> = head.split(' ').collect();
+        let [name, base, len] = words[..] else {
+            return Err(format!(
+                "byte {at}: a part's head is NAME BASE LENGTH, not {head:?}"
+            ));
+        };
+        let Some(&name) = SAVED.iter().find(|&&n| n == name) else {
+            return Err(format!(
+                "byte {at}: {name:?} is not a file the editor saves (list, symbols, map)"
+            ));
+        };
+        if parts.iter().any(|p| p.name == name) {
+            return Err(format!("byte {at}: the {name} twice"));
+        }
+        let len: usize = len
+            .parse()
+            .map_err(|_| format!("byte {at}: the {name}'s length {len:?} is not a number"))?;
+        if len > most {
+            return Err(format!(
+                "byte {at}: the {name} is {len} bytes, more than a file the editor saves ({most})"
+            ));
+        }
+        let from = at + end + 1;
+        let Some(text) = body.get(from..from + len) else {
+            return Err(format!("byte {from}: the {name} is not {len} bytes of text"));
+        };
+        parts.push(SavePart { name, base, text });
+        at = from + len;
+    }
+    Ok(parts)
+}
+
 /// `new` laid over `old` a line at a time: a line whose text is the same is
 /// `old`'s, byte for byte (its CR LF or LF kept); a changed or added line
 /// is `new`'s, ended as `old`'s line at that place was (or as `old`'s first
@@ -313,6 +374,43 @@ mod tests {
                 .unwrap_err()
                 .contains("options of -a dbs")
         );
+    }
+
+    #[test]
+    fn a_save_is_its_parts_each_named_once_and_whole() {
+        let b = "map 1-2 3\nab\nlist 0-0 0\n";
+        assert_eq!(
+            save_parts(b, 10).unwrap(),
+            [
+                SavePart {
+                    name: "map",
+                    base: "1-2",
+                    text: "ab\n"
+                },
+                SavePart {
+                    name: "list",
+                    base: "0-0",
+                    text: ""
+                },
+            ]
+        );
+        assert_eq!(save_parts("", 10).unwrap(), []);
+        // A length counts bytes: "é" is two.
+        assert_eq!(save_parts("symbols v 2\né", 10).unwrap()[0].text, "é");
+        for (bad, says) in [
+            ("map 1-2 3\nab", "byte 10: the map is not 3 bytes"),
+            ("map 1-2 3\nab\nmap 1-2 0\n", "byte 13: the map twice"),
+            ("key 1-2 0\n", "\"key\" is not a file"),
+            ("map 1-2\n", "NAME BASE LENGTH"),
+            ("map 1-2 x\n", "length \"x\" is not a number"),
+            ("map 1-2 11\n", "more than a file the editor saves (10)"),
+            ("map 1-2 0", "byte 0: a part's head line has no end"),
+            ("symbols v 1\né", "not 1 bytes of text"),
+            ("\n", "not \"\""),
+        ] {
+            let e = save_parts(bad, 10).unwrap_err();
+            assert!(e.contains(says), "{bad:?}: {e}");
+        }
     }
 
     #[test]

@@ -1,12 +1,13 @@
 //! The editor's requests (`crazy-tools edit`): `/_edit/map`, `/_edit/symbols`
 //! and `/_edit/list`, the three files named on the command line, read with
-//! GET and saved with PUT; nothing else is written. Every request under
-//! `/_edit/` needs the token the server printed (`X-Crazy-Token`); a save
-//! names the version it replaces (`X-Crazy-Base`, what the GET gave in
-//! `X-Crazy-Version`) and is refused (409) when the file is no longer that
-//! one. What is saved is checked first as `mapmake` would read it, then laid
-//! over the file on disk a line at a time (only changed lines change) and
-//! written atomically (`crazy_tools::io::write`). A new picture for the
+//! GET, and saved together with one `PUT /_edit/save`; nothing else is
+//! written. Every request under `/_edit/` needs the token the server
+//! printed (`X-Crazy-Token`). A save names, for each file it changes, the
+//! version it replaces (what the GET gave in `X-Crazy-Version`) and is
+//! refused whole (409) when a file is no longer that one. The files as
+//! they would be saved are checked together as `mapmake` would read them,
+//! each laid over the file on disk a line at a time (only changed lines
+//! change), and written all or none (`crazy_tools::io::write_all`). A new picture for the
 //! list is `PUT /_edit/picture/NAME`: a plain name with a picture's
 //! extension, written beside the list as a new file, never over one
 //! (`crazy_tools::io::write_new`).
@@ -21,8 +22,11 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// The most bytes one save may send (a 128x128 text map is 16,512).
+/// The most bytes a file the editor saves may have (a 128x128 text map is
+/// 16,512).
 pub const MAX_UPLOAD: usize = 256 * 1024;
+/// The most bytes one save may send: its three files and their heads.
+pub const MAX_SAVE: usize = 3 * MAX_UPLOAD + 3 * 64;
 /// The most bytes a new picture may have (what the page dithers).
 pub use crazy_tools::site::edit::MAX_PICTURE;
 /// The pictures a new one may be, by its name's extension (what `dither`
@@ -60,6 +64,17 @@ enum Which {
     List,
 }
 
+impl Which {
+    /// Its name in a save ([`edit::SAVED`]) and under `/_edit/`.
+    fn name(self) -> &'static str {
+        match self {
+            Which::Map => "map",
+            Which::Symbols => "symbols",
+            Which::List => "list",
+        }
+    }
+}
+
 impl Edit {
     fn path(&self, w: Which) -> &PathBuf {
         match w {
@@ -85,24 +100,13 @@ impl Edit {
         Ok((t, v))
     }
 
-    /// `text` is a good `w`: the text map compiles with the table on disk
-    /// (its border closed unless allowed), a table compiles the map on disk,
-    /// a list reads.
-    fn check(&self, w: Which, text: &str) -> Result<(), String> {
+    /// The three files as they would be saved are good together: the list
+    /// reads, and the text map compiles with the table (its border closed
+    /// unless allowed), as `mapmake` reads them.
+    fn check(&self, list: &str, symbols: &str, map: &str) -> Result<(), String> {
         let e = |e: crazy_tools::Error| e.to_string();
-        match w {
-            Which::Map => {
-                let (sym, _) = self.read(Which::Symbols)?;
-                edit::compile(&self.map, text, &self.symbols, &sym, self.allow_open_border).map_err(e)?;
-            }
-            Which::Symbols => {
-                let (map, _) = self.read(Which::Map)?;
-                edit::compile(&self.map, &map, &self.symbols, text, self.allow_open_border).map_err(e)?;
-            }
-            Which::List => {
-                TextureList::parse(&self.list, text).map_err(e)?;
-            }
-        }
+        TextureList::parse(&self.list, list).map_err(e)?;
+        edit::compile(&self.map, map, &self.symbols, symbols, self.allow_open_border).map_err(e)?;
         Ok(())
     }
 }
@@ -133,6 +137,7 @@ pub(super) fn answer(
         Some("map") => Which::Map,
         Some("symbols") => Which::Symbols,
         Some("list") => Which::List,
+        Some("save") => return save(stream, head, rest, ed, until),
         Some(p) if p.starts_with("picture/") => {
             return picture(stream, head, rest, ed, until, &p["picture/".len()..]);
         }
@@ -155,55 +160,81 @@ pub(super) fn answer(
             }
             Err(e) => no(500, &e),
         },
-        Method::Put => {
-            let len = match length(head, MAX_UPLOAD) {
-                Ok(l) => l,
-                Err((code, msg)) => return no(code, &msg),
-            };
-            let Some(base) = head.base.as_deref() else {
-                return no(428, "a save names the version it replaces (X-Crazy-Base)");
-            };
-            let body = match body(stream, rest, len, until) {
-                Ok(b) => b,
-                Err(e) if e.kind() == ErrorKind::TimedOut => {
-                    return no(408, "the body did not arrive in time");
-                }
-                Err(e) => return Err(e),
-            };
-            let Ok(new) = String::from_utf8(body) else {
-                return no(400, "the text is not UTF-8");
-            };
-            let _one = ed.saving.lock().unwrap_or_else(|p| p.into_inner());
-            let (old, now) = match ed.read(which) {
-                Ok(r) => r,
-                Err(e) => return no(500, &e),
-            };
-            if now != base {
+        Method::Put => no(
+            405,
+            "a save is one PUT to /_edit/save: the changed files together, written all or none",
+        ),
+    }
+}
+
+/// `PUT /_edit/save`: the files that changed, together ([`edit::save_parts`]),
+/// each over the version the page loaded. Checked together (the map with
+/// the table it is saved with), then written all or none
+/// (`crazy_tools::io::write_all`), each only its changed lines. The answer
+/// names every file's version now (`X-Crazy-Versions: list=… symbols=… map=…`).
+fn save(stream: &TcpStream, head: &Head, rest: &[u8], ed: &Edit, until: Instant) -> std::io::Result<()> {
+    let no = |code, msg: &str| short(stream, code, msg, &[]);
+    if head.method != Method::Put {
+        return no(405, "a save is sent with PUT");
+    }
+    let len = match length(head, MAX_SAVE) {
+        Ok(l) => l,
+        Err((code, msg)) => return no(code, &msg),
+    };
+    let body = match body(stream, rest, len, until) {
+        Ok(b) => b,
+        Err(e) if e.kind() == ErrorKind::TimedOut => {
+            return no(408, "the body did not arrive in time");
+        }
+        Err(e) => return Err(e),
+    };
+    let Ok(body) = String::from_utf8(body) else {
+        return no(400, "the save is not UTF-8 text");
+    };
+    let parts = match edit::save_parts(&body, MAX_UPLOAD) {
+        Ok(p) => p,
+        Err(e) => return no(400, &format!("the save: {e}")),
+    };
+    let _one = ed.saving.lock().unwrap_or_else(|p| p.into_inner());
+    // Every file as it is now, and as it would be saved.
+    let mut files = Vec::with_capacity(3);
+    for w in [Which::List, Which::Symbols, Which::Map] {
+        let (old, now) = match ed.read(w) {
+            Ok(r) => r,
+            Err(e) => return no(500, &e),
+        };
+        let new = match parts.iter().find(|p| p.name == w.name()) {
+            Some(p) if p.base != now => {
                 return no(
                     409,
                     &format!(
                         "{} changed on disk since the page loaded it: reload to see it (nothing was written)",
-                        ed.path(which).display()
+                        ed.path(w).display()
                     ),
                 );
             }
-            let merged = edit::merge_lines(&old, &new);
-            if let Err(e) = ed.check(which, &merged) {
-                return no(422, &e);
-            }
-            if merged != old
-                && let Err(e) = crazy_tools::io::write(ed.path(which), merged.as_bytes())
-            {
-                return no(500, &e.to_string());
-            }
-            short(
-                stream,
-                200,
-                "saved",
-                &[("X-Crazy-Version", edit::version(merged.as_bytes()))],
-            )
-        }
+            Some(p) => edit::merge_lines(&old, p.text),
+            None => old.clone(),
+        };
+        files.push((w, old, new));
     }
+    if let Err(e) = ed.check(&files[0].2, &files[1].2, &files[2].2) {
+        return no(422, &format!("{e} (nothing was written)"));
+    }
+    let changed: Vec<_> = files
+        .iter()
+        .filter(|(_, old, new)| old != new)
+        .map(|(w, _, new)| (ed.path(*w).clone(), new.clone().into_bytes()))
+        .collect();
+    if let Err(e) = crazy_tools::io::write_all(&changed) {
+        return no(500, &format!("{e} (nothing was written)"));
+    }
+    let versions = files
+        .iter()
+        .map(|(w, _, new)| format!("{}={}", w.name(), edit::version(new.as_bytes())))
+        .collect::<Vec<_>>()
+        .join(" ");
+    short(stream, 200, "saved", &[("X-Crazy-Versions", versions)])
 }
 
 /// The length a PUT announces, within `most`; else the answer to give.
