@@ -1802,6 +1802,7 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
     let symbols = |b: &mut Browser| b.eval("crazy.edit.symbols()");
     // Onto the x side of symbol 'r' (value 3): texture 3, the lowest free
     // number, dithered with the list's default as `dither` does the file.
+    let before_drop = symbols(&mut b);
     let at = centre(&mut b, "#palette button[data-ch='r'] canvas[data-side='x']");
     let d = drop_file(&mut b, &s.path("drop/frowny.png"), at);
     assert_eq!(d["n"], 3, "{d}: {}", said(&mut b));
@@ -1827,6 +1828,25 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
         .cloned()
         .unwrap();
     assert_eq!((r["x"].clone(), r["y"].clone()), (json!(3), json!(2)), "{r}");
+    // A drop is one step of undo: the table and the frame before it, and
+    // redo gives it back; the palette shows each.
+    let dropped = (symbols(&mut b), b.eval("crazy.edit.mapFile()"));
+    let r_x = |b: &mut Browser| {
+        b.eval("document.querySelector(\"#palette button[data-ch='r']\").title")
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    b.eval("crazy.edit.undo()");
+    assert_eq!(symbols(&mut b), before_drop, "undo of a drop");
+    assert!(r_x(&mut b).contains("x side texture 1,"), "{}", r_x(&mut b));
+    b.eval("crazy.edit.redo()");
+    assert_eq!(
+        (symbols(&mut b), b.eval("crazy.edit.mapFile()")),
+        dropped,
+        "redo of a drop"
+    );
+    assert!(r_x(&mut b).contains("x side texture 3,"), "{}", r_x(&mut b));
     // Not a picture, and over the bound: one message each, nothing changed.
     let before = (symbols(&mut b), b.eval("crazy.edit.list()"));
     for (file, says) in [
@@ -2014,6 +2034,19 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
     assert!(
         now.ends_with("5 frowny-2.png\n6 camera.jpg -a atkinson\n"),
         "{now}"
+    );
+    // A drop undone is not saved: no picture written, the list and the
+    // table as they were.
+    let (listing, table) = (s.listing(), s.read("room/room.sym"));
+    let at = centre(&mut b, "#palette button[data-ch='2'] span");
+    let d = drop_file(&mut b, &s.path("drop/frowny.png"), at);
+    assert_eq!(d["n"], 7, "{d}: {}", said(&mut b));
+    b.eval("crazy.edit.undo()");
+    assert_eq!(b.eval("crazy.edit.save()"), 200, "{}", said(&mut b));
+    assert_eq!(s.listing(), listing);
+    assert_eq!(
+        (s.read("room/room.textures"), s.read("room/room.sym")),
+        (now.into_bytes(), table)
     );
 }
 

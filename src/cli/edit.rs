@@ -18,8 +18,8 @@ Serves the page of the world (as site writes it) on 127.0.0.1 only, in edit
 mode: the map from above beside the frame; click or drag on it to paint
 squares with the symbol table's symbols (the palette shows each one's x
 and y textures), right-click to pick a symbol up, drag the player to move
-it, Ctrl+Z and Ctrl+Y (or the buttons) to undo and redo. The frame is drawn
-by the same engine after every change. Drop a picture (PNG, JPEG, GIF, BMP,
+it, Ctrl+Z and Ctrl+Y (or the buttons) to undo and redo a stroke or a
+drop. The frame is drawn by the same engine after every change. Drop a picture (PNG, JPEG, GIF, BMP,
 WebP) on a symbol's texture in the palette, or on a wall in the frame: it is
 dithered in the page by the library (the bytes dither makes of the file,
 with the options typed in the page's box, or the list's default) and that

@@ -268,15 +268,37 @@
     if (compile(s.lines.join("\n"))) message(saidBorder());
   }
 
+  // What undo and redo step between: the text map and the symbol table (a
+  // drop changes the table; its texture stays in the module, unused, and a
+  // picture no symbol uses is not saved).
+  const state = () => ({ map: ed.map, sym: ed.symText });
+  const sameState = (a, b) => a.map === b.map && a.sym === b.sym;
+
   function startStroke() {
-    ed.undo.push(ed.map);
+    ed.undo.push(state());
     ed.redo = [];
+  }
+
+  // The page put back to `st`: the table (when it differs) and the map,
+  // compiled; false, and nothing changed, when the module refuses it.
+  function restore(st) {
+    const was = ed.symText;
+    if (st.sym !== was) setSymbols(st.sym);
+    if (compile(st.map)) {
+      if (st.sym !== was) {
+        palette();
+        choose(ed.brush);
+      }
+      return true;
+    }
+    if (st.sym !== was) setSymbols(was);
+    return false;
   }
 
   function undo() {
     if (!ed.undo.length) return;
-    const was = ed.map;
-    if (compile(ed.undo[ed.undo.length - 1])) {
+    const was = state();
+    if (restore(ed.undo[ed.undo.length - 1])) {
       ed.undo.pop();
       ed.redo.push(was);
       message(saidBorder());
@@ -285,8 +307,8 @@
 
   function redo() {
     if (!ed.redo.length) return;
-    const was = ed.map;
-    if (compile(ed.redo[ed.redo.length - 1])) {
+    const was = state();
+    if (restore(ed.redo[ed.redo.length - 1])) {
       ed.redo.pop();
       ed.undo.push(was);
       message(saidBorder());
@@ -344,7 +366,7 @@
   }
 
   function mouseup() {
-    if (ed.drag === "paint" && ed.stroke && ed.undo[ed.undo.length - 1] === ed.map) ed.undo.pop();
+    if (ed.drag === "paint" && ed.stroke && sameState(ed.undo[ed.undo.length - 1], state())) ed.undo.pop();
     ed.drag = null;
     ed.stroke = false;
   }
@@ -525,10 +547,13 @@
     const y = side === "x" ? syms[0].y : n;
     put(d.bitmap);
     check(w.crazy_add_texture(n), file.name);
+    const before = state();
     if (w.crazy_retexture(value, x, y) !== 0) {
       message(text());
       return null;
     }
+    ed.undo.push(before);
+    ed.redo = [];
     ed.symText = text();
     for (const s of syms) {
       s.x = x;
@@ -726,13 +751,11 @@
       add(s.ch, `'${s.ch}' value ${s.value}: x side texture ${s.x}, y side ${s.y} (drop a picture here)`, [s.x, s.y], s.value);
   }
 
-  // The symbol table and the texture list from the server, into the module.
-  async function loadTables() {
-    const sym = await editText("symbols");
-    put(encoder.encode(sym.text));
+  // The symbol table's text `t` into the module, and its symbols here.
+  function setSymbols(t) {
+    put(encoder.encode(t));
     check(w.crazy_symbols(), "the symbol table");
-    ed.symText = ed.symSaved = sym.text;
-    ed.symVersion = sym.version;
+    ed.symText = t;
     ed.symbols = text()
       .split("\n")
       .filter((l) => l)
@@ -740,6 +763,14 @@
         const [c, value, x, y] = l.split(" ").map(Number);
         return { ch: String.fromCharCode(c), value, x, y };
       });
+  }
+
+  // The symbol table and the texture list from the server, into the module.
+  async function loadTables() {
+    const sym = await editText("symbols");
+    setSymbols(sym.text);
+    ed.symSaved = sym.text;
+    ed.symVersion = sym.version;
     const list = await editText("list");
     put(encoder.encode(list.text));
     check(w.crazy_list(), "the texture list");
