@@ -6,7 +6,7 @@
 //! (the frames, the walk, the map from above, the sheet, the disk, the
 //! site) and not the map; `make -j2` writes the same bytes as `make`.
 
-use crate::util::{Scratch, root, walk};
+use crate::util::{Scratch, gnu_make, readme_makefile, root, walk};
 use std::path::Path;
 use std::process::Command;
 
@@ -33,18 +33,6 @@ fn copy_demo(to: &Path) {
         .unwrap();
     }
     std::fs::copy(root().join("Makefile"), to.join("Makefile")).unwrap();
-}
-
-/// Whether GNU make is on PATH (said visibly when not: the test skips).
-fn gnu_make() -> bool {
-    let gnu = Command::new("make")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success() && o.stdout.starts_with(b"GNU Make"));
-    if !gnu {
-        eprintln!("SKIPPED: GNU make is not on PATH");
-    }
-    gnu
 }
 
 fn make(dir: &Path, args: &[&str]) -> std::process::Output {
@@ -182,12 +170,7 @@ fn the_readmes_makefile_block_runs_in_an_empty_folder() {
     if !gnu_make() {
         return;
     }
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let section = &readme[readme
-        .find("## In a Makefile")
-        .expect("the README's Makefile section")..];
-    let start = section.find("```make\n").expect("a make block") + "```make\n".len();
-    let block = &section[start..start + section[start..].find("```").unwrap()];
+    let block = &readme_makefile();
     // Every variable the block uses, it sets (or make does: $@, $<, $*).
     for used in block.split("$(").skip(1) {
         let name = used.split([')', ' ', ':']).next().unwrap();

@@ -4,7 +4,7 @@
 //! over the DevTools protocol: its frames equal `preview`'s and `walk`'s
 //! pixel for pixel, keys move it as `walk` moves, a bad fragment says so.
 
-use crate::util::{Scratch, root};
+use crate::util::{Scratch, gnu_make, readme_makefile, root};
 use base64::Engine as _;
 use serde_json::{Value, json};
 use std::io::{BufRead, BufReader, Read, Write};
@@ -2054,4 +2054,143 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
 fn frame_point(b: &mut Browser, x: f64, y: f64) -> (f64, f64) {
     let r = b.eval("(() => { const r = document.getElementById('screen').getBoundingClientRect(); return [r.left, r.top]; })()");
     (r[0].as_f64().unwrap() + x, r[1].as_f64().unwrap() + y)
+}
+
+/// A world made from an empty folder with only the editor: `edit --new
+/// 16x16`, a picture dropped on each side of the walls, saved; the
+/// README's Makefile then builds it, and the page `make` built shows the
+/// frame the editor showed, pixel for pixel (and `preview` does too).
+#[test]
+fn a_world_made_in_the_editor_from_an_empty_folder_builds_with_make_into_the_frames_it_showed() {
+    let s = Scratch::outside("edit-new");
+    if !gnu_make() {
+        return;
+    }
+    let Some(mut b) = Browser::start(&s) else { return };
+    for (from, to) in [
+        ("assets/frowny.png", "frowny.png"),
+        ("assets/smiley.png", "smiley.png"),
+    ] {
+        s.write(
+            &format!("pictures/{to}"),
+            &std::fs::read(root().join(from)).unwrap(),
+        );
+    }
+    std::fs::create_dir_all(s.path("world/maps")).unwrap();
+    let files = ["maps/world.textures", "maps/world.txt", "maps/world.sym"];
+    let args: Vec<String> = [
+        "edit", files[0], "--map", files[1], "-s", files[2], "--new", "16x16",
+    ]
+    .map(String::from)
+    .to_vec();
+    let srv = Server::run(&s.path("world"), &args);
+    for f in files {
+        assert!(s.path(&format!("world/{f}")).is_file(), "--new wrote no {f}");
+    }
+    let pose = "#pos=8,8&theta=16&scale=2&still";
+    b.open(&format!("{}{pose}", srv.url));
+    let said = |b: &mut Browser| -> String {
+        b.eval("document.getElementById('message').textContent")
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    // A picture on each side of W: its textures 1 and 2, the table as it
+    // was (it named them already).
+    for (side, picture, n) in [("x", "frowny.png", 1), ("y", "smiley.png", 2)] {
+        let at = centre(
+            &mut b,
+            &format!("#palette button[data-ch='W'] canvas[data-side='{side}']"),
+        );
+        let d = drop_file(&mut b, &s.path(&format!("pictures/{picture}")), at);
+        assert_eq!(d["n"], n, "{picture}: {d}: {}", said(&mut b));
+    }
+    let table = s.read("world/maps/world.sym");
+    assert_eq!(b.eval("crazy.edit.save()"), 200, "{}", said(&mut b));
+    assert_eq!(s.read("world/maps/world.sym"), table, "the table changed");
+    let list = String::from_utf8(s.read("world/maps/world.textures")).unwrap();
+    assert!(list.ends_with("\n1 frowny.png\n2 smiley.png\n"), "{list}");
+    for p in ["frowny.png", "smiley.png"] {
+        assert_eq!(
+            s.read(&format!("world/maps/{p}")),
+            s.read(&format!("pictures/{p}"))
+        );
+    }
+    b.eval("document.body.classList.add('bare')");
+    b.settle();
+    let shown = b.shot(640, 400);
+    drop(srv);
+    // The README's Makefile, as written, with the binary on PATH.
+    std::fs::write(s.path("world/Makefile"), readme_makefile()).unwrap();
+    let path = format!(
+        "{}:{}",
+        s.bin.parent().unwrap().display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let out = Command::new("make")
+        .args(["out/site/index.html", "out/world.map"])
+        .env("PATH", &path)
+        .current_dir(s.path("world"))
+        .output()
+        .expect("run make");
+    assert!(
+        out.status.success(),
+        "make: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let site = Server::run(&s.path("world"), &["serve".into(), "out/site".into()]);
+    b.open(&format!("{}/{pose}&bare", site.url.trim_end_matches('/')));
+    same_pixels("the site make built", &b.shot(640, 400), &shown);
+    let world = s.path("world");
+    let run = Command::new(&s.bin)
+        .args(["preview", "--map", "out/world.map", "--textures", files[0]])
+        .args([
+            "--pos",
+            "8,8",
+            "--theta",
+            "16",
+            "--scale",
+            "2",
+            "--max-steps",
+            "16",
+            "-o",
+            "p.png",
+        ])
+        .current_dir(&world)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    same_pixels("preview of what make built", &png(&world.join("p.png")), &shown);
+}
+
+#[test]
+fn edit_new_writes_over_nothing_and_says_how_to_start() {
+    let s = Scratch::new("edit-new-refused");
+    let args = |extra: &[&str]| {
+        let mut a = vec![
+            "edit",
+            "w.textures",
+            "--map",
+            "w.txt",
+            "-s",
+            "w.sym",
+            "--port",
+            "0",
+        ];
+        a.extend_from_slice(extra);
+        a.into_iter().map(String::from).collect::<Vec<_>>()
+    };
+    let run = |a: Vec<String>| s.run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    // No files and no --new: the line says how to start one.
+    run(args(&[])).fails(1, &["w.txt: no such file", "--new WxH starts a new world"]);
+    // One of the three there: refused, and neither other file is made.
+    s.write("w.sym", b"mine\n");
+    let before = s.listing();
+    run(args(&["--new", "16x16"])).fails(1, &["w.sym: a file is there already"]);
+    assert_eq!(s.listing(), before);
+    assert_eq!(s.read("w.sym"), b"mine\n");
+    // A size the map cannot have is a usage error.
+    std::fs::remove_file(s.path("w.sym")).unwrap();
+    run(args(&["--new", "2x16"])).fails(2, &["--new", "3..128"]);
+    assert!(s.listing().ends_with(": []"), "{}", s.listing());
 }

@@ -6,6 +6,7 @@ use super::args::{ColourArgs, pose_of, position, theta};
 use super::serve::{self, edit::Edit};
 use clap::Args;
 use crazy_tools::dither::Settings;
+use crazy_tools::map::MapSize;
 use crazy_tools::scene::{Scene, Sources};
 use crazy_tools::{io, site};
 use std::io::Write;
@@ -38,7 +39,13 @@ is written beside the list, never over a file. Everything else is as serve:
 its bounds, its paths, nothing else written. Each file saved is at most
 256 KiB.
 
+With --new WxH it first writes a new world to the three files, none of
+which may exist: a WxH room walled with W, whose x and y sides are textures
+1 and 2 with no picture yet (drop one on each), and a list whose default
+is the demo's wall setting; the player starts in the room's middle.
+
 Examples:
+  crazy-tools edit world.textures --map world.txt -s world.sym --new 16x16
   crazy-tools edit maps/arena1.textures --map maps/arena1.txt -s maps/arena1.sym
   crazy-tools edit room.textures --map room.txt -s room.sym --port 0";
 
@@ -64,6 +71,9 @@ pub struct EditArgs {
     /// The start's look direction, 0..63 [default: 16, north]
     #[arg(long, value_name = "t", allow_negative_numbers = true, value_parser = theta)]
     pub theta: Option<u8>,
+    /// Start a new world: write a WxH room (walls W on the border, floor inside; W's sides are textures 1 and 2, for the first two pictures dropped), its symbol table and a list with only a default line to the three files named, none of which may exist yet
+    #[arg(long, value_name = "WxH")]
+    pub new: Option<MapSize>,
     /// Save a map whose outer ring has an empty square (as mapmake's)
     #[arg(long)]
     pub allow_open_border: bool,
@@ -84,8 +94,48 @@ pub(super) const DITHER: &[u8] = include_bytes!("dither.wasm");
 /// Its name in the page's folder.
 const DITHER_NAME: &str = "dither.wasm";
 
+/// `--new`: the starter world's three files, each new (written over
+/// nothing); all of them or none.
+fn start_new(a: &EditArgs, size: MapSize) -> Result<()> {
+    let texts = site::edit::starter(size);
+    let paths = [&a.map, &a.symbols, &a.list];
+    for p in paths {
+        if std::fs::symlink_metadata(p).is_ok() {
+            return Err(crazy_tools::Error::input(
+                p,
+                "a file is there already: --new starts a world in files that do not exist yet (leave --new out to edit it)",
+            )
+            .into());
+        }
+    }
+    for (i, (p, t)) in paths.iter().zip(&texts).enumerate() {
+        if let Err(e) = io::write_new(p, t.as_bytes()) {
+            // None or all: the ones made just now go again.
+            for made in &paths[..i] {
+                let _ = std::fs::remove_file(made);
+            }
+            return Err(e.into());
+        }
+    }
+    Ok(())
+}
+
 /// Runs `crazy-tools edit` (until stopped).
-pub fn run(a: EditArgs) -> Result<()> {
+pub fn run(mut a: EditArgs) -> Result<()> {
+    if let Some(size) = a.new {
+        start_new(&a, size)?;
+        // The room's middle, where the player can stand.
+        a.pos = a.pos.or(Some((size.w as f64 / 2.0, size.h as f64 / 2.0)));
+    } else if [&a.map, &a.symbols, &a.list]
+        .iter()
+        .all(|p| std::fs::symlink_metadata(p).is_err())
+    {
+        return Err(crazy_tools::Error::input(
+            &a.map,
+            "no such file, nor the table or the list: --new WxH starts a new world in them",
+        )
+        .into());
+    }
     let sources = Sources {
         map: a.map.clone(),
         key: None,

@@ -538,7 +538,11 @@
       message(`${e.message}: nothing changed`);
       return null;
     }
-    const n = w.crazy_free_texture();
+    // A side whose number no picture gives yet (a new world's table names
+    // its walls' numbers before any picture) gets the picture under that
+    // number, the table as it was; else a number nothing has or names.
+    const was = side === "both" ? 0 : syms[0][side];
+    const n = was && w.crazy_texture(was) === 0 ? was : w.crazy_free_texture();
     if (n === 0) {
       message(`${file.name}: every texture number 1..236 is taken: nothing changed`);
       return null;

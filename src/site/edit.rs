@@ -196,6 +196,39 @@ pub fn version(bytes: &[u8]) -> String {
     format!("{h:016x}-{}", bytes.len())
 }
 
+/// A new world's three files (`crazy-tools edit --new WxH`): the text map
+/// (a room of `size`, walls `W` on the border, floor inside), its symbol
+/// table (`W`: map value 1, textures 1 and 2, which no picture gives yet:
+/// a picture dropped on a side is that number) and a texture list with
+/// only its `default` line, the demo's wall setting. Each compiles and
+/// reads as `mapmake` and the pipeline read them (a test).
+pub fn starter(size: MapSize) -> [String; 3] {
+    let mut map = String::with_capacity((size.w + 1) * size.h);
+    for y in 0..size.h {
+        for x in 0..size.w {
+            let wall = x == 0 || y == 0 || x + 1 == size.w || y + 1 == size.h;
+            map.push(if wall { 'W' } else { ' ' });
+        }
+        map.push('\n');
+    }
+    let symbols = "\
+# SYMBOL VALUE X-TEXTURE Y-TEXTURE: the byte the map holds for the symbol,
+# and the texture numbers of its two sides (crazy-tools mapmake --help).
+# In the editor, drop a picture on a side to give that number a picture.
+W 1 1 2
+"
+    .to_string();
+    let list = "\
+# NUMBER PICTURE [OPTIONS]: the picture each texture number is dithered
+# from, its path relative to this list; the editor adds a line for each
+# picture dropped. The default line's options are every line's that has
+# none (crazy-tools dither --help).
+default -a dbs --shimmer-weight 1
+"
+    .to_string();
+    [map, symbols, list]
+}
+
 /// The files one save replaces, by name, as `PUT /_edit/save` sends them.
 pub const SAVED: [&str; 3] = ["list", "symbols", "map"];
 
@@ -410,6 +443,27 @@ mod tests {
         ] {
             let e = save_parts(bad, 10).unwrap_err();
             assert!(e.contains(says), "{bad:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn a_new_world_compiles_and_its_list_reads() {
+        for (w, h) in [(3, 3), (16, 16), (5, 128), (128, 128)] {
+            let [map, sym, list] = starter(MapSize { w, h });
+            compile(Path::new("m.txt"), &map, Path::new("m.sym"), &sym, false).unwrap();
+            assert_eq!(
+                MapSize::of_text(Path::new("m.txt"), &map).unwrap(),
+                MapSize { w, h }
+            );
+            let walls = map.bytes().filter(|&b| b == b'W').count();
+            assert_eq!(walls, 2 * w + 2 * h - 4, "{w}x{h}");
+            let l = TextureList::parse(Path::new("m.textures"), &list).unwrap();
+            assert!(l.files.is_empty());
+            assert_eq!(
+                options(&l, "").unwrap().shimmer_weight,
+                1.0,
+                "the wall setting by default"
+            );
         }
     }
 

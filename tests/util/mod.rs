@@ -11,6 +11,28 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// Whether GNU make is on PATH (said visibly when not: the test skips).
+pub fn gnu_make() -> bool {
+    let gnu = std::process::Command::new("make")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success() && o.stdout.starts_with(b"GNU Make"));
+    if !gnu {
+        eprintln!("SKIPPED: GNU make is not on PATH");
+    }
+    gnu
+}
+
+/// The README's Makefile block ("In a Makefile"), as written.
+pub fn readme_makefile() -> String {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let section = &readme[readme
+        .find("## In a Makefile")
+        .expect("the README's Makefile section")..];
+    let start = section.find("```make\n").expect("a make block") + "```make\n".len();
+    section[start..start + section[start..].find("```").unwrap()].to_string()
+}
+
 /// The demo arena (`maps/arena1.txt` with its symbol table), compiled in
 /// memory: the map and key alone, no textures (the tests' and the
 /// benchmarks').

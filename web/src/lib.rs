@@ -194,12 +194,22 @@ impl State {
         Ok(())
     }
 
-    /// A texture number no line of the list gives and the world does not
-    /// have (0: none is free).
+    /// A texture number no line of the list gives, the world does not have
+    /// and no symbol of the table names (so a new picture's number shows
+    /// nowhere else; 0: none is free).
     fn free_texture(&mut self) -> Result<u32, String> {
         let list = self.texture_list()?;
+        let named: Vec<u8> = match self.symbols.as_deref() {
+            Some(t) => SymbolTable::parse(Path::new(SYMBOLS), t)
+                .map_err(|e| e.to_string())?
+                .symbols
+                .iter()
+                .flat_map(|s| [s.x_texture, s.y_texture])
+                .collect(),
+            None => Vec::new(),
+        };
         let p = self.player()?;
-        Ok(edit::free_texture(&list, |n| p.texture(n).is_some()).map_or(0, u32::from))
+        Ok(edit::free_texture(&list, |n| p.texture(n).is_some() || named.contains(&n)).map_or(0, u32::from))
     }
 
     /// Every symbol of map value `value` is textured `x`, `y`: the text is
