@@ -2087,7 +2087,8 @@ fn a_world_made_in_the_editor_from_an_empty_folder_builds_with_make_into_the_fra
     for f in files {
         assert!(s.path(&format!("world/{f}")).is_file(), "--new wrote no {f}");
     }
-    let pose = "#pos=8,8&theta=16&scale=2&still";
+    // The pose, here and in preview's arguments below.
+    let pose = "#pos=8,5&theta=18&scale=2&still";
     b.open(&format!("{}{pose}", srv.url));
     let said = |b: &mut Browser| -> String {
         b.eval("document.getElementById('message').textContent")
@@ -2095,6 +2096,25 @@ fn a_world_made_in_the_editor_from_an_empty_folder_builds_with_make_into_the_fra
             .unwrap()
             .to_string()
     };
+    // Two pillars painted by the mouse on the map from above (beside the
+    // 640-pixel frame, 25 pixels a square, its top line y = 15).
+    b.eval("crazy.edit.choose('W')");
+    for (x, y) in [(6, 11), (10, 11)] {
+        let at = frame_point(
+            &mut b,
+            640.0 + x as f64 * 25.0 + 12.0,
+            (15 - y) as f64 * 25.0 + 12.0,
+        );
+        for kind in ["mousePressed", "mouseReleased"] {
+            b.call(
+                "Input.dispatchMouseEvent",
+                json!({"type": kind, "x": at.0, "y": at.1, "button": "left", "clickCount": 1}),
+            );
+        }
+    }
+    let painted = b.eval("crazy.edit.text()").as_str().unwrap().to_string();
+    let lines: Vec<&str> = painted.lines().collect();
+    assert_eq!((&lines[4][6..7], &lines[4][10..11]), ("W", "W"), "{painted}");
     // A picture on each side of W: its textures 1 and 2, the table as it
     // was (it named them already).
     for (side, picture, n) in [("x", "frowny.png", 1), ("y", "smiley.png", 2)] {
@@ -2105,11 +2125,24 @@ fn a_world_made_in_the_editor_from_an_empty_folder_builds_with_make_into_the_fra
         let d = drop_file(&mut b, &s.path(&format!("pictures/{picture}")), at);
         assert_eq!(d["n"], n, "{picture}: {d}: {}", said(&mut b));
     }
+    // The README's screenshot, when asked for (UPDATE_SCREENSHOT=1): the
+    // editor as this test leaves it, frame, map and palette.
+    if std::env::var_os("UPDATE_SCREENSHOT").is_some() {
+        let r = b.eval("[document.documentElement.scrollWidth, document.getElementById('palette').getBoundingClientRect().bottom]");
+        let (w, h) = (r[0].as_f64().unwrap().min(1080.0), r[1].as_f64().unwrap() + 8.0);
+        b.shot(w as u32, h as u32)
+            .save(root().join("docs/editor.png"))
+            .unwrap();
+    }
     let table = s.read("world/maps/world.sym");
     assert_eq!(b.eval("crazy.edit.save()"), 200, "{}", said(&mut b));
     assert_eq!(s.read("world/maps/world.sym"), table, "the table changed");
     let list = String::from_utf8(s.read("world/maps/world.textures")).unwrap();
     assert!(list.ends_with("\n1 frowny.png\n2 smiley.png\n"), "{list}");
+    assert_eq!(
+        String::from_utf8(s.read("world/maps/world.txt")).unwrap(),
+        painted
+    );
     for p in ["frowny.png", "smiley.png"] {
         assert_eq!(
             s.read(&format!("world/maps/{p}")),
@@ -2146,9 +2179,9 @@ fn a_world_made_in_the_editor_from_an_empty_folder_builds_with_make_into_the_fra
         .args(["preview", "--map", "out/world.map", "--textures", files[0]])
         .args([
             "--pos",
-            "8,8",
+            "8,5",
             "--theta",
-            "16",
+            "18",
             "--scale",
             "2",
             "--max-steps",
