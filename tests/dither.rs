@@ -589,6 +589,170 @@ fn options_from_a_texture_list() {
     assert!(!s.path("n.bitmap").exists());
 }
 
+/// `dither --options-from LIST --stamp PATH`: each input's options from its
+/// line (or the default line), in one spelling, written only when its
+/// bytes change, so the file keeps its time; the stamps that change are
+/// written, the others are not touched; a missing picture, a picture
+/// without a line, a stamp over an input and a misnamed stamp are refused
+/// with nothing written.
+#[test]
+fn stamp_writes_a_pictures_options_only_when_they_change() {
+    let s = Scratch::new("dither-stamp");
+    s.write(
+        "maps/a.png",
+        &std::fs::read(fixture("smiley-80x160.png")).unwrap(),
+    );
+    s.write(
+        "assets/b.png",
+        &std::fs::read(fixture("gradient-80x160.png")).unwrap(),
+    );
+    let list = |text: &str| s.write("maps/t.textures", text.as_bytes());
+    list("default -a stucki --serpentine\n1 a.png\n2 ../assets/b.png --view tv -a dbs --shimmer-weight 1\n");
+    let stamp = |inputs: &[&str], to: &str| {
+        let mut args = vec!["dither", "--options-from", "maps/t.textures"];
+        args.extend(inputs);
+        args.extend(["--stamp", to]);
+        s.run(&args)
+    };
+    stamp(&["maps/a.png", "assets/b.png"], "out/").ok();
+    assert_eq!(
+        s.read("out/a.options"),
+        b"-a stucki --serpentine\n",
+        "the default line's"
+    );
+    assert_eq!(
+        s.read("out/b.options"),
+        b"-a dbs --shimmer-weight 1\n",
+        "its own, in one spelling"
+    );
+    assert!(!s.path("out/a.bitmap").exists(), "no texture is made");
+    // Set both back in time: a run that changes nothing leaves them so.
+    let old = std::time::SystemTime::UNIX_EPOCH + std::time::Duration::from_secs(1_000_000_000);
+    let set_old = |name: &str| {
+        std::fs::File::options()
+            .write(true)
+            .open(s.path(name))
+            .unwrap()
+            .set_modified(old)
+            .unwrap()
+    };
+    let time = |name: &str| std::fs::metadata(s.path(name)).unwrap().modified().unwrap();
+    set_old("out/a.options");
+    set_old("out/b.options");
+    // Another line, comments, the same options in other words, a number
+    // changed: nothing that decides either texture.
+    list(
+        "# walls\n3 ../assets/wall.bitmap\ndefault --serpentine -a stucki\n1 a.png\n7 ../assets/b.png -a dbs --shimmer-weight 1\n",
+    );
+    stamp(&["maps/a.png", "assets/b.png"], "out/").ok();
+    assert_eq!((time("out/a.options"), time("out/b.options")), (old, old));
+    // The default line changed: a's stamp, which takes it, and only that.
+    list("default -a atkinson\n1 a.png\n2 ../assets/b.png -a dbs --shimmer-weight 1\n");
+    stamp(&["maps/a.png", "assets/b.png"], "out/").ok();
+    assert_eq!(s.read("out/a.options"), b"-a atkinson\n");
+    assert!(time("out/a.options") > old && time("out/b.options") == old);
+    // b's line changed: b's stamp only (a set back again).
+    set_old("out/a.options");
+    list("default -a atkinson\n1 a.png\n2 ../assets/b.png -a dbs\n");
+    stamp(&["maps/a.png", "assets/b.png"], "out/").ok();
+    assert_eq!(s.read("out/b.options"), b"-a dbs\n");
+    assert!(time("out/a.options") == old && time("out/b.options") > old);
+    // One input: a file, or standard output; -v says which were written.
+    stamp(&["maps/a.png"], "one.options").ok();
+    assert_eq!(s.read("one.options"), b"-a atkinson\n");
+    let r = stamp(&["assets/b.png"], "-");
+    r.ok();
+    assert_eq!(r.stdout(), "-a dbs\n");
+    let v = s.run(&[
+        "-v",
+        "dither",
+        "--options-from",
+        "maps/t.textures",
+        "maps/a.png",
+        "--stamp",
+        "one.options",
+    ]);
+    assert!(
+        v.out.status.success() && v.stderr().contains("unchanged") && !v.stderr().contains("wrote"),
+        "{}",
+        v.stderr()
+    );
+    // Refused, nothing written: a picture that is not there, one the list
+    // has no line for, a stamp that would be the list or a picture it names,
+    // a stamp named as something else, --stamp with -o or without a list,
+    // two inputs with one name.
+    let before = s.listing();
+    stamp(&["maps/gone.png"], "gone.options").fails(1, &["maps/gone.png"]);
+    s.write("c.png", &std::fs::read(fixture("noise-80x160.png")).unwrap());
+    stamp(&["c.png"], "c.options").fails(1, &["maps/t.textures", "names no line for c.png"]);
+    s.write("maps/l.options", b"1 a.png\n");
+    s.run(&[
+        "dither",
+        "--options-from",
+        "maps/l.options",
+        "maps/a.png",
+        "--stamp",
+        "maps/l.options",
+    ])
+    .fails(2, &["maps/l.options"]);
+    s.write("maps/x.options", b"");
+    s.write("maps/m.textures", b"1 a.png\n2 x.options\n");
+    s.run(&[
+        "dither",
+        "--options-from",
+        "maps/m.textures",
+        "maps/a.png",
+        "--stamp",
+        "maps/x.options",
+    ])
+    .fails(2, &["maps/x.options"]);
+    assert_eq!(s.read("maps/x.options"), b"", "the file the list names is kept");
+    stamp(&["maps/a.png"], "a.bitmap").fails(
+        2,
+        &["--stamp a.bitmap", ".options", "-o a.bitmap writes a texture"],
+    );
+    stamp(&["maps/a.png", "assets/b.png"], "two.options").fails(2, &["--stamp two.options", "a folder"]);
+    s.run(&["dither", "maps/a.png", "--stamp", "x.options"])
+        .fails(2, &["--options-from"]);
+    s.run(&[
+        "dither",
+        "--options-from",
+        "maps/t.textures",
+        "maps/a.png",
+        "--stamp",
+        "x.options",
+        "-o",
+        "x.bitmap",
+    ])
+    .fails(2, &["--stamp", "cannot be used with"]);
+    s.write(
+        "assets/a.png",
+        &std::fs::read(fixture("smiley-80x160.png")).unwrap(),
+    );
+    s.write("maps/t.textures", b"1 a.png\n2 ../assets/a.png\n");
+    stamp(&["maps/a.png", "assets/a.png"], "out/").fails(2, &["would both write a.options"]);
+    let after = s.listing();
+    let new: Vec<&str> = [
+        "c.png",
+        "maps/l.options",
+        "maps/x.options",
+        "maps/m.textures",
+        "assets/a.png",
+    ]
+    .to_vec();
+    for name in after
+        .trim_start_matches(|c| c != '[')
+        .trim_matches(['[', ']'])
+        .split(", ")
+    {
+        let name = name.trim_matches('"');
+        assert!(
+            before.contains(&format!("\"{name}\"")) || new.contains(&name),
+            "{name} was written\n{after}"
+        );
+    }
+}
+
 #[test]
 fn the_calm_setting_has_a_golden_and_its_options_are_checked() {
     // The calm setting of issue 34 (report::dithering::CALM_OPTIONS),

@@ -29,6 +29,8 @@ Examples:
   crazy-tools dither --decode out/redbrick.bitmap -o redbrick.png
 Makefile:
   out/%.bitmap: assets/%.png ; crazy-tools dither $< -o $@
+  With a texture list, each texture remade only when its picture or its
+  line's options change: --stamp (the README's \"In a Makefile\" has the rules)
 Environment:
   CRAZY_TOOLS_CACHE  where -a dbs --shimmer-weight W keeps the tables its
                      wall terms need, so that the next process need not
@@ -45,13 +47,15 @@ pub enum Compat {
 /// Arguments of `crazy-tools dither`.
 #[derive(Debug, Args)]
 #[command(after_long_help = DITHER_HELP)]
+#[command(override_usage = "crazy-tools dither [OPTIONS] <input>... -o <path>\n       \
+                      crazy-tools dither --options-from <list> <input>... --stamp <path>")]
 pub struct DitherArgs {
     /// Pictures: PNG, JPEG, GIF, BMP, WebP or TIFF (with --decode: .bitmap files)
     #[arg(required = true, value_name = "input")]
     pub inputs: Vec<PathBuf>,
     /// Output file, or folder (several inputs: <folder>/<stem>.bitmap); - for standard output (one input, no --png)
-    #[arg(short, long, value_name = "path")]
-    pub output: PathBuf,
+    #[arg(short, long, value_name = "path", required_unless_present = "stamp")]
+    pub output: Option<PathBuf>,
     /// Dithering algorithm
     #[arg(short, long, value_parser = choice::<Algorithm>(), value_name = "name", default_value_t)]
     pub algorithm: Algorithm,
@@ -99,6 +103,15 @@ pub struct DitherArgs {
         conflicts_with_all = ["algorithm", "distance", "serpentine", "strength", "blur", "view", "eye", "calm", "row_steps", "max_passes", "shimmer_weight", "compat", "decode"]
     )]
     pub options_from: Option<PathBuf>,
+    /// Instead of textures: what decides each input's texture, its options from --options-from's list, written only when they change (several inputs: <folder>/<stem>.options)
+    #[arg(
+        long,
+        value_name = "path",
+        requires = "options_from",
+        conflicts_with_all = ["output", "png"],
+        long_help = STAMP_HELP
+    )]
+    pub stamp: Option<PathBuf>,
     /// How a picture that is not 80x160 is resized
     #[arg(long, value_parser = choice::<Fit>(), value_name = "how", default_value_t)]
     pub fit: Fit,
@@ -112,6 +125,16 @@ pub struct DitherArgs {
     #[arg(long)]
     pub decode: bool,
 }
+
+const STAMP_HELP: &str = "\
+Instead of textures: what decides each input's texture, the options of its
+line in --options-from's list (or of the default line, when it has none),
+in one spelling (`-a dbs --shimmer-weight 1`), to this file, named .options
+(several inputs: a folder, <folder>/<stem>.options; - for standard output).
+A file that holds those bytes already is not written, so its time stays: a
+texture rule that depends on its picture and this file, not the list, is
+remade by make only when its picture or its options change, not when
+another line of the list does. The README's \"In a Makefile\" has the rules.";
 
 const EYE_HELP: &str = "\
 The eye -a dbs minimises its error through, at --view's distance:
@@ -225,14 +248,16 @@ struct Job {
     png: Option<PathBuf>,
 }
 
-fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
-    let batch = a.inputs.len() > 1 || a.output.is_dir() || io::names_folder(&a.output);
-    if batch && a.output.as_os_str() == super::STDOUT {
-        return Err(usage("-o - (standard output) takes one input"));
+/// The jobs of `a`'s inputs, each writing `out_ext` to `output` (given as
+/// `option`: -o, or --stamp) and maybe a PNG.
+fn plan(a: &DitherArgs, option: &str, output: &Path, out_ext: &str) -> Result<Vec<Job>> {
+    let batch = a.inputs.len() > 1 || output.is_dir() || io::names_folder(output);
+    if batch && output.as_os_str() == super::STDOUT {
+        return Err(usage(format!("{option} - (standard output) takes one input")));
     }
     // A name with an extension is a file: several inputs go into a folder
     // that exists or is written with a trailing /.
-    for (option, p) in [("-o", Some(&a.output)), ("--png", a.png.as_ref())] {
+    for (option, p) in [(option, Some(output)), ("--png", a.png.as_deref())] {
         if let Some(p) = p
             && a.inputs.len() > 1
             && p.extension().is_some()
@@ -265,7 +290,7 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
                 )));
             }
             (
-                a.output.join(format!("{s}.{out_ext}")),
+                output.join(format!("{s}.{out_ext}")),
                 a.png.as_ref().map(|d| d.join(format!("{s}.png"))),
             )
         } else {
@@ -275,7 +300,7 @@ fn plan(a: &DitherArgs, out_ext: &str) -> Result<Vec<Job>> {
                 Some(d) if d.is_dir() || io::names_folder(d) => Some(d.join(format!("{}.png", stem(input)?))),
                 p => p.clone(),
             };
-            (a.output.clone(), png)
+            (output.to_path_buf(), png)
         };
         jobs.push(Job {
             input: input.clone(),
@@ -316,25 +341,106 @@ fn check_jobs(jobs: &[Job], out_ext: &str) -> Result<()> {
         option: "without --decode, crazy-tools dither PICTURE -o",
         ..names::DITHER
     };
+    const STAMP: Out = Out {
+        option: "--stamp",
+        exts: &["options"],
+        writes: "what decides a texture, its options",
+    };
     for j in jobs {
-        if out_ext == "png" {
-            names::output(&DECODED, &j.output, &[DITHERED])?;
-        } else {
-            names::output(&TEXTURE, &j.output, &[PNG])?;
+        match out_ext {
+            "png" => names::output(&DECODED, &j.output, &[DITHERED])?,
+            "options" => names::output(&STAMP, &j.output, &[TEXTURE, PNG])?,
+            _ => names::output(&TEXTURE, &j.output, &[PNG, STAMP])?,
         }
         names::optional(&PNG, j.png.as_deref(), &[TEXTURE])?;
     }
     Ok(())
 }
 
+/// The options of each job's input from the list at `list_path`: its
+/// line's, or the default line's. An input that is not there is an error
+/// naming it; one the list names no line for, an input error naming both.
+fn list_options(list: &TextureList, list_path: &Path, jobs: &[Job]) -> Result<Vec<Options>> {
+    jobs.iter()
+        .map(|j| {
+            let input = j
+                .input
+                .canonicalize()
+                .map_err(|e| crazy_tools::Error::io(&j.input, e))?;
+            let n = list
+                .files
+                .iter()
+                .find(|(_, f)| f.canonicalize().is_ok_and(|f| f == input))
+                .map(|(n, _)| *n)
+                .ok_or_else(|| {
+                    crazy_tools::Error::input(
+                        list_path,
+                        match list.folder.as_os_str().is_empty() {
+                            true => format!("names no line for {}", j.input.display()),
+                            false => format!(
+                                "names no line for {} (paths in a list are relative to the list's folder, {}/)",
+                                j.input.display(),
+                                list.folder.display()
+                            ),
+                        },
+                    )
+                })?;
+            Ok(list.options.get(&n).map(|(o, _)| *o).unwrap_or_default())
+        })
+        .collect()
+}
+
+/// The list of `--options-from` and every picture it names are inputs: no
+/// output of `jobs` may land on one (one the run does not read included).
+fn check_list(list_path: &Path, list: &TextureList, jobs: &[Job]) -> Result<()> {
+    let outputs: Vec<&Path> = jobs
+        .iter()
+        .flat_map(|j| std::iter::once(j.output.as_path()).chain(j.png.as_deref()))
+        .collect();
+    let mut inputs = vec![list_path];
+    inputs.extend(list.files.values().map(PathBuf::as_path));
+    super::guard::check(&inputs, &outputs)
+}
+
+/// `dither --options-from LIST --stamp PATH`: each input's options, in
+/// one spelling and a line end, to its stamp; only the stamps whose bytes
+/// change are written (all of them or none), so the others keep their time.
+fn stamps(a: &DitherArgs, stamp: &Path, list_path: &Path, ctx: &Ctx) -> Result<()> {
+    let jobs = plan(a, "--stamp", stamp, "options")?;
+    check_jobs(&jobs, "options")?;
+    let list = TextureList::read(list_path)?;
+    check_list(list_path, &list, &jobs)?;
+    let options = list_options(&list, list_path, &jobs)?;
+    let mut changed = Vec::new();
+    for (j, o) in jobs.iter().zip(&options) {
+        let bytes = format!("{o}\n").into_bytes();
+        let same = j.output.as_os_str() != super::STDOUT && io::unchanged(&j.output, &bytes);
+        ctx.note(format_args!(
+            "{} -> {} ({o}{})",
+            j.input.display(),
+            j.output.display(),
+            if same { ", unchanged" } else { "" }
+        ));
+        if !same {
+            changed.push((j.output.clone(), bytes));
+        }
+    }
+    super::write_outputs(&changed)
+}
+
 /// Runs `crazy-tools dither`.
 pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
     let s = a.settings()?;
+    if let (Some(stamp), Some(list)) = (&a.stamp, &a.options_from) {
+        return stamps(&a, stamp, list, ctx);
+    }
+    // clap requires -o without --stamp.
+    let output = a.output.clone().ok_or_else(|| usage("-o names the output"))?;
     if a.decode {
         if a.png.is_some() {
             return Err(usage("--decode writes the PNG to -o; --png is not used with it"));
         }
-        let jobs = plan(&a, "png")?;
+        let jobs = plan(&a, "-o", &output, "png")?;
         check_jobs(&jobs, "png")?;
         return for_each(&jobs, ctx, |j| {
             let tex = io::read_texture(&j.input)?;
@@ -343,54 +449,19 @@ pub fn run(a: DitherArgs, ctx: &Ctx) -> Result<()> {
             Ok(())
         });
     }
-    let jobs = plan(&a, "bitmap")?;
+    let jobs = plan(&a, "-o", &output, "bitmap")?;
     check_jobs(&jobs, "bitmap")?;
-    if let Some(list) = &a.options_from {
-        let outputs: Vec<&Path> = jobs
-            .iter()
-            .flat_map(|j| std::iter::once(j.output.as_path()).chain(j.png.as_deref()))
-            .collect();
-        // The list and every picture it names are inputs: an output may
-        // not land on one (one the run does not read included).
-        let named: Vec<PathBuf> = TextureList::read(list)?.files.into_values().collect();
-        let mut inputs = vec![list.as_path()];
-        inputs.extend(named.iter().map(PathBuf::as_path));
-        super::guard::check(&inputs, &outputs)?;
-    }
     // Each job's mode: the list's line for its input, or the options.
     let modes: Vec<Mode> = match &a.options_from {
         None => vec![s.mode; jobs.len()],
         Some(list_path) => {
             let list = TextureList::read(list_path)?;
-            let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
-                (Ok(x), Ok(y)) => x == y,
-                _ => a == b,
-            };
-            jobs.iter()
-                .map(|j| {
-                    let n = list
-                        .files
-                        .iter()
-                        .find(|(_, f)| same(f, &j.input))
-                        .map(|(n, _)| *n)
-                        .ok_or_else(|| {
-                            crazy_tools::Error::input(
-                                list_path,
-                                match list.folder.as_os_str().is_empty() {
-                                    true => format!("names no line for {}", j.input.display()),
-                                    false => format!(
-                                        "names no line for {} (paths in a list are relative to the list's folder, {}/)",
-                                        j.input.display(),
-                                        list.folder.display()
-                                    ),
-                                },
-                            )
-                        })?;
-                    let options = list.options.get(&n).map(|(o, _)| *o).unwrap_or_default();
-                    // The list's parser checked that they fit together.
-                    Ok(options.mode().unwrap_or(s.mode))
-                })
-                .collect::<Result<_>>()?
+            check_list(list_path, &list, &jobs)?;
+            list_options(&list, list_path, &jobs)?
+                .iter()
+                // The list's parser checked that they fit together.
+                .map(|o| o.mode().unwrap_or(s.mode))
+                .collect()
         }
     };
     let mode_of = |j: &Job| modes[jobs.iter().position(|k| std::ptr::eq(k, j)).unwrap_or(0)];

@@ -203,6 +203,51 @@ impl Options {
     }
 }
 
+/// The options in one spelling: `-a NAME`, then each option that is not
+/// its default, in the order [`Options::parse`] lists them, numbers as
+/// Rust writes them (the shortest that reads back; `--view` as pixels per
+/// degree). [`Options::parse`] of its words gives the same options back,
+/// so two lines that say the same thing in other words (`--view tv`, the
+/// options in another order) are written alike: `dither --stamp` writes
+/// it, what decides a texture.
+impl std::fmt::Display for Options {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let d = Options::default();
+        write!(f, "-a {}", self.algorithm)?;
+        if self.distance != d.distance {
+            write!(f, " --distance {}", self.distance)?;
+        }
+        if self.serpentine {
+            f.write_str(" --serpentine")?;
+        }
+        if self.strength != d.strength {
+            write!(f, " --strength {}", self.strength.get())?;
+        }
+        if let Some(b) = self.blur {
+            write!(f, " --blur {b}")?;
+        }
+        if self.view != d.view {
+            write!(f, " --view {}", self.view.ppd)?;
+        }
+        if self.max_passes != d.max_passes {
+            write!(f, " --max-passes {}", self.max_passes)?;
+        }
+        if self.shimmer_weight != d.shimmer_weight {
+            write!(f, " --shimmer-weight {}", self.shimmer_weight)?;
+        }
+        if self.eye != d.eye {
+            write!(f, " --eye {}", self.eye)?;
+        }
+        if self.calm != d.calm {
+            write!(f, " --calm {}", self.calm)?;
+        }
+        if self.row_steps != d.row_steps {
+            write!(f, " --row-steps {}", self.row_steps)?;
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -244,6 +289,35 @@ mod tests {
         ] {
             let e = Options::parse(line).unwrap_err().1;
             assert!(e.contains(says), "{line:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn options_are_written_in_one_spelling_that_reads_back() {
+        for (line, written) in [
+            ("", "-a floyd-steinberg"),
+            ("-a dbs --shimmer-weight 1", "-a dbs --shimmer-weight 1"),
+            ("--shimmer-weight 1 -a dbs --view tv", "-a dbs --shimmer-weight 1"),
+            (
+                "-a dbs --view near --eye csf --calm 20 --row-steps 0.025",
+                "-a dbs --view 13 --eye csf --calm 20 --row-steps 0.025",
+            ),
+            (
+                "-a dbs --blur 0.5 --max-passes 3",
+                "-a dbs --blur 0.5 --max-passes 3",
+            ),
+            (
+                "-a stucki --serpentine --strength 0.75 --distance oklab",
+                "-a stucki --distance oklab --serpentine --strength 0.75",
+            ),
+            ("-a atkinson --strength 1 --distance srgb", "-a atkinson"),
+        ] {
+            let tokens: Vec<&str> = line.split_whitespace().collect();
+            let o = Options::parse(&tokens).unwrap();
+            assert_eq!(o.to_string(), written, "{line}");
+            let back: Vec<String> = o.to_string().split_whitespace().map(String::from).collect();
+            let back: Vec<&str> = back.iter().map(String::as_str).collect();
+            assert_eq!(Options::parse(&back).unwrap(), o, "{line}");
         }
     }
 

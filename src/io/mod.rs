@@ -136,6 +136,16 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     write_all(&[(path.to_path_buf(), bytes.to_vec())])
 }
 
+/// Whether `path` is a regular file (a link to one included) holding
+/// exactly `bytes`: then writing them would change nothing but its time,
+/// and a caller that leaves it alone keeps that time (make does not remake
+/// what depends on it). No more than `bytes.len() + 1` bytes are read; a
+/// file that cannot be read is not unchanged.
+pub fn unchanged(path: &Path, bytes: &[u8]) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| m.is_file() && m.len() == bytes.len() as u64)
+        && read_head(path, bytes.len()).is_ok_and(|(b, _)| b == bytes)
+}
+
 /// Temporary files `write_all` has made and not yet renamed into place:
 /// what [`remove_staged`] deletes when the process is stopped by a signal
 /// (destructors do not run then, so `tempfile` cannot clean up itself).
@@ -364,6 +374,26 @@ mod tests {
         let mut list = vec![stray.clone()];
         assert_eq!(remove_listed(&mut list), 1);
         assert!(!stray.exists() && done.exists() && list.is_empty());
+    }
+
+    #[test]
+    fn unchanged_is_the_same_bytes_in_a_regular_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("a.options");
+        assert!(!unchanged(&f, b"-a dbs\n"), "missing");
+        write(&f, b"-a dbs\n").unwrap();
+        assert!(unchanged(&f, b"-a dbs\n"));
+        for other in [&b"-a dbt\n"[..], b"-a dbs", b"-a dbs\n\n", b""] {
+            assert!(!unchanged(&f, other), "{other:?}");
+        }
+        assert!(!unchanged(dir.path(), b""), "a folder");
+        #[cfg(unix)]
+        {
+            let link = dir.path().join("link.options");
+            std::os::unix::fs::symlink(&f, &link).unwrap();
+            assert!(unchanged(&link, b"-a dbs\n"), "a link to it");
+            assert!(!unchanged(Path::new("/dev/null"), b""), "a device");
+        }
     }
 
     #[test]
