@@ -41,7 +41,12 @@ START  := --pos 2.5,3.5
 LIST    := maps/$(NAME).textures
 LISTED  := $(shell awk '$$1 !~ /^(\#|default)/ && NF >= 2 {print $$2}' $(LIST))
 ASSETS  := $(patsubst ../%,%,$(filter ../assets/%.png,$(LISTED)))
-BITMAPS := $(patsubst assets/%.png,out/textures/%.bitmap,$(ASSETS))
+# And the pictures crazy-tools edit saved beside the list (plain names).
+BESIDE  := $(foreach p,$(filter %.png,$(LISTED)),$(if $(findstring /,$(p)),,maps/$(p)))
+PICTURES := $(ASSETS) $(BESIDE)
+BITMAPS := $(patsubst %.png,out/textures/%.bitmap,$(notdir $(PICTURES)))
+OPTIONS := $(BITMAPS:.bitmap=.options)
+vpath %.png assets maps
 
 # Demo frames: the seed's start, the long hall (its far end is beyond the
 # 16-step cap) and a corner of a textured block.
@@ -84,9 +89,27 @@ textures: $(BITMAPS)
 
 # One texture per picture, and a PNG of what it will look like beside it,
 # dithered with the options of its line in the texture list (the list's
-# default: -a dbs --shimmer-weight 1, see the list for why).
-out/textures/%.bitmap: assets/%.png $(LIST) $(TOOL)
+# default: -a dbs --shimmer-weight 1, see the list for why). It depends on
+# its options, not on the list: a line added or changed remakes only the
+# textures whose options it changes.
+out/textures/%.bitmap: %.png out/textures/%.options $(TOOL)
 	$(BIN) dither --options-from $(LIST) $< -o $@ --png out/textures/$*.png
+
+# Each picture's options from the list (out/textures/<stem>.options),
+# each file written only when they change, so its time says when they
+# last did. A makefile included is made before anything else (and make
+# starts again), so they are all up to date before any texture is looked
+# at, with -j too. options.mk itself is empty: its time says when the
+# list was last read; one of them missing (a picture that came after its
+# line, with an older time) is made with it. Not for the goals that make
+# no world.
+ifneq ($(filter-out clean wasm wasm-commit fuzz asan report report-photos,$(or $(MAKECMDGOALS),all)),)
+include out/textures/options.mk
+endif
+out/textures/options.mk: $(LIST) $(OPTIONS) $(TOOL)
+	$(BIN) dither --options-from $(LIST) $(PICTURES) --stamp out/textures/
+	@touch $@
+$(OPTIONS): ;
 
 map: out/$(NAME).map
 
@@ -153,7 +176,7 @@ out/$(NAME)-map.png: maps/$(NAME).txt maps/$(NAME).sym $(LIST) $(BITMAPS) $(TOOL
 # the wall setting: whether their lines are kept.
 sheet: out/sheet.png out/sheet-fine.png
 
-out/sheet.png: $(LIST) $(ASSETS) $(TOOL)
+out/sheet.png: $(LIST) $(PICTURES) $(TOOL)
 	$(BIN) sheet $(LIST) -o $@
 
 FINE := assets/photos/fine.textures

@@ -4,7 +4,12 @@
 //! with the binary's own engine included; a second make does nothing;
 //! touching one picture remakes that texture and what shows every texture
 //! (the frames, the walk, the map from above, the sheet, the disk, the
-//! site) and not the map; `make -j2` writes the same bytes as `make`.
+//! site) and not the map; `make -j2` writes the same bytes as `make`; a
+//! picture saved beside the list with its line and another line changed
+//! plan those two textures alone. The README's block likewise, and edited
+//! as the editor saves: a new picture, a changed line, a changed default
+//! line each remake only the textures whose options they change (the
+//! others' bytes and times kept), then the map, walk and page.
 
 use crate::util::{Scratch, root, walk};
 use std::path::Path;
@@ -171,6 +176,34 @@ fn make_is_incremental_and_parallel_make_writes_the_same_bytes() {
     for (x, y) in oa.iter().zip(&ob) {
         assert!(x.1 == y.1, "{} differs between make and make -j2", x.0);
     }
+    // In b, a picture saved beside the list with its line at the end and
+    // another line's options changed, as the editor saves them: make -n
+    // (which makes the options files first, as make makes any makefile it
+    // includes, and so plans from them) dithers those two pictures, no
+    // other of the 41.
+    std::fs::copy(b.join("assets/wood.png"), b.join("maps/extra.png")).unwrap();
+    let list = b.join("maps/arena1.textures");
+    after(&b.join("out/textures/options.mk"));
+    let old = std::fs::read_to_string(&list).unwrap();
+    let changed = old.replace("17 ../assets/frowny.png", "17 ../assets/frowny.png -a atkinson");
+    assert_ne!(changed, old);
+    let new = crazy_tools::site::edit::add_texture_line(&list, &changed, 91, "extra.png", "").unwrap();
+    crazy_tools::io::write(&list, crazy_tools::site::edit::merge_lines(&old, &new).as_bytes()).unwrap();
+    let plan = String::from_utf8(make(&b, &["-n"]).stdout).unwrap();
+    let dithers: Vec<&str> = plan
+        .lines()
+        .filter(|l| l.contains(" dither ") && !l.contains("--stamp"))
+        .collect();
+    assert!(
+        dithers.len() == 2
+            && dithers[0].contains(" assets/frowny.png ")
+            && dithers[1].contains(" maps/extra.png "),
+        "{plan}"
+    );
+    assert_eq!(
+        std::fs::read(b.join("out/textures/frowny.options")).unwrap(),
+        b"-a atkinson\n"
+    );
 }
 
 /// The README's Makefile block, as written, pasted into an empty folder:
@@ -191,7 +224,7 @@ fn the_readmes_makefile_block_runs_in_an_empty_folder() {
     // Every variable the block uses, it sets (or make does: $@, $<, $*).
     for used in block.split("$(").skip(1) {
         let name = used.split([')', ' ', ':']).next().unwrap();
-        let builtin = ["patsubst", "wildcard"].contains(&name);
+        let builtin = ["patsubst", "wildcard", "notdir"].contains(&name);
         let set = block.lines().any(|l| {
             l.strip_prefix(name).is_some_and(|rest| {
                 rest.trim_start().starts_with(":=") || rest.trim_start().starts_with("?=")
@@ -237,7 +270,7 @@ fn the_readmes_makefile_block_runs_in_an_empty_folder() {
     std::fs::write(s.path("maps/world.walk"), "F8 L16 F8\n").unwrap();
     std::fs::write(
         s.path("maps/world.textures"),
-        "1 ../assets/a.png\n2 ../assets/b.png -a nearest\n",
+        "# the room\ndefault -a atkinson\n1 ../assets/a.png\n2 ../assets/b.png -a nearest\n",
     )
     .unwrap();
     let bin_dir = s.bin.parent().unwrap();
@@ -283,4 +316,149 @@ fn the_readmes_makefile_block_runs_in_an_empty_folder() {
         .status()
         .unwrap();
     assert!(again.success(), "make is not up to date after a build");
+    let make_j2 = || {
+        let out = Command::new("make")
+            .arg("-j2")
+            .env("PATH", &path)
+            .current_dir(&s.dir)
+            .output()
+            .expect("run make");
+        assert!(
+            out.status.success(),
+            "make -j2: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    assert!(
+        make_j2().contains("Nothing to be done"),
+        "a second make does something"
+    );
+    edits_remake_only_the_textures_they_change(&s.dir, make_j2);
+}
+
+/// A file's bytes and time.
+fn state(p: &Path) -> (Vec<u8>, std::time::SystemTime) {
+    (
+        std::fs::read(p).unwrap(),
+        std::fs::metadata(p).unwrap().modified().unwrap(),
+    )
+}
+
+/// Waits until a file written now has a later time than `p`'s, so that an
+/// edit is newer than what make wrote last on a file system with coarse
+/// times (a wait on the clock, not a measure of speed).
+fn after(p: &Path) {
+    let was = std::fs::metadata(p).unwrap().modified().unwrap();
+    let probe = p.with_extension("probe");
+    loop {
+        std::fs::write(&probe, b"").unwrap();
+        let now = std::fs::metadata(&probe).unwrap().modified().unwrap();
+        std::fs::remove_file(&probe).unwrap();
+        if now > was {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}
+
+/// The list of the README's world saved as the editor saves it: the new
+/// text laid over the file a line at a time (`site::edit::merge_lines`),
+/// written atomically.
+fn save_list(dir: &Path, new: &str) {
+    let list = dir.join("maps/world.textures");
+    after(&dir.join("out/textures/options.mk"));
+    let old = std::fs::read_to_string(&list).unwrap();
+    crazy_tools::io::write(&list, crazy_tools::site::edit::merge_lines(&old, new).as_bytes()).unwrap();
+}
+
+/// The README's world, built: a picture saved beside the list with one new
+/// line (what the editor's Save writes), then one picture's line changed,
+/// then the default line changed. Each time make (-j2) remakes the
+/// textures whose options changed or are new and what reads the list (the
+/// map, the walk, the page), and not the other textures: their bytes and
+/// times are as they were. A make after each has nothing to do.
+fn edits_remake_only_the_textures_they_change(dir: &Path, make: impl Fn() -> String) {
+    let bitmap = |n: &str| dir.join(format!("out/textures/{n}.bitmap"));
+    let dithered = |plan: &str| -> Vec<String> {
+        let mut v: Vec<String> = plan
+            .lines()
+            .filter(|l| l.contains("crazy-tools dither ") && !l.contains("--stamp"))
+            .map(|l| {
+                let input = l.split_whitespace().nth(4).unwrap_or("");
+                Path::new(input)
+                    .file_stem()
+                    .unwrap()
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let rest = |plan: &str| {
+        for cmd in ["crazy-tools mapmake ", "crazy-tools walk ", "crazy-tools site "] {
+            assert_eq!(
+                plan.lines().filter(|l| l.contains(cmd)).count(),
+                1,
+                "{cmd}\n{plan}"
+            );
+        }
+        assert_eq!(
+            plan.lines().filter(|l| l.contains("--stamp")).count(),
+            1,
+            "{plan}"
+        );
+    };
+    let list = |dir: &Path| std::fs::read_to_string(dir.join("maps/world.textures")).unwrap();
+
+    // 1. A picture dropped and saved: beside the list, and one line at the
+    // list's end (site::edit::add_texture_line), no options of its own.
+    let (a, b) = (state(&bitmap("a")), state(&bitmap("b")));
+    let picture = image::RgbImage::from_fn(80, 160, |x, _| image::Rgb([(x * 3) as u8, 120, 60]));
+    picture.save(dir.join("maps/c.png")).unwrap();
+    let path = dir.join("maps/world.textures");
+    let with_c = crazy_tools::site::edit::add_texture_line(&path, &list(dir), 3, "c.png", "").unwrap();
+    assert!(with_c.ends_with("\n3 c.png\n"), "{with_c}");
+    save_list(dir, &with_c);
+    let plan = make();
+    assert_eq!(dithered(&plan), ["c"], "{plan}");
+    rest(&plan);
+    assert!(
+        state(&bitmap("a")) == a && state(&bitmap("b")) == b,
+        "an old texture was written\n{plan}"
+    );
+    assert_eq!(std::fs::read(bitmap("c")).unwrap().len(), 6402);
+    assert_eq!(
+        std::fs::read(dir.join("out/textures/c.options")).unwrap(),
+        b"-a atkinson\n",
+        "the default line's"
+    );
+    assert!(
+        make().contains("Nothing to be done"),
+        "a second make does something"
+    );
+
+    // 2. One picture's line changed: that texture only.
+    let c = state(&bitmap("c"));
+    save_list(dir, &list(dir).replace("b.png -a nearest", "b.png -a bayer4"));
+    let plan = make();
+    assert_eq!(dithered(&plan), ["b"], "{plan}");
+    rest(&plan);
+    assert!(state(&bitmap("a")) == a && state(&bitmap("c")) == c, "{plan}");
+    assert!(state(&bitmap("b")) != b);
+    assert!(make().contains("Nothing to be done"));
+
+    // 3. The default line changed: the textures that take it (a and c),
+    // not b, which has options of its own.
+    let b = state(&bitmap("b"));
+    save_list(
+        dir,
+        &list(dir).replace("default -a atkinson", "default -a stucki"),
+    );
+    let plan = make();
+    assert_eq!(dithered(&plan), ["a", "c"], "{plan}");
+    rest(&plan);
+    assert!(state(&bitmap("b")) == b, "{plan}");
+    assert!(make().contains("Nothing to be done"));
 }
