@@ -1577,6 +1577,15 @@ fn the_editor_paints_saves_undoes_and_sees_a_change_on_disk() {
     assert_eq!(b.eval("crazy.edit.mapFile()"), json!(first));
     b.eval("crazy.edit.redo()");
     assert_eq!(b.eval("crazy.edit.mapFile()"), json!(edited));
+    // Painting at scale 3, a square each animation frame: the frame drawn
+    // again every time, and the map as it was after.
+    let bench = b.eval("crazy.edit.paintBench(120, '#scale=3&still', 6, 6)");
+    if std::env::var_os("PRINT_SITE").is_some() {
+        eprintln!("painting: {bench}");
+    }
+    assert!(bench["fps"].as_f64().unwrap() > 0.0, "{bench}");
+    assert_eq!(b.eval("crazy.edit.mapFile()"), json!(edited));
+    b.open(&format!("{}#pos=4.5,2.5&theta=16&scale=2&bare&still", srv.url));
     // Right-click picks the symbol up.
     b.eval("crazy.edit.choose(' ')");
     b.call(

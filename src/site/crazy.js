@@ -899,6 +899,35 @@
       drops: () => ed.drops,
       symbols: () => ed.symbols.map((s) => ({ ...s })),
       list: () => ed.listText,
+      // Paints `frames` times, once an animation frame, as a drag paints:
+      // square (x, y) of the map from above set to the chosen symbol and
+      // back to floor in turn, the map compiled and the frame and the map
+      // drawn each time; then the map as it was. Frames a second, and the
+      // mean milliseconds of one paint and its drawing.
+      paintBench: (frames, hash, x, y) =>
+        new Promise((ok) => {
+          show(hash || "");
+          const [brush, keep] = [ed.brush, ed.map];
+          let n = 0;
+          let busy = 0;
+          const t0 = performance.now();
+          const step = () => {
+            const a = performance.now();
+            ed.brush = n % 2 ? " " : brush;
+            paintAt({ x: x + 0.5, y: y + 0.5 });
+            draw();
+            busy += performance.now() - a;
+            if (++n < frames) requestAnimationFrame(step);
+            else {
+              const fps = (n * 1000) / (performance.now() - t0);
+              ed.brush = brush;
+              compile(keep);
+              draw();
+              ok({ fps, ms: busy / n });
+            }
+          };
+          requestAnimationFrame(step);
+        }),
     },
     keys: () => {
       check(w.crazy_keys(), "keys");
