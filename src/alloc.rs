@@ -151,11 +151,12 @@ pub fn configure() {
 }
 
 /// Whether a command line (the arguments after the program's name) makes
-/// and frees large fields, so that huge pages pay: `report`, `pairs`, and
-/// `dither` or `sheet` with `dbs` among its arguments or `--options-from`
-/// (a list's lines may ask for dbs). Read before `main`, without clap: a
-/// guess, and a wrong guess costs time only (huge pages or not, every
-/// byte of every output is the same).
+/// and frees large fields, so that huge pages pay: `walk` (its frames),
+/// `sheet`, `report` and `pairs` (searches, and FLIP's fields), and
+/// `dither` with `dbs` among its arguments or `--options-from` (a list's
+/// lines may ask for dbs). Read before `main`, without clap: a guess, and
+/// a wrong guess costs time only (huge pages or not, every byte of every
+/// output is the same).
 fn wants_huge_pages<'a>(mut args: impl Iterator<Item = &'a [u8]>) -> bool {
     // The command: the first argument that is not an option (`-v` is global).
     let Some(command) = args.find(|a| !a.starts_with(b"-")) else {
@@ -163,8 +164,8 @@ fn wants_huge_pages<'a>(mut args: impl Iterator<Item = &'a [u8]>) -> bool {
     };
     let searches = |a: &[u8]| a.windows(3).any(|w| w == b"dbs") || a.starts_with(b"--options-from");
     match command {
-        b"report" | b"pairs" => true,
-        b"dither" | b"sheet" => args.any(searches),
+        b"walk" | b"sheet" | b"report" | b"pairs" => true,
+        b"dither" => args.any(searches),
         _ => false,
     }
 }
@@ -281,7 +282,8 @@ mod tests {
             "-v dither -a dbs wood.png -o w.bitmap",
             "dither --options-from maps/arena1.textures -o out/",
             "dither --options-from=maps/arena1.textures -o out/",
-            "sheet wood.png --algorithms nearest,dbs -o s.png",
+            "sheet maps/arena1.textures -o s.png",
+            "walk --map a.map --textures maps/arena1.textures -o w.gif",
             "report assets/photos",
             "pairs list.textures --method x",
         ] {
@@ -297,8 +299,9 @@ mod tests {
             "dither --help",
             "dither -a floyd-steinberg wood.png -o w.bitmap",
             "dither wood.png -o w.bitmap",
-            "sheet wood.png --algorithms nearest,atkinson -o s.png",
             "mapmake maps/arena1.txt -o a.map",
+            "preview --map a.map -o p.png",
+            "disk maps/arena1.textures --map a.map -o a.d81",
             "serve site",
             "preview -a dbs",
         ] {
@@ -361,12 +364,12 @@ mod tests {
         assert_eq!(v.iter().map(|&b| u32::from(b)).sum::<u32>(), 100_000);
     }
 
-    /// The four commands [`wants_huge_pages`] names are the binary's.
+    /// The five commands [`wants_huge_pages`] names are the binary's.
     #[test]
     fn the_searching_commands_are_commands() {
         use clap::CommandFactory;
         let cli = crate::cli::Cli::command();
-        for name in ["dither", "sheet", "report", "pairs"] {
+        for name in ["dither", "walk", "sheet", "report", "pairs"] {
             assert!(cli.find_subcommand(name).is_some(), "{name}");
         }
     }
