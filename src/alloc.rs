@@ -17,29 +17,33 @@
 //! itself would do for pictures, but its thread heaps take `serve` to
 //! 79,352 KiB under 160 connections (64 MiB is its bound too).
 //!
-//! Transparent huge pages for the searches only: `.cargo/config.toml`
+//! Transparent huge pages for the big commands only: `.cargo/config.toml`
 //! builds mimalloc with its `allow_thp` option on (`MI_DEFAULT_ALLOW_THP=1`,
 //! mimalloc 3's own default on Linux), so it advises its arenas huge and a
 //! search's fields take one fault per 2 MiB, not per 4 KiB (a one-texture
-//! process at the wall setting: about 500 minor faults with them, 8,718
-//! without). A process that allocates little pays instead: the kernel
-//! zeroes a whole 2 MiB page for mimalloc's first few KiB (`--version`:
-//! 2.08 against 1.82 ms of processor time, docs/speed.md "Start-up, once
-//! more"). So the binary turns them off for the whole process
-//! (`prctl(PR_SET_THP_DISABLE)`) before anything allocates, from
-//! `.init_array`, unless its command line is one that searches
-//! ([`wants_huge_pages`]). It must be decided then: memory mimalloc has
-//! touched with them off stays in 4 KiB pages (turned on again in `main`,
-//! the same wood took about 860 faults; where the search starts, 1,100).
+//! process at the wall setting: 792-838 minor faults with them, 8,784
+//! without). A process that allocates little pays for them instead: the
+//! kernel zeroes a whole 2 MiB page for mimalloc's first few KiB. So
+//! [`start`], from the binary's `.init_array`, before anything allocates,
+//! turns them off for the whole process (`prctl(PR_SET_THP_DISABLE)`)
+//! unless its command line is a big one ([`wants_huge_pages`]). It must be
+//! decided there: what mimalloc touched with them off stays in 4 KiB pages
+//! (turned on in `main`, that wood took about 860 faults; where the search
+//! starts, 1,100-1,330).
+//!
+//! The system's malloc for `--version` and `--help` ([`prints_only`]):
+//! they allocate a few KiB, and mimalloc's first allocation costs an arena,
+//! its bitmaps and a fresh page a size class, about 20 page faults.
 //!
 //! mimalloc's start, also from `.cargo/config.toml`: a first arena of
-//! 128 MiB, not 1 GiB (its bitmaps are a few pages, not 42, each a
+//! 128 MiB, not 1 GiB (its 80 bitmaps are a few pages, not 42, each a
 //! fault), and its options read with `getenv`, not by a case-blind walk of
-//! the environment for each of its 47 options.
+//! the environment for each of its 47 options (80k instructions a process).
+//! docs/speed.md, "Start-up, once more", has the figures.
 //!
 //! `unsafe` (allowed in this module only, for the bounds above): calls
-//! into mimalloc's option table and the start-up entry, each with its
-//! proof.
+//! into mimalloc's option table, the two allocators behind one, and the
+//! start-up entry, each with its proof.
 #![allow(unsafe_code)]
 
 /// mimalloc's option `purge_delay`: its place in `mi_option_e` in
