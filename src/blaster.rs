@@ -245,6 +245,11 @@ impl Bank {
         self.banks.insert(n, (t, bank));
     }
 
+    /// Texture `n` gone (the editor's undo of a drop); nothing if it was not here.
+    pub fn remove(&mut self, n: u8) {
+        self.banks.remove(&n);
+    }
+
     /// Texture `n`, if it is here.
     pub fn get(&self, n: u8) -> Option<&Texture> {
         self.banks.get(&n).map(|(t, _)| t)

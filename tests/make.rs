@@ -207,7 +207,8 @@ fn the_readmes_makefile_block_runs_in_an_empty_folder() {
     // Every variable the block uses, it sets (or make does: $@, $<, $*).
     for used in block.split("$(").skip(1) {
         let name = used.split([')', ' ', ':']).next().unwrap();
-        let builtin = ["patsubst", "wildcard", "notdir"].contains(&name);
+        let builtin =
+            ["patsubst", "wildcard", "notdir"].contains(&name) || name.starts_with(['@', '<', '*', '^']);
         let set = block.lines().any(|l| {
             l.strip_prefix(name).is_some_and(|rest| {
                 rest.trim_start().starts_with(":=") || rest.trim_start().starts_with("?=")
@@ -444,4 +445,47 @@ fn edits_remake_only_the_textures_they_change(dir: &Path, make: impl Fn() -> Str
     rest(&plan);
     assert!(state(&bitmap("b")) == b, "{plan}");
     assert!(make().contains("Nothing to be done"));
+}
+
+/// The README's Makefile on a world `edit --new` just started (its three
+/// files, no picture yet): make builds its map and page, the stamps step
+/// with no pictures doing nothing, and a second make nothing either.
+#[test]
+fn the_readmes_makefile_builds_a_new_world_before_any_picture() {
+    if !gnu_make() {
+        return;
+    }
+    let s = Scratch::outside("readme-new-world");
+    std::fs::write(s.path("Makefile"), readme_makefile()).unwrap();
+    let size = crazy_tools::map::MapSize { w: 16, h: 16 };
+    let [map, sym, list] = crazy_tools::site::edit::starter(size);
+    for (f, t) in [
+        ("maps/world.txt", map),
+        ("maps/world.sym", sym),
+        ("maps/world.textures", list),
+    ] {
+        s.write(f, t.as_bytes());
+    }
+    let path = format!(
+        "{}:{}",
+        s.bin.parent().unwrap().display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let make = |args: &[&str]| {
+        Command::new("make")
+            .args(args)
+            .env("PATH", &path)
+            .current_dir(&s.dir)
+            .output()
+            .expect("run make")
+    };
+    let out = make(&["out/world.map", "out/site/index.html"]);
+    assert!(
+        out.status.success(),
+        "make: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(s.path("out/site/index.html").is_file());
+    let again = make(&["-q", "out/world.map", "out/site/index.html"]);
+    assert!(again.status.success(), "a second make has work to do");
 }

@@ -2046,13 +2046,22 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
     );
     // A drop undone is not saved: no picture written, the list and the
     // table as they were.
-    let (listing, table) = (s.listing(), s.read("room/room.sym"));
+    // (The room's folder only: the browser's profile beside it changes.)
+    let room = || {
+        let mut names: Vec<_> = std::fs::read_dir(s.path("room"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        names.sort();
+        names
+    };
+    let (listing, table) = (room(), s.read("room/room.sym"));
     let at = centre(&mut b, "#palette button[data-ch='2'] span");
     let d = drop_file(&mut b, &s.path("drop/frowny.png"), at);
     assert_eq!(d["n"], 7, "{d}: {}", said(&mut b));
     b.eval("crazy.edit.undo()");
     assert_eq!(b.eval("crazy.edit.save()"), 200, "{}", said(&mut b));
-    assert_eq!(s.listing(), listing);
+    assert_eq!(room(), listing);
     assert_eq!(
         (s.read("room/room.textures"), s.read("room/room.sym")),
         (now.into_bytes(), table)
@@ -2143,6 +2152,18 @@ fn a_world_made_in_the_editor_from_an_empty_folder_builds_with_make_into_the_fra
             .save(root().join("docs/editor.png"))
             .unwrap();
     }
+    // Undoing the second drop (it filled number 2, which the table named
+    // already) takes its texture out of the page; redo puts it back.
+    let smiley = b.eval("crazy.edit.textureFile(2)");
+    assert_ne!(smiley, Value::Null);
+    b.eval("crazy.edit.undo()");
+    assert_eq!(
+        b.eval("crazy.edit.textureFile(2)"),
+        Value::Null,
+        "undo of a drop that filled a number"
+    );
+    b.eval("crazy.edit.redo()");
+    assert_eq!(b.eval("crazy.edit.textureFile(2)"), smiley, "redo of it");
     let table = s.read("world/maps/world.sym");
     assert_eq!(b.eval("crazy.edit.save()"), 200, "{}", said(&mut b));
     assert_eq!(s.read("world/maps/world.sym"), table, "the table changed");
@@ -2161,7 +2182,6 @@ fn a_world_made_in_the_editor_from_an_empty_folder_builds_with_make_into_the_fra
     b.eval("document.body.classList.add('bare')");
     b.settle();
     let shown = b.shot(640, 400);
-    drop(srv);
     // The README's Makefile, as written, with the binary on PATH.
     std::fs::write(s.path("world/Makefile"), readme_makefile()).unwrap();
     let path = format!(
@@ -2203,6 +2223,28 @@ fn a_world_made_in_the_editor_from_an_empty_folder_builds_with_make_into_the_fra
         .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     same_pixels("preview of what make built", &png(&world.join("p.png")), &shown);
+    // A file the page did not send keeps the version it read: changed on
+    // disk meanwhile, a later save that sends it is refused, not laid over.
+    b.open(&format!("{}{pose}", srv.url));
+    let theirs = [&table[..], b"# their note\n"].concat();
+    s.write("world/maps/world.sym", &theirs);
+    b.eval("crazy.edit.choose('W')");
+    let at = frame_point(&mut b, 640.0 + 3.0 * 25.0 + 12.0, (15 - 3) as f64 * 25.0 + 12.0);
+    for kind in ["mousePressed", "mouseReleased"] {
+        b.call(
+            "Input.dispatchMouseEvent",
+            json!({"type": kind, "x": at.0, "y": at.1, "button": "left", "clickCount": 1}),
+        );
+    }
+    assert_eq!(b.eval("crazy.edit.save()"), 200, "{}", said(&mut b));
+    let at = centre(&mut b, "#palette button[data-ch='W'] span");
+    let d = drop_file(&mut b, &s.path("pictures/frowny.png"), at);
+    assert_eq!(d["n"], 3, "{d}: {}", said(&mut b));
+    assert_eq!(b.eval("crazy.edit.save()"), 409, "{}", said(&mut b));
+    assert_eq!(s.read("world/maps/world.sym"), theirs);
+    // One save at a time: a second while the first is on its way is refused.
+    let two = b.eval("Promise.all([crazy.edit.save(), crazy.edit.save()])");
+    assert_eq!(two[1], 429, "{two}");
 }
 
 #[test]

@@ -51,7 +51,7 @@ pub enum Compat {
                       crazy-tools dither --options-from <list> <input>... --stamp <path>")]
 pub struct DitherArgs {
     /// Pictures: PNG, JPEG, GIF, BMP, WebP or TIFF (with --decode: .bitmap files)
-    #[arg(required = true, value_name = "input")]
+    #[arg(required_unless_present = "stamp", value_name = "input")]
     pub inputs: Vec<PathBuf>,
     /// Output file, or folder (several inputs: <folder>/<stem>.bitmap); - for standard output (one input, no --png)
     #[arg(short, long, value_name = "path", required_unless_present = "stamp")]

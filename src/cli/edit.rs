@@ -122,6 +122,8 @@ fn start_new(a: &EditArgs, size: MapSize) -> Result<()> {
 
 /// Runs `crazy-tools edit` (until stopped).
 pub fn run(mut a: EditArgs) -> Result<()> {
+    // The port first: a taken one refuses before --new writes anything.
+    let (listener, port) = serve::bind(a.port)?;
     if let Some(size) = a.new {
         start_new(&a, size)?;
         // The room's middle, where the player can stand.
@@ -136,44 +138,59 @@ pub fn run(mut a: EditArgs) -> Result<()> {
         )
         .into());
     }
-    let sources = Sources {
-        map: a.map.clone(),
-        key: None,
-        symbols: Some(a.symbols.clone()),
-        size: None,
-        list: Some(a.list.clone()),
-        overrides: Vec::new(),
-        built: a.built.clone(),
+    let made = a.new.is_some();
+    let page = (|| -> Result<_> {
+        let sources = Sources {
+            map: a.map.clone(),
+            key: None,
+            symbols: Some(a.symbols.clone()),
+            size: None,
+            list: Some(a.list.clone()),
+            overrides: Vec::new(),
+            built: a.built.clone(),
+        };
+        let scene = Scene::open_with(&sources, a.allow_open_border)?;
+        let settings = Settings {
+            pens: a.colours.rgb(),
+            ..Settings::default()
+        };
+        let files = site::files(
+            &scene,
+            pose_of(a.pos, a.theta),
+            a.colours.rgb(),
+            &settings,
+            super::site::ENGINE,
+        )?;
+        // The page is served from a folder of its own that this process made
+        // and removes when it ends; the editor's files are reached only by
+        // /_edit/.
+        let dir = tempfile::Builder::new()
+            .prefix("crazy-tools-edit-")
+            .tempdir()
+            .map_err(|e| crazy_tools::Error::io("a temporary folder", e))?;
+        super::remove_on_signal(dir.path());
+        let mut files: Vec<_> = files.into_iter().map(|(p, b)| (dir.path().join(p), b)).collect();
+        files.push((dir.path().join(DITHER_NAME), DITHER.to_vec()));
+        io::write_all(&files)?;
+        let root = serve::root_of(dir.path())?;
+        let mut secret = [0u8; 16];
+        getrandom::fill(&mut secret)
+            .map_err(|e| crazy_tools::Error::input("the system's random source", format!("no token: {e}")))?;
+        let token: String = secret.iter().map(|b| format!("{b:02x}")).collect();
+        Ok((dir, root, token))
+    })();
+    let (dir, root, token) = match page {
+        Ok(p) => p,
+        Err(e) => {
+            // --new's files go again: all of the command's outputs or none.
+            if made {
+                for p in [&a.map, &a.symbols, &a.list] {
+                    let _ = std::fs::remove_file(p);
+                }
+            }
+            return Err(e);
+        }
     };
-    let scene = Scene::open_with(&sources, a.allow_open_border)?;
-    let settings = Settings {
-        pens: a.colours.rgb(),
-        ..Settings::default()
-    };
-    let files = site::files(
-        &scene,
-        pose_of(a.pos, a.theta),
-        a.colours.rgb(),
-        &settings,
-        super::site::ENGINE,
-    )?;
-    // The page is served from a folder of its own that this process made
-    // and removes when it ends; the editor's files are reached only by
-    // /_edit/.
-    let dir = tempfile::Builder::new()
-        .prefix("crazy-tools-edit-")
-        .tempdir()
-        .map_err(|e| crazy_tools::Error::io("a temporary folder", e))?;
-    super::remove_on_signal(dir.path());
-    let mut files: Vec<_> = files.into_iter().map(|(p, b)| (dir.path().join(p), b)).collect();
-    files.push((dir.path().join(DITHER_NAME), DITHER.to_vec()));
-    io::write_all(&files)?;
-    let root = serve::root_of(dir.path())?;
-    let mut secret = [0u8; 16];
-    getrandom::fill(&mut secret)
-        .map_err(|e| crazy_tools::Error::input("the system's random source", format!("no token: {e}")))?;
-    let token: String = secret.iter().map(|b| format!("{b:02x}")).collect();
-    let (listener, port) = serve::bind(a.port)?;
     println!(
         "editing {} at http://127.0.0.1:{port}/?token={token}",
         a.map.display()

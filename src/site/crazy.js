@@ -199,6 +199,7 @@
     pictures: [], // dropped: {n, file, bytes, ext, options, name, listed}
     dither: null, // the dither module's exports, once loaded
     ditherOf: null, // the picture's bytes the dither module holds
+    saving: false, // a save is on its way
     dropping: Promise.resolve(null), // the last drop, for tests
     drops: 0, // drops seen
   };
@@ -268,11 +269,29 @@
     if (compile(s.lines.join("\n"))) message(saidBorder());
   }
 
-  // What undo and redo step between: the text map and the symbol table (a
-  // drop changes the table; its texture stays in the module, unused, and a
-  // picture no symbol uses is not saved).
-  const state = () => ({ map: ed.map, sym: ed.symText });
-  const sameState = (a, b) => a.map === b.map && a.sym === b.sym;
+  // What undo and redo step between: the text map, the symbol table and
+  // which dropped pictures are in (a drop changes the table, or fills a
+  // number the table names already; one undone leaves the module and is
+  // not saved).
+  const state = () => ({ map: ed.map, sym: ed.symText, active: ed.pictures.map((p) => p.active) });
+  const sameState = (a, b) =>
+    a.map === b.map && a.sym === b.sym && a.active.length === b.active.length && a.active.every((x, i) => x === b.active[i]);
+
+  // The dropped pictures in or out of the module as `active` says (those
+  // past its end are out).
+  function setActive(active) {
+    ed.pictures.forEach((p, i) => {
+      const want = active[i] === true;
+      if (want === p.active) return;
+      if (want) {
+        put(p.bitmap);
+        check(w.crazy_add_texture(p.n), p.file);
+      } else {
+        check(w.crazy_remove_texture(p.n), p.file);
+      }
+      p.active = want;
+    });
+  }
 
   function startStroke() {
     ed.undo.push(state());
@@ -282,16 +301,18 @@
   // The page put back to `st`: the table (when it differs) and the map,
   // compiled; false, and nothing changed, when the module refuses it.
   function restore(st) {
-    const was = ed.symText;
-    if (st.sym !== was) setSymbols(st.sym);
+    const was = state();
+    if (st.sym !== was.sym) setSymbols(st.sym);
+    setActive(st.active);
     if (compile(st.map)) {
-      if (st.sym !== was) {
+      if (st.sym !== was.sym || !sameState({ ...was, map: "" }, { ...st, map: "" })) {
         palette();
         choose(ed.brush);
       }
       return true;
     }
-    if (st.sym !== was) setSymbols(was);
+    if (st.sym !== was.sym) setSymbols(was.sym);
+    setActive(was.active);
     return false;
   }
 
@@ -425,8 +446,21 @@
   // list, and one line of the list), then the list, the symbol table and
   // the map together, all or none: the last status.
   async function save() {
+    if (ed.saving) {
+      message("a save is running: wait for it");
+      return 429;
+    }
+    ed.saving = true;
+    try {
+      return await saveAll();
+    } finally {
+      ed.saving = false;
+    }
+  }
+
+  async function saveAll() {
     for (const p of ed.pictures) {
-      if (p.listed || !used(p.n)) continue;
+      if (p.listed || !p.active || !used(p.n)) continue;
       if (!p.name) {
         const st = await upload(p);
         if (st !== 201) return st;
@@ -439,17 +473,20 @@
       ed.listText = text();
       p.listed = true;
     }
+    // What is sent; the page may change while the answer comes.
     const parts = [];
     if (ed.listText !== ed.listSaved) parts.push({ name: "list", base: ed.listVersion, text: ed.listText });
     if (ed.symText !== ed.symSaved) parts.push({ name: "symbols", base: ed.symVersion, text: ed.symText });
     parts.push({ name: "map", base: ed.mapVersion, text: ed.map });
     const r = await putSave(parts);
     if (!r.versions) return r.status;
-    ed.listVersion = r.versions.list;
-    ed.listSaved = ed.listText;
-    ed.symVersion = r.versions.symbols;
-    ed.symSaved = ed.symText;
-    ed.mapVersion = r.versions.map;
+    // Only the files sent take their new versions: one not sent keeps the
+    // version the page read, so a change on disk to it is still refused.
+    for (const p of parts) {
+      if (p.name === "list") [ed.listVersion, ed.listSaved] = [r.versions.list, p.text];
+      if (p.name === "symbols") [ed.symVersion, ed.symSaved] = [r.versions.symbols, p.text];
+      if (p.name === "map") ed.mapVersion = r.versions.map;
+    }
     message("saved");
     return r.status;
   }
@@ -563,7 +600,17 @@
       s.x = x;
       s.y = y;
     }
-    ed.pictures.push({ n, file: file.name, bytes: d.bytes, ext: d.ext, options: chosen, name: null, listed: false });
+    ed.pictures.push({
+      n,
+      file: file.name,
+      bytes: d.bytes,
+      bitmap: d.bitmap,
+      ext: d.ext,
+      options: chosen,
+      name: null,
+      listed: false,
+      active: true,
+    });
     $("compare").disabled = false;
     $("methods").hidden = true;
     compile(ed.map);
@@ -665,8 +712,13 @@
       message(`${p.file} is saved already: drop it again to dither it otherwise`);
       return;
     }
+    if (!p.active) {
+      message(`${p.file}'s drop is undone: redo it first`);
+      return;
+    }
     put(bitmap);
     check(w.crazy_add_texture(p.n), p.file);
+    p.bitmap = bitmap;
     p.options = same(o, ed.defaultOptions) ? "" : o;
     for (const b of document.querySelectorAll("#methods button")) b.classList.toggle("chosen", b.dataset.options === o);
     compile(ed.map);

@@ -244,6 +244,18 @@ impl Player {
     /// the frame and the map from above show it where the key names `n`.
     pub fn set_texture(&mut self, n: u8, t: Texture) {
         self.bank.add(n, t);
+        self.textures_changed();
+    }
+
+    /// Texture `n` gone from the world (a drop undone in the editor): its
+    /// walls are drawn as walls with no texture are.
+    pub fn remove_texture(&mut self, n: u8) {
+        self.bank.remove(n);
+        self.textures_changed();
+    }
+
+    /// What depends on the textures, made again.
+    fn textures_changed(&mut self) {
         let mut walls = wall_textures(&self.scene.map, &self.scene.key);
         walls.retain(|t| self.bank.get(*t).is_some());
         self.averages = averages(&self.bank, &walls, &self.pens);

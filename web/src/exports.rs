@@ -333,6 +333,15 @@ pub extern "C" fn crazy_add_texture(n: u32) -> i32 {
     })
 }
 
+/// Texture `n` is gone from the world (the editor's undo of a drop).
+#[unsafe(no_mangle)]
+pub extern "C" fn crazy_remove_texture(n: u32) -> i32 {
+    with(|s| {
+        let r = s.remove_texture(n);
+        status(s, r)
+    })
+}
+
 /// The lowest texture number neither the list nor the world has; 0 when
 /// none is free.
 #[unsafe(no_mangle)]

@@ -194,6 +194,14 @@ impl State {
         Ok(())
     }
 
+    /// Texture `n` gone from the world (a drop undone).
+    fn remove_texture(&mut self, n: u32) -> Result<(), String> {
+        let n =
+            u8::try_from(n).map_err(|_| format!("texture {n} is outside {MIN_TEXTURE}..{MAX_TEXTURE}"))?;
+        self.player()?.remove_texture(n);
+        Ok(())
+    }
+
     /// A texture number no line of the list gives, the world does not have
     /// and no symbol of the table names (so a new picture's number shows
     /// nowhere else; 0: none is free).

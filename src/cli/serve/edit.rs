@@ -226,8 +226,10 @@ fn save(stream: &TcpStream, head: &Head, rest: &[u8], ed: &Edit, until: Instant)
         .filter(|(_, old, new)| old != new)
         .map(|(w, _, new)| (ed.path(*w).clone(), new.clone().into_bytes()))
         .collect();
+    // write_all renames only once every file is staged: a failure is
+    // nothing written, short of one between two renames.
     if let Err(e) = crazy_tools::io::write_all(&changed) {
-        return no(500, &format!("{e} (nothing was written)"));
+        return no(500, &e.to_string());
     }
     let versions = files
         .iter()
