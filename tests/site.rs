@@ -1653,6 +1653,12 @@ fn edit_writes_a_new_picture_beside_the_list_and_never_over_one() {
     let s = Scratch::new("edit-picture");
     room(&s);
     let png = std::fs::read(root().join("assets/frowny.png")).unwrap();
+    let mut jpeg = Vec::new();
+    image::open(root().join("assets/frowny.png"))
+        .unwrap()
+        .to_rgb8()
+        .write_to(&mut std::io::Cursor::new(&mut jpeg), image::ImageFormat::Jpeg)
+        .unwrap();
     s.write("room/old.png", b"not to be replaced");
     let srv = Server::run(&s.path(""), &edit_args());
     let p = srv.port();
@@ -1697,6 +1703,22 @@ fn edit_writes_a_new_picture_beside_the_list_and_never_over_one() {
             415,
         ),
         ("a file there", "/_edit/picture/old.png", auth.clone(), &png, 409),
+        // A texture's files are named by its picture's stem: a listed
+        // picture's stem, or a picture's beside the list, is taken too.
+        (
+            "a listed picture's stem",
+            "/_edit/picture/greybrick.png",
+            auth.clone(),
+            &png,
+            409,
+        ),
+        (
+            "a stem beside the list",
+            "/_edit/picture/old.jpg",
+            auth.clone(),
+            &jpeg,
+            409,
+        ),
     ] {
         let a = put(p, path, &headers, body);
         assert_eq!(a.code, code, "{what}: {}", String::from_utf8_lossy(&a.body));

@@ -301,11 +301,49 @@ fn picture(
     let dir = ed.list.parent().filter(|d| !d.as_os_str().is_empty());
     let path = dir.map_or_else(|| PathBuf::from(name), |d| d.join(name));
     let _one = ed.saving.lock().unwrap_or_else(|p| p.into_inner());
+    // A name is taken, too, when a picture of the list or one beside it has
+    // its stem: a texture's files are named by the stem (`<stem>.bitmap`,
+    // `<stem>.options`), so two such pictures would make one texture's.
+    if let Some(other) = same_stem(ed, dir, name) {
+        return no(
+            409,
+            &format!(
+                "{name}: {} has its stem (a texture's files are named by it)",
+                other.display()
+            ),
+        );
+    }
     match crazy_tools::io::write_new(&path, &bytes) {
         Ok(()) => short(stream, 201, "saved", &[]),
         Err(e) if std::fs::symlink_metadata(&path).is_ok() => no(409, &e.to_string()),
         Err(e) => no(500, &e.to_string()),
     }
+}
+
+/// A picture of the list, or a picture file beside it, whose stem is
+/// `name`'s (case as written), if any.
+fn same_stem(ed: &Edit, dir: Option<&std::path::Path>, name: &str) -> Option<PathBuf> {
+    let stem = |p: &std::path::Path| p.file_stem().map(|s| s.to_os_string());
+    let want = stem(std::path::Path::new(name));
+    if let Ok((text, _)) = ed.read(Which::List)
+        && let Ok(list) = TextureList::parse(&ed.list, &text)
+        && let Some(p) = list.files.values().find(|p| stem(p) == want)
+    {
+        return Some(p.clone());
+    }
+    let here = dir.map_or_else(|| PathBuf::from("."), PathBuf::from);
+    // Bounded: one folder's entries, read once.
+    std::fs::read_dir(&here)
+        .ok()?
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| {
+            let ext = p
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase);
+            stem(p) == want && PICTURES.iter().any(|(e, _)| Some(*e) == ext.as_deref())
+        })
 }
 
 /// A PUT's body of `len` bytes: `rest` (read with the head) and the rest
