@@ -11,7 +11,7 @@
 //! line each remake only the textures whose options they change (the
 //! others' bytes and times kept), then the map, walk and page.
 
-use crate::util::{Scratch, gnu_make, readme_makefile, root, walk};
+use crate::util::{Scratch, gnu_make, make_ok, readme_makefile, root, walk};
 use std::path::Path;
 use std::process::Command;
 
@@ -257,22 +257,8 @@ fn the_readmes_makefile_block_runs_in_an_empty_folder() {
         "# the room\ndefault -a atkinson\n1 ../assets/a.png\n2 ../assets/b.png -a nearest\n",
     )
     .unwrap();
-    let bin_dir = s.bin.parent().unwrap();
-    let path = format!(
-        "{}:{}",
-        bin_dir.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
-    let out = Command::new("make")
-        .env("PATH", &path)
-        .current_dir(&s.dir)
-        .output()
-        .expect("run make");
-    assert!(
-        out.status.success(),
-        "make: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let path = s.installed_path();
+    make_ok(&s.dir, &path, &[]);
     for f in ["out/textures/a.bitmap", "out/textures/b.bitmap"] {
         assert_eq!(std::fs::read(s.path(f)).unwrap().len(), 6402, "{f}");
     }
@@ -300,20 +286,7 @@ fn the_readmes_makefile_block_runs_in_an_empty_folder() {
         .status()
         .unwrap();
     assert!(again.success(), "make is not up to date after a build");
-    let make_j2 = || {
-        let out = Command::new("make")
-            .arg("-j2")
-            .env("PATH", &path)
-            .current_dir(&s.dir)
-            .output()
-            .expect("run make");
-        assert!(
-            out.status.success(),
-            "make -j2: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        String::from_utf8(out.stdout).unwrap()
-    };
+    let make_j2 = || make_ok(&s.dir, &path, &["-j2"]);
     assert!(
         make_j2().contains("Nothing to be done"),
         "a second make does something"
@@ -466,26 +439,9 @@ fn the_readmes_makefile_builds_a_new_world_before_any_picture() {
     ] {
         s.write(f, t.as_bytes());
     }
-    let path = format!(
-        "{}:{}",
-        s.bin.parent().unwrap().display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
-    let make = |args: &[&str]| {
-        Command::new("make")
-            .args(args)
-            .env("PATH", &path)
-            .current_dir(&s.dir)
-            .output()
-            .expect("run make")
-    };
-    let out = make(&["out/world.map", "out/site/index.html"]);
-    assert!(
-        out.status.success(),
-        "make: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let path = s.installed_path();
+    make_ok(&s.dir, &path, &["out/world.map", "out/site/index.html"]);
     assert!(s.path("out/site/index.html").is_file());
-    let again = make(&["-q", "out/world.map", "out/site/index.html"]);
-    assert!(again.status.success(), "a second make has work to do");
+    // A second make has nothing to do (-q exits 0).
+    make_ok(&s.dir, &path, &["-q", "out/world.map", "out/site/index.html"]);
 }

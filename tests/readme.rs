@@ -49,12 +49,7 @@ fn the_quick_start_runs_as_written() {
     img.save_with_format(s.path("photo.jpg"), image::ImageFormat::Jpeg)
         .unwrap();
     std::fs::write(s.path("quick-start.sh"), format!("set -eu\n{script}")).unwrap();
-    let bin_dir = s.bin.parent().unwrap();
-    let path = format!(
-        "{}:{}",
-        bin_dir.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
+    let path = s.installed_path();
     let out = Command::new("bash")
         .arg("quick-start.sh")
         .env("PATH", path)

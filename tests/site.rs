@@ -4,7 +4,7 @@
 //! over the DevTools protocol: its frames equal `preview`'s and `walk`'s
 //! pixel for pixel, keys move it as `walk` moves, a bad fragment says so.
 
-use crate::util::{Scratch, gnu_make, readme_makefile, root};
+use crate::util::{Scratch, gnu_make, make_ok, readme_makefile, root};
 use base64::Engine as _;
 use serde_json::{Value, json};
 use std::io::{BufRead, BufReader, Read, Write};
@@ -2206,21 +2206,10 @@ fn a_world_made_in_the_editor_from_an_empty_folder_builds_with_make_into_the_fra
     let shown = b.shot(640, 400);
     // The README's Makefile, as written, with the binary on PATH.
     std::fs::write(s.path("world/Makefile"), readme_makefile()).unwrap();
-    let path = format!(
-        "{}:{}",
-        s.bin.parent().unwrap().display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
-    let out = Command::new("make")
-        .args(["out/site/index.html", "out/world.map"])
-        .env("PATH", &path)
-        .current_dir(s.path("world"))
-        .output()
-        .expect("run make");
-    assert!(
-        out.status.success(),
-        "make: {}",
-        String::from_utf8_lossy(&out.stderr)
+    make_ok(
+        &s.path("world"),
+        &s.installed_path(),
+        &["out/site/index.html", "out/world.map"],
     );
     let site = Server::run(&s.path("world"), &["serve".into(), "out/site".into()]);
     b.open(&format!("{}/{pose}&bare", site.url.trim_end_matches('/')));

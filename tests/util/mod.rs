@@ -23,6 +23,25 @@ pub fn gnu_make() -> bool {
     gnu
 }
 
+/// `make ARGS` in `dir` with `PATH` set to `path` (an installed binary
+/// first: [`Scratch::installed_path`]): its standard output, once it has
+/// exited 0.
+pub fn make_ok(dir: &Path, path: &str, args: &[&str]) -> String {
+    let out = std::process::Command::new("make")
+        .args(args)
+        .env("PATH", path)
+        .current_dir(dir)
+        .output()
+        .expect("run make");
+    assert!(
+        out.status.success(),
+        "make {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
 /// The README's Makefile block ("In a Makefile"), as written.
 pub fn readme_makefile() -> String {
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
@@ -149,6 +168,16 @@ impl Scratch {
     }
 
     /// The folder's files, for failure messages.
+    /// `PATH` with this folder's copy of the binary first: the tool as a
+    /// user installed it.
+    pub fn installed_path(&self) -> String {
+        format!(
+            "{}:{}",
+            self.bin.parent().unwrap().display(),
+            std::env::var("PATH").unwrap_or_default()
+        )
+    }
+
     pub fn listing(&self) -> String {
         let mut names: Vec<String> = walk(&self.dir)
             .into_iter()
