@@ -177,37 +177,46 @@ impl Sums {
         let seeing: Vec<Vec<usize>> = (0..TEXTURE_W * TEXTURE_H)
             .map(|p| partial.iter().copied().filter(|&i| terms[i].shows(p)).collect())
             .collect();
-        // Per channel: a term measures only the channels of its mask.
+        // Per channel: a term measures only the channels of its mask. One
+        // entry is the identity terms', then those of the other terms that
+        // show both pixels, in that order (the sums' bits depend on it).
+        // The identity terms are taken a row at a time: pixel by pixel,
+        // through closures behind `dyn`, this was 22 M instructions, a
+        // plain search's largest set-up (issue 36).
         let crosses: Vec<Crosses> = terms.iter().map(Term::crosses).collect();
-        let per_channel = |of: &mut dyn Iterator<Item = &usize>, f: &dyn Fn(&Crosses) -> f64| {
-            let mut acc = [0.0; 3];
-            for (term, c) in of.map(|&i| (&terms[i], &crosses[i])) {
-                let v = term.weight * f(c);
-                for (a, m) in acc.iter_mut().zip(term.mask) {
-                    *a += v * m;
+        let add = |acc: &mut [f64; 3], term: &Term, at: f64| {
+            let v = term.weight * at;
+            for (a, m) in acc.iter_mut().zip(term.mask) {
+                *a += v * m;
+            }
+        };
+        let entries = |dx: usize, dy: usize| -> Vec<[f64; 3]> {
+            let mut out = vec![[0.0; 3]; TEXTURE_W * TEXTURE_H];
+            let w = TEXTURE_W - dx;
+            let mut at = [0.0; TEXTURE_W];
+            for y in 0..TEXTURE_H - dy {
+                let row = &mut out[y * TEXTURE_W..y * TEXTURE_W + w];
+                for &i in &identity {
+                    crosses[i].row_at(y, dx, dy, &mut at[..w]);
+                    for (acc, &a) in row.iter_mut().zip(&at) {
+                        add(acc, &terms[i], a);
+                    }
+                }
+                for (x, acc) in row.iter_mut().enumerate() {
+                    let p = y * TEXTURE_W + x;
+                    let r = p + dy * TEXTURE_W + dx;
+                    for &i in &seeing[p] {
+                        // Every term in seeing[p] shows p itself.
+                        if r == p || terms[i].shows(r) {
+                            add(acc, &terms[i], crosses[i].at_xy(x, y, dx, dy));
+                        }
+                    }
                 }
             }
-            acc
+            out
         };
-        let quad = (0..TEXTURE_W * TEXTURE_H)
-            .map(|p| per_channel(&mut identity.iter().chain(&seeing[p]), &|c| c.at(p, p)))
-            .collect();
-        let pair = |dx: usize, dy: usize| -> Vec<[f64; 3]> {
-            (0..TEXTURE_W * TEXTURE_H)
-                .map(|p| {
-                    let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
-                    if x + dx >= TEXTURE_W || y + dy >= TEXTURE_H {
-                        return [0.0; 3];
-                    }
-                    let r = p + dy * TEXTURE_W + dx;
-                    let mut both = identity
-                        .iter()
-                        .chain(seeing[p].iter().filter(|&&i| terms[i].shows(r)));
-                    per_channel(&mut both, &|c| c.at(p, r))
-                })
-                .collect()
-        };
-        let cross = [pair(1, 0), pair(0, 1)];
+        let quad = entries(0, 0);
+        let cross = [entries(1, 0), entries(0, 1)];
         Sums { seeing, quad, cross }
     }
 }

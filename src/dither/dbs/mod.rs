@@ -464,17 +464,16 @@ mod tests {
         let terms = ycbcr_objective(&img, &s, &t);
         for term in &terms {
             let c = term.crosses();
-            for p in 0..TEXTURE_W * TEXTURE_H {
-                let (x, y) = (p % TEXTURE_W, p / TEXTURE_W);
-                let mut rs = vec![p];
-                if x + 1 < TEXTURE_W {
-                    rs.push(p + 1);
-                }
-                if y + 1 < TEXTURE_H {
-                    rs.push(p + TEXTURE_W);
-                }
-                for r in rs {
-                    assert_eq!(c.at(p, r).to_bits(), term.cross(p, r).to_bits(), "pixel {p}, {r}");
+            for (dx, dy) in [(0, 0), (1, 0), (0, 1)] {
+                let mut row = vec![0.0; TEXTURE_W - dx];
+                for y in 0..TEXTURE_H - dy {
+                    c.row_at(y, dx, dy, &mut row);
+                    for (x, a) in row.iter().enumerate() {
+                        let (p, r) = (y * TEXTURE_W + x, (y + dy) * TEXTURE_W + x + dx);
+                        let want = term.cross(p, r).to_bits();
+                        assert_eq!(c.at_xy(x, y, dx, dy).to_bits(), want, "pixel {p}, {r}");
+                        assert_eq!(a.to_bits(), want, "row {y}: pixel {p}, {r}");
+                    }
                 }
             }
         }

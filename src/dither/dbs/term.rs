@@ -320,12 +320,25 @@ struct CrossPair {
 }
 
 impl Crosses {
-    /// [`Term::cross`]`(p, r)`, r being p, p + 1 or p + 80 (within the
-    /// texture).
+    /// [`Crosses::at_xy`] of every pixel of row `py` from the left, one
+    /// per item of `out`, each summed as `at_xy` sums it.
     #[inline]
-    pub(super) fn at(&self, p: usize, r: usize) -> f64 {
-        let (px, py, rx, ry) = (p % TEXTURE_W, p / TEXTURE_W, r % TEXTURE_W, r / TEXTURE_W);
-        let (dx, dy) = (rx - px, ry - py);
+    pub(super) fn row_at(&self, py: usize, dx: usize, dy: usize, out: &mut [f64]) {
+        out.fill(0.0);
+        for pair in &self.pairs {
+            let sy = pair.sy[dy][py];
+            for (o, &sx) in out.iter_mut().zip(&pair.sx[dx]) {
+                if sx != 0.0 {
+                    *o += pair.sign * sx * sy;
+                }
+            }
+        }
+    }
+
+    /// [`Term::cross`] of the pixel in column `px`, row `py` and the one
+    /// `dx` across and `dy` down from it (each 0 or 1, not both 1).
+    #[inline]
+    pub(super) fn at_xy(&self, px: usize, py: usize, dx: usize, dy: usize) -> f64 {
         debug_assert!(dx + dy <= 1);
         let mut sum = 0.0;
         for pair in &self.pairs {
