@@ -619,12 +619,21 @@ mod tests {
     }
 
     /// Neutral stays neutral: a grey ramp, and the demo's grey brick, with
-    /// the default pens (black, red, blue, light grey) at every shimmer
-    /// weight: the mean blurred CIELAB chroma of the texture stays within
-    /// 1.5 of the picture's own (red and blue are not mixed into greys).
+    /// the default pens (black, red, blue, light grey) in the default
+    /// palette's colours and in Pepto's, at every shimmer weight: the mean
+    /// blurred CIELAB chroma of the texture stays within 1.5 of the
+    /// picture's own (red and blue are not mixed into greys; with Pepto's
+    /// pens at W = 1 the ramp's was 1.99 before the grey rule).
     #[test]
     fn greys_stay_neutral_at_every_weight() {
-        let p = pens();
+        use crate::c64::palette::PEPTO;
+        let pepto = [PEPTO[0], PEPTO[2], PEPTO[6], PEPTO[15]];
+        for p in [pens(), pepto] {
+            greys_stay_neutral_with(p);
+        }
+    }
+
+    fn greys_stay_neutral_with(p: [Rgb; 4]) {
         let chroma = |g: &Grid| -> f64 {
             let b = metrics::blur(g, 1.0);
             b.iter()
@@ -651,7 +660,7 @@ mod tests {
                 let c = chroma(&g);
                 assert!(
                     c <= own + 1.5,
-                    "{name} at W = {w}: chroma {c:.2}, the picture's {own:.2}"
+                    "{name} at W = {w} with {p:?}: chroma {c:.2}, the picture's {own:.2}"
                 );
             }
         }
