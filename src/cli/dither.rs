@@ -159,9 +159,10 @@ from 16 to 159 rows: far walls should look like the picture, and a wall
 should not jump as it grows by a row when the player steps (shimmer); a
 structure term then keeps the picture's lines. 0 searches for the still
 picture alone (a median of 9 ms a texture). At 1, the demo's, on its 40
-pictures against floyd-steinberg: shimmer 0.67x, far walls 0.90x, the
-still picture's blurred error 0.94x, FLIP at TV distance 0.999x (a median
-of 24 ms a texture; docs/report.md has the trade-off).";
+pictures against floyd-steinberg: shimmer 0.69x, far walls 0.90x, the
+still picture's blurred error 0.93x, FLIP at TV distance 0.997x (a median
+of 24 ms a texture; docs/report.md has the trade-off). Where the picture
+is grey only grey pens are used.";
 
 const VIEW_HELP: &str = "\
 dbs: the distance its eye sees the texture from, in hires pixels per degree
