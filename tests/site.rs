@@ -1811,6 +1811,11 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
         .save(s.path("drop/smiley.jpg"))
         .unwrap();
     s.write("drop/notes.png", b"these are notes, not a picture\n");
+    image::open(root().join("assets/smiley.png"))
+        .unwrap()
+        .to_rgb8()
+        .save(s.path("drop/photo.tif"))
+        .unwrap();
     let big = std::fs::File::create(s.path("drop/big.png")).unwrap();
     big.set_len(16 * 1024 * 1024 + 1).unwrap();
     let srv = Server::run(&s.path(""), &edit_args());
@@ -1878,10 +1883,15 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
         "redo of a drop"
     );
     assert!(r_x(&mut b).contains("x side texture 3,"), "{}", r_x(&mut b));
-    // Not a picture, and over the bound: one message each, nothing changed.
+    // Not a picture, a TIFF (the command line's, not the page's), and over
+    // the bound: one message each, nothing changed.
     let before = (symbols(&mut b), b.eval("crazy.edit.list()"));
     for (file, says) in [
         ("drop/notes.png", "notes.png: "),
+        (
+            "drop/photo.tif",
+            "photo.tif: a TIFF picture: TIFF is read by `crazy-tools dither`, not in the page; save it as",
+        ),
         ("drop/big.png", "more than the editor takes (16 MiB)"),
     ] {
         let at = centre(&mut b, "#palette button[data-ch='2']");

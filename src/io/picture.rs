@@ -3,7 +3,8 @@
 //! 512x512 one both pass through a few rows of buffers on their way to an
 //! 80x160 texture. JPEG, GIF (its first frame), BMP, WebP and TIFF — told
 //! apart by their first bytes, not by the name — are decoded whole by the
-//! `image` crate's decoders and handed out by rows the same way.
+//! `image` crate's decoders and handed out by rows the same way. TIFF is
+//! the `tiff` feature's (the command line's; the editor's page has none).
 //!
 //! Limits, all checked before pixel data is touched where they can be: the
 //! file's size ([`MAX_INPUT_BYTES`](super::MAX_INPUT_BYTES), counted as it is read, so a pipe or
@@ -274,6 +275,7 @@ impl PictureRows {
         }
         // A TIFF's strips may be JPEGs of any size whatever the TIFF's own
         // (a tester's 80x160 TIFF held a 16384x16384 JPEG: 817 MB).
+        #[cfg(feature = "tiff")]
         if format == F::Tiff {
             let compression = tiff::decoder::Decoder::new(BufReader::new(&mut source))
                 .and_then(|mut d| d.get_tag_u32(tiff::tags::Tag::Compression))
@@ -591,12 +593,21 @@ fn whole_format(
             "corrupt WebP header",
             "corrupt or truncated WebP",
         ),
+        #[cfg(feature = "tiff")]
         Ok(F::Tiff) => (
             F::Tiff,
             "TIFF",
             "corrupt TIFF header",
             "corrupt or truncated TIFF",
         ),
+        #[cfg(not(feature = "tiff"))]
+        Ok(F::Tiff) => {
+            return Err(Error::input(
+                path,
+                "a TIFF: this build of the library reads none (its `tiff` feature is off); \
+                 `crazy-tools dither` reads TIFF, or save it as a PNG",
+            ));
+        }
         _ if start.starts_with(&crate::c64::TEXTURE_LOAD.to_le_bytes()) => {
             return Err(Error::input_at(
                 path,
@@ -609,7 +620,11 @@ fn whole_format(
             return Err(Error::input_at(
                 path,
                 "byte 0",
-                "not a picture crazy-tools reads (PNG, JPEG, GIF, BMP, WebP or TIFF)",
+                if cfg!(feature = "tiff") {
+                    "not a picture crazy-tools reads (PNG, JPEG, GIF, BMP, WebP or TIFF)"
+                } else {
+                    "not a picture crazy-tools reads (PNG, JPEG, GIF, BMP or WebP)"
+                },
             ));
         }
     })

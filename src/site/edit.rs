@@ -24,7 +24,7 @@ pub const MAX_PICTURE: usize = 16 * 1024 * 1024;
 /// The pictures the editor takes, by what their first bytes say
 /// ([`PictureRows::format`]), with the extension a new one is saved
 /// under. TIFF, which `dither` reads, is not offered: a browser does not
-/// show it.
+/// show it, and the page's module has no TIFF decoder ([`NO_TIFF`]).
 pub const PICTURES: [(&str, &str); 5] = [
     ("PNG", "png"),
     ("JPEG", "jpg"),
@@ -32,6 +32,10 @@ pub const PICTURES: [(&str, &str); 5] = [
     ("BMP", "bmp"),
     ("WebP", "webp"),
 ];
+
+/// What a TIFF dropped on the page is told.
+pub const NO_TIFF: &str = "a TIFF picture: TIFF is read by `crazy-tools dither`, not in the page; \
+                           save it as a PNG, JPEG, GIF, BMP or WebP";
 
 /// The options a picture dropped on the page is dithered with: `chosen`
 /// (a texture-list line's options, `-a dbs --shimmer-weight 1`), or when
@@ -72,6 +76,11 @@ pub fn dither_picture(path: &Path, bytes: Vec<u8>, options: &Options, pens: [Rgb
         ));
     }
     let mode = options.mode().map_err(|e| Error::input(path, e))?;
+    // Told by its first bytes, as the reader tells it, before any decoding
+    // (the page's library has no TIFF decoder; the command line's has).
+    if image::guess_format(&bytes).ok() == Some(image::ImageFormat::Tiff) {
+        return Err(Error::input(path, NO_TIFF));
+    }
     let rows = PictureRows::from_bytes(path, bytes)?;
     let ext = PICTURES
         .iter()
@@ -407,6 +416,23 @@ mod tests {
                 .unwrap_err()
                 .contains("options of -a dbs")
         );
+    }
+
+    #[test]
+    fn a_dropped_tiff_is_one_message_whatever_the_build() {
+        // Little- and big-endian TIFF headers, and no more: refused by
+        // their first bytes, before a decoder sees them.
+        for head in [&b"II*\0\x08\0\0\0"[..], b"MM\0*\0\0\0\x08"] {
+            let e = dither_picture(
+                Path::new("p.tif"),
+                head.to_vec(),
+                &Options::default(),
+                [[0; 3]; 4],
+            )
+            .unwrap_err()
+            .to_string();
+            assert_eq!(e, format!("p.tif: {NO_TIFF}"));
+        }
     }
 
     #[test]
