@@ -214,7 +214,7 @@ impl fmt::Display for BorderGaps {
 
 /// `e`'s message with its first letter in lower case, as every message of
 /// this crate is ("corrupt PNG: invalid signature"), on one line: a
-/// decoder's own line breaks (zune-jpeg's I/O errors end with one, `image`'s
+/// decoder's own line breaks (zune-jpeg's I/O errors ended with one, `image`'s
 /// parameter errors put their cause on a second line) are joined with `: `,
 /// blank lines dropped.
 pub fn lowercase_first(e: &dyn fmt::Display) -> String {

@@ -151,7 +151,11 @@ fn pictures_in_the_formats_people_have() {
         } else {
             rgb
         };
-        pic.save_with_format(s.path(name), format).unwrap();
+        if format == F::Jpeg {
+            s.write(name, &crate::util::jpeg_bytes(&pic.to_rgb8()));
+        } else {
+            pic.save_with_format(s.path(name), format).unwrap();
+        }
         let out = format!("{name}.bitmap");
         s.run(&["dither", name, "-o", &out]).ok();
         let got = s.read(&out);

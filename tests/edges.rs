@@ -418,7 +418,7 @@ fn picture_of(path: &std::path::Path, format: &str, side: u32) {
             chunk(&mut b, b"IDAT", &[0x78, 0x01, 0x01, 0x00, 0x00, 0xff, 0xff]);
             std::fs::write(path, b).unwrap();
         }
-        "jpg" => rgb.save_with_format(path, image::ImageFormat::Jpeg).unwrap(),
+        "jpg" => std::fs::write(path, crate::util::jpeg_bytes(&rgb)).unwrap(),
         "bmp" => rgb.save_with_format(path, image::ImageFormat::Bmp).unwrap(),
         "tif" => rgb.save_with_format(path, image::ImageFormat::Tiff).unwrap(),
         "webp" => rgb.save_with_format(path, image::ImageFormat::WebP).unwrap(),
@@ -694,9 +694,10 @@ fn a_gif_frame_apart_from_its_screen_counts() {
     assert!(code == 0 && kb <= 64 * 1024, "{kb} KiB {stderr}");
 }
 
-/// A progressive JPEG is bounded by its pixels: both decoders keep every
+/// A progressive JPEG is bounded by its pixels: its decoder keeps every
 /// coefficient first (a tester's 4000x4000 one peaked at 145 MB). The
-/// largest accepted stays under 64 MiB, one pixel more is refused.
+/// largest accepted (4:4:4, every plane whole) stays under 64 MiB, one
+/// pixel more is refused.
 #[cfg(unix)]
 #[test]
 fn a_progressive_jpeg_is_bounded_by_its_pixels() {
@@ -709,6 +710,7 @@ fn a_progressive_jpeg_is_bounded_by_its_pixels() {
             .collect();
         let mut e = jpeg_encoder::Encoder::new_file(s.path(name), 90).unwrap();
         e.set_progressive(true);
+        e.set_sampling_factor(jpeg_encoder::SamplingFactor::R_4_4_4);
         e.encode(&px, side, side, jpeg_encoder::ColorType::Rgb).unwrap();
     }
     let Some((kb, code, stderr)) = peak_of(&s, "p.jpg") else {
@@ -839,11 +841,12 @@ fn a_png_s_metadata_chunks_are_bounded() {
     }
 }
 
-/// A corrupt JPEG is one line too: zune-jpeg's I/O errors end with a line
+/// A corrupt JPEG is one line too: zune-jpeg's I/O errors ended with a line
 /// break, which made the message's second line blank (`crazy-tools: c.jpg:
 /// corrupt or truncated JPEG: … expected 12 but found 8` and an empty
-/// line). Scans cut off by a marker segment that runs past the end, as a
-/// fuzzer found them.
+/// line), when it decoded the smaller JPEGs. Scans cut off by a marker
+/// segment that runs past the end, as a fuzzer found them (jpeg-decoder,
+/// which decodes every JPEG now, says it ran short as `read_exact` does).
 #[test]
 fn a_corrupt_jpeg_is_one_line() {
     let s = Scratch::new("edges-corrupt-jpeg");
@@ -851,9 +854,7 @@ fn a_corrupt_jpeg_is_one_line() {
         let n = (x.wrapping_mul(2_654_435_761) ^ y.wrapping_mul(40_503)) >> 9;
         image::Rgb([x as u8, y as u8, n as u8])
     });
-    let mut jpeg = Vec::new();
-    rgb.write_to(&mut std::io::Cursor::new(&mut jpeg), image::ImageFormat::Jpeg)
-        .unwrap();
+    let jpeg = crate::util::jpeg_bytes(&rgb);
     let sos = jpeg.windows(2).position(|w| w == [0xff, 0xda]).unwrap();
     let mut names = Vec::new();
     for (i, cut) in [sos + 20, (sos + jpeg.len()) / 2, jpeg.len() - 40]
@@ -885,7 +886,7 @@ fn a_corrupt_jpeg_is_one_line() {
             continue;
         }
         run.fails(1, &[name.as_str(), "JPEG"]);
-        short += usize::from(run.stderr().contains("Not enough bytes"));
+        short += usize::from(run.stderr().contains("failed to fill whole buffer"));
     }
     assert!(short > 0, "no JPEG ran short inside a segment");
     assert!(!s.path("c.bitmap").exists());

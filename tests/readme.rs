@@ -46,8 +46,7 @@ fn the_quick_start_runs_as_written() {
     let img = image::open(crate::util::fixture("smiley-80x160.png"))
         .unwrap()
         .to_rgb8();
-    img.save_with_format(s.path("photo.jpg"), image::ImageFormat::Jpeg)
-        .unwrap();
+    s.write("photo.jpg", &crate::util::jpeg_bytes(&img));
     std::fs::write(s.path("quick-start.sh"), format!("set -eu\n{script}")).unwrap();
     let path = s.installed_path();
     let out = Command::new("bash")

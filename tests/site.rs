@@ -1653,12 +1653,7 @@ fn edit_writes_a_new_picture_beside_the_list_and_never_over_one() {
     let s = Scratch::new("edit-picture");
     room(&s);
     let png = std::fs::read(root().join("assets/frowny.png")).unwrap();
-    let mut jpeg = Vec::new();
-    image::open(root().join("assets/frowny.png"))
-        .unwrap()
-        .to_rgb8()
-        .write_to(&mut std::io::Cursor::new(&mut jpeg), image::ImageFormat::Jpeg)
-        .unwrap();
+    let jpeg = crate::util::jpeg_bytes(&image::open(root().join("assets/frowny.png")).unwrap().to_rgb8());
     s.write("room/old.png", b"not to be replaced");
     let srv = Server::run(&s.path(""), &edit_args());
     let p = srv.port();
@@ -1805,11 +1800,10 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
     let sym = String::from_utf8(s.read("room/room.sym")).unwrap();
     let frowny = std::fs::read(root().join("assets/frowny.png")).unwrap();
     s.write("drop/frowny.png", &frowny);
-    image::open(root().join("assets/smiley.png"))
-        .unwrap()
-        .to_rgb8()
-        .save(s.path("drop/smiley.jpg"))
-        .unwrap();
+    s.write(
+        "drop/smiley.jpg",
+        &crate::util::jpeg_bytes(&image::open(root().join("assets/smiley.png")).unwrap().to_rgb8()),
+    );
     s.write("drop/notes.png", b"these are notes, not a picture\n");
     image::open(root().join("assets/smiley.png"))
         .unwrap()
@@ -1990,12 +1984,9 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
     );
     // A camera's photo, 4000x3000 (a JPEG past the 22 MiB decoded whole,
     // so decoded by scale), with the wall setting: dither's bytes too.
-    let photo = image::open(root().join("assets/photos/bythewater.jpg")).unwrap();
-    photo
-        .resize_exact(4000, 3000, image::imageops::FilterType::Triangle)
-        .to_rgb8()
-        .save(s.path("drop/camera.jpg"))
-        .unwrap();
+    let photo = crate::util::read_jpeg(&root().join("assets/photos/bythewater.jpg"));
+    let camera = image::imageops::resize(&photo, 4000, 3000, image::imageops::FilterType::Triangle);
+    s.write("drop/camera.jpg", &crate::util::jpeg_bytes(&camera));
     let at = centre(&mut b, "#palette button[data-ch='r'] canvas[data-side='y']");
     let d = drop_file(&mut b, &s.path("drop/camera.jpg"), at);
     assert_eq!(d["n"], 6, "{d}: {}", said(&mut b));

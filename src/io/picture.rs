@@ -2,9 +2,11 @@
 //! memory it takes does not grow with its size: a 16384x16384 source and a
 //! 512x512 one both pass through a few rows of buffers on their way to an
 //! 80x160 texture. JPEG, GIF (its first frame), BMP, WebP and TIFF — told
-//! apart by their first bytes, not by the name — are decoded whole by the
-//! `image` crate's decoders and handed out by rows the same way. TIFF is
-//! the `tiff` feature's (the command line's; the editor's page has none).
+//! apart by their first bytes, not by the name — are decoded whole and
+//! handed out by rows the same way: a JPEG by `jpeg-decoder` (at a smaller
+//! scale when it is large), the others by the `image` crate's decoders.
+//! TIFF is the `tiff` feature's (the command line's; the editor's page has
+//! none).
 //!
 //! Limits, all checked before pixel data is touched where they can be: the
 //! file's size ([`MAX_INPUT_BYTES`](super::MAX_INPUT_BYTES), counted as it is read, so a pipe or
@@ -34,24 +36,29 @@ pub const MAX_DECODER_BYTES: usize = 4 << 20;
 /// bounds what the decoders may allocate.
 pub const MAX_WHOLE_BYTES: usize = 48 << 20;
 
-/// The largest JPEG file `image`'s decoder is given (it reads all of it
-/// into memory first); a larger one is decoded by scale.
+/// The largest JPEG file decoded at full scale; a larger one is decoded by
+/// scale whatever its pixels. The bound of `image`'s JPEG decoder, which
+/// read the whole file into memory first; `jpeg-decoder`, which decodes
+/// every JPEG now, reads as it decodes, so this no longer bounds memory: it
+/// keeps a large file's texture what it was.
 pub const MAX_WHOLE_JPEG_FILE: u64 = 8 << 20;
 
-/// The largest progressive JPEG, in pixels (1870x1870): both decoders keep
+/// The largest progressive JPEG, in pixels (1870x1870): its decoder keeps
 /// every coefficient of the whole picture before the first pixel, about 11
 /// bytes a pixel at any scale (peaks of 62,668 KiB at 2048x2048, 93,332 at
 /// 2773x2773, 145,324 at 4000x4000, before this bound).
 pub const MAX_PROGRESSIVE_JPEG_PIXELS: u64 = 3_500_000;
 
-/// The pixels a JPEG decoded at a smaller scale may take.
+/// The pixels a JPEG decoded at a smaller scale may take (a JPEG past its
+/// [`whole_budget`], or whose file passes [`MAX_WHOLE_JPEG_FILE`]).
 pub const SCALED_JPEG_BYTES: usize = 12 << 20;
 
 /// The pixels a picture of `format` may decode to, whole: what keeps the
 /// process under 64 MiB with `-j 1` (docs/dither.md has the peaks). Peak
 /// resident memory measured (`/usr/bin/time -f %M`, `dither -j 1 -a
 /// nearest`) at 2000², 3000² and 4000² is about 14 MiB of program plus a
-/// multiple of the pixel bytes: BMP 1.0, JPEG 1.25 (on 24 MiB), GIF 1.3,
+/// multiple of the pixel bytes: BMP 1.0, JPEG 1.8 (`jpeg-decoder`, at
+/// 2773x2773 not subsampled: its planes, then the pixels), GIF 1.3,
 /// TIFF 2.1, WebP 2.4. A WebP counts what its decoder holds beside its
 /// pixels: an animated one its canvas and first frame (8 bytes a pixel
 /// more), a lossy one with alpha its alpha plane (5 more). An interlaced
@@ -289,51 +296,14 @@ impl PictureRows {
                 ));
             }
         }
-        // A JPEG's header is read by `jpeg-decoder`, which streams: `image`'s
-        // decoder reads the whole file first.
-        let (width, height) = if format == F::Jpeg {
-            let mut d = jpeg_decoder::Decoder::new(BufReader::new(&mut source));
-            d.read_info().map_err(|e| jpeg_fail(path, header, e))?;
-            let info = d.info().ok_or_else(|| Error::input(path, header))?;
-            let (w, h) = (u32::from(info.width), u32::from(info.height));
-            let pixels = u64::from(w) * u64::from(h);
-            if info.coding_process == jpeg_decoder::CodingProcess::DctProgressive
-                && pixels > MAX_PROGRESSIVE_JPEG_PIXELS
-            {
-                return Err(Error::input(
-                    path,
-                    format!(
-                        "progressive JPEG of {w}x{h}: more than the {:.1} megapixels a progressive JPEG may \
-                         have (its decoder keeps every coefficient, about 11 bytes a pixel); save it as a \
-                         baseline JPEG or a PNG, or make it smaller",
-                        MAX_PROGRESSIVE_JPEG_PIXELS as f64 / 1e6
-                    ),
-                ));
-            }
-            (w, h)
-        } else {
-            reader(&mut source, format, false)
-                .into_dimensions()
-                .map_err(|e| corrupt(header, e))?
-        };
+        if format == F::Jpeg {
+            return PictureRows::jpeg(path, &mut source);
+        }
+        let (width, height) = reader(&mut source, format, false)
+            .into_dimensions()
+            .map_err(|e| corrupt(header, e))?;
         check_sides(path, name, width, height)?;
         rewind(&mut source)?;
-        if format == F::Jpeg && !jpeg_ends(&mut source).map_err(|e| Error::io(path, e))? {
-            // The decoder fills a cut-off scan with grey and says nothing.
-            return Err(Error::input(
-                path,
-                "truncated JPEG: its last scan has no end-of-image marker",
-            ));
-        }
-        rewind(&mut source)?;
-        // `image`'s JPEG decoder holds the file as well as the pixels: a
-        // large one, or a file larger than its pixels need, goes by scale.
-        if format == F::Jpeg
-            && (u64::from(width) * u64::from(height) * 3 > whole_budget(format) as u64
-                || source.len() > MAX_WHOLE_JPEG_FILE)
-        {
-            return PictureRows::scaled_jpeg(path, &mut source, width, height);
-        }
         // A GIF's first frame that is not the whole screen (moved, or
         // larger than it) is decoded apart and then placed: its pixels count
         // too.
@@ -417,46 +387,89 @@ impl PictureRows {
         })
     }
 
-    /// A JPEG whose whole decode would pass [`whole_budget`] (or whose file
-    /// passes [`MAX_WHOLE_JPEG_FILE`]), decoded by `jpeg-decoder` at the
-    /// largest of 1, 1/2, 1/4 and 1/8 scale that fits [`SCALED_JPEG_BYTES`]
-    /// (the DCT's own scaling): the texture is 80x160, and a 4000x3000 photo
-    /// at 1/2 is still 25 times its size each way.
-    fn scaled_jpeg(path: &Path, source: &mut Source, width: u32, height: u32) -> Result<PictureRows> {
+    /// A JPEG, decoded by `jpeg-decoder` (built platform-independent: the
+    /// same bytes on every CPU and in the editor's page): whole when its
+    /// decoded pixels fit [`whole_budget`] (counted as RGB at least) and its
+    /// file [`MAX_WHOLE_JPEG_FILE`], else at the largest of 1, 1/2, 1/4 and
+    /// 1/8 scale whose pixels fit [`SCALED_JPEG_BYTES`] (the DCT's own
+    /// scaling): the texture is 80x160, and a 4000x3000 photo at 1/2 is
+    /// still 25 times its size each way. Its header is read first, as it
+    /// streams: a progressive JPEG past [`MAX_PROGRESSIVE_JPEG_PIXELS`] and
+    /// one whose last scan has no end are refused before any pixel.
+    fn jpeg(path: &Path, source: &mut Source) -> Result<PictureRows> {
         use jpeg_decoder::PixelFormat as P;
+        use std::io::Seek;
+        let header = "corrupt JPEG header";
+        let rewind = |source: &mut Source| source.rewind().map_err(|e| Error::io(path, e));
+        let mut d = jpeg_decoder::Decoder::new(BufReader::new(&mut *source));
+        d.read_info().map_err(|e| jpeg_fail(path, header, e))?;
+        let info = d.info().ok_or_else(|| Error::input(path, header))?;
+        let (width, height) = (u32::from(info.width), u32::from(info.height));
+        let pixels = u64::from(width) * u64::from(height);
+        if info.coding_process == jpeg_decoder::CodingProcess::DctProgressive
+            && pixels > MAX_PROGRESSIVE_JPEG_PIXELS
+        {
+            return Err(Error::input(
+                path,
+                format!(
+                    "progressive JPEG of {width}x{height}: more than the {:.1} megapixels a progressive JPEG \
+                     may have (its decoder keeps every coefficient, about 11 bytes a pixel); save it as a \
+                     baseline JPEG or a PNG, or make it smaller",
+                    MAX_PROGRESSIVE_JPEG_PIXELS as f64 / 1e6
+                ),
+            ));
+        }
+        check_sides(path, "JPEG", width, height)?;
+        drop(d);
+        rewind(source)?;
+        if !jpeg_ends(source).map_err(|e| Error::io(path, e))? {
+            // The decoder fills a cut-off scan with grey and says nothing.
+            return Err(Error::input(
+                path,
+                "truncated JPEG: its last scan has no end-of-image marker",
+            ));
+        }
+        rewind(source)?;
+        let file = source.len();
         let fail = |e| jpeg_fail(path, "corrupt or truncated JPEG", e);
         let mut d = jpeg_decoder::Decoder::new(BufReader::new(source));
         d.set_max_decoding_buffer_size(MAX_WHOLE_BYTES);
         d.read_info().map_err(fail)?;
-        let format = d.info().map(|i| i.pixel_format);
-        let (layout, bytes) = match format {
+        // CMYK is turned into RGB in place once decoded.
+        let (layout, bytes) = match d.info().map(|i| i.pixel_format) {
             Some(P::L8) => (Layout::Grey, 1),
             Some(P::RGB24) => (Layout::Rgb, 3),
+            Some(P::CMYK32) => (Layout::Rgb, 4),
             _ => {
                 return Err(Error::input(
                     path,
-                    format!(
-                        "JPEG image is {width}x{height} and not grey or RGB (CMYK or 16-bit): too large to decode \
-                         whole within the {} MiB a JPEG may; make it smaller, or save it as a PNG",
-                        whole_budget(image::ImageFormat::Jpeg) >> 20
-                    ),
+                    "a 16-bit (lossless) JPEG: not read; save it as a PNG",
                 ));
             }
         };
-        let budget = SCALED_JPEG_BYTES as u64;
         let side = |s: u32, eighths: u32| (s * eighths).div_ceil(8);
-        let eighths = [8, 4, 2, 1]
-            .into_iter()
-            .find(|&k| u64::from(side(width, k)) * u64::from(side(height, k)) * bytes <= budget)
-            .unwrap_or(1);
+        let eighths = if pixels * bytes.max(3) <= whole_budget(image::ImageFormat::Jpeg) as u64
+            && file <= MAX_WHOLE_JPEG_FILE
+        {
+            8
+        } else {
+            let budget = SCALED_JPEG_BYTES as u64;
+            [8, 4, 2, 1]
+                .into_iter()
+                .find(|&k| u64::from(side(width, k)) * u64::from(side(height, k)) * bytes <= budget)
+                .unwrap_or(1)
+        };
         // Sides of at most 16384 (checked): they fit u16.
         let (w, h) = d
             .scale(side(width, eighths) as u16, side(height, eighths) as u16)
             .map_err(fail)?;
-        let data = d.decode().map_err(fail)?;
+        let mut data = d.decode().map_err(fail)?;
         let (w, h) = (u32::from(w), u32::from(h));
         if data.len() as u64 != u64::from(w) * u64::from(h) * bytes {
             return Err(Error::input(path, "JPEG decoded to fewer bytes than its size"));
+        }
+        if bytes == 4 {
+            cmyk_to_rgb(&mut data);
         }
         Ok(PictureRows {
             path: path.to_path_buf(),
@@ -656,6 +669,23 @@ fn gif_frame_apart(source: &mut Source) -> std::result::Result<u64, image::Image
     })
 }
 
+/// `jpeg-decoder`'s CMYK (0 is no ink: it undoes Adobe's inverted
+/// samples) as RGB, in place: each channel `(255 - ink) * (255 - black) /
+/// 255`, rounded, as zune-jpeg (`image`'s decoder, which read the smaller
+/// JPEGs before) turned it.
+fn cmyk_to_rgb(data: &mut Vec<u8>) {
+    let n = data.len() / 4;
+    for i in 0..n {
+        let [c, m, y, k] = [data[4 * i], data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]];
+        let mix = |ink: u8| {
+            let t = u32::from(255 - ink) * u32::from(255 - k) + 128;
+            (((t >> 8) + t) >> 8) as u8
+        };
+        data[3 * i..3 * i + 3].copy_from_slice(&[mix(c), mix(m), mix(y)]);
+    }
+    data.truncate(3 * n);
+}
+
 /// `jpeg-decoder`'s refusal of `path` as the error `what` names.
 fn jpeg_fail(path: &Path, what: &'static str, e: jpeg_decoder::Error) -> Error {
     Error::problem(
@@ -784,5 +814,68 @@ fn fail(path: &Path, what: &'static str, e: png::DecodingError) -> Error {
                 source: Box::new(source),
             },
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A `w`x`h` JPEG of one CMYK colour (ink amounts), written as
+    /// Photoshop writes one (Adobe's inverted samples; `ycck`: as YCCK).
+    fn cmyk_jpeg(w: u16, h: u16, ink: [u8; 4], ycck: bool) -> Vec<u8> {
+        let px: Vec<u8> = (0..usize::from(w) * usize::from(h)).flat_map(|_| ink).collect();
+        let mut out = Vec::new();
+        let kind = if ycck {
+            jpeg_encoder::ColorType::CmykAsYcck
+        } else {
+            jpeg_encoder::ColorType::Cmyk
+        };
+        jpeg_encoder::Encoder::new(&mut out, 90)
+            .encode(&px, w, h, kind)
+            .unwrap();
+        out
+    }
+
+    /// A CMYK (or YCCK) JPEG is read as RGB, each channel `(255 - ink) *
+    /// (255 - black) / 255`; one too large to decode whole is decoded by
+    /// scale, as an RGB one is (it was refused while `image`'s decoder took
+    /// the small ones).
+    #[test]
+    fn a_cmyk_jpeg_is_read_as_rgb_at_any_size() {
+        for (ink, rgb) in [
+            ([0, 255, 255, 0], [255, 0, 0]),
+            ([0, 0, 0, 255], [0, 0, 0]),
+            ([0, 0, 0, 0], [255, 255, 255]),
+            ([128, 0, 64, 0], [127, 255, 191]),
+            ([0, 0, 0, 128], [127, 127, 127]),
+        ] {
+            for ycck in [false, true] {
+                let p = Path::new("c.jpg");
+                let mut rows = PictureRows::from_bytes(p, cmyk_jpeg(32, 16, ink, ycck)).unwrap();
+                assert_eq!((rows.dimensions(), rows.layout()), ((32, 16), Layout::Rgb));
+                let row = rows.next_row().unwrap().unwrap().to_vec();
+                for px in row.chunks(3) {
+                    for (got, want) in px.iter().zip(rgb) {
+                        assert!(
+                            got.abs_diff(want) <= 3,
+                            "{ink:?} (YCCK {ycck}): {px:?}, not {rgb:?}"
+                        );
+                    }
+                }
+            }
+        }
+        // 2600x2600 at 4 bytes a pixel is past the 22 MiB decoded whole: at
+        // 1/2, 6.8 MB, within the 12 MiB decoded by scale.
+        let big = cmyk_jpeg(2600, 2600, [0, 255, 255, 0], false);
+        let mut rows = PictureRows::from_bytes(Path::new("big.jpg"), big).unwrap();
+        assert_eq!(rows.dimensions(), (1300, 1300));
+        assert!(
+            rows.next_row()
+                .unwrap()
+                .unwrap()
+                .chunks(3)
+                .all(|p| p[0] > 250 && p[1] < 5)
+        );
     }
 }

@@ -6,6 +6,34 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// `rgb` as a baseline JPEG of quality 75, its colour not subsampled
+/// (4:4:4, as `image`'s encoder wrote them: every plane whole, the most a
+/// baseline JPEG's decoder holds), by jpeg-encoder: the library reads JPEGs
+/// with jpeg-decoder alone, and `image`'s JPEG codec is not built.
+pub fn jpeg_bytes(rgb: &image::RgbImage) -> Vec<u8> {
+    let mut out = Vec::new();
+    let (w, h) = (rgb.width() as u16, rgb.height() as u16);
+    let mut e = jpeg_encoder::Encoder::new(&mut out, 75);
+    e.set_sampling_factor(jpeg_encoder::SamplingFactor::R_4_4_4);
+    e.encode(rgb.as_raw(), w, h, jpeg_encoder::ColorType::Rgb)
+        .unwrap();
+    out
+}
+
+/// The RGB pixels of the JPEG at `path`, by jpeg-decoder.
+pub fn read_jpeg(path: &Path) -> image::RgbImage {
+    let mut d = jpeg_decoder::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let px = d.decode().unwrap();
+    let info = d.info().unwrap();
+    assert_eq!(
+        info.pixel_format,
+        jpeg_decoder::PixelFormat::RGB24,
+        "{}",
+        path.display()
+    );
+    image::RgbImage::from_raw(u32::from(info.width), u32::from(info.height), px).unwrap()
+}
+
 /// The project root.
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
