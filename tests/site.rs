@@ -1653,12 +1653,7 @@ fn edit_writes_a_new_picture_beside_the_list_and_never_over_one() {
     let s = Scratch::new("edit-picture");
     room(&s);
     let png = std::fs::read(root().join("assets/frowny.png")).unwrap();
-    let mut jpeg = Vec::new();
-    image::open(root().join("assets/frowny.png"))
-        .unwrap()
-        .to_rgb8()
-        .write_to(&mut std::io::Cursor::new(&mut jpeg), image::ImageFormat::Jpeg)
-        .unwrap();
+    let jpeg = crate::util::jpeg_bytes(&image::open(root().join("assets/frowny.png")).unwrap().to_rgb8());
     s.write("room/old.png", b"not to be replaced");
     let srv = Server::run(&s.path(""), &edit_args());
     let p = srv.port();
@@ -1805,12 +1800,16 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
     let sym = String::from_utf8(s.read("room/room.sym")).unwrap();
     let frowny = std::fs::read(root().join("assets/frowny.png")).unwrap();
     s.write("drop/frowny.png", &frowny);
+    s.write(
+        "drop/smiley.jpg",
+        &crate::util::jpeg_bytes(&image::open(root().join("assets/smiley.png")).unwrap().to_rgb8()),
+    );
+    s.write("drop/notes.png", b"these are notes, not a picture\n");
     image::open(root().join("assets/smiley.png"))
         .unwrap()
         .to_rgb8()
-        .save(s.path("drop/smiley.jpg"))
+        .save(s.path("drop/photo.tif"))
         .unwrap();
-    s.write("drop/notes.png", b"these are notes, not a picture\n");
     let big = std::fs::File::create(s.path("drop/big.png")).unwrap();
     big.set_len(16 * 1024 * 1024 + 1).unwrap();
     let srv = Server::run(&s.path(""), &edit_args());
@@ -1878,10 +1877,15 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
         "redo of a drop"
     );
     assert!(r_x(&mut b).contains("x side texture 3,"), "{}", r_x(&mut b));
-    // Not a picture, and over the bound: one message each, nothing changed.
+    // Not a picture, a TIFF (the command line's, not the page's), and over
+    // the bound: one message each, nothing changed.
     let before = (symbols(&mut b), b.eval("crazy.edit.list()"));
     for (file, says) in [
         ("drop/notes.png", "notes.png: "),
+        (
+            "drop/photo.tif",
+            "photo.tif: a TIFF picture: TIFF is read by `crazy-tools dither`, not in the page; save it as",
+        ),
         ("drop/big.png", "more than the editor takes (16 MiB)"),
     ] {
         let at = centre(&mut b, "#palette button[data-ch='2']");
@@ -1980,12 +1984,9 @@ fn a_picture_dropped_in_the_editor_is_dithered_as_dither_does_and_saved_beside_t
     );
     // A camera's photo, 4000x3000 (a JPEG past the 22 MiB decoded whole,
     // so decoded by scale), with the wall setting: dither's bytes too.
-    let photo = image::open(root().join("assets/photos/bythewater.jpg")).unwrap();
-    photo
-        .resize_exact(4000, 3000, image::imageops::FilterType::Triangle)
-        .to_rgb8()
-        .save(s.path("drop/camera.jpg"))
-        .unwrap();
+    let photo = crate::util::read_jpeg(&root().join("assets/photos/bythewater.jpg"));
+    let camera = image::imageops::resize(&photo, 4000, 3000, image::imageops::FilterType::Triangle);
+    s.write("drop/camera.jpg", &crate::util::jpeg_bytes(&camera));
     let at = centre(&mut b, "#palette button[data-ch='r'] canvas[data-side='y']");
     let d = drop_file(&mut b, &s.path("drop/camera.jpg"), at);
     assert_eq!(d["n"], 6, "{d}: {}", said(&mut b));
