@@ -729,6 +729,116 @@ fn a_progressive_jpeg_is_bounded_by_its_pixels() {
     }
 }
 
+/// A progressive CMYK JPEG keeps four planes of coefficients: it may have
+/// three quarters of an RGB one's pixels (1870x1870 CMYK peaked at 64,936
+/// KiB). The largest accepted stays under 64 MiB, one row more is refused.
+#[cfg(unix)]
+#[test]
+fn a_progressive_cmyk_jpeg_is_bounded_by_its_planes() {
+    let s = Scratch::new("edges-progressive-cmyk");
+    let side = (crazy_tools::io::MAX_PROGRESSIVE_JPEG_PIXELS * 3 / 4).isqrt() as u16;
+    for (name, h) in [("p.jpg", side), ("q.jpg", side + 1)] {
+        let (w, h) = (usize::from(side), usize::from(h));
+        let px: Vec<u8> = (0..w * h)
+            .flat_map(|i| {
+                [
+                    (i % w * 255 / w) as u8,
+                    (i / w * 255 / h) as u8,
+                    (i & 63) as u8,
+                    40,
+                ]
+            })
+            .collect();
+        let mut e = jpeg_encoder::Encoder::new_file(s.path(name), 90).unwrap();
+        e.set_progressive(true);
+        e.set_sampling_factor(jpeg_encoder::SamplingFactor::R_4_4_4);
+        e.encode(&px, side, h as u16, jpeg_encoder::ColorType::Cmyk)
+            .unwrap();
+    }
+    let Some((kb, code, stderr)) = peak_of(&s, "p.jpg") else {
+        eprintln!("SKIPPED: /usr/bin/time (Debian package time) is not installed");
+        return;
+    };
+    eprintln!("progressive CMYK {side}x{side}: peak {kb} KiB");
+    assert!(code == 0 && kb <= 64 * 1024, "{kb} KiB {stderr}");
+    let (kb, code, stderr) = peak_of(&s, "q.jpg").unwrap();
+    assert!(code == 1 && kb <= 64 * 1024, "{kb} KiB {stderr}");
+    assert!(stderr.contains("progressive CMYK JPEG"), "{stderr}");
+}
+
+/// A lossless JPEG (SOF3), whose decoder holds about 15 bytes a pixel and
+/// ignores the scale (a reviewer's 8000x8000 one of 24 MB peaked at 1.4 GB),
+/// is refused before any pixel, small or large, in one line.
+#[test]
+fn a_lossless_jpeg_is_refused_before_any_pixel() {
+    let s = Scratch::new("edges-lossless-jpeg");
+    // One grey component, predictor 1, one Huffman code ("0": no
+    // difference), so every pixel costs one bit.
+    let lossless = |w: u16, h: u16| -> Vec<u8> {
+        let mut b = vec![0xff, 0xd8, 0xff, 0xc3, 0x00, 0x0b, 0x08];
+        b.extend(h.to_be_bytes());
+        b.extend(w.to_be_bytes());
+        b.extend([0x01, 0x01, 0x11, 0x00]);
+        b.extend([0xff, 0xc4, 0x00, 0x14, 0x00, 0x01]);
+        b.extend([0u8; 15]);
+        b.push(0x00);
+        b.extend([0xff, 0xda, 0x00, 0x08, 0x01, 0x01, 0x00, 0x01, 0x00, 0x00]);
+        b.extend(vec![0u8; (usize::from(w) * usize::from(h)).div_ceil(8)]);
+        b.extend([0xff, 0xd9]);
+        b
+    };
+    s.write("small.jpg", &lossless(16, 16));
+    s.write("large.jpg", &lossless(8000, 8000));
+    for name in ["small.jpg", "large.jpg"] {
+        s.run(&["dither", name, "-o", "x.bitmap"])
+            .fails(1, &[name, "a lossless JPEG: not read", "PNG"]);
+        assert!(!s.path("x.bitmap").exists());
+    }
+}
+
+/// A JPEG's metadata segments are bounded: its decoder keeps every ICC
+/// profile chunk it reads (60 MB of them peaked at 68,776 KiB). 1 MiB of
+/// them is read, and the texture is the one without them; 5 MiB is
+/// refused in one line before the decoder sees the file.
+#[test]
+fn a_jpeg_s_metadata_is_bounded() {
+    let s = Scratch::new("edges-jpeg-metadata");
+    let rgb = image::RgbImage::from_fn(80, 160, |x, y| image::Rgb([x as u8 * 3, y as u8, 90]));
+    let jpeg = crate::util::jpeg_bytes(&rgb);
+    let with_icc = |mib: usize| -> Vec<u8> {
+        let mut chunk = b"ICC_PROFILE\0".to_vec();
+        chunk.extend([1, 255]);
+        chunk.resize(65_000, 0);
+        let app2: Vec<u8> = [
+            &[0xff, 0xe2][..],
+            &((chunk.len() + 2) as u16).to_be_bytes(),
+            &chunk,
+        ]
+        .concat();
+        let mut b = jpeg[..2].to_vec();
+        for _ in 0..(mib << 20).div_ceil(app2.len()) {
+            b.extend(&app2);
+        }
+        b.extend(&jpeg[2..]);
+        b
+    };
+    s.write("plain.jpg", &jpeg);
+    s.write("one.jpg", &with_icc(1));
+    s.write("five.jpg", &with_icc(5));
+    s.run(&["dither", "plain.jpg", "-o", "plain.bitmap"]).ok();
+    s.run(&["dither", "one.jpg", "-o", "one.bitmap"]).ok();
+    assert_eq!(s.read("one.bitmap"), s.read("plain.bitmap"));
+    s.run(&["dither", "five.jpg", "-o", "five.bitmap"]).fails(
+        1,
+        &[
+            "five.jpg",
+            "MiB of metadata",
+            "more than the 4 MiB a JPEG may have",
+        ],
+    );
+    assert!(!s.path("five.bitmap").exists());
+}
+
 /// A TIFF whose strips are JPEGs is refused: the JPEG inside may be of any
 /// size whatever the TIFF says (a tester's 80x160 TIFF held a 16384x16384
 /// JPEG and peaked at 817 MB).

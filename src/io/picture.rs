@@ -43,10 +43,17 @@ pub const MAX_WHOLE_BYTES: usize = 48 << 20;
 /// keeps a large file's texture what it was.
 pub const MAX_WHOLE_JPEG_FILE: u64 = 8 << 20;
 
+/// The most bytes of metadata (APPn and comment segments) a JPEG may have
+/// before its picture: its decoder keeps every ICC profile chunk it reads
+/// (60 MB of them peaked at 68,776 KiB); a camera's EXIF, ICC profile and
+/// XMP take a few hundred KiB.
+pub const MAX_JPEG_METADATA: u64 = 4 << 20;
+
 /// The largest progressive JPEG, in pixels (1870x1870): its decoder keeps
 /// every coefficient of the whole picture before the first pixel, about 11
 /// bytes a pixel at any scale (peaks of 62,668 KiB at 2048x2048, 93,332 at
-/// 2773x2773, 145,324 at 4000x4000, before this bound).
+/// 2773x2773, 145,324 at 4000x4000, before this bound). A CMYK one keeps
+/// four planes, so it may have three quarters of this.
 pub const MAX_PROGRESSIVE_JPEG_PIXELS: u64 = 3_500_000;
 
 /// The pixels a JPEG decoded at a smaller scale may take (a JPEG past its
@@ -401,21 +408,54 @@ impl PictureRows {
         use std::io::Seek;
         let header = "corrupt JPEG header";
         let rewind = |source: &mut Source| source.rewind().map_err(|e| Error::io(path, e));
+        let metadata = jpeg_metadata(&mut *source).map_err(|e| Error::io(path, e))?;
+        if metadata > MAX_JPEG_METADATA {
+            return Err(Error::input(
+                path,
+                format!(
+                    "{:.1} MiB of metadata (APPn and comment segments) before its picture: more than the \
+                     {} MiB a JPEG may have; save it without its metadata, or as a PNG",
+                    metadata as f64 / f64::from(1 << 20),
+                    MAX_JPEG_METADATA >> 20
+                ),
+            ));
+        }
+        rewind(source)?;
         let mut d = jpeg_decoder::Decoder::new(BufReader::new(&mut *source));
         d.read_info().map_err(|e| jpeg_fail(path, header, e))?;
         let info = d.info().ok_or_else(|| Error::input(path, header))?;
         let (width, height) = (u32::from(info.width), u32::from(info.height));
         let pixels = u64::from(width) * u64::from(height);
+        if info.coding_process == jpeg_decoder::CodingProcess::Lossless {
+            // Its decoder holds 16-bit planes and a 16-bit copy (about 15
+            // bytes a pixel, whatever the precision), ignores the scale,
+            // and says RGB24 of a 12-bit one: refused before any pixel.
+            return Err(Error::input(
+                path,
+                "a lossless JPEG: not read (its decoder's memory is not bounded by the picture's \
+                 size here); save it as a PNG",
+            ));
+        }
+        // Every component's coefficients are kept: a CMYK one holds four
+        // planes (1870x1870 of them peaked at 64,936 KiB), so it may have
+        // three quarters of the pixels.
+        let components = if info.pixel_format == jpeg_decoder::PixelFormat::CMYK32 {
+            4
+        } else {
+            3
+        };
         if info.coding_process == jpeg_decoder::CodingProcess::DctProgressive
-            && pixels > MAX_PROGRESSIVE_JPEG_PIXELS
+            && pixels * components > MAX_PROGRESSIVE_JPEG_PIXELS * 3
         {
             return Err(Error::input(
                 path,
                 format!(
-                    "progressive JPEG of {width}x{height}: more than the {:.1} megapixels a progressive JPEG \
-                     may have (its decoder keeps every coefficient, about 11 bytes a pixel); save it as a \
-                     baseline JPEG or a PNG, or make it smaller",
-                    MAX_PROGRESSIVE_JPEG_PIXELS as f64 / 1e6
+                    "progressive {}JPEG of {width}x{height}: more than the {:.1} megapixels a progressive \
+                     {}JPEG may have (its decoder keeps every coefficient, about 11 bytes a pixel); save it \
+                     as a baseline JPEG or a PNG, or make it smaller",
+                    if components == 4 { "CMYK " } else { "" },
+                    (MAX_PROGRESSIVE_JPEG_PIXELS * 3 / components) as f64 / 1e6,
+                    if components == 4 { "CMYK " } else { "" },
                 ),
             ));
         }
@@ -441,10 +481,7 @@ impl PictureRows {
             Some(P::RGB24) => (Layout::Rgb, 3),
             Some(P::CMYK32) => (Layout::Rgb, 4),
             _ => {
-                return Err(Error::input(
-                    path,
-                    "a 16-bit (lossless) JPEG: not read; save it as a PNG",
-                ));
+                return Err(Error::input(path, "a 16-bit JPEG: not read; save it as a PNG"));
             }
         };
         let side = |s: u32, eighths: u32| (s * eighths).div_ceil(8);
@@ -553,6 +590,48 @@ impl PictureRows {
                 },
             )),
         }
+    }
+}
+
+/// The bytes of a JPEG's APPn and comment segments before its first scan
+/// or its end, walked segment by segment from its start (each step reads
+/// at least a byte of the bounded input, so the walk ends). Where the
+/// segments stop making sense the decoder is left to say what is wrong.
+fn jpeg_metadata(input: &mut impl Read) -> std::io::Result<u64> {
+    let mut r = BufReader::new(input);
+    let mut total = 0u64;
+    let walk = |r: &mut BufReader<_>, total: &mut u64| -> std::io::Result<()> {
+        let mut two = [0u8; 2];
+        r.read_exact(&mut two)?;
+        loop {
+            let mut b = [0u8; 1];
+            r.read_exact(&mut b)?;
+            if b[0] != 0xff {
+                return Ok(());
+            }
+            // Fill bytes (FF) may come before a marker's code.
+            let code = loop {
+                r.read_exact(&mut b)?;
+                if b[0] != 0xff {
+                    break b[0];
+                }
+            };
+            match code {
+                0x01 | 0xd0..=0xd8 => continue,
+                0xd9 | 0xda => return Ok(()),
+                _ => {}
+            }
+            r.read_exact(&mut two)?;
+            let len = u64::from(u16::from_be_bytes(two));
+            if (0xe0..=0xef).contains(&code) || code == 0xfe {
+                *total += len;
+            }
+            std::io::copy(&mut r.by_ref().take(len.saturating_sub(2)), &mut std::io::sink())?;
+        }
+    };
+    match walk(&mut r, &mut total) {
+        Err(e) if e.kind() != std::io::ErrorKind::UnexpectedEof => Err(e),
+        _ => Ok(total),
     }
 }
 
@@ -671,8 +750,8 @@ fn gif_frame_apart(source: &mut Source) -> std::result::Result<u64, image::Image
 
 /// `jpeg-decoder`'s CMYK (0 is no ink: it undoes Adobe's inverted
 /// samples) as RGB, in place: each channel `(255 - ink) * (255 - black) /
-/// 255`, rounded, as zune-jpeg (`image`'s decoder, which read the smaller
-/// JPEGs before) turned it.
+/// 255`, rounded (zune-jpeg, `image`'s decoder, which read the smaller
+/// JPEGs before, turned it the same way to within the unit test's 3).
 fn cmyk_to_rgb(data: &mut Vec<u8>) {
     let n = data.len() / 4;
     for i in 0..n {
