@@ -39,11 +39,9 @@ pub(super) fn search_core(
     // is grey, and a pixel the start gave another pen starts on the
     // allowed pen nearest its source: the wall terms otherwise buy less
     // flicker with red and blue in greys (a grey ramp's blurred chroma
-    // 1.99 with Pepto's pens at W = 1, 0 with the rule; on the photos'
-    // tuning half with Pepto's pens blurred ΔE00 8.29 → 7.93, far walls
-    // 7.83 → 7.48, FLIP 28 0.446 → 0.450, shimmer 1.55 → 1.68:
-    // `PALETTE=pepto DIR=… cargo run --release --example wall_trial -- 1`).
-    // The plain search keeps greys neutral without it (0.59 and 0.82).
+    // 1.99 with Pepto's pens at W = 1, 0 with the rule; what it costs is
+    // in docs/dither.md). The plain search keeps greys neutral without
+    // it (0.59 and 0.82).
     let allowed = super::calm::allowed(src, pens, s.calm > 0.0 || s.shimmer_weight > 0.0);
     let pins: Vec<Option<u8>> = super::calm::pins(src, pens, s.calm)
         .into_iter()
