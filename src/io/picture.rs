@@ -64,7 +64,7 @@ pub const SCALED_JPEG_BYTES: usize = 12 << 20;
 /// process under 64 MiB with `-j 1` (docs/dither.md has the peaks). Peak
 /// resident memory measured (`/usr/bin/time -f %M`, `dither -j 1 -a
 /// nearest`) at 2000², 3000² and 4000² is about 14 MiB of program plus a
-/// multiple of the pixel bytes: BMP 1.0, JPEG 1.8 (`jpeg-decoder`, at
+/// multiple of the pixel bytes: BMP 1.0, JPEG 1.7 (`jpeg-decoder`, at
 /// 2773x2773 not subsampled: its planes, then the pixels), GIF 1.3,
 /// TIFF 2.1, WebP 2.4. A WebP counts what its decoder holds beside its
 /// pixels: an animated one its canvas and first frame (8 bytes a pixel
