@@ -956,7 +956,8 @@ fn a_png_s_metadata_chunks_are_bounded() {
 /// corrupt or truncated JPEG: … expected 12 but found 8` and an empty
 /// line), when it decoded the smaller JPEGs. Scans cut off by a marker
 /// segment that runs past the end, as a fuzzer found them (jpeg-decoder,
-/// which decodes every JPEG now, says it ran short as `read_exact` does).
+/// which decodes every JPEG now, passes on `read_exact`'s "failed to fill
+/// whole buffer": the tool says the file ends inside a segment).
 #[test]
 fn a_corrupt_jpeg_is_one_line() {
     let s = Scratch::new("edges-corrupt-jpeg");
@@ -996,7 +997,8 @@ fn a_corrupt_jpeg_is_one_line() {
             continue;
         }
         run.fails(1, &[name.as_str(), "JPEG"]);
-        short += usize::from(run.stderr().contains("failed to fill whole buffer"));
+        short += usize::from(run.stderr().contains("the file ends inside a segment"));
+        assert!(!run.stderr().contains("failed to fill"), "{}", run.stderr());
     }
     assert!(short > 0, "no JPEG ran short inside a segment");
     assert!(!s.path("c.bitmap").exists());

@@ -20,13 +20,16 @@ use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
 
 mod bounded;
+mod jpeg;
 mod landing;
 pub mod picture;
+mod source;
 
 pub use bounded::{MAX_INPUT_BYTES, MAX_TEXT_BYTES};
+pub use jpeg::{MAX_JPEG_METADATA, MAX_PROGRESSIVE_JPEG_PIXELS, MAX_WHOLE_JPEG_FILE, SCALED_JPEG_BYTES};
 use landing::landing;
 pub use landing::{MAX_LINKS, names_folder, resolve};
-pub use picture::{MAX_DIMENSION, MAX_PROGRESSIVE_JPEG_PIXELS, PictureRows, SCALED_JPEG_BYTES, whole_budget};
+pub use picture::{MAX_DIMENSION, PictureRows, whole_budget};
 
 /// Reads a whole file, within [`MAX_INPUT_BYTES`]: a folder is refused,
 /// a size the file system knows is checked first, and the read stops one

@@ -17,6 +17,8 @@
 //! frame ([`MAX_WHOLE_BYTES`]).
 
 use super::bounded::{self, Counted};
+use super::jpeg;
+use super::source::{Source, first_bytes};
 use crate::error::{Error, Problem, Result};
 use std::io::{BufReader, Cursor, Read};
 use std::path::{Path, PathBuf};
@@ -36,30 +38,6 @@ pub const MAX_DECODER_BYTES: usize = 4 << 20;
 /// bounds what the decoders may allocate.
 pub const MAX_WHOLE_BYTES: usize = 48 << 20;
 
-/// The largest JPEG file decoded at full scale; a larger one is decoded by
-/// scale whatever its pixels. The bound of `image`'s JPEG decoder, which
-/// read the whole file into memory first; `jpeg-decoder`, which decodes
-/// every JPEG now, reads as it decodes, so this no longer bounds memory: it
-/// keeps a large file's texture what it was.
-pub const MAX_WHOLE_JPEG_FILE: u64 = 8 << 20;
-
-/// The most bytes of metadata (APPn and comment segments) a JPEG may have
-/// before its picture: its decoder keeps every ICC profile chunk it reads
-/// (60 MB of them peaked at 68,776 KiB); a camera's EXIF, ICC profile and
-/// XMP take a few hundred KiB.
-pub const MAX_JPEG_METADATA: u64 = 4 << 20;
-
-/// The largest progressive JPEG, in pixels (1870x1870): its decoder keeps
-/// every coefficient of the whole picture before the first pixel, about 11
-/// bytes a pixel at any scale (peaks of 62,668 KiB at 2048x2048, 93,332 at
-/// 2773x2773, 145,324 at 4000x4000, before this bound). A CMYK one keeps
-/// four planes, so it may have three quarters of this.
-pub const MAX_PROGRESSIVE_JPEG_PIXELS: u64 = 3_500_000;
-
-/// The pixels a JPEG decoded at a smaller scale may take (a JPEG past its
-/// [`whole_budget`], or whose file passes [`MAX_WHOLE_JPEG_FILE`]).
-pub const SCALED_JPEG_BYTES: usize = 12 << 20;
-
 /// The pixels a picture of `format` may decode to, whole: what keeps the
 /// process under 64 MiB with `-j 1` (docs/dither.md has the peaks). Peak
 /// resident memory measured (`/usr/bin/time -f %M`, `dither -j 1 -a
@@ -76,7 +54,7 @@ pub fn whole_budget(format: image::ImageFormat) -> usize {
     use image::ImageFormat as F;
     match format {
         F::Bmp => 40 << 20,
-        F::Jpeg => 22 << 20,
+        F::Jpeg => jpeg::WHOLE_BUDGET,
         F::Gif => 32 << 20,
         F::Tiff => 18 << 20,
         F::WebP => 16 << 20,
@@ -304,7 +282,20 @@ impl PictureRows {
             }
         }
         if format == F::Jpeg {
-            return PictureRows::jpeg(path, &mut source);
+            let sides = |w, h| check_sides(path, "JPEG", w, h);
+            let j = jpeg::decode(path, &mut source, sides, MAX_WHOLE_BYTES)?;
+            return Ok(PictureRows {
+                path: path.to_path_buf(),
+                reader: None,
+                width: j.width,
+                height: j.height,
+                layout: if j.grey { Layout::Grey } else { Layout::Rgb },
+                sixteen: false,
+                whole: Some(Whole::Bytes(j.pixels)),
+                row: Vec::new(),
+                format: "JPEG",
+                next: 0,
+            });
         }
         let (width, height) = reader(&mut source, format, false)
             .into_dimensions()
@@ -394,134 +385,6 @@ impl PictureRows {
         })
     }
 
-    /// A JPEG, decoded by `jpeg-decoder` (built platform-independent: the
-    /// same bytes on every CPU and in the editor's page): whole when its
-    /// decoded pixels fit [`whole_budget`] (counted as RGB at least) and its
-    /// file [`MAX_WHOLE_JPEG_FILE`], else at the largest of 1, 1/2, 1/4 and
-    /// 1/8 scale whose pixels fit [`SCALED_JPEG_BYTES`] (the DCT's own
-    /// scaling): the texture is 80x160, and a 4000x3000 photo at 1/2 is
-    /// still 25 times its size each way. Its header is read first, as it
-    /// streams: a progressive JPEG past [`MAX_PROGRESSIVE_JPEG_PIXELS`] and
-    /// one whose last scan has no end are refused before any pixel.
-    fn jpeg(path: &Path, source: &mut Source) -> Result<PictureRows> {
-        use jpeg_decoder::PixelFormat as P;
-        use std::io::Seek;
-        let header = "corrupt JPEG header";
-        let rewind = |source: &mut Source| source.rewind().map_err(|e| Error::io(path, e));
-        let metadata = jpeg_metadata(&mut *source).map_err(|e| Error::io(path, e))?;
-        if metadata > MAX_JPEG_METADATA {
-            return Err(Error::input(
-                path,
-                format!(
-                    "{:.1} MiB of metadata (APPn and comment segments) before its picture: more than the \
-                     {} MiB a JPEG may have; save it without its metadata, or as a PNG",
-                    metadata as f64 / f64::from(1 << 20),
-                    MAX_JPEG_METADATA >> 20
-                ),
-            ));
-        }
-        rewind(source)?;
-        let mut d = jpeg_decoder::Decoder::new(BufReader::new(&mut *source));
-        d.read_info().map_err(|e| jpeg_fail(path, header, e))?;
-        let info = d.info().ok_or_else(|| Error::input(path, header))?;
-        let (width, height) = (u32::from(info.width), u32::from(info.height));
-        let pixels = u64::from(width) * u64::from(height);
-        if info.coding_process == jpeg_decoder::CodingProcess::Lossless {
-            // Its decoder holds 16-bit planes and a 16-bit copy (about 15
-            // bytes a pixel, whatever the precision), ignores the scale,
-            // and says RGB24 of a 12-bit one: refused before any pixel.
-            return Err(Error::input(
-                path,
-                "a lossless JPEG: not read (its decoder's memory is not bounded by the picture's \
-                 size here); save it as a PNG",
-            ));
-        }
-        // Every component's coefficients are kept: a CMYK one holds four
-        // planes (1870x1870 of them peaked at 64,936 KiB), so it may have
-        // three quarters of the pixels.
-        let components = if info.pixel_format == jpeg_decoder::PixelFormat::CMYK32 {
-            4
-        } else {
-            3
-        };
-        if info.coding_process == jpeg_decoder::CodingProcess::DctProgressive
-            && pixels * components > MAX_PROGRESSIVE_JPEG_PIXELS * 3
-        {
-            return Err(Error::input(
-                path,
-                format!(
-                    "progressive {}JPEG of {width}x{height}: more than the {:.1} megapixels a progressive \
-                     {}JPEG may have (its decoder keeps every coefficient, about 11 bytes a pixel); save it \
-                     as a baseline JPEG or a PNG, or make it smaller",
-                    if components == 4 { "CMYK " } else { "" },
-                    (MAX_PROGRESSIVE_JPEG_PIXELS * 3 / components) as f64 / 1e6,
-                    if components == 4 { "CMYK " } else { "" },
-                ),
-            ));
-        }
-        check_sides(path, "JPEG", width, height)?;
-        drop(d);
-        rewind(source)?;
-        if !jpeg_ends(source).map_err(|e| Error::io(path, e))? {
-            // The decoder fills a cut-off scan with grey and says nothing.
-            return Err(Error::input(
-                path,
-                "truncated JPEG: its last scan has no end-of-image marker",
-            ));
-        }
-        rewind(source)?;
-        let file = source.len();
-        let fail = |e| jpeg_fail(path, "corrupt or truncated JPEG", e);
-        let mut d = jpeg_decoder::Decoder::new(BufReader::new(source));
-        d.set_max_decoding_buffer_size(MAX_WHOLE_BYTES);
-        d.read_info().map_err(fail)?;
-        // CMYK is turned into RGB in place once decoded.
-        let (layout, bytes) = match d.info().map(|i| i.pixel_format) {
-            Some(P::L8) => (Layout::Grey, 1),
-            Some(P::RGB24) => (Layout::Rgb, 3),
-            Some(P::CMYK32) => (Layout::Rgb, 4),
-            _ => {
-                return Err(Error::input(path, "a 16-bit JPEG: not read; save it as a PNG"));
-            }
-        };
-        let side = |s: u32, eighths: u32| (s * eighths).div_ceil(8);
-        let eighths = if pixels * bytes.max(3) <= whole_budget(image::ImageFormat::Jpeg) as u64
-            && file <= MAX_WHOLE_JPEG_FILE
-        {
-            8
-        } else {
-            let budget = SCALED_JPEG_BYTES as u64;
-            [8, 4, 2, 1]
-                .into_iter()
-                .find(|&k| u64::from(side(width, k)) * u64::from(side(height, k)) * bytes <= budget)
-                .unwrap_or(1)
-        };
-        // Sides of at most 16384 (checked): they fit u16.
-        let (w, h) = d
-            .scale(side(width, eighths) as u16, side(height, eighths) as u16)
-            .map_err(fail)?;
-        let mut data = d.decode().map_err(fail)?;
-        let (w, h) = (u32::from(w), u32::from(h));
-        if data.len() as u64 != u64::from(w) * u64::from(h) * bytes {
-            return Err(Error::input(path, "JPEG decoded to fewer bytes than its size"));
-        }
-        if bytes == 4 {
-            cmyk_to_rgb(&mut data);
-        }
-        Ok(PictureRows {
-            path: path.to_path_buf(),
-            reader: None,
-            width: w,
-            height: h,
-            layout,
-            sixteen: false,
-            whole: Some(Whole::Bytes(data)),
-            row: Vec::new(),
-            format: "JPEG",
-            next: 0,
-        })
-    }
-
     /// What the picture is: "PNG", "JPEG", "GIF", "BMP", "WebP" or "TIFF".
     pub fn format(&self) -> &'static str {
         self.format
@@ -589,73 +452,6 @@ impl PictureRows {
                     source: format!("{} rows of {}", y, self.height).into(),
                 },
             )),
-        }
-    }
-}
-
-/// The bytes of a JPEG's APPn and comment segments before its first scan
-/// or its end, walked segment by segment from its start (each step reads
-/// at least a byte of the bounded input, so the walk ends). Where the
-/// segments stop making sense the decoder is left to say what is wrong.
-fn jpeg_metadata(input: &mut impl Read) -> std::io::Result<u64> {
-    let mut r = BufReader::new(input);
-    let mut total = 0u64;
-    let walk = |r: &mut BufReader<_>, total: &mut u64| -> std::io::Result<()> {
-        let mut two = [0u8; 2];
-        r.read_exact(&mut two)?;
-        loop {
-            let mut b = [0u8; 1];
-            r.read_exact(&mut b)?;
-            if b[0] != 0xff {
-                return Ok(());
-            }
-            // Fill bytes (FF) may come before a marker's code.
-            let code = loop {
-                r.read_exact(&mut b)?;
-                if b[0] != 0xff {
-                    break b[0];
-                }
-            };
-            match code {
-                0x01 | 0xd0..=0xd8 => continue,
-                0xd9 | 0xda => return Ok(()),
-                _ => {}
-            }
-            r.read_exact(&mut two)?;
-            let len = u64::from(u16::from_be_bytes(two));
-            if (0xe0..=0xef).contains(&code) || code == 0xfe {
-                *total += len;
-            }
-            std::io::copy(&mut r.by_ref().take(len.saturating_sub(2)), &mut std::io::sink())?;
-        }
-    };
-    match walk(&mut r, &mut total) {
-        Err(e) if e.kind() != std::io::ErrorKind::UnexpectedEof => Err(e),
-        _ => Ok(total),
-    }
-}
-
-/// Whether a JPEG's last scan (after its last start-of-scan marker,
-/// `FF DA`) reaches the end-of-image marker `FF D9`. Inside a scan a data
-/// byte `FF` is always followed by `00` or a restart marker, so the first
-/// `FF D9` after the scan starts is its end. Read once, in chunks.
-fn jpeg_ends(input: &mut impl Read) -> std::io::Result<bool> {
-    let (mut scan, mut ended, mut last) = (false, false, 0u8);
-    let mut buf = [0u8; 64 * 1024];
-    loop {
-        let n = match input.read(&mut buf) {
-            Ok(0) => return Ok(scan && ended),
-            Ok(n) => n,
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e),
-        };
-        for &b in &buf[..n] {
-            if last == 0xff && b == 0xda {
-                (scan, ended) = (true, false);
-            } else if last == 0xff && b == 0xd9 && scan {
-                ended = true;
-            }
-            last = b;
         }
     }
 }
@@ -748,99 +544,6 @@ fn gif_frame_apart(source: &mut Source) -> std::result::Result<u64, image::Image
     })
 }
 
-/// `jpeg-decoder`'s CMYK (0 is no ink: it undoes Adobe's inverted
-/// samples) as RGB, in place: each channel `(255 - ink) * (255 - black) /
-/// 255`, rounded (zune-jpeg, `image`'s decoder, which read the smaller
-/// JPEGs before, turned it the same way to within the unit test's 3).
-fn cmyk_to_rgb(data: &mut Vec<u8>) {
-    let n = data.len() / 4;
-    for i in 0..n {
-        let [c, m, y, k] = [data[4 * i], data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]];
-        let mix = |ink: u8| {
-            let t = u32::from(255 - ink) * u32::from(255 - k) + 128;
-            (((t >> 8) + t) >> 8) as u8
-        };
-        data[3 * i..3 * i + 3].copy_from_slice(&[mix(c), mix(m), mix(y)]);
-    }
-    data.truncate(3 * n);
-}
-
-/// `jpeg-decoder`'s refusal of `path` as the error `what` names.
-fn jpeg_fail(path: &Path, what: &'static str, e: jpeg_decoder::Error) -> Error {
-    Error::problem(
-        path,
-        None,
-        Problem::Picture {
-            what,
-            source: Box::new(e),
-        },
-    )
-}
-
-/// The first bytes of a picture, enough to tell its format.
-fn first_bytes(path: &Path, input: &mut impl Read) -> Result<Vec<u8>> {
-    let mut start = Vec::with_capacity(16);
-    input
-        .take(16)
-        .read_to_end(&mut start)
-        .map_err(|e| Error::io(path, e))?;
-    if start.is_empty() {
-        return Err(Error::input(path, "empty file, not a picture"));
-    }
-    Ok(start)
-}
-
-/// Where a picture decoded whole is read from.
-enum Source {
-    /// A regular file, read by the decoder itself.
-    File(BufReader<std::fs::File>),
-    /// Bytes read from a pipe or handed in (a fuzzer's).
-    Memory(Cursor<Vec<u8>>),
-}
-
-impl Source {
-    /// Its length in bytes (a file's, as the file system knows it).
-    fn len(&self) -> u64 {
-        match self {
-            Source::File(f) => f.get_ref().metadata().map_or(u64::MAX, |m| m.len()),
-            Source::Memory(m) => m.get_ref().len() as u64,
-        }
-    }
-}
-
-impl Read for Source {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        match self {
-            Source::File(f) => f.read(buf),
-            Source::Memory(m) => m.read(buf),
-        }
-    }
-}
-
-impl std::io::BufRead for Source {
-    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
-        match self {
-            Source::File(f) => f.fill_buf(),
-            Source::Memory(m) => m.fill_buf(),
-        }
-    }
-    fn consume(&mut self, n: usize) {
-        match self {
-            Source::File(f) => f.consume(n),
-            Source::Memory(m) => m.consume(n),
-        }
-    }
-}
-
-impl std::io::Seek for Source {
-    fn seek(&mut self, to: std::io::SeekFrom) -> std::io::Result<u64> {
-        match self {
-            Source::File(f) => f.seek(to),
-            Source::Memory(m) => m.seek(to),
-        }
-    }
-}
-
 /// A picture's pixels decoded whole.
 enum Whole {
     /// Rows as they are handed out (8-bit, or an interlaced PNG's frame).
@@ -900,61 +603,29 @@ fn fail(path: &Path, what: &'static str, e: png::DecodingError) -> Error {
 mod tests {
     use super::*;
 
-    /// A `w`x`h` JPEG of one CMYK colour (ink amounts), written as
-    /// Photoshop writes one (Adobe's inverted samples; `ycck`: as YCCK).
-    fn cmyk_jpeg(w: u16, h: u16, ink: [u8; 4], ycck: bool) -> Vec<u8> {
-        let px: Vec<u8> = (0..usize::from(w) * usize::from(h)).flat_map(|_| ink).collect();
-        let mut out = Vec::new();
-        let kind = if ycck {
-            jpeg_encoder::ColorType::CmykAsYcck
-        } else {
-            jpeg_encoder::ColorType::Cmyk
-        };
-        jpeg_encoder::Encoder::new(&mut out, 90)
-            .encode(&px, w, h, kind)
-            .unwrap();
-        out
+    /// Without the `tiff` feature (the editor's page's build) a TIFF is
+    /// told by its first bytes and refused with one line, before it is
+    /// read; `.ci/run` runs this with `--no-default-features`.
+    #[cfg(not(feature = "tiff"))]
+    #[test]
+    fn a_tiff_is_refused_by_a_build_without_tiff() {
+        let mut tiff = b"II*\0\x08\0\0\0".to_vec();
+        tiff.resize(64, 0);
+        let e = PictureRows::from_bytes(Path::new("p.tif"), tiff).err().unwrap();
+        assert!(
+            e.to_string().contains("p.tif") && e.to_string().contains("this build of the library reads none"),
+            "{e}"
+        );
     }
 
-    /// A CMYK (or YCCK) JPEG is read as RGB, each channel `(255 - ink) *
-    /// (255 - black) / 255`; one too large to decode whole is decoded by
-    /// scale, as an RGB one is (it was refused while `image`'s decoder took
-    /// the small ones).
+    /// With it, the same bytes are a TIFF, refused as a corrupt one.
+    #[cfg(feature = "tiff")]
     #[test]
-    fn a_cmyk_jpeg_is_read_as_rgb_at_any_size() {
-        for (ink, rgb) in [
-            ([0, 255, 255, 0], [255, 0, 0]),
-            ([0, 0, 0, 255], [0, 0, 0]),
-            ([0, 0, 0, 0], [255, 255, 255]),
-            ([128, 0, 64, 0], [127, 255, 191]),
-            ([0, 0, 0, 128], [127, 127, 127]),
-        ] {
-            for ycck in [false, true] {
-                let p = Path::new("c.jpg");
-                let mut rows = PictureRows::from_bytes(p, cmyk_jpeg(32, 16, ink, ycck)).unwrap();
-                assert_eq!((rows.dimensions(), rows.layout()), ((32, 16), Layout::Rgb));
-                let row = rows.next_row().unwrap().unwrap().to_vec();
-                for px in row.chunks(3) {
-                    for (got, want) in px.iter().zip(rgb) {
-                        assert!(
-                            got.abs_diff(want) <= 3,
-                            "{ink:?} (YCCK {ycck}): {px:?}, not {rgb:?}"
-                        );
-                    }
-                }
-            }
-        }
-        // 2600x2600 at 4 bytes a pixel is past the 22 MiB decoded whole: at
-        // 1/2, 6.8 MB, within the 12 MiB decoded by scale.
-        let big = cmyk_jpeg(2600, 2600, [0, 255, 255, 0], false);
-        let mut rows = PictureRows::from_bytes(Path::new("big.jpg"), big).unwrap();
-        assert_eq!(rows.dimensions(), (1300, 1300));
-        assert!(
-            rows.next_row()
-                .unwrap()
-                .unwrap()
-                .chunks(3)
-                .all(|p| p[0] > 250 && p[1] < 5)
-        );
+    fn a_tiff_is_read_as_a_tiff_with_the_feature() {
+        let mut tiff = b"II*\0\x08\0\0\0".to_vec();
+        tiff.resize(64, 0);
+        let e = PictureRows::from_bytes(Path::new("p.tif"), tiff).err().unwrap();
+        assert!(e.to_string().contains("TIFF"), "{e}");
+        assert!(!e.to_string().contains("reads none"), "{e}");
     }
 }
