@@ -25,7 +25,8 @@ pub(super) fn first_bytes(path: &Path, input: &mut impl Read) -> Result<Vec<u8>>
 pub(super) enum Source {
     /// A regular file, read by the decoder itself.
     File(BufReader<std::fs::File>),
-    /// Bytes read from a pipe or handed in (a fuzzer's).
+    /// Bytes handed in already in memory (a fuzzer's, the editor's page's):
+    /// a pipe's are spooled to a temporary file, a `File`.
     Memory(Cursor<Vec<u8>>),
 }
 
