@@ -252,6 +252,23 @@ impl Error {
         Error::problem(path, Some(at.to_string()), Problem::Other(msg.to_string()))
     }
 
+    /// A picture of `path` its decoder refused: `what` names the part
+    /// ("corrupt PNG header"), `source` the decoder's own error.
+    pub fn picture(
+        path: impl AsRef<Path>,
+        what: &'static str,
+        source: impl Into<Box<dyn std::error::Error + Send + Sync>>,
+    ) -> Self {
+        Error::problem(
+            path,
+            None,
+            Problem::Picture {
+                what,
+                source: source.into(),
+            },
+        )
+    }
+
     /// A typed problem with `path`, at `at` when the format has positions.
     pub fn problem(path: impl AsRef<Path>, at: Option<String>, problem: Problem) -> Self {
         Error::Input {

@@ -7,7 +7,7 @@
 //! format's.
 
 use super::source::Source;
-use crate::error::{Error, Problem, Result};
+use crate::error::{Error, Result};
 use std::io::{BufReader, Read, Seek};
 use std::path::Path;
 
@@ -263,14 +263,7 @@ fn jpeg_fail(path: &Path, what: &'static str, e: jpeg_decoder::Error) -> Error {
             Error::input(path, format!("{what}: the file ends inside a segment"))
         }
         jpeg_decoder::Error::Io(e) => Error::io(path, e),
-        e => Error::problem(
-            path,
-            None,
-            Problem::Picture {
-                what,
-                source: Box::new(e),
-            },
-        ),
+        e => Error::picture(path, what, e),
     }
 }
 

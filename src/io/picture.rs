@@ -19,7 +19,7 @@
 use super::bounded::{self, Counted};
 use super::jpeg;
 use super::source::{Source, first_bytes};
-use crate::error::{Error, Problem, Result};
+use crate::error::{Error, Result};
 use std::io::{BufReader, Cursor, Read};
 use std::path::{Path, PathBuf};
 
@@ -234,14 +234,7 @@ impl PictureRows {
                     MAX_WHOLE_BYTES >> 20
                 ),
             ),
-            e => Error::problem(
-                path,
-                None,
-                Problem::Picture {
-                    what,
-                    source: Box::new(e),
-                },
-            ),
+            e => Error::picture(path, what, e),
         };
         let rewind = |source: &mut Source| {
             use std::io::Seek;
@@ -444,13 +437,10 @@ impl PictureRows {
         };
         match reader.next_row().map_err(pixels)? {
             Some(row) => Ok(Some(row.data())),
-            None => Err(Error::problem(
+            None => Err(Error::picture(
                 &self.path,
-                None,
-                Problem::Picture {
-                    what: "corrupt or truncated PNG",
-                    source: format!("{} rows of {}", y, self.height).into(),
-                },
+                "corrupt or truncated PNG",
+                format!("{} rows of {}", y, self.height),
             )),
         }
     }
@@ -588,14 +578,7 @@ fn fail(path: &Path, what: &'static str, e: png::DecodingError) -> Error {
                 MAX_DECODER_BYTES >> 20
             ),
         ),
-        source => Error::problem(
-            path,
-            None,
-            Problem::Picture {
-                what,
-                source: Box::new(source),
-            },
-        ),
+        source => Error::picture(path, what, source),
     }
 }
 
